@@ -1,0 +1,159 @@
+//! Every micro-parameter of the bonded-particle model in one serde struct.
+//! SI units inside (Pa, m, kg). Extensions default to values that mean "off",
+//! so a params file written today stays valid when a model extension is added.
+
+use serde::{Deserialize, Serialize};
+
+/// Which bond is installed between particles in contact at genesis.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum BondKind {
+    /// Parallel bond (Potyondy & Cundall 2004): force and moment, rim stresses.
+    #[default]
+    Parallel,
+    /// Contact bond: point bond with normal and shear strength, no moment.
+    Contact,
+}
+
+/// Micro-parameters of the particle model. Defaults: the paper's Table 4
+/// (Mehranpour & Kulatilake 2016), calibrated for the GAA gypsum–sand rock.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct MicroParams {
+    /// Particle density, kg/m³ (gypsum–sand–water rock).
+    pub density_kg_m3: f64,
+    /// Ball–ball contact modulus Ec, Pa; kn = 4·Ec·R̃.
+    pub contact_modulus_pa: f64,
+    /// Normal-to-shear stiffness ratio kr = kn/ks of the contacts.
+    pub contact_stiffness_ratio: f64,
+    /// Friction coefficient μ of the contacts.
+    pub friction: f64,
+    /// Bond type installed at genesis.
+    pub bond_kind: BondKind,
+    /// Bond modulus Ēc, Pa; k̄n = Ēc/L.
+    pub bond_modulus_pa: f64,
+    /// Bond stiffness ratio k̄r = k̄n/k̄s.
+    pub bond_stiffness_ratio: f64,
+    /// Bond radius multiplier λ̄ (R̄ = λ̄·min(R1, R2)).
+    pub bond_radius_multiplier: f64,
+    /// Mean bond tensile strength σ̄c, Pa (for contact bonds: normal strength as a stress on π·min(R)²).
+    pub bond_tensile_mean_pa: f64,
+    /// Standard deviation of σ̄c, Pa.
+    pub bond_tensile_std_pa: f64,
+    /// Mean bond shear strength τ̄c, Pa.
+    pub bond_shear_mean_pa: f64,
+    /// Standard deviation of τ̄c, Pa.
+    pub bond_shear_std_pa: f64,
+    /// Wall normal stiffness as a multiple of the mean ball kn.
+    pub wall_stiffness_factor: f64,
+    /// Local non-viscous damping coefficient α.
+    pub local_damping: f64,
+
+    // --- model extensions; the defaults switch them off ---
+    /// Pairs whose gap is below this fraction of the mean radius of the pair are also bonded at
+    /// genesis (wider bonding range). 0 = bond only pairs in contact.
+    pub bond_gap_ratio: f64,
+    /// Fraction of genesis contacts left unbonded and gapped open, to mimic pre-existing
+    /// microcracks that close under load (concave toe). 0 = off.
+    pub initial_crack_fraction: f64,
+    /// Rolling-resistance coefficient μr (moment limit μr·R̃·Fn). 0 = off.
+    pub rolling_resistance: f64,
+}
+
+impl Default for MicroParams {
+    fn default() -> Self {
+        Self::paper_table4()
+    }
+}
+
+impl MicroParams {
+    /// The paper's Table 4: Ec = Ēc = 1.25 GPa, kr = k̄r = 2.5, μ = 0.6,
+    /// σ̄c = τ̄c = 4.25 ± 1.06 MPa, λ̄ = 1.
+    pub fn paper_table4() -> Self {
+        Self {
+            density_kg_m3: 2000.0,
+            contact_modulus_pa: 1.25e9,
+            contact_stiffness_ratio: 2.5,
+            friction: 0.6,
+            bond_kind: BondKind::Parallel,
+            bond_modulus_pa: 1.25e9,
+            bond_stiffness_ratio: 2.5,
+            bond_radius_multiplier: 1.0,
+            bond_tensile_mean_pa: 4.25e6,
+            bond_tensile_std_pa: 1.06e6,
+            bond_shear_mean_pa: 4.25e6,
+            bond_shear_std_pa: 1.06e6,
+            wall_stiffness_factor: 1.0,
+            local_damping: 0.7,
+            bond_gap_ratio: 0.0,
+            initial_crack_fraction: 0.0,
+            rolling_resistance: 0.0,
+        }
+    }
+
+    /// Check physical sense; the message names the offending field.
+    pub fn validate(&self) -> Result<(), String> {
+        let positive = [
+            ("density_kg_m3", self.density_kg_m3),
+            ("contact_modulus_pa", self.contact_modulus_pa),
+            ("contact_stiffness_ratio", self.contact_stiffness_ratio),
+            ("bond_modulus_pa", self.bond_modulus_pa),
+            ("bond_stiffness_ratio", self.bond_stiffness_ratio),
+            ("bond_radius_multiplier", self.bond_radius_multiplier),
+            ("bond_tensile_mean_pa", self.bond_tensile_mean_pa),
+            ("bond_shear_mean_pa", self.bond_shear_mean_pa),
+            ("wall_stiffness_factor", self.wall_stiffness_factor),
+        ];
+        for (name, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!("{name} must be a positive number, got {v}"));
+            }
+        }
+        let non_negative = [
+            ("friction", self.friction),
+            ("bond_tensile_std_pa", self.bond_tensile_std_pa),
+            ("bond_shear_std_pa", self.bond_shear_std_pa),
+            ("bond_gap_ratio", self.bond_gap_ratio),
+            ("rolling_resistance", self.rolling_resistance),
+        ];
+        for (name, v) in non_negative {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(format!("{name} must be a non-negative number, got {v}"));
+            }
+        }
+        if !(0.0..1.0).contains(&self.local_damping) {
+            return Err(format!("local_damping must be in [0, 1), got {}", self.local_damping));
+        }
+        if !(0.0..=1.0).contains(&self.initial_crack_fraction) {
+            return Err(format!(
+                "initial_crack_fraction must be in [0, 1], got {}",
+                self.initial_crack_fraction
+            ));
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn json_round_trip_and_partial_files_take_defaults() {
+        let p = MicroParams::paper_table4();
+        let text = serde_json::to_string(&p).unwrap();
+        let back: MicroParams = serde_json::from_str(&text).unwrap();
+        assert_eq!(p, back);
+        let partial: MicroParams = serde_json::from_str(r#"{"friction": 0.5}"#).unwrap();
+        assert_eq!(partial.friction, 0.5);
+        assert_eq!(partial.contact_modulus_pa, 1.25e9);
+        assert!(serde_json::from_str::<MicroParams>(r#"{"fricton": 0.5}"#).is_err());
+    }
+
+    #[test]
+    fn validate_names_the_field() {
+        let mut p = MicroParams::paper_table4();
+        p.bond_modulus_pa = -1.0;
+        assert!(p.validate().unwrap_err().contains("bond_modulus_pa"));
+    }
+}

@@ -1,0 +1,3 @@
+//! Stability studies of fitted criteria: limited data, cross-validation, bootstrap.
+
+pub mod cli;
