@@ -1,3 +1,40 @@
-//! The DEM engine: particles, neighbour search, contact and bond laws, walls and servos, integrator. Knows nothing of calibration or lab tests.
+//! The DEM engine: particles, neighbour search, contact and bond laws, walls and servos,
+//! integrator, health checks and measurement. Knows nothing of calibration or lab tests;
+//! `World` (world.rs) ties the parts together and is the public entry point.
 
+pub mod adjacency;
+pub mod balls;
+pub mod bond;
 pub mod cli;
+pub mod contact_bond;
+pub mod crack;
+pub mod error;
+pub mod geometry;
+pub mod health;
+pub mod integrator;
+pub mod interaction;
+pub mod laws;
+pub mod linear_contact;
+pub mod measure;
+pub mod morton;
+pub mod neighbour;
+pub mod parallel_bond;
+pub mod reduce;
+pub mod settings;
+pub mod timestep;
+pub mod wall;
+pub mod world;
+
+pub use nalgebra::{Matrix3, Vector3};
+/// Three-vector of f64, SI units.
+pub type Vec3 = Vector3<f64>;
+
+pub use balls::Balls;
+pub use bond::Bond;
+pub use crack::{Crack, CrackMode};
+pub use error::DemError;
+pub use interaction::{ContactInfo, Pair, PairOut};
+pub use linear_contact::ContactState;
+pub use settings::SimSettings;
+pub use wall::{Wall, WallControl};
+pub use world::World;

@@ -1,0 +1,52 @@
+//! Contact bond law: a point bond at the contact with the contact's own stiffness (kn, ks),
+//! carrying tension and shear but no moment and no slip; breaks when the tensile normal force
+//! reaches σ̄c·A or the shear force reaches τ̄c·A (A = π·min(R1,R2)²).
+
+use super::bond::Bond;
+use super::crack::CrackMode;
+use super::geometry::{to_tangent_plane, PairGeom};
+use super::linear_contact::LinearContact;
+use super::Vec3;
+
+/// Contact bond law; stiffness from the linear contact law's parameters.
+#[derive(Clone, Copy, Debug)]
+pub struct ContactBondLaw {
+    pub contact: LinearContact,
+}
+
+impl ContactBondLaw {
+    #[inline]
+    pub fn update(&self, b: &mut Bond, g: &PairGeom, dt: f64) -> (Vec3, Vec3, Option<CrackMode>) {
+        let rt = g.mean_radius();
+        let kn = self.contact.kn(rt);
+        let ks = kn / self.contact.stiffness_ratio;
+        // Pairs bonded in contact keep kn·U; a pair bonded across a gap starts unloaded.
+        b.fn_n = kn * (b.d0_m - g.d).max(g.overlap);
+        b.fs_n = to_tangent_plane(&b.fs_n, &g.n, g.spin) - g.vs * (ks * dt);
+        let a = b.area_m2();
+        let mode = if -b.fn_n >= b.tensile_strength_pa * a {
+            Some(CrackMode::Tension)
+        } else if b.fs_n.norm() >= b.shear_strength_pa * a {
+            Some(CrackMode::Shear)
+        } else {
+            None
+        };
+        if mode.is_some() {
+            // The pair goes on as a frictional contact with the shear force it carried.
+            b.contact.fs = if g.overlap > 0.0 {
+                b.fs_n
+            } else {
+                Vec3::zeros()
+            };
+            b.clear_forces();
+            return (Vec3::zeros(), Vec3::zeros(), mode);
+        }
+        (g.n * b.fn_n + b.fs_n, Vec3::zeros(), None)
+    }
+
+    pub fn energy(&self, b: &Bond, rt: f64) -> f64 {
+        let kn = self.contact.kn(rt);
+        let ks = kn / self.contact.stiffness_ratio;
+        0.5 * (b.fn_n * b.fn_n / kn + b.fs_n.norm_squared() / ks)
+    }
+}

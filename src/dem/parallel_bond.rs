@@ -1,0 +1,87 @@
+//! Parallel bond law (Potyondy & Cundall 2004): a cemented disc of radius R̄ carrying normal
+//! and shear force, twisting and bending moment, k̄n = Ēc/L, k̄s = k̄n/k̄r; breaks when the rim
+//! stress σmax = −F̄n/A + |M̄b|R̄/I reaches σ̄c (tension) or τmax = |F̄s|/A + |M̄t|R̄/J reaches τ̄c.
+
+use super::bond::Bond;
+use super::crack::CrackMode;
+use super::geometry::{to_tangent_plane, PairGeom};
+use super::Vec3;
+use crate::params::MicroParams;
+
+/// Parameters of the parallel bond law.
+#[derive(Clone, Copy, Debug)]
+pub struct ParallelBondLaw {
+    pub modulus_pa: f64,
+    pub stiffness_ratio: f64,
+}
+
+impl ParallelBondLaw {
+    pub fn from_params(p: &MicroParams) -> Self {
+        Self {
+            modulus_pa: p.bond_modulus_pa,
+            stiffness_ratio: p.bond_stiffness_ratio,
+        }
+    }
+
+    /// Normal and shear stiffness per area (k̄n = Ēc/L, k̄s), Pa/m, with L = R1 + R2.
+    #[inline]
+    pub fn stiffness(&self, r1: f64, r2: f64) -> (f64, f64) {
+        let kn = self.modulus_pa / (r1 + r2);
+        (kn, kn / self.stiffness_ratio)
+    }
+
+    /// Advance the bond one step; returns force and moment on ball j and the failure mode
+    /// if it broke this step (then its forces are already zero).
+    #[inline]
+    pub fn update(&self, b: &mut Bond, g: &PairGeom, dt: f64) -> (Vec3, Vec3, Option<CrackMode>) {
+        let (kn, ks) = self.stiffness(g.r1, g.r2);
+        let a = b.area_m2();
+        let i = b.inertia_m4();
+        let j = 2.0 * i;
+        let n = &g.n;
+        // Normal force from the total stretch: exact and drift-free.
+        b.fn_n = kn * a * (b.d0_m - g.d);
+        b.fs_n = to_tangent_plane(&b.fs_n, n, g.spin) - g.vs * (ks * a * dt);
+        let dtn = n.dot(&g.dtheta);
+        b.mt_nm -= ks * j * dtn;
+        let dts = g.dtheta - n * dtn;
+        b.mb_nm = to_tangent_plane(&b.mb_nm, n, g.spin) - dts * (kn * i);
+        let (sigma, tau) = rim_stresses(b);
+        let mode = if sigma >= b.tensile_strength_pa {
+            Some(CrackMode::Tension)
+        } else if tau >= b.shear_strength_pa {
+            Some(CrackMode::Shear)
+        } else {
+            None
+        };
+        if mode.is_some() {
+            b.clear_forces();
+            return (Vec3::zeros(), Vec3::zeros(), mode);
+        }
+        (n * b.fn_n + b.fs_n, n * b.mt_nm + b.mb_nm, None)
+    }
+
+    /// Strain energy of the bond, J.
+    pub fn energy(&self, b: &Bond, r1: f64, r2: f64) -> f64 {
+        let (kn, ks) = self.stiffness(r1, r2);
+        let a = b.area_m2();
+        let i = b.inertia_m4();
+        let j = 2.0 * i;
+        0.5 * (b.fn_n * b.fn_n / (kn * a)
+            + b.fs_n.norm_squared() / (ks * a)
+            + b.mt_nm * b.mt_nm / (ks * j)
+            + b.mb_nm.norm_squared() / (kn * i))
+    }
+}
+
+/// Largest tensile and shear stress on the bond's rim (tension positive), Pa.
+#[inline]
+pub fn rim_stresses(b: &Bond) -> (f64, f64) {
+    let a = b.area_m2();
+    let i = b.inertia_m4();
+    let j = 2.0 * i;
+    let r = b.radius_m;
+    let sigma = -b.fn_n / a + b.mb_nm.norm() * r / i;
+    let tau = b.fs_n.norm() / a + b.mt_nm.abs() * r / j;
+    (sigma, tau)
+}

@@ -1,0 +1,66 @@
+//! Automatic critical time step. For every spring (contact normal and shear, bond normal,
+//! shear, bending, twist, wall) its eigenfrequency bound λ = k·Σ(inverse effective masses)
+//! is added to both balls; Δt_crit = 2/√(max per-ball sum), exact for a single spring.
+
+use super::balls::Balls;
+use super::bond::Bond;
+use super::interaction::Pair;
+use super::laws::Laws;
+use super::wall::WallState;
+
+/// Largest stable central-difference step for the current interactions (before the safety
+/// factor). Candidate pairs count as if touching, so the step holds until the next rebuild.
+pub fn critical_dt(
+    balls: &Balls,
+    pairs: &[Pair],
+    bonds: &[Bond],
+    laws: &Laws,
+    walls: &[WallState],
+) -> f64 {
+    let n = balls.len();
+    if n == 0 {
+        return f64::INFINITY;
+    }
+    let mut lam = vec![0.0f64; n];
+    // Inverse "masses" seen by a shear spring at the contact point: 1/m + R²/I per ball.
+    let tinv =
+        |b: usize| 1.0 / balls.mass[b] + balls.radius[b] * balls.radius[b] / balls.inertia[b];
+    let minv = |b: usize| 1.0 / balls.mass[b];
+    let iinv = |b: usize| 1.0 / balls.inertia[b];
+    let mut add = |i: usize, j: usize, kn: f64, ks: f64, kb: f64, kt: f64| {
+        let l =
+            kn * (minv(i) + minv(j)) + ks * (tinv(i) + tinv(j)) + (kb + kt) * (iinv(i) + iinv(j));
+        lam[i] += l;
+        lam[j] += l;
+    };
+    for p in pairs {
+        let (i, j) = (p.i as usize, p.j as usize);
+        let (kn, ks) = laws
+            .contact
+            .stiffness(0.5 * (balls.radius[i] + balls.radius[j]));
+        add(i, j, kn, ks, 0.0, 0.0);
+    }
+    for b in bonds {
+        let (i, j) = (b.i as usize, b.j as usize);
+        let (r1, r2) = (balls.radius[i], balls.radius[j]);
+        let (kn, ks) = laws.contact.stiffness(0.5 * (r1 + r2));
+        add(i, j, kn, ks, 0.0, 0.0);
+        if b.intact {
+            let (bn, bs, bb, bt) = laws.bond_stiffness(b, r1, r2);
+            add(i, j, bn, bs, bb, bt);
+        }
+    }
+    for w in walls.iter().filter(|w| w.enabled) {
+        for &b in &w.candidates {
+            lam[b as usize] += w.k_n_per_m * minv(b as usize);
+        }
+    }
+    // A ball without neighbours yet still needs a step that resolves its first contact.
+    let mut max_lam = 0.0f64;
+    for b in 0..n {
+        let (kn, ks) = laws.contact.stiffness(balls.radius[b]);
+        let single = 2.0 * (kn * 2.0 * minv(b) + ks * 2.0 * tinv(b));
+        max_lam = max_lam.max(lam[b].max(single));
+    }
+    2.0 / max_lam.sqrt()
+}
