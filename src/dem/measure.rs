@@ -33,25 +33,37 @@ impl World {
     }
 
     /// Elastic energy in contacts, bonds and wall contacts at the current positions, J.
+    /// Incremental (shear, moment) histories are first advanced to the current positions,
+    /// on copies, exactly as the next step will advance them, so the value is consistent
+    /// with the forces the next step applies.
     pub fn strain_energy_j(&self) -> f64 {
         let laws = Laws::from_params(&self.params);
         let b = &self.balls;
+        let dt = self.dt;
         let bonds = det_sum(self.bonds.len(), |k| {
-            let bd = &self.bonds[k];
-            let g = geom(b, bd.i as usize, bd.j as usize, 0.0);
+            let mut bd = self.bonds[k].clone();
+            let g = geom(b, bd.i as usize, bd.j as usize, dt);
+            let contact_acts = !bd.intact || Laws::contact_beside_bond(bd.kind);
             let mut e = 0.0;
             if bd.intact {
-                e += laws.bond_energy(bd, g.r1, g.r2);
+                let (_, _, mode) = laws.bond_update(&mut bd, &g, dt);
+                if mode.is_none() {
+                    e += laws.bond_energy(&bd, g.r1, g.r2);
+                }
             }
-            if !bd.intact || Laws::contact_beside_bond(bd.kind) {
-                e += laws.contact.energy(&g, &bd.contact);
+            if contact_acts {
+                let mut c = bd.contact;
+                laws.contact.force(&g, &mut c, dt);
+                e += laws.contact.energy(&g, &c);
             }
             e
         });
         let pairs = det_sum(self.pairs.len(), |k| {
             let p = &self.pairs[k];
-            let g = geom(b, p.i as usize, p.j as usize, 0.0);
-            laws.contact.energy(&g, &p.contact)
+            let g = geom(b, p.i as usize, p.j as usize, dt);
+            let mut c = p.contact;
+            laws.contact.force(&g, &mut c, dt);
+            laws.contact.energy(&g, &c)
         });
         let mut walls = 0.0;
         for (w, st) in self.walls.iter().zip(&self.wall_state) {
