@@ -16,6 +16,9 @@ pub struct PairGeom {
     /// Branch vectors contact point − centre.
     pub arm1: Vec3,
     pub arm2: Vec3,
+    /// Arm lengths |arm1|, |arm2| (arm1 = l1·n, arm2 = −l2·n).
+    pub l1: f64,
+    pub l2: f64,
     /// Tangential relative velocity of ball 2's surface w.r.t. ball 1's at the contact point.
     pub vs: Vec3,
     /// Relative rotation increment (ω2 − ω1)·Δt.
@@ -42,12 +45,15 @@ impl PairGeom {
     ) -> PairGeom {
         let dx = x2 - x1;
         let d = dx.norm();
-        let n = if d > 0.0 { dx / d } else { Vec3::x() };
+        let n = if d > 0.0 { dx * (1.0 / d) } else { Vec3::x() };
         let overlap = r1 + r2 - d;
-        let arm1 = n * (r1 - 0.5 * overlap);
+        let l1 = r1 - 0.5 * overlap;
+        let l2 = r2 - 0.5 * overlap;
+        let arm1 = n * l1;
         let point = x1 + arm1;
-        let arm2 = point - x2;
-        let vrel = (v2 + w2.cross(&arm2)) - (v1 + w1.cross(&arm1));
+        let arm2 = n * (-l2);
+        // v2 + ω2×arm2 − v1 − ω1×arm1 with both arms along n: one cross product.
+        let vrel = (v2 - v1) - (w1 * l1 + w2 * l2).cross(&n);
         let vs = vrel - n * n.dot(&vrel);
         let dw = w2 - w1;
         PairGeom {
@@ -57,6 +63,8 @@ impl PairGeom {
             point,
             arm1,
             arm2,
+            l1,
+            l2,
             vs,
             dtheta: dw * dt,
             spin: 0.5 * (w1 + w2).dot(&n) * dt,
@@ -73,18 +81,14 @@ impl PairGeom {
 }
 
 /// Carry a tangential vector of the last step into the current tangent plane: turn it with
-/// the pair's spin about n, drop its normal part, and keep its magnitude.
+/// the pair's spin about n (second-order rotation) and drop the part along the new normal.
+/// The projection shortens it by O(θ²) for a normal that turned by θ in one step, which is
+/// negligible at DEM step sizes and saves a square root and a division per vector.
 #[inline]
 pub fn to_tangent_plane(v: &Vec3, n: &Vec3, spin: f64) -> Vec3 {
-    let m2 = v.norm_squared();
-    if m2 == 0.0 {
-        return *v;
-    }
-    let mut p = v - n * n.dot(v);
-    p += n.cross(&p) * spin;
-    let p2 = p.norm_squared();
-    if p2 == 0.0 {
+    let p = v - n * n.dot(v);
+    if spin == 0.0 {
         return p;
     }
-    p * (m2 / p2).sqrt()
+    p * (1.0 - 0.5 * spin * spin) + n.cross(&p) * spin
 }

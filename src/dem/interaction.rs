@@ -62,10 +62,12 @@ pub(crate) fn geom(balls: &Balls, i: usize, j: usize, dt: f64) -> PairGeom {
 
 #[inline]
 fn output(g: &PairGeom, f2: Vec3, m2: Vec3) -> PairOut {
+    // Both arms lie along n: arm1 × (−f2) = −l1·(n × f2), arm2 × f2 = −l2·(n × f2).
+    let c = g.n.cross(&f2);
     PairOut {
         f2,
-        t1: g.arm1.cross(&(-f2)) - m2,
-        t2: g.arm2.cross(&f2) + m2,
+        t1: c * (-g.l1) - m2,
+        t2: c * (-g.l2) + m2,
     }
 }
 
@@ -87,7 +89,7 @@ pub(crate) fn pair_kernel(laws: &Laws, balls: &Balls, p: &mut Pair, dt: f64) -> 
 
 /// Bond kernel: bond law (if intact) in parallel with the contact law.
 /// Returns true if the bond broke in this step.
-#[inline]
+#[inline(never)]
 pub(crate) fn bond_kernel(
     laws: &Laws,
     balls: &Balls,

@@ -13,6 +13,7 @@ use crate::params::MicroParams;
 pub struct ParallelBondLaw {
     pub modulus_pa: f64,
     pub stiffness_ratio: f64,
+    pub inv_stiffness_ratio: f64,
 }
 
 impl ParallelBondLaw {
@@ -20,6 +21,7 @@ impl ParallelBondLaw {
         Self {
             modulus_pa: p.bond_modulus_pa,
             stiffness_ratio: p.bond_stiffness_ratio,
+            inv_stiffness_ratio: 1.0 / p.bond_stiffness_ratio,
         }
     }
 
@@ -34,9 +36,11 @@ impl ParallelBondLaw {
     /// if it broke this step (then its forces are already zero).
     #[inline]
     pub fn update(&self, b: &mut Bond, g: &PairGeom, dt: f64) -> (Vec3, Vec3, Option<CrackMode>) {
-        let (kn, ks) = self.stiffness(g.r1, g.r2);
-        let a = b.area_m2();
-        let i = b.inertia_m4();
+        let kn = self.modulus_pa / (g.r1 + g.r2);
+        let ks = kn * self.inv_stiffness_ratio;
+        let r2 = b.radius_m * b.radius_m;
+        let a = std::f64::consts::PI * r2;
+        let i = 0.25 * a * r2;
         let j = 2.0 * i;
         let n = &g.n;
         // Normal force from the total stretch: exact and drift-free.
@@ -46,14 +50,7 @@ impl ParallelBondLaw {
         b.mt_nm -= ks * j * dtn;
         let dts = g.dtheta - n * dtn;
         b.mb_nm = to_tangent_plane(&b.mb_nm, n, g.spin) - dts * (kn * i);
-        let (sigma, tau) = rim_stresses(b);
-        let mode = if sigma >= b.tensile_strength_pa {
-            Some(CrackMode::Tension)
-        } else if tau >= b.shear_strength_pa {
-            Some(CrackMode::Shear)
-        } else {
-            None
-        };
+        let mode = failure_mode(b);
         if mode.is_some() {
             b.clear_forces();
             return (Vec3::zeros(), Vec3::zeros(), mode);
@@ -72,6 +69,25 @@ impl ParallelBondLaw {
             + b.mt_nm * b.mt_nm / (ks * j)
             + b.mb_nm.norm_squared() / (kn * i))
     }
+}
+
+/// The rim-stress test without square roots or divisions: σmax ≥ σ̄c multiplied by I,
+/// |M̄b|·R̄ ≥ σ̄c·I + F̄n·R̄²/4 (I/A = R̄²/4), and τmax ≥ τ̄c multiplied by J,
+/// |F̄s|·R̄²/2 ≥ τ̄c·J − |M̄t|·R̄ (J/A = R̄²/2); both sides compared squared when positive.
+#[inline]
+pub fn failure_mode(b: &Bond) -> Option<CrackMode> {
+    let r = b.radius_m;
+    let r2 = r * r;
+    let i = 0.25 * std::f64::consts::PI * r2 * r2;
+    let rhs = b.tensile_strength_pa * i + b.fn_n * 0.25 * r2;
+    if rhs <= 0.0 || b.mb_nm.norm_squared() * r2 >= rhs * rhs {
+        return Some(CrackMode::Tension);
+    }
+    let rhs = b.shear_strength_pa * 2.0 * i - b.mt_nm.abs() * r;
+    if rhs <= 0.0 || b.fs_n.norm_squared() * (0.25 * r2 * r2) >= rhs * rhs {
+        return Some(CrackMode::Shear);
+    }
+    None
 }
 
 /// Largest tensile and shear stress on the bond's rim (tension positive), Pa.
