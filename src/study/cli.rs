@@ -1,12 +1,70 @@
-//! `rockfit stability`: command-line arguments and entry point.
+//! `rockfit stability`: the stability studies of every criterion on one σ3, σ2, σ1
+//! table, printed as Markdown and optionally written to a folder.
 
-use anyhow::{bail, Result};
+use std::path::PathBuf;
+
+use anyhow::Result;
+
+use crate::criteria::cli::{parse_kinds, read_table};
+use crate::criteria::report::stability_markdown;
+use crate::criteria::Sigma2BelowSigma3;
+use crate::io::{write_atomic, write_json};
 
 /// Arguments of `rockfit stability`.
 #[derive(clap::Args, Debug)]
-pub struct Args {}
+pub struct Args {
+    /// CSV file with columns sigma3_mpa, sigma2_mpa, sigma1_mpa.
+    pub data: PathBuf,
+    /// Folder for stability.json and STABILITY.md (printed to stdout otherwise only).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    #[arg(long, value_enum, default_value_t = Sigma2BelowSigma3::Clamp)]
+    pub sigma2_below_sigma3: Sigma2BelowSigma3,
+    /// Lowest σ2 per σ3 level used by the limited-data study.
+    #[arg(long, default_value_t = 3)]
+    pub limited_lowest: usize,
+    #[arg(long, default_value_t = 5)]
+    pub k_folds: usize,
+    #[arg(long, default_value_t = 100)]
+    pub bootstrap: usize,
+    /// Skip leave-one-out.
+    #[arg(long)]
+    pub no_leave_one_out: bool,
+    #[arg(long, default_value_t = 20160203)]
+    pub seed: u64,
+    /// (c, φ) grid points per axis in each refit.
+    #[arg(long, default_value_t = 30)]
+    pub grid: usize,
+    /// Only these criteria (comma-separated slugs).
+    #[arg(long, value_delimiter = ',')]
+    pub criteria: Vec<String>,
+}
 
 /// Run `rockfit stability`.
-pub fn run(_args: Args) -> Result<()> {
-    bail!("rockfit stability is not built yet")
+pub fn run(args: Args) -> Result<()> {
+    let table = read_table(&args.data, args.sigma2_below_sigma3)?;
+    let mut opts = super::StudyOptions {
+        limited_lowest: args.limited_lowest,
+        k_folds: args.k_folds,
+        bootstrap: args.bootstrap,
+        leave_one_out: !args.no_leave_one_out,
+        seed: args.seed,
+        progress: true,
+        ..Default::default()
+    };
+    opts.fit.kinds = parse_kinds(&args.criteria)?;
+    opts.fit.grid_n = args.grid.max(2);
+    let rep = super::run(&table, &opts);
+    let md = format!(
+        "# Stability: {}\n{}",
+        table.source,
+        stability_markdown(&rep)
+    );
+    print!("{md}");
+    if let Some(dir) = &args.out {
+        write_json(&dir.join("stability.json"), &rep)?;
+        write_atomic(&dir.join("STABILITY.md"), md.as_bytes())?;
+        eprintln!("stability results in {}", dir.display());
+    }
+    Ok(())
 }

@@ -1,0 +1,467 @@
+//! SVG pictures of fits: σ1 against σ2 per σ3 level with each criterion's curves over
+//! the data (the paper's Figs. 23–35), (c, φ) RMSE maps, and RMSE against β.
+
+use anyhow::{anyhow, Result};
+use plotters::prelude::*;
+
+use super::fit::{FitMode, FitSet};
+use super::maps::{BetaCurve, RmseMap};
+use super::model::CriterionKind;
+use super::table::StressTable;
+
+const PALETTE: [RGBColor; 10] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
+];
+
+fn colour(i: usize) -> RGBColor {
+    PALETTE[i % PALETTE.len()]
+}
+
+fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
+    anyhow!("plotting: {e:?}")
+}
+
+/// Contiguous runs of unflagged curve points (a flagged point breaks the line).
+fn runs(pts: &[(f64, f64, bool)]) -> Vec<Vec<(f64, f64)>> {
+    let mut out: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+    for &(x, y, flagged) in pts {
+        if flagged {
+            if !out.last().unwrap().is_empty() {
+                out.push(Vec::new());
+            }
+        } else {
+            out.last_mut().unwrap().push((x, y));
+        }
+    }
+    out.retain(|r| r.len() >= 2);
+    out
+}
+
+/// σ1 against σ2 for each σ3 level: data points and the criterion's curves
+/// (direct mode solid, paper mode dashed).
+pub fn criterion_svg(
+    table: &StressTable,
+    fits: &FitSet,
+    kind: CriterionKind,
+    name: &str,
+) -> Result<String> {
+    let (levels, level_of) = table.level_of_rows();
+    let direct = fits.get(kind, FitMode::Direct);
+    let paper = fits.get(kind, FitMode::Paper);
+    let s2_min = table
+        .rows
+        .iter()
+        .map(|r| r.sigma2_mpa)
+        .fold(f64::INFINITY, f64::min);
+    let s2_max = table
+        .rows
+        .iter()
+        .map(|r| r.sigma2_mpa)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let s1_min = table
+        .rows
+        .iter()
+        .map(|r| r.sigma1_mpa)
+        .fold(f64::INFINITY, f64::min);
+    let s1_max = table
+        .rows
+        .iter()
+        .map(|r| r.sigma1_mpa)
+        .fold(f64::NEG_INFINITY, f64::max);
+    // Curves per level over the level's σ2 span, a little beyond.
+    let mut curves: Vec<(usize, bool, Vec<(f64, f64, bool)>)> = Vec::new();
+    for (l, &s3) in levels.iter().enumerate() {
+        let hi = table
+            .rows
+            .iter()
+            .zip(&level_of)
+            .filter(|(_, &k)| k == l)
+            .map(|(r, _)| r.sigma2_mpa)
+            .fold(s3, f64::max);
+        let hi = s3 + (hi - s3) * 1.08 + 1e-9;
+        for (solid, f) in [(true, direct), (false, paper)] {
+            let Some(f) = f else { continue };
+            let pts = (0..=48)
+                .map(|i| {
+                    let s2 = s3 + (hi - s3) * i as f64 / 48.0;
+                    let p = f.model.predict(s2, s3);
+                    (s2, p.sigma1_mpa, p.flagged)
+                })
+                .collect();
+            curves.push((l, solid, pts));
+        }
+    }
+    let cy: Vec<f64> = curves
+        .iter()
+        .flat_map(|c| c.2.iter().filter(|p| !p.2).map(|p| p.1))
+        .collect();
+    let y_lo = cy.iter().copied().fold(s1_min, f64::min);
+    let y_hi = cy
+        .iter()
+        .copied()
+        .fold(s1_max, f64::max)
+        .min(s1_max + 1.0 * (s1_max - s1_min).max(1.0));
+    let pad_y = 0.05 * (y_hi - y_lo).max(1e-3);
+    let pad_x = 0.05 * (s2_max - s2_min).max(1e-3);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (900, 650)).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        let rmse = |m: FitMode| fits.rmse(kind, m);
+        let title = format!(
+            "{name}: {} (RMSE direct {:.3}, paper {:.3} MPa)",
+            kind.label(),
+            rmse(FitMode::Direct),
+            rmse(FitMode::Paper)
+        );
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 20))
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(65)
+            .build_cartesian_2d(
+                (s2_min - pad_x)..(s2_max + pad_x),
+                (y_lo - pad_y)..(y_hi + pad_y),
+            )
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc("σ2 (MPa)")
+            .y_desc("σ1 (MPa)")
+            .label_style(("sans-serif", 14))
+            .draw()
+            .map_err(err)?;
+        for (l, solid, pts) in &curves {
+            let c = colour(*l);
+            for run in runs(pts) {
+                if *solid {
+                    chart
+                        .draw_series(LineSeries::new(run, c.stroke_width(2)))
+                        .map_err(err)?;
+                } else {
+                    chart
+                        .draw_series(DashedLineSeries::new(run, 6, 4, c.mix(0.7).stroke_width(1)))
+                        .map_err(err)?;
+                }
+            }
+        }
+        for (l, &s3) in levels.iter().enumerate() {
+            let c = colour(l);
+            let pts: Vec<(f64, f64)> = table
+                .rows
+                .iter()
+                .zip(&level_of)
+                .filter(|(_, &k)| k == l)
+                .map(|(r, _)| (r.sigma2_mpa, r.sigma1_mpa))
+                .collect();
+            chart
+                .draw_series(pts.into_iter().map(|p| Circle::new(p, 4, c.filled())))
+                .map_err(err)?
+                .label(format!("σ3 = {s3:.4} MPa"))
+                .legend(move |(x, y)| Circle::new((x + 10, y), 4, c.filled()));
+        }
+        // Flagged data points (no σ1 ≥ σ2 under the direct fit) get a black ring.
+        if let Some(d) = direct {
+            let flagged: Vec<(f64, f64)> = d
+                .flagged_rows
+                .iter()
+                .map(|&i| (table.rows[i].sigma2_mpa, table.rows[i].sigma1_mpa))
+                .collect();
+            if !flagged.is_empty() {
+                chart
+                    .draw_series(
+                        flagged
+                            .into_iter()
+                            .map(|p| Circle::new(p, 7, BLACK.stroke_width(2))),
+                    )
+                    .map_err(err)?
+                    .label("flagged: no σ1 ≥ σ2 (predicted σ2)")
+                    .legend(|(x, y)| Circle::new((x + 10, y), 6, BLACK.stroke_width(2)));
+            }
+        }
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                vec![(s2_min, y_lo - 10.0 * pad_y - 1e9)],
+                BLACK,
+            )))
+            .map_err(err)?
+            .label("direct fit (solid), paper fit (dashed)")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 14))
+            .position(SeriesLabelPosition::LowerRight)
+            .draw()
+            .map_err(err)?;
+        root.present().map_err(err)?;
+    }
+    Ok(svg)
+}
+
+/// Blue (low) to red (high) on t ∈ [0, 1].
+fn heat(t: f64) -> RGBColor {
+    let t = t.clamp(0.0, 1.0);
+    let lerp = |a: f64, b: f64| (a + (b - a) * t) as u8;
+    if t < 0.5 {
+        let t2 = t * 2.0;
+        RGBColor(
+            (49.0 + (255.0 - 49.0) * t2) as u8,
+            (54.0 + (255.0 - 54.0) * t2) as u8,
+            (149.0 + (191.0 - 149.0) * t2) as u8,
+        )
+    } else {
+        let _ = lerp;
+        let t2 = (t - 0.5) * 2.0;
+        RGBColor(
+            255,
+            (255.0 - (255.0 - 50.0) * t2) as u8,
+            (191.0 - (191.0 - 38.0) * t2) as u8,
+        )
+    }
+}
+
+/// Heat map of σ1 RMSE over (c, φ) on a log colour scale, best point marked. At most
+/// 25×25 cells are drawn (the data file holds the full grid).
+pub fn map_svg(map: &RmseMap, name: &str) -> Result<String> {
+    let (nc, np) = (map.c_mpa.len(), map.phi_deg.len());
+    let stride = nc.max(np).div_ceil(25).max(1);
+    let finite: Vec<f64> = map
+        .rmse_mpa
+        .iter()
+        .copied()
+        .filter(|v| v.is_finite())
+        .collect();
+    let lo = finite
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min)
+        .max(1e-12);
+    let hi = finite
+        .iter()
+        .copied()
+        .fold(0.0, f64::max)
+        .min(lo * 100.0)
+        .max(lo * 1.0001);
+    let t = |v: f64| {
+        if v.is_finite() {
+            ((v.max(lo)).ln() - lo.ln()) / (hi.ln() - lo.ln())
+        } else {
+            1.0
+        }
+    };
+    let dc = (map.c_mpa[nc - 1] - map.c_mpa[0]) / (nc.max(2) - 1) as f64;
+    let dp = (map.phi_deg[np - 1] - map.phi_deg[0]) / (np.max(2) - 1) as f64;
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (900, 650)).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        let (main, bar) = root.split_horizontally(790);
+        let title = format!(
+            "{name}: {} σ1 RMSE over (c, φ); min {:.3} MPa at c = {:.3} MPa, φ = {:.2}°",
+            map.criterion.label(),
+            map.best_rmse_mpa,
+            map.best_c_mpa,
+            map.best_phi_deg
+        );
+        let mut chart = ChartBuilder::on(&main)
+            .caption(title, ("sans-serif", 16))
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(60)
+            .build_cartesian_2d(
+                (map.c_mpa[0] - dc / 2.0)..(map.c_mpa[nc - 1] + dc / 2.0),
+                (map.phi_deg[0] - dp / 2.0)..(map.phi_deg[np - 1] + dp / 2.0),
+            )
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc("c (MPa)")
+            .y_desc("φ (°)")
+            .draw()
+            .map_err(err)?;
+        let mut cells = Vec::new();
+        for ip in (0..np).step_by(stride) {
+            for ic in (0..nc).step_by(stride) {
+                let v = map.rmse_mpa[ip * nc + ic];
+                let (c0, p0) = (map.c_mpa[ic] - dc / 2.0, map.phi_deg[ip] - dp / 2.0);
+                let (c1, p1) = (c0 + dc * stride as f64, p0 + dp * stride as f64);
+                cells.push(Rectangle::new([(c0, p0), (c1, p1)], heat(t(v)).filled()));
+            }
+        }
+        chart.draw_series(cells).map_err(err)?;
+        chart
+            .draw_series(std::iter::once(Cross::new(
+                (map.best_c_mpa, map.best_phi_deg),
+                8,
+                BLACK.stroke_width(2),
+            )))
+            .map_err(err)?;
+        let mut cb = ChartBuilder::on(&bar)
+            .margin_top(50)
+            .margin_bottom(60)
+            .y_label_area_size(50)
+            .caption("RMSE (MPa)", ("sans-serif", 12))
+            .build_cartesian_2d(0.0..1.0, (lo.ln())..(hi.ln()))
+            .map_err(err)?;
+        cb.configure_mesh()
+            .disable_mesh()
+            .disable_x_axis()
+            .y_label_formatter(&|v| format!("{:.3}", v.exp()))
+            .draw()
+            .map_err(err)?;
+        let steps = 40;
+        cb.draw_series((0..steps).map(|i| {
+            let a = lo.ln() + (hi.ln() - lo.ln()) * i as f64 / steps as f64;
+            let b = lo.ln() + (hi.ln() - lo.ln()) * (i + 1) as f64 / steps as f64;
+            Rectangle::new(
+                [(0.0, a), (1.0, b)],
+                heat((i as f64 + 0.5) / steps as f64).filled(),
+            )
+        }))
+        .map_err(err)?;
+        root.present().map_err(err)?;
+    }
+    Ok(svg)
+}
+
+/// σ1 RMSE of the modified Mogi against β (each β with its regressed a, b).
+pub fn beta_svg(curve: &BetaCurve, name: &str) -> Result<String> {
+    let pts: Vec<(f64, f64)> = curve
+        .beta
+        .iter()
+        .zip(&curve.rmse_mpa)
+        .filter(|(_, r)| r.is_finite())
+        .map(|(b, r)| (*b, *r))
+        .collect();
+    let lo = pts.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+    let hi = pts.iter().map(|p| p.1).fold(0.0, f64::max);
+    let pad = 0.05 * (hi - lo).max(1e-6);
+    let bi = curve.best_index;
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (800, 550)).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        let title = format!(
+            "{name}: modified Mogi σ1 RMSE against β (best β = {:.3}, {:.3} MPa)",
+            curve.beta[bi], curve.rmse_mpa[bi]
+        );
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 18))
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(65)
+            .build_cartesian_2d(0.0..1.0, (lo - pad)..(hi + pad))
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc("β (weight of σ2)")
+            .y_desc("σ1 RMSE (MPa)")
+            .draw()
+            .map_err(err)?;
+        chart
+            .draw_series(LineSeries::new(pts, colour(0).stroke_width(2)))
+            .map_err(err)?
+            .label("RMSE, τoct = a(σ1 + βσ2 + σ3) + b regressed per β")
+            .legend(|(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], colour(0).stroke_width(2))
+            });
+        chart
+            .draw_series(std::iter::once(Circle::new(
+                (curve.beta[bi], curve.rmse_mpa[bi]),
+                6,
+                colour(3).filled(),
+            )))
+            .map_err(err)?
+            .label("least RMSE")
+            .legend(|(x, y)| Circle::new((x + 10, y), 5, colour(3).filled()));
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::UpperLeft)
+            .draw()
+            .map_err(err)?;
+        root.present().map_err(err)?;
+    }
+    Ok(svg)
+}
+
+/// Grouped bars of direct-mode σ1 RMSE per criterion for several data sets, each
+/// normalised by that set's Mohr–Coulomb RMSE (so rocks of different strength compare).
+pub fn comparison_svg(sets: &[(String, FitSet)], kinds: &[CriterionKind]) -> Result<String> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (1000, 600)).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        let nk = kinds.len();
+        let rel = |s: &FitSet, k: CriterionKind| {
+            s.rmse(k, FitMode::Direct) / s.rmse(CriterionKind::MohrCoulomb, FitMode::Direct)
+        };
+        let y_hi = sets
+            .iter()
+            .flat_map(|(_, s)| kinds.iter().map(move |&k| rel(s, k)))
+            .filter(|v| v.is_finite())
+            .fold(1.0f64, f64::max)
+            .min(4.0)
+            * 1.1;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(
+                "σ1 RMSE relative to Mohr–Coulomb (direct fits)",
+                ("sans-serif", 20),
+            )
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(60)
+            .build_cartesian_2d(0.0..sets.len() as f64, 0.0..y_hi)
+            .map_err(err)?;
+        let names: Vec<String> = sets.iter().map(|s| s.0.clone()).collect();
+        chart
+            .configure_mesh()
+            .disable_x_mesh()
+            .x_labels(sets.len() * 2 + 1)
+            .x_label_formatter(&|x| {
+                let i = x.floor() as usize;
+                if (x - i as f64 - 0.5).abs() < 0.01 && i < names.len() {
+                    names[i].clone()
+                } else {
+                    String::new()
+                }
+            })
+            .y_desc("RMSE / RMSE(Mohr–Coulomb)")
+            .draw()
+            .map_err(err)?;
+        let w = 0.8 / nk as f64;
+        for (j, &k) in kinds.iter().enumerate() {
+            let c = colour(j);
+            chart
+                .draw_series(sets.iter().enumerate().map(|(i, (_, s))| {
+                    let x0 = i as f64 + 0.1 + j as f64 * w;
+                    Rectangle::new([(x0, 0.0), (x0 + w * 0.9, rel(s, k).min(y_hi))], c.filled())
+                }))
+                .map_err(err)?
+                .label(k.label())
+                .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], c.filled()));
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .map_err(err)?;
+        root.present().map_err(err)?;
+    }
+    Ok(svg)
+}

@@ -1,0 +1,528 @@
+//! Report folders for a fitted table: `fits.json` (every criterion, both modes),
+//! `README.md` (summary tables), SVG plots, RMSE map and β-curve data, and the
+//! stability results; plus the cross-rock comparison of several tables.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use anyhow::Result;
+use serde::Serialize;
+
+use super::fit::{FitMode, FitSet};
+use super::maps::{BetaCurve, RmseMap};
+use super::model::CriterionKind;
+use super::table::StressTable;
+use super::{format_params, plot};
+use crate::io::{write_atomic, write_json};
+use crate::study::StabilityReport;
+
+#[derive(Serialize)]
+struct FitsJson<'a> {
+    name: &'a str,
+    source: &'a str,
+    n_points: usize,
+    warnings: &'a [String],
+    rows: &'a [super::table::StressRow],
+    /// Fits without the (large) RMSE maps, which are in maps/*.csv.
+    fits: &'a FitSet,
+}
+
+/// The map as a matrix: first row the c values, then one row per φ (RMSE, 6 significant digits).
+fn map_csv(map: &RmseMap) -> String {
+    let mut s =
+        String::from("# sigma1 RMSE (MPa); first column phi_deg, header row c_mpa\nphi_deg\\c_mpa");
+    for c in &map.c_mpa {
+        let _ = write!(s, ",{}", g6(*c));
+    }
+    s.push('\n');
+    for (ip, p) in map.phi_deg.iter().enumerate() {
+        let _ = write!(s, "{}", g6(*p));
+        for ic in 0..map.c_mpa.len() {
+            let _ = write!(s, ",{}", g6(map.rmse_mpa[ip * map.c_mpa.len() + ic]));
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// Six significant digits.
+fn g6(v: f64) -> String {
+    if !v.is_finite() {
+        return "inf".into();
+    }
+    if v == 0.0 {
+        return "0".into();
+    }
+    let d = (5 - v.abs().log10().floor() as i32).max(0) as usize;
+    format!("{v:.d$}")
+}
+
+fn beta_csv(c: &BetaCurve) -> String {
+    let mut s = String::from("beta,a,b_mpa,rmse_mpa\n");
+    for i in 0..c.beta.len() {
+        let _ = writeln!(
+            s,
+            "{},{},{},{}",
+            c.beta[i], c.a[i], c.b_mpa[i], c.rmse_mpa[i]
+        );
+    }
+    s
+}
+
+fn f3(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:.3}")
+    } else {
+        "–".into()
+    }
+}
+
+/// Write the report of one table into `dir` (created): fits.json, README.md, plots/,
+/// maps/, and stability.json when `stability` is given. Every file is written atomically.
+pub fn write_fit_report(
+    dir: &Path,
+    name: &str,
+    table: &StressTable,
+    fits: &FitSet,
+    stability: Option<&StabilityReport>,
+) -> Result<()> {
+    let mut slim = fits.clone();
+    slim.lade_map = None;
+    slim.wiebols_cook_map = None;
+    write_json(
+        &dir.join("fits.json"),
+        &FitsJson {
+            name,
+            source: &table.source,
+            n_points: table.len(),
+            warnings: &table.warnings,
+            rows: &table.rows,
+            fits: &slim,
+        },
+    )?;
+    let kinds: Vec<CriterionKind> = CriterionKind::ALL
+        .into_iter()
+        .filter(|k| fits.get(*k, FitMode::Direct).is_some())
+        .collect();
+    for &k in &kinds {
+        let svg = plot::criterion_svg(table, fits, k, name)?;
+        write_atomic(&dir.join(format!("plots/{}.svg", k.slug())), svg.as_bytes())?;
+    }
+    for map in [&fits.lade_map, &fits.wiebols_cook_map]
+        .into_iter()
+        .flatten()
+    {
+        write_atomic(
+            &dir.join(format!("maps/{}_rmse_map.csv", map.criterion.slug())),
+            map_csv(map).as_bytes(),
+        )?;
+        write_atomic(
+            &dir.join(format!("maps/{}_rmse_map.svg", map.criterion.slug())),
+            plot::map_svg(map, name)?.as_bytes(),
+        )?;
+    }
+    if let Some(c) = &fits.beta_curve {
+        write_atomic(
+            &dir.join("maps/modified_mogi_rmse_vs_beta.csv"),
+            beta_csv(c).as_bytes(),
+        )?;
+        write_atomic(
+            &dir.join("maps/modified_mogi_rmse_vs_beta.svg"),
+            plot::beta_svg(c, name)?.as_bytes(),
+        )?;
+    }
+    if let Some(s) = stability {
+        write_json(&dir.join("stability.json"), s)?;
+    }
+    write_atomic(
+        &dir.join("README.md"),
+        markdown(name, table, fits, stability).as_bytes(),
+    )?;
+    Ok(())
+}
+
+fn markdown(
+    name: &str,
+    table: &StressTable,
+    fits: &FitSet,
+    stab: Option<&StabilityReport>,
+) -> String {
+    let mut s = String::new();
+    let levels = table.sigma3_levels();
+    let _ = writeln!(s, "# Failure-criterion fits: {name}\n");
+    let _ = writeln!(
+        s,
+        "Data: `{}` — {} tests at {} σ3 levels ({} MPa).\n",
+        table.source,
+        table.len(),
+        levels.len(),
+        levels
+            .iter()
+            .map(|l| format!("{l}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    if !table.warnings.is_empty() {
+        let _ = writeln!(s, "Reading warnings ({}):\n", table.warnings.len());
+        for w in &table.warnings {
+            let _ = writeln!(s, "- {w}");
+        }
+        s.push('\n');
+    }
+    let _ = writeln!(s, "σ1 RMSE = √(Σ(σ1,pred − σ1,obs)²/n) in MPa. *paper*: the regressions and 100×100 (c, φ) grid of \
+        Mehranpour & Kulatilake (2016); *direct*: Nelder–Mead on the σ1 RMSE itself, seeded by the paper fit (never worse). \
+        *flagged*: points where no σ1 ≥ σ2 satisfies the criterion (predicted σ1 = σ2, counted in the RMSE).\n");
+    let _ = writeln!(s, "| criterion | RMSE paper | RMSE direct | flagged p/d | parameters (direct) | parameters (paper) |");
+    let _ = writeln!(s, "|---|---:|---:|---:|---|---|");
+    for k in CriterionKind::ALL {
+        let (p, d) = (fits.get(k, FitMode::Paper), fits.get(k, FitMode::Direct));
+        if p.is_none() && d.is_none() {
+            continue;
+        }
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {}/{} | {} | {} |",
+            k.label(),
+            f3(p.map_or(f64::NAN, |f| f.rmse_mpa)),
+            f3(d.map_or(f64::NAN, |f| f.rmse_mpa)),
+            p.map_or("–".into(), |f| f.flagged_rows.len().to_string()),
+            d.map_or("–".into(), |f| f.flagged_rows.len().to_string()),
+            d.map_or("–".into(), |f| format_params(&f.params)),
+            p.map_or("–".into(), |f| format_params(&f.params)),
+        );
+    }
+    for f in &fits.failures {
+        let _ = writeln!(s, "\nNot fitted: {f}");
+    }
+    let _ = writeln!(s, "\nEquations (direct fits):\n");
+    for f in fits.fits.iter().filter(|f| f.mode == FitMode::Direct) {
+        let _ = writeln!(s, "- {}: {}", f.label, f.equation);
+    }
+    let flagged: Vec<String> = fits
+        .fits
+        .iter()
+        .filter(|f| !f.flagged_rows.is_empty())
+        .map(|f| {
+            let lines: Vec<String> = f
+                .flagged_rows
+                .iter()
+                .map(|&i| table.rows[i].line.to_string())
+                .collect();
+            format!(
+                "- {} ({}): file lines {}",
+                f.label,
+                f.mode.label(),
+                lines.join(", ")
+            )
+        })
+        .collect();
+    if !flagged.is_empty() {
+        let _ = writeln!(
+            s,
+            "\nFlagged points (no σ1 ≥ σ2 under the fit):\n\n{}",
+            flagged.join("\n")
+        );
+    }
+    let _ = writeln!(s, "\nHow each paper fit was found:\n");
+    for f in fits.fits.iter().filter(|f| f.mode == FitMode::Paper) {
+        let _ = writeln!(s, "- {}: {}", f.label, f.method);
+    }
+    let _ = writeln!(s, "\n## Plots\n\nσ1 against σ2, one colour per σ3 level, direct fit solid, paper fit dashed:\n");
+    for k in CriterionKind::ALL
+        .into_iter()
+        .filter(|k| fits.get(*k, FitMode::Direct).is_some())
+    {
+        let _ = writeln!(s, "- [{}](plots/{}.svg)", k.label(), k.slug());
+    }
+    if let Some(k) = [
+        CriterionKind::ModifiedLade,
+        CriterionKind::ModifiedWiebolsCook,
+    ]
+    .iter()
+    .find(|k| fits.get(**k, FitMode::Direct).is_some())
+    {
+        let _ = writeln!(s, "\n![{}](plots/{}.svg)", k.label(), k.slug());
+    }
+    let _ = writeln!(s, "\nRMSE landscapes (data in `maps/*.csv`):\n");
+    for m in [&fits.lade_map, &fits.wiebols_cook_map]
+        .into_iter()
+        .flatten()
+    {
+        let _ = writeln!(
+            s,
+            "- [{} over (c, φ)](maps/{}_rmse_map.svg): grid minimum {:.3} MPa at c = {:.3} MPa, φ = {:.2}°",
+            m.criterion.label(),
+            m.criterion.slug(),
+            m.best_rmse_mpa,
+            m.best_c_mpa,
+            m.best_phi_deg
+        );
+    }
+    if let Some(c) = &fits.beta_curve {
+        let _ = writeln!(s, "- [modified Mogi RMSE against β](maps/modified_mogi_rmse_vs_beta.svg): least {:.3} MPa at β = {:.3}", c.rmse_mpa[c.best_index], c.beta[c.best_index]);
+    }
+    if let Some(st) = stab {
+        s.push_str(&stability_markdown(st));
+    }
+    s
+}
+
+/// The stability section of a report (also used by `rockfit stability`).
+pub fn stability_markdown(st: &StabilityReport) -> String {
+    let mut s = String::new();
+    let o = &st.options;
+    let _ = writeln!(s, "\n## Stability\n");
+    let _ = writeln!(
+        s,
+        "Refits use a {n}×{n} (c, φ) grid, {b} β values and {st_} Nelder–Mead starts; seed {seed}.\n",
+        n = o.fit.grid_n,
+        b = o.fit.beta_n,
+        st_ = o.fit.starts,
+        seed = o.seed
+    );
+    let _ = writeln!(
+        s,
+        "### Limited data (the paper's study)\n\nFitted on the lowest {} σ2 of each σ3 level ({} of {} points); \
+         fit RMSE on those, prediction RMSE on all points (MPa).\n",
+        o.limited_lowest,
+        st.limited.rows.len(),
+        st.n_points
+    );
+    let _ = writeln!(
+        s,
+        "| criterion | fit paper | predict paper | fit direct | predict direct |"
+    );
+    let _ = writeln!(s, "|---|---:|---:|---:|---:|");
+    for k in CriterionKind::ALL {
+        let g = |m: FitMode| {
+            st.limited
+                .fits
+                .iter()
+                .find(|f| f.criterion == k && f.mode == m)
+        };
+        if g(FitMode::Direct).is_none() && g(FitMode::Paper).is_none() {
+            continue;
+        }
+        let v = |m: FitMode, pred: bool| {
+            f3(g(m).map_or(f64::NAN, |f| {
+                if pred {
+                    f.predict_rmse_mpa
+                } else {
+                    f.fit_rmse_mpa
+                }
+            }))
+        };
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} |",
+            k.label(),
+            v(FitMode::Paper, false),
+            v(FitMode::Paper, true),
+            v(FitMode::Direct, false),
+            v(FitMode::Direct, true)
+        );
+    }
+    let _ = writeln!(s, "\n### Predictive error and ranking (direct mode)\n");
+    let by = st
+        .ranking
+        .first()
+        .map_or("–".to_string(), |r| r.ranked_by.clone());
+    let _ = writeln!(s, "Pooled prediction RMSE (MPa) on held-out points; ranked by {by}. *fit rank* is the order by fit RMSE alone.\n");
+    let _ = writeln!(s, "| rank | criterion | fit RMSE | leave-one-out | {}-fold | leave-one-σ3-level-out | fit rank |", o.k_folds);
+    let _ = writeln!(s, "|---:|---|---:|---:|---:|---:|---:|");
+    for r in &st.ranking {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} | {} |",
+            r.rank,
+            r.criterion.label(),
+            f3(r.fit_rmse_mpa),
+            f3(r.leave_one_out_rmse_mpa),
+            f3(r.k_fold_rmse_mpa),
+            f3(r.leave_level_out_rmse_mpa),
+            r.fit_rank
+        );
+    }
+    let pflag: usize = st
+        .leave_level_out
+        .iter()
+        .chain(&st.leave_one_out)
+        .chain(&st.k_fold)
+        .filter(|c| c.mode == FitMode::Direct)
+        .map(|c| c.n_flagged)
+        .sum();
+    if pflag > 0 {
+        let _ = writeln!(s, "\n{pflag} held-out predictions (all studies, direct mode) were flagged (no σ1 ≥ σ2; predicted σ2).");
+    }
+    if !st.bootstrap.is_empty() {
+        let _ = writeln!(
+            s,
+            "\n### Bootstrap ({} resamples, 95 % percentile intervals, direct fits)\n",
+            o.bootstrap
+        );
+        let _ = writeln!(
+            s,
+            "| criterion | parameter | estimate | median | 2.5 % | 97.5 % |"
+        );
+        let _ = writeln!(s, "|---|---|---:|---:|---:|---:|");
+        for p in &st.bootstrap {
+            let unit = if p.unit.is_empty() {
+                String::new()
+            } else {
+                format!(" ({})", p.unit)
+            };
+            let _ = writeln!(
+                s,
+                "| {} | {}{} | {} | {} | {} | {} |",
+                p.criterion.label(),
+                p.name,
+                unit,
+                f3(p.estimate),
+                f3(p.median),
+                f3(p.lo_2_5),
+                f3(p.hi_97_5)
+            );
+        }
+    }
+    for n in &st.notes {
+        let _ = writeln!(s, "\nNote: {n}");
+    }
+    s
+}
+
+/// A comparison README (and bar chart) over several reports written in sub-folders of `dir`.
+pub fn write_comparison(
+    dir: &Path,
+    sets: &[(String, StressTable, FitSet, Option<StabilityReport>)],
+    command: &str,
+) -> Result<()> {
+    let mut s = String::new();
+    let _ = writeln!(s, "# Failure criteria on {} data sets\n", sets.len());
+    let _ = writeln!(s, "Reproduce with:\n\n```\n{command}\n```\n");
+    let _ = writeln!(s, "Direct-mode σ1 RMSE (MPa; paper mode in brackets). Per-set details, plots and stability in the sub-folders.\n");
+    let kinds = CriterionKind::ALL;
+    let _ = write!(s, "| criterion |");
+    for (n, t, _, _) in sets {
+        let _ = write!(s, " [{n}]({n}/README.md) (n = {}) |", t.len());
+    }
+    let _ = write!(s, "\n|---|");
+    for _ in sets {
+        s.push_str("---:|");
+    }
+    s.push('\n');
+    for k in kinds {
+        let _ = write!(s, "| {} |", k.label());
+        for (_, _, f, _) in sets {
+            let _ = write!(
+                s,
+                " {} ({}) |",
+                f3(f.rmse(k, FitMode::Direct)),
+                f3(f.rmse(k, FitMode::Paper))
+            );
+        }
+        s.push('\n');
+    }
+    if sets.iter().any(|x| x.3.is_some()) {
+        let _ = writeln!(s, "\nLeave-one-out prediction RMSE (MPa, direct mode):\n");
+        let _ = write!(s, "| criterion |");
+        for (n, _, _, _) in sets {
+            let _ = write!(s, " {n} |");
+        }
+        let _ = write!(s, "\n|---|");
+        for _ in sets {
+            s.push_str("---:|");
+        }
+        s.push('\n');
+        for k in kinds {
+            let _ = write!(s, "| {} |", k.label());
+            for (_, _, _, st) in sets {
+                let v = st.as_ref().map_or(f64::NAN, |st| {
+                    StabilityReport::cv_rmse(&st.leave_one_out, k, FitMode::Direct)
+                });
+                let _ = write!(s, " {} |", f3(v));
+            }
+            s.push('\n');
+        }
+    }
+    let _ = writeln!(s, "\n## Does σ2 matter? (Colmenares & Zoback 2002)\n");
+    let _ = writeln!(
+        s,
+        "Best triaxial criterion (Mohr–Coulomb, Hoek–Brown) against best polyaxial one (modified Lade, \
+         modified Wiebols–Cook), direct-mode σ1 RMSE in MPa. *clearly better* means a ratio below 0.75.\n"
+    );
+    let _ = writeln!(s, "| data | MC/HB | Lade/WC | ratio | polyaxial criteria | Mogi linear | inscribed DP C0 | MC C0 | circumscribed DP C0 |");
+    let _ = writeln!(s, "|---|---:|---:|---:|---|---:|---:|---:|---:|");
+    for (n, _, f, _) in sets {
+        let d = FitMode::Direct;
+        let tri = f
+            .rmse(CriterionKind::MohrCoulomb, d)
+            .min(f.rmse(CriterionKind::HoekBrown, d));
+        let poly = f
+            .rmse(CriterionKind::ModifiedLade, d)
+            .min(f.rmse(CriterionKind::ModifiedWiebolsCook, d));
+        let ratio = poly / tri;
+        let verdict = if ratio < 0.75 {
+            "clearly better"
+        } else if ratio < 1.0 {
+            "slightly better"
+        } else {
+            "not better"
+        };
+        let c0 = |k: CriterionKind| {
+            f.get(k, FitMode::Paper)
+                .and_then(|x| x.params.iter().find(|p| p.name == "C0").map(|p| p.value))
+                .unwrap_or(f64::NAN)
+        };
+        let _ = writeln!(
+            s,
+            "| {n} | {} | {} | {:.2} | {verdict} | {} | {} | {} | {} |",
+            f3(tri),
+            f3(poly),
+            ratio,
+            f3(f.rmse(CriterionKind::MogiLinear, d)),
+            f3(c0(CriterionKind::DruckerPragerInscribed)),
+            f3(c0(CriterionKind::MohrCoulomb)),
+            f3(c0(CriterionKind::DruckerPragerCircumscribed)),
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\nThe C0 columns use the paper-mode cones built from the Mohr–Coulomb (c, φ): the circumscribed cone \
+         passes through the Mohr–Coulomb compressive meridian, so its C0 equals the Mohr–Coulomb C0, and the \
+         inscribed cone's C0 lies below it."
+    );
+    let _ = writeln!(s, "\nBest three by fit RMSE (direct):\n");
+    for (n, _, f, _) in sets {
+        let mut v: Vec<(f64, CriterionKind)> = kinds
+            .iter()
+            .map(|&k| (f.rmse(k, FitMode::Direct), k))
+            .filter(|x| x.0.is_finite())
+            .collect();
+        v.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let top: Vec<String> = v
+            .iter()
+            .take(3)
+            .map(|(r, k)| format!("{} {:.2}", k.label(), r))
+            .collect();
+        let _ = writeln!(s, "- {n}: {}", top.join("; "));
+    }
+    let shown = [
+        CriterionKind::MohrCoulomb,
+        CriterionKind::HoekBrown,
+        CriterionKind::ModifiedLade,
+        CriterionKind::ModifiedWiebolsCook,
+        CriterionKind::MogiLinear,
+        CriterionKind::DruckerPragerFree,
+    ];
+    let pairs: Vec<(String, FitSet)> = sets.iter().map(|x| (x.0.clone(), x.2.clone())).collect();
+    write_atomic(
+        &dir.join("rmse_relative_to_mohr_coulomb.svg"),
+        plot::comparison_svg(&pairs, &shown)?.as_bytes(),
+    )?;
+    let _ = writeln!(
+        s,
+        "\n![RMSE relative to Mohr–Coulomb](rmse_relative_to_mohr_coulomb.svg)"
+    );
+    write_atomic(&dir.join("README.md"), s.as_bytes())?;
+    Ok(())
+}

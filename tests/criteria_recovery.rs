@@ -1,0 +1,124 @@
+//! Fitting recovers known parameters: data generated from each criterion (with and
+//! without noise) are fitted back in direct mode.
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
+use rockfit::criteria::{fit_all, CriterionKind, FitMode, FitOptions, StressTable};
+
+/// True parameter vector of each criterion, for a rock with C0 ≈ 100 MPa.
+fn truth(kind: CriterionKind) -> Vec<f64> {
+    match kind {
+        CriterionKind::MohrCoulomb => vec![100.0, 4.0],
+        CriterionKind::HoekBrown => vec![100.0, 12.0],
+        CriterionKind::ModifiedLade => vec![25.0, 35.0],
+        CriterionKind::ModifiedWiebolsCook => vec![25.0, 35.0],
+        CriterionKind::MogiLinear => vec![0.3, 12.0],
+        CriterionKind::MogiPower => vec![1.5, 0.75],
+        CriterionKind::ModifiedMogi => vec![0.28, 11.0, 0.3],
+        CriterionKind::DruckerPragerFree => vec![30.0, 0.9],
+        CriterionKind::DruckerPragerInscribed | CriterionKind::DruckerPragerCircumscribed => {
+            vec![25.0, 35.0]
+        }
+    }
+}
+
+/// A polyaxial table from a model: four σ3 levels, σ2 from σ3 upward while σ1 stays ≥ σ2.
+fn synth(kind: CriterionKind, noise_mpa: f64, seed: u64) -> StressTable {
+    let m = kind.model(&truth(kind)).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let nd = Normal::new(0.0, 1.0).unwrap();
+    let mut tr = Vec::new();
+    for s3 in [0.0, 15.0, 30.0, 45.0] {
+        let s1_conv = m.predict(s3, s3).sigma1_mpa;
+        for j in 0..8 {
+            let s2 = s3 + (s1_conv - s3) * 0.12 * j as f64;
+            let p = m.predict(s2, s3);
+            if p.flagged || p.sigma1_mpa < s2 + 5.0 {
+                continue;
+            }
+            tr.push((s3, s2, p.sigma1_mpa + noise_mpa * nd.sample(&mut rng)));
+        }
+    }
+    StressTable::from_triples(kind.slug(), &tr)
+}
+
+#[test]
+fn recovers_parameters_without_noise() {
+    for kind in CriterionKind::ALL {
+        let t = synth(kind, 0.0, 1);
+        assert!(t.len() >= 16, "{kind:?}: only {} points", t.len());
+        let fits = fit_all(
+            &t,
+            &FitOptions {
+                kinds: vec![kind],
+                grid_n: 40,
+                ..Default::default()
+            },
+        );
+        let d = fits.get(kind, FitMode::Direct).unwrap();
+        let got = kind.vector(&d.model);
+        for (g, w) in got.iter().zip(truth(kind)) {
+            let tol = if kind == CriterionKind::ModifiedMogi {
+                2e-3
+            } else {
+                1e-3
+            };
+            assert!(
+                (g - w).abs() <= tol * w.abs().max(0.1),
+                "{kind:?}: got {got:?}, want {:?} (rmse {})",
+                truth(kind),
+                d.rmse_mpa
+            );
+        }
+        assert!(d.rmse_mpa < 0.05, "{kind:?}: rmse {}", d.rmse_mpa);
+        assert!(
+            d.flagged_rows.is_empty(),
+            "{kind:?}: flagged {:?}",
+            d.flagged_rows
+        );
+    }
+}
+
+#[test]
+fn rmse_near_noise_level_with_noise() {
+    let sd = 3.0;
+    for kind in CriterionKind::ALL {
+        let t = synth(kind, sd, 7);
+        let fits = fit_all(
+            &t,
+            &FitOptions {
+                kinds: vec![kind],
+                grid_n: 40,
+                ..Default::default()
+            },
+        );
+        let d = fits.get(kind, FitMode::Direct).unwrap();
+        let p = fits.get(kind, FitMode::Paper).unwrap();
+        // A least-squares fit of k parameters leaves about sd·√((n−k)/n); allow sampling spread.
+        assert!(
+            d.rmse_mpa > 0.5 * sd && d.rmse_mpa < 1.3 * sd,
+            "{kind:?}: rmse {} vs noise {sd}",
+            d.rmse_mpa
+        );
+        assert!(
+            d.rmse_mpa <= p.rmse_mpa + 1e-9,
+            "{kind:?}: direct {} worse than paper {}",
+            d.rmse_mpa,
+            p.rmse_mpa
+        );
+        let got = kind.vector(&d.model);
+        for (g, w) in got.iter().zip(truth(kind)) {
+            let tol = if kind == CriterionKind::ModifiedMogi {
+                0.5
+            } else {
+                0.2
+            };
+            assert!(
+                (g - w).abs() <= tol * w.abs().max(0.3),
+                "{kind:?}: got {got:?}, want {:?}",
+                truth(kind)
+            );
+        }
+    }
+}
