@@ -151,11 +151,11 @@ pub fn run(args: Args) -> Result<()> {
         done.push((name, table, fits, stab));
     }
     if several {
-        let mut cmd = String::from("rockfit fit");
-        for p in &args.data {
-            cmd.push_str(&format!(" {}", p.display()));
-        }
-        cmd.push_str(&format!(" --out {}", args.out.display()));
+        // The exact invocation, so the comparison says how to reproduce itself.
+        let cmd = format!(
+            "cargo run --release -- {}",
+            std::env::args().skip(1).collect::<Vec<_>>().join(" ")
+        );
         write_comparison(&args.out, &done, &cmd)?;
         eprintln!("comparison in {}", args.out.join("README.md").display());
     }

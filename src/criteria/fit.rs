@@ -374,9 +374,19 @@ fn direct_fit(
     let results: Vec<(Vec<f64>, f64)> = starts
         .iter()
         .map(|x0| {
-            let (p1, _) = minimize(&f, x0, &default_steps(x0, 0.02), opts.max_iters);
-            // A restart from the first optimum shakes off a collapsed simplex.
-            minimize(&f, &p1, &default_steps(&p1, 0.005), opts.max_iters)
+            let (mut p, mut fp) = minimize(&f, x0, &default_steps(x0, 0.02), opts.max_iters);
+            // Restarts from the optimum shake off a collapsed simplex (narrow valleys such
+            // as the a–n valley of the power law).
+            for _ in 0..4 {
+                let (q, fq) = minimize(&f, &p, &default_steps(&p, 0.005), opts.max_iters);
+                let gain = fp - fq;
+                p = q;
+                fp = fq;
+                if gain <= 1e-9 * fp {
+                    break;
+                }
+            }
+            (p, fp)
         })
         .collect();
     results

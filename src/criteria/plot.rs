@@ -22,6 +22,17 @@ const PALETTE: [RGBColor; 10] = [
     RGBColor(23, 190, 207),
 ];
 
+/// A number with at most four decimals and no trailing zeros.
+pub fn short(v: f64) -> String {
+    let s = format!("{v:.4}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".into()
+    } else {
+        s.to_string()
+    }
+}
+
 fn colour(i: usize) -> RGBColor {
     PALETTE[i % PALETTE.len()]
 }
@@ -138,6 +149,7 @@ pub fn criterion_svg(
             .x_desc("σ2 (MPa)")
             .y_desc("σ1 (MPa)")
             .label_style(("sans-serif", 14))
+            .max_light_lines(1)
             .draw()
             .map_err(err)?;
         for (l, solid, pts) in &curves {
@@ -166,7 +178,7 @@ pub fn criterion_svg(
             chart
                 .draw_series(pts.into_iter().map(|p| Circle::new(p, 4, c.filled())))
                 .map_err(err)?
-                .label(format!("σ3 = {s3:.4} MPa"))
+                .label(format!("σ3 = {} MPa", short(s3)))
                 .legend(move |(x, y)| Circle::new((x + 10, y), 4, c.filled()));
         }
         // Flagged data points (no σ1 ≥ σ2 under the direct fit) get a black ring.
@@ -430,6 +442,7 @@ pub fn comparison_svg(sets: &[(String, FitSet)], kinds: &[CriterionKind]) -> Res
         chart
             .configure_mesh()
             .disable_x_mesh()
+            .max_light_lines(1)
             .x_labels(sets.len() * 2 + 1)
             .x_label_formatter(&|x| {
                 let i = x.floor() as usize;

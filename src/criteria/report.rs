@@ -194,6 +194,12 @@ fn markdown(
     for f in &fits.failures {
         let _ = writeln!(s, "\nNot fitted: {f}");
     }
+    let _ = writeln!(
+        s,
+        "\nDrucker–Prager inscribed and circumscribed: the *paper* column is the cone built from the \
+         Mohr–Coulomb (c, φ) above (its meaning in Colmenares & Zoback); in *direct* mode their (c, φ) are \
+         fitted freely, which reparametrises the free cone, so they equal it wherever the form can reach it."
+    );
     let _ = writeln!(s, "\nEquations (direct fits):\n");
     for f in fits.fits.iter().filter(|f| f.mode == FitMode::Direct) {
         let _ = writeln!(s, "- {}: {}", f.label, f.equation);
@@ -398,7 +404,10 @@ pub fn write_comparison(
 ) -> Result<()> {
     let mut s = String::new();
     let _ = writeln!(s, "# Failure criteria on {} data sets\n", sets.len());
-    let _ = writeln!(s, "Reproduce with:\n\n```\n{command}\n```\n");
+    let _ = writeln!(
+        s,
+        "Reproduce with (from the repository root):\n\n```\n{command}\n```\n"
+    );
     let _ = writeln!(s, "Direct-mode σ1 RMSE (MPa; paper mode in brackets). Per-set details, plots and stability in the sub-folders.\n");
     let kinds = CriterionKind::ALL;
     let _ = write!(s, "| criterion |");
