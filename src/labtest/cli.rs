@@ -1,12 +1,235 @@
-//! `rockfit simulate`: command-line arguments and entry point.
+//! `rockfit simulate ucs|triaxial|true-triaxial|brazilian`: one virtual test (or
+//! a few seeds of it) with micro-parameters from a JSON file, writing the curve
+//! CSV, summary JSON, crack list and SVG plots.
 
-use anyhow::{bail, Result};
+use std::path::PathBuf;
+
+use anyhow::{Context, Result};
+use clap::ValueEnum;
+
+use super::output::write_outputs;
+use super::spec::{RunOptions, SampleSpec, TestSpec, DEFAULT_RESOLUTION, PAPER_RADIUS_RATIO};
+use super::{run_test, run_with_rate_check, TestResult};
+use crate::params::MicroParams;
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum TestKind {
+    Ucs,
+    Triaxial,
+    TrueTriaxial,
+    Brazilian,
+}
 
 /// Arguments of `rockfit simulate`.
 #[derive(clap::Args, Debug)]
-pub struct Args {}
+pub struct Args {
+    /// Which test.
+    #[arg(value_enum)]
+    pub test: TestKind,
+    /// Micro-parameters (JSON, fields of MicroParams; missing fields take the paper's Table 4).
+    #[arg(long)]
+    pub params: Option<PathBuf>,
+    /// σ3 (x walls), MPa; for `triaxial` the confining pressure σ2 = σ3.
+    #[arg(long, default_value_t = 0.0)]
+    pub sigma3_mpa: f64,
+    /// σ2 (y walls), MPa (true-triaxial only; default σ3).
+    #[arg(long)]
+    pub sigma2_mpa: Option<f64>,
+    /// Resolution: cube side (disc diameter) over Dmin. Quick default 15; the paper ≈ 59.3.
+    #[arg(long, default_value_t = DEFAULT_RESOLUTION)]
+    pub resolution: f64,
+    /// Cube side or disc diameter, mm (default 160 for the cube, 50 for the disc).
+    #[arg(long)]
+    pub size_mm: Option<f64>,
+    /// Rmax/Rmin.
+    #[arg(long, default_value_t = PAPER_RADIUS_RATIO)]
+    pub radius_ratio: f64,
+    /// Packing seed (first seed with --seeds).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Run this many seeds (seed, seed+1, …) and report the scatter.
+    #[arg(long, default_value_t = 1)]
+    pub seeds: u64,
+    /// Axial strain per step (loading rate).
+    #[arg(long)]
+    pub strain_per_step: Option<f64>,
+    /// Density scaling factor (reported).
+    #[arg(long)]
+    pub density_scale: Option<f64>,
+    /// Stop at this axial strain.
+    #[arg(long)]
+    pub max_strain: Option<f64>,
+    /// Post-peak stop fraction.
+    #[arg(long)]
+    pub stop_fraction: Option<f64>,
+    /// Also run at half the loading rate and report the change of the peak.
+    #[arg(long)]
+    pub check_rate: bool,
+    /// Output folder.
+    #[arg(long, default_value = "reports/simulate")]
+    pub out: PathBuf,
+    /// Sample cache folder.
+    #[arg(long, default_value = "cache/samples")]
+    pub cache: PathBuf,
+    /// Do not read or write the on-disk sample cache.
+    #[arg(long)]
+    pub no_cache: bool,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+}
 
 /// Run `rockfit simulate`.
-pub fn run(_args: Args) -> Result<()> {
-    bail!("rockfit simulate is not built yet")
+pub fn run(args: Args) -> Result<()> {
+    let params: MicroParams = match &args.params {
+        Some(p) => crate::io::read_json(p)?,
+        None => MicroParams::paper_table4(),
+    };
+    params.validate().map_err(|e| {
+        anyhow::anyhow!(
+            "{}: {e}",
+            args.params
+                .as_ref()
+                .map(|p| p.display().to_string())
+                .unwrap_or("Table 4 defaults".into())
+        )
+    })?;
+    let s3 = args.sigma3_mpa * 1e6;
+    let test = match args.test {
+        TestKind::Ucs => TestSpec::Ucs,
+        TestKind::Triaxial => TestSpec::Triaxial { confining_pa: s3 },
+        TestKind::TrueTriaxial => TestSpec::TrueTriaxial {
+            sigma2_pa: args.sigma2_mpa.map(|v| v * 1e6).unwrap_or(s3),
+            sigma3_pa: s3,
+        },
+        TestKind::Brazilian => TestSpec::Brazilian,
+    };
+    let mut opts = RunOptions {
+        progress: true,
+        ..RunOptions::default()
+    };
+    opts.cache_dir = (!args.no_cache).then(|| args.cache.clone());
+    if let Some(v) = args.strain_per_step {
+        opts.strain_per_step = v;
+    }
+    if let Some(v) = args.density_scale {
+        opts.density_scale = v;
+    }
+    if let Some(v) = args.max_strain {
+        opts.max_axial_strain = v;
+    }
+    if let Some(v) = args.stop_fraction {
+        opts.stop_fraction = v;
+    }
+    opts.validate().map_err(anyhow::Error::msg)?;
+    let pool = {
+        let mut b = rayon::ThreadPoolBuilder::new();
+        if let Some(n) = args.threads {
+            b = b.num_threads(n);
+        }
+        b.build().context("building the thread pool")?
+    };
+    let mut peaks = vec![];
+    for k in 0..args.seeds {
+        let seed = args.seed + k;
+        let sample = match args.test {
+            TestKind::Brazilian => SampleSpec {
+                radius_ratio: args.radius_ratio,
+                ..SampleSpec::disc(args.size_mm.unwrap_or(50.0) * 1e-3, args.resolution, seed)
+            },
+            _ => SampleSpec {
+                radius_ratio: args.radius_ratio,
+                ..SampleSpec::cube(args.size_mm.unwrap_or(160.0) * 1e-3, args.resolution, seed)
+            },
+        };
+        let stem = format!("{}_res{}_seed{}", test.name(), args.resolution, seed);
+        let r = if args.check_rate {
+            let (full, half, check) =
+                pool.install(|| run_with_rate_check(&params, &sample, &test, &opts))?;
+            write_outputs(&args.out, &format!("{stem}_halfrate"), &half)?;
+            crate::io::write_json(&args.out.join(format!("{stem}_ratecheck.json")), &check)?;
+            println!(
+                "quasi-static check: peak {:.4} MPa at the rate, {:.4} MPa at half: change {:+.2} % ({})",
+                check.peak_pa * 1e-6,
+                check.peak_half_rate_pa * 1e-6,
+                100.0 * check.relative_change,
+                if check.passed_2_percent { "< 2 %, ok" } else { "≥ 2 %: lower the rate" }
+            );
+            full
+        } else {
+            pool.install(|| run_test(&params, &sample, &test, &opts))?
+        };
+        let files = write_outputs(&args.out, &stem, &r)?;
+        print_summary(&r);
+        println!(
+            "  wrote {}",
+            files
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        peaks.push(r.peak_stress_pa);
+    }
+    if peaks.len() > 1 {
+        let n = peaks.len() as f64;
+        let mean = peaks.iter().sum::<f64>() / n;
+        let sd = (peaks.iter().map(|p| (p - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+        println!(
+            "{} seeds: peak {:.3} ± {:.3} MPa (mean ± sd, cv {:.1} %)",
+            peaks.len(),
+            mean * 1e-6,
+            sd * 1e-6,
+            100.0 * sd / mean
+        );
+    }
+    Ok(())
+}
+
+fn print_summary(r: &TestResult) {
+    let i = &r.sample_info;
+    println!(
+        "{} seed {}: {} balls, {} bonds, porosity {:.3}, Rmin {:.2} mm{}",
+        r.test.name(),
+        r.sample.seed,
+        i.balls,
+        i.bonds,
+        i.porosity,
+        i.rmin_m * 1e3,
+        if i.from_cache {
+            " (cached packing)"
+        } else {
+            ""
+        }
+    );
+    if let Some(t) = r.tensile_strength_pa {
+        println!(
+            "  tensile strength 2P/(πDt) {:.3} MPa (sphere {:.3} MPa)",
+            t * 1e-6,
+            r.sphere_peak_stress_pa * 1e-6
+        );
+    } else {
+        println!(
+            "  peak σ1 {:.3} MPa (wall), {:.3} MPa (sphere) at strain {:.3} %; E {:.3} GPa (tangent at 50 %, secant {:.3}); ν {:.3} (tangent, secant {:.3})",
+            r.peak_stress_pa * 1e-6,
+            r.sphere_peak_stress_pa * 1e-6,
+            100.0 * r.peak_axial_strain,
+            r.young_modulus_pa * 1e-9,
+            r.young_modulus_secant_pa * 1e-9,
+            r.poisson_ratio,
+            r.poisson_ratio_secant
+        );
+    }
+    println!(
+        "  cracks at peak: {} tensile, {} shear; at end: {} tensile, {} shear; stop: {:?}",
+        r.cracks_at_peak.tension,
+        r.cracks_at_peak.shear,
+        r.cracks_total.tension,
+        r.cracks_total.shear,
+        r.stop_reason
+    );
+    println!(
+        "  {} steps (+{} preparation), dt {:.3e} s, platen speed {:.3e} m/s, density scale {}, {:.2} s wall time",
+        r.steps, r.preparation_steps, r.dt_s, r.platen_speed_m_s, r.options.density_scale, r.wall_time_s
+    );
 }

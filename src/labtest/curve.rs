@@ -1,0 +1,218 @@
+//! Reading a stress–strain curve the way a laboratory does: peak, Young's
+//! modulus and Poisson ratio at 50 % of peak (tangent and secant), and the
+//! post-peak stop rule that ends a run once the peak is certainly behind it.
+
+use super::result::CurveReading;
+
+/// Analyse a curve: `strain` axial strain, `stress` axial stress, `lateral` lateral strain
+/// (extension negative), all measured from the start of axial loading (the first point is
+/// the reference). Moduli use the stress increment above the first point, so a triaxial
+/// curve gives E from σ1 − σ1(start).
+///
+/// Tangent values: least-squares slopes over the pre-peak points whose increment lies in
+/// [40 %, 60 %] of the peak increment (at least the 3 points nearest 50 %). Secant values:
+/// at the first crossing of 50 %, linearly interpolated, from the first point.
+pub fn analyse(strain: &[f64], stress: &[f64], lateral: &[f64]) -> Option<CurveReading> {
+    let n = strain.len();
+    if n < 3 || stress.len() != n || lateral.len() != n {
+        return None;
+    }
+    let (e0, s0, l0) = (strain[0], stress[0], lateral[0]);
+    let (ipk, &peak) = stress
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.total_cmp(b.1))?;
+    let qpk = peak - s0;
+    if !(qpk > 0.0) || ipk == 0 {
+        return None;
+    }
+    let q = |i: usize| stress[i] - s0;
+    // First crossing of 50 % on the pre-peak branch.
+    let half = 0.5 * qpk;
+    let i50 = (1..=ipk).find(|&i| q(i) >= half)?;
+    let (qa, qb) = (q(i50 - 1), q(i50));
+    let t = if qb > qa {
+        ((half - qa) / (qb - qa)).clamp(0.0, 1.0)
+    } else {
+        1.0
+    };
+    let eps50 = strain[i50 - 1] + t * (strain[i50] - strain[i50 - 1]) - e0;
+    let lat50 = lateral[i50 - 1] + t * (lateral[i50] - lateral[i50 - 1]) - l0;
+    let e_secant = if eps50 > 0.0 { half / eps50 } else { f64::NAN };
+    let nu_secant = if eps50 > 0.0 {
+        -lat50 / eps50
+    } else {
+        f64::NAN
+    };
+
+    let mut window: Vec<usize> = (0..=ipk)
+        .filter(|&i| (0.4 * qpk..=0.6 * qpk).contains(&q(i)))
+        .collect();
+    if window.len() < 3 {
+        let lo = i50.saturating_sub(1);
+        let hi = (lo + 3).min(ipk + 1);
+        window = (hi.saturating_sub(3)..hi).collect();
+    }
+    let xs: Vec<f64> = window.iter().map(|&i| strain[i]).collect();
+    let ys: Vec<f64> = window.iter().map(|&i| stress[i]).collect();
+    let ls: Vec<f64> = window.iter().map(|&i| -lateral[i]).collect();
+    let e_tangent = slope(&xs, &ys).unwrap_or(e_secant);
+    let nu_tangent = slope(&xs, &ls).unwrap_or(nu_secant);
+    Some(CurveReading {
+        peak_index: ipk,
+        peak_pa: peak,
+        peak_strain: strain[ipk] - e0,
+        e_tangent_pa: e_tangent,
+        e_secant_pa: e_secant,
+        nu_tangent,
+        nu_secant,
+    })
+}
+
+/// Least-squares slope of y on x; None when x has no spread.
+pub fn slope(x: &[f64], y: &[f64]) -> Option<f64> {
+    let n = x.len() as f64;
+    if x.len() < 2 {
+        return None;
+    }
+    let mx = x.iter().sum::<f64>() / n;
+    let my = y.iter().sum::<f64>() / n;
+    let sxx: f64 = x.iter().map(|v| (v - mx) * (v - mx)).sum();
+    let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
+    if sxx > 0.0 {
+        Some(sxy / sxx)
+    } else {
+        None
+    }
+}
+
+/// The post-peak stop rule, fed one point at a time.
+#[derive(Clone, Debug)]
+pub struct StopRule {
+    /// Stop once the increment falls below this fraction of the peak increment.
+    pub fraction: f64,
+    /// Stop at this strain regardless.
+    pub max_strain: f64,
+    /// The drop only counts beyond this strain (ignores start-up noise).
+    pub min_strain: f64,
+    base: Option<f64>,
+    peak: f64,
+}
+
+/// What the stop rule says about the latest point.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StopVerdict {
+    Continue,
+    PostPeakDrop,
+    StrainLimit,
+}
+
+impl StopRule {
+    pub fn new(fraction: f64, max_strain: f64, min_strain: f64) -> Self {
+        Self {
+            fraction,
+            max_strain,
+            min_strain,
+            base: None,
+            peak: 0.0,
+        }
+    }
+    /// Feed a point (strain from the start of loading, stress); the first point is the base.
+    pub fn feed(&mut self, strain: f64, stress: f64) -> StopVerdict {
+        let base = *self.base.get_or_insert(stress);
+        let q = stress - base;
+        self.peak = self.peak.max(q);
+        if strain >= self.max_strain {
+            return StopVerdict::StrainLimit;
+        }
+        if strain >= self.min_strain && self.peak > 0.0 && q < self.fraction * self.peak {
+            return StopVerdict::PostPeakDrop;
+        }
+        StopVerdict::Continue
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Linear-elastic then softening curve with known E and ν.
+    fn synthetic(e: f64, nu: f64, s0: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+        let (mut x, mut y, mut l) = (vec![], vec![], vec![]);
+        let peak_strain = 0.005;
+        for i in 0..=200 {
+            let eps = i as f64 * 5e-5;
+            let q = if eps <= peak_strain {
+                e * eps
+            } else {
+                e * peak_strain - 0.5 * e * (eps - peak_strain)
+            };
+            x.push(eps);
+            y.push(s0 + q);
+            l.push(-nu * eps);
+        }
+        (x, y, l)
+    }
+
+    #[test]
+    fn linear_curve_recovers_e_nu_and_peak() {
+        let (x, y, l) = synthetic(1.0e9, 0.22, 0.0);
+        let r = analyse(&x, &y, &l).unwrap();
+        assert!((r.peak_pa - 5.0e6).abs() < 1.0);
+        assert!((r.peak_strain - 0.005).abs() < 1e-12);
+        for e in [r.e_tangent_pa, r.e_secant_pa] {
+            assert!((e / 1.0e9 - 1.0).abs() < 1e-9, "E {e}");
+        }
+        for nu in [r.nu_tangent, r.nu_secant] {
+            assert!((nu - 0.22).abs() < 1e-9, "nu {nu}");
+        }
+    }
+
+    #[test]
+    fn confined_curve_uses_the_increment_and_tangent_differs_from_secant_on_a_toe() {
+        let (x, y, l) = synthetic(2.0e9, 0.3, 1.0e6);
+        let r = analyse(&x, &y, &l).unwrap();
+        assert!((r.peak_pa - 11.0e6).abs() < 1.0);
+        assert!((r.e_tangent_pa / 2.0e9 - 1.0).abs() < 1e-9);
+        // Concave toe: σ = E ε²/(2 ε_t) below ε_t, then linear; tangent > secant at 50 %.
+        let et = 0.002;
+        let x: Vec<f64> = (0..=100).map(|i| i as f64 * 1e-4).collect();
+        let y: Vec<f64> = x
+            .iter()
+            .map(|&e| {
+                if e < et {
+                    1e9 * e * e / (2.0 * et)
+                } else {
+                    1e9 * (e - et / 2.0)
+                }
+            })
+            .collect();
+        let l = vec![0.0; x.len()];
+        let r = analyse(&x, &y, &l).unwrap();
+        assert!(
+            (r.e_tangent_pa / 1e9 - 1.0).abs() < 1e-6,
+            "{}",
+            r.e_tangent_pa
+        );
+        assert!(r.e_secant_pa < 0.95e9);
+    }
+
+    #[test]
+    fn stop_rule_waits_for_the_drop_and_the_strain_limit() {
+        let mut rule = StopRule::new(0.8, 0.01, 1e-4);
+        assert_eq!(rule.feed(0.0, 2.0e6), StopVerdict::Continue);
+        assert_eq!(rule.feed(0.001, 4.0e6), StopVerdict::Continue);
+        // Increment 1.9e6 ≥ 0.8 × 2e6 goes on; 1.5e6 stops.
+        assert_eq!(rule.feed(0.002, 3.9e6), StopVerdict::Continue);
+        assert_eq!(rule.feed(0.003, 3.5e6), StopVerdict::PostPeakDrop);
+        let mut rule = StopRule::new(0.8, 0.01, 1e-4);
+        rule.feed(0.0, 0.0);
+        assert_eq!(rule.feed(0.011, 1.0), StopVerdict::StrainLimit);
+    }
+
+    #[test]
+    fn degenerate_curves_give_none() {
+        assert!(analyse(&[0.0, 1.0], &[0.0, 1.0], &[0.0, 0.0]).is_none());
+        assert!(analyse(&[0.0, 1.0, 2.0], &[3.0, 2.0, 1.0], &[0.0; 3]).is_none());
+    }
+}

@@ -1,0 +1,431 @@
+//! Sample genesis, PFC style: balls placed without overlap at reduced radius in
+//! a walled box, grown to a dense packing, equilibrated (frictionless), a small
+//! isotropic stress installed by servo walls, floaters removed. The result is the
+//! unbonded geometry only, independent of the micro-parameters, so it is cached
+//! (see `cache`) and reused by every calibration trial.
+
+use anyhow::{bail, Context, Result};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use crate::dem::{SimSettings, Vec3, Wall, WallControl, World};
+use crate::params::MicroParams;
+
+use super::spec::{SampleShape, SampleSpec};
+
+/// Bumped whenever the genesis procedure changes, so stale cache files are ignored.
+pub const GENESIS_VERSION: u32 = 1;
+/// Porosity the balls are grown to before the isotropic stress is installed.
+pub const GROWTH_POROSITY: f64 = 0.37;
+/// Isotropic stress installed at genesis, as a fraction of the genesis contact modulus
+/// (1.25 GPa × 4e-5 = 50 kPa, ≈ 1 % of the paper's UCS). Small so that it barely
+/// depends on the micro-parameters installed later.
+pub const ISOTROPIC_STRAIN: f64 = 4e-5;
+/// Balls with fewer contacts than this are floaters and removed.
+pub const MIN_COORDINATION: u32 = 3;
+
+/// The packed, unbonded geometry of a sample. Positions in m; the cube occupies the box
+/// [box_lo, box_hi] (the servo walls' final positions); a disc is centred at `centre`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PackedSample {
+    pub version: u32,
+    pub spec: SampleSpec,
+    pub pos: Vec<[f64; 3]>,
+    pub radius: Vec<f64>,
+    pub box_lo: [f64; 3],
+    pub box_hi: [f64; 3],
+    pub centre: [f64; 3],
+    /// Steps the genesis took (for reporting).
+    pub genesis_steps: u64,
+    /// Floaters removed.
+    pub floaters_removed: usize,
+}
+
+impl PackedSample {
+    /// Porosity of the sample volume (cube box or disc cylinder).
+    pub fn porosity(&self) -> f64 {
+        let vs: f64 = self
+            .radius
+            .iter()
+            .map(|r| 4.0 / 3.0 * std::f64::consts::PI * r * r * r)
+            .sum();
+        let v = match self.spec.shape {
+            SampleShape::Cube { .. } => (0..3)
+                .map(|k| self.box_hi[k] - self.box_lo[k])
+                .product::<f64>(),
+            SampleShape::Disc {
+                diameter_m,
+                thickness_m,
+            } => 0.25 * std::f64::consts::PI * diameter_m * diameter_m * thickness_m,
+        };
+        1.0 - vs / v
+    }
+}
+
+/// Micro-parameters used while packing: frictionless (dense packing), unbonded, paper
+/// stiffness. The packing does not depend on the parameters installed later.
+pub fn genesis_params() -> MicroParams {
+    let mut p = MicroParams::paper_table4();
+    p.friction = 0.0;
+    p
+}
+
+/// Mean ball volume for radii uniform in [rmin, ratio·rmin].
+pub fn mean_ball_volume(rmin: f64, ratio: f64) -> f64 {
+    let rmax = ratio * rmin;
+    let mean_r3 = if rmax > rmin {
+        (rmax.powi(4) - rmin.powi(4)) / (4.0 * (rmax - rmin))
+    } else {
+        rmin.powi(3)
+    };
+    4.0 / 3.0 * std::f64::consts::PI * mean_r3
+}
+
+/// Generate the packed geometry of a sample spec (cube directly, disc carved from a block).
+pub fn pack(spec: &SampleSpec) -> Result<PackedSample> {
+    spec.validate().map_err(anyhow::Error::msg)?;
+    let rmin = spec.rmin_m();
+    let rmax = spec.radius_ratio * rmin;
+    match spec.shape {
+        SampleShape::Cube { side_m } => {
+            // Floaters were removed in the box (wall contacts count, as in PFC).
+            let block = pack_box([side_m; 3], rmin, spec.radius_ratio, spec.seed)?;
+            let (pos, radius, floaters) = (block.pos, block.radius, 0);
+            let mut centre = [0.0; 3];
+            for k in 0..3 {
+                centre[k] = 0.5 * (block.lo[k] + block.hi[k]);
+            }
+            Ok(PackedSample {
+                version: GENESIS_VERSION,
+                spec: *spec,
+                pos,
+                radius,
+                box_lo: block.lo,
+                box_hi: block.hi,
+                centre,
+                genesis_steps: block.steps,
+                floaters_removed: block.floaters + floaters,
+            })
+        }
+        SampleShape::Disc {
+            diameter_m,
+            thickness_m,
+        } => {
+            // A block a few Rmax larger than the disc, so the carved disc is free of wall effects.
+            let margin = 4.0 * rmax;
+            let block = pack_box(
+                [
+                    diameter_m + margin,
+                    thickness_m + margin,
+                    diameter_m + margin,
+                ],
+                rmin,
+                spec.radius_ratio,
+                spec.seed,
+            )?;
+            let c: Vec<f64> = (0..3).map(|k| 0.5 * (block.lo[k] + block.hi[k])).collect();
+            let (mut pos, mut radius) = (vec![], vec![]);
+            for (p, &r) in block.pos.iter().zip(&block.radius) {
+                let (dx, dy, dz) = (p[0] - c[0], p[1] - c[1], p[2] - c[2]);
+                let inside = (dx * dx + dz * dz).sqrt() + r <= 0.5 * diameter_m
+                    && dy.abs() + r <= 0.5 * thickness_m;
+                if inside {
+                    pos.push(*p);
+                    radius.push(r);
+                }
+            }
+            let (pos, radius, floaters) = remove_floaters_geometric(pos, radius);
+            if pos.len() < 20 {
+                bail!(
+                    "disc sample has only {} balls: raise the resolution",
+                    pos.len()
+                );
+            }
+            Ok(PackedSample {
+                version: GENESIS_VERSION,
+                spec: *spec,
+                pos,
+                radius,
+                box_lo: [
+                    c[0] - 0.5 * diameter_m,
+                    c[1] - 0.5 * thickness_m,
+                    c[2] - 0.5 * diameter_m,
+                ],
+                box_hi: [
+                    c[0] + 0.5 * diameter_m,
+                    c[1] + 0.5 * thickness_m,
+                    c[2] + 0.5 * diameter_m,
+                ],
+                centre: [c[0], c[1], c[2]],
+                genesis_steps: block.steps,
+                floaters_removed: block.floaters + floaters,
+            })
+        }
+    }
+}
+
+struct Block {
+    pos: Vec<[f64; 3]>,
+    radius: Vec<f64>,
+    lo: [f64; 3],
+    hi: [f64; 3],
+    steps: u64,
+    floaters: usize,
+}
+
+/// Pack a walled box of sides `size` with radii uniform in [rmin, ratio·rmin].
+fn pack_box(size: [f64; 3], rmin: f64, ratio: f64, seed: u64) -> Result<Block> {
+    let vol: f64 = size.iter().product();
+    let n = ((1.0 - GROWTH_POROSITY) * vol / mean_ball_volume(rmin, ratio)).round() as usize;
+    if n < 8 {
+        bail!("sample would have only {n} balls: raise the resolution");
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5EED_6E4E_5151);
+    let radii: Vec<f64> = (0..n).map(|_| rmin * rng.gen_range(1.0..=ratio)).collect();
+    // Place at half radius without overlap (solid fraction ≈ 8 %: rejection is quick).
+    let f0 = 0.5;
+    let placed = place_without_overlap(&radii, f0, size, &mut rng)?;
+
+    let params = genesis_params();
+    let mut world = World::new(params.clone(), SimSettings::default());
+    for (p, r) in placed.iter().zip(&radii) {
+        world.add_ball(Vec3::new(p[0], p[1], p[2]), r * f0);
+    }
+    let mut ids = [0usize; 6];
+    for (k, id) in ids.iter_mut().enumerate() {
+        let axis = k / 2;
+        let mut point = Vec3::zeros();
+        let mut normal = Vec3::zeros();
+        if k % 2 == 0 {
+            normal[axis] = 1.0;
+        } else {
+            point[axis] = size[axis];
+            normal[axis] = -1.0;
+        }
+        *id = world.add_wall(Wall::new(point, normal));
+    }
+    world.set_box_walls(ids);
+
+    // Grow in steps, cycling in between so overlaps stay small.
+    let stages = 10;
+    let mut f = f0;
+    for s in 1..=stages {
+        let target = f0 + (1.0 - f0) * s as f64 / stages as f64;
+        world.scale_radii(target / f);
+        f = target;
+        world.cycle(150).context("genesis: growing the balls")?;
+    }
+    equilibrate(&mut world, 1e-2, 20_000).context("genesis: equilibrating the grown packing")?;
+
+    // Small isotropic stress by the six servo walls.
+    let sigma0 = ISOTROPIC_STRAIN * params.contact_modulus_pa;
+    let side_min = size.iter().cloned().fold(f64::INFINITY, f64::min);
+    let max_speed = 1e-4 * side_min / world.dt_s();
+    for &w in &ids {
+        world.walls_mut()[w].control = WallControl::Servo {
+            target_stress_pa: sigma0,
+            chi: 0.5,
+            max_speed_m_s: max_speed,
+        };
+    }
+    let mut ok = false;
+    for _ in 0..400 {
+        world
+            .cycle(100)
+            .context("genesis: installing the isotropic stress")?;
+        let err = ids
+            .iter()
+            .map(|&w| (world.wall_stress_pa(w) - sigma0).abs() / sigma0)
+            .fold(0.0, f64::max);
+        if err < 0.05 && world.unbalanced_force_ratio() < 1e-2 {
+            ok = true;
+            break;
+        }
+    }
+    if !ok {
+        bail!("genesis: the servo walls did not reach the isotropic stress {sigma0:.0} Pa in 40,000 steps");
+    }
+    for &w in &ids {
+        world.walls_mut()[w].control = WallControl::Fixed;
+    }
+
+    // Floaters: fewer than MIN_COORDINATION contacts (walls included).
+    let coord = world.ball_coordination();
+    let keep: Vec<bool> = coord.iter().map(|&c| c >= MIN_COORDINATION).collect();
+    let floaters = keep.iter().filter(|k| !**k).count();
+    if floaters > 0 {
+        world.retain_balls(&keep);
+    }
+    let mut lo = [0.0; 3];
+    let mut hi = [0.0; 3];
+    for k in 0..3 {
+        lo[k] = world.walls()[ids[2 * k]].point[k];
+        hi[k] = world.walls()[ids[2 * k + 1]].point[k];
+    }
+    let b = world.balls();
+    Ok(Block {
+        pos: b.pos.iter().map(|p| [p[0], p[1], p[2]]).collect(),
+        radius: b.radius.clone(),
+        lo,
+        hi,
+        steps: world.steps(),
+        floaters,
+    })
+}
+
+/// Cycle until the unbalanced force ratio is below `tol` (checked every 100 steps).
+pub fn equilibrate(world: &mut World, tol: f64, max_steps: u64) -> Result<u64> {
+    let mut done = 0;
+    while done < max_steps {
+        world.cycle(100)?;
+        done += 100;
+        if world.unbalanced_force_ratio() < tol {
+            break;
+        }
+    }
+    Ok(done)
+}
+
+/// Random sequential placement inside the box (ball fully inside), no overlaps, with a
+/// cell grid for the overlap check.
+fn place_without_overlap(
+    radii: &[f64],
+    f: f64,
+    size: [f64; 3],
+    rng: &mut ChaCha8Rng,
+) -> Result<Vec<[f64; 3]>> {
+    let rmax = radii.iter().cloned().fold(0.0, f64::max) * f;
+    let cell = 2.0 * rmax;
+    let dims: Vec<usize> = size
+        .iter()
+        .map(|s| ((s / cell).floor() as usize).max(1))
+        .collect();
+    let cell_of = |p: &[f64; 3]| -> [usize; 3] {
+        let mut c = [0; 3];
+        for k in 0..3 {
+            c[k] = ((p[k] / size[k] * dims[k] as f64) as usize).min(dims[k] - 1);
+        }
+        c
+    };
+    let mut grid: Vec<Vec<usize>> = vec![vec![]; dims[0] * dims[1] * dims[2]];
+    let mut pos: Vec<[f64; 3]> = Vec::with_capacity(radii.len());
+    for (i, &r0) in radii.iter().enumerate() {
+        let r = r0 * f;
+        let mut tries = 0;
+        loop {
+            tries += 1;
+            if tries > 100_000 {
+                bail!("genesis: could not place ball {i} without overlap");
+            }
+            let p = [0, 1, 2].map(|k| rng.gen_range(r..(size[k] - r).max(r + 1e-12)));
+            let c = cell_of(&p);
+            let mut free = true;
+            'search: for dx in -1i64..=1 {
+                for dy in -1i64..=1 {
+                    for dz in -1i64..=1 {
+                        let (x, y, z) = (c[0] as i64 + dx, c[1] as i64 + dy, c[2] as i64 + dz);
+                        if x < 0
+                            || y < 0
+                            || z < 0
+                            || x >= dims[0] as i64
+                            || y >= dims[1] as i64
+                            || z >= dims[2] as i64
+                        {
+                            continue;
+                        }
+                        for &j in &grid[(x as usize * dims[1] + y as usize) * dims[2] + z as usize]
+                        {
+                            let q = pos[j];
+                            let d2 = (0..3).map(|k| (p[k] - q[k]).powi(2)).sum::<f64>();
+                            let rr = r + radii[j] * f;
+                            if d2 < rr * rr {
+                                free = false;
+                                break 'search;
+                            }
+                        }
+                    }
+                }
+            }
+            if free {
+                grid[(c[0] * dims[1] + c[1]) * dims[2] + c[2]].push(i);
+                pos.push(p);
+                break;
+            }
+        }
+    }
+    Ok(pos)
+}
+
+/// Remove balls that touch fewer than MIN_COORDINATION others (purely geometric: overlap
+/// or contact within a tiny tolerance), repeated until none is left. Used after carving,
+/// where the wall contacts that held surface balls are gone.
+pub fn remove_floaters_geometric(
+    pos: Vec<[f64; 3]>,
+    radius: Vec<f64>,
+) -> (Vec<[f64; 3]>, Vec<f64>, usize) {
+    let (mut pos, mut radius) = (pos, radius);
+    let mut removed = 0;
+    loop {
+        let coord = geometric_coordination(&pos, &radius, 1e-6);
+        let keep: Vec<bool> = coord
+            .iter()
+            .map(|&c| c >= MIN_COORDINATION as usize)
+            .collect();
+        let gone = keep.iter().filter(|k| !**k).count();
+        if gone == 0 {
+            return (pos, radius, removed);
+        }
+        removed += gone;
+        let mut it = keep.iter();
+        pos.retain(|_| *it.next().unwrap());
+        let mut it = keep.iter();
+        radius.retain(|_| *it.next().unwrap());
+    }
+}
+
+/// Ball–ball contacts per ball with gap below `rel_tol` × the pair's mean radius.
+pub fn geometric_coordination(pos: &[[f64; 3]], radius: &[f64], rel_tol: f64) -> Vec<usize> {
+    let n = pos.len();
+    let mut coord = vec![0usize; n];
+    if n == 0 {
+        return coord;
+    }
+    let rmax = radius.iter().cloned().fold(0.0, f64::max);
+    let cell = 2.0 * rmax * (1.0 + rel_tol) + 1e-12;
+    let lo: Vec<f64> = (0..3)
+        .map(|k| pos.iter().map(|p| p[k]).fold(f64::INFINITY, f64::min))
+        .collect();
+    let key = |p: &[f64; 3]| [0, 1, 2].map(|k| ((p[k] - lo[k]) / cell).floor() as i64);
+    let mut grid: std::collections::HashMap<[i64; 3], Vec<usize>> =
+        std::collections::HashMap::new();
+    for (i, p) in pos.iter().enumerate() {
+        grid.entry(key(p)).or_default().push(i);
+    }
+    for i in 0..n {
+        let c = key(&pos[i]);
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                for dz in -1..=1 {
+                    if let Some(list) = grid.get(&[c[0] + dx, c[1] + dy, c[2] + dz]) {
+                        for &j in list {
+                            if j <= i {
+                                continue;
+                            }
+                            let d = (0..3)
+                                .map(|k| (pos[i][k] - pos[j][k]).powi(2))
+                                .sum::<f64>()
+                                .sqrt();
+                            let rr = radius[i] + radius[j];
+                            if d < rr + rel_tol * 0.5 * rr {
+                                coord[i] += 1;
+                                coord[j] += 1;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    coord
+}

@@ -1,0 +1,531 @@
+//! The test drivers: confinement stages with servo walls, axial loading at a
+//! constant platen velocity with the post-peak stop rule, readings by the wall
+//! method and by a measurement sphere, and the quasi-static (half-rate) check.
+
+use std::time::Instant;
+
+use anyhow::{bail, Context, Result};
+
+use crate::dem::{WallControl, World};
+use crate::params::MicroParams;
+
+use super::cache;
+use super::curve::{analyse, StopRule, StopVerdict};
+use super::result::{
+    CrackCounts, CrackRecord, CurvePoint, RateCheck, SampleInfo, StopReason, TestResult,
+};
+use super::spec::{RunOptions, SampleShape, SampleSpec, TestSpec};
+use super::specimen::{self, ball_extent, Specimen};
+
+/// Run one virtual test. Thread-safe: every call builds its own world; the packed
+/// geometry is shared through the sample cache.
+pub fn run_test(
+    params: &MicroParams,
+    sample: &SampleSpec,
+    test: &TestSpec,
+    opts: &RunOptions,
+) -> Result<TestResult> {
+    params
+        .validate()
+        .map_err(|e| anyhow::anyhow!("micro-parameters: {e}"))?;
+    sample.validate().map_err(anyhow::Error::msg)?;
+    test.validate(sample).map_err(anyhow::Error::msg)?;
+    opts.validate().map_err(anyhow::Error::msg)?;
+    let t0 = Instant::now();
+    let (packed, from_cache) = cache::packed_sample(sample, opts.cache_dir.as_deref())?;
+    let mut sp = specimen::prepare(params, &packed, opts)?;
+    let info = SampleInfo {
+        balls: sp.world.balls().len(),
+        contacts: sp.world.num_contacts(),
+        bonds: sp.bonds,
+        size_m: [0, 1, 2].map(|k| packed.box_hi[k] - packed.box_lo[k]),
+        porosity: packed.porosity(),
+        rmin_m: sample.rmin_m(),
+        from_cache,
+    };
+    let run = match test {
+        TestSpec::Brazilian => brazilian(&mut sp, sample, opts),
+        _ => compression(&mut sp, test, opts),
+    }
+    .with_context(|| format!("{} test on {}", test.name(), cache::cache_key(sample)))?;
+    finish(
+        run,
+        info,
+        sp.preparation_steps,
+        *sample,
+        *test,
+        opts.clone(),
+        t0,
+    )
+}
+
+/// Run the test at the given rate and at half of it; report the change of the peak.
+pub fn run_with_rate_check(
+    params: &MicroParams,
+    sample: &SampleSpec,
+    test: &TestSpec,
+    opts: &RunOptions,
+) -> Result<(TestResult, TestResult, RateCheck)> {
+    let full = run_test(params, sample, test, opts)?;
+    let mut half_opts = opts.clone();
+    half_opts.strain_per_step *= 0.5;
+    half_opts.record_every *= 2;
+    let half = run_test(params, sample, test, &half_opts)?;
+    let rel = (half.peak_stress_pa - full.peak_stress_pa) / full.peak_stress_pa;
+    let check = RateCheck {
+        peak_pa: full.peak_stress_pa,
+        peak_half_rate_pa: half.peak_stress_pa,
+        relative_change: rel,
+        passed_2_percent: rel.abs() < 0.02,
+    };
+    Ok((full, half, check))
+}
+
+/// Raw output of a driver.
+struct Run {
+    curve: Vec<CurvePoint>,
+    cracks: Vec<CrackRecord>,
+    stop: StopReason,
+    steps: u64,
+    dt_s: f64,
+    platen_speed_m_s: f64,
+    brazilian: bool,
+}
+
+fn finish(
+    run: Run,
+    sample_info: SampleInfo,
+    preparation_steps: u64,
+    sample: SampleSpec,
+    test: TestSpec,
+    options: RunOptions,
+    t0: Instant,
+) -> Result<TestResult> {
+    let c = &run.curve;
+    let strain: Vec<f64> = c.iter().map(|p| p.axial_strain).collect();
+    let stress: Vec<f64> = c.iter().map(|p| p.axial_stress_pa).collect();
+    let lateral: Vec<f64> = c.iter().map(|p| p.lateral_strain).collect();
+    let Some(reading) = analyse(&strain, &stress, &lateral) else {
+        bail!("the {} test produced no usable stress–strain curve ({} points): the sample carried no load", test.name(), c.len());
+    };
+    let sphere_peak = c
+        .iter()
+        .map(|p| p.sphere_axial_pa)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let peak_strain_abs = c[reading.peak_index].axial_strain;
+    let count = |upto: f64| {
+        let mut n = CrackCounts::default();
+        for k in run.cracks.iter().filter(|k| k.strain <= upto) {
+            if k.tensile {
+                n.tension += 1
+            } else {
+                n.shear += 1
+            }
+        }
+        n
+    };
+    let cracks_at_peak = count(peak_strain_abs);
+    let cracks_total = count(f64::INFINITY);
+    let (e, es, nu, nus, ts) = if run.brazilian {
+        (0.0, 0.0, 0.0, 0.0, Some(reading.peak_pa))
+    } else {
+        (
+            reading.e_tangent_pa,
+            reading.e_secant_pa,
+            reading.nu_tangent,
+            reading.nu_secant,
+            None,
+        )
+    };
+    Ok(TestResult {
+        test,
+        sample,
+        options,
+        sample_info,
+        peak_stress_pa: reading.peak_pa,
+        sphere_peak_stress_pa: sphere_peak,
+        peak_axial_strain: reading.peak_strain,
+        young_modulus_pa: e,
+        young_modulus_secant_pa: es,
+        poisson_ratio: nu,
+        poisson_ratio_secant: nus,
+        tensile_strength_pa: ts,
+        cracks_at_peak,
+        cracks_total,
+        stop_reason: run.stop,
+        curve: run.curve,
+        cracks: run.cracks,
+        steps: run.steps,
+        preparation_steps,
+        dt_s: run.dt_s,
+        platen_speed_m_s: run.platen_speed_m_s,
+        wall_time_s: t0.elapsed().as_secs_f64(),
+    })
+}
+
+fn sep(world: &World, lo: usize, hi: usize, axis: usize) -> f64 {
+    world.walls()[hi].point[axis] - world.walls()[lo].point[axis]
+}
+
+/// Set servo control on the listed walls.
+fn servo(world: &mut World, walls: &[usize], target_pa: f64, chi: f64, vmax: f64) {
+    for &w in walls {
+        world.walls_mut()[w].control = WallControl::Servo {
+            target_stress_pa: target_pa,
+            chi,
+            max_speed_m_s: vmax,
+        };
+    }
+}
+
+/// Cycle until every listed servo wall is within 1 % of its target (and the sample is
+/// near equilibrium), checked every 50 steps.
+fn converge(world: &mut World, walls: &[(usize, f64)], max_steps: u64, what: &str) -> Result<u64> {
+    let mut done = 0;
+    while done < max_steps {
+        world.cycle(50)?;
+        done += 50;
+        let ok = walls
+            .iter()
+            .all(|&(w, t)| (world.wall_stress_pa(w) - t).abs() <= 0.01 * t.abs().max(1.0));
+        if ok && world.unbalanced_force_ratio() < 2e-2 {
+            return Ok(done);
+        }
+    }
+    let worst = walls
+        .iter()
+        .map(|&(w, t)| format!("wall {w}: {:.0} Pa of {:.0} Pa", world.wall_stress_pa(w), t))
+        .collect::<Vec<_>>()
+        .join(", ");
+    bail!("{what}: servo walls did not reach their targets in {max_steps} steps ({worst}); try a larger servo_chi or check the wall stiffness")
+}
+
+/// Ball ids near a face (surface within one Dmin of the extent), for face-particle strain.
+fn face_set(world: &World, axis: usize, high: bool, depth: f64) -> Vec<u32> {
+    let (lo, hi) = ball_extent(world, axis);
+    let b = world.balls();
+    (0..b.len())
+        .filter(|&i| {
+            if high {
+                b.pos[i][axis] + b.radius[i] > hi - depth
+            } else {
+                b.pos[i][axis] - b.radius[i] < lo + depth
+            }
+        })
+        .map(|i| b.id[i])
+        .collect()
+}
+
+/// Index of each stable id (ids are dense from 0).
+fn id_index(world: &World) -> Vec<usize> {
+    let b = world.balls();
+    let max = b.id.iter().cloned().max().unwrap_or(0) as usize;
+    let mut idx = vec![usize::MAX; max + 1];
+    for (i, &id) in b.id.iter().enumerate() {
+        idx[id as usize] = i;
+    }
+    idx
+}
+
+fn mean_coord(world: &World, idx: &[usize], set: &[u32], axis: usize) -> f64 {
+    let b = world.balls();
+    let (mut s, mut n) = (0.0, 0usize);
+    for &id in set {
+        let i = idx.get(id as usize).copied().unwrap_or(usize::MAX);
+        if i != usize::MAX {
+            s += b.pos[i][axis];
+            n += 1;
+        }
+    }
+    s / n.max(1) as f64
+}
+
+/// New cracks since `from`, converted.
+fn take_cracks(
+    world: &World,
+    from: &mut usize,
+    out: &mut Vec<CrackRecord>,
+    counts: &mut CrackCounts,
+) {
+    let all = world.cracks();
+    for c in &all[*from..] {
+        let tensile = matches!(c.mode, crate::dem::CrackMode::Tension);
+        if tensile {
+            counts.tension += 1
+        } else {
+            counts.shear += 1
+        }
+        out.push(CrackRecord {
+            position_m: [c.position[0], c.position[1], c.position[2]],
+            normal: [c.normal[0], c.normal[1], c.normal[2]],
+            tensile,
+            radius_m: c.radius_m,
+            strain: c.strain,
+            step: c.step,
+        });
+    }
+    *from = all.len();
+}
+
+/// UCS, triaxial and true-triaxial tests on a cube.
+fn compression(sp: &mut Specimen, test: &TestSpec, opts: &RunOptions) -> Result<Run> {
+    let w = sp.walls;
+    let world = &mut sp.world;
+    let (s2, s3) = test.lateral_stresses_pa();
+    let confined = !matches!(test, TestSpec::Ucs);
+    let dt = world.dt_s();
+    let h_init = sep(world, w[4], w[5], 2);
+    let vmax = 20.0 * opts.strain_per_step * h_init / dt;
+    let steps0 = world.steps();
+    let budget = opts.max_steps;
+
+    if confined {
+        // Stage 1: hydrostatic to σ3; stage 2: σ1 = σ2 raised to σ2.
+        servo(world, &w, s3, opts.servo_chi, vmax);
+        let targets: Vec<(usize, f64)> = w.iter().map(|&i| (i, s3)).collect();
+        converge(world, &targets, budget / 4, "hydrostatic stage to σ3")?;
+        if s2 > s3 {
+            servo(world, &[w[2], w[3], w[4], w[5]], s2, opts.servo_chi, vmax);
+            let mut targets: Vec<(usize, f64)> = vec![(w[0], s3), (w[1], s3)];
+            targets.extend([w[2], w[3], w[4], w[5]].map(|i| (i, s2)));
+            converge(world, &targets, budget / 4, "raising σ1 = σ2 to σ2")?;
+        }
+    } else {
+        // Lateral faces free: move the lateral walls far away.
+        let far = 100.0 * h_init;
+        for k in 0..4 {
+            let axis = k / 2;
+            let wall = &mut world.walls_mut()[w[k]];
+            wall.control = WallControl::Fixed;
+            wall.point[axis] += if k % 2 == 0 { -far } else { far };
+        }
+    }
+
+    // Axial stage references.
+    let h0 = sep(world, w[4], w[5], 2);
+    let speed = 0.5 * opts.strain_per_step * h0 / dt;
+    for &i in &w[4..6] {
+        world.walls_mut()[i].control = WallControl::Velocity { speed_m_s: speed };
+    }
+    let rmin = sp_rmin(world);
+    let (faces, wx0, wy0, area0) = if confined {
+        (
+            None,
+            sep(world, w[0], w[1], 0),
+            sep(world, w[2], w[3], 1),
+            0.0,
+        )
+    } else {
+        let depth = 2.0 * rmin;
+        let sets = [
+            face_set(world, 0, false, depth),
+            face_set(world, 0, true, depth),
+            face_set(world, 1, false, depth),
+            face_set(world, 1, true, depth),
+        ];
+        let idx = id_index(world);
+        let wx0 = mean_coord(world, &idx, &sets[1], 0) - mean_coord(world, &idx, &sets[0], 0);
+        let wy0 = mean_coord(world, &idx, &sets[3], 1) - mean_coord(world, &idx, &sets[2], 1);
+        let (xl, xh) = ball_extent(world, 0);
+        let (yl, yh) = ball_extent(world, 1);
+        (Some(sets), wx0, wy0, (xh - xl) * (yh - yl))
+    };
+    let centre_xy = if confined {
+        [
+            0.5 * (world.walls()[w[0]].point[0] + world.walls()[w[1]].point[0]),
+            0.5 * (world.walls()[w[2]].point[1] + world.walls()[w[3]].point[1]),
+        ]
+    } else {
+        let (xl, xh) = ball_extent(world, 0);
+        let (yl, yh) = ball_extent(world, 1);
+        [0.5 * (xl + xh), 0.5 * (yl + yh)]
+    };
+    let sphere_r = opts.sphere_radius_fraction * 0.5 * h0.min(wx0).min(wy0);
+
+    let mut rule = StopRule::new(opts.stop_fraction, opts.max_axial_strain, 1e-4);
+    let mut curve = vec![];
+    let mut cracks = vec![];
+    let mut counts = CrackCounts::default();
+    let mut seen = world.cracks().len();
+    let pb = if opts.progress {
+        crate::progress::bar(
+            (opts.max_axial_strain / opts.strain_per_step) as u64,
+            test.name(),
+        )
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let stop;
+    loop {
+        let h = sep(world, w[4], w[5], 2);
+        let ez = (h0 - h) / h0;
+        let (ex, ey) = match &faces {
+            None => (
+                (wx0 - sep(world, w[0], w[1], 0)) / wx0,
+                (wy0 - sep(world, w[2], w[3], 1)) / wy0,
+            ),
+            Some(sets) => {
+                let idx = id_index(world);
+                let wx =
+                    mean_coord(world, &idx, &sets[1], 0) - mean_coord(world, &idx, &sets[0], 0);
+                let wy =
+                    mean_coord(world, &idx, &sets[3], 1) - mean_coord(world, &idx, &sets[2], 1);
+                ((wx0 - wx) / wx0, (wy0 - wy) / wy0)
+            }
+        };
+        let (ax, ay) = if confined {
+            (sep(world, w[0], w[1], 0), sep(world, w[2], w[3], 1))
+        } else {
+            (0.0, 0.0)
+        };
+        let area = if confined { ax * ay } else { area0 };
+        let fz = 0.5 * (world.wall_force_n(w[4]) + world.wall_force_n(w[5]));
+        let (sx, sy) = if confined {
+            (
+                0.5 * (world.wall_force_n(w[0]) + world.wall_force_n(w[1])) / (ay * h),
+                0.5 * (world.wall_force_n(w[2]) + world.wall_force_n(w[3])) / (ax * h),
+            )
+        } else {
+            (0.0, 0.0)
+        };
+        let zc = 0.5 * (world.walls()[w[4]].point[2] + world.walls()[w[5]].point[2]);
+        let m = world.sphere_stress_pa(
+            crate::dem::Vec3::new(centre_xy[0], centre_xy[1], zc),
+            sphere_r,
+        );
+        take_cracks(world, &mut seen, &mut cracks, &mut counts);
+        let p = CurvePoint {
+            step: world.steps() - steps0,
+            axial_strain: ez,
+            strain_x: ex,
+            strain_y: ey,
+            lateral_strain: 0.5 * (ex + ey),
+            axial_stress_pa: fz / area,
+            stress_x_pa: sx,
+            stress_y_pa: sy,
+            sphere_axial_pa: m[(2, 2)],
+            sphere_x_pa: m[(0, 0)],
+            sphere_y_pa: m[(1, 1)],
+            cracks_tension: counts.tension,
+            cracks_shear: counts.shear,
+        };
+        curve.push(p);
+        pb.set_position((ez / opts.strain_per_step).max(0.0) as u64);
+        match rule.feed(ez, p.axial_stress_pa) {
+            StopVerdict::PostPeakDrop => {
+                stop = StopReason::PostPeakDrop;
+                break;
+            }
+            StopVerdict::StrainLimit => {
+                stop = StopReason::StrainLimit;
+                break;
+            }
+            StopVerdict::Continue => {}
+        }
+        if world.steps() - steps0 >= budget {
+            stop = StopReason::StepLimit;
+            break;
+        }
+        world.set_strain_tag(ez);
+        world.cycle(opts.record_every)?;
+    }
+    pb.finish_and_clear();
+    Ok(Run {
+        curve,
+        cracks,
+        stop,
+        steps: world.steps() - steps0,
+        dt_s: dt,
+        platen_speed_m_s: speed,
+        brazilian: false,
+    })
+}
+
+fn sp_rmin(world: &World) -> f64 {
+    world
+        .balls()
+        .radius
+        .iter()
+        .cloned()
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Brazilian test: the disc (axis y) between the z platens.
+fn brazilian(sp: &mut Specimen, sample: &SampleSpec, opts: &RunOptions) -> Result<Run> {
+    let SampleShape::Disc {
+        diameter_m,
+        thickness_m,
+    } = sample.shape
+    else {
+        bail!("the Brazilian test needs a disc sample");
+    };
+    let (zl, zh) = (sp.walls[4], sp.walls[5]);
+    let world = &mut sp.world;
+    let dt = world.dt_s();
+    let d0 = sep(world, zl, zh, 2);
+    let speed = 0.5 * opts.strain_per_step * d0 / dt;
+    for i in [zl, zh] {
+        world.walls_mut()[i].control = WallControl::Velocity { speed_m_s: speed };
+    }
+    let (xl, xh) = ball_extent(world, 0);
+    let (yl, yh) = ball_extent(world, 1);
+    let centre = crate::dem::Vec3::new(0.5 * (xl + xh), 0.5 * (yl + yh), 0.0);
+    let sphere_r = opts.sphere_radius_fraction * 0.5 * thickness_m;
+    let steps0 = world.steps();
+    let mut rule = StopRule::new(opts.stop_fraction, opts.max_axial_strain, 1e-4);
+    let (mut curve, mut cracks, mut counts) = (vec![], vec![], CrackCounts::default());
+    let mut seen = world.cracks().len();
+    let stop;
+    loop {
+        let dz = sep(world, zl, zh, 2);
+        let e = (d0 - dz) / d0;
+        let p_n = 0.5 * (world.wall_force_n(zl) + world.wall_force_n(zh));
+        let sigma_t = 2.0 * p_n / (std::f64::consts::PI * diameter_m * thickness_m);
+        let mut c = centre;
+        c[2] = 0.5 * (world.walls()[zl].point[2] + world.walls()[zh].point[2]);
+        let m = world.sphere_stress_pa(c, sphere_r);
+        take_cracks(world, &mut seen, &mut cracks, &mut counts);
+        let p = CurvePoint {
+            step: world.steps() - steps0,
+            axial_strain: e,
+            strain_x: 0.0,
+            strain_y: 0.0,
+            lateral_strain: 0.0,
+            axial_stress_pa: sigma_t,
+            stress_x_pa: 0.0,
+            stress_y_pa: 0.0,
+            sphere_axial_pa: -m[(0, 0)],
+            sphere_x_pa: m[(2, 2)],
+            sphere_y_pa: m[(1, 1)],
+            cracks_tension: counts.tension,
+            cracks_shear: counts.shear,
+        };
+        curve.push(p);
+        match rule.feed(e, sigma_t) {
+            StopVerdict::PostPeakDrop => {
+                stop = StopReason::PostPeakDrop;
+                break;
+            }
+            StopVerdict::StrainLimit => {
+                stop = StopReason::StrainLimit;
+                break;
+            }
+            StopVerdict::Continue => {}
+        }
+        if world.steps() - steps0 >= opts.max_steps {
+            stop = StopReason::StepLimit;
+            break;
+        }
+        world.set_strain_tag(e);
+        world.cycle(opts.record_every)?;
+    }
+    Ok(Run {
+        curve,
+        cracks,
+        stop,
+        steps: world.steps() - steps0,
+        dt_s: dt,
+        platen_speed_m_s: speed,
+        brazilian: true,
+    })
+}

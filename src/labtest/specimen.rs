@@ -1,0 +1,104 @@
+//! Turning cached packed geometry into a bonded specimen for given
+//! micro-parameters: build a world, add the balls (and the genesis walls of a
+//! cube), bond every contact, release the walls and relax. This is the cheap
+//! per-trial part of sample preparation.
+
+use anyhow::{Context, Result};
+
+use crate::dem::{SimSettings, Vec3, Wall, World};
+use crate::params::MicroParams;
+
+use super::genesis::{equilibrate, PackedSample};
+use super::spec::{RunOptions, SampleShape};
+
+/// A bonded, relaxed specimen ready for loading.
+pub struct Specimen {
+    pub world: World,
+    /// Box walls x−, x+, y−, y+, z−, z+ (cube) or only z−, z+ platens (disc: indices 4, 5
+    /// hold the platens, the others are unused and equal to usize::MAX).
+    pub walls: [usize; 6],
+    /// Steps spent bonding and relaxing.
+    pub preparation_steps: u64,
+    pub bonds: usize,
+}
+
+/// Extent of the balls along `axis`: (min of x−r, max of x+r).
+pub fn ball_extent(world: &World, axis: usize) -> (f64, f64) {
+    let b = world.balls();
+    let mut lo = f64::INFINITY;
+    let mut hi = f64::NEG_INFINITY;
+    for (p, r) in b.pos.iter().zip(&b.radius) {
+        lo = lo.min(p[axis] - r);
+        hi = hi.max(p[axis] + r);
+    }
+    (lo, hi)
+}
+
+/// Install `params` on the packed geometry, bond, release and relax.
+pub fn prepare(params: &MicroParams, packed: &PackedSample, opts: &RunOptions) -> Result<Specimen> {
+    let settings = SimSettings {
+        density_scale: opts.density_scale,
+        ..SimSettings::default()
+    };
+    let mut world = World::new(params.clone(), settings);
+    for (p, &r) in packed.pos.iter().zip(&packed.radius) {
+        world.add_ball(Vec3::new(p[0], p[1], p[2]), r);
+    }
+    let cube = matches!(packed.spec.shape, SampleShape::Cube { .. });
+    let mut walls = [usize::MAX; 6];
+    // Walls at the genesis positions: the cube keeps its packing walls while bonding;
+    // the disc gets its two platens touching the top and bottom balls.
+    for k in 0..6 {
+        let axis = k / 2;
+        if !cube && axis != 2 {
+            continue;
+        }
+        let mut point = Vec3::zeros();
+        let mut normal = Vec3::zeros();
+        if k % 2 == 0 {
+            point[axis] = packed.box_lo[axis];
+            normal[axis] = 1.0;
+        } else {
+            point[axis] = packed.box_hi[axis];
+            normal[axis] = -1.0;
+        }
+        walls[k] = world.add_wall(Wall::new(point, normal));
+    }
+    if cube {
+        world.set_box_walls(walls);
+    }
+    let bonds = world.bond_contacts(packed.spec.seed ^ 0xB0_4D5);
+    // Release: move every wall clear of the sample, relax to equilibrium, then bring each
+    // wall back to touch the relaxed sample.
+    let gap = 0.5 * packed.spec.rmin_m();
+    for k in 0..6 {
+        if walls[k] == usize::MAX {
+            continue;
+        }
+        let axis = k / 2;
+        let w = &mut world.walls_mut()[walls[k]];
+        w.point[axis] += if k % 2 == 0 { -gap } else { gap };
+    }
+    let steps = equilibrate(&mut world, 1e-3, 3_000).context("relaxing the bonded sample")?;
+    world.zero_velocities();
+    reposition_walls(&mut world, &walls);
+    Ok(Specimen {
+        world,
+        walls,
+        preparation_steps: steps,
+        bonds,
+    })
+}
+
+/// Put each existing wall on the sample's current extent (touching, no overlap).
+pub fn reposition_walls(world: &mut World, walls: &[usize; 6]) {
+    for k in 0..6 {
+        if walls[k] == usize::MAX {
+            continue;
+        }
+        let axis = k / 2;
+        let (lo, hi) = ball_extent(world, axis);
+        let w = &mut world.walls_mut()[walls[k]];
+        w.point[axis] = if k % 2 == 0 { lo } else { hi };
+    }
+}
