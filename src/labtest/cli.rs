@@ -50,7 +50,7 @@ pub struct Args {
     /// Run this many seeds (seed, seed+1, …) and report the scatter.
     #[arg(long, default_value_t = 1)]
     pub seeds: u64,
-    /// Axial strain per step (loading rate).
+    /// Axial strain per step (loading rate); default 3e-5 / resolution.
     #[arg(long)]
     pub strain_per_step: Option<f64>,
     /// Density scaling factor (reported).
@@ -109,9 +109,7 @@ pub fn run(args: Args) -> Result<()> {
         ..RunOptions::default()
     };
     opts.cache_dir = (!args.no_cache).then(|| args.cache.clone());
-    if let Some(v) = args.strain_per_step {
-        opts.strain_per_step = v;
-    }
+    opts.strain_per_step = args.strain_per_step;
     if let Some(v) = args.density_scale {
         opts.density_scale = v;
     }

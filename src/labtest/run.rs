@@ -45,7 +45,7 @@ pub fn run_test(
     };
     let run = match test {
         TestSpec::Brazilian => brazilian(&mut sp, sample, opts),
-        _ => compression(&mut sp, test, opts),
+        _ => compression(&mut sp, sample, test, opts),
     }
     .with_context(|| format!("{} test on {}", test.name(), cache::cache_key(sample)))?;
     finish(
@@ -68,8 +68,9 @@ pub fn run_with_rate_check(
 ) -> Result<(TestResult, TestResult, RateCheck)> {
     let full = run_test(params, sample, test, opts)?;
     let mut half_opts = opts.clone();
-    half_opts.strain_per_step *= 0.5;
-    half_opts.record_every *= 2;
+    let rate = opts.strain_per_step_for(sample);
+    half_opts.strain_per_step = Some(0.5 * rate);
+    half_opts.record_every = Some(2 * opts.record_every_for(rate));
     let half = run_test(params, sample, test, &half_opts)?;
     let rel = (half.peak_stress_pa - full.peak_stress_pa) / full.peak_stress_pa;
     let check = RateCheck {
@@ -268,14 +269,21 @@ fn take_cracks(
 }
 
 /// UCS, triaxial and true-triaxial tests on a cube.
-fn compression(sp: &mut Specimen, test: &TestSpec, opts: &RunOptions) -> Result<Run> {
+fn compression(
+    sp: &mut Specimen,
+    sample: &SampleSpec,
+    test: &TestSpec,
+    opts: &RunOptions,
+) -> Result<Run> {
+    let rate = opts.strain_per_step_for(sample);
+    let record_every = opts.record_every_for(rate);
     let w = sp.walls;
     let world = &mut sp.world;
     let (s2, s3) = test.lateral_stresses_pa();
     let confined = !matches!(test, TestSpec::Ucs);
     let dt = world.dt_s();
     let h_init = sep(world, w[4], w[5], 2);
-    let vmax = 20.0 * opts.strain_per_step * h_init / dt;
+    let vmax = 20.0 * rate * h_init / dt;
     let steps0 = world.steps();
     let budget = opts.max_steps;
 
@@ -303,7 +311,7 @@ fn compression(sp: &mut Specimen, test: &TestSpec, opts: &RunOptions) -> Result<
 
     // Axial stage references.
     let h0 = sep(world, w[4], w[5], 2);
-    let speed = 0.5 * opts.strain_per_step * h0 / dt;
+    let speed = 0.5 * rate * h0 / dt;
     for &i in &w[4..6] {
         world.walls_mut()[i].control = WallControl::Velocity { speed_m_s: speed };
     }
@@ -348,10 +356,7 @@ fn compression(sp: &mut Specimen, test: &TestSpec, opts: &RunOptions) -> Result<
     let mut counts = CrackCounts::default();
     let mut seen = world.cracks().len();
     let pb = if opts.progress {
-        crate::progress::bar(
-            (opts.max_axial_strain / opts.strain_per_step) as u64,
-            test.name(),
-        )
+        crate::progress::bar((opts.max_axial_strain / rate) as u64, test.name())
     } else {
         indicatif::ProgressBar::hidden()
     };
@@ -410,7 +415,7 @@ fn compression(sp: &mut Specimen, test: &TestSpec, opts: &RunOptions) -> Result<
             cracks_shear: counts.shear,
         };
         curve.push(p);
-        pb.set_position((ez / opts.strain_per_step).max(0.0) as u64);
+        pb.set_position((ez / rate).max(0.0) as u64);
         match rule.feed(ez, p.axial_stress_pa) {
             StopVerdict::PostPeakDrop => {
                 stop = StopReason::PostPeakDrop;
@@ -427,7 +432,7 @@ fn compression(sp: &mut Specimen, test: &TestSpec, opts: &RunOptions) -> Result<
             break;
         }
         world.set_strain_tag(ez);
-        world.cycle(opts.record_every)?;
+        world.cycle(record_every)?;
     }
     pb.finish_and_clear();
     Ok(Run {
@@ -463,7 +468,9 @@ fn brazilian(sp: &mut Specimen, sample: &SampleSpec, opts: &RunOptions) -> Resul
     let world = &mut sp.world;
     let dt = world.dt_s();
     let d0 = sep(world, zl, zh, 2);
-    let speed = 0.5 * opts.strain_per_step * d0 / dt;
+    let rate = opts.strain_per_step_for(sample);
+    let record_every = opts.record_every_for(rate);
+    let speed = 0.5 * rate * d0 / dt;
     for i in [zl, zh] {
         world.walls_mut()[i].control = WallControl::Velocity { speed_m_s: speed };
     }
@@ -517,7 +524,7 @@ fn brazilian(sp: &mut Specimen, sample: &SampleSpec, opts: &RunOptions) -> Resul
             break;
         }
         world.set_strain_tag(e);
-        world.cycle(opts.record_every)?;
+        world.cycle(record_every)?;
     }
     Ok(Run {
         curve,

@@ -10,6 +10,12 @@ use serde::{Deserialize, Serialize};
 pub const DEFAULT_RESOLUTION: f64 = 15.0;
 /// The paper's resolution: 160 mm cube, Dmin = 2.7 mm (≈ 103,663 balls).
 pub const PAPER_RESOLUTION: f64 = 160.0 / 2.7;
+/// Auto loading rate: strain per step = this / resolution (2e-6 at L/Dmin = 15). A wave
+/// crosses the sample in a number of steps proportional to the resolution, so this keeps the
+/// strain applied per crossing, and with it the departure from quasi-static loading, fixed.
+pub const AUTO_RATE_CONSTANT: f64 = 3e-5;
+/// Auto curve-recording interval, in axial strain.
+pub const RECORD_STRAIN: f64 = 5e-5;
 /// The paper's radius ratio Rmax/Rmin.
 pub const PAPER_RADIUS_RATIO: f64 = 1.66;
 
@@ -172,13 +178,16 @@ impl TestSpec {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct RunOptions {
-    /// Axial strain per time step during axial loading (sum of both platens). The loading rate
-    /// in step units; invariant under density scaling. Default 2e-6.
-    pub strain_per_step: f64,
+    /// Axial strain per time step during axial loading (both platens together): the loading
+    /// rate in step units, which is what quasi-static behaviour depends on (density scaling
+    /// only relabels time). None = auto: AUTO_RATE_CONSTANT / resolution (2e-6 at L/Dmin = 15),
+    /// so the number of wave crossings before the peak stays the same at every resolution.
+    pub strain_per_step: Option<f64>,
     /// Mass (and inertia) scaling factor for quasi-static runs; reported. Default 1 = off.
     pub density_scale: f64,
-    /// Record a curve point every this many steps of axial loading.
-    pub record_every: u64,
+    /// Record a curve point every this many steps of axial loading. None = auto: every
+    /// RECORD_STRAIN of axial strain.
+    pub record_every: Option<u64>,
     /// Post-peak stop: stop when the stress (above its value at the start of axial
     /// loading) falls below this fraction of its peak.
     pub stop_fraction: f64,
@@ -199,9 +208,9 @@ pub struct RunOptions {
 impl Default for RunOptions {
     fn default() -> Self {
         Self {
-            strain_per_step: 2e-6,
+            strain_per_step: None,
             density_scale: 1.0,
-            record_every: 25,
+            record_every: None,
             stop_fraction: 0.8,
             max_axial_strain: 0.03,
             max_steps: 2_000_000,
@@ -216,8 +225,14 @@ impl Default for RunOptions {
 impl RunOptions {
     /// Check the options; the message names the field.
     pub fn validate(&self) -> Result<(), String> {
+        if let Some(v) = self.strain_per_step {
+            if !(v.is_finite() && (1e-10..=1e-3).contains(&v)) {
+                return Err(format!(
+                    "run option strain_per_step must be in [1e-10, 1e-3], got {v}"
+                ));
+            }
+        }
         let checks = [
-            ("strain_per_step", self.strain_per_step, 1e-10, 1e-3),
             ("density_scale", self.density_scale, 1e-6, 1e12),
             ("stop_fraction", self.stop_fraction, 0.0, 1.0),
             ("max_axial_strain", self.max_axial_strain, 1e-5, 0.5),
@@ -236,9 +251,21 @@ impl RunOptions {
                 ));
             }
         }
-        if self.record_every == 0 {
+        if self.record_every == Some(0) {
             return Err("run option record_every must be ≥ 1".into());
         }
         Ok(())
+    }
+
+    /// The loading rate used for a sample: the explicit one or the auto rate.
+    pub fn strain_per_step_for(&self, sample: &SampleSpec) -> f64 {
+        self.strain_per_step
+            .unwrap_or(AUTO_RATE_CONSTANT / sample.resolution)
+    }
+
+    /// Steps between curve points for a loading rate.
+    pub fn record_every_for(&self, strain_per_step: f64) -> u64 {
+        self.record_every
+            .unwrap_or(((RECORD_STRAIN / strain_per_step).round() as u64).max(1))
     }
 }

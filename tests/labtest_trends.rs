@@ -1,0 +1,173 @@
+//! The physics trends the paper reports, on very coarse samples: peak rises with σ3
+//! (triaxial) and with σ2 at fixed σ3 (true triaxial); the Brazilian strength is well
+//! below the UCS with mostly tensile cracks; shear cracks gain on tensile ones as
+//! confinement rises; a UCS curve has a peak, a post-peak drop and sensible E and ν.
+
+use rayon::prelude::*;
+use rockfit::labtest::{run_test, RunOptions, SampleSpec, StopReason, TestResult, TestSpec};
+use rockfit::params::MicroParams;
+
+const RES: f64 = 9.0;
+
+fn opts() -> RunOptions {
+    RunOptions {
+        cache_dir: None,
+        ..RunOptions::default()
+    }
+}
+
+fn run_all(specs: &[(SampleSpec, TestSpec)]) -> Vec<TestResult> {
+    let p = MicroParams::paper_table4();
+    specs
+        .par_iter()
+        .map(|(s, t)| run_test(&p, s, t, &opts()).unwrap())
+        .collect()
+}
+
+fn mpa(v: f64) -> f64 {
+    v * 1e-6
+}
+
+#[test]
+fn confinement_raises_strength_and_shear_cracking() {
+    let seeds = [1u64, 2];
+    let sigma3 = [0.0, 0.53e6, 1.11e6, 1.64e6];
+    let mut specs = vec![];
+    for &seed in &seeds {
+        for &s3 in &sigma3 {
+            let t = if s3 == 0.0 {
+                TestSpec::Ucs
+            } else {
+                TestSpec::Triaxial { confining_pa: s3 }
+            };
+            specs.push((SampleSpec::cube(0.16, RES, seed), t));
+        }
+    }
+    let r = run_all(&specs);
+    let mean = |k: usize| {
+        (0..seeds.len())
+            .map(|s| r[s * sigma3.len() + k].peak_stress_pa)
+            .sum::<f64>()
+            / seeds.len() as f64
+    };
+    let peaks: Vec<f64> = (0..sigma3.len()).map(mean).collect();
+    eprintln!(
+        "triaxial peaks (MPa): {:?}",
+        peaks.iter().map(|p| mpa(*p)).collect::<Vec<_>>()
+    );
+    for k in 1..peaks.len() {
+        assert!(peaks[k] > peaks[k - 1], "peak must rise with σ3: {peaks:?}");
+    }
+    // Every test saw its peak and stopped after it.
+    for t in &r {
+        assert_eq!(
+            t.stop_reason,
+            StopReason::PostPeakDrop,
+            "{:?} {:?}",
+            t.test,
+            t.stop_reason
+        );
+    }
+    // Shear relative to tensile cracks grows from UCS to the highest σ3.
+    let ratio = |k: usize| {
+        let (s, t) = (0..seeds.len()).fold((0, 0), |(s, t), i| {
+            let c = r[i * sigma3.len() + k].cracks_total;
+            (s + c.shear, t + c.tension)
+        });
+        s as f64 / t.max(1) as f64
+    };
+    eprintln!(
+        "shear/tension ratio: UCS {:.3}, σ3 = 1.64 MPa {:.3}",
+        ratio(0),
+        ratio(3)
+    );
+    assert!(ratio(3) > ratio(0));
+
+    let ucs = &r[0];
+    assert!(
+        ucs.young_modulus_pa > 0.2e9 && ucs.young_modulus_pa < 5e9,
+        "E {}",
+        ucs.young_modulus_pa
+    );
+    assert!(
+        ucs.poisson_ratio > 0.0 && ucs.poisson_ratio < 0.5,
+        "ν {}",
+        ucs.poisson_ratio
+    );
+    assert!(
+        ucs.sphere_peak_stress_pa > 0.5 * ucs.peak_stress_pa
+            && ucs.sphere_peak_stress_pa < 2.0 * ucs.peak_stress_pa
+    );
+    assert!(
+        ucs.cracks
+            .iter()
+            .all(|c| c.strain >= 0.0 && c.strain <= 0.03),
+        "cracks carry the axial strain"
+    );
+}
+
+#[test]
+fn sigma2_raises_true_triaxial_strength_at_fixed_sigma3() {
+    let s3 = 0.53e6;
+    let sigma2 = [0.53e6, 1.6e6, 2.7e6];
+    let mut specs = vec![];
+    for &seed in &[1u64, 2] {
+        for &s2 in &sigma2 {
+            specs.push((
+                SampleSpec::cube(0.16, RES, seed),
+                TestSpec::TrueTriaxial {
+                    sigma2_pa: s2,
+                    sigma3_pa: s3,
+                },
+            ));
+        }
+    }
+    let r = run_all(&specs);
+    let peaks: Vec<f64> = (0..sigma2.len())
+        .map(|k| 0.5 * (r[k].peak_stress_pa + r[sigma2.len() + k].peak_stress_pa))
+        .collect();
+    eprintln!(
+        "true-triaxial peaks at σ3 = 0.53 MPa (MPa): {:?}",
+        peaks.iter().map(|p| mpa(*p)).collect::<Vec<_>>()
+    );
+    for k in 1..peaks.len() {
+        assert!(
+            peaks[k] > peaks[k - 1],
+            "peak must rise with σ2 over the first steps: {peaks:?}"
+        );
+    }
+    // The servo walls held σ2 and σ3 during axial loading.
+    let t = &r[2];
+    let last = t.curve[t.curve.len() / 2];
+    assert!(
+        (last.stress_x_pa / s3 - 1.0).abs() < 0.1,
+        "σ3 held: {}",
+        last.stress_x_pa
+    );
+    assert!(
+        (last.stress_y_pa / 2.7e6 - 1.0).abs() < 0.1,
+        "σ2 held: {}",
+        last.stress_y_pa
+    );
+}
+
+#[test]
+fn brazilian_strength_is_well_below_ucs_with_tensile_cracks() {
+    let specs = [
+        (SampleSpec::disc(0.16, RES * 1.6, 1), TestSpec::Brazilian),
+        (SampleSpec::cube(0.16, RES, 1), TestSpec::Ucs),
+    ];
+    let r = run_all(&specs);
+    let (bz, ucs) = (&r[0], &r[1]);
+    let st = bz.tensile_strength_pa.unwrap();
+    eprintln!(
+        "Brazilian σt {:.3} MPa (sphere {:.3}), UCS {:.3} MPa, cracks {:?}",
+        mpa(st),
+        mpa(bz.sphere_peak_stress_pa),
+        mpa(ucs.peak_stress_pa),
+        bz.cracks_at_peak
+    );
+    assert!(st > 0.0 && st < 0.5 * ucs.peak_stress_pa);
+    let c = bz.cracks_total;
+    assert!(c.tension > c.shear, "mostly tensile: {c:?}");
+}
