@@ -57,7 +57,7 @@ pub fn packed_sample(spec: &SampleSpec, dir: Option<&Path>) -> Result<(Arc<Packe
         generated_here = true;
         let s = genesis::pack(spec).map_err(|e| format!("{e:#}"))?;
         if let Some(dir) = dir {
-            let bytes = bincode::serialize(&s).map_err(|e| e.to_string())?;
+            let bytes = bincode::serialize(&DiskSample::from(&s)).map_err(|e| e.to_string())?;
             crate::io::write_atomic(&cache_path(dir, spec), &bytes)
                 .map_err(|e| format!("{e:#}"))?;
         }
@@ -76,8 +76,49 @@ pub fn packed_sample(spec: &SampleSpec, dir: Option<&Path>) -> Result<(Arc<Packe
 /// (and regenerated).
 fn read_file(path: &Path, spec: &SampleSpec) -> Option<PackedSample> {
     let bytes = std::fs::read(path).ok()?;
-    let s: PackedSample = bincode::deserialize(&bytes).ok()?;
-    (s.version == GENESIS_VERSION && s.spec == *spec && s.pos.len() == s.radius.len()).then_some(s)
+    let d: DiskSample = bincode::deserialize(&bytes).ok()?;
+    let ok = d.version == GENESIS_VERSION && d.key == cache_key(spec) && d.pos.len() == d.radius.len();
+    ok.then(|| PackedSample {
+        version: d.version,
+        spec: *spec,
+        pos: d.pos,
+        radius: d.radius,
+        box_lo: d.box_lo,
+        box_hi: d.box_hi,
+        centre: d.centre,
+        genesis_steps: d.genesis_steps,
+        floaters_removed: d.floaters_removed,
+    })
+}
+
+/// The on-disk form: bincode cannot read serde's tagged enums, so the spec is stored as its key.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct DiskSample {
+    version: u32,
+    key: String,
+    pos: Vec<[f64; 3]>,
+    radius: Vec<f64>,
+    box_lo: [f64; 3],
+    box_hi: [f64; 3],
+    centre: [f64; 3],
+    genesis_steps: u64,
+    floaters_removed: usize,
+}
+
+impl From<&PackedSample> for DiskSample {
+    fn from(s: &PackedSample) -> Self {
+        DiskSample {
+            version: s.version,
+            key: cache_key(&s.spec),
+            pos: s.pos.clone(),
+            radius: s.radius.clone(),
+            box_lo: s.box_lo,
+            box_hi: s.box_hi,
+            centre: s.centre,
+            genesis_steps: s.genesis_steps,
+            floaters_removed: s.floaters_removed,
+        }
+    }
 }
 
 /// Drop the in-memory cache (tests; long campaigns that change samples).

@@ -50,7 +50,7 @@ pub struct Args {
     /// Run this many seeds (seed, seed+1, …) and report the scatter.
     #[arg(long, default_value_t = 1)]
     pub seeds: u64,
-    /// Axial strain per step (loading rate); default 3e-5 / resolution.
+    /// Axial strain per step (loading rate); default 3e-6 / resolution.
     #[arg(long)]
     pub strain_per_step: Option<f64>,
     /// Density scaling factor (reported).

@@ -15,7 +15,7 @@ use crate::params::MicroParams;
 use super::spec::{SampleShape, SampleSpec};
 
 /// Bumped whenever the genesis procedure changes, so stale cache files are ignored.
-pub const GENESIS_VERSION: u32 = 1;
+pub const GENESIS_VERSION: u32 = 2;
 /// Porosity the balls are grown to before the isotropic stress is installed.
 pub const GROWTH_POROSITY: f64 = 0.37;
 /// Isotropic stress installed at genesis, as a fraction of the genesis contact modulus
@@ -44,6 +44,7 @@ pub struct PackedSample {
 
 impl PackedSample {
     /// Porosity of the sample volume (cube box or disc cylinder).
+    /// Includes the loose layer along the walls, which is thick at coarse resolution.
     pub fn porosity(&self) -> f64 {
         let vs: f64 = self
             .radius
@@ -128,14 +129,15 @@ pub fn pack(spec: &SampleSpec) -> Result<PackedSample> {
             let (mut pos, mut radius) = (vec![], vec![]);
             for (p, &r) in block.pos.iter().zip(&block.radius) {
                 let (dx, dy, dz) = (p[0] - c[0], p[1] - c[1], p[2] - c[2]);
-                let inside = (dx * dx + dz * dz).sqrt() + r <= 0.5 * diameter_m
-                    && dy.abs() + r <= 0.5 * thickness_m;
+                // Carve by centre, as PFC users do: the surface is as rough as the packing.
+                let inside = (dx * dx + dz * dz).sqrt() <= 0.5 * diameter_m
+                    && dy.abs() <= 0.5 * thickness_m;
                 if inside {
                     pos.push(*p);
                     radius.push(r);
                 }
             }
-            let (pos, radius, floaters) = remove_floaters_geometric(pos, radius);
+            let (pos, radius, floaters) = remove_floaters_geometric(pos, radius, 1);
             if pos.len() < 20 {
                 bail!(
                     "disc sample has only {} balls: raise the resolution",
@@ -234,11 +236,14 @@ fn pack_box(size: [f64; 3], rmin: f64, ratio: f64, seed: u64) -> Result<Block> {
         world
             .cycle(100)
             .context("genesis: installing the isotropic stress")?;
+        if std::env::var_os("RF_DEBUG").is_some() {
+            eprintln!("servo: steps {} stresses {:?} unbal {:.3e} dt {:.3e}", world.steps(), ids.iter().map(|&w| world.wall_stress_pa(w)).collect::<Vec<_>>(), world.unbalanced_force_ratio(), world.dt_s());
+        }
         let err = ids
             .iter()
             .map(|&w| (world.wall_stress_pa(w) - sigma0).abs() / sigma0)
             .fold(0.0, f64::max);
-        if err < 0.05 && world.unbalanced_force_ratio() < 1e-2 {
+        if err < 0.03 && world.unbalanced_force_ratio() < 5e-2 {
             ok = true;
             break;
         }
@@ -264,6 +269,9 @@ fn pack_box(size: [f64; 3], rmin: f64, ratio: f64, seed: u64) -> Result<Block> {
         hi[k] = world.walls()[ids[2 * k + 1]].point[k];
     }
     let b = world.balls();
+    if std::env::var_os("RF_DEBUG").is_some() {
+        eprintln!("block: n {n}, kept {}, floaters {floaters}, lo {lo:?}, hi {hi:?}", b.len());
+    }
     Ok(Block {
         pos: b.pos.iter().map(|p| [p[0], p[1], p[2]]).collect(),
         radius: b.radius.clone(),
@@ -357,12 +365,14 @@ fn place_without_overlap(
     Ok(pos)
 }
 
-/// Remove balls that touch fewer than MIN_COORDINATION others (purely geometric: overlap
-/// or contact within a tiny tolerance), repeated until none is left. Used after carving,
-/// where the wall contacts that held surface balls are gone.
+/// Remove balls that touch fewer than `min_contacts` others (purely geometric: overlap
+/// or contact within a tiny tolerance), repeated until none is left. Used after carving a
+/// disc from a block whose floaters were already removed: a surface ball that touches at
+/// least one ball gets bonded to it, so only loose balls (min_contacts = 1) are dropped.
 pub fn remove_floaters_geometric(
     pos: Vec<[f64; 3]>,
     radius: Vec<f64>,
+    min_contacts: usize,
 ) -> (Vec<[f64; 3]>, Vec<f64>, usize) {
     let (mut pos, mut radius) = (pos, radius);
     let mut removed = 0;
@@ -370,7 +380,7 @@ pub fn remove_floaters_geometric(
         let coord = geometric_coordination(&pos, &radius, 1e-6);
         let keep: Vec<bool> = coord
             .iter()
-            .map(|&c| c >= MIN_COORDINATION as usize)
+            .map(|&c| c >= min_contacts)
             .collect();
         let gone = keep.iter().filter(|k| !**k).count();
         if gone == 0 {

@@ -29,7 +29,7 @@
 //!   `young_modulus_pa` / `poisson_ratio` (TANGENT at 50 % of peak; secants also given),
 //!   `tensile_strength_pa` (Brazilian), `curve`, `cracks` (with the axial strain when they
 //!   formed), crack counts at peak and at the end, `steps`, `wall_time_s`.
-//! - Defaults ([`RunOptions::default`]): axial strain per step 3e-5 / resolution (2e-6 at the
+//! - Defaults ([`RunOptions::default`]): axial strain per step 3e-6 / resolution (2e-7 at the
 //!   quick L/Dmin = 15; quasi-static check < 2 %), no density scaling (it only relabels time),
 //!   stop at 80 % of peak after the peak or at 3 % strain.
 

@@ -33,7 +33,11 @@ pub fn run_test(
     opts.validate().map_err(anyhow::Error::msg)?;
     let t0 = Instant::now();
     let (packed, from_cache) = cache::packed_sample(sample, opts.cache_dir.as_deref())?;
+    let t_pack = t0.elapsed().as_secs_f64();
     let mut sp = specimen::prepare(params, &packed, opts)?;
+    if std::env::var_os("RF_DEBUG").is_some() {
+        eprintln!("timing: packed {t_pack:.3} s, prepared {:.3} s", t0.elapsed().as_secs_f64());
+    }
     let info = SampleInfo {
         balls: sp.world.balls().len(),
         contacts: sp.world.num_contacts(),
@@ -279,6 +283,7 @@ fn compression(
     let record_every = opts.record_every_for(rate);
     let w = sp.walls;
     let world = &mut sp.world;
+    world.prepare()?;
     let (s2, s3) = test.lateral_stresses_pa();
     let confined = !matches!(test, TestSpec::Ucs);
     let dt = world.dt_s();
@@ -299,17 +304,15 @@ fn compression(
             converge(world, &targets, budget / 4, "raising σ1 = σ2 to σ2")?;
         }
     } else {
-        // Lateral faces free: move the lateral walls far away.
-        let far = 100.0 * h_init;
-        for k in 0..4 {
-            let axis = k / 2;
-            let wall = &mut world.walls_mut()[w[k]];
-            wall.control = WallControl::Fixed;
-            wall.point[axis] += if k % 2 == 0 { -far } else { far };
+        // Lateral faces free.
+        for &i in &w[0..4] {
+            world.disable_wall(i);
         }
     }
 
     // Axial stage references.
+    world.prepare()?;
+    let dt = world.dt_s();
     let h0 = sep(world, w[4], w[5], 2);
     let speed = 0.5 * rate * h0 / dt;
     for &i in &w[4..6] {
@@ -466,6 +469,7 @@ fn brazilian(sp: &mut Specimen, sample: &SampleSpec, opts: &RunOptions) -> Resul
     };
     let (zl, zh) = (sp.walls[4], sp.walls[5]);
     let world = &mut sp.world;
+    world.prepare()?;
     let dt = world.dt_s();
     let d0 = sep(world, zl, zh, 2);
     let rate = opts.strain_per_step_for(sample);

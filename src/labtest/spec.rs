@@ -10,10 +10,10 @@ use serde::{Deserialize, Serialize};
 pub const DEFAULT_RESOLUTION: f64 = 15.0;
 /// The paper's resolution: 160 mm cube, Dmin = 2.7 mm (≈ 103,663 balls).
 pub const PAPER_RESOLUTION: f64 = 160.0 / 2.7;
-/// Auto loading rate: strain per step = this / resolution (2e-6 at L/Dmin = 15). A wave
+/// Auto loading rate: strain per step = this / resolution (2e-7 at L/Dmin = 15). A wave
 /// crosses the sample in a number of steps proportional to the resolution, so this keeps the
 /// strain applied per crossing, and with it the departure from quasi-static loading, fixed.
-pub const AUTO_RATE_CONSTANT: f64 = 3e-5;
+pub const AUTO_RATE_CONSTANT: f64 = 3e-6;
 /// Auto curve-recording interval, in axial strain.
 pub const RECORD_STRAIN: f64 = 5e-5;
 /// The paper's radius ratio Rmax/Rmin.
@@ -180,7 +180,7 @@ impl TestSpec {
 pub struct RunOptions {
     /// Axial strain per time step during axial loading (both platens together): the loading
     /// rate in step units, which is what quasi-static behaviour depends on (density scaling
-    /// only relabels time). None = auto: AUTO_RATE_CONSTANT / resolution (2e-6 at L/Dmin = 15),
+    /// only relabels time). None = auto: AUTO_RATE_CONSTANT / resolution (2e-7 at L/Dmin = 15),
     /// so the number of wave crossings before the peak stays the same at every resolution.
     pub strain_per_step: Option<f64>,
     /// Mass (and inertia) scaling factor for quasi-static runs; reported. Default 1 = off.

@@ -1,0 +1,94 @@
+//! Diagnostics (ignored by default; run with `--ignored --nocapture`): stress relaxation
+//! at fixed platens, used to separate a loading-rate effect from step-count drift.
+
+use rockfit::dem::WallControl;
+use rockfit::labtest::cache::packed_sample;
+use rockfit::labtest::specimen::prepare;
+use rockfit::labtest::{RunOptions, SampleSpec};
+use rockfit::params::MicroParams;
+
+#[test]
+#[ignore]
+fn relaxation_at_fixed_platens() {
+    let res: f64 = std::env::var("RF_RES").ok().and_then(|v| v.parse().ok()).unwrap_or(10.0);
+    let target: f64 = std::env::var("RF_HOLD_MPA").ok().and_then(|v| v.parse().ok()).unwrap_or(2.0) * 1e6;
+    let spec = SampleSpec::cube(0.16, res, 1);
+    let opts = RunOptions { cache_dir: Some("/tmp/lt/cache".into()), ..RunOptions::default() };
+    let (packed, _) = packed_sample(&spec, opts.cache_dir.as_deref()).unwrap();
+    let mut sp = prepare(&MicroParams::paper_table4(), &packed, &opts).unwrap();
+    let w = sp.walls;
+    let world = &mut sp.world;
+    for &i in &w[0..4] {
+        world.disable_wall(i);
+    }
+    world.prepare().unwrap();
+    let dt = world.dt_s();
+    let h0 = world.walls()[w[5]].point[2] - world.walls()[w[4]].point[2];
+    let (xl, xh) = rockfit::labtest::specimen::ball_extent(world, 0);
+    let (yl, yh) = rockfit::labtest::specimen::ball_extent(world, 1);
+    let area = (xh - xl) * (yh - yl);
+    let speed = 0.5 * 1e-6 * h0 / dt;
+    for &i in &w[4..6] {
+        world.walls_mut()[i].control = WallControl::Velocity { speed_m_s: speed };
+    }
+    let stress = |world: &rockfit::dem::World| 0.5 * (world.wall_force_n(w[4]) + world.wall_force_n(w[5])) / area;
+    while stress(world) < target {
+        world.cycle(20).unwrap();
+    }
+    for &i in &w[4..6] {
+        world.walls_mut()[i].control = WallControl::Fixed;
+    }
+    let e = (h0 - (world.walls()[w[5]].point[2] - world.walls()[w[4]].point[2])) / h0;
+    eprintln!("held at strain {e:.5}, stress {:.4} MPa, cracks {}", stress(world) * 1e-6, world.cracks().len());
+    for k in 0..20 {
+        world.cycle(1000).unwrap();
+        eprintln!(
+            "{:>6} steps held: stress {:.4} MPa, cracks {}, bonds {}, KE {:.3e} J, unbalanced {:.3e}",
+            (k + 1) * 1000,
+            stress(world) * 1e-6,
+            world.cracks().len(),
+            world.num_bonds(),
+            world.kinetic_energy_j(),
+            world.unbalanced_force_ratio()
+        );
+    }
+}
+
+#[test]
+#[ignore]
+fn packing_statistics() {
+    for res in [8.0, 10.0, 15.0] {
+        let spec = SampleSpec::cube(0.16, res, 1);
+        let p = rockfit::labtest::genesis::pack(&spec).unwrap();
+        let side: Vec<f64> = (0..3).map(|k| p.box_hi[k] - p.box_lo[k]).collect();
+        // Porosity of the inner core (one Rmax away from the walls) excludes the wall layer.
+        let rmax = 1.66 * spec.rmin_m();
+        let inner: Vec<f64> = (0..3).map(|k| side[k] - 4.0 * rmax).collect();
+        let mut vs = 0.0;
+        for (q, r) in p.pos.iter().zip(&p.radius) {
+            if (0..3).all(|k| q[k] > p.box_lo[k] + 2.0 * rmax && q[k] < p.box_hi[k] - 2.0 * rmax) {
+                vs += 4.0 / 3.0 * std::f64::consts::PI * r * r * r;
+            }
+        }
+        eprintln!(
+            "res {res}: {} balls, floaters {}, box {:?}, porosity {:.3}, core porosity (approx) {:.3}, genesis steps {}",
+            p.pos.len(),
+            p.floaters_removed,
+            side,
+            p.porosity(),
+            1.0 - vs / inner.iter().product::<f64>(),
+            p.genesis_steps
+        );
+    }
+}
+
+#[test]
+#[ignore]
+fn disc_statistics() {
+    let spec = SampleSpec::disc(0.05, 10.0, 3);
+    let d = rockfit::labtest::genesis::pack(&spec).unwrap();
+    let vs: f64 = d.radius.iter().map(|r| 4.0 / 3.0 * std::f64::consts::PI * r.powi(3)).sum();
+    eprintln!("disc: {} balls, floaters {}, centre {:?}, lo {:?} hi {:?}, solid {vs:.3e}", d.pos.len(), d.floaters_removed, d.centre, d.box_lo, d.box_hi);
+    let ys: Vec<f64> = d.pos.iter().map(|p| p[1]).collect();
+    eprintln!("y range {:?}", (ys.iter().cloned().fold(f64::INFINITY, f64::min), ys.iter().cloned().fold(f64::NEG_INFINITY, f64::max)));
+}
