@@ -3,7 +3,11 @@
 use clap::{Parser, Subcommand};
 
 #[derive(Parser)]
-#[command(name = "rockfit", version, about = "Calibrate a bonded-particle model of rock, run virtual true-triaxial tests, fit failure criteria")]
+#[command(
+    name = "rockfit",
+    version,
+    about = "Calibrate a bonded-particle model of rock, run virtual true-triaxial tests, fit failure criteria"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

@@ -122,7 +122,10 @@ impl MicroParams {
             }
         }
         if !(0.0..1.0).contains(&self.local_damping) {
-            return Err(format!("local_damping must be in [0, 1), got {}", self.local_damping));
+            return Err(format!(
+                "local_damping must be in [0, 1), got {}",
+                self.local_damping
+            ));
         }
         if !(0.0..=1.0).contains(&self.initial_crack_fraction) {
             return Err(format!(
