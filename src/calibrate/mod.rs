@@ -1,3 +1,19 @@
-//! Calibration of micro-parameters to laboratory targets: the Yang et al. sequence as argmin problems over virtual tests.
+//! Calibration of micro-parameters to laboratory targets: the Yang et al.
+//! sequence as argmin problems whose cost function is a set of virtual tests,
+//! averaged over sample seeds, checkpointed, observed and reported.
 
 pub mod cli;
+pub mod driver;
+pub mod evaluate;
+pub mod measure;
+pub mod observer;
+pub mod plots;
+pub mod problems;
+pub mod report;
+pub mod store;
+pub mod virtual_lab;
+
+pub use driver::{calibrate, Calibration, DriverConfig, ModelProps, Targets};
+pub use evaluate::{Evaluator, SeedStats, TestStats};
+pub use store::Store;
+pub use virtual_lab::{Outcome, VirtualLab, VirtualTest};

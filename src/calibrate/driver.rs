@@ -1,0 +1,479 @@
+//! The Yang et al. (2015) calibration sequence as a driver over argmin solvers:
+//! (1) Ec = Ēc for E and (2) kr = k̄r for ν with unbreakable bonds, (3) repeated
+//! until both hold; (4) σ̄c = τ̄c for UCS; (5) μ for φ; (6) Brazilian T checked,
+//! then a Nelder–Mead polish over (σ̄c, τ̄c, μ), kept apart from the paper-style result.
+
+use anyhow::{anyhow, bail, Result};
+use argmin::core::{Executor, State};
+use argmin::solver::brent::BrentRoot;
+use argmin::solver::neldermead::NelderMead;
+use serde::{Deserialize, Serialize};
+use std::sync::Mutex;
+
+use super::evaluate::{Evaluator, TestStats};
+use super::measure::{self, Measured};
+use super::observer::StageBar;
+use super::problems::{set_strengths, Knob, MatchProblem, PolishProblem, Probe, Quantity, Target};
+use super::virtual_lab::VirtualTest;
+use crate::lab::MacroProps;
+use crate::params::MicroParams;
+
+/// Lab targets of a calibration.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Targets {
+    pub youngs_modulus_gpa: f64,
+    pub poisson_ratio: f64,
+    pub ucs_mpa: f64,
+    /// None when the lab has no triaxial tests.
+    pub friction_angle_deg: Option<f64>,
+    pub tensile_mpa: Option<f64>,
+    /// Confinements of the virtual triaxial tests, MPa (the lab's).
+    pub confinements_mpa: Vec<f64>,
+}
+
+impl Targets {
+    pub fn from_macro(m: &MacroProps) -> Result<Targets> {
+        let need = |o: &Option<crate::lab::Stat>, what: &str| {
+            o.as_ref()
+                .map(|s| s.mean)
+                .ok_or_else(|| anyhow!("the lab file gives no {what}; calibration needs it"))
+        };
+        Ok(Targets {
+            youngs_modulus_gpa: need(
+                &m.youngs_modulus_gpa,
+                "Young's modulus (property youngs_modulus_gpa or UCS curves)",
+            )?,
+            poisson_ratio: need(
+                &m.poisson_ratio,
+                "Poisson's ratio (property poisson_ratio or UCS curves with lateral strain)",
+            )?,
+            ucs_mpa: need(&m.ucs_mpa, "UCS test")?,
+            friction_angle_deg: m.mohr_coulomb.as_ref().map(|f| f.friction_angle_deg),
+            tensile_mpa: m.tensile_mpa.as_ref().map(|s| s.mean),
+            confinements_mpa: m.triaxial_peaks_mpa.iter().map(|(s3, _)| *s3).collect(),
+        })
+    }
+}
+
+/// Settings of the driver (not of the virtual lab).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DriverConfig {
+    /// Starting micro-parameters (also fixes everything not calibrated).
+    pub start: MicroParams,
+    /// Relative tolerance of each match; the model noise widens it where larger.
+    pub rel_tol: f64,
+    /// Rounds of stages 1–2.
+    pub max_elastic_rounds: usize,
+    /// Solver iterations per 1-D stage.
+    pub max_iters: u64,
+    /// Nelder–Mead iterations of the polish (0: no polish).
+    pub polish_iters: u64,
+    /// Bond strength used for "very high" in stages 1–3, MPa.
+    pub elastic_strength_mpa: f64,
+    /// Search ranges.
+    pub modulus_range_gpa: (f64, f64),
+    pub ratio_range: (f64, f64),
+    pub strength_range_mpa: (f64, f64),
+    pub friction_range: (f64, f64),
+}
+
+impl Default for DriverConfig {
+    fn default() -> Self {
+        DriverConfig {
+            start: MicroParams::paper_table4(),
+            rel_tol: 0.02,
+            max_elastic_rounds: 3,
+            max_iters: 10,
+            polish_iters: 8,
+            elastic_strength_mpa: 1e6,
+            modulus_range_gpa: (0.01, 1000.0),
+            ratio_range: (1.0, 10.0),
+            strength_range_mpa: (0.01, 1000.0),
+            friction_range: (0.05, 3.0),
+        }
+    }
+}
+
+/// What one stage did.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StageReport {
+    pub stage: String,
+    pub knob: Knob,
+    pub quantity: Quantity,
+    pub target: f64,
+    pub value: f64,
+    pub achieved: Measured,
+    /// Within max(tolerance, noise).
+    pub matched: bool,
+    pub probes: Vec<Probe>,
+    pub note: String,
+}
+
+/// Model macro properties at one parameter set.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ModelProps {
+    pub ucs_mpa: Measured,
+    pub youngs_modulus_gpa: Measured,
+    pub poisson_ratio: Measured,
+    pub tensile_mpa: Option<Measured>,
+    pub friction_angle_deg: Option<Measured>,
+    pub cohesion_mpa: Option<Measured>,
+    /// The evaluation's raw statistics (curves inside), for plots.
+    pub tests: Vec<TestStats>,
+}
+
+/// The result of a calibration.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Calibration {
+    pub targets: Targets,
+    /// The paper-style result (σ̄c = τ̄c).
+    pub params: MicroParams,
+    pub model: ModelProps,
+    pub stages: Vec<StageReport>,
+    /// Polish result (σ̄c ≠ τ̄c allowed), when run.
+    pub polished: Option<(MicroParams, ModelProps)>,
+    pub polish_note: String,
+}
+
+/// The tests that give the full macro picture at one parameter set.
+pub fn full_tests(t: &Targets) -> Vec<VirtualTest> {
+    let mut v = compression_tests(t);
+    if t.tensile_mpa.is_some() {
+        v.push(VirtualTest::Brazilian);
+    }
+    v
+}
+
+fn compression_tests(t: &Targets) -> Vec<VirtualTest> {
+    let mut v = vec![VirtualTest::Ucs];
+    v.extend(
+        t.confinements_mpa
+            .iter()
+            .map(|&s| VirtualTest::Triaxial { sigma3_mpa: s }),
+    );
+    v
+}
+
+/// Read every model property off a full evaluation.
+pub fn model_props(stats: Vec<TestStats>) -> Result<ModelProps> {
+    let mc = measure::mohr_coulomb(&stats).ok();
+    Ok(ModelProps {
+        ucs_mpa: measure::ucs(&stats)?,
+        youngs_modulus_gpa: measure::youngs_modulus(&stats)?,
+        poisson_ratio: measure::poisson_ratio(&stats)?,
+        tensile_mpa: measure::tensile(&stats).ok(),
+        friction_angle_deg: mc.map(|m| m.0),
+        cohesion_mpa: mc.map(|m| m.1),
+        tests: stats,
+    })
+}
+
+/// Solve residual(x) = 0 for a quantity increasing in x: proportional
+/// steps until the root is bracketed, then argmin's Brent root finder.
+fn solve_1d(
+    problem: &MatchProblem,
+    x0: f64,
+    range: (f64, f64),
+    max_iters: u64,
+    stage: &str,
+) -> Result<StageReport> {
+    let clamp = |x: f64| x.clamp(range.0, range.1);
+    let target = problem.target;
+    let p0 = problem.probe(clamp(x0))?;
+    let mut note = String::new();
+    let mut bracket: Option<(f64, f64)> = None;
+    if p0.residual != 0.0 {
+        let mut last = p0.clone();
+        let mut prev: Option<Probe> = None;
+        for _ in 0..6 {
+            // next guess: proportional scaling, or a secant through the last two probes, overshooting a little
+            let ratio = target.value / last.measured.value;
+            let mut x = match &prev {
+                Some(pv)
+                    if (last.measured.value - pv.measured.value).abs()
+                        > 1e-12 * target.value.abs() =>
+                {
+                    let slope = (last.measured.value - pv.measured.value) / (last.x - pv.x);
+                    last.x + (target.value - last.measured.value) / slope
+                }
+                _ if ratio.is_finite() && ratio > 0.0 => last.x * ratio,
+                _ => last.x * if last.residual < 0.0 { 2.0 } else { 0.5 },
+            };
+            let dir = if last.residual < 0.0 { 1.0 } else { -1.0 };
+            if !x.is_finite() || (x - last.x) * dir <= 0.0 {
+                x = last.x * if dir > 0.0 { 1.5 } else { 1.0 / 1.5 }; // non-monotone noise: step on
+            }
+            x = clamp(last.x + 1.05 * (x - last.x));
+            if x == last.x {
+                note = format!(
+                    "{} not reachable within {:?}",
+                    target.quantity.label(),
+                    range
+                );
+                break;
+            }
+            let p = problem.probe(x)?;
+            if p.residual == 0.0 {
+                break;
+            }
+            if p.residual * last.residual < 0.0 {
+                bracket = Some((last.x.min(p.x), last.x.max(p.x)));
+                break;
+            }
+            prev = Some(last);
+            last = p;
+        }
+    }
+    if let Some((a, b)) = bracket {
+        let solver = BrentRoot::new(a, b, 0.01 * b.abs());
+        let bar = StageBar::new(max_iters, stage);
+        let res = Executor::new(ProblemRef(problem), solver)
+            .configure(|s| s.max_iters(max_iters))
+            .add_observer(bar, argmin::core::observers::ObserverMode::Always)
+            .run();
+        if let Err(e) = res {
+            if e.to_string().contains("interrupted") {
+                return Err(e);
+            }
+            note = format!("Brent root finder stopped: {e}");
+        }
+    }
+    let best = problem
+        .best()
+        .ok_or_else(|| anyhow!("no probe evaluated"))?;
+    let matched = best.residual == 0.0;
+    if !matched && note.is_empty() {
+        note = format!(
+            "closest: {:.4} vs target {:.4}",
+            best.measured.value, target.value
+        );
+    }
+    Ok(StageReport {
+        stage: stage.to_string(),
+        knob: problem.knob,
+        quantity: target.quantity,
+        target: target.value,
+        value: best.x,
+        achieved: best.measured,
+        matched,
+        probes: problem.probes.lock().unwrap().clone(),
+        note,
+    })
+}
+
+/// argmin takes its problem by value; this lends it one the driver keeps.
+struct ProblemRef<'p, 'a>(&'p MatchProblem<'a>);
+
+impl argmin::core::CostFunction for ProblemRef<'_, '_> {
+    type Param = f64;
+    type Output = f64;
+    fn cost(&self, x: &f64) -> Result<f64, argmin::core::Error> {
+        self.0.cost(x)
+    }
+}
+
+struct PolishRef<'p, 'a>(&'p PolishProblem<'a>);
+
+impl argmin::core::CostFunction for PolishRef<'_, '_> {
+    type Param = Vec<f64>;
+    type Output = f64;
+    fn cost(&self, x: &Vec<f64>) -> Result<f64, argmin::core::Error> {
+        self.0.cost(x)
+    }
+}
+
+fn target(q: Quantity, value: f64, rel_tol: f64) -> Target {
+    Target {
+        quantity: q,
+        value,
+        rel_tol,
+    }
+}
+
+/// Run the whole sequence.
+pub fn calibrate(eval: &Evaluator, targets: &Targets, cfg: &DriverConfig) -> Result<Calibration> {
+    let mut p = cfg.start.clone();
+    let mut stages = Vec::new();
+    let tol = cfg.rel_tol;
+    let mk = |base: &MicroParams, knob, tests: Vec<VirtualTest>, t: Target| MatchProblem {
+        eval,
+        base: base.clone(),
+        knob,
+        tests,
+        target: t,
+        probes: Mutex::new(Vec::new()),
+    };
+
+    // (1)–(3) elastic constants with bonds too strong to break
+    let strong = |p: &MicroParams| {
+        let mut q = p.clone();
+        set_strengths(&mut q, cfg.elastic_strength_mpa, cfg.elastic_strength_mpa);
+        q
+    };
+    let t_e = target(Quantity::YoungsModulus, targets.youngs_modulus_gpa, tol);
+    let t_nu = target(Quantity::PoissonRatio, targets.poisson_ratio, tol);
+    for round in 1..=cfg.max_elastic_rounds.max(1) {
+        let name = format!("1 E (round {round})");
+        eval.set_stage(&name);
+        let pr = mk(&strong(&p), Knob::Modulus, vec![VirtualTest::Elastic], t_e);
+        let r = solve_1d(
+            &pr,
+            Knob::Modulus.get(&p),
+            cfg.modulus_range_gpa,
+            cfg.max_iters,
+            &name,
+        )?;
+        Knob::Modulus.apply(&mut p, r.value);
+        stages.push(r);
+        let name = format!("2 ν (round {round})");
+        eval.set_stage(&name);
+        let pr = mk(
+            &strong(&p),
+            Knob::StiffnessRatio,
+            vec![VirtualTest::Elastic],
+            t_nu,
+        );
+        let r = solve_1d(
+            &pr,
+            Knob::StiffnessRatio.get(&p),
+            cfg.ratio_range,
+            cfg.max_iters,
+            &name,
+        )?;
+        Knob::StiffnessRatio.apply(&mut p, r.value);
+        let nu_reachable = r.matched;
+        stages.push(r);
+        // (3) does E still hold at the new kr?
+        eval.set_stage("3 check E");
+        let s = eval.evaluate(&strong(&p), &[VirtualTest::Elastic])?;
+        let e = measure::youngs_modulus(&s)?;
+        if t_e.residual(&e) == 0.0 || (!nu_reachable && round > 1) {
+            break;
+        }
+    }
+
+    // (4) bond strength for UCS, (5) friction for φ; once more if (5) moved UCS off
+    let t_ucs = target(Quantity::Ucs, targets.ucs_mpa, tol);
+    let comp = compression_tests(targets);
+    let first_guess = targets.ucs_mpa * 0.755; // the paper's σ̄c / UCS
+    for round in 1..=2 {
+        let name = format!("4 UCS (round {round})");
+        eval.set_stage(&name);
+        let pr = mk(&p, Knob::BondStrength, vec![VirtualTest::Ucs], t_ucs);
+        let x0 = if round == 1 && cfg.start.bond_tensile_mean_pa > 0.1e6 * cfg.elastic_strength_mpa
+        {
+            first_guess
+        } else if round == 1 {
+            Knob::BondStrength.get(&cfg.start)
+        } else {
+            Knob::BondStrength.get(&p)
+        };
+        let r = solve_1d(&pr, x0, cfg.strength_range_mpa, cfg.max_iters, &name)?;
+        Knob::BondStrength.apply(&mut p, r.value);
+        stages.push(r);
+        let Some(phi) = targets.friction_angle_deg else {
+            break;
+        };
+        if round == 2 {
+            break;
+        }
+        let name = "5 φ".to_string();
+        eval.set_stage(&name);
+        let pr = mk(
+            &p,
+            Knob::Friction,
+            comp.clone(),
+            target(Quantity::FrictionAngle, phi, tol),
+        );
+        let r = solve_1d(&pr, p.friction, cfg.friction_range, cfg.max_iters, &name)?;
+        p.friction = r.value;
+        stages.push(r);
+        let s = eval.evaluate(&p, &[VirtualTest::Ucs])?;
+        if t_ucs.residual(&measure::ucs(&s)?) == 0.0 {
+            break;
+        }
+    }
+
+    // (6) the full picture at the paper-style result, Brazilian included
+    eval.set_stage("6 check");
+    let model = model_props(eval.evaluate(&p, &full_tests(targets))?)?;
+
+    // polish: free σ̄c ≠ τ̄c and μ to match UCS, T and φ together
+    let mut polished = None;
+    let polish_note;
+    if cfg.polish_iters > 0 && targets.tensile_mpa.is_some() {
+        let mut ts = vec![
+            t_ucs,
+            target(Quantity::Tensile, targets.tensile_mpa.unwrap(), tol),
+        ];
+        if let Some(phi) = targets.friction_angle_deg {
+            ts.push(target(Quantity::FrictionAngle, phi, tol));
+        }
+        let pp = PolishProblem {
+            eval,
+            base: p.clone(),
+            tests: full_tests(targets),
+            targets: ts,
+            probes: Mutex::new(Vec::new()),
+        };
+        let s0 = p.bond_tensile_mean_pa / 1e6;
+        let t_ratio = match &model.tensile_mpa {
+            Some(m) if m.value > 0.0 => (targets.tensile_mpa.unwrap() / m.value).clamp(0.3, 3.0),
+            _ => 1.2,
+        };
+        // the simplex starts at the paper-style point and steps σ̄c by the T miss (T follows σ̄c)
+        let x0 = vec![s0, s0, p.friction];
+        let simplex = vec![
+            x0.clone(),
+            vec![s0 * t_ratio, s0, p.friction],
+            vec![s0, s0 * if t_ratio > 1.0 { 0.85 } else { 1.15 }, p.friction],
+            vec![s0, s0, (p.friction * 1.5).max(p.friction + 0.2)],
+        ];
+        eval.set_stage("7 polish");
+        let solver = NelderMead::new(simplex).with_sd_tolerance(1e-4)?;
+        let bar = StageBar::new(cfg.polish_iters, "7 polish");
+        let res = Executor::new(PolishRef(&pp), solver)
+            .configure(|s| s.max_iters(cfg.polish_iters))
+            .add_observer(bar, argmin::core::observers::ObserverMode::Always)
+            .run();
+        let mut note = match res {
+            Err(e) if e.to_string().contains("interrupted") => return Err(e),
+            Err(e) => format!("Nelder–Mead stopped: {e}"),
+            Ok(r) => format!(
+                "Nelder–Mead: {:?} after {} iterations",
+                r.state().get_termination_status(),
+                r.state().get_iter()
+            ),
+        };
+        let best = pp
+            .probes
+            .lock()
+            .unwrap()
+            .iter()
+            .min_by(|a, b| a.1.partial_cmp(&b.1).unwrap())
+            .cloned();
+        if let Some((x, j, _)) = best {
+            let q = pp.params_at(&x);
+            eval.set_stage("7 polish check");
+            let m = model_props(eval.evaluate(&q, &full_tests(targets))?)?;
+            note += &format!("; best sum of squared relative misses {j:.4}");
+            polished = Some((q, m));
+        }
+        polish_note = note;
+    } else if targets.tensile_mpa.is_none() {
+        polish_note = "no Brazilian tests in the lab file: no polish".into();
+    } else {
+        polish_note = "polish switched off (--polish-iters 0)".into();
+    }
+    if stages.is_empty() {
+        bail!("no stage ran");
+    }
+    Ok(Calibration {
+        targets: targets.clone(),
+        params: p,
+        model,
+        stages,
+        polished,
+        polish_note,
+    })
+}

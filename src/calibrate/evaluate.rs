@@ -1,0 +1,176 @@
+//! One evaluation of the cost function's model: a set of virtual tests at one
+//! parameter point, each on every sample seed, run in parallel (rayon, results
+//! in fixed seed order), served from the checkpoint where already done.
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+use anyhow::{anyhow, Result};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::observer::{EvalObserver, EvalRecord};
+use super::store::{key, Store};
+use super::virtual_lab::{Outcome, VirtualLab, VirtualTest};
+use crate::params::MicroParams;
+
+/// Mean, seed-to-seed standard deviation and the values themselves.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SeedStats {
+    pub mean: f64,
+    /// Sample standard deviation over seeds (0 with one seed).
+    pub std: f64,
+    pub values: Vec<f64>,
+}
+
+impl SeedStats {
+    pub fn of(values: Vec<f64>) -> SeedStats {
+        let n = values.len().max(1) as f64;
+        let mean = values.iter().sum::<f64>() / n;
+        let std = if values.len() > 1 {
+            (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+        } else {
+            0.0
+        };
+        SeedStats { mean, std, values }
+    }
+    /// Standard error of the mean: the noise of `mean` as an estimate.
+    pub fn sem(&self) -> f64 {
+        self.std / (self.values.len().max(1) as f64).sqrt()
+    }
+}
+
+/// One test at one parameter point, over all seeds.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TestStats {
+    pub test: VirtualTest,
+    pub peak_mpa: SeedStats,
+    pub youngs_modulus_gpa: Option<SeedStats>,
+    pub poisson_ratio: Option<SeedStats>,
+    pub outcomes: Vec<Outcome>,
+}
+
+impl TestStats {
+    fn from_outcomes(test: VirtualTest, outcomes: Vec<Outcome>) -> TestStats {
+        let opt = |f: fn(&Outcome) -> Option<f64>| -> Option<SeedStats> {
+            let v: Option<Vec<f64>> = outcomes.iter().map(f).collect();
+            v.map(SeedStats::of)
+        };
+        TestStats {
+            peak_mpa: SeedStats::of(outcomes.iter().map(|o| o.peak_mpa).collect()),
+            youngs_modulus_gpa: opt(|o| o.youngs_modulus_gpa),
+            poisson_ratio: opt(|o| o.poisson_ratio),
+            test,
+            outcomes,
+        }
+    }
+}
+
+/// Runs tests through the checkpoint and tells the observers.
+pub struct Evaluator<'a> {
+    lab: &'a dyn VirtualLab,
+    store: &'a Store,
+    seeds: Vec<u64>,
+    observers: Vec<&'a dyn EvalObserver>,
+    stage: Mutex<String>,
+    evaluations: AtomicUsize,
+    /// Tests actually run (not served from the checkpoint).
+    pub computed: AtomicUsize,
+    pub reused: AtomicUsize,
+    /// Stop with an error after this many computed tests (simulates an interruption in tests).
+    pub max_computed: Option<usize>,
+}
+
+impl<'a> Evaluator<'a> {
+    pub fn new(lab: &'a dyn VirtualLab, store: &'a Store, seeds: Vec<u64>) -> Self {
+        Evaluator {
+            lab,
+            store,
+            seeds,
+            observers: Vec::new(),
+            stage: Mutex::new(String::new()),
+            evaluations: AtomicUsize::new(0),
+            computed: AtomicUsize::new(0),
+            reused: AtomicUsize::new(0),
+            max_computed: None,
+        }
+    }
+    pub fn add_observer(&mut self, o: &'a dyn EvalObserver) {
+        self.observers.push(o);
+    }
+    pub fn set_stage(&self, stage: &str) {
+        *self.stage.lock().unwrap() = stage.to_string();
+    }
+    pub fn seeds(&self) -> &[u64] {
+        &self.seeds
+    }
+    pub fn lab(&self) -> &dyn VirtualLab {
+        self.lab
+    }
+
+    /// Run every test on every seed at `params`.
+    pub fn evaluate(&self, params: &MicroParams, tests: &[VirtualTest]) -> Result<Vec<TestStats>> {
+        params
+            .validate()
+            .map_err(|e| anyhow!("calibration proposed invalid micro-parameters: {e}"))?;
+        let fp = self.lab.fingerprint();
+        let jobs: Vec<(usize, u64)> = (0..tests.len())
+            .flat_map(|t| self.seeds.iter().map(move |&s| (t, s)))
+            .collect();
+        let results: Vec<Result<(Outcome, bool)>> = jobs
+            .par_iter()
+            .map(|&(t, seed)| {
+                let k = key(params, &tests[t], seed, &fp);
+                if let Some(o) = self.store.get(&k) {
+                    return Ok((o, false));
+                }
+                if let Some(max) = self.max_computed {
+                    if self.computed.fetch_add(1, Ordering::SeqCst) >= max {
+                        return Err(anyhow!("interrupted: test budget of {max} runs used up"));
+                    }
+                } else {
+                    self.computed.fetch_add(1, Ordering::SeqCst);
+                }
+                let o = self.lab.run(params, &tests[t], seed).map_err(|e| {
+                    anyhow!(
+                        "virtual {} test (seed {seed}) failed: {e:#}",
+                        tests[t].label()
+                    )
+                })?;
+                self.store.put(k, o.clone())?;
+                Ok((o, true))
+            })
+            .collect();
+        let mut per_test: Vec<Vec<Outcome>> = vec![Vec::new(); tests.len()];
+        let (mut new, mut old) = (0, 0);
+        for (r, &(t, _)) in results.into_iter().zip(&jobs) {
+            let (o, fresh) = r?;
+            if fresh {
+                new += 1
+            } else {
+                old += 1
+            }
+            per_test[t].push(o);
+        }
+        self.reused.fetch_add(old, Ordering::SeqCst);
+        let stats: Vec<TestStats> = tests
+            .iter()
+            .cloned()
+            .zip(per_test)
+            .map(|(t, o)| TestStats::from_outcomes(t, o))
+            .collect();
+        let index = self.evaluations.fetch_add(1, Ordering::SeqCst);
+        let rec = EvalRecord {
+            index,
+            stage: self.stage.lock().unwrap().clone(),
+            params: params.clone(),
+            tests: stats.iter().map(super::observer::TestSummary::of).collect(),
+            computed: new,
+            reused: old,
+        };
+        for o in &self.observers {
+            o.observe(&rec);
+        }
+        Ok(stats)
+    }
+}

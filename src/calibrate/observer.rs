@@ -1,0 +1,133 @@
+//! Observers of the calibration: the evaluation history (every parameter
+//! point with its test results, written to history.csv/json) and a progress
+//! bar per stage that follows the argmin solver's iterations.
+
+use std::sync::Mutex;
+
+use argmin::core::observers::Observe;
+use argmin::core::{Error, State, KV};
+use serde::{Deserialize, Serialize};
+
+use super::evaluate::TestStats;
+use super::virtual_lab::VirtualTest;
+use crate::params::MicroParams;
+
+/// Seed statistics of one test in a history record.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TestSummary {
+    pub test: VirtualTest,
+    pub peak_mpa: f64,
+    pub peak_std_mpa: f64,
+    pub youngs_modulus_gpa: Option<f64>,
+    pub youngs_modulus_std_gpa: Option<f64>,
+    pub poisson_ratio: Option<f64>,
+    pub poisson_ratio_std: Option<f64>,
+}
+
+impl TestSummary {
+    pub fn of(s: &TestStats) -> TestSummary {
+        TestSummary {
+            test: s.test.clone(),
+            peak_mpa: s.peak_mpa.mean,
+            peak_std_mpa: s.peak_mpa.std,
+            youngs_modulus_gpa: s.youngs_modulus_gpa.as_ref().map(|v| v.mean),
+            youngs_modulus_std_gpa: s.youngs_modulus_gpa.as_ref().map(|v| v.std),
+            poisson_ratio: s.poisson_ratio.as_ref().map(|v| v.mean),
+            poisson_ratio_std: s.poisson_ratio.as_ref().map(|v| v.std),
+        }
+    }
+}
+
+/// One evaluation: a parameter point and what its tests gave.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EvalRecord {
+    pub index: usize,
+    pub stage: String,
+    pub params: MicroParams,
+    pub tests: Vec<TestSummary>,
+    /// Test runs computed now, and served from the checkpoint.
+    pub computed: usize,
+    pub reused: usize,
+}
+
+/// Told about every evaluation as it finishes.
+pub trait EvalObserver: Sync {
+    fn observe(&self, record: &EvalRecord);
+}
+
+/// Keeps every evaluation, in order.
+#[derive(Default)]
+pub struct History {
+    pub records: Mutex<Vec<EvalRecord>>,
+}
+
+impl EvalObserver for History {
+    fn observe(&self, record: &EvalRecord) {
+        self.records.lock().unwrap().push(record.clone());
+    }
+}
+
+impl History {
+    pub fn snapshot(&self) -> Vec<EvalRecord> {
+        self.records.lock().unwrap().clone()
+    }
+
+    /// One CSV row per (evaluation, test).
+    pub fn to_csv(records: &[EvalRecord]) -> String {
+        let mut s = String::from(
+            "eval,stage,contact_modulus_gpa,stiffness_ratio,bond_tensile_mpa,bond_shear_mpa,friction,test,peak_mpa,peak_std_mpa,e_gpa,e_std_gpa,nu,nu_std,computed,reused\n",
+        );
+        let o = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.5}"));
+        for r in records {
+            let p = &r.params;
+            for t in &r.tests {
+                s += &format!(
+                    "{},{},{:.5},{:.5},{:.5},{:.5},{:.5},{},{:.5},{:.5},{},{},{},{},{},{}\n",
+                    r.index,
+                    r.stage,
+                    p.contact_modulus_pa / 1e9,
+                    p.contact_stiffness_ratio,
+                    p.bond_tensile_mean_pa / 1e6,
+                    p.bond_shear_mean_pa / 1e6,
+                    p.friction,
+                    t.test.label(),
+                    t.peak_mpa,
+                    t.peak_std_mpa,
+                    o(t.youngs_modulus_gpa),
+                    o(t.youngs_modulus_std_gpa),
+                    o(t.poisson_ratio),
+                    o(t.poisson_ratio_std),
+                    r.computed,
+                    r.reused
+                );
+            }
+        }
+        s
+    }
+}
+
+/// A progress bar over one stage's solver iterations (argmin observer).
+pub struct StageBar {
+    pub bar: indicatif::ProgressBar,
+}
+
+impl StageBar {
+    pub fn new(max_iters: u64, stage: &str) -> Self {
+        StageBar {
+            bar: crate::progress::bar(max_iters, stage),
+        }
+    }
+}
+
+impl<I: State> Observe<I> for StageBar {
+    fn observe_iter(&mut self, state: &I, _kv: &KV) -> Result<(), Error> {
+        self.bar.set_position(state.get_iter());
+        Ok(())
+    }
+}
+
+impl Drop for StageBar {
+    fn drop(&mut self) {
+        self.bar.finish_and_clear();
+    }
+}

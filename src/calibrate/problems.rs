@@ -1,0 +1,224 @@
+//! The calibration's argmin problems: a knob (which micro-parameter a solver
+//! moves), a target (a lab property with its tolerance band) and the virtual
+//! tests that measure it. The cost is the relative miss, zero inside the band
+//! max(tolerance, model noise), so no solver chases the model's own noise.
+
+use std::sync::Mutex;
+
+use anyhow::Result;
+use argmin::core::{CostFunction, Error};
+use serde::{Deserialize, Serialize};
+
+use super::evaluate::{Evaluator, TestStats};
+use super::measure::{self, Measured};
+use super::virtual_lab::VirtualTest;
+use crate::params::MicroParams;
+
+/// Relative std of bond strengths (the paper: 25 % of the mean).
+pub const STRENGTH_STD_FRACTION: f64 = 0.25;
+
+/// The micro-parameter a 1-D stage moves, under the paper's assumptions.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Knob {
+    /// Ec = Ēc, GPa.
+    Modulus,
+    /// kr = k̄r.
+    StiffnessRatio,
+    /// σ̄c = τ̄c (std 25 %), MPa.
+    BondStrength,
+    /// μ.
+    Friction,
+}
+
+impl Knob {
+    pub fn apply(self, p: &mut MicroParams, x: f64) {
+        match self {
+            Knob::Modulus => {
+                p.contact_modulus_pa = x * 1e9;
+                p.bond_modulus_pa = x * 1e9;
+            }
+            Knob::StiffnessRatio => {
+                p.contact_stiffness_ratio = x;
+                p.bond_stiffness_ratio = x;
+            }
+            Knob::BondStrength => set_strengths(p, x, x),
+            Knob::Friction => p.friction = x,
+        }
+    }
+    pub fn get(self, p: &MicroParams) -> f64 {
+        match self {
+            Knob::Modulus => p.contact_modulus_pa / 1e9,
+            Knob::StiffnessRatio => p.contact_stiffness_ratio,
+            Knob::BondStrength => p.bond_tensile_mean_pa / 1e6,
+            Knob::Friction => p.friction,
+        }
+    }
+    pub fn label(self) -> &'static str {
+        match self {
+            Knob::Modulus => "Ec = Ēc (GPa)",
+            Knob::StiffnessRatio => "kr = k̄r",
+            Knob::BondStrength => "σ̄c = τ̄c (MPa)",
+            Knob::Friction => "μ",
+        }
+    }
+}
+
+/// Set bond tensile and shear strength means (MPa), std 25 % of each.
+pub fn set_strengths(p: &mut MicroParams, tensile_mpa: f64, shear_mpa: f64) {
+    p.bond_tensile_mean_pa = tensile_mpa * 1e6;
+    p.bond_tensile_std_pa = STRENGTH_STD_FRACTION * tensile_mpa * 1e6;
+    p.bond_shear_mean_pa = shear_mpa * 1e6;
+    p.bond_shear_std_pa = STRENGTH_STD_FRACTION * shear_mpa * 1e6;
+}
+
+/// A macro property the model must reproduce.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Quantity {
+    YoungsModulus,
+    PoissonRatio,
+    Ucs,
+    FrictionAngle,
+    Tensile,
+}
+
+impl Quantity {
+    pub fn label(self) -> &'static str {
+        match self {
+            Quantity::YoungsModulus => "E (GPa)",
+            Quantity::PoissonRatio => "ν",
+            Quantity::Ucs => "UCS (MPa)",
+            Quantity::FrictionAngle => "φ (°)",
+            Quantity::Tensile => "T (MPa)",
+        }
+    }
+    /// Read the quantity off an evaluation's statistics.
+    pub fn read(self, stats: &[TestStats]) -> Result<Measured> {
+        match self {
+            Quantity::YoungsModulus => measure::youngs_modulus(stats),
+            Quantity::PoissonRatio => measure::poisson_ratio(stats),
+            Quantity::Ucs => measure::ucs(stats),
+            Quantity::FrictionAngle => Ok(measure::mohr_coulomb(stats)?.0),
+            Quantity::Tensile => measure::tensile(stats),
+        }
+    }
+}
+
+/// Lab value and the relative tolerance it is matched to (at least the model noise).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Target {
+    pub quantity: Quantity,
+    pub value: f64,
+    pub rel_tol: f64,
+}
+
+impl Target {
+    /// Band within which the model counts as matching: max(rel_tol·|target|, sem of the model).
+    pub fn band(&self, m: &Measured) -> f64 {
+        (self.rel_tol * self.value.abs()).max(m.sem)
+    }
+    /// Relative miss, 0 inside the band.
+    pub fn residual(&self, m: &Measured) -> f64 {
+        let d = m.value - self.value;
+        if d.abs() <= self.band(m) {
+            0.0
+        } else {
+            d / self.value.abs()
+        }
+    }
+}
+
+/// One evaluated point of a 1-D problem.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Probe {
+    pub x: f64,
+    pub measured: Measured,
+    pub residual: f64,
+}
+
+/// Match one quantity by moving one knob: residual(x) for a root finder.
+pub struct MatchProblem<'a> {
+    pub eval: &'a Evaluator<'a>,
+    pub base: MicroParams,
+    pub knob: Knob,
+    pub tests: Vec<VirtualTest>,
+    pub target: Target,
+    pub probes: Mutex<Vec<Probe>>,
+}
+
+impl<'a> MatchProblem<'a> {
+    pub fn params_at(&self, x: f64) -> MicroParams {
+        let mut p = self.base.clone();
+        self.knob.apply(&mut p, x);
+        p
+    }
+    /// Evaluate at x (recorded in `probes`).
+    pub fn probe(&self, x: f64) -> Result<Probe> {
+        let stats = self.eval.evaluate(&self.params_at(x), &self.tests)?;
+        let measured = self.target.quantity.read(&stats)?;
+        let pr = Probe {
+            x,
+            measured,
+            residual: self.target.residual(&measured),
+        };
+        self.probes.lock().unwrap().push(pr.clone());
+        Ok(pr)
+    }
+    /// The probe closest to the target so far.
+    pub fn best(&self) -> Option<Probe> {
+        self.probes
+            .lock()
+            .unwrap()
+            .iter()
+            .min_by(|a, b| a.residual.abs().partial_cmp(&b.residual.abs()).unwrap())
+            .cloned()
+    }
+}
+
+impl CostFunction for MatchProblem<'_> {
+    type Param = f64;
+    type Output = f64;
+    fn cost(&self, x: &f64) -> Result<f64, Error> {
+        Ok(self.probe(*x)?.residual)
+    }
+}
+
+/// The joint polish: (σ̄c, τ̄c in MPa, μ) against UCS, T and φ together.
+pub struct PolishProblem<'a> {
+    pub eval: &'a Evaluator<'a>,
+    pub base: MicroParams,
+    pub tests: Vec<VirtualTest>,
+    pub targets: Vec<Target>,
+    /// (x, sum of squared residuals, measured values in target order)
+    pub probes: Mutex<Vec<(Vec<f64>, f64, Vec<Measured>)>>,
+}
+
+impl<'a> PolishProblem<'a> {
+    pub fn params_at(&self, x: &[f64]) -> MicroParams {
+        let mut p = self.base.clone();
+        set_strengths(&mut p, x[0], x[1]);
+        p.friction = x[2];
+        p
+    }
+}
+
+impl CostFunction for PolishProblem<'_> {
+    type Param = Vec<f64>;
+    type Output = f64;
+    fn cost(&self, x: &Vec<f64>) -> Result<f64, Error> {
+        if x.iter().any(|v| !(*v > 0.0)) || x[2] > 5.0 {
+            return Ok(1e6); // outside the physical box: a wall the simplex turns back from
+        }
+        let stats = self.eval.evaluate(&self.params_at(x), &self.tests)?;
+        let mut j = 0.0;
+        let mut ms = Vec::new();
+        for t in &self.targets {
+            let m = t.quantity.read(&stats)?;
+            j += t.residual(&m).powi(2);
+            ms.push(m);
+        }
+        self.probes.lock().unwrap().push((x.clone(), j, ms));
+        Ok(j)
+    }
+}

@@ -1,0 +1,233 @@
+//! Writing a calibration to reports/calibration/<rock>/: params.json (a
+//! MicroParams), params_polished.json, a lab-vs-model table like the paper's
+//! Table 3 (table.md), the evaluation history, a summary JSON and the SVG plots.
+
+use std::path::Path;
+
+use anyhow::Result;
+use serde::{Deserialize, Serialize};
+
+use super::driver::{Calibration, ModelProps};
+use super::measure::Measured;
+use super::observer::{EvalRecord, History};
+use crate::lab::{LabData, MacroProps, Stat};
+use crate::params::MicroParams;
+
+/// How the calibration was run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunInfo {
+    pub lab_file: String,
+    pub resolution: f64,
+    pub seeds: Vec<u64>,
+    pub lab_fingerprint: String,
+    pub wall_time_s: f64,
+    pub tests_computed: usize,
+    pub tests_reused: usize,
+    pub threads: usize,
+    pub command: String,
+}
+
+/// Everything in one JSON (curves left in the checkpoint and history).
+#[derive(Serialize)]
+pub struct Summary<'a> {
+    pub run: &'a RunInfo,
+    pub lab: &'a MacroProps,
+    pub calibration: &'a Calibration,
+}
+
+/// Whether a model value matches a lab value in the acceptance sense:
+/// within the model's seed-to-seed std or 5 % of the lab value, whichever is larger.
+pub fn accepted(lab: f64, m: &Measured) -> bool {
+    (m.value - lab).abs() <= m.std.max(0.05 * lab.abs())
+}
+
+fn lab_cell(s: Option<&Stat>, d: usize) -> String {
+    match s {
+        None => "—".into(),
+        Some(s) => match s.std {
+            Some(sd) => format!("{:.d$} ± {:.d$}", s.mean, sd, d = d),
+            None => format!("{:.d$}", s.mean, d = d),
+        },
+    }
+}
+
+fn model_cells(lab: Option<f64>, m: Option<&Measured>, d: usize) -> [String; 2] {
+    match (lab, m) {
+        (_, None) => ["—".into(), "".into()],
+        (None, Some(m)) => [format!("{:.d$} ± {:.d$}", m.value, m.std, d = d), "".into()],
+        (Some(l), Some(m)) => [
+            format!("{:.d$} ± {:.d$}", m.value, m.std, d = d),
+            format!(
+                "{:+.1} %{}",
+                100.0 * (m.value - l) / l,
+                if accepted(l, m) { " ✓" } else { "" }
+            ),
+        ],
+    }
+}
+
+/// The lab-vs-model table (Markdown).
+pub fn table_md(lab: &LabData, mac: &MacroProps, cal: &Calibration, run: &RunInfo) -> String {
+    let mc = mac.mohr_coulomb.as_ref();
+    let c_lab = mc.map(|f| Stat {
+        mean: f.cohesion_mpa,
+        std: f.cohesion_se_mpa,
+        n: f.n,
+    });
+    let phi_lab = mc.map(|f| Stat {
+        mean: f.friction_angle_deg,
+        std: f.friction_angle_se_deg,
+        n: f.n,
+    });
+    let pol: Option<&ModelProps> = cal.polished.as_ref().map(|p| &p.1);
+    let rows: Vec<(
+        &str,
+        Option<Stat>,
+        fn(&ModelProps) -> Option<Measured>,
+        usize,
+        &str,
+    )> = vec![
+        (
+            "UCS (MPa)",
+            mac.ucs_mpa.clone(),
+            |m| Some(m.ucs_mpa),
+            2,
+            "5.63",
+        ),
+        (
+            "T, Brazilian (MPa)",
+            mac.tensile_mpa.clone(),
+            |m| m.tensile_mpa,
+            2,
+            "1.35",
+        ),
+        ("c (MPa)", c_lab, |m| m.cohesion_mpa, 2, "2.0"),
+        ("φ (°)", phi_lab, |m| m.friction_angle_deg, 1, "22"),
+        (
+            "E (GPa)",
+            mac.youngs_modulus_gpa.clone(),
+            |m| Some(m.youngs_modulus_gpa),
+            3,
+            "1.03",
+        ),
+        (
+            "ν",
+            mac.poisson_ratio.clone(),
+            |m| Some(m.poisson_ratio),
+            3,
+            "0.22",
+        ),
+    ];
+    let mut s = format!(
+        "# Calibration of `{}` against {}\n\n",
+        lab.name, run.lab_file
+    );
+    s += &format!(
+        "Virtual samples: cube side / Dmin = {:.1}, {} seeds ({:?}); {} tests run, {} reused from the checkpoint; wall time {:.0} s on {} threads.\n\n",
+        run.resolution, run.seeds.len(), run.seeds, run.tests_computed, run.tests_reused, run.wall_time_s, run.threads
+    );
+    s += "Model values are the mean over seeds ± the seed-to-seed standard deviation; lab values ± their sample standard deviation (c, φ: ± the regression's standard error). ✓: within the model's seed std or 5 % of the lab value, whichever is larger.\n\n";
+    s += "| Property | Lab | Model, σ̄c = τ̄c (paper-style) | Error | Model, polished (σ̄c ≠ τ̄c) | Error | Paper's PFC model |\n|---|---|---|---|---|---|---|\n";
+    for (name, l, get, d, paper) in rows {
+        let lv = l.as_ref().map(|x| x.mean);
+        let [a, ae] = model_cells(lv, get(&cal.model).as_ref(), d);
+        let [b, be] = match pol {
+            Some(p) => model_cells(lv, get(p).as_ref(), d),
+            None => ["—".into(), "".into()],
+        };
+        s += &format!(
+            "| {name} | {} | {a} | {ae} | {b} | {be} | {paper} |\n",
+            lab_cell(l.as_ref(), d)
+        );
+    }
+    s += "\nThe lab c and φ come from a least-squares regression of σ1 on σ3 over the UCS and triaxial tests (the paper states c = 1.9 MPa, φ = 24° for the same data); the model's from the same regression over its virtual UCS and triaxial tests at the lab confinements.\n\n";
+    s += "## Micro-parameters\n\n| Parameter | Paper-style | Polished | Paper's Table 4 |\n|---|---|---|---|\n";
+    let paper = MicroParams::paper_table4();
+    let pp = cal.polished.as_ref().map(|p| &p.0);
+    let prow = |name: &str, f: fn(&MicroParams) -> f64, d: usize| -> String {
+        format!(
+            "| {name} | {:.d$} | {} | {:.d$} |\n",
+            f(&cal.params),
+            pp.map_or("—".into(), |p| format!("{:.d$}", f(p), d = d)),
+            f(&paper),
+            d = d
+        )
+    };
+    s += &prow("Ec = Ēc (GPa)", |p| p.contact_modulus_pa / 1e9, 3);
+    s += &prow("kr = k̄r", |p| p.contact_stiffness_ratio, 3);
+    s += &prow("μ", |p| p.friction, 3);
+    s += &prow("σ̄c mean (MPa)", |p| p.bond_tensile_mean_pa / 1e6, 3);
+    s += &prow("τ̄c mean (MPa)", |p| p.bond_shear_mean_pa / 1e6, 3);
+    s += &prow(
+        "strength std (% of mean)",
+        |p| 100.0 * p.bond_tensile_std_pa / p.bond_tensile_mean_pa,
+        0,
+    );
+    s += &format!(
+        "\nThe paper's values are for L/Dmin ≈ 59 (103,663 balls); micro-parameters of bonded-particle models depend on the resolution, so these hold for L/Dmin = {:.1}.\n\n",
+        run.resolution
+    );
+    s += "## Stages\n\n| Stage | Knob | Value | Target | Achieved (± seed std) | Matched | Evaluations | Note |\n|---|---|---|---|---|---|---|---|\n";
+    for st in &cal.stages {
+        s += &format!(
+            "| {} | {} | {:.4} | {:.4} | {:.4} ± {:.4} | {} | {} | {} |\n",
+            st.stage,
+            st.knob.label(),
+            st.value,
+            st.target,
+            st.achieved.value,
+            st.achieved.std,
+            if st.matched { "yes" } else { "no" },
+            st.probes.len(),
+            st.note
+        );
+    }
+    s += &format!("\nPolish: {}\n", cal.polish_note);
+    if !mac.tensile_mismatches().is_empty() {
+        s += "\nWarning: reported Brazilian σt disagree with 2P/(πDt) by more than 2 % for: ";
+        s += &mac
+            .tensile_mismatches()
+            .iter()
+            .map(|c| c.id.clone())
+            .collect::<Vec<_>>()
+            .join(", ");
+        s += "\n";
+    }
+    s += "\nFiles: `params.json` (paper-style, loadable by `rockfit simulate --params` and `rockfit campaign`), `params_polished.json`, `summary.json`, `history.csv`/`history.json` (every evaluation), `checkpoint.json` (every virtual test; re-running resumes from it), `sigma1_sigma3.svg`, `stress_strain.svg`.\n";
+    s
+}
+
+/// Write every output file.
+pub fn write_report(
+    dir: &Path,
+    lab: &LabData,
+    mac: &MacroProps,
+    cal: &Calibration,
+    history: &[EvalRecord],
+    run: &RunInfo,
+) -> Result<()> {
+    crate::io::write_json(&dir.join("params.json"), &cal.params)?;
+    if let Some((p, _)) = &cal.polished {
+        crate::io::write_json(&dir.join("params_polished.json"), p)?;
+    }
+    crate::io::write_json(
+        &dir.join("summary.json"),
+        &Summary {
+            run,
+            lab: mac,
+            calibration: cal,
+        },
+    )?;
+    crate::io::write_json(&dir.join("history.json"), &history)?;
+    crate::io::write_atomic(
+        &dir.join("history.csv"),
+        History::to_csv(history).as_bytes(),
+    )?;
+    crate::io::write_atomic(
+        &dir.join("table.md"),
+        table_md(lab, mac, cal, run).as_bytes(),
+    )?;
+    super::plots::write_sigma1_sigma3_svg(&dir.join("sigma1_sigma3.svg"), lab, cal)?;
+    super::plots::write_stress_strain_svg(&dir.join("stress_strain.svg"), lab, mac, cal)?;
+    Ok(())
+}
