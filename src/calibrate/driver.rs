@@ -203,7 +203,9 @@ fn solve_1d(
             if !x.is_finite() || (x - last.x) * dir <= 0.0 {
                 x = last.x * if dir > 0.0 { 1.5 } else { 1.0 / 1.5 }; // non-monotone noise: step on
             }
-            x = clamp(last.x + 1.05 * (x - last.x));
+            // the first step trusts the guess (exact for E ∝ Ec); later ones overshoot to bracket
+            let over = if prev.is_none() { 1.0 } else { 1.1 };
+            x = clamp(last.x + over * (x - last.x));
             if x == last.x {
                 note = format!(
                     "{} not reachable within {:?}",
@@ -476,4 +478,126 @@ pub fn calibrate(eval: &Evaluator, targets: &Targets, cfg: &DriverConfig) -> Res
         polished,
         polish_note,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    //! The driver's logic on a closed-form stand-in for the DEM lab (the
+    //! DEM-backed recovery test is tests/calibrate_recovery.rs): smooth monotone
+    //! laws with seed noise, so the sequence must find the known parameters.
+    use super::*;
+    use crate::calibrate::store::Store;
+    use crate::calibrate::virtual_lab::{Outcome, VirtualLab};
+    use crate::lab::Curve;
+
+    struct ClosedForm;
+
+    fn noise(seed: u64) -> f64 {
+        [0.01, -0.008, 0.004, -0.006][(seed % 4) as usize]
+    }
+
+    impl VirtualLab for ClosedForm {
+        fn run(&self, p: &MicroParams, test: &VirtualTest, seed: u64) -> anyhow::Result<Outcome> {
+            let ec = p.contact_modulus_pa / 1e9;
+            let kr = p.contact_stiffness_ratio;
+            let s = p.bond_tensile_mean_pa / 1e6;
+            let t = p.bond_shear_mean_pa / 1e6;
+            let mu = p.friction;
+            let e = 0.9 * ec / (0.8 + 0.1 * kr);
+            let nu = 0.3 * (kr - 1.0) / (kr + 1.5);
+            let ucs = 0.6 * s.min(1.2 * t) + 0.5 * t * mu.sqrt();
+            let q = 1.5 + 1.2 * mu;
+            let peak = match test {
+                VirtualTest::Elastic => 1e9,
+                VirtualTest::Ucs => ucs,
+                VirtualTest::Triaxial { sigma3_mpa } => ucs + q * sigma3_mpa,
+                VirtualTest::Brazilian => 0.3 * s,
+            } * (1.0 + noise(seed));
+            let curve = Curve {
+                axial_strain: vec![0.0, 0.001],
+                axial_stress_mpa: vec![0.0, 1.0],
+                lateral_strain: None,
+            };
+            Ok(Outcome {
+                peak_mpa: peak,
+                youngs_modulus_gpa: Some(e * (1.0 + noise(seed + 1))),
+                poisson_ratio: Some(nu * (1.0 + noise(seed + 2))),
+                cracks_tension: 0,
+                cracks_shear: 0,
+                steps: 0,
+                wall_s: 0.0,
+                stop: "strain_limit".into(),
+                curve,
+            })
+        }
+        fn fingerprint(&self) -> String {
+            "closed-form".into()
+        }
+        fn resolution(&self) -> f64 {
+            1.0
+        }
+    }
+
+    #[test]
+    fn sequence_finds_the_parameters_of_a_closed_form_lab() {
+        let lab = ClosedForm;
+        let store = Store::open(None).unwrap();
+        let eval = Evaluator::new(&lab, &store, vec![1, 2, 3]);
+        let truth: (f64, f64, f64, f64) = (2.0, 3.0, 4.0, 0.5); // Ec GPa, kr, σ̄c = τ̄c MPa, μ
+        let e = 0.9 * truth.0 / (0.8 + 0.1 * truth.1);
+        let nu = 0.3 * (truth.1 - 1.0) / (truth.1 + 1.5);
+        let ucs = 0.6 * truth.2 + 0.5 * truth.2 * truth.3.sqrt();
+        let q: f64 = 1.5 + 1.2 * truth.3;
+        let phi = (2.0 * q.sqrt().atan()).to_degrees() - 90.0;
+        let targets = Targets {
+            youngs_modulus_gpa: e,
+            poisson_ratio: nu,
+            ucs_mpa: ucs,
+            friction_angle_deg: Some(phi),
+            tensile_mpa: Some(0.3 * truth.2 * 1.3),
+            confinements_mpa: vec![0.5, 1.0, 1.5],
+        };
+        let cfg = DriverConfig {
+            rel_tol: 0.005,
+            ..DriverConfig::default()
+        };
+        let cal = calibrate(&eval, &targets, &cfg).unwrap();
+        for s in &cal.stages {
+            eprintln!(
+                "{} x={:.4} probes={} {}",
+                s.stage,
+                s.value,
+                s.probes.len(),
+                s.note
+            );
+        }
+        eprintln!("{}", cal.polish_note);
+        let p = &cal.params;
+        assert!(
+            (p.contact_modulus_pa / 1e9 / truth.0 - 1.0).abs() < 0.03,
+            "{p:?}"
+        );
+        assert!(
+            (p.contact_stiffness_ratio / truth.1 - 1.0).abs() < 0.05,
+            "{p:?}"
+        );
+        assert!(
+            (p.bond_tensile_mean_pa / 1e6 / truth.2 - 1.0).abs() < 0.05,
+            "{p:?}"
+        );
+        assert!((p.friction / truth.3 - 1.0).abs() < 0.1, "{p:?}");
+        assert_eq!(p.bond_tensile_mean_pa, p.bond_shear_mean_pa);
+        assert!(cal.stages.iter().all(|s| s.matched), "{:#?}", cal.stages);
+        // the polish frees σ̄c ≠ τ̄c and gets T closer than the paper-style result
+        let (pp, pm) = cal.polished.as_ref().unwrap();
+        let t = targets.tensile_mpa.unwrap();
+        let miss = |m: &ModelProps| (m.tensile_mpa.unwrap().value - t).abs();
+        assert!(
+            miss(pm) < miss(&cal.model),
+            "{} vs {}",
+            miss(pm),
+            miss(&cal.model)
+        );
+        assert_ne!(pp.bond_tensile_mean_pa, pp.bond_shear_mean_pa);
+    }
 }

@@ -3,6 +3,7 @@
 //! averaged over sample seeds, checkpointed, observed and reported.
 
 pub mod cli;
+pub mod dem_lab;
 pub mod driver;
 pub mod evaluate;
 pub mod measure;

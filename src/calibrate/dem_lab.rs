@@ -1,0 +1,128 @@
+//! The virtual laboratory the calibration runs: `labtest` tests on DEM samples
+//! (a cube of the lab's size at L/Dmin = resolution, a Brazilian disc of the
+//! lab's diameter at D/Dmin = resolution), translated into calibration outcomes.
+
+use std::path::PathBuf;
+
+use anyhow::Result;
+
+use super::virtual_lab::{thin_curve, Outcome, VirtualLab, VirtualTest};
+use crate::lab::Curve;
+use crate::labtest::{run_test, RunOptions, SampleSpec, TestSpec};
+use crate::params::MicroParams;
+
+/// Curve points kept per outcome in the checkpoint.
+const CURVE_POINTS: usize = 150;
+
+/// DEM-backed virtual lab.
+#[derive(Clone, Debug)]
+pub struct DemLab {
+    /// Cube side of the compression tests, m.
+    pub cube_side_m: f64,
+    /// Brazilian disc diameter, m (thickness D/2).
+    pub disc_diameter_m: f64,
+    /// Cube side / Dmin (and disc diameter / Dmin).
+    pub resolution: f64,
+    /// Loading and stop options of the tests to failure.
+    pub options: RunOptions,
+    /// Axial strain at which an elastic test stops.
+    pub elastic_strain: f64,
+}
+
+impl DemLab {
+    pub fn new(
+        cube_side_m: f64,
+        disc_diameter_m: f64,
+        resolution: f64,
+        sample_cache: Option<PathBuf>,
+    ) -> Self {
+        let options = RunOptions {
+            cache_dir: sample_cache,
+            ..RunOptions::default()
+        };
+        DemLab {
+            cube_side_m,
+            disc_diameter_m,
+            resolution,
+            options,
+            elastic_strain: 0.003,
+        }
+    }
+}
+
+impl VirtualLab for DemLab {
+    fn run(&self, params: &MicroParams, test: &VirtualTest, seed: u64) -> Result<Outcome> {
+        let mut opts = self.options.clone();
+        let (sample, spec) = match test {
+            VirtualTest::Elastic => {
+                opts.max_axial_strain = self.elastic_strain;
+                (
+                    SampleSpec::cube(self.cube_side_m, self.resolution, seed),
+                    TestSpec::Ucs,
+                )
+            }
+            VirtualTest::Ucs => (
+                SampleSpec::cube(self.cube_side_m, self.resolution, seed),
+                TestSpec::Ucs,
+            ),
+            VirtualTest::Triaxial { sigma3_mpa } => (
+                SampleSpec::cube(self.cube_side_m, self.resolution, seed),
+                TestSpec::Triaxial {
+                    confining_pa: sigma3_mpa * 1e6,
+                },
+            ),
+            VirtualTest::Brazilian => (
+                SampleSpec::disc(self.disc_diameter_m, self.resolution, seed),
+                TestSpec::Brazilian,
+            ),
+        };
+        let r = run_test(params, &sample, &spec, &opts)?;
+        let brazilian = matches!(test, VirtualTest::Brazilian);
+        let curve = Curve {
+            axial_strain: r.curve.iter().map(|p| p.axial_strain).collect(),
+            axial_stress_mpa: r.curve.iter().map(|p| p.axial_stress_pa / 1e6).collect(),
+            lateral_strain: (!brazilian)
+                .then(|| r.curve.iter().map(|p| p.lateral_strain).collect()),
+        };
+        let peak_pa = if brazilian {
+            r.tensile_strength_pa.unwrap_or(r.peak_stress_pa)
+        } else {
+            r.peak_stress_pa
+        };
+        Ok(Outcome {
+            peak_mpa: peak_pa / 1e6,
+            youngs_modulus_gpa: (!brazilian && r.young_modulus_pa > 0.0)
+                .then(|| r.young_modulus_pa / 1e9),
+            poisson_ratio: (!brazilian && r.young_modulus_pa > 0.0).then_some(r.poisson_ratio),
+            cracks_tension: r.cracks_total.tension,
+            cracks_shear: r.cracks_total.shear,
+            steps: r.steps,
+            wall_s: r.wall_time_s,
+            stop: serde_json::to_value(r.stop_reason)?
+                .as_str()
+                .unwrap_or("")
+                .to_string(),
+            curve: thin_curve(&curve, CURVE_POINTS),
+        })
+    }
+
+    fn fingerprint(&self) -> String {
+        let o = &self.options;
+        format!(
+            "dem-lab v1: cube {} m, disc {} m, L/Dmin {}, rr 1.66, elastic strain {}, rate {}, density scale {}, stop {}, max strain {}, chi {}",
+            self.cube_side_m,
+            self.disc_diameter_m,
+            self.resolution,
+            self.elastic_strain,
+            o.strain_per_step,
+            o.density_scale,
+            o.stop_fraction,
+            o.max_axial_strain,
+            o.servo_chi
+        )
+    }
+
+    fn resolution(&self) -> f64 {
+        self.resolution
+    }
+}
