@@ -119,7 +119,7 @@ pub fn run(args: Args) -> Result<()> {
         Some(args.sample_cache.clone()),
     );
     if let Some(r) = args.strain_per_step {
-        dem.options.strain_per_step = r;
+        dem.options.strain_per_step = Some(r);
     }
     let ckpt = out.join("checkpoint.json");
     if args.fresh && ckpt.exists() {

@@ -114,7 +114,7 @@ impl VirtualLab for DemLab {
             self.disc_diameter_m,
             self.resolution,
             self.elastic_strain,
-            o.strain_per_step,
+            o.strain_per_step.map_or("auto".to_string(), |r| r.to_string()),
             o.density_scale,
             o.stop_fraction,
             o.max_axial_strain,

@@ -62,7 +62,11 @@ pub struct DriverConfig {
     pub start: MicroParams,
     /// Relative tolerance of each match; the model noise widens it where larger.
     pub rel_tol: f64,
-    /// Rounds of stages 1–2.
+    /// Widen each tolerance to the model's standard error over seeds (default true).
+    pub within_noise: bool,
+    /// Passes of the whole sequence (1)–(5), repeated while E or ν drift.
+    pub max_passes: usize,
+    /// Rounds of stages 1–2 within a pass.
     pub max_elastic_rounds: usize,
     /// Solver iterations per 1-D stage.
     pub max_iters: u64,
@@ -82,6 +86,8 @@ impl Default for DriverConfig {
         DriverConfig {
             start: MicroParams::paper_table4(),
             rel_tol: 0.02,
+            within_noise: true,
+            max_passes: 3,
             max_elastic_rounds: 3,
             max_iters: 10,
             polish_iters: 8,
@@ -284,11 +290,12 @@ impl argmin::core::CostFunction for PolishRef<'_, '_> {
     }
 }
 
-fn target(q: Quantity, value: f64, rel_tol: f64) -> Target {
+fn target(q: Quantity, value: f64, cfg: &DriverConfig) -> Target {
     Target {
         quantity: q,
         value,
-        rel_tol,
+        rel_tol: cfg.rel_tol,
+        within_noise: cfg.within_noise,
     }
 }
 
@@ -296,7 +303,6 @@ fn target(q: Quantity, value: f64, rel_tol: f64) -> Target {
 pub fn calibrate(eval: &Evaluator, targets: &Targets, cfg: &DriverConfig) -> Result<Calibration> {
     let mut p = cfg.start.clone();
     let mut stages = Vec::new();
-    let tol = cfg.rel_tol;
     let mk = |base: &MicroParams, knob, tests: Vec<VirtualTest>, t: Target| MatchProblem {
         eval,
         base: base.clone(),
@@ -312,86 +318,99 @@ pub fn calibrate(eval: &Evaluator, targets: &Targets, cfg: &DriverConfig) -> Res
         set_strengths(&mut q, cfg.elastic_strength_mpa, cfg.elastic_strength_mpa);
         q
     };
-    let t_e = target(Quantity::YoungsModulus, targets.youngs_modulus_gpa, tol);
-    let t_nu = target(Quantity::PoissonRatio, targets.poisson_ratio, tol);
-    for round in 1..=cfg.max_elastic_rounds.max(1) {
-        let name = format!("1 E (round {round})");
-        eval.set_stage(&name);
-        let pr = mk(&strong(&p), Knob::Modulus, vec![VirtualTest::Elastic], t_e);
-        let r = solve_1d(
-            &pr,
-            Knob::Modulus.get(&p),
-            cfg.modulus_range_gpa,
-            cfg.max_iters,
-            &name,
-        )?;
-        Knob::Modulus.apply(&mut p, r.value);
-        stages.push(r);
-        let name = format!("2 ν (round {round})");
-        eval.set_stage(&name);
-        let pr = mk(
-            &strong(&p),
-            Knob::StiffnessRatio,
-            vec![VirtualTest::Elastic],
-            t_nu,
-        );
-        let r = solve_1d(
-            &pr,
-            Knob::StiffnessRatio.get(&p),
-            cfg.ratio_range,
-            cfg.max_iters,
-            &name,
-        )?;
-        Knob::StiffnessRatio.apply(&mut p, r.value);
-        let nu_reachable = r.matched;
-        stages.push(r);
-        // (3) does E still hold at the new kr?
-        eval.set_stage("3 check E");
-        let s = eval.evaluate(&strong(&p), &[VirtualTest::Elastic])?;
-        let e = measure::youngs_modulus(&s)?;
-        if t_e.residual(&e) == 0.0 || (!nu_reachable && round > 1) {
-            break;
-        }
-    }
-
-    // (4) bond strength for UCS, (5) friction for φ; once more if (5) moved UCS off
-    let t_ucs = target(Quantity::Ucs, targets.ucs_mpa, tol);
+    let t_e = target(Quantity::YoungsModulus, targets.youngs_modulus_gpa, cfg);
+    let t_nu = target(Quantity::PoissonRatio, targets.poisson_ratio, cfg);
+    let t_ucs = target(Quantity::Ucs, targets.ucs_mpa, cfg);
     let comp = compression_tests(targets);
-    let first_guess = targets.ucs_mpa * 0.755; // the paper's σ̄c / UCS
-    for round in 1..=2 {
-        let name = format!("4 UCS (round {round})");
-        eval.set_stage(&name);
-        let pr = mk(&p, Knob::BondStrength, vec![VirtualTest::Ucs], t_ucs);
-        let x0 = if round == 1 && cfg.start.bond_tensile_mean_pa > 0.1e6 * cfg.elastic_strength_mpa
-        {
-            first_guess
-        } else if round == 1 {
-            Knob::BondStrength.get(&cfg.start)
-        } else {
-            Knob::BondStrength.get(&p)
-        };
-        let r = solve_1d(&pr, x0, cfg.strength_range_mpa, cfg.max_iters, &name)?;
-        Knob::BondStrength.apply(&mut p, r.value);
-        stages.push(r);
-        let Some(phi) = targets.friction_angle_deg else {
-            break;
-        };
-        if round == 2 {
-            break;
+    let mut round = 0;
+    // μ and the strengths feed back on E and ν (slip at contacts): the whole
+    // sequence is repeated until E and ν still hold after (4)–(5)
+    for pass in 1..=cfg.max_passes.max(1) {
+        // (1)–(3) elastic constants with bonds too strong to break
+        for _ in 0..cfg.max_elastic_rounds.max(1) {
+            round += 1;
+            let name = format!("1 E (round {round})");
+            eval.set_stage(&name);
+            let pr = mk(&strong(&p), Knob::Modulus, vec![VirtualTest::Elastic], t_e);
+            let r = solve_1d(
+                &pr,
+                Knob::Modulus.get(&p),
+                cfg.modulus_range_gpa,
+                cfg.max_iters,
+                &name,
+            )?;
+            Knob::Modulus.apply(&mut p, r.value);
+            stages.push(r);
+            let name = format!("2 ν (round {round})");
+            eval.set_stage(&name);
+            let pr = mk(
+                &strong(&p),
+                Knob::StiffnessRatio,
+                vec![VirtualTest::Elastic],
+                t_nu,
+            );
+            let r = solve_1d(
+                &pr,
+                Knob::StiffnessRatio.get(&p),
+                cfg.ratio_range,
+                cfg.max_iters,
+                &name,
+            )?;
+            Knob::StiffnessRatio.apply(&mut p, r.value);
+            stages.push(r);
+            // (3) does E still hold at the new kr?
+            eval.set_stage("3 check E");
+            let s = eval.evaluate(&strong(&p), &[VirtualTest::Elastic])?;
+            if t_e.residual(&measure::youngs_modulus(&s)?) == 0.0 {
+                break;
+            }
         }
-        let name = "5 φ".to_string();
-        eval.set_stage(&name);
-        let pr = mk(
-            &p,
-            Knob::Friction,
-            comp.clone(),
-            target(Quantity::FrictionAngle, phi, tol),
-        );
-        let r = solve_1d(&pr, p.friction, cfg.friction_range, cfg.max_iters, &name)?;
-        p.friction = r.value;
-        stages.push(r);
-        let s = eval.evaluate(&p, &[VirtualTest::Ucs])?;
-        if t_ucs.residual(&measure::ucs(&s)?) == 0.0 {
+
+        // (4) bond strength for UCS, (5) friction for φ, (4) again if (5) moved UCS off
+        for sub in 1..=2 {
+            let name = format!("4 UCS (pass {pass}.{sub})");
+            eval.set_stage(&name);
+            let pr = mk(&p, Knob::BondStrength, vec![VirtualTest::Ucs], t_ucs);
+            let x0 = if pass == 1
+                && sub == 1
+                && p.bond_tensile_mean_pa >= 0.1e6 * cfg.elastic_strength_mpa
+            {
+                targets.ucs_mpa * 0.755 // the paper's σ̄c / UCS
+            } else {
+                Knob::BondStrength.get(&p)
+            };
+            let r = solve_1d(&pr, x0, cfg.strength_range_mpa, cfg.max_iters, &name)?;
+            Knob::BondStrength.apply(&mut p, r.value);
+            stages.push(r);
+            let Some(phi) = targets.friction_angle_deg else {
+                break;
+            };
+            if sub == 2 {
+                break;
+            }
+            let name = format!("5 φ (pass {pass})");
+            eval.set_stage(&name);
+            let pr = mk(
+                &p,
+                Knob::Friction,
+                comp.clone(),
+                target(Quantity::FrictionAngle, phi, cfg),
+            );
+            let r = solve_1d(&pr, p.friction, cfg.friction_range, cfg.max_iters, &name)?;
+            p.friction = r.value;
+            stages.push(r);
+            let s = eval.evaluate(&p, &[VirtualTest::Ucs])?;
+            if t_ucs.residual(&measure::ucs(&s)?) == 0.0 {
+                break;
+            }
+        }
+
+        // do E and ν still hold at the final μ?
+        eval.set_stage(&format!("check E, ν (pass {pass})"));
+        let s = eval.evaluate(&strong(&p), &[VirtualTest::Elastic])?;
+        let ok = t_e.residual(&measure::youngs_modulus(&s)?) == 0.0
+            && t_nu.residual(&measure::poisson_ratio(&s)?) == 0.0;
+        if ok {
             break;
         }
     }
@@ -406,10 +425,10 @@ pub fn calibrate(eval: &Evaluator, targets: &Targets, cfg: &DriverConfig) -> Res
     if cfg.polish_iters > 0 && targets.tensile_mpa.is_some() {
         let mut ts = vec![
             t_ucs,
-            target(Quantity::Tensile, targets.tensile_mpa.unwrap(), tol),
+            target(Quantity::Tensile, targets.tensile_mpa.unwrap(), cfg),
         ];
         if let Some(phi) = targets.friction_angle_deg {
-            ts.push(target(Quantity::FrictionAngle, phi, tol));
+            ts.push(target(Quantity::FrictionAngle, phi, cfg));
         }
         let pp = PolishProblem {
             eval,

@@ -111,12 +111,20 @@ pub struct Target {
     pub quantity: Quantity,
     pub value: f64,
     pub rel_tol: f64,
+    /// Widen the band to the model's standard error (off only when the targets
+    /// were made on the very samples the calibration uses).
+    pub within_noise: bool,
 }
 
 impl Target {
     /// Band within which the model counts as matching: max(rel_tol·|target|, sem of the model).
     pub fn band(&self, m: &Measured) -> f64 {
-        (self.rel_tol * self.value.abs()).max(m.sem)
+        let tol = self.rel_tol * self.value.abs();
+        if self.within_noise {
+            tol.max(m.sem)
+        } else {
+            tol
+        }
     }
     /// Relative miss, 0 inside the band.
     pub fn residual(&self, m: &Measured) -> f64 {
