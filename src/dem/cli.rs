@@ -1,12 +1,168 @@
-//! `rockfit bench`: command-line arguments and entry point.
+//! `rockfit bench`: command-line arguments and entry point. Builds or loads the
+//! bench sample, times uniaxial loading on each thread count, compares with YADE,
+//! and reports the memory of a 100,000-ball state; text lines or `--json`.
+
+use std::path::PathBuf;
 
 use anyhow::{bail, Result};
 
+use super::bench::{self, BenchReport, SampleSpec};
+
 /// Arguments of `rockfit bench`.
 #[derive(clap::Args, Debug)]
-pub struct Args {}
+pub struct Args {
+    /// Balls placed in the bench cube (floaters are removed, so a few less remain).
+    #[arg(long, default_value_t = 7000)]
+    pub balls: usize,
+    /// Timed loading steps per thread count.
+    #[arg(long, default_value_t = 1000)]
+    pub steps: u64,
+    /// Untimed loading steps before the timed ones.
+    #[arg(long, default_value_t = 50)]
+    pub warmup: u64,
+    /// Thread counts to time, comma separated.
+    #[arg(long, value_delimiter = ',', default_value = "1,2")]
+    pub threads: Vec<usize>,
+    /// Seed of the sample (placement and bond strengths).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Bonding range: pairs with a gap below this × their mean radius are bonded.
+    /// Default 0.4 = YADE's JCFpm sample (bonds within 1.2 × (R1 + R2)).
+    #[arg(long, default_value_t = bench::YADE_BOND_GAP_RATIO)]
+    pub bond_gap_ratio: f64,
+    /// Platen speed of the uniaxial loading, m/s (YADE's script moves its top layer at 0.05).
+    #[arg(long, default_value_t = 0.05)]
+    pub platen_speed: f64,
+    /// YADE's particle-steps/s to compare with. Default: measured here on 2026-12-12 with
+    /// `yade -n -x -j1 ../shared/peers/yade_bonded_uniax.py 10000 1000` (7,032 balls,
+    /// 26,246 interactions). Measure it again in your session and pass it.
+    #[arg(long, default_value_t = bench::YADE_PARTICLE_STEPS_PER_S)]
+    pub yade_particle_steps_per_s: f64,
+    /// Folder of the sample cache (snapshots keyed by the sample spec).
+    #[arg(long, default_value = "cache/bench")]
+    pub cache: PathBuf,
+    /// Build the sample afresh and do not cache it.
+    #[arg(long)]
+    pub no_cache: bool,
+    /// Balls of the world whose memory is measured; 0 skips the measurement.
+    #[arg(long, default_value_t = 100_000)]
+    pub memory_balls: usize,
+    /// Also write the loaded sample as VTK (ParaView) files into this folder.
+    #[arg(long)]
+    pub vtk: Option<PathBuf>,
+    /// Print the report as JSON instead of text lines.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn mb(bytes: usize) -> f64 {
+    bytes as f64 / 1e6
+}
 
 /// Run `rockfit bench`.
-pub fn run(_args: Args) -> Result<()> {
-    bail!("rockfit bench is not built yet")
+pub fn run(args: Args) -> Result<()> {
+    if args.threads.is_empty() {
+        bail!("--threads needs at least one thread count");
+    }
+    if !(args.yade_particle_steps_per_s > 0.0) {
+        bail!("--yade-particle-steps-per-s must be positive");
+    }
+    let spec = SampleSpec {
+        bond_gap_ratio: args.bond_gap_ratio,
+        ..SampleSpec::yade_like(args.balls, args.seed)
+    };
+    let cache = (!args.no_cache).then_some(args.cache.as_path());
+    let (sample, source) = bench::cached_sample(&spec, cache)?;
+    if !args.json {
+        println!(
+            "sample: {} balls, {} contacts, {} bonds, dt={:.3e} s, bond_gap_ratio={} ({}) — {source}",
+            sample.balls().len(),
+            sample.num_contacts(),
+            sample.num_bonds(),
+            sample.dt_s(),
+            spec.bond_gap_ratio,
+            if spec.bond_gap_ratio == bench::YADE_BOND_GAP_RATIO {
+                "YADE's 1.2× contact range"
+            } else {
+                "not YADE's range"
+            },
+        );
+    }
+    if let Some(dir) = &args.vtk {
+        let paths = super::vtk::write_world(dir, "bench_sample", &sample)?;
+        if !args.json {
+            for p in paths {
+                println!("wrote {}", p.display());
+            }
+        }
+    }
+    let (lines, identical) =
+        bench::time_threads(&sample, &args.threads, args.warmup, args.steps, args.platen_speed)?;
+    let ratio: Vec<f64> = lines
+        .iter()
+        .map(|l| l.particle_steps_per_s / args.yade_particle_steps_per_s)
+        .collect();
+    let one = lines.iter().find(|l| l.threads == 1);
+    let two = lines.iter().find(|l| l.threads == 2);
+    let speedup = match (one, two) {
+        (Some(a), Some(b)) => Some(b.particle_steps_per_s / a.particle_steps_per_s),
+        _ => None,
+    };
+    if !args.json {
+        for l in &lines {
+            println!("{}", l.text());
+        }
+        for (l, r) in lines.iter().zip(&ratio) {
+            println!(
+                "ratio to YADE ({:.3e} particle-steps/s, -j1): threads={} {r:.2}×",
+                args.yade_particle_steps_per_s, l.threads
+            );
+        }
+        if let Some(s) = speedup {
+            println!("speed-up on 2 threads: {s:.2}×");
+        }
+        println!(
+            "bit-identical final state across thread counts: {}",
+            if identical { "yes" } else { "NO" }
+        );
+    }
+    let memory = if args.memory_balls > 0 {
+        let m = bench::measure_memory(&sample, args.memory_balls)?;
+        if !args.json {
+            println!(
+                "memory for {} balls and {} bonds ({} contacts): state {:.1} MB as stored (snapshot), resident growth {} ({})",
+                m.balls,
+                m.bonds,
+                m.contacts,
+                mb(m.snapshot_bytes),
+                m.rss_growth_bytes
+                    .map(|b| format!("{:.1} MB", mb(b)))
+                    .unwrap_or_else(|| "n/a".into()),
+                m.method
+            );
+        }
+        Some(m)
+    } else {
+        None
+    };
+    if args.json {
+        let report = BenchReport {
+            spec,
+            sample_source: source,
+            balls: sample.balls().len(),
+            contacts: sample.num_contacts(),
+            bonds: sample.num_bonds(),
+            dt_s: sample.dt_s(),
+            warmup_steps: args.warmup,
+            platen_speed_m_s: args.platen_speed,
+            lines,
+            identical_across_threads: identical,
+            yade_particle_steps_per_s: args.yade_particle_steps_per_s,
+            ratio_to_yade: ratio,
+            speedup_2_threads: speedup,
+            memory,
+        };
+        println!("{}", serde_json::to_string_pretty(&report)?);
+    }
+    Ok(())
 }
