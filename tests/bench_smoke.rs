@@ -2,12 +2,12 @@
 //! end, report consistent counts and identical results on 1 and 2 threads. No timing
 //! is asserted.
 
-use rockfit::dem::bench::{build_sample, cached_sample, measure_memory, time_threads, SampleSpec};
+use rockfit::dem::bench::{build_sample, cached_sample, measure_memory, time_threads, BenchSpec};
 
 #[test]
 fn tiny_bench_runs_and_is_thread_independent() {
-    let spec = SampleSpec::yade_like(200, 5);
-    let w = build_sample(&spec).unwrap();
+    let spec = BenchSpec::yade_like(200, 5);
+    let w = build_sample(&spec, None).unwrap();
     let n = w.balls().len();
     assert!(n > 150 && n <= 200, "{n} balls after floater removal");
     assert!(w.num_bonds() > n, "{} bonds for {n} balls", w.num_bonds());
@@ -17,22 +17,31 @@ fn tiny_bench_runs_and_is_thread_independent() {
     for l in &lines {
         assert_eq!(l.balls, n);
         assert!(l.particle_steps_per_s > 0.0 && l.contact_steps_per_s > l.particle_steps_per_s);
-        assert!(l.text().starts_with(&format!("threads={} balls={n} bonds=", l.threads)));
+        assert!(l
+            .text()
+            .starts_with(&format!("threads={} balls={n} bonds=", l.threads)));
     }
     let m = measure_memory(&w, 1000).unwrap();
     assert_eq!(m.balls, 1000);
     assert!(m.bonds > 1000);
     // At least position, velocity, spin, force, torque (15 f64) and radius per ball.
-    assert!(m.snapshot_bytes > 1000 * 16 * 8, "{} bytes", m.snapshot_bytes);
+    assert!(
+        m.snapshot_bytes > 1000 * 16 * 8,
+        "{} bytes",
+        m.snapshot_bytes
+    );
 }
 
 #[test]
 fn cache_returns_the_same_sample() {
-    let spec = SampleSpec::yade_like(60, 8);
+    let spec = BenchSpec::yade_like(60, 8);
     let dir = std::env::temp_dir().join(format!("rockfit-benchcache-{}", std::process::id()));
     let (a, src_a) = cached_sample(&spec, Some(&dir)).unwrap();
     let (b, src_b) = cached_sample(&spec, Some(&dir)).unwrap();
-    assert!(src_a.starts_with("built") && src_b.starts_with("loaded"), "{src_a} / {src_b}");
+    assert!(
+        src_a.starts_with("built") && src_b.starts_with("loaded"),
+        "{src_a} / {src_b}"
+    );
     let k = rockfit::dem::snapshot::KIND_WORLD;
     assert_eq!(
         rockfit::dem::snapshot::to_bytes(k, &a).unwrap(),
@@ -45,18 +54,41 @@ fn cache_returns_the_same_sample() {
 fn command_line_prints_lines_and_json() {
     let dir = std::env::temp_dir().join(format!("rockfit-benchcli-{}", std::process::id()));
     let exe = env!("CARGO_BIN_EXE_rockfit");
-    let common = ["bench", "--balls", "80", "--steps", "10", "--warmup", "2", "--memory-balls", "500"];
+    let common = [
+        "bench",
+        "--balls",
+        "80",
+        "--steps",
+        "10",
+        "--warmup",
+        "2",
+        "--memory-balls",
+        "500",
+    ];
     let out = std::process::Command::new(exe)
         .args(common)
         .arg("--cache")
         .arg(&dir)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let text = String::from_utf8(out.stdout).unwrap();
-    assert!(text.lines().any(|l| l.starts_with("threads=1 balls=")), "{text}");
-    assert!(text.lines().any(|l| l.starts_with("threads=2 balls=")), "{text}");
-    assert!(text.contains("speed-up on 2 threads") && text.contains("memory for 500 balls"), "{text}");
+    assert!(
+        text.lines().any(|l| l.starts_with("threads=1 balls=")),
+        "{text}"
+    );
+    assert!(
+        text.lines().any(|l| l.starts_with("threads=2 balls=")),
+        "{text}"
+    );
+    assert!(
+        text.contains("speed-up on 2 threads") && text.contains("memory for 500 balls"),
+        "{text}"
+    );
     let out = std::process::Command::new(exe)
         .args(common)
         .args(["--json", "--threads", "1"])
@@ -64,14 +96,27 @@ fn command_line_prints_lines_and_json() {
         .arg(&dir)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["lines"].as_array().unwrap().len(), 1);
     assert!(v["lines"][0]["particle_steps_per_s"].as_f64().unwrap() > 0.0);
     assert!(v["sample_source"].as_str().unwrap().starts_with("loaded"));
     assert_eq!(v["memory"]["balls"], 500);
     let bad = std::process::Command::new(exe)
-        .args(["bench", "--threads", "0", "--balls", "80", "--memory-balls", "0", "--no-cache"])
+        .args([
+            "bench",
+            "--threads",
+            "0",
+            "--balls",
+            "80",
+            "--memory-balls",
+            "0",
+            "--no-cache",
+        ])
         .output()
         .unwrap();
     assert!(!bad.status.success());

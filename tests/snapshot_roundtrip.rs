@@ -1,7 +1,7 @@
 //! Snapshots: a world saved mid-test and restored continues bit-identically with the
 //! original, and damaged or foreign files are refused with a clear error.
 
-use rockfit::dem::bench::{build_sample, set_uniaxial_loading, SampleSpec};
+use rockfit::dem::bench::{build_sample, set_uniaxial_loading, BenchSpec};
 use rockfit::dem::snapshot;
 
 fn bytes(w: &rockfit::dem::World) -> Vec<u8> {
@@ -10,16 +10,20 @@ fn bytes(w: &rockfit::dem::World) -> Vec<u8> {
 
 #[test]
 fn restored_world_continues_bit_identically() {
-    let mut w = build_sample(&SampleSpec::yade_like(150, 11)).unwrap();
+    let mut w = build_sample(&BenchSpec::yade_like(150, 11), None).unwrap();
     assert!(w.num_bonds() > 0);
     // Fast platens: contacts slide, bonds load (and may break) so every kind of state is live.
-    set_uniaxial_loading(&mut w, 2.0);
+    set_uniaxial_loading(&mut w, 2.0).unwrap();
     w.cycle(200).unwrap();
     let dir = std::env::temp_dir().join(format!("rockfit-snap-{}", std::process::id()));
     let path = dir.join("mid.snap");
     snapshot::save(&path, &w).unwrap();
     let mut r = snapshot::load(&path).unwrap();
-    assert_eq!(bytes(&r), bytes(&w), "restored state differs before stepping");
+    assert_eq!(
+        bytes(&r),
+        bytes(&w),
+        "restored state differs before stepping"
+    );
     for _ in 0..4 {
         w.cycle(100).unwrap();
         r.cycle(100).unwrap();
@@ -27,8 +31,16 @@ fn restored_world_continues_bit_identically() {
         assert_eq!(w.time_s().to_bits(), r.time_s().to_bits());
         let (a, b) = (w.balls(), r.balls());
         for i in 0..a.len() {
-            assert_eq!(a.pos[i].map(f64::to_bits), b.pos[i].map(f64::to_bits), "ball {i} position");
-            assert_eq!(a.angvel[i].map(f64::to_bits), b.angvel[i].map(f64::to_bits), "ball {i} spin");
+            assert_eq!(
+                a.pos[i].map(f64::to_bits),
+                b.pos[i].map(f64::to_bits),
+                "ball {i} position"
+            );
+            assert_eq!(
+                a.angvel[i].map(f64::to_bits),
+                b.angvel[i].map(f64::to_bits),
+                "ball {i} spin"
+            );
         }
         assert_eq!(w.num_bonds(), r.num_bonds());
         assert_eq!(w.cracks(), r.cracks());
@@ -39,7 +51,7 @@ fn restored_world_continues_bit_identically() {
 
 #[test]
 fn bad_files_are_refused_naming_the_file() {
-    let w = build_sample(&SampleSpec::yade_like(40, 2)).unwrap();
+    let w = build_sample(&BenchSpec::yade_like(40, 2), None).unwrap();
     let dir = std::env::temp_dir().join(format!("rockfit-snapbad-{}", std::process::id()));
     let path = dir.join("w.snap");
     snapshot::save(&path, &w).unwrap();
@@ -49,7 +61,10 @@ fn bad_files_are_refused_naming_the_file() {
     std::fs::write(&cut, &b).unwrap();
     let e = format!("{:#}", snapshot::load(&cut).unwrap_err());
     assert!(e.contains("cut.snap") && e.contains("truncated"), "{e}");
-    let e = format!("{:#}", snapshot::load(&dir.join("missing.snap")).unwrap_err());
+    let e = format!(
+        "{:#}",
+        snapshot::load(&dir.join("missing.snap")).unwrap_err()
+    );
     assert!(e.contains("missing.snap"), "{e}");
     std::fs::remove_dir_all(&dir).ok();
 }

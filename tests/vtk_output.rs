@@ -1,8 +1,10 @@
 //! VTK output: the .vtp files carry exactly the world's numbers, crack discs lie in
 //! the crack plane at the bond radius, and a written world leaves no temp files.
 
-use rockfit::dem::bench::{build_sample, SampleSpec};
-use rockfit::dem::vtk::{cracks_vtp, pairs_vtp, particles_vtp, write_world, PairLine, ParticleData};
+use rockfit::dem::bench::{build_sample, BenchSpec};
+use rockfit::dem::vtk::{
+    cracks_vtp, pairs_vtp, particles_vtp, write_world, PairLine, ParticleData,
+};
 use rockfit::dem::{Crack, CrackMode, Vec3};
 
 /// The numbers inside `<DataArray ... Name="name" ...>` … `</DataArray>`.
@@ -12,7 +14,10 @@ fn array(xml: &str, name: &str) -> Vec<f64> {
     let body = &xml[at..];
     let start = body.find('>').unwrap() + 1;
     let end = body.find("</DataArray>").unwrap();
-    body[start..end].split_whitespace().map(|t| t.parse().unwrap()).collect()
+    body[start..end]
+        .split_whitespace()
+        .map(|t| t.parse().unwrap())
+        .collect()
 }
 
 fn attr(xml: &str, name: &str) -> usize {
@@ -28,7 +33,13 @@ fn particle_file_round_trips_every_number() {
     let angvel = vec![Vec3::zeros(), Vec3::new(3.0, 2.0, 1.0)];
     let radius = vec![0.0013, 0.00217];
     let id = vec![7, 42];
-    let xml = particles_vtp(&ParticleData { pos: &pos, radius: &radius, vel: &vel, angvel: &angvel, id: &id });
+    let xml = particles_vtp(&ParticleData {
+        pos: &pos,
+        radius: &radius,
+        vel: &vel,
+        angvel: &angvel,
+        id: &id,
+    });
     assert!(xml.starts_with("<?xml") && xml.trim_end().ends_with("</VTKFile>"));
     assert_eq!(attr(&xml, "NumberOfPoints"), 2);
     assert_eq!(attr(&xml, "NumberOfVerts"), 2);
@@ -45,8 +56,20 @@ fn particle_file_round_trips_every_number() {
 fn pair_file_has_one_line_per_pair() {
     let pos = vec![Vec3::zeros(), Vec3::x(), Vec3::y()];
     let pairs = vec![
-        PairLine { a: 0, b: 1, bonded: true, normal_force_n: 12.5, shear_force_n: 0.5 },
-        PairLine { a: 2, b: 0, bonded: false, normal_force_n: -3.0, shear_force_n: 0.0 },
+        PairLine {
+            a: 0,
+            b: 1,
+            bonded: true,
+            normal_force_n: 12.5,
+            shear_force_n: 0.5,
+        },
+        PairLine {
+            a: 2,
+            b: 0,
+            bonded: false,
+            normal_force_n: -3.0,
+            shear_force_n: 0.0,
+        },
     ];
     let xml = pairs_vtp(&pos, &pairs);
     assert_eq!(attr(&xml, "NumberOfLines"), 2);
@@ -97,7 +120,7 @@ fn crack_discs_lie_in_the_crack_plane() {
 
 #[test]
 fn written_world_matches_its_balls_and_pairs() {
-    let w = build_sample(&SampleSpec::yade_like(120, 3)).unwrap();
+    let w = build_sample(&BenchSpec::yade_like(120, 3), None).unwrap();
     let dir = std::env::temp_dir().join(format!("rockfit-vtk-{}", std::process::id()));
     let paths = write_world(&dir, "t", &w).unwrap();
     let parts = std::fs::read_to_string(&paths[0]).unwrap();
@@ -105,8 +128,11 @@ fn written_world_matches_its_balls_and_pairs() {
     assert_eq!(array(&parts, "radius_m"), w.balls().radius);
     let pairs = std::fs::read_to_string(&paths[1]).unwrap();
     let lines = attr(&pairs, "NumberOfLines");
-    assert!(lines >= w.num_contacts(), "{lines} lines < {} contacts", w.num_contacts());
-    let bonded = array(&pairs, "bonded").iter().filter(|&&b| b == 1.0).count();
+    assert_eq!(lines, w.num_contacts());
+    let bonded = array(&pairs, "bonded")
+        .iter()
+        .filter(|&&b| b == 1.0)
+        .count();
     assert_eq!(bonded, w.num_bonds());
     let cracks = std::fs::read_to_string(&paths[2]).unwrap();
     assert_eq!(attr(&cracks, "NumberOfPolys"), w.cracks().len());

@@ -6,11 +6,10 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use super::{snapshot, SimSettings, Vec3, Wall, WallControl, World};
+use super::{snapshot, SimSettings, Vec3, WallControl, World};
+use crate::labtest::SampleSpec;
 use crate::params::MicroParams;
 
 /// YADE 2023.02a, `yade -n -x -j1 ../shared/peers/yade_bonded_uniax.py 10000 1000`, best of
@@ -24,202 +23,114 @@ pub const YADE_BOND_GAP_RATIO: f64 = 0.4;
 
 /// How the bench sample is made; part of the cache key.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct SampleSpec {
-    /// Number of balls placed (floaters are removed afterwards, so a few less remain).
-    pub balls: usize,
-    /// Cube edge, m (YADE's and the paper's 160 mm).
-    pub box_m: f64,
-    /// Rmax / Rmin (the paper's 1.66; YADE's rRelFuzz 0.25 gives the same).
-    pub radius_ratio: f64,
-    /// Target porosity after growth.
-    pub porosity: f64,
-    /// Pairs bonded at genesis: in contact or with gap below this × mean radius.
+pub struct BenchSpec {
+    /// Packed geometry (labtest genesis): cube side, L/Dmin, Rmax/Rmin, seed.
+    pub sample: SampleSpec,
+    /// Pairs bonded at genesis: in contact or with gap below this × the pair's mean radius.
     pub bond_gap_ratio: f64,
-    pub seed: u64,
 }
 
-impl SampleSpec {
-    /// The default bench sample: about 7,000 balls in a 160 mm cube bonded like YADE's.
-    pub fn yade_like(balls: usize, seed: u64) -> SampleSpec {
-        SampleSpec {
-            balls,
-            box_m: 0.160,
-            radius_ratio: 1.66,
-            porosity: 0.37,
+/// Porosity labtest's genesis grows the balls to; used to pick the resolution for a ball count.
+const GENESIS_POROSITY: f64 = crate::labtest::genesis::GROWTH_POROSITY;
+
+impl BenchSpec {
+    /// A 160 mm cube (YADE's and the paper's) with about `balls` balls, radii uniform in
+    /// [Rmin, 1.66·Rmin], bonded like YADE's JCFpm sample.
+    pub fn yade_like(balls: usize, seed: u64) -> BenchSpec {
+        BenchSpec {
+            sample: SampleSpec::cube(0.160, resolution_for(balls, 0.160, 1.66), seed),
             bond_gap_ratio: YADE_BOND_GAP_RATIO,
-            seed,
         }
     }
 
-    /// File name of the cached sample: every field is in it, so a changed spec rebuilds.
+    /// File name of the cached bonded sample: every field is in it, so a changed spec rebuilds.
     pub fn cache_name(&self) -> String {
         format!(
-            "bench_n{}_L{}_rr{}_p{}_g{}_s{}_v{}.snap",
-            self.balls,
-            self.box_m,
-            self.radius_ratio,
-            self.porosity,
-            self.bond_gap_ratio,
-            self.seed,
+            "bench_{}_gap{}_v{}.snap",
+            crate::labtest::cache::cache_key(&self.sample),
+            (self.bond_gap_ratio * 1e4).round() as i64,
             snapshot::FORMAT_VERSION
         )
     }
 
     pub fn validate(&self) -> Result<()> {
-        if self.balls < 8 {
-            bail!("bench sample needs at least 8 balls, got {}", self.balls);
-        }
-        if !(self.box_m > 0.0) || !(self.radius_ratio >= 1.0) || !(0.3..0.9).contains(&self.porosity) {
-            bail!("bench sample: box_m > 0, radius_ratio >= 1 and porosity in [0.3, 0.9) required, got {self:?}");
-        }
-        if !(self.bond_gap_ratio >= 0.0) {
-            bail!("bench sample: bond_gap_ratio must be >= 0, got {}", self.bond_gap_ratio);
+        self.sample.validate().map_err(anyhow::Error::msg)?;
+        if !(self.bond_gap_ratio.is_finite() && self.bond_gap_ratio >= 0.0) {
+            bail!(
+                "bench: bond_gap_ratio must be >= 0, got {}",
+                self.bond_gap_ratio
+            );
         }
         Ok(())
     }
 }
 
+/// L/Dmin that gives about `balls` balls of radius ratio `ratio` in a cube of side `side_m`
+/// at the genesis porosity.
+pub fn resolution_for(balls: usize, side_m: f64, ratio: f64) -> f64 {
+    let unit = crate::labtest::genesis::mean_ball_volume(1.0, ratio);
+    let rmin = ((1.0 - GENESIS_POROSITY) * side_m.powi(3) / (balls.max(1) as f64 * unit)).cbrt();
+    // Rounded so the labtest cache key (resolution to 1e-4) is stable.
+    (side_m / (2.0 * rmin) * 1e4).round() / 1e4
+}
+
 /// Micro-parameters of the bench: the paper's Table 4 with the sample's bonding range.
-pub fn bench_params(spec: &SampleSpec) -> MicroParams {
+pub fn bench_params(spec: &BenchSpec) -> MicroParams {
     MicroParams {
         bond_gap_ratio: spec.bond_gap_ratio,
         ..MicroParams::paper_table4()
     }
 }
 
-/// Six walls enclosing [0, L]³, order x−, x+, y−, y+, z−, z+.
-fn add_box(world: &mut World, l: f64) {
-    let mut ids = [0usize; 6];
-    for axis in 0..3 {
-        let mut n = Vec3::zeros();
-        n[axis] = 1.0;
-        ids[2 * axis] = world.add_wall(Wall::new(Vec3::zeros(), n));
-        ids[2 * axis + 1] = world.add_wall(Wall::new(Vec3::repeat(l), -n));
-    }
-    world.set_box_walls(ids);
-}
-
-/// Random non-overlapping placement of `radii` in [0, l]³ (cell-list rejection sampling).
-fn place_random(radii: &[f64], l: f64, rng: &mut ChaCha8Rng) -> Result<Vec<Vec3>> {
-    let rmax = radii.iter().cloned().fold(0.0, f64::max);
-    let cell = 2.0 * rmax;
-    let nc = ((l / cell).floor() as usize).max(1);
-    let cell = l / nc as f64;
-    let mut grid: Vec<Vec<usize>> = vec![Vec::new(); nc * nc * nc];
-    let mut pos: Vec<Vec3> = Vec::with_capacity(radii.len());
-    let idx = |c: [usize; 3]| (c[2] * nc + c[1]) * nc + c[0];
-    for (i, &r) in radii.iter().enumerate() {
-        let mut placed = false;
-        for _ in 0..10_000 {
-            let p = Vec3::new(
-                rng.gen_range(r..l - r),
-                rng.gen_range(r..l - r),
-                rng.gen_range(r..l - r),
-            );
-            let c: [usize; 3] = std::array::from_fn(|k| ((p[k] / cell) as usize).min(nc - 1));
-            let mut free = true;
-            'search: for dz in -1i64..=1 {
-                for dy in -1i64..=1 {
-                    for dx in -1i64..=1 {
-                        let q = [c[0] as i64 + dx, c[1] as i64 + dy, c[2] as i64 + dz];
-                        if q.iter().any(|&v| v < 0 || v >= nc as i64) {
-                            continue;
-                        }
-                        for &j in &grid[idx([q[0] as usize, q[1] as usize, q[2] as usize])] {
-                            if (pos[j] - p).norm() < r + radii[j] {
-                                free = false;
-                                break 'search;
-                            }
-                        }
-                    }
-                }
-            }
-            if free {
-                grid[idx(c)].push(i);
-                pos.push(p);
-                placed = true;
-                break;
-            }
-        }
-        if !placed {
-            bail!("could not place ball {i} of {} without overlap: initial packing too dense", radii.len());
-        }
-    }
-    Ok(pos)
-}
-
-/// Build the bench sample: place balls at 60 % of their final size, grow them in steps
-/// to the target porosity with the walls fixed, settle, remove floaters (fewer than 3
-/// contacts), bond every pair within the bonding range, then zero the velocities.
-pub fn build_sample(spec: &SampleSpec) -> Result<World> {
+/// Build the bench sample with labtest's genesis (packed geometry cached under
+/// `samples_dir`): bond every pair within the bonding range, release the walls, relax.
+pub fn build_sample(spec: &BenchSpec, samples_dir: Option<&Path>) -> Result<World> {
     spec.validate()?;
-    let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
-    let l = spec.box_m;
-    // Final radii: uniform in [Rmin, ratio·Rmin], scaled so the solids fill (1 − porosity)·L³.
-    let mut radii: Vec<f64> = (0..spec.balls).map(|_| rng.gen_range(1.0..spec.radius_ratio)).collect();
-    let vol: f64 = radii.iter().map(|r| 4.0 / 3.0 * std::f64::consts::PI * r.powi(3)).sum();
-    let scale = ((1.0 - spec.porosity) * l.powi(3) / vol).cbrt();
-    let start = 0.6;
-    for r in &mut radii {
-        *r *= scale * start;
-    }
-    let pos = place_random(&radii, l, &mut rng)?;
-    let mut world = World::new(bench_params(spec), SimSettings::default());
-    for (p, r) in pos.iter().zip(&radii) {
-        world.add_ball(*p, *r);
-    }
-    add_box(&mut world, l);
-    // Growth: 12 equal factors from 0.6 to 1, with settling between them.
-    let stages = 12;
-    let f = (1.0 / start).powf(1.0 / stages as f64);
-    for _ in 0..stages {
-        world.scale_radii(f);
-        world.cycle(300).context("bench genesis: growing the balls")?;
-    }
-    for _ in 0..40 {
-        world.cycle(250).context("bench genesis: settling")?;
-        if world.unbalanced_force_ratio() < 0.01 {
-            break;
-        }
-    }
-    let coord = world.ball_coordination();
-    let keep: Vec<bool> = coord.iter().map(|&c| c >= 3).collect();
-    world.retain_balls(&keep);
-    world.bond_contacts(spec.seed ^ 0x5eed_b0d5);
-    world.zero_velocities();
+    let (packed, _) = crate::labtest::cache::packed_sample(&spec.sample, samples_dir)?;
+    let opts = crate::labtest::RunOptions {
+        cache_dir: samples_dir.map(Path::to_path_buf),
+        ..Default::default()
+    };
+    let specimen = crate::labtest::specimen::prepare(&bench_params(spec), &packed, &opts)
+        .context("bonding and relaxing the bench sample")?;
+    let mut world = specimen.world;
     world.reorder_spatially();
     Ok(world)
 }
 
-/// The sample for `spec`, from `cache_dir` when it holds one, else built and cached.
-/// Returns the world and where it came from.
-pub fn cached_sample(spec: &SampleSpec, cache_dir: Option<&Path>) -> Result<(World, String)> {
-    let Some(dir) = cache_dir else {
-        return Ok((build_sample(spec)?, "built (no cache)".into()));
+/// The bench sample for `spec`: from `cache_root/bench` when it holds one, else built
+/// (packed geometry under `cache_root/samples`) and cached. Returns the world and where
+/// it came from.
+pub fn cached_sample(spec: &BenchSpec, cache_root: Option<&Path>) -> Result<(World, String)> {
+    let Some(root) = cache_root else {
+        return Ok((build_sample(spec, None)?, "built (no cache)".into()));
     };
-    let path: PathBuf = dir.join(spec.cache_name());
+    let path: PathBuf = root.join("bench").join(spec.cache_name());
     if path.exists() {
         match snapshot::load(&path) {
             Ok(w) => return Ok((w, format!("loaded from {}", path.display()))),
             Err(e) => eprintln!("warning: rebuilding the bench sample: {e:#}"),
         }
     }
-    let w = build_sample(spec)?;
+    let w = build_sample(spec, Some(&root.join("samples")))?;
     snapshot::save(&path, &w)?;
     Ok((w, format!("built and cached in {}", path.display())))
 }
 
-/// Turn the sample into a uniaxial test: lateral walls off, z platens moving in.
-pub fn set_uniaxial_loading(world: &mut World, platen_speed_m_s: f64) {
-    let n = world.walls().len();
-    for w in 0..n.min(4) {
+/// Turn a box sample into a uniaxial test: lateral walls off, z platens moving in.
+pub fn set_uniaxial_loading(world: &mut World, platen_speed_m_s: f64) -> Result<()> {
+    let Some(walls) = world.box_walls() else {
+        bail!("the bench sample has no box walls");
+    };
+    for &w in &walls[..4] {
         world.disable_wall(w);
     }
-    for w in 4..n.min(6) {
+    for &w in &walls[4..] {
         world.walls_mut()[w].control = WallControl::Velocity {
             speed_m_s: platen_speed_m_s,
         };
     }
+    Ok(())
 }
 
 /// One timed run.
@@ -241,7 +152,11 @@ impl BenchLine {
     pub fn text(&self) -> String {
         format!(
             "threads={} balls={} bonds={} particle-steps/s={:.2e} contact-steps/s={:.2e}",
-            self.threads, self.balls, self.bonds, self.particle_steps_per_s, self.contact_steps_per_s
+            self.threads,
+            self.balls,
+            self.bonds,
+            self.particle_steps_per_s,
+            self.contact_steps_per_s
         )
     }
 }
@@ -264,15 +179,17 @@ pub fn time_threads(
             bail!("thread count must be at least 1");
         }
         let mut w: World = snapshot::from_bytes(snapshot::KIND_WORLD, &bytes)?;
-        set_uniaxial_loading(&mut w, platen_speed_m_s);
+        set_uniaxial_loading(&mut w, platen_speed_m_s)?;
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(t)
             .build()
             .context("building the rayon pool")?;
-        pool.install(|| w.cycle(warmup)).context("bench warm-up steps")?;
+        pool.install(|| w.cycle(warmup))
+            .context("bench warm-up steps")?;
         let contacts = w.num_contacts();
         let t0 = Instant::now();
-        pool.install(|| w.cycle(steps)).context("bench timed steps")?;
+        pool.install(|| w.cycle(steps))
+            .context("bench timed steps")?;
         let wall_s = t0.elapsed().as_secs_f64().max(1e-9);
         let balls = w.balls().len();
         lines.push(BenchLine {
@@ -297,10 +214,13 @@ pub struct MemoryFigure {
     pub balls: usize,
     pub bonds: usize,
     pub contacts: usize,
+    /// `World::memory_bytes()`: capacity × element size of every array the world holds
+    /// (balls, candidate pairs, bonds, per-interaction outputs, adjacency, wall lists, cracks).
+    pub state_bytes: usize,
     /// Bytes of the bincode snapshot: every stored number once, no capacity slack.
     pub snapshot_bytes: usize,
     /// Growth of the process's resident set while building and stepping that world,
-    /// bytes (includes capacity slack and the neighbour grid; None off Linux).
+    /// bytes (includes allocator slack and temporaries; None off Linux).
     pub rss_growth_bytes: Option<usize>,
     /// How the world was made.
     pub method: String,
@@ -313,16 +233,23 @@ fn rss_bytes() -> Option<usize> {
     Some(pages * 4096)
 }
 
-/// Build a world of about `target` balls by tiling copies of `sample`'s balls (bonded anew
-/// with the sample's bonding range, so the coordination matches the sample's interior),
-/// step it a few times so every contact array is allocated, and measure it.
+/// Build a world of exactly `target` balls by tiling copies of `sample`'s balls (bonded
+/// anew with the sample's bonding range, so the coordination matches the sample's
+/// interior), step it twice so every per-step array is allocated, and measure it.
 pub fn measure_memory(sample: &World, target: usize) -> Result<MemoryFigure> {
     let rss0 = rss_bytes();
     let b = sample.balls();
-    let n0 = b.len().max(1);
-    let size = sample.box_size_m();
-    let copies = target.div_ceil(n0);
-    // Tile along x, y, z in a near-cubic arrangement, then keep exactly `target` balls.
+    if b.is_empty() {
+        bail!("memory measurement needs a non-empty sample");
+    }
+    let mut lo = Vec3::repeat(f64::INFINITY);
+    let mut hi = Vec3::repeat(f64::NEG_INFINITY);
+    for (p, r) in b.pos.iter().zip(&b.radius) {
+        lo = lo.inf(&p.add_scalar(-r));
+        hi = hi.sup(&p.add_scalar(*r));
+    }
+    let size = hi - lo;
+    let copies = target.div_ceil(b.len());
     let k = (copies as f64).cbrt().ceil() as usize;
     let mut world = World::new(sample.params().clone(), SimSettings::default());
     let mut placed = 0;
@@ -340,23 +267,26 @@ pub fn measure_memory(sample: &World, target: usize) -> Result<MemoryFigure> {
             }
         }
     }
-    add_box(&mut world, size.x.max(size.y).max(size.z) * k as f64);
+    let span = Vec3::new(size.x * k as f64, size.y * k as f64, size.z * k as f64);
+    world.add_box_walls(lo, lo + span);
     world.bond_contacts(1);
-    world.cycle(2).context("stepping the 100k-ball memory world")?;
+    world
+        .cycle(2)
+        .context("stepping the memory-measurement world")?;
     let rss1 = rss_bytes();
     let snapshot_bytes = snapshot::to_bytes(snapshot::KIND_WORLD, &world)?.len();
     Ok(MemoryFigure {
         balls: world.balls().len(),
         bonds: world.num_bonds(),
         contacts: world.num_contacts(),
+        state_bytes: world.memory_bytes(),
         snapshot_bytes,
         rss_growth_bytes: match (rss0, rss1) {
             (Some(a), Some(b)) => Some(b.saturating_sub(a)),
             _ => None,
         },
         method: format!(
-            "measured: {} tiled copies of the bench sample's balls, bonded anew, stepped twice",
-            copies
+            "measured on a built world: {copies} tiled copies of the bench sample's balls, bonded anew, stepped twice"
         ),
     })
 }
@@ -364,7 +294,7 @@ pub fn measure_memory(sample: &World, target: usize) -> Result<MemoryFigure> {
 /// Everything `rockfit bench` reports.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct BenchReport {
-    pub spec: SampleSpec,
+    pub spec: BenchSpec,
     pub sample_source: String,
     pub balls: usize,
     pub contacts: usize,

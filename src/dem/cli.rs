@@ -6,12 +6,13 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Result};
 
-use super::bench::{self, BenchReport, SampleSpec};
+use super::bench::{self, BenchReport, BenchSpec};
 
 /// Arguments of `rockfit bench`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Balls placed in the bench cube (floaters are removed, so a few less remain).
+    /// About this many balls in the 160 mm bench cube (sets the resolution L/Dmin of
+    /// labtest's genesis; the packing decides the exact count).
     #[arg(long, default_value_t = 7000)]
     pub balls: usize,
     /// Timed loading steps per thread count.
@@ -23,7 +24,7 @@ pub struct Args {
     /// Thread counts to time, comma separated.
     #[arg(long, value_delimiter = ',', default_value = "1,2")]
     pub threads: Vec<usize>,
-    /// Seed of the sample (placement and bond strengths).
+    /// Seed of the sample (packing and bond strengths).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Bonding range: pairs with a gap below this × their mean radius are bonded.
@@ -38,8 +39,9 @@ pub struct Args {
     /// 26,246 interactions). Measure it again in your session and pass it.
     #[arg(long, default_value_t = bench::YADE_PARTICLE_STEPS_PER_S)]
     pub yade_particle_steps_per_s: f64,
-    /// Folder of the sample cache (snapshots keyed by the sample spec).
-    #[arg(long, default_value = "cache/bench")]
+    /// Cache folder: packed geometry in DIR/samples (labtest's), bonded bench samples as
+    /// snapshots in DIR/bench, both keyed by the sample spec.
+    #[arg(long, default_value = "cache")]
     pub cache: PathBuf,
     /// Build the sample afresh and do not cache it.
     #[arg(long)]
@@ -64,18 +66,23 @@ pub fn run(args: Args) -> Result<()> {
     if args.threads.is_empty() {
         bail!("--threads needs at least one thread count");
     }
+    if args.threads.contains(&0) {
+        bail!("--threads: a thread count must be at least 1");
+    }
     if !(args.yade_particle_steps_per_s > 0.0) {
         bail!("--yade-particle-steps-per-s must be positive");
     }
-    let spec = SampleSpec {
+    let spec = BenchSpec {
         bond_gap_ratio: args.bond_gap_ratio,
-        ..SampleSpec::yade_like(args.balls, args.seed)
+        ..BenchSpec::yade_like(args.balls, args.seed)
     };
+    spec.validate()?;
     let cache = (!args.no_cache).then_some(args.cache.as_path());
     let (sample, source) = bench::cached_sample(&spec, cache)?;
     if !args.json {
         println!(
-            "sample: {} balls, {} contacts, {} bonds, dt={:.3e} s, bond_gap_ratio={} ({}) — {source}",
+            "sample: 160 mm cube, L/Dmin={}, {} balls, {} contacts, {} bonds, dt={:.3e} s, bond_gap_ratio={} ({}); {source}",
+            spec.sample.resolution,
             sample.balls().len(),
             sample.num_contacts(),
             sample.num_bonds(),
@@ -96,8 +103,13 @@ pub fn run(args: Args) -> Result<()> {
             }
         }
     }
-    let (lines, identical) =
-        bench::time_threads(&sample, &args.threads, args.warmup, args.steps, args.platen_speed)?;
+    let (lines, identical) = bench::time_threads(
+        &sample,
+        &args.threads,
+        args.warmup,
+        args.steps,
+        args.platen_speed,
+    )?;
     let ratio: Vec<f64> = lines
         .iter()
         .map(|l| l.particle_steps_per_s / args.yade_particle_steps_per_s)
@@ -130,10 +142,11 @@ pub fn run(args: Args) -> Result<()> {
         let m = bench::measure_memory(&sample, args.memory_balls)?;
         if !args.json {
             println!(
-                "memory for {} balls and {} bonds ({} contacts): state {:.1} MB as stored (snapshot), resident growth {} ({})",
+                "memory for {} balls and {} bonds ({} contacts): state {:.1} MB (array capacities), snapshot {:.1} MB, resident growth {} ({})",
                 m.balls,
                 m.bonds,
                 m.contacts,
+                mb(m.state_bytes),
                 mb(m.snapshot_bytes),
                 m.rss_growth_bytes
                     .map(|b| format!("{:.1} MB", mb(b)))

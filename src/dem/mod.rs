@@ -4,6 +4,7 @@
 
 pub mod adjacency;
 pub mod balls;
+pub mod bench;
 pub mod bond;
 pub mod cli;
 pub mod contact_bond;
@@ -21,7 +22,9 @@ pub mod neighbour;
 pub mod parallel_bond;
 pub mod reduce;
 pub mod settings;
+pub mod snapshot;
 pub mod timestep;
+pub mod vtk;
 pub mod wall;
 pub mod world;
 

@@ -79,13 +79,15 @@ pub fn from_bytes<T: DeserializeOwned>(kind: &str, bytes: &[u8]) -> Result<T> {
     if fnv1a64(payload) != sum {
         bail!("snapshot checksum mismatch: file damaged");
     }
-    bincode::deserialize(payload).context("decoding the snapshot payload (written by an incompatible rockfit build?)")
+    bincode::deserialize(payload)
+        .context("decoding the snapshot payload (written by an incompatible rockfit build?)")
 }
 
 /// Write a value snapshot atomically.
 pub fn save_value<T: Serialize>(path: &Path, kind: &str, value: &T) -> Result<()> {
     let bytes = to_bytes(kind, value)?;
-    crate::io::write_atomic(path, &bytes).with_context(|| format!("writing snapshot {}", path.display()))
+    crate::io::write_atomic(path, &bytes)
+        .with_context(|| format!("writing snapshot {}", path.display()))
 }
 
 /// Read a value snapshot; errors name the file.
@@ -114,19 +116,29 @@ mod tests {
         let bytes = to_bytes("test", &v).unwrap();
         let back: Vec<f64> = from_bytes("test", &bytes).unwrap();
         assert_eq!(back, v);
-        let e = from_bytes::<Vec<f64>>("other", &bytes).unwrap_err().to_string();
+        let e = from_bytes::<Vec<f64>>("other", &bytes)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("expected \"other\""), "{e}");
-        let e = from_bytes::<Vec<f64>>("test", &bytes[..bytes.len() - 1]).unwrap_err().to_string();
+        let e = from_bytes::<Vec<f64>>("test", &bytes[..bytes.len() - 1])
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("truncated"), "{e}");
         let mut bad = bytes.clone();
         *bad.last_mut().unwrap() ^= 1;
-        let e = from_bytes::<Vec<f64>>("test", &bad).unwrap_err().to_string();
+        let e = from_bytes::<Vec<f64>>("test", &bad)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("checksum"), "{e}");
         let mut old = bytes.clone();
         old[8] = 0;
-        let e = from_bytes::<Vec<f64>>("test", &old).unwrap_err().to_string();
+        let e = from_bytes::<Vec<f64>>("test", &old)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("version 0"), "{e}");
-        let e = from_bytes::<Vec<f64>>("test", b"hello").unwrap_err().to_string();
+        let e = from_bytes::<Vec<f64>>("test", b"hello")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("not a rockfit snapshot"), "{e}");
     }
 }

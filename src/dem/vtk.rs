@@ -46,7 +46,10 @@ fn footer(out: &mut String) {
 
 // `{:e}` is Rust's shortest round-trip form with an exponent: exact, and short for tiny values.
 fn scalars_f64(out: &mut String, name: &str, values: impl Iterator<Item = f64>) {
-    let _ = writeln!(out, "<DataArray type=\"Float64\" Name=\"{name}\" format=\"ascii\">");
+    let _ = writeln!(
+        out,
+        "<DataArray type=\"Float64\" Name=\"{name}\" format=\"ascii\">"
+    );
     for v in values {
         let _ = write!(out, "{v:e} ");
     }
@@ -54,7 +57,10 @@ fn scalars_f64(out: &mut String, name: &str, values: impl Iterator<Item = f64>) 
 }
 
 fn scalars_i64(out: &mut String, ty: &str, name: &str, values: impl Iterator<Item = i64>) {
-    let _ = writeln!(out, "<DataArray type=\"{ty}\" Name=\"{name}\" format=\"ascii\">");
+    let _ = writeln!(
+        out,
+        "<DataArray type=\"{ty}\" Name=\"{name}\" format=\"ascii\">"
+    );
     for v in values {
         let _ = write!(out, "{v} ");
     }
@@ -81,7 +87,12 @@ fn points(out: &mut String, pts: impl Iterator<Item = Vec3>) {
 /// Cells of one kind (`Verts`, `Lines`, `Polys`) from their connectivity and end offsets.
 fn cells(out: &mut String, kind: &str, connectivity: &[usize], offsets: &[usize]) {
     let _ = writeln!(out, "<{kind}>");
-    scalars_i64(out, "Int64", "connectivity", connectivity.iter().map(|&c| c as i64));
+    scalars_i64(
+        out,
+        "Int64",
+        "connectivity",
+        connectivity.iter().map(|&c| c as i64),
+    );
     scalars_i64(out, "Int64", "offsets", offsets.iter().map(|&c| c as i64));
     let _ = writeln!(out, "</{kind}>");
 }
@@ -118,9 +129,22 @@ pub fn pairs_vtp(pos: &[Vec3], pairs: &[PairLine]) -> String {
     let _ = writeln!(out, "<Piece NumberOfPoints=\"{n}\" NumberOfVerts=\"0\" NumberOfLines=\"{m}\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">");
     points(&mut out, pos.iter().copied());
     out.push_str("<CellData Scalars=\"bonded\">\n");
-    scalars_i64(&mut out, "UInt8", "bonded", pairs.iter().map(|p| p.bonded as i64));
-    scalars_f64(&mut out, "normal_force_n", pairs.iter().map(|p| p.normal_force_n));
-    scalars_f64(&mut out, "shear_force_n", pairs.iter().map(|p| p.shear_force_n));
+    scalars_i64(
+        &mut out,
+        "UInt8",
+        "bonded",
+        pairs.iter().map(|p| p.bonded as i64),
+    );
+    scalars_f64(
+        &mut out,
+        "normal_force_n",
+        pairs.iter().map(|p| p.normal_force_n),
+    );
+    scalars_f64(
+        &mut out,
+        "shear_force_n",
+        pairs.iter().map(|p| p.shear_force_n),
+    );
     out.push_str("</CellData>\n");
     let conn: Vec<usize> = pairs.iter().flat_map(|p| [p.a, p.b]).collect();
     let offs: Vec<usize> = (1..=m).map(|i| 2 * i).collect();
@@ -169,12 +193,19 @@ pub fn cracks_vtp(cracks: &[Crack], sides: usize) -> String {
     };
     scalars_i64(&mut out, "Int32", "mode", cracks.iter().map(mode));
     scalars_f64(&mut out, "radius_m", cracks.iter().map(|c| c.radius_m));
-    scalars_i64(&mut out, "Int64", "step", cracks.iter().map(|c| c.step as i64));
+    scalars_i64(
+        &mut out,
+        "Int64",
+        "step",
+        cracks.iter().map(|c| c.step as i64),
+    );
     scalars_f64(&mut out, "strain", cracks.iter().map(|c| c.strain));
     vectors(
         &mut out,
         "normal",
-        cracks.iter().map(|c| c.normal.try_normalize(0.0).unwrap_or(Vec3::z())),
+        cracks
+            .iter()
+            .map(|c| c.normal.try_normalize(0.0).unwrap_or(Vec3::z())),
     );
     out.push_str("</CellData>\n");
     let conn: Vec<usize> = (0..m * sides).collect();
@@ -184,16 +215,22 @@ pub fn cracks_vtp(cracks: &[Crack], sides: usize) -> String {
     out
 }
 
-/// The interactions of `world` as lines (bonded pairs and touching pairs).
+/// The interactions of `world` that touch or are bonded, as lines.
 pub fn world_pairs(world: &World) -> Vec<PairLine> {
+    let bonds = world.bonds();
     world
-        .pairs()
-        .map(|p| PairLine {
-            a: p.a,
-            b: p.b,
-            bonded: p.bonded,
-            normal_force_n: p.normal_force_n,
-            shear_force_n: p.shear_force_n,
+        .contacts()
+        .into_iter()
+        .map(|c| {
+            // force_n acts on ball j; along +n (i → j) it pushes the pair apart: compression.
+            let fn_along = c.force_n.dot(&c.normal);
+            PairLine {
+                a: c.i,
+                b: c.j,
+                bonded: c.bond.is_some_and(|k| bonds[k].intact),
+                normal_force_n: -fn_along,
+                shear_force_n: (c.force_n - fn_along * c.normal).norm(),
+            }
         })
         .collect()
 }
