@@ -1,0 +1,314 @@
+//! The engine benchmark behind `rockfit bench`: a bonded cube like YADE's peer
+//! sample (built once, then loaded from a snapshot cache), timed under uniaxial
+//! loading on 1..n rayon threads, plus the memory a 100,000-ball state takes.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{bail, Context, Result};
+use serde::{Deserialize, Serialize};
+
+use super::{snapshot, SimSettings, Vec3, WallControl, World};
+use crate::labtest::SampleSpec;
+use crate::params::MicroParams;
+
+/// YADE 2023.02a, `yade -n -x -j1 ../shared/peers/yade_bonded_uniax.py 10000 1000`, best of
+/// the runs on this machine on 2026-12-12 (7,032 bodies, 26,246 interactions); see the
+/// bench helper's notes. Override with `--yade-particle-steps-per-s` when you measure anew.
+pub const YADE_PARTICLE_STEPS_PER_S: f64 = 6.924e5;
+
+/// YADE's JCFpm sample bonds every pair closer than 1.2 × (R1 + R2), i.e. a gap below
+/// 0.2 · (R1 + R2) = 0.4 × the pair's mean radius, which is what `bond_gap_ratio` measures.
+pub const YADE_BOND_GAP_RATIO: f64 = 0.4;
+
+/// How the bench sample is made; part of the cache key.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BenchSpec {
+    /// Packed geometry (labtest genesis): cube side, L/Dmin, Rmax/Rmin, seed.
+    pub sample: SampleSpec,
+    /// Pairs bonded at genesis: in contact or with gap below this × the pair's mean radius.
+    pub bond_gap_ratio: f64,
+}
+
+/// Porosity labtest's genesis grows the balls to; used to pick the resolution for a ball count.
+const GENESIS_POROSITY: f64 = crate::labtest::genesis::GROWTH_POROSITY;
+
+impl BenchSpec {
+    /// A 160 mm cube (YADE's and the paper's) with about `balls` balls, radii uniform in
+    /// [Rmin, 1.66·Rmin], bonded like YADE's JCFpm sample.
+    pub fn yade_like(balls: usize, seed: u64) -> BenchSpec {
+        BenchSpec {
+            sample: SampleSpec::cube(0.160, resolution_for(balls, 0.160, 1.66), seed),
+            bond_gap_ratio: YADE_BOND_GAP_RATIO,
+        }
+    }
+
+    /// File name of the cached bonded sample: every field is in it, so a changed spec rebuilds.
+    pub fn cache_name(&self) -> String {
+        format!(
+            "bench_{}_gap{}_v{}.snap",
+            crate::labtest::cache::cache_key(&self.sample),
+            (self.bond_gap_ratio * 1e4).round() as i64,
+            snapshot::FORMAT_VERSION
+        )
+    }
+
+    pub fn validate(&self) -> Result<()> {
+        self.sample.validate().map_err(anyhow::Error::msg)?;
+        if !(self.bond_gap_ratio.is_finite() && self.bond_gap_ratio >= 0.0) {
+            bail!(
+                "bench: bond_gap_ratio must be >= 0, got {}",
+                self.bond_gap_ratio
+            );
+        }
+        Ok(())
+    }
+}
+
+/// L/Dmin that gives about `balls` balls of radius ratio `ratio` in a cube of side `side_m`
+/// at the genesis porosity.
+pub fn resolution_for(balls: usize, side_m: f64, ratio: f64) -> f64 {
+    let unit = crate::labtest::genesis::mean_ball_volume(1.0, ratio);
+    let rmin = ((1.0 - GENESIS_POROSITY) * side_m.powi(3) / (balls.max(1) as f64 * unit)).cbrt();
+    // Rounded so the labtest cache key (resolution to 1e-4) is stable.
+    (side_m / (2.0 * rmin) * 1e4).round() / 1e4
+}
+
+/// Micro-parameters of the bench: the paper's Table 4 with the sample's bonding range.
+pub fn bench_params(spec: &BenchSpec) -> MicroParams {
+    MicroParams {
+        bond_gap_ratio: spec.bond_gap_ratio,
+        ..MicroParams::paper_table4()
+    }
+}
+
+/// Build the bench sample with labtest's genesis (packed geometry cached under
+/// `samples_dir`): bond every pair within the bonding range, release the walls, relax.
+pub fn build_sample(spec: &BenchSpec, samples_dir: Option<&Path>) -> Result<World> {
+    spec.validate()?;
+    let (packed, _) = crate::labtest::cache::packed_sample(&spec.sample, samples_dir)?;
+    let opts = crate::labtest::RunOptions {
+        cache_dir: samples_dir.map(Path::to_path_buf),
+        ..Default::default()
+    };
+    let specimen = crate::labtest::specimen::prepare(&bench_params(spec), &packed, &opts)
+        .context("bonding and relaxing the bench sample")?;
+    let mut world = specimen.world;
+    world.reorder_spatially();
+    Ok(world)
+}
+
+/// The bench sample for `spec`: from `cache_root/bench` when it holds one, else built
+/// (packed geometry under `cache_root/samples`) and cached. Returns the world and where
+/// it came from.
+pub fn cached_sample(spec: &BenchSpec, cache_root: Option<&Path>) -> Result<(World, String)> {
+    let Some(root) = cache_root else {
+        return Ok((build_sample(spec, None)?, "built (no cache)".into()));
+    };
+    let path: PathBuf = root.join("bench").join(spec.cache_name());
+    if path.exists() {
+        match snapshot::load(&path) {
+            Ok(w) => return Ok((w, format!("loaded from {}", path.display()))),
+            Err(e) => eprintln!("warning: rebuilding the bench sample: {e:#}"),
+        }
+    }
+    let w = build_sample(spec, Some(&root.join("samples")))?;
+    snapshot::save(&path, &w)?;
+    Ok((w, format!("built and cached in {}", path.display())))
+}
+
+/// Turn a box sample into a uniaxial test: lateral walls off, z platens moving in.
+pub fn set_uniaxial_loading(world: &mut World, platen_speed_m_s: f64) -> Result<()> {
+    let Some(walls) = world.box_walls() else {
+        bail!("the bench sample has no box walls");
+    };
+    for &w in &walls[..4] {
+        world.disable_wall(w);
+    }
+    for &w in &walls[4..] {
+        world.walls_mut()[w].control = WallControl::Velocity {
+            speed_m_s: platen_speed_m_s,
+        };
+    }
+    Ok(())
+}
+
+/// One timed run.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct BenchLine {
+    pub threads: usize,
+    pub balls: usize,
+    pub bonds: usize,
+    /// Ball–ball pairs touching or bonded at the start of the timed steps.
+    pub contacts: usize,
+    pub steps: u64,
+    pub wall_s: f64,
+    pub particle_steps_per_s: f64,
+    pub contact_steps_per_s: f64,
+}
+
+impl BenchLine {
+    /// The line `rockfit bench` prints.
+    pub fn text(&self) -> String {
+        format!(
+            "threads={} balls={} bonds={} particle-steps/s={:.2e} contact-steps/s={:.2e}",
+            self.threads,
+            self.balls,
+            self.bonds,
+            self.particle_steps_per_s,
+            self.contact_steps_per_s
+        )
+    }
+}
+
+/// Run `warmup + steps` loading steps of `start` on a pool of each thread count, timing the
+/// last `steps`. Every run starts from the same bytes, so final states are comparable;
+/// returns the lines and whether every thread count ended in bit-identical states.
+pub fn time_threads(
+    start: &World,
+    threads: &[usize],
+    warmup: u64,
+    steps: u64,
+    platen_speed_m_s: f64,
+) -> Result<(Vec<BenchLine>, bool)> {
+    let bytes = snapshot::to_bytes(snapshot::KIND_WORLD, start)?;
+    let mut lines = Vec::new();
+    let mut finals: Vec<Vec<u8>> = Vec::new();
+    for &t in threads {
+        if t == 0 {
+            bail!("thread count must be at least 1");
+        }
+        let mut w: World = snapshot::from_bytes(snapshot::KIND_WORLD, &bytes)?;
+        set_uniaxial_loading(&mut w, platen_speed_m_s)?;
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(t)
+            .build()
+            .context("building the rayon pool")?;
+        pool.install(|| w.cycle(warmup))
+            .context("bench warm-up steps")?;
+        let contacts = w.num_contacts();
+        let t0 = Instant::now();
+        pool.install(|| w.cycle(steps))
+            .context("bench timed steps")?;
+        let wall_s = t0.elapsed().as_secs_f64().max(1e-9);
+        let balls = w.balls().len();
+        lines.push(BenchLine {
+            threads: t,
+            balls,
+            bonds: w.num_bonds(),
+            contacts,
+            steps,
+            wall_s,
+            particle_steps_per_s: (balls as f64 * steps as f64) / wall_s,
+            contact_steps_per_s: (contacts as f64 * steps as f64) / wall_s,
+        });
+        finals.push(snapshot::to_bytes(snapshot::KIND_WORLD, &w)?);
+    }
+    let identical = finals.windows(2).all(|p| p[0] == p[1]);
+    Ok((lines, identical))
+}
+
+/// Memory of a world's state, measured on a world of `balls` balls.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct MemoryFigure {
+    pub balls: usize,
+    pub bonds: usize,
+    pub contacts: usize,
+    /// `World::memory_bytes()`: capacity × element size of every array the world holds
+    /// (balls, candidate pairs, bonds, per-interaction outputs, adjacency, wall lists, cracks).
+    pub state_bytes: usize,
+    /// Bytes of the bincode snapshot: every stored number once, no capacity slack.
+    pub snapshot_bytes: usize,
+    /// Growth of the process's resident set while building and stepping that world,
+    /// bytes (includes allocator slack and temporaries; None off Linux).
+    pub rss_growth_bytes: Option<usize>,
+    /// How the world was made.
+    pub method: String,
+}
+
+/// Resident set size of this process, bytes (Linux `/proc/self/statm`).
+fn rss_bytes() -> Option<usize> {
+    let s = std::fs::read_to_string("/proc/self/statm").ok()?;
+    let pages: usize = s.split_whitespace().nth(1)?.parse().ok()?;
+    Some(pages * 4096)
+}
+
+/// Build a world of exactly `target` balls by tiling copies of `sample`'s balls (bonded
+/// anew with the sample's bonding range, so the coordination matches the sample's
+/// interior), step it twice so every per-step array is allocated, and measure it.
+pub fn measure_memory(sample: &World, target: usize) -> Result<MemoryFigure> {
+    let rss0 = rss_bytes();
+    let b = sample.balls();
+    if b.is_empty() {
+        bail!("memory measurement needs a non-empty sample");
+    }
+    let mut lo = Vec3::repeat(f64::INFINITY);
+    let mut hi = Vec3::repeat(f64::NEG_INFINITY);
+    for (p, r) in b.pos.iter().zip(&b.radius) {
+        lo = lo.inf(&p.add_scalar(-r));
+        hi = hi.sup(&p.add_scalar(*r));
+    }
+    let size = hi - lo;
+    let copies = target.div_ceil(b.len());
+    let k = (copies as f64).cbrt().ceil() as usize;
+    let mut world = World::new(sample.params().clone(), SimSettings::default());
+    let mut placed = 0;
+    'tiles: for iz in 0..k {
+        for iy in 0..k {
+            for ix in 0..k {
+                let off = Vec3::new(ix as f64 * size.x, iy as f64 * size.y, iz as f64 * size.z);
+                for i in 0..b.len() {
+                    if placed == target {
+                        break 'tiles;
+                    }
+                    world.add_ball(b.pos[i] + off, b.radius[i]);
+                    placed += 1;
+                }
+            }
+        }
+    }
+    let span = Vec3::new(size.x * k as f64, size.y * k as f64, size.z * k as f64);
+    world.add_box_walls(lo, lo + span);
+    world.bond_contacts(1);
+    world
+        .cycle(2)
+        .context("stepping the memory-measurement world")?;
+    let rss1 = rss_bytes();
+    let snapshot_bytes = snapshot::to_bytes(snapshot::KIND_WORLD, &world)?.len();
+    Ok(MemoryFigure {
+        balls: world.balls().len(),
+        bonds: world.num_bonds(),
+        contacts: world.num_contacts(),
+        state_bytes: world.memory_bytes(),
+        snapshot_bytes,
+        rss_growth_bytes: match (rss0, rss1) {
+            (Some(a), Some(b)) => Some(b.saturating_sub(a)),
+            _ => None,
+        },
+        method: format!(
+            "measured on a built world: {copies} tiled copies of the bench sample's balls, bonded anew, stepped twice"
+        ),
+    })
+}
+
+/// Everything `rockfit bench` reports.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct BenchReport {
+    pub spec: BenchSpec,
+    pub sample_source: String,
+    pub balls: usize,
+    pub contacts: usize,
+    pub bonds: usize,
+    pub dt_s: f64,
+    pub warmup_steps: u64,
+    pub platen_speed_m_s: f64,
+    pub lines: Vec<BenchLine>,
+    pub identical_across_threads: bool,
+    /// YADE's particle-steps/s the ratios are taken to.
+    pub yade_particle_steps_per_s: f64,
+    /// particle-steps/s of each line divided by YADE's figure, in line order.
+    pub ratio_to_yade: Vec<f64>,
+    /// particle-steps/s at 2 threads over 1 thread, when both were run.
+    pub speedup_2_threads: Option<f64>,
+    pub memory: Option<MemoryFigure>,
+}
