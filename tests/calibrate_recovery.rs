@@ -1,75 +1,125 @@
 //! Calibration recovers known micro-parameters: "lab" targets are produced by
 //! the DEM virtual lab itself from chosen parameters, and the Yang sequence,
 //! started from the paper's Table 4, must find them again. The targets come from
-//! the same sample seeds the calibration uses, so the sample-to-sample scatter of
-//! these tiny samples (≈ 100 balls) does not blur what is tested: the sequence.
+//! the same sample seeds and resolution the calibration uses, so seed scatter
+//! does not blur what is tested (the sequence); each parameter's tolerance is the
+//! driver's match band carried through the model's sensitivities, measured here.
 
+use nalgebra::{Matrix4, Vector4};
 use rockfit::calibrate::dem_lab::DemLab;
 use rockfit::calibrate::problems::{set_strengths, Knob};
-use rockfit::calibrate::{
-    calibrate, DriverConfig, Evaluator, Store, Targets, VirtualLab, VirtualTest,
-};
+use rockfit::calibrate::{calibrate, DriverConfig, Evaluator, Store, Targets, VirtualTest};
 use rockfit::params::MicroParams;
 
 const RESOLUTION: f64 = 6.0;
+const SEEDS: [u64; 2] = [1, 2];
+const CONFINEMENTS_MPA: [f64; 3] = [0.5, 1.0, 1.5];
+/// Relative match band of every stage (the driver's `rel_tol`).
+const REL_TOL: f64 = 0.01;
+
+/// (Ec GPa, kr, σ̄c = τ̄c MPa, μ) → micro-parameters.
+fn params(x: &Vector4<f64>) -> MicroParams {
+    let mut p = MicroParams::paper_table4();
+    Knob::Modulus.apply(&mut p, x[0]);
+    Knob::StiffnessRatio.apply(&mut p, x[1]);
+    set_strengths(&mut p, x[2], x[2]);
+    p.friction = x[3];
+    p
+}
+
+/// (E GPa, ν, UCS MPa, φ °) as the driver measures them: E and ν with unbreakable
+/// bonds, UCS and φ from ordinary UCS + triaxial tests, means over SEEDS.
+fn macro_props(eval: &Evaluator, x: &Vector4<f64>) -> Vector4<f64> {
+    let p = params(x);
+    let mut strong = p.clone();
+    set_strengths(&mut strong, 1e6, 1e6);
+    let el = eval.evaluate(&strong, &[VirtualTest::Elastic]).unwrap();
+    let mut tests = vec![VirtualTest::Ucs];
+    tests.extend(
+        CONFINEMENTS_MPA
+            .iter()
+            .map(|&s| VirtualTest::Triaxial { sigma3_mpa: s }),
+    );
+    let comp = eval.evaluate(&p, &tests).unwrap();
+    let pts: Vec<(f64, f64)> = comp
+        .iter()
+        .map(|t| (t.test.sigma3_mpa(), t.peak_mpa.mean))
+        .collect();
+    Vector4::new(
+        el[0].youngs_modulus_gpa.as_ref().unwrap().mean,
+        el[0].poisson_ratio.as_ref().unwrap().mean,
+        comp[0].peak_mpa.mean,
+        rockfit::lab::fit_mohr_coulomb(&pts)
+            .unwrap()
+            .friction_angle_deg,
+    )
+}
 
 #[test]
 fn recovers_known_micro_parameters() {
     let lab = DemLab::new(0.16, 0.05, RESOLUTION, Some("cache/samples".into()));
-    let mut truth = MicroParams::paper_table4();
-    Knob::Modulus.apply(&mut truth, 2.0);
-    Knob::StiffnessRatio.apply(&mut truth, 1.8);
-    set_strengths(&mut truth, 6.0, 6.0);
-    truth.friction = 0.35;
-
-    // the "lab": E and ν from unbreakable-bond runs (what stages 1–2 match), UCS from ordinary runs
-    let lab_seeds = [1u64, 2];
-    let mut strong = truth.clone();
-    set_strengths(&mut strong, 1e6, 1e6);
-    let mean = |v: Vec<f64>| v.iter().sum::<f64>() / v.len() as f64;
-    let el: Vec<_> = lab_seeds
-        .iter()
-        .map(|&s| lab.run(&strong, &VirtualTest::Elastic, s).unwrap())
-        .collect();
-    let ucs: Vec<_> = lab_seeds
-        .iter()
-        .map(|&s| lab.run(&truth, &VirtualTest::Ucs, s).unwrap())
-        .collect();
-    let confinements = vec![0.5, 1.0, 1.5];
-    let mut pts: Vec<(f64, f64)> = ucs.iter().map(|o| (0.0, o.peak_mpa)).collect();
-    for &s3 in &confinements {
-        for &s in &lab_seeds {
-            pts.push((
-                s3,
-                lab.run(&truth, &VirtualTest::Triaxial { sigma3_mpa: s3 }, s)
-                    .unwrap()
-                    .peak_mpa,
-            ));
-        }
-    }
-    let phi = rockfit::lab::fit_mohr_coulomb(&pts)
-        .unwrap()
-        .friction_angle_deg;
+    // The truth sits where the lab data identify it. On these ≈ 100-ball samples φ
+    // rises steeply with μ below μ ≈ 0.3 and is nearly flat above (measured, L/Dmin 6,
+    // seeds 1–2: μ 0.10 → 14.3°, 0.20 → 16.8°, 0.25 → 19.4°, 0.35 → 21.3°, 0.70 → 23.0°,
+    // 1.2 → 26.3°). On the plateau φ cannot fix μ, and because contact slip makes ν
+    // depend on μ (∂ν/∂μ ≈ −0.15), a μ miss turns into a kr miss: at μ = 0.35 the
+    // sequence wandered between μ = 0.25 and 0.50 and kr between 1.57 and 2.15.
+    let truth = Vector4::new(2.0, 1.8, 6.0, 0.22);
+    let store = Store::open(None).unwrap();
+    let eval = Evaluator::new(&lab, &store, SEEDS.to_vec());
+    let q0 = macro_props(&eval, &truth);
     let targets = Targets {
-        youngs_modulus_gpa: mean(el.iter().map(|o| o.youngs_modulus_gpa.unwrap()).collect()),
-        poisson_ratio: mean(el.iter().map(|o| o.poisson_ratio.unwrap()).collect()),
-        ucs_mpa: mean(ucs.iter().map(|o| o.peak_mpa).collect()),
-        friction_angle_deg: Some(phi),
+        youngs_modulus_gpa: q0[0],
+        poisson_ratio: q0[1],
+        ucs_mpa: q0[2],
+        friction_angle_deg: Some(q0[3]),
         tensile_mpa: None,
-        confinements_mpa: confinements,
+        confinements_mpa: CONFINEMENTS_MPA.to_vec(),
     };
     eprintln!("targets from the engine: {targets:?}");
 
-    let store = Store::open(None).unwrap();
-    let eval = Evaluator::new(&lab, &store, vec![1, 2]);
+    // sensitivities ∂(E, ν, UCS, φ)/∂(Ec, kr, σ̄c, μ) at the truth (forward differences)
+    let steps = Vector4::new(0.1 * truth[0], 0.1 * truth[1], 0.1 * truth[2], 0.03);
+    let mut jac = Matrix4::zeros();
+    for j in 0..4 {
+        let mut x = truth;
+        x[j] += steps[j];
+        jac.set_column(j, &((macro_props(&eval, &x) - q0) / steps[j]));
+    }
+    eprintln!("sensitivities (rows E, ν, UCS, φ; columns Ec, kr, σ̄c, μ): {jac:.4}");
+    let inv = jac
+        .try_inverse()
+        .expect("the four lab properties do not determine the four parameters here");
+    // a parameter error the bands allow: |δx_j| ≤ Σ_i |J⁻¹_ji|·band_i; doubled for the
+    // curvature of the response and the roughness of fixed-seed DEM runs
+    let band = q0.map(|v| REL_TOL * v.abs());
+    let tol = 2.0 * inv.abs() * band;
+    let names = ["Ec (GPa)", "kr", "σ̄c (MPa)", "μ"];
+    // identifiability: the tolerances carried from 1 % bands must be meaningful,
+    // or the test would pass whatever the driver returned
+    let caps = [0.06, 0.10, 0.06, 0.15];
+    for j in 0..4 {
+        eprintln!(
+            "{}: tolerance ±{:.4} ({:.1} %)",
+            names[j],
+            tol[j],
+            100.0 * tol[j] / truth[j]
+        );
+        assert!(
+            tol[j] < caps[j] * truth[j],
+            "{} is not identified by the lab properties at this sample size: ±{:.1} %",
+            names[j],
+            100.0 * tol[j] / truth[j]
+        );
+    }
+
     let cfg = DriverConfig {
-        rel_tol: 0.01,
+        rel_tol: REL_TOL,
         within_noise: false,
         polish_iters: 0,
         ..DriverConfig::default()
     };
     let cal = calibrate(&eval, &targets, &cfg).unwrap();
-    let p = &cal.params;
     for s in &cal.stages {
         eprintln!(
             "{}: {} = {:.4} → {:.4} (target {:.4}) {}",
@@ -81,31 +131,26 @@ fn recovers_known_micro_parameters() {
             s.note
         );
     }
-    let rel = |a: f64, b: f64| (a / b - 1.0).abs();
-    assert!(
-        rel(p.contact_modulus_pa, truth.contact_modulus_pa) < 0.10,
-        "Ec {} vs {}",
-        p.contact_modulus_pa,
-        truth.contact_modulus_pa
-    );
-    assert!(
-        rel(p.contact_stiffness_ratio, truth.contact_stiffness_ratio) < 0.15,
-        "kr {} vs {}",
+    eprintln!("{}", cal.sequence_note);
+    let p = &cal.params;
+    let found = Vector4::new(
+        p.contact_modulus_pa / 1e9,
         p.contact_stiffness_ratio,
-        truth.contact_stiffness_ratio
-    );
-    assert!(
-        rel(p.bond_tensile_mean_pa, truth.bond_tensile_mean_pa) < 0.12,
-        "σ̄c {} vs {}",
-        p.bond_tensile_mean_pa,
-        truth.bond_tensile_mean_pa
-    );
-    assert!(
-        rel(p.friction, truth.friction) < 0.3,
-        "μ {} vs {}",
+        p.bond_tensile_mean_pa / 1e6,
         p.friction,
-        truth.friction
     );
+    for j in 0..4 {
+        assert!(
+            (found[j] - truth[j]).abs() <= tol[j],
+            "{}: found {:.4}, truth {:.4}, tolerance ±{:.4}",
+            names[j],
+            found[j],
+            truth[j],
+            tol[j]
+        );
+    }
     assert_eq!(p.bond_tensile_mean_pa, p.bond_shear_mean_pa);
     assert_eq!(p.bond_tensile_std_pa, 0.25 * p.bond_tensile_mean_pa);
+    assert_eq!(p.contact_modulus_pa, p.bond_modulus_pa);
+    assert_eq!(p.contact_stiffness_ratio, p.bond_stiffness_ratio);
 }

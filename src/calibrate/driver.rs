@@ -139,6 +139,9 @@ pub struct Calibration {
     /// Polish result (σ̄c ≠ τ̄c allowed), when run.
     pub polished: Option<(MicroParams, ModelProps)>,
     pub polish_note: String,
+    /// How the sequence (1)–(5) ended (empty when E and ν held after a full pass).
+    #[serde(default)]
+    pub sequence_note: String,
 }
 
 /// The tests that give the full macro picture at one parameter set.
@@ -323,54 +326,73 @@ pub fn calibrate(eval: &Evaluator, targets: &Targets, cfg: &DriverConfig) -> Res
     let t_ucs = target(Quantity::Ucs, targets.ucs_mpa, cfg);
     let comp = compression_tests(targets);
     let mut round = 0;
-    // μ and the strengths feed back on E and ν (slip at contacts): the whole
-    // sequence is repeated until E and ν still hold after (4)–(5)
-    for pass in 1..=cfg.max_passes.max(1) {
-        // (1)–(3) elastic constants with bonds too strong to break
+    let mut sequence_note = String::new();
+    // (1)–(3): Ec for E, kr for ν, repeated until E still holds at the new kr
+    let mut elastic = |p: &mut MicroParams, stages: &mut Vec<StageReport>| -> Result<()> {
         for _ in 0..cfg.max_elastic_rounds.max(1) {
             round += 1;
             let name = format!("1 E (round {round})");
             eval.set_stage(&name);
-            let pr = mk(&strong(&p), Knob::Modulus, vec![VirtualTest::Elastic], t_e);
+            let pr = mk(&strong(p), Knob::Modulus, vec![VirtualTest::Elastic], t_e);
             let r = solve_1d(
                 &pr,
-                Knob::Modulus.get(&p),
+                Knob::Modulus.get(p),
                 cfg.modulus_range_gpa,
                 cfg.max_iters,
                 &name,
             )?;
-            Knob::Modulus.apply(&mut p, r.value);
+            Knob::Modulus.apply(p, r.value);
             stages.push(r);
             let name = format!("2 ν (round {round})");
             eval.set_stage(&name);
             let pr = mk(
-                &strong(&p),
+                &strong(p),
                 Knob::StiffnessRatio,
                 vec![VirtualTest::Elastic],
                 t_nu,
             );
             let r = solve_1d(
                 &pr,
-                Knob::StiffnessRatio.get(&p),
+                Knob::StiffnessRatio.get(p),
                 cfg.ratio_range,
                 cfg.max_iters,
                 &name,
             )?;
-            Knob::StiffnessRatio.apply(&mut p, r.value);
+            Knob::StiffnessRatio.apply(p, r.value);
             stages.push(r);
             // (3) does E still hold at the new kr?
             eval.set_stage("3 check E");
-            let s = eval.evaluate(&strong(&p), &[VirtualTest::Elastic])?;
+            let s = eval.evaluate(&strong(p), &[VirtualTest::Elastic])?;
             if t_e.residual(&measure::youngs_modulus(&s)?) == 0.0 {
                 break;
             }
         }
+        Ok(())
+    };
+    let ucs_stage = |p: &mut MicroParams, stages: &mut Vec<StageReport>, name: &str, x0: f64| {
+        eval.set_stage(name);
+        let pr = mk(p, Knob::BondStrength, vec![VirtualTest::Ucs], t_ucs);
+        let r = solve_1d(&pr, x0, cfg.strength_range_mpa, cfg.max_iters, name)?;
+        Knob::BondStrength.apply(p, r.value);
+        stages.push(r);
+        anyhow::Ok(())
+    };
+    let elastic_hold = |p: &MicroParams, name: &str| -> Result<bool> {
+        eval.set_stage(name);
+        let s = eval.evaluate(&strong(p), &[VirtualTest::Elastic])?;
+        Ok(t_e.residual(&measure::youngs_modulus(&s)?) == 0.0
+            && t_nu.residual(&measure::poisson_ratio(&s)?) == 0.0)
+    };
+    // μ and the strengths feed back on E and ν (slip at contacts): the whole
+    // sequence is repeated until E and ν still hold after (4)–(5)
+    let mut consistent = false;
+    let mut mu_pass: Option<(f64, f64)> = None; // (μ into stage 5, μ it solved) of the last pass
+    for pass in 1..=cfg.max_passes.max(1) {
+        let mut mu_relaxed = false;
+        elastic(&mut p, &mut stages)?;
 
         // (4) bond strength for UCS, (5) friction for φ, (4) again if (5) moved UCS off
         for sub in 1..=2 {
-            let name = format!("4 UCS (pass {pass}.{sub})");
-            eval.set_stage(&name);
-            let pr = mk(&p, Knob::BondStrength, vec![VirtualTest::Ucs], t_ucs);
             let x0 = if pass == 1
                 && sub == 1
                 && p.bond_tensile_mean_pa >= 0.1e6 * cfg.elastic_strength_mpa
@@ -379,9 +401,7 @@ pub fn calibrate(eval: &Evaluator, targets: &Targets, cfg: &DriverConfig) -> Res
             } else {
                 Knob::BondStrength.get(&p)
             };
-            let r = solve_1d(&pr, x0, cfg.strength_range_mpa, cfg.max_iters, &name)?;
-            Knob::BondStrength.apply(&mut p, r.value);
-            stages.push(r);
+            ucs_stage(&mut p, &mut stages, &format!("4 UCS (pass {pass}.{sub})"), x0)?;
             let Some(phi) = targets.friction_angle_deg else {
                 break;
             };
@@ -397,7 +417,20 @@ pub fn calibrate(eval: &Evaluator, targets: &Targets, cfg: &DriverConfig) -> Res
                 target(Quantity::FrictionAngle, phi, cfg),
             );
             let r = solve_1d(&pr, p.friction, cfg.friction_range, cfg.max_iters, &name)?;
-            p.friction = r.value;
+            // μ ↦ (stages 1–5) ↦ μ' is a fixed-point map whose passes oscillate (φ
+            // depends on kr, ν on μ through contact slip); a secant on the last two
+            // passes (Aitken) damps the oscillation instead of waiting it out
+            let mu_in = p.friction;
+            p.friction = match mu_pass {
+                Some((in0, out0)) if (mu_in - in0).abs() > 1e-9 * mu_in.abs() => {
+                    let slope = ((r.value - out0) / (mu_in - in0)).clamp(-3.0, 0.5);
+                    (mu_in + (r.value - mu_in) / (1.0 - slope))
+                        .clamp(cfg.friction_range.0, cfg.friction_range.1)
+                }
+                _ => r.value,
+            };
+            mu_relaxed = (p.friction - r.value).abs() > 1e-3 * r.value.abs();
+            mu_pass = Some((mu_in, r.value));
             stages.push(r);
             let s = eval.evaluate(&p, &[VirtualTest::Ucs])?;
             if t_ucs.residual(&measure::ucs(&s)?) == 0.0 {
@@ -406,13 +439,23 @@ pub fn calibrate(eval: &Evaluator, targets: &Targets, cfg: &DriverConfig) -> Res
         }
 
         // do E and ν still hold at the final μ?
-        eval.set_stage(&format!("check E, ν (pass {pass})"));
-        let s = eval.evaluate(&strong(&p), &[VirtualTest::Elastic])?;
-        let ok = t_e.residual(&measure::youngs_modulus(&s)?) == 0.0
-            && t_nu.residual(&measure::poisson_ratio(&s)?) == 0.0;
-        if ok {
+        if !mu_relaxed && elastic_hold(&p, &format!("check E, ν (pass {pass})"))? {
+            consistent = true;
             break;
         }
+    }
+    if !consistent {
+        // μ moved E or ν off in the last pass: close with (1)–(4) at the final μ, so the
+        // paper-style result always reproduces E, ν and UCS together (φ is then what it is)
+        elastic(&mut p, &mut stages)?;
+        let x0 = Knob::BondStrength.get(&p);
+        ucs_stage(&mut p, &mut stages, "4 UCS (closing)", x0)?;
+        let hold = elastic_hold(&p, "check E, ν (closing)")?;
+        sequence_note = format!(
+            "E or ν no longer held after {} passes of (1)–(5): closed with (1)–(4) at the final μ{}",
+            cfg.max_passes.max(1),
+            if hold { "" } else { "; E or ν still off after closing" }
+        );
     }
 
     // (6) the full picture at the paper-style result, Brazilian included
@@ -496,6 +539,7 @@ pub fn calibrate(eval: &Evaluator, targets: &Targets, cfg: &DriverConfig) -> Res
         stages,
         polished,
         polish_note,
+        sequence_note,
     })
 }
 

@@ -182,6 +182,9 @@ pub fn table_md(lab: &LabData, mac: &MacroProps, cal: &Calibration, run: &RunInf
             st.note
         );
     }
+    if !cal.sequence_note.is_empty() {
+        s += &format!("\nSequence: {}\n", cal.sequence_note);
+    }
     s += &format!("\nPolish: {}\n", cal.polish_note);
     if !mac.tensile_mismatches().is_empty() {
         s += "\nWarning: reported Brazilian σt disagree with 2P/(πDt) by more than 2 % for: ";
