@@ -46,7 +46,7 @@ pub struct Args {
     #[arg(long, default_value_t = 10)]
     pub max_iters: u64,
     /// Nelder–Mead iterations of the joint (σ̄c, τ̄c, μ) polish; 0 switches it off.
-    #[arg(long, default_value_t = 6)]
+    #[arg(long, default_value_t = 4)]
     pub polish_iters: u64,
     /// Starting micro-parameters (JSON MicroParams; default the paper's Table 4).
     #[arg(long)]

@@ -93,7 +93,9 @@ impl Default for DriverConfig {
             polish_iters: 8,
             elastic_strength_mpa: 1e6,
             modulus_range_gpa: (0.01, 1000.0),
-            ratio_range: (1.0, 10.0),
+            // below 1 too: with kr = 1 this model's ν is ≈ 0.27 (L/Dmin 10–15), above
+            // many rocks' (GAA: 0.20), and only shear springs stiffer than normal lower it
+            ratio_range: (0.3, 10.0),
             strength_range_mpa: (0.01, 1000.0),
             friction_range: (0.05, 3.0),
         }

@@ -87,8 +87,12 @@ pub fn write_sigma1_sigma3_svg(path: &Path, lab: &LabData, cal: &Calibration) ->
                 ))
                 .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], LAB));
         }
-        for (name, col, pts) in &models {
+        let n_models = models.len();
+        for (k, (name, col, pts)) in models.iter().enumerate() {
             let col = *col;
+            // side by side where both models are shown, so neither hides the other
+            let dx = (k as f64 - 0.5 * (n_models as f64 - 1.0)) * 0.012 * x_max;
+            let pts: Vec<(f64, f64, f64)> = pts.iter().map(|&(x, y, s)| (x + dx, y, s)).collect();
             // error bars as plain paths (plotters' ErrorBar needs a feature the crate leaves off)
             ch.draw_series(pts.iter().map(|&(x, y, s)| {
                 PathElement::new(vec![(x, y - s), (x, y + s)], col.stroke_width(2))
@@ -101,7 +105,7 @@ pub fn write_sigma1_sigma3_svg(path: &Path, lab: &LabData, cal: &Calibration) ->
             .map_err(|e| anyhow!("{e}"))?
             .label(format!("{name}: mean ± seed std"))
             .legend(move |(x, y)| TriangleMarker::new((x, y), 6, col.filled()));
-            let xy: Vec<(f64, f64)> = pts.iter().map(|p| (p.0, p.1)).collect();
+            let xy: Vec<(f64, f64)> = pts.iter().map(|p| (p.0 - dx, p.1)).collect();
             if let (Some(l), Some(f)) = (line(&xy), fit_mohr_coulomb(&xy)) {
                 ch.draw_series(LineSeries::new(l, col.stroke_width(2)))
                     .map_err(|e| anyhow!("{e}"))?
@@ -166,6 +170,10 @@ pub fn write_stress_strain_svg(
         }
         y_max = y_max.max(c.axial_stress_mpa.iter().cloned().fold(0.0, f64::max));
     }
+    // post-peak dilation runs the lateral strain far out; show it to twice the axial
+    // range so the pre-peak part (where ν is read) keeps most of the width
+    let x_min = x_min.max(-2.0 * x_max);
+    let lat_floor = x_min * 100.0;
     let (x_min, x_max, y_max) = (
         x_min * 100.0 * 1.1 - 0.02,
         x_max * 100.0 * 1.1 + 0.02,
@@ -202,18 +210,21 @@ pub fn write_stress_strain_svg(
                     .map(|(e, s)| (e * 100.0, *s))
                     .collect();
                 let series = ch
-                    .draw_series(LineSeries::new(ax, col.stroke_width(1)))
+                    .draw_series(LineSeries::new(ax, col.stroke_width(2)))
                     .map_err(|e| anyhow!("{e}"))?;
                 if i == 0 {
                     series
                         .label(format!("{name} ({} seeds)", s.outcomes.len()))
-                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col));
+                        .legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2))
+                        });
                 }
                 if let Some(l) = &c.lateral_strain {
                     let lat: Vec<(f64, f64)> = l
                         .iter()
                         .zip(&c.axial_stress_mpa)
                         .map(|(e, s)| (e * 100.0, *s))
+                        .take_while(|p| p.0 >= lat_floor)
                         .collect();
                     ch.draw_series(LineSeries::new(lat, col.mix(0.6).stroke_width(1)))
                         .map_err(|e| anyhow!("{e}"))?;
@@ -276,7 +287,7 @@ pub fn write_stress_strain_svg(
             }
         }
         ch.configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
+            .position(SeriesLabelPosition::LowerLeft)
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
             .label_font(("sans-serif", 13))
