@@ -64,7 +64,49 @@ fn fit_writes_a_complete_report() {
     }
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("fits.json")).unwrap()).unwrap();
-    assert_eq!(json["fits"]["fits"].as_array().unwrap().len(), 20);
+    // Every criterion in both modes, with quoted parameters, RMSE and flagged rows.
+    let fits = json["fits"]["fits"].as_array().unwrap();
+    assert_eq!(fits.len(), 20);
+    for kind in rockfit::criteria::CriterionKind::ALL {
+        for mode in ["paper", "direct"] {
+            let f = fits
+                .iter()
+                .find(|f| f["criterion"] == kind.slug() && f["mode"] == mode)
+                .unwrap_or_else(|| panic!("{kind:?} {mode} missing from fits.json"));
+            assert!(
+                f["rmse_mpa"].as_f64().unwrap().is_finite(),
+                "{kind:?} {mode}"
+            );
+            assert!(f["flagged_rows"].is_array(), "{kind:?} {mode}");
+            let params = f["params"].as_array().unwrap();
+            assert!(!params.is_empty());
+            for q in params {
+                assert!(q["name"].is_string() && q["value"].is_f64() && q["unit"].is_string());
+            }
+        }
+        // The forms people quote.
+        let names: Vec<String> = fits.iter().find(|f| f["criterion"] == kind.slug()).unwrap()
+            ["params"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|q| q["name"].as_str().unwrap().to_string())
+            .collect();
+        let want: &[&str] = match kind.slug() {
+            "mohr_coulomb" => &["c", "phi", "C0", "q"],
+            "hoek_brown" => &["sigma_c", "mi"],
+            "modified_lade" | "modified_wiebols_cook" => &["c", "phi"],
+            "mogi_linear" | "modified_mogi" => &["a", "b"],
+            "mogi_power" => &["a", "n"],
+            _ => &["alpha", "k"],
+        };
+        for w in want {
+            assert!(
+                names.iter().any(|n| n == w),
+                "{kind:?}: {names:?} lacks {w}"
+            );
+        }
+    }
     let readme = std::fs::read_to_string(out.join("README.md")).unwrap();
     assert!(
         readme.contains("modified Wiebols–Cook")
@@ -160,6 +202,45 @@ fn bad_file_fails_cleanly_without_output() {
         .unwrap();
     assert!(
         !o.status.success() && String::from_utf8_lossy(&o.stderr).contains("unknown criterion")
+    );
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn polyaxial_folder_gives_one_report_per_file_and_a_comparison() {
+    let d = tmp("poly");
+    let data = d.join("data");
+    std::fs::create_dir_all(&data).unwrap();
+    std::fs::write(data.join("rock_a.csv"), good_csv()).unwrap();
+    std::fs::write(data.join("rock_b.csv"), good_csv()).unwrap();
+    std::fs::write(data.join("README.md"), "not a table").unwrap();
+    let out = d.join("out");
+    let o = rockfit()
+        .args(["fit", "--polyaxial", data.to_str().unwrap()])
+        .args([
+            "--out",
+            out.to_str().unwrap(),
+            "--grid",
+            "15",
+            "--no-stability",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for f in [
+        "README.md",
+        "rock_a/fits.json",
+        "rock_b/README.md",
+        "rock_b/plots/hoek_brown.svg",
+    ] {
+        assert!(out.join(f).is_file(), "missing {f}");
+    }
+    let readme = std::fs::read_to_string(out.join("README.md")).unwrap();
+    assert!(
+        readme.contains("--polyaxial")
+            && readme.contains("Does σ2 matter")
+            && readme.contains("rock_b"),
+        "{readme}"
     );
     std::fs::remove_dir_all(&d).ok();
 }

@@ -4,7 +4,8 @@
 use std::path::PathBuf;
 
 use rockfit::criteria::{
-    fit_all, CriterionKind as K, FitMode, FitOptions, FitSet, ReadOptions, StressTable,
+    colmenares_zoback_finding, fit_all, CriterionKind as K, FitMode, FitOptions, FitSet,
+    ReadOptions, Sigma2Comparison, Sigma2Verdict, StressTable,
 };
 
 fn data_dir() -> Option<PathBuf> {
@@ -49,29 +50,59 @@ fn colmenares_zoback_ordering() {
             eprint!(" {}={:.1}/{:.1}", k.slug(), p, d);
         }
         eprintln!();
-        let best_poly = f
-            .rmse(K::ModifiedLade, FitMode::Direct)
-            .max(f.rmse(K::ModifiedWiebolsCook, FitMode::Direct));
-        let best_tri = f
-            .rmse(K::MohrCoulomb, FitMode::Direct)
-            .min(f.rmse(K::HoekBrown, FitMode::Direct));
+        // Raw numbers, independently of the report's verdict helper.
+        let (mc, hb) = (
+            f.rmse(K::MohrCoulomb, FitMode::Direct),
+            f.rmse(K::HoekBrown, FitMode::Direct),
+        );
+        let (lade, wc) = (
+            f.rmse(K::ModifiedLade, FitMode::Direct),
+            f.rmse(K::ModifiedWiebolsCook, FitMode::Direct),
+        );
+        let tri = mc.min(hb);
+        let verdict = Sigma2Comparison::of(&f).verdict();
         match rock {
             "dunham_dolomite" | "solnhofen_limestone" => {
+                // Each polyaxial criterion beats each triaxial one by a clear margin.
                 assert!(
-                    best_poly < 0.75 * best_tri,
-                    "{rock}: Lade/WC {best_poly} vs MC/HB {best_tri}"
-                )
+                    lade.max(wc) < 0.75 * tri,
+                    "{rock}: Lade {lade}, WC {wc} vs MC {mc}, HB {hb}"
+                );
+                assert_eq!(verdict, Sigma2Verdict::ClearlyBetter, "{rock}");
             }
             "shirahama_sandstone" | "yuubari_shale" => {
-                let best_poly = f
-                    .rmse(K::ModifiedLade, FitMode::Direct)
-                    .min(f.rmse(K::ModifiedWiebolsCook, FitMode::Direct));
+                // σ2 hardly matters: neither polyaxial criterion gains more than 10 %.
                 assert!(
-                    best_poly > 0.9 * best_tri,
-                    "{rock}: Lade/WC {best_poly} vs MC/HB {best_tri}"
-                )
+                    lade.min(wc) > 0.9 * tri,
+                    "{rock}: Lade {lade}, WC {wc} vs MC {mc}, HB {hb}"
+                );
+                assert_eq!(verdict, Sigma2Verdict::NotBetter, "{rock}");
             }
             _ => {}
         }
+        assert_eq!(
+            colmenares_zoback_finding(rock).map_or(verdict, |v| v),
+            verdict,
+            "{rock}"
+        );
+        // The inscribed and circumscribed cones bracket the Mohr–Coulomb C0 (paper mode).
+        let c0 = |k: K| {
+            f.get(k, FitMode::Paper)
+                .unwrap()
+                .params
+                .iter()
+                .find(|p| p.name == "C0")
+                .unwrap()
+                .value
+        };
+        let (ins, mcc0, cir) = (
+            c0(K::DruckerPragerInscribed),
+            c0(K::MohrCoulomb),
+            c0(K::DruckerPragerCircumscribed),
+        );
+        assert!(
+            ins < mcc0 && mcc0 <= cir * (1.0 + 1e-9),
+            "{rock}: DP C0 {ins} / MC {mcc0} / {cir}"
+        );
     }
 }

@@ -72,6 +72,26 @@ fn recovers_parameters_without_noise() {
             );
         }
         assert!(d.rmse_mpa < 0.05, "{kind:?}: rmse {}", d.rmse_mpa);
+        // Paper mode is exact on exact data wherever its regression is the criterion's own
+        // form (not for the Drucker–Prager cones, which it builds from a Mohr–Coulomb fit).
+        let p = fits.get(kind, FitMode::Paper).unwrap();
+        assert!(
+            d.rmse_mpa <= p.rmse_mpa + 1e-9,
+            "{kind:?}: direct worse than paper"
+        );
+        if !matches!(
+            kind,
+            CriterionKind::DruckerPragerInscribed | CriterionKind::DruckerPragerCircumscribed
+        ) {
+            let got = kind.vector(&p.model);
+            for (g, w) in got.iter().zip(truth(kind)) {
+                assert!(
+                    (g - w).abs() <= 2e-3 * w.abs().max(0.1),
+                    "{kind:?} paper: got {got:?}, want {:?}",
+                    truth(kind)
+                );
+            }
+        }
         assert!(
             d.flagged_rows.is_empty(),
             "{kind:?}: flagged {:?}",

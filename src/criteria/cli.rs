@@ -18,8 +18,12 @@ use crate::study::{self, StudyOptions};
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// CSV files with columns sigma3_mpa, sigma2_mpa, sigma1_mpa (MPa, compression positive).
-    #[arg(required = true)]
+    #[arg(required_unless_present = "polyaxial")]
     pub data: Vec<PathBuf>,
+    /// A folder of such CSV files (e.g. ../shared/data/polyaxial): every `*.csv` in it,
+    /// in name order, is fitted as if named on the command line.
+    #[arg(long, value_name = "DIR")]
+    pub polyaxial: Option<PathBuf>,
     /// Report folder (with several files: one sub-folder per file and a comparison README).
     #[arg(long)]
     pub out: PathBuf,
@@ -77,9 +81,26 @@ pub fn read_table(path: &std::path::Path, policy: Sigma2BelowSigma3) -> Result<S
     Ok(t)
 }
 
+/// The `*.csv` files of a folder in name order.
+pub fn csv_files_in(dir: &std::path::Path) -> Result<Vec<PathBuf>> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .with_context(|| format!("{}: cannot list folder", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.is_file() && p.extension().is_some_and(|x| x.eq_ignore_ascii_case("csv")))
+        .collect();
+    v.sort();
+    if v.is_empty() {
+        bail!("{}: no *.csv files in this folder", dir.display());
+    }
+    Ok(v)
+}
+
 /// Run `rockfit fit`.
-pub fn run(args: Args) -> Result<()> {
+pub fn run(mut args: Args) -> Result<()> {
     let kinds = parse_kinds(&args.criteria)?;
+    if let Some(dir) = &args.polyaxial {
+        args.data.extend(csv_files_in(dir)?);
+    }
     if args.grid < 2 {
         bail!("--grid must be at least 2");
     }
@@ -102,7 +123,7 @@ pub fn run(args: Args) -> Result<()> {
         ..Default::default()
     };
     study_opts.fit.kinds = kinds;
-    let several = tables.len() > 1;
+    let several = tables.len() > 1 || args.polyaxial.is_some();
     let mut done = Vec::new();
     for (path, table) in args.data.iter().zip(tables) {
         let name = path

@@ -45,7 +45,7 @@ pub mod table;
 pub use fit::{evaluate, fit_all, rmse_of, CriterionFit, FitMode, FitOptions, FitSet, PointFit};
 pub use maps::{BetaCurve, RmseMap};
 pub use model::{CriterionKind, Model};
-pub use report::write_fit_report;
+pub use report::{colmenares_zoback_finding, write_fit_report, Sigma2Comparison, Sigma2Verdict};
 pub use solve::Prediction;
 pub use table::{ReadOptions, Sigma2BelowSigma3, StressRow, StressTable, TableError};
 

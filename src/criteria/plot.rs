@@ -33,6 +33,17 @@ pub fn short(v: f64) -> String {
     }
 }
 
+/// Colour-bar tick text: three significant digits, no exponent for usual RMSE sizes.
+fn plot_num(v: f64) -> String {
+    if v >= 100.0 {
+        format!("{v:.0}")
+    } else if v >= 10.0 {
+        format!("{v:.1}")
+    } else {
+        format!("{v:.2}")
+    }
+}
+
 fn colour(i: usize) -> RGBColor {
     PALETTE[i % PALETTE.len()]
 }
@@ -149,6 +160,7 @@ pub fn criterion_svg(
             .x_desc("σ2 (MPa)")
             .y_desc("σ1 (MPa)")
             .label_style(("sans-serif", 14))
+            .axis_desc_style(("sans-serif", 16))
             .max_light_lines(1)
             .draw()
             .map_err(err)?;
@@ -206,8 +218,25 @@ pub fn criterion_svg(
                 BLACK,
             )))
             .map_err(err)?
-            .label("direct fit (solid), paper fit (dashed)")
+            .label("direct fit")
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+        if paper.is_some() {
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    vec![(s2_min, y_lo - 10.0 * pad_y - 1e9)],
+                    BLACK,
+                )))
+                .map_err(err)?
+                .label("paper fit")
+                .legend(|(x, y)| {
+                    plotters::element::DashedPathElement::new(
+                        vec![(x, y), (x + 22, y)],
+                        6,
+                        4,
+                        BLACK.mix(0.7),
+                    )
+                });
+        }
         chart
             .configure_series_labels()
             .background_style(WHITE.mix(0.85))
@@ -244,10 +273,10 @@ fn heat(t: f64) -> RGBColor {
 }
 
 /// Heat map of σ1 RMSE over (c, φ) on a log colour scale, best point marked. At most
-/// 25×25 cells are drawn (the data file holds the full grid).
+/// 50×50 cells are drawn (the data file holds the full grid).
 pub fn map_svg(map: &RmseMap, name: &str) -> Result<String> {
     let (nc, np) = (map.c_mpa.len(), map.phi_deg.len());
-    let stride = nc.max(np).div_ceil(25).max(1);
+    let stride = nc.max(np).div_ceil(50).max(1);
     let finite: Vec<f64> = map
         .rmse_mpa
         .iter()
@@ -301,6 +330,8 @@ pub fn map_svg(map: &RmseMap, name: &str) -> Result<String> {
             .disable_mesh()
             .x_desc("c (MPa)")
             .y_desc("φ (°)")
+            .label_style(("sans-serif", 14))
+            .axis_desc_style(("sans-serif", 16))
             .draw()
             .map_err(err)?;
         let mut cells = Vec::new();
@@ -323,14 +354,15 @@ pub fn map_svg(map: &RmseMap, name: &str) -> Result<String> {
         let mut cb = ChartBuilder::on(&bar)
             .margin_top(50)
             .margin_bottom(60)
-            .y_label_area_size(50)
-            .caption("RMSE (MPa)", ("sans-serif", 12))
+            .y_label_area_size(60)
+            .caption("RMSE (MPa)", ("sans-serif", 14))
             .build_cartesian_2d(0.0..1.0, (lo.ln())..(hi.ln()))
             .map_err(err)?;
         cb.configure_mesh()
             .disable_mesh()
             .disable_x_axis()
-            .y_label_formatter(&|v| format!("{:.3}", v.exp()))
+            .label_style(("sans-serif", 13))
+            .y_label_formatter(&|v| plot_num(v.exp()))
             .draw()
             .map_err(err)?;
         let steps = 40;
@@ -380,6 +412,8 @@ pub fn beta_svg(curve: &BetaCurve, name: &str) -> Result<String> {
             .configure_mesh()
             .x_desc("β (weight of σ2)")
             .y_desc("σ1 RMSE (MPa)")
+            .label_style(("sans-serif", 14))
+            .axis_desc_style(("sans-serif", 16))
             .draw()
             .map_err(err)?;
         chart
@@ -427,7 +461,7 @@ pub fn comparison_svg(sets: &[(String, FitSet)], kinds: &[CriterionKind]) -> Res
             .filter(|v| v.is_finite())
             .fold(1.0f64, f64::max)
             .min(4.0)
-            * 1.1;
+            * 1.45; // headroom for the legend above the bars
         let mut chart = ChartBuilder::on(&root)
             .caption(
                 "σ1 RMSE relative to Mohr–Coulomb (direct fits)",
@@ -453,6 +487,8 @@ pub fn comparison_svg(sets: &[(String, FitSet)], kinds: &[CriterionKind]) -> Res
                 }
             })
             .y_desc("RMSE / RMSE(Mohr–Coulomb)")
+            .label_style(("sans-serif", 14))
+            .axis_desc_style(("sans-serif", 16))
             .draw()
             .map_err(err)?;
         let w = 0.8 / nk as f64;
@@ -471,6 +507,7 @@ pub fn comparison_svg(sets: &[(String, FitSet)], kinds: &[CriterionKind]) -> Res
             .configure_series_labels()
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
+            .label_font(("sans-serif", 14))
             .position(SeriesLabelPosition::UpperRight)
             .draw()
             .map_err(err)?;

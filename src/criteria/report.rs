@@ -456,27 +456,47 @@ pub fn write_comparison(
     let _ = writeln!(s, "\n## Does σ2 matter? (Colmenares & Zoback 2002)\n");
     let _ = writeln!(
         s,
-        "Best triaxial criterion (Mohr–Coulomb, Hoek–Brown) against best polyaxial one (modified Lade, \
-         modified Wiebols–Cook), direct-mode σ1 RMSE in MPa. *clearly better* means a ratio below 0.75.\n"
+        "Direct-mode σ1 RMSE (MPa) of the two triaxial criteria (Mohr–Coulomb, Hoek–Brown) and the two \
+         polyaxial ones (modified Lade, modified Wiebols–Cook). *ratio* = worse of Lade/WC ÷ better of MC/HB. \
+         *found*: **clearly better** when even the worse polyaxial criterion is below {:.2} × the better \
+         triaxial one; **not better** when the better polyaxial one is above {:.2} × it; *slightly better* \
+         between. *published*: Colmenares & Zoback's finding for that rock as summarised in `../shared/data/polyaxial/README.md` (– where it states none).\n",
+        Sigma2Comparison::CLEARLY,
+        Sigma2Comparison::NOT_BETTER
     );
-    let _ = writeln!(s, "| data | MC/HB | Lade/WC | ratio | polyaxial criteria | Mogi linear | inscribed DP C0 | MC C0 | circumscribed DP C0 |");
-    let _ = writeln!(s, "|---|---:|---:|---:|---|---:|---:|---:|---:|");
+    let _ = writeln!(
+        s,
+        "| data | MC | HB | Lade | WC | ratio | found | published | agrees |"
+    );
+    let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|---|---|---|");
+    for (n, _, f, _) in sets {
+        let c = Sigma2Comparison::of(f);
+        let published = colmenares_zoback_finding(n);
+        let agrees = match published {
+            None => "–",
+            Some(p) if p == c.verdict() => "yes",
+            Some(_) => "**no**",
+        };
+        let _ = writeln!(
+            s,
+            "| {n} | {} | {} | {} | {} | {:.2} | {} | {} | {agrees} |",
+            f3(c.mohr_coulomb_mpa),
+            f3(c.hoek_brown_mpa),
+            f3(c.lade_mpa),
+            f3(c.wiebols_cook_mpa),
+            c.ratio(),
+            c.verdict().label(),
+            published.map_or("–", |p| p.label()),
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\nDrucker–Prager C0 (paper-mode cones from the Mohr–Coulomb c, φ) and the Mogi misfit:\n"
+    );
+    let _ = writeln!(s, "| data | inscribed DP C0 | MC C0 | circumscribed DP C0 | Mogi linear RMSE | Mogi power RMSE |");
+    let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|");
     for (n, _, f, _) in sets {
         let d = FitMode::Direct;
-        let tri = f
-            .rmse(CriterionKind::MohrCoulomb, d)
-            .min(f.rmse(CriterionKind::HoekBrown, d));
-        let poly = f
-            .rmse(CriterionKind::ModifiedLade, d)
-            .min(f.rmse(CriterionKind::ModifiedWiebolsCook, d));
-        let ratio = poly / tri;
-        let verdict = if ratio < 0.75 {
-            "clearly better"
-        } else if ratio < 1.0 {
-            "slightly better"
-        } else {
-            "not better"
-        };
         let c0 = |k: CriterionKind| {
             f.get(k, FitMode::Paper)
                 .and_then(|x| x.params.iter().find(|p| p.name == "C0").map(|p| p.value))
@@ -484,14 +504,12 @@ pub fn write_comparison(
         };
         let _ = writeln!(
             s,
-            "| {n} | {} | {} | {:.2} | {verdict} | {} | {} | {} | {} |",
-            f3(tri),
-            f3(poly),
-            ratio,
-            f3(f.rmse(CriterionKind::MogiLinear, d)),
+            "| {n} | {} | {} | {} | {} | {} |",
             f3(c0(CriterionKind::DruckerPragerInscribed)),
             f3(c0(CriterionKind::MohrCoulomb)),
             f3(c0(CriterionKind::DruckerPragerCircumscribed)),
+            f3(f.rmse(CriterionKind::MogiLinear, d)),
+            f3(f.rmse(CriterionKind::MogiPower, d)),
         );
     }
     let _ = writeln!(
@@ -534,4 +552,82 @@ pub fn write_comparison(
     );
     write_atomic(&dir.join("README.md"), s.as_bytes())?;
     Ok(())
+}
+
+/// How much better the polyaxial criteria fit than the triaxial ones (direct mode).
+#[derive(Clone, Copy, Debug)]
+pub struct Sigma2Comparison {
+    pub mohr_coulomb_mpa: f64,
+    pub hoek_brown_mpa: f64,
+    pub lade_mpa: f64,
+    pub wiebols_cook_mpa: f64,
+}
+
+/// A finding about whether σ2 matters for a rock.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Sigma2Verdict {
+    /// Both polyaxial criteria fit clearly better than both triaxial ones.
+    ClearlyBetter,
+    /// Somewhere between.
+    SlightlyBetter,
+    /// The polyaxial criteria fit no better (or hardly better) than the triaxial ones.
+    NotBetter,
+}
+
+impl Sigma2Verdict {
+    pub fn label(self) -> &'static str {
+        match self {
+            Sigma2Verdict::ClearlyBetter => "clearly better",
+            Sigma2Verdict::SlightlyBetter => "slightly better",
+            Sigma2Verdict::NotBetter => "not better",
+        }
+    }
+}
+
+impl Sigma2Comparison {
+    /// Worse polyaxial below this fraction of the better triaxial RMSE: clearly better.
+    pub const CLEARLY: f64 = 0.75;
+    /// Better polyaxial above this fraction of the better triaxial RMSE: not better.
+    pub const NOT_BETTER: f64 = 0.9;
+
+    pub fn of(f: &FitSet) -> Self {
+        let d = FitMode::Direct;
+        Self {
+            mohr_coulomb_mpa: f.rmse(CriterionKind::MohrCoulomb, d),
+            hoek_brown_mpa: f.rmse(CriterionKind::HoekBrown, d),
+            lade_mpa: f.rmse(CriterionKind::ModifiedLade, d),
+            wiebols_cook_mpa: f.rmse(CriterionKind::ModifiedWiebolsCook, d),
+        }
+    }
+
+    /// Better of Mohr–Coulomb and Hoek–Brown.
+    pub fn triaxial_mpa(&self) -> f64 {
+        self.mohr_coulomb_mpa.min(self.hoek_brown_mpa)
+    }
+
+    /// Worse of modified Lade and modified Wiebols–Cook ÷ better triaxial.
+    pub fn ratio(&self) -> f64 {
+        self.lade_mpa.max(self.wiebols_cook_mpa) / self.triaxial_mpa()
+    }
+
+    pub fn verdict(&self) -> Sigma2Verdict {
+        let tri = self.triaxial_mpa();
+        if self.lade_mpa.max(self.wiebols_cook_mpa) < Self::CLEARLY * tri {
+            Sigma2Verdict::ClearlyBetter
+        } else if self.lade_mpa.min(self.wiebols_cook_mpa) > Self::NOT_BETTER * tri {
+            Sigma2Verdict::NotBetter
+        } else {
+            Sigma2Verdict::SlightlyBetter
+        }
+    }
+}
+
+/// Colmenares & Zoback's (2002) finding for a published data set, by file stem (None
+/// for rocks outside their comparison of this point).
+pub fn colmenares_zoback_finding(name: &str) -> Option<Sigma2Verdict> {
+    match name {
+        "dunham_dolomite" | "solnhofen_limestone" => Some(Sigma2Verdict::ClearlyBetter),
+        "shirahama_sandstone" | "yuubari_shale" => Some(Sigma2Verdict::NotBetter),
+        _ => None,
+    }
 }
