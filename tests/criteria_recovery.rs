@@ -142,3 +142,61 @@ fn rmse_near_noise_level_with_noise() {
         }
     }
 }
+
+/// Direct mode is never worse than paper mode, also on tables where the paper
+/// regressions are poor (heavy noise, few points, two σ3 levels); with one σ3 level
+/// the σ1-on-σ3 regressions are degenerate and only the direct fits remain.
+#[test]
+fn direct_never_worse_than_paper_on_awkward_tables() {
+    let m = CriterionKind::ModifiedWiebolsCook
+        .model(&[25.0, 35.0])
+        .unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let nd = Normal::new(0.0, 1.0).unwrap();
+    let mut make = |levels: &[f64], per: usize, sd: f64| {
+        let mut tr = Vec::new();
+        for &s3 in levels {
+            for j in 0..per {
+                let s2 = s3 + 30.0 * j as f64;
+                let s1 = m.predict(s2, s3).sigma1_mpa;
+                tr.push((s3, s2, (s1 + sd * s1 * nd.sample(&mut rng)).max(s2)));
+            }
+        }
+        StressTable::from_triples("awkward", &tr)
+    };
+    let tables = [
+        make(&[0.0, 20.0, 40.0], 4, 0.15),
+        make(&[5.0, 30.0], 3, 0.1),
+        make(&[0.0, 10.0, 20.0, 30.0, 40.0], 2, 0.25),
+    ];
+    let opts = FitOptions {
+        grid_n: 25,
+        ..Default::default()
+    };
+    for t in &tables {
+        let fits = fit_all(t, &opts);
+        for kind in CriterionKind::ALL {
+            let d = fits.get(kind, FitMode::Direct).expect("direct fit");
+            if let Some(p) = fits.get(kind, FitMode::Paper) {
+                assert!(
+                    d.rmse_mpa <= p.rmse_mpa,
+                    "{kind:?} on {} points: direct {} > paper {}",
+                    t.len(),
+                    d.rmse_mpa,
+                    p.rmse_mpa
+                );
+            }
+        }
+    }
+    // One σ3 level: no σ1-on-σ3 regression, yet every criterion gets a direct fit.
+    let one = make(&[20.0], 6, 0.02);
+    let fits = fit_all(&one, &opts);
+    assert!(fits
+        .get(CriterionKind::MohrCoulomb, FitMode::Paper)
+        .is_none());
+    assert!(!fits.failures.is_empty());
+    for kind in CriterionKind::ALL {
+        let d = fits.get(kind, FitMode::Direct).expect("direct fit");
+        assert!(d.rmse_mpa.is_finite(), "{kind:?}");
+    }
+}

@@ -169,7 +169,14 @@ fn markdown(
         }
         s.push('\n');
     }
-    let _ = writeln!(s, "σ1 RMSE = √(Σ(σ1,pred − σ1,obs)²/n) in MPa. *paper*: the regressions and 100×100 (c, φ) grid of \
+    let grid = fits
+        .lade_map
+        .as_ref()
+        .or(fits.wiebols_cook_map.as_ref())
+        .map_or("(c, φ) grid".to_string(), |m| {
+            format!("{}×{} (c, φ) grid", m.c_mpa.len(), m.phi_deg.len())
+        });
+    let _ = writeln!(s, "σ1 RMSE = √(Σ(σ1,pred − σ1,obs)²/n) in MPa. *paper*: the regressions and {grid} of \
         Mehranpour & Kulatilake (2016); *direct*: Nelder–Mead on the σ1 RMSE itself, seeded by the paper fit (never worse). \
         *flagged*: points where no σ1 ≥ σ2 satisfies the criterion (predicted σ1 = σ2, counted in the RMSE).\n");
     let _ = writeln!(s, "| criterion | RMSE paper | RMSE direct | flagged p/d | parameters (direct) | parameters (paper) |");
