@@ -189,6 +189,33 @@ fn bad_file_fails_cleanly_without_output() {
         .unwrap();
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("line 3"));
+    assert!(!out.exists());
+    // The same file under the default clamp policy: fitted, with a visible warning.
+    let o = rockfit()
+        .args([
+            "fit",
+            data.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .args([
+            "--grid",
+            "10",
+            "--no-stability",
+            "--criteria",
+            "mohr_coulomb",
+        ])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(
+        err.contains("warning") && err.contains("line 3") && err.contains("clamped"),
+        "{err}"
+    );
+    let readme = std::fs::read_to_string(out.join("README.md")).unwrap();
+    assert!(readme.contains("clamped"), "the report repeats the warning");
+    std::fs::remove_dir_all(&out).unwrap();
     let o = rockfit()
         .args([
             "fit",
