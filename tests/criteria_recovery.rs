@@ -4,7 +4,7 @@
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
-use rockfit::criteria::{fit_all, CriterionKind, FitMode, FitOptions, StressTable};
+use rockfit::criteria::{fit_all, rmse_of, CriterionKind, FitMode, FitOptions, StressTable};
 
 /// True parameter vector of each criterion, for a rock with C0 ≈ 100 MPa.
 fn truth(kind: CriterionKind) -> Vec<f64> {
@@ -119,6 +119,15 @@ fn rmse_near_noise_level_with_noise() {
         assert!(
             d.rmse_mpa > 0.5 * sd && d.rmse_mpa < 1.3 * sd,
             "{kind:?}: rmse {} vs noise {sd}",
+            d.rmse_mpa
+        );
+        // Sharper: the RMSE of the true parameters on these noisy data is the noise
+        // realisation's own size. The optimum can only be below it, and by no more than
+        // the few degrees of freedom it absorbs (√((n−k)/n) ≈ 0.95 here, 0.85 allowed).
+        let r_true = rmse_of(&kind.model(&truth(kind)).unwrap(), &t);
+        assert!(
+            d.rmse_mpa <= r_true + 1e-9 && d.rmse_mpa >= 0.85 * r_true,
+            "{kind:?}: rmse {} vs true-parameter rmse {r_true}",
             d.rmse_mpa
         );
         assert!(
