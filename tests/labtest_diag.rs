@@ -92,3 +92,36 @@ fn disc_statistics() {
     let ys: Vec<f64> = d.pos.iter().map(|p| p[1]).collect();
     eprintln!("y range {:?}", (ys.iter().cloned().fold(f64::INFINITY, f64::min), ys.iter().cloned().fold(f64::NEG_INFINITY, f64::max)));
 }
+
+#[test]
+#[ignore]
+fn brazilian_platen_contact() {
+    use rockfit::labtest::specimen::ball_extent;
+    let spec = SampleSpec::disc(0.16, 14.4, 1);
+    let opts = RunOptions { cache_dir: None, ..RunOptions::default() };
+    let (packed, _) = packed_sample(&spec, None).unwrap();
+    let mut sp = prepare(&MicroParams::paper_table4(), &packed, &opts).unwrap();
+    let (zl, zh) = (sp.walls[4], sp.walls[5]);
+    let world = &mut sp.world;
+    world.prepare().unwrap();
+    let show = |world: &rockfit::dem::World, tag: &str| {
+        let (lo, hi) = ball_extent(world, 2);
+        let (xl, xh) = ball_extent(world, 0);
+        eprintln!(
+            "{tag}: step {} walls z {:.6} {:.6}, balls z {:.6} {:.6} x {:.6} {:.6}, forces {:.3e} {:.3e} contacts {} {} bonds {} cracks {}",
+            world.steps(), world.walls()[zl].point[2], world.walls()[zh].point[2], lo, hi, xl, xh,
+            world.wall_force_n(zl), world.wall_force_n(zh), world.wall_contacts(zl), world.wall_contacts(zh),
+            world.num_bonds(), world.cracks().len()
+        );
+    };
+    show(world, "start");
+    let dt = world.dt_s();
+    let speed = 0.5 * 2e-7 * 0.16 / dt;
+    for i in [zl, zh] {
+        world.walls_mut()[i].control = WallControl::Velocity { speed_m_s: speed };
+    }
+    for k in 0..30 {
+        world.cycle(1000).unwrap();
+        show(world, &format!("{k}"));
+    }
+}

@@ -1,5 +1,5 @@
 //! Sample genesis: deterministic packings, the on-disk cache round trip, a dense
-//! packing without floaters, and a carved disc of the asked size.
+//! packing without floaters, and a disc (packed in its own mould) of the asked size.
 
 use rockfit::labtest::cache::{cache_path, packed_sample};
 use rockfit::labtest::genesis::{geometric_coordination, pack};
@@ -46,7 +46,7 @@ fn cube_packing_is_dense_deterministic_and_cached() {
 }
 
 #[test]
-fn disc_is_carved_to_size_without_floaters() {
+fn disc_is_packed_to_size_without_floaters() {
     let spec = SampleSpec::disc(0.05, 10.0, 3);
     let d = pack(&spec).unwrap();
     let SampleShape::Disc {
@@ -57,7 +57,7 @@ fn disc_is_carved_to_size_without_floaters() {
         unreachable!()
     };
     let c = d.centre;
-    // Carved by centre: every centre inside the disc.
+    // Packed in the mould: every centre inside the disc.
     for p in &d.pos {
         let rad = ((p[0] - c[0]).powi(2) + (p[2] - c[2]).powi(2)).sqrt();
         assert!(rad <= 0.5 * diameter_m + 1e-12);

@@ -15,7 +15,7 @@ use crate::params::MicroParams;
 use super::spec::{SampleShape, SampleSpec};
 
 /// Bumped whenever the genesis procedure changes, so stale cache files are ignored.
-pub const GENESIS_VERSION: u32 = 2;
+pub const GENESIS_VERSION: u32 = 3;
 /// Porosity the balls are grown to before the isotropic stress is installed.
 pub const GROWTH_POROSITY: f64 = 0.37;
 /// Isotropic stress installed at genesis, as a fraction of the genesis contact modulus
@@ -87,7 +87,6 @@ pub fn mean_ball_volume(rmin: f64, ratio: f64) -> f64 {
 pub fn pack(spec: &SampleSpec) -> Result<PackedSample> {
     spec.validate().map_err(anyhow::Error::msg)?;
     let rmin = spec.rmin_m();
-    let rmax = spec.radius_ratio * rmin;
     match spec.shape {
         SampleShape::Cube { side_m } => {
             // Floaters were removed in the box (wall contacts count, as in PFC).
@@ -113,58 +112,179 @@ pub fn pack(spec: &SampleSpec) -> Result<PackedSample> {
             diameter_m,
             thickness_m,
         } => {
-            // A block a few Rmax larger than the disc, so the carved disc is free of wall effects.
-            let margin = 4.0 * rmax;
-            let block = pack_box(
-                [
-                    diameter_m + margin,
-                    thickness_m + margin,
-                    diameter_m + margin,
-                ],
-                rmin,
-                spec.radius_ratio,
-                spec.seed,
-            )?;
-            let c: Vec<f64> = (0..3).map(|k| 0.5 * (block.lo[k] + block.hi[k])).collect();
-            let (mut pos, mut radius) = (vec![], vec![]);
-            for (p, &r) in block.pos.iter().zip(&block.radius) {
-                let (dx, dy, dz) = (p[0] - c[0], p[1] - c[1], p[2] - c[2]);
-                // Carve by centre, as PFC users do: the surface is as rough as the packing.
-                let inside = (dx * dx + dz * dz).sqrt() <= 0.5 * diameter_m
-                    && dy.abs() <= 0.5 * thickness_m;
-                if inside {
-                    pos.push(*p);
-                    radius.push(r);
-                }
-            }
-            let (pos, radius, floaters) = remove_floaters_geometric(pos, radius, 1);
-            if pos.len() < 20 {
+            // Generated directly in a cylindrical container (a many-sided prism of planar
+            // walls), as PFC does: the rim is then as smooth as the packing allows, so the
+            // platens bear on several balls instead of one protruding ball, which a disc
+            // carved from a block offers at coarse resolution.
+            let d = pack_disc(diameter_m, thickness_m, rmin, spec.radius_ratio, spec.seed)?;
+            if d.pos.len() < 20 {
                 bail!(
                     "disc sample has only {} balls: raise the resolution",
-                    pos.len()
+                    d.pos.len()
                 );
             }
             Ok(PackedSample {
                 version: GENESIS_VERSION,
                 spec: *spec,
-                pos,
-                radius,
-                box_lo: [
-                    c[0] - 0.5 * diameter_m,
-                    c[1] - 0.5 * thickness_m,
-                    c[2] - 0.5 * diameter_m,
+                pos: d.pos,
+                radius: d.radius,
+                box_lo: d.lo,
+                box_hi: d.hi,
+                centre: [
+                    0.5 * (d.lo[0] + d.hi[0]),
+                    0.5 * (d.lo[1] + d.hi[1]),
+                    0.5 * (d.lo[2] + d.hi[2]),
                 ],
-                box_hi: [
-                    c[0] + 0.5 * diameter_m,
-                    c[1] + 0.5 * thickness_m,
-                    c[2] + 0.5 * diameter_m,
-                ],
-                centre: [c[0], c[1], c[2]],
-                genesis_steps: block.steps,
-                floaters_removed: block.floaters + floaters,
+                genesis_steps: d.steps,
+                floaters_removed: d.floaters,
             })
         }
     }
+}
+
+/// Number of planar faces of the prism that stands in for the disc's cylindrical mould.
+pub const DISC_FACES: usize = 36;
+
+/// Pack a disc (axis y, diameter in the x–z plane) inside a DISC_FACES-sided prism
+/// circumscribing the circle, with two y walls; same growth, equilibrium, isotropic
+/// stress and floater removal as the cube. `lo`/`hi` of the result bound the final
+/// mould (circle of the mean wall distance).
+fn pack_disc(diameter: f64, thickness: f64, rmin: f64, ratio: f64, seed: u64) -> Result<Block> {
+    let r_disc = 0.5 * diameter;
+    let vol = std::f64::consts::PI * r_disc * r_disc * thickness;
+    let n = ((1.0 - GROWTH_POROSITY) * vol / mean_ball_volume(rmin, ratio)).round() as usize;
+    if n < 8 {
+        bail!("disc sample would have only {n} balls: raise the resolution");
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0xD15C_6E4E_5151);
+    let radii: Vec<f64> = (0..n).map(|_| rmin * rng.gen_range(1.0..=ratio)).collect();
+    let f0 = 0.5;
+    // Place in the bounding box, rejecting centres outside the circle of radius R − r.
+    let size = [diameter, thickness, diameter];
+    let c = [r_disc, 0.5 * thickness, r_disc];
+    let placed = place_without_overlap_where(&radii, f0, size, &mut rng, |p, r| {
+        let (dx, dz) = (p[0] - c[0], p[2] - c[2]);
+        (dx * dx + dz * dz).sqrt() <= r_disc - r
+    })?;
+
+    let params = genesis_params();
+    let mut world = World::new(params.clone(), SimSettings::default());
+    for (p, r) in placed.iter().zip(&radii) {
+        world.add_ball(Vec3::new(p[0], p[1], p[2]), r * f0);
+    }
+    let centre = Vec3::new(c[0], c[1], c[2]);
+    let face_width = 2.0 * r_disc * (std::f64::consts::PI / DISC_FACES as f64).tan();
+    let mut ids = Vec::with_capacity(DISC_FACES + 2);
+    for k in 0..DISC_FACES {
+        let th = 2.0 * std::f64::consts::PI * k as f64 / DISC_FACES as f64;
+        let u = Vec3::new(th.cos(), 0.0, th.sin());
+        let w = world.add_wall(Wall::new(centre + u * r_disc, -u));
+        world.set_wall_area_m2(w, face_width * thickness);
+        ids.push(w);
+    }
+    for (y, ny) in [(0.0, 1.0), (thickness, -1.0)] {
+        let w = world.add_wall(Wall::new(Vec3::new(c[0], y, c[2]), Vec3::new(0.0, ny, 0.0)));
+        world.set_wall_area_m2(w, std::f64::consts::PI * r_disc * r_disc);
+        ids.push(w);
+    }
+    grow(&mut world, f0).context("genesis (disc): growing the balls")?;
+    equilibrate(&mut world, 1e-2, 20_000)
+        .context("genesis (disc): equilibrating the grown packing")?;
+    let groups: [&[usize]; 3] = [
+        &ids[..DISC_FACES],
+        &ids[DISC_FACES..DISC_FACES + 1],
+        &ids[DISC_FACES + 1..],
+    ];
+    install_isotropic_stress(&mut world, &groups, thickness.min(diameter), &params)
+        .context("genesis (disc)")?;
+    let floaters = remove_floaters(&mut world);
+    // Final mould: mean distance of the faces from the centre, y walls as they are.
+    let r_final = (0..DISC_FACES)
+        .map(|k| -(world.walls()[ids[k]].point - centre).dot(&world.walls()[ids[k]].normal))
+        .sum::<f64>()
+        / DISC_FACES as f64;
+    let y_lo = world.walls()[ids[DISC_FACES]].point[1];
+    let y_hi = world.walls()[ids[DISC_FACES + 1]].point[1];
+    let b = world.balls();
+    Ok(Block {
+        pos: b.pos.iter().map(|p| [p[0], p[1], p[2]]).collect(),
+        radius: b.radius.clone(),
+        lo: [c[0] - r_final, y_lo, c[2] - r_final],
+        hi: [c[0] + r_final, y_hi, c[2] + r_final],
+        steps: world.steps(),
+        floaters,
+    })
+}
+
+/// Grow the balls from fraction `f0` of their radii to full size in ten stages, cycling
+/// in between so overlaps stay small.
+fn grow(world: &mut World, f0: f64) -> Result<()> {
+    let stages = 10;
+    let mut f = f0;
+    for s in 1..=stages {
+        let target = f0 + (1.0 - f0) * s as f64 / stages as f64;
+        world.scale_radii(target / f);
+        f = target;
+        world.cycle(150)?;
+    }
+    Ok(())
+}
+
+/// Servo every listed wall to the small isotropic genesis stress, then fix them.
+fn install_isotropic_stress(
+    world: &mut World,
+    groups: &[&[usize]],
+    side_min: f64,
+    params: &MicroParams,
+) -> Result<()> {
+    let sigma0 = ISOTROPIC_STRAIN * params.contact_modulus_pa;
+    let max_speed = 1e-4 * side_min / world.dt_s();
+    let ids: Vec<usize> = groups.iter().flat_map(|g| g.iter().copied()).collect();
+    for &w in &ids {
+        world.walls_mut()[w].control = WallControl::Servo {
+            target_stress_pa: sigma0,
+            chi: 0.5,
+            max_speed_m_s: max_speed,
+        };
+    }
+    let mut ok = false;
+    for _ in 0..400 {
+        world
+            .cycle(100)
+            .context("installing the isotropic stress")?;
+        // Judged per group (total force over total area): a rim face carries only one or
+        // two balls, so its own stress flickers even when the rim as a whole is on target.
+        let err = groups
+            .iter()
+            .map(|g| {
+                let f: f64 = g.iter().map(|&w| world.wall_force_n(w)).sum();
+                let a: f64 = g.iter().map(|&w| world.wall_area_m2(w)).sum();
+                (f / a - sigma0).abs() / sigma0
+            })
+            .fold(0.0, f64::max);
+        if err < 0.03 && world.unbalanced_force_ratio() < 5e-2 {
+            ok = true;
+            break;
+        }
+    }
+    if !ok {
+        bail!("the servo walls did not reach the isotropic stress {sigma0:.0} Pa in 40,000 steps");
+    }
+    for &w in &ids {
+        world.walls_mut()[w].control = WallControl::Fixed;
+    }
+    Ok(())
+}
+
+/// Remove balls with fewer than MIN_COORDINATION contacts (walls included, as in PFC).
+fn remove_floaters(world: &mut World) -> usize {
+    let coord = world.ball_coordination();
+    let keep: Vec<bool> = coord.iter().map(|&c| c >= MIN_COORDINATION).collect();
+    let floaters = keep.iter().filter(|k| !**k).count();
+    if floaters > 0 {
+        world.retain_balls(&keep);
+    }
+    floaters
 }
 
 struct Block {
@@ -303,6 +423,17 @@ fn place_without_overlap(
     size: [f64; 3],
     rng: &mut ChaCha8Rng,
 ) -> Result<Vec<[f64; 3]>> {
+    place_without_overlap_where(radii, f, size, rng, |_, _| true)
+}
+
+/// As `place_without_overlap`, also rejecting centres where `inside(p, r)` is false.
+fn place_without_overlap_where(
+    radii: &[f64],
+    f: f64,
+    size: [f64; 3],
+    rng: &mut ChaCha8Rng,
+    inside: impl Fn(&[f64; 3], f64) -> bool,
+) -> Result<Vec<[f64; 3]>> {
     let rmax = radii.iter().cloned().fold(0.0, f64::max) * f;
     let cell = 2.0 * rmax;
     let dims: Vec<usize> = size
@@ -327,6 +458,9 @@ fn place_without_overlap(
                 bail!("genesis: could not place ball {i} without overlap");
             }
             let p = [0, 1, 2].map(|k| rng.gen_range(r..(size[k] - r).max(r + 1e-12)));
+            if !inside(&p, r) {
+                continue;
+            }
             let c = cell_of(&p);
             let mut free = true;
             'search: for dx in -1i64..=1 {

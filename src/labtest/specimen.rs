@@ -47,7 +47,10 @@ pub fn prepare(params: &MicroParams, packed: &PackedSample, opts: &RunOptions) -
     let cube = matches!(packed.spec.shape, SampleShape::Cube { .. });
     let mut walls = [usize::MAX; 6];
     // Walls at the genesis positions: the cube keeps its packing walls while bonding;
-    // the disc gets its two platens touching the top and bottom balls.
+    // the disc gets its two platens touching the top and bottom balls. (Not at the
+    // carving box: a disc is carved by ball centre, so its balls reach up to Rmax beyond
+    // it, and platens there would overlap them by a radius and blow the disc apart.)
+    let (zlo, zhi) = ball_extent(&world, 2);
     for k in 0..6 {
         let axis = k / 2;
         if !cube && axis != 2 {
@@ -56,10 +59,10 @@ pub fn prepare(params: &MicroParams, packed: &PackedSample, opts: &RunOptions) -
         let mut point = Vec3::zeros();
         let mut normal = Vec3::zeros();
         if k % 2 == 0 {
-            point[axis] = packed.box_lo[axis];
+            point[axis] = if cube { packed.box_lo[axis] } else { zlo };
             normal[axis] = 1.0;
         } else {
-            point[axis] = packed.box_hi[axis];
+            point[axis] = if cube { packed.box_hi[axis] } else { zhi };
             normal[axis] = -1.0;
         }
         walls[k] = world.add_wall(Wall::new(point, normal));
