@@ -62,9 +62,15 @@ pub struct Args {
     /// Post-peak stop fraction.
     #[arg(long)]
     pub stop_fraction: Option<f64>,
-    /// Also run at half the loading rate and report the change of the peak.
-    #[arg(long)]
+    /// Also run at half the loading rate and report the change of the peak (quasi-static check).
+    #[arg(long = "rate-check", alias = "check-rate")]
     pub check_rate: bool,
+    /// Write VTK frames (particles, pairs, cracks) of the axial stage under OUT/<stem>_vtk/.
+    #[arg(long)]
+    pub vtk: bool,
+    /// Axial strain between VTK frames.
+    #[arg(long, default_value_t = 1e-3)]
+    pub vtk_every_strain: f64,
     /// Output folder.
     #[arg(long, default_value = "reports/simulate")]
     pub out: PathBuf,
@@ -141,6 +147,10 @@ pub fn run(args: Args) -> Result<()> {
             },
         };
         let stem = format!("{}_res{}_seed{}", test.name(), args.resolution, seed);
+        let mut opts = opts.clone();
+        opts.vtk_every_strain = args.vtk_every_strain;
+        opts.vtk_dir = args.vtk.then(|| args.out.join(format!("{stem}_vtk")));
+        opts.validate().map_err(anyhow::Error::msg)?;
         let r = if args.check_rate {
             let (full, half, check) =
                 pool.install(|| run_with_rate_check(&params, &sample, &test, &opts))?;

@@ -150,7 +150,16 @@ pub struct TestResult {
     /// Platen speed (each platen), m/s, in the (density-scaled) simulation time.
     pub platen_speed_m_s: f64,
     pub wall_time_s: f64,
+    /// How `young_modulus_pa` and `poisson_ratio` were read (the tangent; secants beside).
+    #[serde(default)]
+    pub moduli_method: String,
+    /// VTK frames written (RunOptions::vtk_dir), in order.
+    #[serde(default)]
+    pub vtk_files: Vec<std::path::PathBuf>,
 }
+
+/// What `young_modulus_pa` / `poisson_ratio` are.
+pub const MODULI_METHOD: &str = "tangent at 50 % of peak: least-squares slope over the pre-peak points between 40 % and 60 % of the peak stress increment (secant from the start of axial loading to 50 % also reported)";
 
 /// Result of the quasi-static check: the same test at half the loading rate.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

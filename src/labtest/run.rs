@@ -75,6 +75,8 @@ pub fn run_with_rate_check(
     let rate = opts.strain_per_step_for(sample);
     half_opts.strain_per_step = Some(0.5 * rate);
     half_opts.record_every = Some(2 * opts.record_every_for(rate));
+    // Frames of the reference run only (the same names would overwrite them).
+    half_opts.vtk_dir = None;
     let half = run_test(params, sample, test, &half_opts)?;
     let rel = (half.peak_stress_pa - full.peak_stress_pa) / full.peak_stress_pa;
     let check = RateCheck {
@@ -95,6 +97,43 @@ struct Run {
     dt_s: f64,
     platen_speed_m_s: f64,
     brazilian: bool,
+    vtk_files: Vec<std::path::PathBuf>,
+}
+
+/// VTK frames of the axial stage, every `every` of axial strain (plus first and last).
+struct VtkFrames {
+    dir: Option<std::path::PathBuf>,
+    stem: &'static str,
+    every: f64,
+    next: f64,
+    files: Vec<std::path::PathBuf>,
+}
+
+impl VtkFrames {
+    fn new(opts: &RunOptions, test: &TestSpec) -> Self {
+        Self {
+            dir: opts.vtk_dir.clone(),
+            stem: test.name(),
+            every: opts.vtk_every_strain,
+            next: 0.0,
+            files: vec![],
+        }
+    }
+    /// Write a frame if one is due at `strain` (or `force`d, for the last one).
+    fn maybe(&mut self, world: &World, strain: f64, force: bool) -> Result<()> {
+        let Some(dir) = &self.dir else { return Ok(()) };
+        if !(force || strain >= self.next) {
+            return Ok(());
+        }
+        let stem = format!("{}_{:04}", self.stem, self.files.len() / 3);
+        let paths = crate::dem::vtk::write_world(dir, &stem, world)
+            .with_context(|| format!("writing VTK frame {stem} into {}", dir.display()))?;
+        self.files.extend(paths);
+        while self.next <= strain {
+            self.next += self.every;
+        }
+        Ok(())
+    }
 }
 
 fn finish(
@@ -165,6 +204,8 @@ fn finish(
         dt_s: run.dt_s,
         platen_speed_m_s: run.platen_speed_m_s,
         wall_time_s: t0.elapsed().as_secs_f64(),
+        moduli_method: super::result::MODULI_METHOD.to_string(),
+        vtk_files: run.vtk_files,
     })
 }
 
@@ -363,6 +404,7 @@ fn compression(
     } else {
         indicatif::ProgressBar::hidden()
     };
+    let mut vtk = VtkFrames::new(opts, test);
     let stop;
     loop {
         let h = sep(world, w[4], w[5], 2);
@@ -419,6 +461,7 @@ fn compression(
         };
         curve.push(p);
         pb.set_position((ez / rate).max(0.0) as u64);
+        vtk.maybe(world, ez, false)?;
         match rule.feed(ez, p.axial_stress_pa) {
             StopVerdict::PostPeakDrop => {
                 stop = StopReason::PostPeakDrop;
@@ -438,6 +481,8 @@ fn compression(
         world.cycle(record_every)?;
     }
     pb.finish_and_clear();
+    let last = curve.last().map_or(0.0, |p| p.axial_strain);
+    vtk.maybe(world, last, true)?;
     Ok(Run {
         curve,
         cracks,
@@ -446,6 +491,7 @@ fn compression(
         dt_s: dt,
         platen_speed_m_s: speed,
         brazilian: false,
+        vtk_files: vtk.files,
     })
 }
 
@@ -486,6 +532,12 @@ fn brazilian(sp: &mut Specimen, sample: &SampleSpec, opts: &RunOptions) -> Resul
     let mut rule = StopRule::new(opts.stop_fraction, opts.max_axial_strain, 1e-4);
     let (mut curve, mut cracks, mut counts) = (vec![], vec![], CrackCounts::default());
     let mut seen = world.cracks().len();
+    let pb = if opts.progress {
+        crate::progress::bar((opts.max_axial_strain / rate) as u64, "brazilian")
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let mut vtk = VtkFrames::new(opts, &TestSpec::Brazilian);
     let stop;
     loop {
         let dz = sep(world, zl, zh, 2);
@@ -512,6 +564,8 @@ fn brazilian(sp: &mut Specimen, sample: &SampleSpec, opts: &RunOptions) -> Resul
             cracks_shear: counts.shear,
         };
         curve.push(p);
+        pb.set_position((e / rate).max(0.0) as u64);
+        vtk.maybe(world, e, false)?;
         match rule.feed(e, sigma_t) {
             StopVerdict::PostPeakDrop => {
                 stop = StopReason::PostPeakDrop;
@@ -530,6 +584,9 @@ fn brazilian(sp: &mut Specimen, sample: &SampleSpec, opts: &RunOptions) -> Resul
         world.set_strain_tag(e);
         world.cycle(record_every)?;
     }
+    pb.finish_and_clear();
+    let last = curve.last().map_or(0.0, |p| p.axial_strain);
+    vtk.maybe(world, last, true)?;
     Ok(Run {
         curve,
         cracks,
@@ -538,5 +595,6 @@ fn brazilian(sp: &mut Specimen, sample: &SampleSpec, opts: &RunOptions) -> Resul
         dt_s: dt,
         platen_speed_m_s: speed,
         brazilian: true,
+        vtk_files: vtk.files,
     })
 }

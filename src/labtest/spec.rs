@@ -203,6 +203,11 @@ pub struct RunOptions {
     pub sphere_radius_fraction: f64,
     /// Show a progress bar (on a terminal only).
     pub progress: bool,
+    /// Write VTK frames (particles, pairs, cracks; `dem::vtk`) of the axial stage into this
+    /// folder: one at its start, one every `vtk_every_strain`, one at the stop. None = off.
+    pub vtk_dir: Option<PathBuf>,
+    /// Axial strain between VTK frames.
+    pub vtk_every_strain: f64,
 }
 
 impl Default for RunOptions {
@@ -218,6 +223,8 @@ impl Default for RunOptions {
             cache_dir: Some(PathBuf::from("cache/samples")),
             sphere_radius_fraction: 0.6,
             progress: false,
+            vtk_dir: None,
+            vtk_every_strain: 1e-3,
         }
     }
 }
@@ -243,6 +250,7 @@ impl RunOptions {
                 0.05,
                 1.0,
             ),
+            ("vtk_every_strain", self.vtk_every_strain, 1e-6, 0.5),
         ];
         for (name, v, lo, hi) in checks {
             if !(v.is_finite() && v >= lo && v <= hi) {
