@@ -1,0 +1,84 @@
+//! `rockfit calibrate` refuses bad lab files before running any virtual test:
+//! non-zero exit, a message naming file, line and field, and no report written.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn dir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("rockfit-calcli-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Run calibrate on `body`; (success, stderr, whether the output folder got a report).
+fn calibrate(tag: &str, body: &str, extra: &[&str]) -> (bool, String, bool) {
+    let d = dir(tag);
+    let lab = d.join("rock.csv");
+    std::fs::write(&lab, body).unwrap();
+    let out = d.join("out");
+    let o = Command::new(env!("CARGO_BIN_EXE_rockfit"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(["calibrate", "--lab", lab.to_str().unwrap(), "--out"])
+        .arg(&out)
+        .args(["--resolution", "6"])
+        .args(extra)
+        .output()
+        .unwrap();
+    let wrote = Path::new(&out).join("params.json").exists();
+    std::fs::remove_dir_all(&d).ok();
+    (
+        o.status.success(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+        wrote,
+    )
+}
+
+const HEADER: &str = "test_type,id,sigma3_mpa,sigma1_mpa,value\n";
+
+#[test]
+fn non_number_names_file_line_and_field() {
+    let (ok, err, wrote) = calibrate(
+        "nan",
+        &format!("{HEADER}ucs,U1,0,5.2,\nucs,U2,0,five,\nproperty,youngs_modulus_gpa,,,1.0\nproperty,poisson_ratio,,,0.2\n"),
+        &[],
+    );
+    assert!(!ok && !wrote, "{err}");
+    assert!(
+        err.contains("rock.csv:3") && err.contains("sigma1_mpa"),
+        "{err}"
+    );
+}
+
+#[test]
+fn unknown_test_type_and_bad_row_length() {
+    let (ok, err, _) = calibrate(
+        "type",
+        &format!("{HEADER}uniaxial,U1,0,5.2,\n"),
+        &[],
+    );
+    assert!(!ok && err.contains("rock.csv:2") && err.contains("uniaxial"), "{err}");
+    let (ok, err, _) = calibrate("len", &format!("{HEADER}ucs,U1,0\n"), &[]);
+    assert!(!ok && err.contains("rock.csv:2") && err.contains("fields"), "{err}");
+}
+
+#[test]
+fn missing_targets_are_named() {
+    // UCS tests but neither E nor ν: calibration cannot start
+    let (ok, err, wrote) = calibrate("noe", &format!("{HEADER}ucs,U1,0,5.2,\n"), &[]);
+    assert!(!ok && !wrote, "{err}");
+    assert!(
+        err.contains("rock.csv") && err.contains("Young's modulus"),
+        "{err}"
+    );
+}
+
+#[test]
+fn bad_options_are_refused() {
+    let body = format!(
+        "{HEADER}ucs,U1,0,5.2,\nproperty,youngs_modulus_gpa,,,1.0\nproperty,poisson_ratio,,,0.2\n"
+    );
+    let (ok, err, _) = calibrate("seeds", &body, &["--seeds", "0"]);
+    assert!(!ok && err.contains("--seeds"), "{err}");
+    let (ok, err, _) = calibrate("tol", &body, &["--tolerance", "0.9"]);
+    assert!(!ok && err.contains("--tolerance"), "{err}");
+}
