@@ -157,6 +157,7 @@ pub fn run(args: Args) -> Result<()> {
     let run = RunInfo {
         lab_file: args.lab.display().to_string(),
         resolution: dem.resolution(),
+        disc_resolution: dem.disc_resolution,
         seeds,
         lab_fingerprint: dem.fingerprint(),
         wall_time_s: t0.elapsed().as_secs_f64(),

@@ -1,6 +1,6 @@
 //! The virtual laboratory the calibration runs: `labtest` tests on DEM samples
 //! (a cube of the lab's size at L/Dmin = resolution, a Brazilian disc of the
-//! lab's diameter at D/Dmin = resolution), translated into calibration outcomes.
+//! lab's diameter at D/Dmin = max(resolution, 15)), translated into calibration outcomes.
 
 use std::path::PathBuf;
 
@@ -14,6 +14,11 @@ use crate::params::MicroParams;
 /// Curve points kept per outcome in the checkpoint.
 const CURVE_POINTS: usize = 150;
 
+/// Coarsest Brazilian disc, D/Dmin. Below it the disc is a handful of balls across:
+/// genesis can fail (D/Dmin 10, seed 1: the servo never reaches the isotropic stress)
+/// and σt scatters from 0.19 to 1.75 MPa over six seeds at the same parameters.
+pub const MIN_DISC_RESOLUTION: f64 = 15.0;
+
 /// DEM-backed virtual lab.
 #[derive(Clone, Debug)]
 pub struct DemLab {
@@ -21,8 +26,10 @@ pub struct DemLab {
     pub cube_side_m: f64,
     /// Brazilian disc diameter, m (thickness D/2).
     pub disc_diameter_m: f64,
-    /// Cube side / Dmin (and disc diameter / Dmin).
+    /// Cube side / Dmin.
     pub resolution: f64,
+    /// Disc diameter / Dmin: max(resolution, MIN_DISC_RESOLUTION).
+    pub disc_resolution: f64,
     /// Loading and stop options of the tests to failure.
     pub options: RunOptions,
     /// Axial strain at which an elastic test stops.
@@ -44,6 +51,7 @@ impl DemLab {
             cube_side_m,
             disc_diameter_m,
             resolution,
+            disc_resolution: resolution.max(MIN_DISC_RESOLUTION),
             options,
             elastic_strain: 0.003,
         }
@@ -72,7 +80,7 @@ impl VirtualLab for DemLab {
                 },
             ),
             VirtualTest::Brazilian => (
-                SampleSpec::disc(self.disc_diameter_m, self.resolution, seed),
+                SampleSpec::disc(self.disc_diameter_m, self.disc_resolution, seed),
                 TestSpec::Brazilian,
             ),
         };
@@ -109,10 +117,11 @@ impl VirtualLab for DemLab {
     fn fingerprint(&self) -> String {
         let o = &self.options;
         format!(
-            "dem-lab v1: cube {} m, disc {} m, L/Dmin {}, rr 1.66, elastic strain {}, rate {}, density scale {}, stop {}, max strain {}, chi {}",
+            "dem-lab v2: cube {} m, disc {} m, L/Dmin {}, disc D/Dmin {}, rr 1.66, elastic strain {}, rate {}, density scale {}, stop {}, max strain {}, chi {}",
             self.cube_side_m,
             self.disc_diameter_m,
             self.resolution,
+            self.disc_resolution,
             self.elastic_strain,
             o.strain_per_step.map_or("auto".to_string(), |r| r.to_string()),
             o.density_scale,

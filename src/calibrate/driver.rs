@@ -190,7 +190,10 @@ fn solve_1d(
 ) -> Result<StageReport> {
     let clamp = |x: f64| x.clamp(range.0, range.1);
     let target = problem.target;
+    // the bar counts bracketing probes (at most 7), then the root finder's iterations
+    let bar = StageBar::new(7 + max_iters, stage);
     let p0 = problem.probe(clamp(x0))?;
+    bar.step();
     let mut note = String::new();
     let mut bracket: Option<(f64, f64)> = None;
     if p0.residual != 0.0 {
@@ -226,6 +229,7 @@ fn solve_1d(
                 break;
             }
             let p = problem.probe(x)?;
+            bar.step();
             if p.residual == 0.0 {
                 break;
             }
@@ -239,10 +243,9 @@ fn solve_1d(
     }
     if let Some((a, b)) = bracket {
         let solver = BrentRoot::new(a, b, 0.01 * b.abs());
-        let bar = StageBar::new(max_iters, stage);
         let res = Executor::new(ProblemRef(problem), solver)
             .configure(|s| s.max_iters(max_iters))
-            .add_observer(bar, argmin::core::observers::ObserverMode::Always)
+            .add_observer(bar.for_solver(), argmin::core::observers::ObserverMode::Always)
             .run();
         if let Err(e) = res {
             if e.to_string().contains("interrupted") {

@@ -106,28 +106,49 @@ impl History {
     }
 }
 
-/// A progress bar over one stage's solver iterations (argmin observer).
+/// A progress bar over one stage: its bracketing probes, then the argmin
+/// solver's iterations (as an argmin observer, offset by the probes before it).
 pub struct StageBar {
     pub bar: indicatif::ProgressBar,
+    /// Steps done before the solver started.
+    pub offset: u64,
+    /// Whether dropping this handle finishes the bar (false for the solver's copy).
+    owner: bool,
 }
 
 impl StageBar {
-    pub fn new(max_iters: u64, stage: &str) -> Self {
+    pub fn new(len: u64, stage: &str) -> Self {
         StageBar {
-            bar: crate::progress::bar(max_iters, stage),
+            bar: crate::progress::bar(len, stage),
+            offset: 0,
+            owner: true,
+        }
+    }
+    /// Mark one step done outside the solver (a bracketing probe).
+    pub fn step(&self) {
+        self.bar.inc(1);
+    }
+    /// A handle for the solver: positions continue after the steps so far.
+    pub fn for_solver(&self) -> StageBar {
+        StageBar {
+            bar: self.bar.clone(),
+            offset: self.bar.position(),
+            owner: false,
         }
     }
 }
 
 impl<I: State> Observe<I> for StageBar {
     fn observe_iter(&mut self, state: &I, _kv: &KV) -> Result<(), Error> {
-        self.bar.set_position(state.get_iter());
+        self.bar.set_position(self.offset + state.get_iter());
         Ok(())
     }
 }
 
 impl Drop for StageBar {
     fn drop(&mut self) {
-        self.bar.finish_and_clear();
+        if self.owner {
+            self.bar.finish_and_clear();
+        }
     }
 }
