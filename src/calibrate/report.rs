@@ -126,8 +126,14 @@ pub fn table_md(lab: &LabData, mac: &MacroProps, cal: &Calibration, run: &RunInf
         lab.name, run.lab_file
     );
     s += &format!(
-        "Virtual samples: cube side / Dmin = {:.1}, Brazilian disc D/Dmin = {:.1}, {} seeds ({:?}); {} tests run, {} reused from the checkpoint; wall time {:.0} s on {} threads.\n\n",
-        run.resolution, run.disc_resolution, run.seeds.len(), run.seeds, run.tests_computed, run.tests_reused, run.wall_time_s, run.threads
+        "Virtual samples: cube side / Dmin = {:.1}{}, {} seeds ({:?}); {} tests run, {} reused from the checkpoint; wall time {:.0} s on {} threads.\n\n",
+        run.resolution,
+        if cal.targets.tensile_mpa.is_some() {
+            format!(", Brazilian disc D/Dmin = {:.1}", run.disc_resolution)
+        } else {
+            String::new()
+        },
+        run.seeds.len(), run.seeds, run.tests_computed, run.tests_reused, run.wall_time_s, run.threads
     );
     s += "Model values are the mean over seeds ± the seed-to-seed standard deviation; lab values ± their sample standard deviation (c, φ: ± the regression's standard error). ✓: within the model's seed std or 5 % of the lab value, whichever is larger.\n\n";
     s += "| Property | Lab | Model, σ̄c = τ̄c (paper-style) | Error | Model, polished (σ̄c ≠ τ̄c) | Error | Paper's PFC model |\n|---|---|---|---|---|---|---|\n";
