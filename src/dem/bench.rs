@@ -12,10 +12,12 @@ use super::{snapshot, SimSettings, Vec3, WallControl, World};
 use crate::labtest::SampleSpec;
 use crate::params::MicroParams;
 
-/// YADE 2023.02a, `yade -n -x -j1 ../shared/peers/yade_bonded_uniax.py 10000 1000`, best of
-/// the runs on this machine on 2026-12-12 (7,032 bodies, 26,246 interactions); see the
-/// bench helper's notes. Override with `--yade-particle-steps-per-s` when you measure anew.
-pub const YADE_PARTICLE_STEPS_PER_S: f64 = 6.924e5;
+/// YADE 2023.02a's figure quoted in the engine issue (7,127 balls, 26,955 interactions, one
+/// core, `yade -n -x -j1 ../shared/peers/yade_bonded_uniax.py 10000 1000`). Used, labelled
+/// "quoted", when YADE is not measured in the same run (`rockfit bench --yade`).
+pub const YADE_QUOTED_PARTICLE_STEPS_PER_S: f64 = 1.25e6;
+/// The same anchor on two threads (`-j2`), as quoted.
+pub const YADE_QUOTED_2T_PARTICLE_STEPS_PER_S: f64 = 1.5e6;
 
 /// YADE's JCFpm sample bonds every pair closer than 1.2 × (R1 + R2), i.e. a gap below
 /// 0.2 · (R1 + R2) = 0.4 × the pair's mean radius, which is what `bond_gap_ratio` measures.
@@ -145,6 +147,11 @@ pub struct BenchLine {
     pub wall_s: f64,
     pub particle_steps_per_s: f64,
     pub contact_steps_per_s: f64,
+    /// CPU time the pool's threads spent in the timed steps, s (Linux schedstat; None
+    /// elsewhere). On a shared machine wall time includes waiting for a core; this does not.
+    pub cpu_s: Option<f64>,
+    /// balls · steps · threads / cpu_s: the rate with each thread on its own core.
+    pub cpu_particle_steps_per_s: Option<f64>,
 }
 
 impl BenchLine {
@@ -159,6 +166,19 @@ impl BenchLine {
             self.contact_steps_per_s
         )
     }
+}
+
+/// CPU time of the calling thread, ns (`/proc/thread-self/schedstat`, Linux).
+fn thread_cpu_ns() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    s.split_whitespace().next()?.parse().ok()
+}
+
+/// CPU time summed over every thread of `pool`, ns.
+fn pool_cpu_ns(pool: &rayon::ThreadPool) -> Option<u64> {
+    pool.broadcast(|_| thread_cpu_ns())
+        .into_iter()
+        .sum::<Option<u64>>()
 }
 
 /// Run `warmup + steps` loading steps of `start` on a pool of each thread count, timing the
@@ -187,10 +207,15 @@ pub fn time_threads(
         pool.install(|| w.cycle(warmup))
             .context("bench warm-up steps")?;
         let contacts = w.num_contacts();
+        let cpu0 = pool_cpu_ns(&pool);
         let t0 = Instant::now();
         pool.install(|| w.cycle(steps))
             .context("bench timed steps")?;
         let wall_s = t0.elapsed().as_secs_f64().max(1e-9);
+        let cpu_s = match (cpu0, pool_cpu_ns(&pool)) {
+            (Some(a), Some(b)) if b > a => Some((b - a) as f64 * 1e-9),
+            _ => None,
+        };
         let balls = w.balls().len();
         lines.push(BenchLine {
             threads: t,
@@ -201,6 +226,8 @@ pub fn time_threads(
             wall_s,
             particle_steps_per_s: (balls as f64 * steps as f64) / wall_s,
             contact_steps_per_s: (contacts as f64 * steps as f64) / wall_s,
+            cpu_s,
+            cpu_particle_steps_per_s: cpu_s.map(|c| balls as f64 * steps as f64 * t as f64 / c),
         });
         finals.push(snapshot::to_bytes(snapshot::KIND_WORLD, &w)?);
     }
@@ -304,11 +331,105 @@ pub struct BenchReport {
     pub platen_speed_m_s: f64,
     pub lines: Vec<BenchLine>,
     pub identical_across_threads: bool,
-    /// YADE's particle-steps/s the ratios are taken to.
+    /// YADE's particle-steps/s on one thread, the anchor of `ratio_to_yade`.
     pub yade_particle_steps_per_s: f64,
-    /// particle-steps/s of each line divided by YADE's figure, in line order.
+    /// Where the anchor comes from: "measured in this run", "given on the command line" or
+    /// "quoted from the issue (not measured here)".
+    pub yade_source: String,
+    /// YADE runs made by this bench (`--yade`), one per thread count.
+    pub yade_runs: Vec<YadeRun>,
+    /// particle-steps/s of each line divided by YADE's one-thread figure, in line order.
     pub ratio_to_yade: Vec<f64>,
+    /// Each line over YADE measured on the same thread count (only with `--yade`).
+    pub ratio_to_yade_same_threads: Vec<Option<f64>>,
     /// particle-steps/s at 2 threads over 1 thread, when both were run.
     pub speedup_2_threads: Option<f64>,
     pub memory: Option<MemoryFigure>,
+}
+
+/// One run of YADE's peer benchmark (`../shared/peers/yade_bonded_uniax.py`).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct YadeRun {
+    pub threads: usize,
+    pub bodies: usize,
+    pub interactions: usize,
+    pub steps: u64,
+    pub wall_s: f64,
+    pub particle_steps_per_s: f64,
+    pub contact_steps_per_s: f64,
+    /// The command that was run.
+    pub command: String,
+}
+
+/// The YADE executable on PATH, if any.
+pub fn find_yade() -> Option<PathBuf> {
+    let path = std::env::var_os("PATH")?;
+    std::env::split_paths(&path)
+        .map(|d| d.join("yade"))
+        .find(|p| p.is_file())
+}
+
+/// Parse the `YADE_RESULT` line the peer script prints.
+pub fn parse_yade_result(text: &str) -> Option<(usize, usize, u64, f64)> {
+    let line = text.lines().find(|l| l.starts_with("YADE_RESULT"))?;
+    let field = |k: &str| -> Option<&str> {
+        line.split_whitespace()
+            .find_map(|t| t.strip_prefix(k).and_then(|r| r.strip_prefix('=')))
+    };
+    let bodies = field("bodies")?.parse().ok()?;
+    // "interactions=26246->26240": the count at the start of the timed steps.
+    let interactions = field("interactions")?.split("->").next()?.parse().ok()?;
+    let steps = field("steps")?.parse().ok()?;
+    let wall_s = field("wall_s")?.parse().ok()?;
+    Some((bodies, interactions, steps, wall_s))
+}
+
+/// Run YADE's peer benchmark on `threads` threads: `yade -n -x -jT script target steps`.
+pub fn run_yade(
+    yade: &Path,
+    script: &Path,
+    target_balls: usize,
+    steps: u64,
+    threads: usize,
+) -> Result<YadeRun> {
+    if !script.is_file() {
+        bail!("YADE peer script {} not found", script.display());
+    }
+    let args = [
+        "-n".to_string(),
+        "-x".to_string(),
+        format!("-j{threads}"),
+        script.display().to_string(),
+        target_balls.to_string(),
+        steps.to_string(),
+    ];
+    let command = format!("{} {}", yade.display(), args.join(" "));
+    let out = std::process::Command::new(yade)
+        .args(&args)
+        .output()
+        .with_context(|| format!("running {command}"))?;
+    let text = String::from_utf8_lossy(&out.stdout);
+    let Some((bodies, interactions, steps, wall_s)) = parse_yade_result(&text) else {
+        bail!(
+            "{command} printed no YADE_RESULT line (exit {}); stderr tail: {}",
+            out.status,
+            String::from_utf8_lossy(&out.stderr)
+                .lines()
+                .rev()
+                .take(5)
+                .collect::<Vec<_>>()
+                .join(" | ")
+        );
+    };
+    let wall_s = wall_s.max(1e-9);
+    Ok(YadeRun {
+        threads,
+        bodies,
+        interactions,
+        steps,
+        wall_s,
+        particle_steps_per_s: bodies as f64 * steps as f64 / wall_s,
+        contact_steps_per_s: interactions as f64 * steps as f64 / wall_s,
+        command,
+    })
 }

@@ -34,11 +34,24 @@ pub struct Args {
     /// Platen speed of the uniaxial loading, m/s (YADE's script moves its top layer at 0.05).
     #[arg(long, default_value_t = 0.05)]
     pub platen_speed: f64,
-    /// YADE's particle-steps/s to compare with. Default: measured here on 2026-12-12 with
-    /// `yade -n -x -j1 ../shared/peers/yade_bonded_uniax.py 10000 1000` (7,032 balls,
-    /// 26,246 interactions). Measure it again in your session and pass it.
-    #[arg(long, default_value_t = bench::YADE_PARTICLE_STEPS_PER_S)]
-    pub yade_particle_steps_per_s: f64,
+    /// Also run YADE's peer benchmark (`yade -n -x -jT SCRIPT 10000 STEPS`) on each thread
+    /// count after the timings and take the ratios to those figures, measured in this run.
+    /// Without YADE on PATH the bench says so and uses the quoted anchor.
+    #[arg(long)]
+    pub yade: bool,
+    /// The YADE peer script.
+    #[arg(long, default_value = "../shared/peers/yade_bonded_uniax.py")]
+    pub yade_script: PathBuf,
+    /// Target ball count passed to the YADE script (it packs about 7,000 for 10000).
+    #[arg(long, default_value_t = 10_000)]
+    pub yade_balls: usize,
+    /// Loading steps of each YADE run.
+    #[arg(long, default_value_t = 1000)]
+    pub yade_steps: u64,
+    /// YADE's one-thread particle-steps/s measured earlier, to take the ratios to (labelled
+    /// "given"). Default without `--yade`: 1.25e6, quoted from the engine issue.
+    #[arg(long)]
+    pub yade_particle_steps_per_s: Option<f64>,
     /// Cache folder: packed geometry in DIR/samples (labtest's), bonded bench samples as
     /// snapshots in DIR/bench, both keyed by the sample spec.
     #[arg(long, default_value = "cache")]
@@ -69,8 +82,10 @@ pub fn run(args: Args) -> Result<()> {
     if args.threads.contains(&0) {
         bail!("--threads: a thread count must be at least 1");
     }
-    if !(args.yade_particle_steps_per_s > 0.0) {
-        bail!("--yade-particle-steps-per-s must be positive");
+    if let Some(y) = args.yade_particle_steps_per_s {
+        if !(y.is_finite() && y > 0.0) {
+            bail!("--yade-particle-steps-per-s must be a positive number, got {y}");
+        }
     }
     let spec = BenchSpec {
         bond_gap_ratio: args.bond_gap_ratio,
@@ -110,9 +125,51 @@ pub fn run(args: Args) -> Result<()> {
         args.steps,
         args.platen_speed,
     )?;
+    // YADE after our timings, never beside them: the machine has few cores.
+    let mut yade_runs = Vec::new();
+    let mut yade_note = None;
+    if args.yade {
+        match bench::find_yade() {
+            None => {
+                yade_note = Some("yade not found on PATH: not measured".to_string());
+            }
+            Some(exe) => {
+                for &t in &args.threads {
+                    if !args.json {
+                        eprintln!("running YADE on {t} thread(s) ...");
+                    }
+                    match bench::run_yade(&exe, &args.yade_script, args.yade_balls, args.yade_steps, t) {
+                        Ok(r) => yade_runs.push(r),
+                        Err(e) => {
+                            yade_note = Some(format!("YADE run failed: {e:#}"));
+                            break;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    let measured_1t = yade_runs.iter().find(|r| r.threads == 1);
+    let (yade_ref, yade_source) = match (measured_1t, args.yade_particle_steps_per_s) {
+        (Some(r), _) => (r.particle_steps_per_s, "measured in this run".to_string()),
+        (None, Some(y)) => (y, "given on the command line".to_string()),
+        (None, None) => (
+            bench::YADE_QUOTED_PARTICLE_STEPS_PER_S,
+            "quoted from the engine issue, not measured here".to_string(),
+        ),
+    };
     let ratio: Vec<f64> = lines
         .iter()
-        .map(|l| l.particle_steps_per_s / args.yade_particle_steps_per_s)
+        .map(|l| l.particle_steps_per_s / yade_ref)
+        .collect();
+    let ratio_same: Vec<Option<f64>> = lines
+        .iter()
+        .map(|l| {
+            yade_runs
+                .iter()
+                .find(|r| r.threads == l.threads)
+                .map(|r| l.particle_steps_per_s / r.particle_steps_per_s)
+        })
         .collect();
     let one = lines.iter().find(|l| l.threads == 1);
     let two = lines.iter().find(|l| l.threads == 2);
@@ -124,10 +181,30 @@ pub fn run(args: Args) -> Result<()> {
         for l in &lines {
             println!("{}", l.text());
         }
-        for (l, r) in lines.iter().zip(&ratio) {
+        for l in &lines {
+            if let (Some(c), Some(r)) = (l.cpu_s, l.cpu_particle_steps_per_s) {
+                println!(
+                    "cpu-time: threads={} cpu_s={c:.3} wall_s={:.3} particle-steps/s per own core={r:.2e} (the machine may be shared; wall time includes waiting for a core)",
+                    l.threads, l.wall_s
+                );
+            }
+        }
+        if let Some(n) = &yade_note {
+            println!("{n}");
+        }
+        for r in &yade_runs {
             println!(
-                "ratio to YADE ({:.3e} particle-steps/s, -j1): threads={} {r:.2}×",
-                args.yade_particle_steps_per_s, l.threads
+                "yade: threads={} bodies={} interactions={} particle-steps/s={:.2e} contact-steps/s={:.2e} ({})",
+                r.threads, r.bodies, r.interactions, r.particle_steps_per_s, r.contact_steps_per_s, r.command
+            );
+        }
+        for ((l, r), same) in lines.iter().zip(&ratio).zip(&ratio_same) {
+            let same = same
+                .map(|s| format!(", {s:.2}× YADE on {} thread(s) measured in this run", l.threads))
+                .unwrap_or_default();
+            println!(
+                "ratio to YADE: threads={} {r:.2}× YADE -j1 ({yade_ref:.3e} particle-steps/s, {yade_source}){same}",
+                l.threads
             );
         }
         if let Some(s) = speedup {
@@ -170,8 +247,11 @@ pub fn run(args: Args) -> Result<()> {
             platen_speed_m_s: args.platen_speed,
             lines,
             identical_across_threads: identical,
-            yade_particle_steps_per_s: args.yade_particle_steps_per_s,
+            yade_particle_steps_per_s: yade_ref,
+            yade_source,
+            yade_runs,
             ratio_to_yade: ratio,
+            ratio_to_yade_same_threads: ratio_same,
             speedup_2_threads: speedup,
             memory,
         };

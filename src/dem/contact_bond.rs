@@ -15,7 +15,7 @@ pub struct ContactBondLaw {
 }
 
 impl ContactBondLaw {
-    #[inline]
+    #[inline(always)]
     pub fn update(&self, b: &mut Bond, g: &PairGeom, dt: f64) -> (Vec3, Vec3, Option<CrackMode>) {
         let rt = g.mean_radius();
         let kn = self.contact.kn(rt);

@@ -11,11 +11,6 @@ pub struct PairGeom {
     pub d: f64,
     /// Overlap U = R1 + R2 − d (negative = gap), m.
     pub overlap: f64,
-    /// Contact point, halfway through the overlap (or the gap).
-    pub point: Vec3,
-    /// Branch vectors contact point − centre.
-    pub arm1: Vec3,
-    pub arm2: Vec3,
     /// Arm lengths |arm1|, |arm2| (arm1 = l1·n, arm2 = −l2·n).
     pub l1: f64,
     pub l2: f64,
@@ -31,7 +26,7 @@ pub struct PairGeom {
 
 impl PairGeom {
     #[allow(clippy::too_many_arguments)]
-    #[inline]
+    #[inline(always)]
     pub fn new(
         x1: &Vec3,
         x2: &Vec3,
@@ -49,9 +44,6 @@ impl PairGeom {
         let overlap = r1 + r2 - d;
         let l1 = r1 - 0.5 * overlap;
         let l2 = r2 - 0.5 * overlap;
-        let arm1 = n * l1;
-        let point = x1 + arm1;
-        let arm2 = n * (-l2);
         // v2 + ω2×arm2 − v1 − ω1×arm1 with both arms along n: one cross product.
         let vrel = (v2 - v1) - (w1 * l1 + w2 * l2).cross(&n);
         let vs = vrel - n * n.dot(&vrel);
@@ -60,9 +52,6 @@ impl PairGeom {
             n,
             d,
             overlap,
-            point,
-            arm1,
-            arm2,
             l1,
             l2,
             vs,
@@ -73,8 +62,39 @@ impl PairGeom {
         }
     }
 
-    /// Mean radius R̃ of the pair.
+    /// All zeros (scratch buffers).
     #[inline]
+    pub fn zero() -> PairGeom {
+        let z = Vec3::zeros();
+        PairGeom {
+            n: z,
+            d: 0.0,
+            overlap: 0.0,
+            l1: 0.0,
+            l2: 0.0,
+            vs: z,
+            dtheta: z,
+            spin: 0.0,
+            r1: 0.0,
+            r2: 0.0,
+        }
+    }
+
+    /// Branch vector contact point − centre of ball 1 (the contact point lies halfway
+    /// through the overlap or the gap).
+    #[inline]
+    pub fn arm1(&self) -> Vec3 {
+        self.n * self.l1
+    }
+
+    /// Branch vector contact point − centre of ball 2.
+    #[inline]
+    pub fn arm2(&self) -> Vec3 {
+        self.n * (-self.l2)
+    }
+
+    /// Mean radius R̃ of the pair.
+    #[inline(always)]
     pub fn mean_radius(&self) -> f64 {
         0.5 * (self.r1 + self.r2)
     }
@@ -84,7 +104,7 @@ impl PairGeom {
 /// the pair's spin about n (second-order rotation) and drop the part along the new normal.
 /// The projection shortens it by O(θ²) for a normal that turned by θ in one step, which is
 /// negligible at DEM step sizes and saves a square root and a division per vector.
-#[inline]
+#[inline(always)]
 pub fn to_tangent_plane(v: &Vec3, n: &Vec3, spin: f64) -> Vec3 {
     let p = v - n * n.dot(v);
     if spin == 0.0 {

@@ -20,12 +20,12 @@ pub struct Pair {
 }
 
 /// What one interaction exerts in a step: force on ball j (ball i gets −f2) and the
-/// torques on both balls.
+/// torques on ball i (`t[0]`) and ball j (`t[1]`), indexed by side so the gather needs no
+/// branch.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct PairOut {
     pub f2: Vec3,
-    pub t1: Vec3,
-    pub t2: Vec3,
+    pub t: [Vec3; 2],
 }
 
 /// Read-only view of one ball–ball interaction for export (VTK) and inspection.
@@ -45,7 +45,7 @@ pub struct ContactInfo {
     pub bond: Option<usize>,
 }
 
-#[inline]
+#[inline(always)]
 pub(crate) fn geom(balls: &Balls, i: usize, j: usize, dt: f64) -> PairGeom {
     PairGeom::new(
         &balls.pos[i],
@@ -60,19 +60,42 @@ pub(crate) fn geom(balls: &Balls, i: usize, j: usize, dt: f64) -> PairGeom {
     )
 }
 
-#[inline]
+#[inline(always)]
 fn output(g: &PairGeom, f2: Vec3, m2: Vec3) -> PairOut {
     // Both arms lie along n: arm1 × (−f2) = −l1·(n × f2), arm2 × f2 = −l2·(n × f2).
     let c = g.n.cross(&f2);
     PairOut {
         f2,
-        t1: c * (-g.l1) - m2,
-        t2: c * (-g.l2) + m2,
+        t: [c * (-g.l1) - m2, c * (-g.l2) + m2],
+    }
+}
+
+/// Contact kernels over a run of unbonded pairs (AVX2 build when the CPU has it, as in
+/// `bond_block`).
+pub(crate) fn pair_block(laws: &Laws, balls: &Balls, pairs: &mut [Pair], out: &mut [PairOut], dt: f64) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2 (checked just above).
+        return unsafe { pair_block_avx2(laws, balls, pairs, out, dt) };
+    }
+    pair_block_any(laws, balls, pairs, out, dt)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn pair_block_avx2(laws: &Laws, balls: &Balls, pairs: &mut [Pair], out: &mut [PairOut], dt: f64) {
+    pair_block_any(laws, balls, pairs, out, dt)
+}
+
+#[inline(always)]
+fn pair_block_any(laws: &Laws, balls: &Balls, pairs: &mut [Pair], out: &mut [PairOut], dt: f64) {
+    for (p, o) in pairs.iter_mut().zip(out.iter_mut()) {
+        *o = pair_kernel(laws, balls, p, dt);
     }
 }
 
 /// Contact kernel of an unbonded pair.
-#[inline]
+#[inline(always)]
 pub(crate) fn pair_kernel(laws: &Laws, balls: &Balls, p: &mut Pair, dt: f64) -> PairOut {
     let (i, j) = (p.i as usize, p.j as usize);
     // Cheap reject before the full kinematics: most far candidates never touch.
@@ -87,17 +110,70 @@ pub(crate) fn pair_kernel(laws: &Laws, balls: &Balls, p: &mut Pair, dt: f64) -> 
     output(&g, f, m)
 }
 
-/// Bond kernel: bond law (if intact) in parallel with the contact law.
-/// Returns true if the bond broke in this step.
-#[inline(never)]
-pub(crate) fn bond_kernel(
+/// Interactions per block of `bond_block`.
+pub(crate) const BLOCK: usize = 64;
+
+/// Bond kernels over a run of bonds, block by block: first the geometry of the whole block
+/// (short independent iterations that the CPU overlaps, hiding the latency of the square
+/// root and division that head every bond's dependency chain), then the laws. Each bond's
+/// result depends on nothing but its own inputs, so any split gives the same bits.
+/// Returns true if some bond broke.
+pub(crate) fn bond_block(
     laws: &Laws,
     balls: &Balls,
-    b: &mut Bond,
+    bonds: &mut [Bond],
+    out: &mut [PairOut],
     dt: f64,
-    out: &mut PairOut,
 ) -> bool {
-    let g = geom(balls, b.i as usize, b.j as usize, dt);
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2 (checked just above).
+        return unsafe { bond_block_avx2(laws, balls, bonds, out, dt) };
+    }
+    bond_block_any(laws, balls, bonds, out, dt)
+}
+
+/// `bond_block` compiled for AVX2. The same IEEE operations in wider registers (Rust never
+/// fuses a multiply and an add on its own), so the results are bit-identical to the
+/// baseline build and between machines with and without AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn bond_block_avx2(
+    laws: &Laws,
+    balls: &Balls,
+    bonds: &mut [Bond],
+    out: &mut [PairOut],
+    dt: f64,
+) -> bool {
+    bond_block_any(laws, balls, bonds, out, dt)
+}
+
+#[inline(always)]
+fn bond_block_any(
+    laws: &Laws,
+    balls: &Balls,
+    bonds: &mut [Bond],
+    out: &mut [PairOut],
+    dt: f64,
+) -> bool {
+    let mut gs = [PairGeom::zero(); BLOCK];
+    let mut broke = false;
+    for (bs, os) in bonds.chunks_mut(BLOCK).zip(out.chunks_mut(BLOCK)) {
+        for (g, b) in gs.iter_mut().zip(bs.iter()) {
+            *g = geom(balls, b.i as usize, b.j as usize, dt);
+        }
+        for ((b, o), g) in bs.iter_mut().zip(os.iter_mut()).zip(gs.iter()) {
+            broke |= bond_law(laws, b, g, dt, o);
+        }
+    }
+    broke
+}
+
+/// Bond kernel for given kinematics: the bond law (if intact) in parallel with the contact
+/// law; writes the output, returns true if the bond broke in this step.
+#[inline(always)]
+fn bond_law(laws: &Laws, b: &mut Bond, g: &PairGeom, dt: f64, out: &mut PairOut) -> bool {
+    let g = *g;
     let mut f = Vec3::zeros();
     let mut m = Vec3::zeros();
     let mut broke = false;

@@ -17,7 +17,7 @@ pub enum ContactLaw {
 }
 
 impl ContactLaw {
-    #[inline]
+    #[inline(always)]
     pub fn force(&self, g: &PairGeom, st: &mut ContactState, dt: f64) -> (Vec3, Vec3) {
         match self {
             ContactLaw::Linear(l) => l.force(g, st, dt),
@@ -57,7 +57,7 @@ impl Laws {
     }
 
     /// Advance an intact bond of either kind.
-    #[inline]
+    #[inline(always)]
     pub fn bond_update(
         &self,
         b: &mut Bond,
@@ -71,7 +71,7 @@ impl Laws {
     }
 
     /// Does the frictional contact act beside an intact bond of this kind?
-    #[inline]
+    #[inline(always)]
     pub fn contact_beside_bond(kind: BondKind) -> bool {
         matches!(kind, BondKind::Parallel)
     }

@@ -47,7 +47,7 @@ impl LinearContact {
     }
 
     /// Force and moment on ball 2 (ball 1 gets the opposite); updates the history.
-    #[inline]
+    #[inline(always)]
     pub fn force(&self, g: &PairGeom, st: &mut ContactState, dt: f64) -> (Vec3, Vec3) {
         if g.overlap <= 0.0 {
             st.fs = Vec3::zeros();

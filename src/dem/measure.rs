@@ -178,10 +178,10 @@ impl World {
             }
             let g: PairGeom = geom(b, i, j, 0.0);
             if in_i {
-                sum += g.arm1 * (-f2).transpose();
+                sum += g.arm1() * (-f2).transpose();
             }
             if in_j {
-                sum += g.arm2 * f2.transpose();
+                sum += g.arm2() * f2.transpose();
             }
         }
         for (w, st) in self.walls.iter().zip(&self.wall_state) {

@@ -34,7 +34,7 @@ impl ParallelBondLaw {
 
     /// Advance the bond one step; returns force and moment on ball j and the failure mode
     /// if it broke this step (then its forces are already zero).
-    #[inline]
+    #[inline(always)]
     pub fn update(&self, b: &mut Bond, g: &PairGeom, dt: f64) -> (Vec3, Vec3, Option<CrackMode>) {
         let kn = self.modulus_pa / (g.r1 + g.r2);
         let ks = kn * self.inv_stiffness_ratio;
@@ -74,7 +74,7 @@ impl ParallelBondLaw {
 /// The rim-stress test without square roots or divisions: σmax ≥ σ̄c multiplied by I,
 /// |M̄b|·R̄ ≥ σ̄c·I + F̄n·R̄²/4 (I/A = R̄²/4), and τmax ≥ τ̄c multiplied by J,
 /// |F̄s|·R̄²/2 ≥ τ̄c·J − |M̄t|·R̄ (J/A = R̄²/2); both sides compared squared when positive.
-#[inline]
+#[inline(always)]
 pub fn failure_mode(b: &Bond) -> Option<CrackMode> {
     let r = b.radius_m;
     let r2 = r * r;

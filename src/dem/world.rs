@@ -14,7 +14,7 @@ use super::bond::Bond;
 use super::crack::Crack;
 use super::error::DemError;
 use super::integrator::gather_and_integrate;
-use super::interaction::{bond_kernel, geom, pair_kernel, ContactInfo, Pair, PairOut};
+use super::interaction::{bond_block, geom, pair_block, ContactInfo, Pair, PairOut, BLOCK};
 use super::laws::Laws;
 use super::linear_contact::ContactState;
 use super::morton::morton_order;
@@ -448,16 +448,14 @@ impl World {
             let balls = &self.balls;
             let broke = self
                 .bonds
-                .par_iter_mut()
-                .zip(out_b.par_iter_mut())
-                .with_min_len(256)
-                .map(|(b, o)| bond_kernel(&laws, balls, b, dt, o))
+                .par_chunks_mut(4 * BLOCK)
+                .zip(out_b.par_chunks_mut(4 * BLOCK))
+                .map(|(b, o)| bond_block(&laws, balls, b, o, dt))
                 .reduce(|| false, |a, b| a || b);
             self.pairs
-                .par_iter_mut()
-                .zip(out_p.par_iter_mut())
-                .with_min_len(512)
-                .for_each(|(p, o)| *o = pair_kernel(&laws, balls, p, dt));
+                .par_chunks_mut(8 * BLOCK)
+                .zip(out_p.par_chunks_mut(8 * BLOCK))
+                .for_each(|(p, o)| pair_block(&laws, balls, p, o, dt));
             if broke {
                 self.log_cracks();
             }
@@ -499,7 +497,7 @@ impl World {
             if let Some(mode) = b.just_broke.take() {
                 let g = geom(balls, b.i as usize, b.j as usize, 0.0);
                 self.cracks.push(Crack {
-                    position: g.point,
+                    position: balls.pos[b.i as usize] + g.arm1(),
                     normal: g.n,
                     mode,
                     radius_m: b.radius_m,
@@ -735,7 +733,7 @@ impl World {
                 v.push(ContactInfo {
                     i: i as usize,
                     j: j as usize,
-                    point: g.point,
+                    point: self.balls.pos[i as usize] + g.arm1(),
                     normal: g.n,
                     overlap_m: g.overlap,
                     force_n: self.out.get(k).map(|o| o.f2).unwrap_or_default(),
