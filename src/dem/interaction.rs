@@ -9,6 +9,7 @@ use super::bond::Bond;
 use super::geometry::PairGeom;
 use super::laws::Laws;
 use super::linear_contact::ContactState;
+use super::soa_kernel::{eligible, soa_bond_block, Lanes};
 use super::Vec3;
 
 /// An unbonded candidate pair i < j within the Verlet cut-off.
@@ -157,8 +158,13 @@ fn bond_block_any(
     dt: f64,
 ) -> bool {
     let mut gs = [PairGeom::zero(); BLOCK];
+    let mut lanes = Lanes::new();
     let mut broke = false;
     for (bs, os) in bonds.chunks_mut(BLOCK).zip(out.chunks_mut(BLOCK)) {
+        if eligible(laws, bs) {
+            broke |= soa_bond_block(laws, balls, bs, os, dt, &mut lanes);
+            continue;
+        }
         for (g, b) in gs.iter_mut().zip(bs.iter()) {
             *g = geom(balls, b.i as usize, b.j as usize, dt);
         }
@@ -172,7 +178,7 @@ fn bond_block_any(
 /// Bond kernel for given kinematics: the bond law (if intact) in parallel with the contact
 /// law; writes the output, returns true if the bond broke in this step.
 #[inline(always)]
-fn bond_law(laws: &Laws, b: &mut Bond, g: &PairGeom, dt: f64, out: &mut PairOut) -> bool {
+pub(crate) fn bond_law(laws: &Laws, b: &mut Bond, g: &PairGeom, dt: f64, out: &mut PairOut) -> bool {
     let g = *g;
     let mut f = Vec3::zeros();
     let mut m = Vec3::zeros();

@@ -23,6 +23,7 @@ pub mod parallel_bond;
 pub mod reduce;
 pub mod settings;
 pub mod snapshot;
+pub mod soa_kernel;
 pub mod timestep;
 pub mod vtk;
 pub mod wall;

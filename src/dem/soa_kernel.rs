@@ -1,0 +1,367 @@
+//! Vectorisable kernel for a block of intact parallel bonds: the bonds' state and kinematics
+//! are copied into structure-of-arrays scratch, the laws run as one branch-free loop over
+//! the block (the compiler turns it into SIMD), and the results are copied back.
+//! Same formulas as parallel_bond.rs and linear_contact.rs; used when no rolling resistance.
+
+use super::balls::Balls;
+use super::bond::Bond;
+use super::crack::CrackMode;
+use super::interaction::{PairOut, BLOCK};
+use super::laws::{ContactLaw, Laws};
+use super::Vec3;
+use crate::params::BondKind;
+
+/// Can `soa_bond_block` handle these bonds? (intact parallel bonds, no rolling resistance)
+#[inline]
+pub(crate) fn eligible(laws: &Laws, bonds: &[Bond]) -> bool {
+    let ContactLaw::Linear(c) = laws.contact;
+    c.rolling == 0.0 && bonds.iter().all(|b| b.intact && b.kind == BondKind::Parallel)
+}
+
+/// Scratch of `soa_bond_block`: one array per scalar, `BLOCK` lanes.
+pub(crate) struct Lanes([[f64; BLOCK]; NF]);
+
+impl Lanes {
+    pub(crate) fn new() -> Lanes {
+        Lanes([[0.0; BLOCK]; NF])
+    }
+}
+
+// Inputs: normal, centre distance, overlap, arm lengths, sliding velocity, relative
+// rotation, spin, R1 + R2; bond d0, R̄, strengths, shear force, twist, bending, contact
+// shear force. Outputs: force and torques.
+const NX: usize = 0;
+const NY: usize = 1;
+const NZ: usize = 2;
+const D: usize = 3;
+const OV: usize = 4;
+const L1: usize = 5;
+const L2: usize = 6;
+const VX: usize = 7;
+const VY: usize = 8;
+const VZ: usize = 9;
+const TX: usize = 10;
+const TY: usize = 11;
+const TZ: usize = 12;
+const SPIN: usize = 13;
+const RSUM: usize = 14;
+const D0: usize = 15;
+const RB: usize = 16;
+const SIG: usize = 17;
+const TAU: usize = 18;
+const FSX: usize = 19;
+const FSY: usize = 20;
+const FSZ: usize = 21;
+const MT: usize = 22;
+const MBX: usize = 23;
+const MBY: usize = 24;
+const MBZ: usize = 25;
+const CFX: usize = 26;
+const CFY: usize = 27;
+const CFZ: usize = 28;
+const FN: usize = 29;
+const F2X: usize = 30;
+const F2Y: usize = 31;
+const F2Z: usize = 32;
+const T1X: usize = 33;
+const T1Y: usize = 34;
+const T1Z: usize = 35;
+const T2X: usize = 36;
+const T2Y: usize = 37;
+const T2Z: usize = 38;
+/// Failure flag: 0 intact, 1 tension, 2 shear.
+const MODE: usize = 39;
+const NF: usize = 40;
+
+/// Rotate (x, y, z) into the current tangent plane as `to_tangent_plane` does.
+#[inline(always)]
+fn tangent(n: [f64; 3], v: [f64; 3], spin: f64) -> [f64; 3] {
+    let d = n[0] * v[0] + n[1] * v[1] + n[2] * v[2];
+    let p = [v[0] - n[0] * d, v[1] - n[1] * d, v[2] - n[2] * d];
+    let c = 1.0 - 0.5 * spin * spin;
+    let q = [
+        n[1] * p[2] - n[2] * p[1],
+        n[2] * p[0] - n[0] * p[2],
+        n[0] * p[1] - n[1] * p[0],
+    ];
+    [p[0] * c + q[0] * spin, p[1] * c + q[1] * spin, p[2] * c + q[2] * spin]
+}
+
+/// Bond and contact laws over a block of at most `BLOCK` intact parallel bonds; writes the
+/// outputs, updates the bonds, returns true if one broke.
+#[inline(always)]
+pub(crate) fn soa_bond_block(
+    laws: &Laws,
+    balls: &Balls,
+    bonds: &mut [Bond],
+    out: &mut [PairOut],
+    dt: f64,
+    s: &mut Lanes,
+) -> bool {
+    debug_assert!(bonds.len() <= BLOCK && out.len() == bonds.len());
+    let ContactLaw::Linear(lc) = laws.contact;
+    let pb = laws.parallel;
+    // Lanes past bonds.len() hold stale values of an earlier block: computed, never stored.
+    let a = &mut s.0;
+    // Gather: kinematics as in PairGeom::new, bond state copied in.
+    for (k, b) in bonds.iter().enumerate() {
+        let (i, j) = (b.i as usize, b.j as usize);
+        let (x1, x2) = (balls.pos[i], balls.pos[j]);
+        let (v1, v2) = (balls.vel[i], balls.vel[j]);
+        let (w1, w2) = (balls.angvel[i], balls.angvel[j]);
+        let (r1, r2) = (balls.radius[i], balls.radius[j]);
+        let dx = x2 - x1;
+        let d = dx.norm();
+        let n = if d > 0.0 { dx * (1.0 / d) } else { Vec3::x() };
+        let overlap = r1 + r2 - d;
+        let l1 = r1 - 0.5 * overlap;
+        let l2 = r2 - 0.5 * overlap;
+        let vrel = (v2 - v1) - (w1 * l1 + w2 * l2).cross(&n);
+        let vs = vrel - n * n.dot(&vrel);
+        let dth = (w2 - w1) * dt;
+        a[NX][k] = n.x;
+        a[NY][k] = n.y;
+        a[NZ][k] = n.z;
+        a[D][k] = d;
+        a[OV][k] = overlap;
+        a[L1][k] = l1;
+        a[L2][k] = l2;
+        a[VX][k] = vs.x;
+        a[VY][k] = vs.y;
+        a[VZ][k] = vs.z;
+        a[TX][k] = dth.x;
+        a[TY][k] = dth.y;
+        a[TZ][k] = dth.z;
+        a[SPIN][k] = 0.5 * (w1 + w2).dot(&n) * dt;
+        a[RSUM][k] = r1 + r2;
+        a[D0][k] = b.d0_m;
+        a[RB][k] = b.radius_m;
+        a[SIG][k] = b.tensile_strength_pa;
+        a[TAU][k] = b.shear_strength_pa;
+        a[FSX][k] = b.fs_n.x;
+        a[FSY][k] = b.fs_n.y;
+        a[FSZ][k] = b.fs_n.z;
+        a[MT][k] = b.mt_nm;
+        a[MBX][k] = b.mb_nm.x;
+        a[MBY][k] = b.mb_nm.y;
+        a[MBZ][k] = b.mb_nm.z;
+        a[CFX][k] = b.contact.fs.x;
+        a[CFY][k] = b.contact.fs.y;
+        a[CFZ][k] = b.contact.fs.z;
+    }
+    // Laws: one branch-free pass over all lanes (unused lanes compute harmless garbage).
+    let pi = std::f64::consts::PI;
+    for k in 0..BLOCK {
+        let n = [a[NX][k], a[NY][k], a[NZ][k]];
+        let spin = a[SPIN][k];
+        let vs = [a[VX][k], a[VY][k], a[VZ][k]];
+        let dth = [a[TX][k], a[TY][k], a[TZ][k]];
+        // Parallel bond (ParallelBondLaw::update).
+        let kn = pb.modulus_pa / a[RSUM][k];
+        let ks = kn * pb.inv_stiffness_ratio;
+        let rb = a[RB][k];
+        let r2 = rb * rb;
+        let area = pi * r2;
+        let inertia = 0.25 * area * r2;
+        let polar = 2.0 * inertia;
+        let fnb = kn * area * (a[D0][k] - a[D][k]);
+        let t = tangent(n, [a[FSX][k], a[FSY][k], a[FSZ][k]], spin);
+        let ksa = ks * area * dt;
+        let fs = [t[0] - vs[0] * ksa, t[1] - vs[1] * ksa, t[2] - vs[2] * ksa];
+        let dtn = n[0] * dth[0] + n[1] * dth[1] + n[2] * dth[2];
+        let mt = a[MT][k] - ks * polar * dtn;
+        let dts = [dth[0] - n[0] * dtn, dth[1] - n[1] * dtn, dth[2] - n[2] * dtn];
+        let t = tangent(n, [a[MBX][k], a[MBY][k], a[MBZ][k]], spin);
+        let kni = kn * inertia;
+        let mb = [t[0] - dts[0] * kni, t[1] - dts[1] * kni, t[2] - dts[2] * kni];
+        // Failure (parallel_bond::failure_mode, same expressions).
+        let fi = 0.25 * pi * r2 * r2;
+        let rhs = a[SIG][k] * fi + fnb * 0.25 * r2;
+        let mb2 = mb[0] * mb[0] + mb[1] * mb[1] + mb[2] * mb[2];
+        let tension = (rhs <= 0.0) | (mb2 * r2 >= rhs * rhs);
+        let rhs = a[TAU][k] * 2.0 * fi - mt.abs() * rb;
+        let fs2 = fs[0] * fs[0] + fs[1] * fs[1] + fs[2] * fs[2];
+        let shear = (rhs <= 0.0) | (fs2 * (0.25 * r2 * r2) >= rhs * rhs);
+        let broke = tension | shear;
+        let keep = if broke { 0.0 } else { 1.0 };
+        let fnb = fnb * keep;
+        let fs = [fs[0] * keep, fs[1] * keep, fs[2] * keep];
+        let mt = mt * keep;
+        let mb = [mb[0] * keep, mb[1] * keep, mb[2] * keep];
+        a[MODE][k] = if tension {
+            1.0
+        } else if shear {
+            2.0
+        } else {
+            0.0
+        };
+        a[FN][k] = fnb;
+        a[FSX][k] = fs[0];
+        a[FSY][k] = fs[1];
+        a[FSZ][k] = fs[2];
+        a[MT][k] = mt;
+        a[MBX][k] = mb[0];
+        a[MBY][k] = mb[1];
+        a[MBZ][k] = mb[2];
+        // Frictional contact beside the bond (LinearContact::force), only while touching.
+        let ov = a[OV][k];
+        let touch = ov > 0.0;
+        let rt = 0.5 * a[RSUM][k];
+        let knc = 4.0 * lc.modulus_pa * rt;
+        let ksc = knc / lc.stiffness_ratio;
+        let fnc = knc * ov;
+        let t = tangent(n, [a[CFX][k], a[CFY][k], a[CFZ][k]], spin);
+        let ksdt = ksc * dt;
+        let cf = [t[0] - vs[0] * ksdt, t[1] - vs[1] * ksdt, t[2] - vs[2] * ksdt];
+        let limit = lc.friction * fnc;
+        let c2 = cf[0] * cf[0] + cf[1] * cf[1] + cf[2] * cf[2];
+        let scale = if c2 > limit * limit {
+            limit / c2.sqrt()
+        } else {
+            1.0
+        };
+        let on = if touch { 1.0 } else { 0.0 };
+        let cf = [cf[0] * scale * on, cf[1] * scale * on, cf[2] * scale * on];
+        let fnc = fnc * on;
+        a[CFX][k] = cf[0];
+        a[CFY][k] = cf[1];
+        a[CFZ][k] = cf[2];
+        // Output (interaction::output): force on j, torques on i and j.
+        let f = [
+            n[0] * fnb + fs[0] + (n[0] * fnc + cf[0]),
+            n[1] * fnb + fs[1] + (n[1] * fnc + cf[1]),
+            n[2] * fnb + fs[2] + (n[2] * fnc + cf[2]),
+        ];
+        let m = [n[0] * mt + mb[0], n[1] * mt + mb[1], n[2] * mt + mb[2]];
+        let c = [
+            n[1] * f[2] - n[2] * f[1],
+            n[2] * f[0] - n[0] * f[2],
+            n[0] * f[1] - n[1] * f[0],
+        ];
+        let (l1, l2) = (a[L1][k], a[L2][k]);
+        a[F2X][k] = f[0];
+        a[F2Y][k] = f[1];
+        a[F2Z][k] = f[2];
+        a[T1X][k] = c[0] * -l1 - m[0];
+        a[T1Y][k] = c[1] * -l1 - m[1];
+        a[T1Z][k] = c[2] * -l1 - m[2];
+        a[T2X][k] = c[0] * -l2 + m[0];
+        a[T2Y][k] = c[1] * -l2 + m[1];
+        a[T2Z][k] = c[2] * -l2 + m[2];
+    }
+    // Scatter back.
+    let mut broke = false;
+    for (k, (b, o)) in bonds.iter_mut().zip(out.iter_mut()).enumerate() {
+        b.fn_n = a[FN][k];
+        b.fs_n = Vec3::new(a[FSX][k], a[FSY][k], a[FSZ][k]);
+        b.mt_nm = a[MT][k];
+        b.mb_nm = Vec3::new(a[MBX][k], a[MBY][k], a[MBZ][k]);
+        b.contact.fs = Vec3::new(a[CFX][k], a[CFY][k], a[CFZ][k]);
+        if a[OV][k] <= 0.0 {
+            b.contact.mr = Vec3::zeros();
+        }
+        let mode = a[MODE][k];
+        if mode != 0.0 {
+            b.intact = false;
+            b.just_broke = Some(if mode == 1.0 {
+                CrackMode::Tension
+            } else {
+                CrackMode::Shear
+            });
+            broke = true;
+        }
+        o.f2 = Vec3::new(a[F2X][k], a[F2Y][k], a[F2Z][k]);
+        o.t = [
+            Vec3::new(a[T1X][k], a[T1Y][k], a[T1Z][k]),
+            Vec3::new(a[T2X][k], a[T2Y][k], a[T2Z][k]),
+        ];
+    }
+    broke
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dem::interaction::{bond_law, geom};
+    use crate::dem::linear_contact::ContactState;
+    use crate::params::MicroParams;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    fn close(a: f64, b: f64) -> bool {
+        (a - b).abs() <= 1e-12 * (a.abs() + b.abs()) + 1e-300
+    }
+
+    fn close3(a: &Vec3, b: &Vec3) -> bool {
+        let s = a.norm() + b.norm();
+        (a - b).norm() <= 1e-12 * s + 1e-300
+    }
+
+    /// The vector kernel and the scalar laws agree on random bonds: overlapping and gapped,
+    /// slipping, intact and breaking in either mode.
+    #[test]
+    fn vector_kernel_matches_scalar_laws() {
+        let p = MicroParams::default();
+        let laws = Laws::from_params(&p);
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let mut balls = Balls::default();
+        let n = 2 * BLOCK + 10;
+        let mut bonds = Vec::new();
+        for k in 0..n {
+            let r1 = 1e-3 * rng.gen_range(0.8..1.2);
+            let r2 = 1e-3 * rng.gen_range(0.8..1.2);
+            let dir = Vec3::new(rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0))
+                .normalize();
+            let d = (r1 + r2) * rng.gen_range(0.97..1.05);
+            let x1 = Vec3::new(k as f64 * 0.01, 0.0, 0.0);
+            let rv = |rng: &mut ChaCha8Rng, s: f64| {
+                Vec3::new(rng.gen_range(-s..s), rng.gen_range(-s..s), rng.gen_range(-s..s))
+            };
+            for (x, r) in [(x1, r1), (x1 + dir * d, r2)] {
+                let m = 1e-5;
+                balls.push(x, r, m, 0.4 * m * r * r, balls.len() as u32);
+                let last = balls.len() - 1;
+                balls.vel[last] = rv(&mut rng, 0.1);
+                balls.angvel[last] = rv(&mut rng, 50.0);
+            }
+            let (i, j) = (2 * k as u32, 2 * k as u32 + 1);
+            // Strengths from very weak (breaks now) to strong.
+            let s = 10f64.powf(rng.gen_range(2.0..8.0));
+            let contact = ContactState {
+                fs: rv(&mut rng, 50.0),
+                mr: Vec3::zeros(),
+            };
+            let mut b = Bond::new(i, j, BondKind::Parallel, 0.5 * r1.min(r2), (r1 + r2) * rng.gen_range(0.98..1.02), s, s * rng.gen_range(0.5..2.0), contact);
+            b.fs_n = rv(&mut rng, 20.0);
+            b.mt_nm = rng.gen_range(-1e-3..1e-3);
+            b.mb_nm = rv(&mut rng, 1e-3);
+            bonds.push(b);
+        }
+        let dt = 1e-6;
+        let mut a = bonds.clone();
+        let mut b = bonds.clone();
+        let mut oa = vec![PairOut::default(); n];
+        let mut ob = vec![PairOut::default(); n];
+        let mut lanes = Lanes::new();
+        for (bs, os) in a.chunks_mut(BLOCK).zip(oa.chunks_mut(BLOCK)) {
+            assert!(eligible(&laws, bs));
+            soa_bond_block(&laws, &balls, bs, os, dt, &mut lanes);
+        }
+        for (bd, o) in b.iter_mut().zip(ob.iter_mut()) {
+            let g = geom(&balls, bd.i as usize, bd.j as usize, dt);
+            bond_law(&laws, bd, &g, dt, o);
+        }
+        let broken = a.iter().filter(|x| !x.intact).count();
+        assert!(broken > 5 && broken < n - 5, "{broken} of {n} broke: need both kinds");
+        for (x, y) in a.iter().zip(&b) {
+            assert_eq!(x.intact, y.intact);
+            assert_eq!(x.just_broke, y.just_broke);
+            assert!(close(x.fn_n, y.fn_n) && close(x.mt_nm, y.mt_nm));
+            assert!(close3(&x.fs_n, &y.fs_n) && close3(&x.mb_nm, &y.mb_nm));
+            assert!(close3(&x.contact.fs, &y.contact.fs) && x.contact.mr == y.contact.mr);
+        }
+        for (x, y) in oa.iter().zip(&ob) {
+            assert!(close3(&x.f2, &y.f2) && close3(&x.t[0], &y.t[0]) && close3(&x.t[1], &y.t[1]));
+        }
+    }
+}
