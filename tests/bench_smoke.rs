@@ -2,7 +2,20 @@
 //! end, report consistent counts and identical results on 1 and 2 threads. No timing
 //! is asserted.
 
-use rockfit::dem::bench::{build_sample, cached_sample, measure_memory, time_threads, BenchSpec};
+use rockfit::dem::bench::{
+    build_sample, cached_sample, measure_memory, parse_yade_result, time_threads, BenchSpec,
+};
+
+#[test]
+fn yade_result_line_is_parsed() {
+    let text = "noise\nYADE_RESULT bodies=6996 interactions=26218->26201 steps=1000 wall_s=18.170 particle_steps_per_s=3.850e+05 contact_steps_per_s=1.443e+06\nmore";
+    assert_eq!(
+        parse_yade_result(text),
+        Some((6996, 26218, 1000, 18.17))
+    );
+    assert_eq!(parse_yade_result("YADE_RESULT bodies=12"), None);
+    assert_eq!(parse_yade_result("nothing here"), None);
+}
 
 #[test]
 fn tiny_bench_runs_and_is_thread_independent() {
@@ -87,6 +100,11 @@ fn command_line_prints_lines_and_json() {
     );
     assert!(
         text.contains("speed-up on 2 threads") && text.contains("memory for 500 balls"),
+        "{text}"
+    );
+    // Without --yade the anchor is the issue's figure, labelled as quoted.
+    assert!(
+        text.contains("1.250e6 particle-steps/s, quoted from the engine issue"),
         "{text}"
     );
     let out = std::process::Command::new(exe)

@@ -150,7 +150,9 @@ pub struct BenchLine {
     /// CPU time the pool's threads spent in the timed steps, s (Linux schedstat; None
     /// elsewhere). On a shared machine wall time includes waiting for a core; this does not.
     pub cpu_s: Option<f64>,
-    /// balls · steps · threads / cpu_s: the rate with each thread on its own core.
+    /// balls · steps / cpu_s: particle-steps per CPU-second. On one thread, the rate the
+    /// bench would show with a core to itself; on more, equal to it when the parallel work
+    /// costs nothing extra (it cannot show the wall-time speed-up on a shared machine).
     pub cpu_particle_steps_per_s: Option<f64>,
 }
 
@@ -227,7 +229,7 @@ pub fn time_threads(
             particle_steps_per_s: (balls as f64 * steps as f64) / wall_s,
             contact_steps_per_s: (contacts as f64 * steps as f64) / wall_s,
             cpu_s,
-            cpu_particle_steps_per_s: cpu_s.map(|c| balls as f64 * steps as f64 * t as f64 / c),
+            cpu_particle_steps_per_s: cpu_s.map(|c| balls as f64 * steps as f64 / c),
         });
         finals.push(snapshot::to_bytes(snapshot::KIND_WORLD, &w)?);
     }

@@ -184,7 +184,7 @@ pub fn run(args: Args) -> Result<()> {
         for l in &lines {
             if let (Some(c), Some(r)) = (l.cpu_s, l.cpu_particle_steps_per_s) {
                 println!(
-                    "cpu-time: threads={} cpu_s={c:.3} wall_s={:.3} particle-steps/s per own core={r:.2e} (the machine may be shared; wall time includes waiting for a core)",
+                    "cpu-time: threads={} cpu_s={c:.3} wall_s={:.3} particle-steps per CPU-second={r:.2e} (wall time includes waiting for a core on a shared machine; CPU time does not)",
                     l.threads, l.wall_s
                 );
             }

@@ -448,8 +448,8 @@ impl World {
             let balls = &self.balls;
             let broke = self
                 .bonds
-                .par_chunks_mut(4 * BLOCK)
-                .zip(out_b.par_chunks_mut(4 * BLOCK))
+                .par_chunks_mut(16 * BLOCK)
+                .zip(out_b.par_chunks_mut(16 * BLOCK))
                 .map(|(b, o)| bond_block(&laws, balls, b, o, dt))
                 .reduce(|| false, |a, b| a || b);
             self.pairs
