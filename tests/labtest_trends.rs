@@ -168,6 +168,16 @@ fn brazilian_strength_is_well_below_ucs_with_tensile_cracks() {
         bz.cracks_at_peak
     );
     assert!(st > 0.0 && st < 0.5 * ucs.peak_stress_pa);
+    assert_eq!(st, bz.peak_stress_pa);
+    // σt = 2P/(πDt) with the peak platen force P, the disc's D and t.
+    let (d, t) = match bz.sample.shape {
+        rockfit::labtest::SampleShape::Disc { diameter_m, thickness_m } => (diameter_m, thickness_m),
+        _ => unreachable!(),
+    };
+    let p = bz.peak_platen_force_n;
+    assert!((st / (2.0 * p / (std::f64::consts::PI * d * t)) - 1.0).abs() < 1e-12);
+    // The disc fails at its centre in tension: the sphere there reads σxx of the same order.
+    assert!(bz.sphere_peak_stress_pa > 0.3 * st && bz.sphere_peak_stress_pa < 3.0 * st);
     let c = bz.cracks_total;
     assert!(c.tension > c.shear, "mostly tensile: {c:?}");
 }

@@ -95,8 +95,13 @@ pub struct StopRule {
     pub max_strain: f64,
     /// The drop only counts beyond this strain (ignores start-up noise).
     pub min_strain: f64,
+    /// The drop only counts once the strain exceeds the peak strain by this fraction of it
+    /// (0 = at once). The Brazilian test uses it: a contact crushing under a platen drops
+    /// the load for a moment, and the disc reloads to its real (splitting) peak.
+    pub persist_ratio: f64,
     base: Option<f64>,
     peak: f64,
+    peak_strain: f64,
 }
 
 /// What the stop rule says about the latest point.
@@ -113,19 +118,34 @@ impl StopRule {
             fraction,
             max_strain,
             min_strain,
+            persist_ratio: 0.0,
             base: None,
             peak: 0.0,
+            peak_strain: 0.0,
         }
+    }
+    /// Builder: see `persist_ratio`.
+    pub fn with_persistence(mut self, ratio: f64) -> Self {
+        self.persist_ratio = ratio;
+        self
     }
     /// Feed a point (strain from the start of loading, stress); the first point is the base.
     pub fn feed(&mut self, strain: f64, stress: f64) -> StopVerdict {
         let base = *self.base.get_or_insert(stress);
         let q = stress - base;
-        self.peak = self.peak.max(q);
+        if q > self.peak {
+            self.peak = q;
+            self.peak_strain = strain;
+        }
         if strain >= self.max_strain {
             return StopVerdict::StrainLimit;
         }
-        if strain >= self.min_strain && self.peak > 0.0 && q < self.fraction * self.peak {
+        let persisted = strain >= self.peak_strain * (1.0 + self.persist_ratio);
+        if strain >= self.min_strain
+            && persisted
+            && self.peak > 0.0
+            && q < self.fraction * self.peak
+        {
             return StopVerdict::PostPeakDrop;
         }
         StopVerdict::Continue
@@ -208,6 +228,15 @@ mod tests {
         let mut rule = StopRule::new(0.8, 0.01, 1e-4);
         rule.feed(0.0, 0.0);
         assert_eq!(rule.feed(0.011, 1.0), StopVerdict::StrainLimit);
+        // With persistence 0.5 a drop right after the peak (at 0.002) is ignored until the
+        // strain passes 1.5 × 0.002; a reload to a higher peak moves that point on.
+        let mut rule = StopRule::new(0.8, 0.1, 1e-4).with_persistence(0.5);
+        rule.feed(0.0, 0.0);
+        assert_eq!(rule.feed(0.002, 1.0), StopVerdict::Continue);
+        assert_eq!(rule.feed(0.0025, 0.5), StopVerdict::Continue);
+        assert_eq!(rule.feed(0.004, 2.0), StopVerdict::Continue);
+        assert_eq!(rule.feed(0.005, 1.0), StopVerdict::Continue);
+        assert_eq!(rule.feed(0.006, 1.0), StopVerdict::PostPeakDrop);
     }
 
     #[test]

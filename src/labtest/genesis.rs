@@ -1,6 +1,7 @@
-//! Sample genesis, PFC style: balls placed without overlap at reduced radius in
-//! a walled box, grown to a dense packing, equilibrated (frictionless), a small
-//! isotropic stress installed by servo walls, floaters removed. The result is the
+//! Sample genesis, PFC style: balls placed without overlap at reduced radius in a
+//! walled box (cube) or a 36-face prism mould (disc), grown to a dense packing,
+//! equilibrated (frictionless), a small isotropic stress installed by servo walls,
+//! floaters removed. The result is the
 //! unbonded geometry only, independent of the micro-parameters, so it is cached
 //! (see `cache`) and reused by every calibration trial.
 

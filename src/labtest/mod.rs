@@ -26,12 +26,18 @@
 //!   callable from many rayon tasks at once (each call owns its world).
 //!   [`run_with_rate_check`] runs it again at half the loading rate.
 //! - [`TestResult`]: `peak_stress_pa` (wall method), `sphere_peak_stress_pa`,
-//!   `young_modulus_pa` / `poisson_ratio` (TANGENT at 50 % of peak; secants also given),
-//!   `tensile_strength_pa` (Brazilian), `curve`, `cracks` (with the axial strain when they
-//!   formed), crack counts at peak and at the end, `steps`, `wall_time_s`.
+//!   `young_modulus_pa` / `poisson_ratio` (TANGENT at 50 % of peak; secants also given;
+//!   `moduli_method` says so), `tensile_strength_pa` (Brazilian, = 2·`peak_platen_force_n`/(πDt)),
+//!   `curve` (wall and sphere stresses, strains, platen force, cumulative cracks by mode),
+//!   `cracks` (position, unit normal for the stereonet, mode, axial strain when they
+//!   formed), crack counts at peak and at the end, `steps`, `wall_time_s`, `vtk_files`.
+//! - Samples: the cube is packed in six servo walls; the Brazilian disc (axis y, loaded
+//!   along z) is packed directly in a 36-face prism mould (a carved disc offers the platens
+//!   a single protruding ball at coarse resolution).
 //! - Defaults ([`RunOptions::default`]): axial strain per step 3e-6 / resolution (2e-7 at the
 //!   quick L/Dmin = 15; quasi-static check < 2 %), no density scaling (it only relabels time),
-//!   stop at 80 % of peak after the peak or at 3 % strain.
+//!   stop at 80 % of peak after the peak or at 3 % strain; `vtk_dir` = Some(folder) writes
+//!   VTK frames of the axial stage every `vtk_every_strain`.
 
 pub mod cache;
 pub mod cli;

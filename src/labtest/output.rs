@@ -9,7 +9,7 @@ use super::result::{CurvePoint, TestResult};
 use super::{plot, stereonet};
 
 /// Header of the curve CSV (units in the names).
-pub const CURVE_HEADER: [&str; 13] = [
+pub const CURVE_HEADER: [&str; 14] = [
     "step",
     "axial_strain",
     "strain_x",
@@ -23,6 +23,7 @@ pub const CURVE_HEADER: [&str; 13] = [
     "sphere_y_mpa",
     "cracks_tension",
     "cracks_shear",
+    "platen_force_n",
 ];
 
 /// The curve as CSV text (stresses in MPa, strains dimensionless).
@@ -46,6 +47,7 @@ pub fn curve_csv(curve: &[CurvePoint]) -> Result<String> {
             m(p.sphere_y_pa),
             p.cracks_tension.to_string(),
             p.cracks_shear.to_string(),
+            format!("{:.6e}", p.platen_force_n),
         ])?;
     }
     Ok(String::from_utf8(w.into_inner()?)?)

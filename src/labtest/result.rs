@@ -33,6 +33,9 @@ pub struct CurvePoint {
     /// Cumulative cracks by mode.
     pub cracks_tension: usize,
     pub cracks_shear: usize,
+    /// Mean of the two platen forces, N (the Brazilian P).
+    #[serde(default)]
+    pub platen_force_n: f64,
 }
 
 /// A bond break, in the form the stereonet and reports use.
@@ -136,6 +139,9 @@ pub struct TestResult {
     pub poisson_ratio_secant: f64,
     /// Brazilian tensile strength σt = 2P/(πDt), Pa; None for the other tests.
     pub tensile_strength_pa: Option<f64>,
+    /// Mean platen force at the wall peak, N (Brazilian: the P of σt = 2P/(πDt)).
+    #[serde(default)]
+    pub peak_platen_force_n: f64,
     /// Cracks up to the peak and up to the end.
     pub cracks_at_peak: CrackCounts,
     pub cracks_total: CrackCounts,

@@ -194,6 +194,7 @@ fn finish(
         poisson_ratio: nu,
         poisson_ratio_secant: nus,
         tensile_strength_pa: ts,
+        peak_platen_force_n: c[reading.peak_index].platen_force_n,
         cracks_at_peak,
         cracks_total,
         stop_reason: run.stop,
@@ -458,6 +459,7 @@ fn compression(
             sphere_y_pa: m[(1, 1)],
             cracks_tension: counts.tension,
             cracks_shear: counts.shear,
+            platen_force_n: fz,
         };
         curve.push(p);
         pb.set_position((ez / rate).max(0.0) as u64);
@@ -504,6 +506,10 @@ fn sp_rmin(world: &World) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
+/// Brazilian stop rule: a drop counts once the platen travel is twice the peak's
+/// (local crushing under a platen drops the load briefly; the split drops it for good).
+pub const BRAZILIAN_PERSISTENCE: f64 = 1.0;
+
 /// Brazilian test: the disc (axis y) between the z platens.
 fn brazilian(sp: &mut Specimen, sample: &SampleSpec, opts: &RunOptions) -> Result<Run> {
     let SampleShape::Disc {
@@ -529,7 +535,8 @@ fn brazilian(sp: &mut Specimen, sample: &SampleSpec, opts: &RunOptions) -> Resul
     let centre = crate::dem::Vec3::new(0.5 * (xl + xh), 0.5 * (yl + yh), 0.0);
     let sphere_r = opts.sphere_radius_fraction * 0.5 * thickness_m;
     let steps0 = world.steps();
-    let mut rule = StopRule::new(opts.stop_fraction, opts.max_axial_strain, 1e-4);
+    let mut rule = StopRule::new(opts.stop_fraction, opts.max_axial_strain, 1e-4)
+        .with_persistence(BRAZILIAN_PERSISTENCE);
     let (mut curve, mut cracks, mut counts) = (vec![], vec![], CrackCounts::default());
     let mut seen = world.cracks().len();
     let pb = if opts.progress {
@@ -562,6 +569,7 @@ fn brazilian(sp: &mut Specimen, sample: &SampleSpec, opts: &RunOptions) -> Resul
             sphere_y_pa: m[(1, 1)],
             cracks_tension: counts.tension,
             cracks_shear: counts.shear,
+            platen_force_n: p_n,
         };
         curve.push(p);
         pb.set_position((e / rate).max(0.0) as u64);
