@@ -1,12 +1,198 @@
-//! `rockfit campaign`: command-line arguments and entry point.
+//! `rockfit campaign`: a true-triaxial schedule (`--schedule`) run end to end into a report,
+//! or one of the paper's parameter studies (`--study`).
 
-use anyhow::{bail, Result};
+use std::path::{Path, PathBuf};
+
+use anyhow::{bail, Context, Result};
+
+use super::runner::RunnerOptions;
+use super::schedule::Schedule;
+use super::studies::{run_and_report, StudySpec};
+use super::{run_pipeline, CampaignOptions, PipelineOptions};
+use crate::criteria::FitOptions;
+use crate::labtest::{RunOptions, DEFAULT_RESOLUTION, PAPER_RESOLUTION};
+use crate::params::MicroParams;
+use crate::study::StudyOptions;
+
+/// Where `calibrate` writes the GAA calibration.
+pub const CALIBRATED_PARAMS: &str = "reports/calibration/gaa/params.json";
 
 /// Arguments of `rockfit campaign`.
 #[derive(clap::Args, Debug)]
-pub struct Args {}
+pub struct Args {
+    /// Micro-parameters (MicroParams JSON), or `table4` for the paper's Table 4. Default:
+    /// reports/calibration/gaa/params.json when it exists, else Table 4 (said in the report).
+    #[arg(long)]
+    pub params: Option<String>,
+    /// Schedule of (σ3, σ2) states (JSON).
+    #[arg(long, default_value = "experiments/paper_true_triaxial.json", conflicts_with = "study")]
+    pub schedule: PathBuf,
+    /// Run a parameter study spec instead of a schedule (JSON).
+    #[arg(long)]
+    pub study: Option<PathBuf>,
+    /// Output folder (report, strengths.csv, checkpoint in runs/).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Sample resolution L/Dmin (default: the schedule's, else 15; the paper's is 59.26).
+    #[arg(long)]
+    pub resolution: Option<f64>,
+    /// Use the paper's resolution (L/Dmin = 160/2.7).
+    #[arg(long, conflicts_with = "resolution")]
+    pub paper_resolution: bool,
+    /// Seeds per state (default: the schedule's).
+    #[arg(long)]
+    pub seeds: Option<u64>,
+    /// UCS (MPa) for schedules given as fractions of the UCS (default: measured by virtual UCS tests).
+    #[arg(long)]
+    pub ucs_mpa: Option<f64>,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Sample cache folder.
+    #[arg(long, default_value = "cache/samples")]
+    pub cache: PathBuf,
+    /// Skip the stability studies.
+    #[arg(long)]
+    pub no_stability: bool,
+    /// Bootstrap resamples of the stability study.
+    #[arg(long, default_value_t = 100)]
+    pub bootstrap: usize,
+    /// Points per axis of the (c, φ) grid of the report fits.
+    #[arg(long, default_value_t = 100)]
+    pub grid: usize,
+    /// Step cap of one test (confinement stages get a quarter). Default 20,000 × L/Dmin: a
+    /// state beyond the sample's strength (its servo walls cannot settle) fails in minutes,
+    /// not hours; a normal test takes about 2,000 × L/Dmin steps.
+    #[arg(long)]
+    pub max_steps: Option<u64>,
+}
+
+/// The micro-parameters and a description of where they came from.
+pub fn load_params(arg: Option<&str>) -> Result<(MicroParams, String)> {
+    let read = |p: &Path| -> Result<MicroParams> {
+        let m: MicroParams = crate::io::read_json(p)?;
+        m.validate()
+            .map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
+        Ok(m)
+    };
+    match arg {
+        Some("table4") => Ok((MicroParams::paper_table4(), "the paper's Table 4 (`--params table4`)".into())),
+        Some(p) => {
+            let path = Path::new(p);
+            if !path.exists() {
+                bail!("--params {p}: no such file (omit --params to use {CALIBRATED_PARAMS} or, while it does not exist, the paper's Table 4; or pass `--params table4`)");
+            }
+            Ok((read(path)?, format!("`{p}`")))
+        }
+        None => {
+            let path = Path::new(CALIBRATED_PARAMS);
+            if path.exists() {
+                Ok((read(path)?, format!("`{CALIBRATED_PARAMS}`")))
+            } else {
+                eprintln!("note: {CALIBRATED_PARAMS} not found; using the paper's Table 4");
+                Ok((
+                    MicroParams::paper_table4(),
+                    format!("the paper's Table 4 ({CALIBRATED_PARAMS} did not exist when this ran)"),
+                ))
+            }
+        }
+    }
+}
 
 /// Run `rockfit campaign`.
-pub fn run(_args: Args) -> Result<()> {
-    bail!("rockfit campaign is not built yet")
+pub fn run(args: Args) -> Result<()> {
+    let threads = args.threads.unwrap_or_else(rayon::current_num_threads).max(1);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .context("building the thread pool")?;
+    pool.install(|| run_inner(&args, threads))
+}
+
+fn run_inner(args: &Args, threads: usize) -> Result<()> {
+    let (params, params_source) = load_params(args.params.as_deref())?;
+    let resolution = if args.paper_resolution {
+        Some(PAPER_RESOLUTION)
+    } else {
+        args.resolution
+    };
+    // The step cap scales with the resolution of the run (the loading rate per step does).
+    let res_for_cap = resolution.unwrap_or(DEFAULT_RESOLUTION).max(DEFAULT_RESOLUTION);
+    let runner = RunnerOptions {
+        checkpoint_dir: Some(args.out.join("runs")),
+        run: RunOptions {
+            cache_dir: Some(args.cache.clone()),
+            max_steps: args
+                .max_steps
+                .unwrap_or((20_000.0 * res_for_cap).round() as u64),
+            ..Default::default()
+        },
+        max_computed: None,
+        progress: crate::progress::enabled(),
+    };
+    let command = format!(
+        "cargo run --release -- campaign {}",
+        std::env::args().skip(2).collect::<Vec<_>>().join(" ")
+    );
+    if let Some(study) = &args.study {
+        let spec = StudySpec::read(study)?;
+        let r = run_and_report(&spec, &params, &params_source, resolution, &runner, &args.out, &command)?;
+        eprintln!(
+            "study {}: {} rows, {} tests computed, {} reused, {:.0} s; report in {}",
+            spec.name,
+            r.rows.len(),
+            r.counts.computed,
+            r.counts.reused,
+            r.wall_time_s,
+            args.out.join("README.md").display()
+        );
+        return Ok(());
+    }
+    let schedule = Schedule::read(&args.schedule)?;
+    if let Some(s) = args.seeds {
+        if s == 0 {
+            bail!("--seeds must be at least 1");
+        }
+    }
+    let copts = CampaignOptions {
+        resolution: resolution.or(schedule.resolution).unwrap_or(DEFAULT_RESOLUTION),
+        seeds: args.seeds.unwrap_or(schedule.seeds),
+        seed_base: schedule.seed_base,
+        side_m: schedule.side_mm * 1e-3,
+        ucs_mpa: args.ucs_mpa,
+        runner,
+    };
+    let fit = FitOptions {
+        grid_n: args.grid.max(2),
+        ..Default::default()
+    };
+    let stability = (!args.no_stability).then(|| StudyOptions {
+        bootstrap: args.bootstrap,
+        progress: crate::progress::enabled(),
+        ..Default::default()
+    });
+    let popts = PipelineOptions {
+        fit,
+        stability,
+        commands: vec![command],
+        params_source,
+        threads,
+    };
+    let n = schedule.states(1.0).len() as u64 * copts.seeds;
+    eprintln!(
+        "campaign {}: {} tests at L/Dmin = {} on {threads} threads",
+        schedule.name, n, copts.resolution
+    );
+    let out = run_pipeline(&params, &schedule, &copts, &popts, &args.out)?;
+    eprintln!(
+        "campaign {}: {} tests computed, {} reused; tests {:.0} s, fit {:.1} s, stability {:.1} s; report in {}",
+        schedule.name,
+        out.result.counts.computed,
+        out.result.counts.reused,
+        out.timing.tests_s,
+        out.timing.fit_s,
+        out.timing.stability_s,
+        args.out.join("README.md").display()
+    );
+    Ok(())
 }

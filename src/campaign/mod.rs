@@ -1,3 +1,132 @@
-//! True-triaxial campaigns: schedules of (σ3, σ2) states run as virtual tests, written as strengths tables.
+//! True-triaxial campaigns: schedules of (σ3, σ2) states run as independent, checkpointed
+//! virtual tests in parallel, written as a strengths table, fitted with every criterion and
+//! studied for stability, reported against the paper; plus the paper's parameter studies.
+//!
+//! API: [`run_pipeline`] (campaign → strengths.csv → fit → stability → report) and
+//! [`studies::run_study`] (one parameter study → results.csv, plots, README).
 
+pub mod campaign;
 pub mod cli;
+pub mod plot;
+pub mod report;
+pub mod runner;
+pub mod schedule;
+pub mod studies;
+
+pub use campaign::{run_campaign, strengths_csv, CampaignOptions, CampaignResult, StateResult};
+pub use runner::{run_jobs, Job, RunCounts, RunnerOptions, Stats, TestRecord};
+pub use schedule::{Schedule, State, StressUnit};
+
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::Result;
+
+use crate::criteria::{fit_all, write_fit_report, FitOptions, ReadOptions, StressTable};
+use crate::params::MicroParams;
+use crate::study::{self, StudyOptions};
+
+/// What to do after the tests.
+#[derive(Clone, Debug)]
+pub struct PipelineOptions {
+    pub fit: FitOptions,
+    /// None: skip the stability studies.
+    pub stability: Option<StudyOptions>,
+    /// Commands that reproduce the run (written into the report).
+    pub commands: Vec<String>,
+    /// Where the params came from (for the report).
+    pub params_source: String,
+    pub threads: usize,
+}
+
+/// What the pipeline produced.
+pub struct PipelineOutput {
+    pub result: CampaignResult,
+    pub table: StressTable,
+    pub fits: crate::criteria::FitSet,
+    pub stability: Option<crate::study::StabilityReport>,
+    pub timing: report::Timing,
+}
+
+/// Load average line of /proc/loadavg (first three fields), or "n/a".
+pub fn load_average() -> String {
+    std::fs::read_to_string("/proc/loadavg")
+        .ok()
+        .map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
+        .unwrap_or_else(|| "n/a".into())
+}
+
+/// Run the campaign, write `<out>/strengths.csv`, read it back as `rockfit fit` would, fit
+/// every criterion, run the stability studies, and write the criterion report to
+/// `<out>/criteria/` and the campaign report to `<out>/README.md`.
+pub fn run_pipeline(
+    params: &MicroParams,
+    schedule: &Schedule,
+    copts: &CampaignOptions,
+    popts: &PipelineOptions,
+    out: &Path,
+) -> Result<PipelineOutput> {
+    let load_start = load_average();
+    let t0 = Instant::now();
+    let result = run_campaign(params, schedule, copts)?;
+    let tests_s = t0.elapsed().as_secs_f64();
+    let csv = out.join("strengths.csv");
+    let comments = vec![
+        format!(
+            "rockfit campaign {}: {} states x {} seeds, L/Dmin = {}, {} mm cube",
+            schedule.name,
+            result.states.len(),
+            result.seeds.len(),
+            result.resolution,
+            result.side_m * 1e3
+        ),
+        format!("micro-parameters: {}", popts.params_source),
+        "sigma1_mpa = seed mean of the wall-method peak; stresses MPa, compression positive".into(),
+    ];
+    campaign::write_strengths(&csv, &result, &comments)?;
+    // Read back exactly as `rockfit fit` does, so the report is of the file on disk.
+    let table = StressTable::read_csv(&csv, &ReadOptions::default())?;
+    let t1 = Instant::now();
+    let fits = fit_all(&table, &popts.fit);
+    let fit_s = t1.elapsed().as_secs_f64();
+    let t2 = Instant::now();
+    let stability = popts.stability.as_ref().map(|o| study::run(&table, o));
+    let stability_s = t2.elapsed().as_secs_f64();
+    write_fit_report(
+        &out.join("criteria"),
+        &schedule.name,
+        &table,
+        &fits,
+        stability.as_ref(),
+    )?;
+    let timing = report::Timing {
+        tests_s,
+        fit_s,
+        stability_s,
+        total_s: t0.elapsed().as_secs_f64(),
+        threads: popts.threads,
+        load_start,
+        load_end: load_average(),
+    };
+    report::write_campaign_report(
+        out,
+        &report::ReportInputs {
+            result: &result,
+            table: &table,
+            fits: &fits,
+            stability: stability.as_ref(),
+            params_source: &popts.params_source,
+            params,
+            commands: &popts.commands,
+            timing: &timing,
+            criteria_dir: "criteria",
+        },
+    )?;
+    Ok(PipelineOutput {
+        result,
+        table,
+        fits,
+        stability,
+        timing,
+    })
+}

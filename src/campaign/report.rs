@@ -1,0 +1,869 @@
+//! The campaign report: strengths table, σ2 effect, RMSE of every criterion in both modes
+//! beside the paper's published values, limited-vs-full table, plots, crack stereonets, and
+//! answers to the paper's questions, all worded from the numbers computed here.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use anyhow::Result;
+use serde::Serialize;
+
+use super::campaign::{CampaignResult, StateResult};
+use super::plot::{chart_svg, Series};
+use super::runner::Stats;
+use super::schedule::State;
+use crate::criteria::{format_params, CriterionKind, FitMode, FitSet, StressTable};
+use crate::io::{write_atomic, write_json};
+use crate::labtest::stereonet::{project, write_stereonet_svg};
+use crate::study::StabilityReport;
+
+/// The paper's (Mehranpour & Kulatilake 2016) published full-data σ1 RMSE, MPa
+/// (`../shared/DESIGN.md`). Its Drucker–Prager is a free fit.
+pub const PAPER_RMSE_MPA: [(CriterionKind, f64); 8] = [
+    (CriterionKind::MohrCoulomb, 0.669),
+    (CriterionKind::HoekBrown, 0.664),
+    (CriterionKind::ModifiedLade, 0.212),
+    (CriterionKind::ModifiedWiebolsCook, 0.304),
+    (CriterionKind::MogiLinear, 0.219),
+    (CriterionKind::MogiPower, 0.210),
+    (CriterionKind::ModifiedMogi, 0.200),
+    (CriterionKind::DruckerPragerFree, 0.754),
+];
+/// The paper's fitted parameters where it quotes them.
+pub const PAPER_PARAMS: [(CriterionKind, &str); 5] = [
+    (CriterionKind::ModifiedLade, "c = 1.97 MPa, φ = 20.38°"),
+    (CriterionKind::ModifiedWiebolsCook, "c = 1.82 MPa, φ = 21.88°"),
+    (CriterionKind::MogiLinear, "τoct = 0.1718·(σ1+σ3) + 1.7478"),
+    (CriterionKind::ModifiedMogi, "β = 0.04"),
+    (CriterionKind::DruckerPragerFree, "√J2 = 0.3652·J1 + 2.6377"),
+];
+/// The paper's limited-data study (lowest three σ2 per σ3 level, 12 of 29 points):
+/// (criterion, fit RMSE, prediction RMSE on all 29), MPa. The paper's "Mogi" is compared
+/// with Mogi 1971 (linear).
+pub const PAPER_LIMITED_MPA: [(CriterionKind, f64, f64); 3] = [
+    (CriterionKind::MogiLinear, 0.13, 0.23),
+    (CriterionKind::ModifiedLade, 0.16, 0.40),
+    (CriterionKind::ModifiedWiebolsCook, 0.17, 0.47),
+];
+/// The largest strength gain from σ2 the paper saw, %.
+pub const PAPER_MAX_SIGMA2_GAIN_PCT: f64 = 25.0;
+/// The paper's model: UCS (MPa), resolution L/Dmin and ball count.
+pub const PAPER_MODEL_UCS_MPA: f64 = 5.63;
+pub const PAPER_BALLS: usize = 103_663;
+
+/// What the run took and under which load.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct Timing {
+    pub tests_s: f64,
+    pub fit_s: f64,
+    pub stability_s: f64,
+    pub total_s: f64,
+    pub threads: usize,
+    /// /proc/loadavg (1, 5, 15 min) at the start and at the end.
+    pub load_start: String,
+    pub load_end: String,
+}
+
+/// Everything the report is written from.
+pub struct ReportInputs<'a> {
+    pub result: &'a CampaignResult,
+    pub table: &'a StressTable,
+    pub fits: &'a FitSet,
+    pub stability: Option<&'a StabilityReport>,
+    /// "reports/calibration/gaa/params.json" or "paper Table 4 (…)".
+    pub params_source: &'a str,
+    pub params: &'a crate::params::MicroParams,
+    /// The commands that reproduce the report.
+    pub commands: &'a [String],
+    pub timing: &'a Timing,
+    /// Folder of the criteria report relative to the campaign report.
+    pub criteria_dir: &'a str,
+}
+
+/// σ2 effect at one σ3 level.
+#[derive(Clone, Debug, Serialize)]
+pub struct Sigma2Effect {
+    pub sigma3_mpa: f64,
+    pub base_sigma2_mpa: f64,
+    pub base_sigma1_mpa: f64,
+    /// (σ2, gain %, ± %) per state of the level, σ2 ascending.
+    pub gains: Vec<(f64, f64, f64)>,
+    pub max_gain_pct: f64,
+    pub max_gain_pm_pct: f64,
+    pub sigma2_at_max_mpa: f64,
+    /// σ1 falls after its maximum by more than twice the uncertainty.
+    pub falls_after_max: bool,
+}
+
+/// σ2 effect per σ3 level (base: the lowest σ2 of the level, normally σ2 = σ3).
+pub fn sigma2_effects(states: &[StateResult]) -> Vec<Sigma2Effect> {
+    let mut levels: Vec<f64> = Vec::new();
+    for s in states {
+        if !levels.iter().any(|l| (l - s.state.sigma3_mpa).abs() < 1e-6) {
+            levels.push(s.state.sigma3_mpa);
+        }
+    }
+    levels.sort_by(f64::total_cmp);
+    let mut out = Vec::new();
+    for l in levels {
+        let mut lv: Vec<&StateResult> = states
+            .iter()
+            .filter(|s| (s.state.sigma3_mpa - l).abs() < 1e-6)
+            .collect();
+        lv.sort_by(|a, b| a.state.sigma2_mpa.total_cmp(&b.state.sigma2_mpa));
+        let b = lv[0];
+        let base = b.sigma1_mpa.mean;
+        // Paired by seed: every state of a seed uses the same packing, so the gain's error is
+        // the scatter of the per-seed differences, not of the two means independently.
+        let gains: Vec<(f64, f64, f64)> = lv
+            .iter()
+            .map(|s| {
+                let diffs: Vec<f64> = s
+                    .records
+                    .iter()
+                    .filter_map(|r| {
+                        b.records
+                            .iter()
+                            .find(|q| q.seed == r.seed)
+                            .map(|q| r.peak_mpa - q.peak_mpa)
+                    })
+                    .collect();
+                let pm = if std::ptr::eq(*s, b) {
+                    0.0
+                } else if diffs.len() >= 2 {
+                    100.0 * Stats::of(&diffs).sem() / base
+                } else {
+                    100.0 * (s.sigma1_mpa.sem().powi(2) + b.sigma1_mpa.sem().powi(2)).sqrt() / base
+                };
+                (
+                    s.state.sigma2_mpa,
+                    100.0 * (s.sigma1_mpa.mean - base) / base,
+                    pm,
+                )
+            })
+            .collect();
+        let (imax, &(s2max, gmax, pmmax)) = gains
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1 .1.total_cmp(&b.1 .1))
+            .unwrap();
+        let last = gains.last().unwrap();
+        let falls = imax + 1 < gains.len() && gmax - last.1 > 2.0 * (pmmax.max(last.2));
+        out.push(Sigma2Effect {
+            sigma3_mpa: l,
+            base_sigma2_mpa: b.state.sigma2_mpa,
+            base_sigma1_mpa: base,
+            gains,
+            max_gain_pct: gmax,
+            max_gain_pm_pct: pmmax,
+            sigma2_at_max_mpa: s2max,
+            falls_after_max: falls,
+        });
+    }
+    out
+}
+
+/// Seed scatter of σ1: (RMS std per state, noise floor of a state mean after removing each
+/// seed's offset common to all states). The same packings are used at every state, so a
+/// weak seed is weak everywhere; that common part shifts the whole envelope (absorbed by a
+/// criterion's cohesion term) and is not noise in the fit.
+pub fn noise_floor(states: &[StateResult]) -> (f64, f64) {
+    let n_st = states.len().max(1) as f64;
+    let rms_std = (states.iter().map(|r| r.sigma1_mpa.std.powi(2)).sum::<f64>() / n_st).sqrt();
+    let mut seeds: Vec<u64> = states
+        .iter()
+        .flat_map(|s| s.records.iter().map(|r| r.seed))
+        .collect();
+    seeds.sort();
+    seeds.dedup();
+    let offset = |seed: u64| {
+        let d: Vec<f64> = states
+            .iter()
+            .filter_map(|s| {
+                s.records
+                    .iter()
+                    .find(|r| r.seed == seed)
+                    .map(|r| r.peak_mpa - s.sigma1_mpa.mean)
+            })
+            .collect();
+        d.iter().sum::<f64>() / d.len().max(1) as f64
+    };
+    let offs: Vec<(u64, f64)> = seeds.iter().map(|&s| (s, offset(s))).collect();
+    let (mut ss, mut dof) = (0.0, 0.0);
+    for s in states {
+        let k = s.records.len();
+        if k < 2 {
+            continue;
+        }
+        let e: Vec<f64> = s
+            .records
+            .iter()
+            .map(|r| {
+                let o = offs.iter().find(|x| x.0 == r.seed).map_or(0.0, |x| x.1);
+                r.peak_mpa - o
+            })
+            .collect();
+        let st = Stats::of(&e);
+        ss += st.std.powi(2) * (k - 1) as f64 / k as f64;
+        dof += 1.0;
+    }
+    // Removing one offset per seed from n_states states leaves a factor n/(n−1) of variance.
+    let corr = if n_st > 1.0 { n_st / (n_st - 1.0) } else { 1.0 };
+    let floor = if dof > 0.0 { (corr * ss / dof).sqrt() } else { f64::NAN };
+    (rms_std, floor)
+}
+
+/// Orientation summary of the crack normals of one state (pooled over seeds).
+#[derive(Clone, Debug, Serialize)]
+pub struct CrackFabric {
+    pub state: State,
+    pub tensile: usize,
+    pub shear: usize,
+    /// Mean squared direction cosines ⟨nx²⟩, ⟨ny²⟩, ⟨nz²⟩ (x = σ3, y = σ2, z = σ1); 1/3 each
+    /// for an isotropic fabric.
+    pub n2: [f64; 3],
+    pub file: String,
+}
+
+fn f3(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:.3}")
+    } else {
+        "–".into()
+    }
+}
+fn f2(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:.2}")
+    } else {
+        "–".into()
+    }
+}
+
+fn pm(s: &Stats) -> String {
+    format!("{} ± {}", f3(s.mean), f3(s.std))
+}
+
+/// Spearman rank correlation of two equally long lists.
+fn spearman(a: &[f64], b: &[f64]) -> f64 {
+    let rank = |v: &[f64]| {
+        let mut idx: Vec<usize> = (0..v.len()).collect();
+        idx.sort_by(|&i, &j| v[i].total_cmp(&v[j]));
+        let mut r = vec![0.0; v.len()];
+        for (k, &i) in idx.iter().enumerate() {
+            r[i] = k as f64;
+        }
+        r
+    };
+    let (ra, rb) = (rank(a), rank(b));
+    let n = a.len() as f64;
+    let d2: f64 = ra.iter().zip(&rb).map(|(x, y)| (x - y).powi(2)).sum();
+    1.0 - 6.0 * d2 / (n * (n * n - 1.0))
+}
+
+fn is_mogi(k: CriterionKind) -> bool {
+    matches!(
+        k,
+        CriterionKind::MogiLinear | CriterionKind::MogiPower | CriterionKind::ModifiedMogi
+    )
+}
+
+/// Write the crack stereonets of the kept states; returns their fabric summaries.
+pub fn write_stereonets(dir: &Path, res: &CampaignResult) -> Result<Vec<CrackFabric>> {
+    let mut out = Vec::new();
+    for st in &res.stereonet_states {
+        let Some(sr) = res.states.iter().find(|s| {
+            (s.state.sigma3_mpa - st.sigma3_mpa).abs() < 1e-6
+                && (s.state.sigma2_mpa - st.sigma2_mpa).abs() < 1e-6
+        }) else {
+            continue;
+        };
+        let mut pts = Vec::new();
+        let mut n2 = [0.0; 3];
+        let (mut t, mut s) = (0, 0);
+        for r in &sr.records {
+            for c in &r.cracks {
+                let n = c.n.map(|x| x as f64);
+                let len2 = n.iter().map(|x| x * x).sum::<f64>();
+                if len2 > 0.0 {
+                    for k in 0..3 {
+                        n2[k] += n[k] * n[k] / len2;
+                    }
+                }
+                if c.tensile {
+                    t += 1
+                } else {
+                    s += 1
+                }
+                if let Some(p) = project(n, c.tensile) {
+                    pts.push(p);
+                }
+            }
+        }
+        let tot = (t + s).max(1) as f64;
+        let file = format!("stereonets/{}.svg", st.label());
+        write_stereonet_svg(
+            &dir.join(&file),
+            &pts,
+            &format!(
+                "σ3 = {} MPa, σ2 = {} MPa ({} seeds)",
+                st.sigma3_mpa,
+                st.sigma2_mpa,
+                sr.records.len()
+            ),
+        )?;
+        out.push(CrackFabric {
+            state: *st,
+            tensile: t,
+            shear: s,
+            n2: n2.map(|x| x / tot),
+            file,
+        });
+    }
+    Ok(out)
+}
+
+/// σ1 against σ2 per σ3 level (the paper's Fig. 19) and the σ2 gain plot.
+fn write_plots(dir: &Path, res: &CampaignResult, eff: &[Sigma2Effect]) -> Result<()> {
+    let mut series = Vec::new();
+    for e in eff {
+        let pts = res
+            .states
+            .iter()
+            .filter(|s| (s.state.sigma3_mpa - e.sigma3_mpa).abs() < 1e-6)
+            .map(|s| (s.state.sigma2_mpa, s.sigma1_mpa.mean, s.sigma1_mpa.std))
+            .collect();
+        series.push(Series {
+            label: format!("σ3 = {} MPa", e.sigma3_mpa),
+            points: pts,
+            line: true,
+            light: false,
+        });
+    }
+    let svg = chart_svg(
+        &format!("{}: peak σ1 against σ2 (mean ± std over seeds)", res.name),
+        "σ2 (MPa)",
+        "σ1 at peak (MPa)",
+        &series,
+        None,
+    )?;
+    write_atomic(&dir.join("strengths.svg"), svg.as_bytes())?;
+    let series: Vec<Series> = eff
+        .iter()
+        .map(|e| Series {
+            label: format!("σ3 = {} MPa", e.sigma3_mpa),
+            points: e
+                .gains
+                .iter()
+                .map(|g| (g.0 - e.base_sigma2_mpa, g.1, g.2))
+                .collect(),
+            line: true,
+            light: false,
+        })
+        .collect();
+    let svg = chart_svg(
+        "strength gain from σ2 over σ2 = σ3 (± standard error)",
+        "σ2 − σ3 (MPa)",
+        "gain in σ1 (%)",
+        &series,
+        None,
+    )?;
+    write_atomic(&dir.join("sigma2_effect.svg"), svg.as_bytes())?;
+    Ok(())
+}
+
+#[derive(Serialize)]
+struct Summary<'a> {
+    name: &'a str,
+    params_source: &'a str,
+    params: &'a crate::params::MicroParams,
+    resolution: f64,
+    seeds: &'a [u64],
+    balls_per_sample: &'a [usize],
+    ucs: &'a Option<super::campaign::UcsUsed>,
+    counts: super::runner::RunCounts,
+    timing: &'a Timing,
+    states: Vec<StateSummary>,
+    sigma2_effect: &'a [Sigma2Effect],
+    crack_fabric: &'a [CrackFabric],
+    commands: &'a [String],
+}
+
+#[derive(Serialize)]
+struct StateSummary {
+    state: State,
+    sigma1_mpa: Stats,
+    sphere_sigma1_mpa: Stats,
+    per_seed_sigma1_mpa: Vec<f64>,
+}
+
+/// Write README.md, campaign.json, strengths.svg, sigma2_effect.svg and the stereonets.
+pub fn write_campaign_report(dir: &Path, inp: &ReportInputs) -> Result<()> {
+    let res = inp.result;
+    let eff = sigma2_effects(&res.states);
+    write_plots(dir, res, &eff)?;
+    let fabric = write_stereonets(dir, res)?;
+    write_json(
+        &dir.join("campaign.json"),
+        &Summary {
+            name: &res.name,
+            params_source: inp.params_source,
+            params: inp.params,
+            resolution: res.resolution,
+            seeds: &res.seeds,
+            balls_per_sample: &res.balls_per_sample,
+            ucs: &res.ucs,
+            counts: res.counts,
+            timing: inp.timing,
+            states: res
+                .states
+                .iter()
+                .map(|s| StateSummary {
+                    state: s.state,
+                    sigma1_mpa: s.sigma1_mpa,
+                    sphere_sigma1_mpa: s.sphere_sigma1_mpa,
+                    per_seed_sigma1_mpa: s.records.iter().map(|r| r.peak_mpa).collect(),
+                })
+                .collect(),
+            sigma2_effect: &eff,
+            crack_fabric: &fabric,
+            commands: inp.commands,
+        },
+    )?;
+    let md = markdown(inp, &eff, &fabric);
+    write_atomic(&dir.join("README.md"), md.as_bytes())
+}
+
+fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) -> String {
+    let res = inp.result;
+    let fits = inp.fits;
+    let cd = inp.criteria_dir;
+    let d = FitMode::Direct;
+    let p = FitMode::Paper;
+    let mut s = String::new();
+    let n_tests = res.states.len() * res.seeds.len();
+    let balls = Stats::of(&res.balls_per_sample.iter().map(|&b| b as f64).collect::<Vec<_>>());
+    let _ = writeln!(s, "# True-triaxial campaign: {}\n", res.name);
+    let _ = writeln!(
+        s,
+        "{} stress states × {} seeds = {} virtual true-triaxial tests on a {} mm cube at L/Dmin = {} \
+         (≈ {:.0} balls per sample; the paper: L/Dmin = 59.3, {} balls). Micro-parameters: {}.\n",
+        res.states.len(),
+        res.seeds.len(),
+        n_tests,
+        res.side_m * 1e3,
+        res.resolution,
+        balls.mean,
+        PAPER_BALLS,
+        inp.params_source
+    );
+    if let Some(u) = &res.ucs {
+        let _ = writeln!(
+            s,
+            "Stresses of the schedule are fractions of the UCS = {:.3} MPa ({}).\n",
+            u.ucs_mpa, u.source
+        );
+    }
+    let _ = writeln!(s, "Reproduce (from the repository root):\n\n```");
+    for c in inp.commands {
+        let _ = writeln!(s, "{c}");
+    }
+    let t = inp.timing;
+    let _ = writeln!(
+        s,
+        "```\n\nMeasured: {:.0} s in all ({:.0} s of tests — {} computed, {} from the checkpoint —, {:.1} s fitting, \
+         {:.1} s stability) on {} threads; load average {} at the start and {} at the end \
+         (a shared 2-core machine, so times are noisy). Scale to the paper's resolution with `--resolution 59.26`.\n",
+        t.total_s, t.tests_s, res.counts.computed, res.counts.reused, t.fit_s, t.stability_s,
+        t.threads, t.load_start, t.load_end
+    );
+    if !res.failures.is_empty() {
+        let _ = writeln!(s, "**{} tests failed** and were left out of their state's mean (a rerun retries them):\n", res.failures.len());
+        for f in &res.failures {
+            let _ = writeln!(s, "- {f}");
+        }
+        for d in &res.dropped {
+            let _ = writeln!(s, "- state σ3 = {}, σ2 = {} MPa dropped: every seed failed", d.sigma3_mpa, d.sigma2_mpa);
+        }
+        s.push('\n');
+    }
+    let _ = writeln!(s, "Files: `strengths.csv` (read directly by `rockfit fit` and `rockfit stability`), `campaign.json` \
+        (per-seed peaks, σ2 effect, crack fabric, timing), `{cd}/` (the criterion report: fits.json, plots, RMSE maps, \
+        stability.json), `stereonets/`, `runs/` (the checkpoint, not committed).\n");
+
+    // Strengths.
+    let _ = writeln!(s, "## Strengths (paper Fig. 19)\n");
+    let _ = writeln!(s, "σ1 is the wall-method peak, mean ± sample std over seeds; cracks are seed means.\n");
+    let _ = writeln!(s, "| σ3 (MPa) | σ2 (MPa) | σ1 (MPa) | min–max | σ1 sphere | E (GPa) | tensile / shear cracks at peak | at end |");
+    let _ = writeln!(s, "|---:|---:|---:|---:|---:|---:|---:|---:|");
+    for r in &res.states {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {}–{} | {} | {} | {:.0} / {:.0} | {:.0} / {:.0} |",
+            r.state.sigma3_mpa,
+            r.state.sigma2_mpa,
+            pm(&r.sigma1_mpa),
+            f2(r.sigma1_mpa.min),
+            f2(r.sigma1_mpa.max),
+            f3(r.sphere_sigma1_mpa.mean),
+            f2(r.young_modulus_gpa.mean),
+            r.cracks_tension_at_peak.mean,
+            r.cracks_shear_at_peak.mean,
+            r.cracks_tension_total.mean,
+            r.cracks_shear_total.mean
+        );
+    }
+    let _ = writeln!(s, "\n![σ1 against σ2](strengths.svg)\n");
+    let (scatter, noise) = noise_floor(&res.states);
+    let _ = writeln!(
+        s,
+        "Seed-to-seed scatter of σ1: RMS std {:.3} MPa per state. Every state of a seed uses the same packing, so part of \
+         that scatter is a per-seed offset common to all states, which shifts the whole envelope rather than its shape; \
+         without it, the standard error of a state mean — the noise floor below which differences between criteria's \
+         RMSE are not meaningful — is {:.3} MPa.\n",
+        scatter, noise
+    );
+
+    // σ2 effect.
+    let _ = writeln!(s, "## σ2 effect\n");
+    let _ = writeln!(s, "Gain of σ1 over the state σ2 = σ3 at the same σ3 (± standard error of the difference).\n");
+    let _ = writeln!(s, "| σ3 (MPa) | σ1 at σ2 = σ3 | largest gain | at σ2 (MPa) | gains along σ2 (%) | falls after the maximum |");
+    let _ = writeln!(s, "|---:|---:|---:|---:|---|---|");
+    for e in eff {
+        let g: Vec<String> = e.gains.iter().skip(1).map(|g| format!("{:.1}", g.1)).collect();
+        let _ = writeln!(
+            s,
+            "| {} | {} | {:.1} ± {:.1} % | {} | {} | {} |",
+            e.sigma3_mpa,
+            f3(e.base_sigma1_mpa),
+            e.max_gain_pct,
+            e.max_gain_pm_pct,
+            e.sigma2_at_max_mpa,
+            g.join(", "),
+            if e.falls_after_max { "yes" } else { "no" }
+        );
+    }
+    let best = eff
+        .iter()
+        .max_by(|a, b| a.max_gain_pct.total_cmp(&b.max_gain_pct));
+    if let Some(b) = best {
+        let cmp = if (b.max_gain_pct - PAPER_MAX_SIGMA2_GAIN_PCT).abs() <= 2.0 * b.max_gain_pm_pct.max(2.5) {
+            "about the same as"
+        } else if b.max_gain_pct > PAPER_MAX_SIGMA2_GAIN_PCT {
+            "larger than"
+        } else {
+            "smaller than"
+        };
+        let n_fall = eff.iter().filter(|e| e.falls_after_max).count();
+        let _ = writeln!(
+            s,
+            "\nThe largest σ2 gain is {:.1} ± {:.1} % (σ3 = {} MPa, σ2 = {} MPa), {cmp} the paper's up to {} %. \
+             At {} of {} σ3 levels σ1 falls again beyond its maximum (by more than twice the standard error).\n",
+            b.max_gain_pct, b.max_gain_pm_pct, b.sigma3_mpa, b.sigma2_at_max_mpa,
+            PAPER_MAX_SIGMA2_GAIN_PCT, n_fall, eff.len()
+        );
+    }
+    let _ = writeln!(s, "![σ2 effect](sigma2_effect.svg)\n");
+
+    // RMSE table.
+    let _ = writeln!(s, "## Criteria: σ1 RMSE, ours against the paper's (Figs. 22–39)\n");
+    let _ = writeln!(s, "RMSE = √(Σ(σ1,pred − σ1,obs)²/n), MPa, on the {} seed-mean strengths. *paper mode*: the paper's \
+        regressions and (c, φ) grid; *direct*: Nelder–Mead on the RMSE itself. Details, equations and plots: \
+        [{cd}/README.md]({cd}/README.md).\n", inp.table.len());
+    let _ = writeln!(s, "| criterion | ours, paper mode | ours, direct | paper's published | ours (direct) / paper | our parameters (direct) | paper's parameters |");
+    let _ = writeln!(s, "|---|---:|---:|---:|---:|---|---|");
+    for k in CriterionKind::ALL {
+        let (fp, fd) = (fits.get(k, p), fits.get(k, d));
+        if fp.is_none() && fd.is_none() {
+            continue;
+        }
+        let pub_ = PAPER_RMSE_MPA.iter().find(|x| x.0 == k).map(|x| x.1);
+        let ours = fits.rmse(k, d);
+        let _ = writeln!(
+            s,
+            "| [{}]({cd}/plots/{}.svg) | {} | {} | {} | {} | {} | {} |",
+            k.label(),
+            k.slug(),
+            f3(fits.rmse(k, p)),
+            f3(ours),
+            pub_.map_or("–".into(), f3),
+            pub_.map_or("–".into(), |v| f2(ours / v)),
+            fd.map_or("–".into(), |f| format_params(&f.params)),
+            PAPER_PARAMS.iter().find(|x| x.0 == k).map_or("–", |x| x.1)
+        );
+    }
+    for f in &fits.failures {
+        let _ = writeln!(s, "\nNot fitted: {f}");
+    }
+    let _ = writeln!(s, "\nRMSE landscapes: [modified Lade over (c, φ)]({cd}/maps/modified_lade_rmse_map.svg), \
+        [modified Wiebols–Cook over (c, φ)]({cd}/maps/modified_wiebols_cook_rmse_map.svg), \
+        [modified Mogi against β]({cd}/maps/modified_mogi_rmse_vs_beta.svg).\n");
+
+    // Limited vs full.
+    if let Some(st) = inp.stability {
+        let _ = writeln!(s, "## Limited against full data\n");
+        let _ = writeln!(s, "Fitted on the lowest {} σ2 of each σ3 level ({} of {} points), predicted on all points (MPa). \
+            Paper: 12 of 29 points.\n", st.options.limited_lowest, st.limited.rows.len(), st.n_points);
+        let _ = writeln!(s, "| criterion | full fit (direct) | limited fit, paper mode | predict all, paper mode | limited fit, direct | predict all, direct | paper: limited fit | paper: predict all |");
+        let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|---:|---:|");
+        for k in CriterionKind::ALL {
+            let lf = |m: FitMode| st.limited.fits.iter().find(|f| f.criterion == k && f.mode == m);
+            if lf(d).is_none() && lf(p).is_none() {
+                continue;
+            }
+            let pl = PAPER_LIMITED_MPA.iter().find(|x| x.0 == k);
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {} | {} | {} | {} | {} |",
+                k.label(),
+                f3(fits.rmse(k, d)),
+                f3(lf(p).map_or(f64::NAN, |f| f.fit_rmse_mpa)),
+                f3(lf(p).map_or(f64::NAN, |f| f.predict_rmse_mpa)),
+                f3(lf(d).map_or(f64::NAN, |f| f.fit_rmse_mpa)),
+                f3(lf(d).map_or(f64::NAN, |f| f.predict_rmse_mpa)),
+                pl.map_or("–".into(), |x| f2(x.1)),
+                pl.map_or("–".into(), |x| f2(x.2)),
+            );
+        }
+        let _ = writeln!(s, "\nCross-validation, bootstrap intervals and the ranking by leave-one-out error: \
+            [{cd}/README.md#stability]({cd}/README.md#stability).\n");
+    }
+
+    // Stereonets.
+    if !fabric.is_empty() {
+        let _ = writeln!(s, "## Crack normals (paper Fig. 20)\n");
+        let _ = writeln!(s, "Equal-area lower-hemisphere nets about σ1 (z); x = σ3, y = σ2; every crack to the end of \
+            the test, all seeds pooled. ⟨n²⟩ are the mean squared direction cosines (1/3 each when isotropic).\n");
+        let _ = writeln!(s, "| σ3 (MPa) | σ2 (MPa) | net | tensile | shear | ⟨nx²⟩ (σ3) | ⟨ny²⟩ (σ2) | ⟨nz²⟩ (σ1) |");
+        let _ = writeln!(s, "|---:|---:|---|---:|---:|---:|---:|---:|");
+        for f in fabric {
+            let _ = writeln!(
+                s,
+                "| {} | {} | [svg]({}) | {} | {} | {:.3} | {:.3} | {:.3} |",
+                f.state.sigma3_mpa, f.state.sigma2_mpa, f.file, f.tensile, f.shear, f.n2[0], f.n2[1], f.n2[2]
+            );
+        }
+        // How the fabric moves with σ2 − σ3 at each σ3.
+        let mut lines = Vec::new();
+        let mut s3s: Vec<f64> = fabric.iter().map(|f| f.state.sigma3_mpa).collect();
+        s3s.dedup_by(|a, b| (*a - *b).abs() < 1e-6);
+        for l in s3s {
+            let mut g: Vec<&CrackFabric> = fabric.iter().filter(|f| (f.state.sigma3_mpa - l).abs() < 1e-6).collect();
+            g.sort_by(|a, b| a.state.sigma2_mpa.total_cmp(&b.state.sigma2_mpa));
+            if g.len() < 2 {
+                continue;
+            }
+            let (a, b) = (g[0], g[g.len() - 1]);
+            let ra = a.n2[0] / a.n2[1].max(1e-12);
+            let rb = b.n2[0] / b.n2[1].max(1e-12);
+            let word = if rb > ra * 1.1 {
+                "grows"
+            } else if rb < ra / 1.1 {
+                "shrinks"
+            } else {
+                "stays about the same"
+            };
+            lines.push(format!(
+                "at σ3 = {l} MPa the ratio ⟨nx²⟩/⟨ny²⟩ {word} from {ra:.2} (σ2 = {}) to {rb:.2} (σ2 = {}), and the crack count goes from {} to {}",
+                a.state.sigma2_mpa, b.state.sigma2_mpa, a.tensile + a.shear, b.tensile + b.shear
+            ));
+        }
+        if !lines.is_empty() {
+            let _ = writeln!(s, "\nAs σ2 rises above σ3, {}. A ratio above 1 means crack normals lean towards the σ3 axis, \
+                i.e. cracks open against the least stress and strike parallel to the σ1–σ2 plane.\n", lines.join("; "));
+        }
+        let mut grid: Vec<&CrackFabric> = fabric.iter().collect();
+        grid.sort_by(|a, b| a.state.sigma3_mpa.total_cmp(&b.state.sigma3_mpa).then(a.state.sigma2_mpa.total_cmp(&b.state.sigma2_mpa)));
+        for f in grid {
+            let _ = writeln!(s, "<img src=\"{}\" width=\"31%\" alt=\"σ3 = {}, σ2 = {}\">", f.file, f.state.sigma3_mpa, f.state.sigma2_mpa);
+        }
+        s.push('\n');
+    }
+
+    // Answers.
+    let _ = writeln!(s, "## The paper's questions, answered with these numbers\n");
+    let mut ranked: Vec<(CriterionKind, f64)> = CriterionKind::ALL
+        .iter()
+        .map(|&k| (k, fits.rmse(k, d)))
+        .filter(|x| x.1.is_finite())
+        .collect();
+    ranked.sort_by(|a, b| a.1.total_cmp(&b.1));
+    if ranked.len() >= 3 {
+        let top: Vec<String> = ranked.iter().take(3).map(|(k, r)| format!("{} ({:.3} MPa)", k.label(), r)).collect();
+        let worst = ranked.last().unwrap();
+        let spread = ranked[2].1 - ranked[0].1;
+        let resolved = if spread > 2.0 * noise {
+            format!("the gap from the first to the third ({spread:.3} MPa) is more than twice the noise floor ({noise:.3} MPa), so the order is resolved")
+        } else {
+            format!("the gap from the first to the third ({spread:.3} MPa) is within twice the noise floor ({noise:.3} MPa), so their order is not resolved by this campaign")
+        };
+        let mut paper_sorted: Vec<(CriterionKind, f64)> = PAPER_RMSE_MPA.to_vec();
+        paper_sorted.sort_by(|a, b| a.1.total_cmp(&b.1));
+        let paper_top: Vec<CriterionKind> = paper_sorted.iter().take(3).map(|x| x.0).collect();
+        let overlap = ranked.iter().take(3).filter(|(k, _)| paper_top.contains(k)).count();
+        let both: Vec<(f64, f64)> = PAPER_RMSE_MPA
+            .iter()
+            .filter_map(|&(k, v)| {
+                let o = fits.rmse(k, d);
+                o.is_finite().then_some((o, v))
+            })
+            .collect();
+        let rho = spearman(&both.iter().map(|x| x.0).collect::<Vec<_>>(), &both.iter().map(|x| x.1).collect::<Vec<_>>());
+        let _ = writeln!(
+            s,
+            "1. **Which criteria fit best?** By direct-mode RMSE: {}; worst {} ({:.3} MPa); {}. The paper's best three were \
+             modified Mogi, Mogi power and modified Lade (0.200–0.212 MPa); {} of our best three are among them. \
+             Rank correlation (Spearman) of our RMSE with the paper's over the {} criteria it published: {:.2} ({}).",
+            top.join(", "),
+            worst.0.label(),
+            worst.1,
+            resolved,
+            overlap,
+            both.len(),
+            rho,
+            if rho > 0.7 { "the orders largely agree" } else if rho > 0.3 { "partial agreement" } else { "the orders disagree" }
+        );
+    }
+    // Q2: do MC and HB miss the σ2 effect?
+    let tri = fits.rmse(CriterionKind::MohrCoulomb, d).min(fits.rmse(CriterionKind::HoekBrown, d));
+    let poly_k = [
+        CriterionKind::ModifiedLade,
+        CriterionKind::ModifiedWiebolsCook,
+        CriterionKind::MogiLinear,
+        CriterionKind::MogiPower,
+        CriterionKind::ModifiedMogi,
+    ];
+    let (poly_kind, poly) = poly_k
+        .iter()
+        .map(|&k| (k, fits.rmse(k, d)))
+        .filter(|x| x.1.is_finite())
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .unwrap_or((CriterionKind::ModifiedLade, f64::NAN));
+    // Within-level spread of σ1: what a σ3-only criterion cannot follow.
+    let (levels, level_of) = inp.table.level_of_rows();
+    let mut within = 0.0;
+    for l in 0..levels.len() {
+        let v: Vec<f64> = (0..inp.table.len()).filter(|&i| level_of[i] == l).map(|i| inp.table.rows[i].sigma1_mpa).collect();
+        let m = v.iter().sum::<f64>() / v.len().max(1) as f64;
+        within += v.iter().map(|x| (x - m).powi(2)).sum::<f64>();
+    }
+    let within = (within / inp.table.len().max(1) as f64).sqrt();
+    // Residual trend of MC with σ2 − σ3 (observed − predicted against σ2 − σ3).
+    let slope = fits.get(CriterionKind::MohrCoulomb, d).map_or(f64::NAN, |f| {
+        let xs: Vec<f64> = inp.table.rows.iter().map(|r| r.sigma2_mpa - r.sigma3_mpa).collect();
+        let ys: Vec<f64> = f.points.iter().map(|q| -q.residual_mpa).collect();
+        let n = xs.len() as f64;
+        let (mx, my) = (xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
+        let sxy: f64 = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum();
+        let sxx: f64 = xs.iter().map(|x| (x - mx).powi(2)).sum();
+        sxy / sxx
+    });
+    let ratio = poly / tri;
+    let miss = within > 2.0 * noise && ratio < 0.75;
+    let _ = writeln!(
+        s,
+        "2. **Do Mohr–Coulomb and Hoek–Brown miss the σ2 effect?** {} Their best RMSE is {:.3} MPa against {:.3} MPa for \
+         {} (ratio {:.2}; the paper: 0.200 / 0.664 = 0.30). Within each σ3 level σ1 varies by {:.3} MPa RMS with σ2 — \
+         a variation a σ3-only criterion cannot follow — against a noise floor of {:.3} MPa; the Mohr–Coulomb residual \
+         (observed − predicted) rises by {:.3} MPa per MPa of σ2 − σ3.",
+        if miss {
+            "Yes."
+        } else if within > 2.0 * noise {
+            "Partly: the σ2 effect is real here but the σ2-aware criteria do not gain much on them."
+        } else {
+            "Not measurably here: the σ2 effect is within the seed noise of this campaign."
+        },
+        tri,
+        poly,
+        poly_kind.label(),
+        ratio,
+        within,
+        noise,
+        slope
+    );
+    // Q3: is Mogi the most stable under limited data?
+    if let Some(st) = inp.stability {
+        for m in [p, d] {
+            let mut v: Vec<(CriterionKind, f64, f64)> = st
+                .limited
+                .fits
+                .iter()
+                .filter(|f| f.mode == m && f.predict_rmse_mpa.is_finite())
+                .map(|f| (f.criterion, f.fit_rmse_mpa, f.predict_rmse_mpa))
+                .collect();
+            v.sort_by(|a, b| a.2.total_cmp(&b.2));
+            if v.is_empty() {
+                continue;
+            }
+            let listed: Vec<String> = v.iter().take(4).map(|x| format!("{} {:.3}", x.0.label(), x.2)).collect();
+            let trio: Vec<String> = PAPER_LIMITED_MPA
+                .iter()
+                .filter_map(|&(k, _, _)| v.iter().find(|x| x.0 == k).map(|x| format!("{} {:.3}", k.label(), x.2)))
+                .collect();
+            let mogi_best = is_mogi(v[0].0);
+            let trio_best = PAPER_LIMITED_MPA
+                .iter()
+                .filter_map(|&(k, _, _)| v.iter().find(|x| x.0 == k))
+                .min_by(|a, b| a.2.total_cmp(&b.2))
+                .map(|x| x.0);
+            let _ = writeln!(
+                s,
+                "{}. **Is Mogi the most stable under limited data?**{} ({} mode) Prediction RMSE on all points after fitting \
+                 the lowest σ2: best {}. {}. Among the paper's three (Mogi, modified Lade, modified Wiebols–Cook; paper \
+                 0.23 / 0.40 / 0.47): {} — {}.",
+                if m == p { 3 } else { 4 },
+                if m == p { "" } else { " (the same question)" },
+                m.label(),
+                listed.join(", "),
+                if mogi_best {
+                    "A Mogi form is the most stable, as in the paper"
+                } else {
+                    "A Mogi form is not the most stable here, unlike the paper"
+                },
+                trio.join(", "),
+                match trio_best {
+                    Some(k) if is_mogi(k) => "Mogi beats both, as in the paper",
+                    Some(_) => "Mogi does not beat both, unlike the paper",
+                    None => "not available",
+                }
+            );
+        }
+    }
+    // Why we may agree or disagree.
+    let _ = writeln!(s, "\n### Where and why our result may differ from the paper's\n");
+    let base = res.states.iter().find(|r| r.state.sigma3_mpa.abs() < 1e-9 && r.state.sigma2_mpa.abs() < 1e-9);
+    if let Some(b) = base {
+        let _ = writeln!(
+            s,
+            "- Our unconfined strength (σ3 = σ2 = 0) is {:.3} ± {:.3} MPa against the paper model's {PAPER_MODEL_UCS_MPA} MPa ({:+.0} %): {}.",
+            b.sigma1_mpa.mean,
+            b.sigma1_mpa.std,
+            100.0 * (b.sigma1_mpa.mean / PAPER_MODEL_UCS_MPA - 1.0),
+            if (b.sigma1_mpa.mean / PAPER_MODEL_UCS_MPA - 1.0).abs() < 0.1 {
+                "the same rock to within 10 %"
+            } else {
+                "a different model rock, so absolute RMSE values are not comparable one to one (compare ratios)"
+            }
+        );
+    }
+    let _ = writeln!(
+        s,
+        "- Resolution: L/Dmin = {} with ≈ {:.0} balls against the paper's 59.3 and {} balls. Coarse samples have more \
+         seed scatter (here {:.3} MPa RMS std per test) than the paper's best RMSE (0.200 MPa); the paper ran one sample \
+         per state, so its RMSE includes that sample's noise, while ours fits seed means (noise floor {:.3} MPa).",
+        res.resolution, balls.mean, PAPER_BALLS, scatter, noise
+    );
+    if let Some(b) = best {
+        let _ = writeln!(
+            s,
+            "- The σ2 effect sets how much the σ2-aware criteria can gain: ours peaks at {:.1} % against the paper's {} %.",
+            b.max_gain_pct, PAPER_MAX_SIGMA2_GAIN_PCT
+        );
+    }
+    let _ = writeln!(
+        s,
+        "- Fitting: our *paper mode* follows the paper's procedures; *direct* minimises the RMSE itself, so direct RMSE ≤ paper \
+         mode by construction. The paper's 29 points are only in its figures, so its RMSE cannot be recomputed on its data."
+    );
+    s
+}

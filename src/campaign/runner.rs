@@ -1,0 +1,309 @@
+//! Running many independent virtual tests in parallel (rayon across tests) with a
+//! checkpoint: one small JSON record per finished test under `<out>/runs/`, written
+//! atomically and keyed by everything that determines its outcome, so a killed run
+//! resumes with only the missing tests.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use anyhow::{anyhow, Context, Result};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::labtest::curve::analyse;
+use crate::labtest::{run_test, CrackCounts, RunOptions, SampleSpec, StopReason, TestSpec};
+use crate::params::MicroParams;
+
+/// Bumped when the meaning of a stored record changes; older records are recomputed.
+pub const RECORD_VERSION: u32 = 1;
+
+/// One virtual test to run.
+#[derive(Clone, Debug)]
+pub struct Job {
+    /// File-name-safe label, unique within a run (e.g. `s3_1.128_s2_2.256_seed1`).
+    pub label: String,
+    pub params: MicroParams,
+    pub sample: SampleSpec,
+    pub test: TestSpec,
+    /// Keep the crack normals (for stereonets).
+    pub keep_cracks: bool,
+    /// Keep a decimated stress–strain curve (for curve plots).
+    pub keep_curve: bool,
+}
+
+/// A crack normal with its mode, rounded to 1e-3 (enough for a stereonet, small on disk).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CrackNormal {
+    pub n: [f32; 3],
+    pub tensile: bool,
+}
+
+/// What a campaign keeps of one test.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TestRecord {
+    pub version: u32,
+    /// Exact JSON of (params, sample, test, run options): a stored record is reused only
+    /// when this matches.
+    pub key: String,
+    pub label: String,
+    pub seed: u64,
+    pub balls: usize,
+    pub bonds: usize,
+    /// Peak σ1 by the wall method, MPa.
+    pub peak_mpa: f64,
+    /// Peak σ1 by the measurement sphere, MPa.
+    pub sphere_peak_mpa: f64,
+    pub peak_axial_strain: f64,
+    /// Tangent E at 50 % of the peak, wall stress against wall strain, GPa.
+    pub young_modulus_gpa: f64,
+    /// Tangent E at 50 % of the sphere peak, sphere stress against wall strain, GPa.
+    pub sphere_young_modulus_gpa: f64,
+    pub poisson_ratio: f64,
+    /// Brazilian tensile strength, MPa (Brazilian tests only).
+    pub tensile_strength_mpa: Option<f64>,
+    pub cracks_at_peak: CrackCounts,
+    pub cracks_total: CrackCounts,
+    pub stop_reason: StopReason,
+    pub steps: u64,
+    pub wall_time_s: f64,
+    /// All cracks to the end of the test (only when the job asked for them).
+    #[serde(default)]
+    pub cracks: Vec<CrackNormal>,
+    /// (axial strain, wall σ1 MPa), at most 200 points (only when asked for).
+    #[serde(default)]
+    pub curve: Vec<[f64; 2]>,
+}
+
+/// Counts of a run: how many tests were computed and how many came from the checkpoint.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct RunCounts {
+    pub computed: usize,
+    pub reused: usize,
+}
+
+/// Options of [`run_jobs`].
+#[derive(Clone, Debug, Default)]
+pub struct RunnerOptions {
+    /// Checkpoint folder (None: nothing stored or reused).
+    pub checkpoint_dir: Option<PathBuf>,
+    pub run: RunOptions,
+    /// Stop with an error after this many computed tests (simulates a kill, for tests).
+    pub max_computed: Option<usize>,
+    /// Show a progress bar (on a terminal).
+    pub progress: bool,
+}
+
+/// The checkpoint key of a job under given run options (cache folder and progress excluded:
+/// they do not change the outcome).
+pub fn job_key(job: &Job, run: &RunOptions) -> String {
+    let mut o = run.clone();
+    o.cache_dir = None;
+    o.progress = false;
+    serde_json::to_string(&(
+        RECORD_VERSION,
+        &job.params,
+        &job.sample,
+        &job.test,
+        &o,
+        job.keep_cracks,
+        job.keep_curve,
+    ))
+    .expect("job serializes")
+}
+
+/// Path of a job's record in the checkpoint folder.
+pub fn record_path(dir: &Path, label: &str) -> PathBuf {
+    dir.join(format!("{label}.json"))
+}
+
+fn load(dir: &Path, job: &Job, key: &str) -> Option<TestRecord> {
+    let text = std::fs::read_to_string(record_path(dir, &job.label)).ok()?;
+    let r: TestRecord = serde_json::from_str(&text).ok()?;
+    (r.version == RECORD_VERSION && r.key == key).then_some(r)
+}
+
+fn round3(v: f64) -> f32 {
+    ((v * 1000.0).round() / 1000.0) as f32
+}
+
+/// Run one job now (no checkpoint).
+pub fn run_job(job: &Job, run: &RunOptions) -> Result<TestRecord> {
+    let r = run_test(&job.params, &job.sample, &job.test, run)
+        .with_context(|| format!("virtual test {}", job.label))?;
+    let strain: Vec<f64> = r.curve.iter().map(|p| p.axial_strain).collect();
+    let sphere: Vec<f64> = r.curve.iter().map(|p| p.sphere_axial_pa).collect();
+    let lateral: Vec<f64> = r.curve.iter().map(|p| p.lateral_strain).collect();
+    let sphere_e = analyse(&strain, &sphere, &lateral)
+        .map(|c| c.e_tangent_pa * 1e-9)
+        .unwrap_or(f64::NAN);
+    let cracks = if job.keep_cracks {
+        r.cracks
+            .iter()
+            .map(|c| CrackNormal {
+                n: c.normal.map(round3),
+                tensile: c.tensile,
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let curve = if job.keep_curve {
+        let stride = r.curve.len().div_ceil(200).max(1);
+        r.curve
+            .iter()
+            .step_by(stride)
+            .map(|p| [p.axial_strain, p.axial_stress_pa * 1e-6])
+            .collect()
+    } else {
+        Vec::new()
+    };
+    Ok(TestRecord {
+        version: RECORD_VERSION,
+        key: job_key(job, run),
+        label: job.label.clone(),
+        seed: job.sample.seed,
+        balls: r.sample_info.balls,
+        bonds: r.sample_info.bonds,
+        peak_mpa: r.peak_stress_pa * 1e-6,
+        sphere_peak_mpa: r.sphere_peak_stress_pa * 1e-6,
+        peak_axial_strain: r.peak_axial_strain,
+        young_modulus_gpa: r.young_modulus_pa * 1e-9,
+        sphere_young_modulus_gpa: sphere_e,
+        poisson_ratio: r.poisson_ratio,
+        tensile_strength_mpa: r.tensile_strength_pa.map(|t| t * 1e-6),
+        cracks_at_peak: r.cracks_at_peak,
+        cracks_total: r.cracks_total,
+        stop_reason: r.stop_reason,
+        steps: r.steps,
+        wall_time_s: r.wall_time_s,
+        cracks,
+        curve,
+    })
+}
+
+/// Run every job (in parallel on the current rayon pool), reusing checkpointed records.
+/// Results come back in job order whatever the thread count. Any failed test is an error.
+pub fn run_jobs(jobs: &[Job], opts: &RunnerOptions) -> Result<(Vec<TestRecord>, RunCounts)> {
+    let (res, counts) = run_jobs_soft(jobs, opts)?;
+    let recs = res
+        .into_iter()
+        .collect::<Result<Vec<_>, String>>()
+        .map_err(anyhow::Error::msg)?;
+    Ok((recs, counts))
+}
+
+/// As [`run_jobs`], but a test that fails (e.g. a servo that does not converge) is returned
+/// as its error message and the others still run; failures are not checkpointed, so a rerun
+/// tries them again. An interruption (`max_computed`) is still an error.
+pub fn run_jobs_soft(
+    jobs: &[Job],
+    opts: &RunnerOptions,
+) -> Result<(Vec<Result<TestRecord, String>>, RunCounts)> {
+    for (i, j) in jobs.iter().enumerate() {
+        if jobs[..i].iter().any(|k| k.label == j.label) {
+            return Err(anyhow!("two jobs share the label {}", j.label));
+        }
+    }
+    if let Some(d) = &opts.checkpoint_dir {
+        std::fs::create_dir_all(d)
+            .with_context(|| format!("creating checkpoint folder {}", d.display()))?;
+        // The records are a cache of this run, not a report: keep them out of git.
+        let gi = d.join(".gitignore");
+        if !gi.exists() {
+            crate::io::write_atomic(&gi, b"*\n")?;
+        }
+    }
+    let computed = AtomicUsize::new(0);
+    let reused = AtomicUsize::new(0);
+    let interrupted = AtomicUsize::new(0);
+    let started = AtomicUsize::new(0);
+    let pb = if opts.progress {
+        crate::progress::bar(jobs.len() as u64, "tests")
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let results: Vec<Result<TestRecord, String>> = jobs
+        .par_iter()
+        .map(|job| {
+            let key = job_key(job, &opts.run);
+            if let Some(d) = &opts.checkpoint_dir {
+                if let Some(r) = load(d, job, &key) {
+                    reused.fetch_add(1, Ordering::SeqCst);
+                    pb.inc(1);
+                    return Ok(r);
+                }
+            }
+            // Claim a slot atomically, so exactly `max` tests start under a budget.
+            let n = started.fetch_add(1, Ordering::SeqCst);
+            if let Some(max) = opts.max_computed {
+                if n >= max {
+                    interrupted.fetch_add(1, Ordering::SeqCst);
+                    return Err(format!("interrupted: test budget of {max} runs used up"));
+                }
+            }
+            computed.fetch_add(1, Ordering::SeqCst);
+            let r = run_job(job, &opts.run).map_err(|e| format!("{e:#}"))?;
+            if let Some(d) = &opts.checkpoint_dir {
+                crate::io::write_json(&record_path(d, &job.label), &r)
+                    .map_err(|e| format!("{e:#}"))?;
+            }
+            pb.inc(1);
+            Ok(r)
+        })
+        .collect();
+    pb.finish_and_clear();
+    let counts = RunCounts {
+        computed: computed.load(Ordering::SeqCst),
+        reused: reused.load(Ordering::SeqCst),
+    };
+    if interrupted.load(Ordering::SeqCst) > 0 {
+        return Err(anyhow!(
+            "interrupted after {} computed tests ({} reused); rerun to resume",
+            counts.computed,
+            counts.reused
+        ));
+    }
+    Ok((results, counts))
+}
+
+/// Mean, sample standard deviation, min and max of a list (NaN-free input assumed).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Stats {
+    pub mean: f64,
+    pub std: f64,
+    pub min: f64,
+    pub max: f64,
+    pub n: usize,
+}
+
+impl Stats {
+    pub fn of(v: &[f64]) -> Stats {
+        let n = v.len();
+        if n == 0 {
+            return Stats {
+                mean: f64::NAN,
+                std: f64::NAN,
+                min: f64::NAN,
+                max: f64::NAN,
+                n,
+            };
+        }
+        let mean = v.iter().sum::<f64>() / n as f64;
+        let std = if n > 1 {
+            (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt()
+        } else {
+            0.0
+        };
+        Stats {
+            mean,
+            std,
+            min: v.iter().cloned().fold(f64::INFINITY, f64::min),
+            max: v.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
+            n,
+        }
+    }
+    /// Standard error of the mean.
+    pub fn sem(&self) -> f64 {
+        self.std / (self.n.max(1) as f64).sqrt()
+    }
+}
