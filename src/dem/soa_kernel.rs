@@ -27,24 +27,24 @@ impl Lanes {
     }
 }
 
-// Inputs: normal, centre distance, overlap, arm lengths, sliding velocity, relative
-// rotation, spin, R1 + R2; bond d0, R̄, strengths, shear force, twist, bending, contact
-// shear force. Outputs: force and torques.
-const NX: usize = 0;
-const NY: usize = 1;
-const NZ: usize = 2;
-const D: usize = 3;
-const OV: usize = 4;
-const L1: usize = 5;
-const L2: usize = 6;
-const VX: usize = 7;
-const VY: usize = 8;
-const VZ: usize = 9;
-const TX: usize = 10;
-const TY: usize = 11;
-const TZ: usize = 12;
-const SPIN: usize = 13;
-const RSUM: usize = 14;
+// Inputs: centre offset x2 − x1, velocity difference v2 − v1, both spins, both radii; bond
+// d0, R̄, strengths, shear force, twist, bending, contact shear force. Outputs: normal
+// force, overlap, failure mode, force on j and torques (shear and moments updated in place).
+const DXX: usize = 0;
+const DXY: usize = 1;
+const DXZ: usize = 2;
+const DVX: usize = 3;
+const DVY: usize = 4;
+const DVZ: usize = 5;
+const W1X: usize = 6;
+const W1Y: usize = 7;
+const W1Z: usize = 8;
+const W2X: usize = 9;
+const W2Y: usize = 10;
+const W2Z: usize = 11;
+const R1: usize = 12;
+const R2: usize = 13;
+const OV: usize = 14;
 const D0: usize = 15;
 const RB: usize = 16;
 const SIG: usize = 17;
@@ -103,37 +103,27 @@ pub(crate) fn soa_bond_block(
     let pb = laws.parallel;
     // Lanes past bonds.len() hold stale values of an earlier block: computed, never stored.
     let a = &mut s.0;
-    // Gather: kinematics as in PairGeom::new, bond state copied in.
+    // Gather: the balls' state and the bond's, copied in; the kinematics are computed in
+    // the vector loop below.
     for (k, b) in bonds.iter().enumerate() {
         let (i, j) = (b.i as usize, b.j as usize);
-        let (x1, x2) = (balls.pos[i], balls.pos[j]);
-        let (v1, v2) = (balls.vel[i], balls.vel[j]);
+        let dx = balls.pos[j] - balls.pos[i];
+        let dv = balls.vel[j] - balls.vel[i];
         let (w1, w2) = (balls.angvel[i], balls.angvel[j]);
-        let (r1, r2) = (balls.radius[i], balls.radius[j]);
-        let dx = x2 - x1;
-        let d = dx.norm();
-        let n = if d > 0.0 { dx * (1.0 / d) } else { Vec3::x() };
-        let overlap = r1 + r2 - d;
-        let l1 = r1 - 0.5 * overlap;
-        let l2 = r2 - 0.5 * overlap;
-        let vrel = (v2 - v1) - (w1 * l1 + w2 * l2).cross(&n);
-        let vs = vrel - n * n.dot(&vrel);
-        let dth = (w2 - w1) * dt;
-        a[NX][k] = n.x;
-        a[NY][k] = n.y;
-        a[NZ][k] = n.z;
-        a[D][k] = d;
-        a[OV][k] = overlap;
-        a[L1][k] = l1;
-        a[L2][k] = l2;
-        a[VX][k] = vs.x;
-        a[VY][k] = vs.y;
-        a[VZ][k] = vs.z;
-        a[TX][k] = dth.x;
-        a[TY][k] = dth.y;
-        a[TZ][k] = dth.z;
-        a[SPIN][k] = 0.5 * (w1 + w2).dot(&n) * dt;
-        a[RSUM][k] = r1 + r2;
+        a[DXX][k] = dx.x;
+        a[DXY][k] = dx.y;
+        a[DXZ][k] = dx.z;
+        a[DVX][k] = dv.x;
+        a[DVY][k] = dv.y;
+        a[DVZ][k] = dv.z;
+        a[W1X][k] = w1.x;
+        a[W1Y][k] = w1.y;
+        a[W1Z][k] = w1.z;
+        a[W2X][k] = w2.x;
+        a[W2Y][k] = w2.y;
+        a[W2Z][k] = w2.z;
+        a[R1][k] = balls.radius[i];
+        a[R2][k] = balls.radius[j];
         a[D0][k] = b.d0_m;
         a[RB][k] = b.radius_m;
         a[SIG][k] = b.tensile_strength_pa;
@@ -152,19 +142,48 @@ pub(crate) fn soa_bond_block(
     // Laws: one branch-free pass over all lanes (unused lanes compute harmless garbage).
     let pi = std::f64::consts::PI;
     for k in 0..BLOCK {
-        let n = [a[NX][k], a[NY][k], a[NZ][k]];
-        let spin = a[SPIN][k];
-        let vs = [a[VX][k], a[VY][k], a[VZ][k]];
-        let dth = [a[TX][k], a[TY][k], a[TZ][k]];
+        // Kinematics (PairGeom::new).
+        let dx = [a[DXX][k], a[DXY][k], a[DXZ][k]];
+        let (r1, r2) = (a[R1][k], a[R2][k]);
+        let w1 = [a[W1X][k], a[W1Y][k], a[W1Z][k]];
+        let w2 = [a[W2X][k], a[W2Y][k], a[W2Z][k]];
+        let d = (dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2]).sqrt();
+        let inv = 1.0 / d;
+        let n = if d > 0.0 {
+            [dx[0] * inv, dx[1] * inv, dx[2] * inv]
+        } else {
+            [1.0, 0.0, 0.0]
+        };
+        let overlap = r1 + r2 - d;
+        let l1 = r1 - 0.5 * overlap;
+        let l2 = r2 - 0.5 * overlap;
+        let arm = [
+            w1[0] * l1 + w2[0] * l2,
+            w1[1] * l1 + w2[1] * l2,
+            w1[2] * l1 + w2[2] * l2,
+        ];
+        let vrel = [
+            a[DVX][k] - (arm[1] * n[2] - arm[2] * n[1]),
+            a[DVY][k] - (arm[2] * n[0] - arm[0] * n[2]),
+            a[DVZ][k] - (arm[0] * n[1] - arm[1] * n[0]),
+        ];
+        let vn = n[0] * vrel[0] + n[1] * vrel[1] + n[2] * vrel[2];
+        let vs = [vrel[0] - n[0] * vn, vrel[1] - n[1] * vn, vrel[2] - n[2] * vn];
+        let dth = [(w2[0] - w1[0]) * dt, (w2[1] - w1[1]) * dt, (w2[2] - w1[2]) * dt];
+        let spin = 0.5
+            * ((w1[0] + w2[0]) * n[0] + (w1[1] + w2[1]) * n[1] + (w1[2] + w2[2]) * n[2])
+            * dt;
+        let rsum = r1 + r2;
+        a[OV][k] = overlap;
         // Parallel bond (ParallelBondLaw::update).
-        let kn = pb.modulus_pa / a[RSUM][k];
+        let kn = pb.modulus_pa / rsum;
         let ks = kn * pb.inv_stiffness_ratio;
         let rb = a[RB][k];
         let r2 = rb * rb;
         let area = pi * r2;
         let inertia = 0.25 * area * r2;
         let polar = 2.0 * inertia;
-        let fnb = kn * area * (a[D0][k] - a[D][k]);
+        let fnb = kn * area * (a[D0][k] - d);
         let t = tangent(n, [a[FSX][k], a[FSY][k], a[FSZ][k]], spin);
         let ksa = ks * area * dt;
         let fs = [t[0] - vs[0] * ksa, t[1] - vs[1] * ksa, t[2] - vs[2] * ksa];
@@ -204,9 +223,9 @@ pub(crate) fn soa_bond_block(
         a[MBY][k] = mb[1];
         a[MBZ][k] = mb[2];
         // Frictional contact beside the bond (LinearContact::force), only while touching.
-        let ov = a[OV][k];
+        let ov = overlap;
         let touch = ov > 0.0;
-        let rt = 0.5 * a[RSUM][k];
+        let rt = 0.5 * rsum;
         let knc = 4.0 * lc.modulus_pa * rt;
         let ksc = knc / lc.stiffness_ratio;
         let fnc = knc * ov;
@@ -238,7 +257,6 @@ pub(crate) fn soa_bond_block(
             n[2] * f[0] - n[0] * f[2],
             n[0] * f[1] - n[1] * f[0],
         ];
-        let (l1, l2) = (a[L1][k], a[L2][k]);
         a[F2X][k] = f[0];
         a[F2Y][k] = f[1];
         a[F2Z][k] = f[2];
