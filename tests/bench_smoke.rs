@@ -9,10 +9,7 @@ use rockfit::dem::bench::{
 #[test]
 fn yade_result_line_is_parsed() {
     let text = "noise\nYADE_RESULT bodies=6996 interactions=26218->26201 steps=1000 wall_s=18.170 particle_steps_per_s=3.850e+05 contact_steps_per_s=1.443e+06\nmore";
-    assert_eq!(
-        parse_yade_result(text),
-        Some((6996, 26218, 1000, 18.17))
-    );
+    assert_eq!(parse_yade_result(text), Some((6996, 26218, 1000, 18.17)));
     assert_eq!(parse_yade_result("YADE_RESULT bodies=12"), None);
     assert_eq!(parse_yade_result("nothing here"), None);
 }

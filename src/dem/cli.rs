@@ -138,7 +138,13 @@ pub fn run(args: Args) -> Result<()> {
                     if !args.json {
                         eprintln!("running YADE on {t} thread(s) ...");
                     }
-                    match bench::run_yade(&exe, &args.yade_script, args.yade_balls, args.yade_steps, t) {
+                    match bench::run_yade(
+                        &exe,
+                        &args.yade_script,
+                        args.yade_balls,
+                        args.yade_steps,
+                        t,
+                    ) {
                         Ok(r) => yade_runs.push(r),
                         Err(e) => {
                             yade_note = Some(format!("YADE run failed: {e:#}"));
@@ -200,7 +206,12 @@ pub fn run(args: Args) -> Result<()> {
         }
         for ((l, r), same) in lines.iter().zip(&ratio).zip(&ratio_same) {
             let same = same
-                .map(|s| format!(", {s:.2}× YADE on {} thread(s) measured in this run", l.threads))
+                .map(|s| {
+                    format!(
+                        ", {s:.2}× YADE on {} thread(s) measured in this run",
+                        l.threads
+                    )
+                })
                 .unwrap_or_default();
             println!(
                 "ratio to YADE: threads={} {r:.2}× YADE -j1 ({yade_ref:.3e} particle-steps/s, {yade_source}){same}",

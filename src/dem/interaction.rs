@@ -73,7 +73,13 @@ fn output(g: &PairGeom, f2: Vec3, m2: Vec3) -> PairOut {
 
 /// Contact kernels over a run of unbonded pairs (AVX2 build when the CPU has it, as in
 /// `bond_block`).
-pub(crate) fn pair_block(laws: &Laws, balls: &Balls, pairs: &mut [Pair], out: &mut [PairOut], dt: f64) {
+pub(crate) fn pair_block(
+    laws: &Laws,
+    balls: &Balls,
+    pairs: &mut [Pair],
+    out: &mut [PairOut],
+    dt: f64,
+) {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU has AVX2 (checked just above).
@@ -84,7 +90,13 @@ pub(crate) fn pair_block(laws: &Laws, balls: &Balls, pairs: &mut [Pair], out: &m
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-unsafe fn pair_block_avx2(laws: &Laws, balls: &Balls, pairs: &mut [Pair], out: &mut [PairOut], dt: f64) {
+unsafe fn pair_block_avx2(
+    laws: &Laws,
+    balls: &Balls,
+    pairs: &mut [Pair],
+    out: &mut [PairOut],
+    dt: f64,
+) {
     pair_block_any(laws, balls, pairs, out, dt)
 }
 
@@ -178,7 +190,13 @@ fn bond_block_any(
 /// Bond kernel for given kinematics: the bond law (if intact) in parallel with the contact
 /// law; writes the output, returns true if the bond broke in this step.
 #[inline(always)]
-pub(crate) fn bond_law(laws: &Laws, b: &mut Bond, g: &PairGeom, dt: f64, out: &mut PairOut) -> bool {
+pub(crate) fn bond_law(
+    laws: &Laws,
+    b: &mut Bond,
+    g: &PairGeom,
+    dt: f64,
+    out: &mut PairOut,
+) -> bool {
     let g = *g;
     let mut f = Vec3::zeros();
     let mut m = Vec3::zeros();

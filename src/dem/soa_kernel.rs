@@ -15,7 +15,10 @@ use crate::params::BondKind;
 #[inline]
 pub(crate) fn eligible(laws: &Laws, bonds: &[Bond]) -> bool {
     let ContactLaw::Linear(c) = laws.contact;
-    c.rolling == 0.0 && bonds.iter().all(|b| b.intact && b.kind == BondKind::Parallel)
+    c.rolling == 0.0
+        && bonds
+            .iter()
+            .all(|b| b.intact && b.kind == BondKind::Parallel)
 }
 
 /// Scratch of `soa_bond_block`: one array per scalar, `BLOCK` lanes.
@@ -84,7 +87,11 @@ fn tangent(n: [f64; 3], v: [f64; 3], spin: f64) -> [f64; 3] {
         n[2] * p[0] - n[0] * p[2],
         n[0] * p[1] - n[1] * p[0],
     ];
-    [p[0] * c + q[0] * spin, p[1] * c + q[1] * spin, p[2] * c + q[2] * spin]
+    [
+        p[0] * c + q[0] * spin,
+        p[1] * c + q[1] * spin,
+        p[2] * c + q[2] * spin,
+    ]
 }
 
 /// Bond and contact laws over a block of at most `BLOCK` intact parallel bonds; writes the
@@ -168,11 +175,18 @@ pub(crate) fn soa_bond_block(
             a[DVZ][k] - (arm[0] * n[1] - arm[1] * n[0]),
         ];
         let vn = n[0] * vrel[0] + n[1] * vrel[1] + n[2] * vrel[2];
-        let vs = [vrel[0] - n[0] * vn, vrel[1] - n[1] * vn, vrel[2] - n[2] * vn];
-        let dth = [(w2[0] - w1[0]) * dt, (w2[1] - w1[1]) * dt, (w2[2] - w1[2]) * dt];
-        let spin = 0.5
-            * ((w1[0] + w2[0]) * n[0] + (w1[1] + w2[1]) * n[1] + (w1[2] + w2[2]) * n[2])
-            * dt;
+        let vs = [
+            vrel[0] - n[0] * vn,
+            vrel[1] - n[1] * vn,
+            vrel[2] - n[2] * vn,
+        ];
+        let dth = [
+            (w2[0] - w1[0]) * dt,
+            (w2[1] - w1[1]) * dt,
+            (w2[2] - w1[2]) * dt,
+        ];
+        let spin =
+            0.5 * ((w1[0] + w2[0]) * n[0] + (w1[1] + w2[1]) * n[1] + (w1[2] + w2[2]) * n[2]) * dt;
         let rsum = r1 + r2;
         a[OV][k] = overlap;
         // Parallel bond (ParallelBondLaw::update).
@@ -189,10 +203,18 @@ pub(crate) fn soa_bond_block(
         let fs = [t[0] - vs[0] * ksa, t[1] - vs[1] * ksa, t[2] - vs[2] * ksa];
         let dtn = n[0] * dth[0] + n[1] * dth[1] + n[2] * dth[2];
         let mt = a[MT][k] - ks * polar * dtn;
-        let dts = [dth[0] - n[0] * dtn, dth[1] - n[1] * dtn, dth[2] - n[2] * dtn];
+        let dts = [
+            dth[0] - n[0] * dtn,
+            dth[1] - n[1] * dtn,
+            dth[2] - n[2] * dtn,
+        ];
         let t = tangent(n, [a[MBX][k], a[MBY][k], a[MBZ][k]], spin);
         let kni = kn * inertia;
-        let mb = [t[0] - dts[0] * kni, t[1] - dts[1] * kni, t[2] - dts[2] * kni];
+        let mb = [
+            t[0] - dts[0] * kni,
+            t[1] - dts[1] * kni,
+            t[2] - dts[2] * kni,
+        ];
         // Failure (parallel_bond::failure_mode, same expressions).
         let fi = 0.25 * pi * r2 * r2;
         let rhs = a[SIG][k] * fi + fnb * 0.25 * r2;
@@ -231,7 +253,11 @@ pub(crate) fn soa_bond_block(
         let fnc = knc * ov;
         let t = tangent(n, [a[CFX][k], a[CFY][k], a[CFZ][k]], spin);
         let ksdt = ksc * dt;
-        let cf = [t[0] - vs[0] * ksdt, t[1] - vs[1] * ksdt, t[2] - vs[2] * ksdt];
+        let cf = [
+            t[0] - vs[0] * ksdt,
+            t[1] - vs[1] * ksdt,
+            t[2] - vs[2] * ksdt,
+        ];
         let limit = lc.friction * fnc;
         let c2 = cf[0] * cf[0] + cf[1] * cf[1] + cf[2] * cf[2];
         let scale = if c2 > limit * limit {
@@ -328,12 +354,20 @@ mod tests {
         for k in 0..n {
             let r1 = 1e-3 * rng.gen_range(0.8..1.2);
             let r2 = 1e-3 * rng.gen_range(0.8..1.2);
-            let dir = Vec3::new(rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0))
-                .normalize();
+            let dir = Vec3::new(
+                rng.gen_range(-1.0..1.0),
+                rng.gen_range(-1.0..1.0),
+                rng.gen_range(-1.0..1.0),
+            )
+            .normalize();
             let d = (r1 + r2) * rng.gen_range(0.97..1.05);
             let x1 = Vec3::new(k as f64 * 0.01, 0.0, 0.0);
             let rv = |rng: &mut ChaCha8Rng, s: f64| {
-                Vec3::new(rng.gen_range(-s..s), rng.gen_range(-s..s), rng.gen_range(-s..s))
+                Vec3::new(
+                    rng.gen_range(-s..s),
+                    rng.gen_range(-s..s),
+                    rng.gen_range(-s..s),
+                )
             };
             for (x, r) in [(x1, r1), (x1 + dir * d, r2)] {
                 let m = 1e-5;
@@ -349,7 +383,16 @@ mod tests {
                 fs: rv(&mut rng, 50.0),
                 mr: Vec3::zeros(),
             };
-            let mut b = Bond::new(i, j, BondKind::Parallel, 0.5 * r1.min(r2), (r1 + r2) * rng.gen_range(0.98..1.02), s, s * rng.gen_range(0.5..2.0), contact);
+            let mut b = Bond::new(
+                i,
+                j,
+                BondKind::Parallel,
+                0.5 * r1.min(r2),
+                (r1 + r2) * rng.gen_range(0.98..1.02),
+                s,
+                s * rng.gen_range(0.5..2.0),
+                contact,
+            );
             b.fs_n = rv(&mut rng, 20.0);
             b.mt_nm = rng.gen_range(-1e-3..1e-3);
             b.mb_nm = rv(&mut rng, 1e-3);
@@ -370,7 +413,10 @@ mod tests {
             bond_law(&laws, bd, &g, dt, o);
         }
         let broken = a.iter().filter(|x| !x.intact).count();
-        assert!(broken > 5 && broken < n - 5, "{broken} of {n} broke: need both kinds");
+        assert!(
+            broken > 5 && broken < n - 5,
+            "{broken} of {n} broke: need both kinds"
+        );
         for (x, y) in a.iter().zip(&b) {
             assert_eq!(x.intact, y.intact);
             assert_eq!(x.just_broke, y.just_broke);
