@@ -134,6 +134,7 @@ pub fn run(args: Args) -> Result<()> {
         b.build().context("building the thread pool")?
     };
     let mut peaks = vec![];
+    let mut half_peaks = vec![];
     for k in 0..args.seeds {
         let seed = args.seed + k;
         let sample = match args.test {
@@ -163,6 +164,7 @@ pub fn run(args: Args) -> Result<()> {
                 100.0 * check.relative_change,
                 if check.passed_2_percent { "< 2 %, ok" } else { "≥ 2 %: lower the rate" }
             );
+            half_peaks.push(check.peak_half_rate_pa);
             full
         } else {
             pool.install(|| run_test(&params, &sample, &test, &opts))?
@@ -190,6 +192,19 @@ pub fn run(args: Args) -> Result<()> {
             sd * 1e-6,
             100.0 * sd / mean
         );
+        if half_peaks.len() == peaks.len() {
+            // One seed's change mixes the rate effect with the sample's sensitivity to any
+            // perturbation (which bonds break first); the change of the mean isolates the
+            // systematic rate effect.
+            let half_mean = half_peaks.iter().sum::<f64>() / n;
+            println!(
+                "quasi-static check over {} seeds: mean peak {:.4} MPa at the rate, {:.4} MPa at half: change {:+.2} %",
+                peaks.len(),
+                mean * 1e-6,
+                half_mean * 1e-6,
+                100.0 * (half_mean - mean) / mean
+            );
+        }
     }
     Ok(())
 }
