@@ -330,59 +330,14 @@ fn pack_box(size: [f64; 3], rmin: f64, ratio: f64, seed: u64) -> Result<Block> {
     }
     world.set_box_walls(ids);
 
-    // Grow in steps, cycling in between so overlaps stay small.
-    let stages = 10;
-    let mut f = f0;
-    for s in 1..=stages {
-        let target = f0 + (1.0 - f0) * s as f64 / stages as f64;
-        world.scale_radii(target / f);
-        f = target;
-        world.cycle(150).context("genesis: growing the balls")?;
-    }
+    grow(&mut world, f0).context("genesis: growing the balls")?;
     equilibrate(&mut world, 1e-2, 20_000).context("genesis: equilibrating the grown packing")?;
-
-    // Small isotropic stress by the six servo walls.
-    let sigma0 = ISOTROPIC_STRAIN * params.contact_modulus_pa;
+    // Small isotropic stress by the six servo walls, each judged on its own.
     let side_min = size.iter().cloned().fold(f64::INFINITY, f64::min);
-    let max_speed = 1e-4 * side_min / world.dt_s();
-    for &w in &ids {
-        world.walls_mut()[w].control = WallControl::Servo {
-            target_stress_pa: sigma0,
-            chi: 0.5,
-            max_speed_m_s: max_speed,
-        };
-    }
-    let mut ok = false;
-    for _ in 0..400 {
-        world
-            .cycle(100)
-            .context("genesis: installing the isotropic stress")?;
-        if std::env::var_os("RF_DEBUG").is_some() {
-            eprintln!("servo: steps {} stresses {:?} unbal {:.3e} dt {:.3e}", world.steps(), ids.iter().map(|&w| world.wall_stress_pa(w)).collect::<Vec<_>>(), world.unbalanced_force_ratio(), world.dt_s());
-        }
-        let err = ids
-            .iter()
-            .map(|&w| (world.wall_stress_pa(w) - sigma0).abs() / sigma0)
-            .fold(0.0, f64::max);
-        if err < 0.03 && world.unbalanced_force_ratio() < 5e-2 {
-            ok = true;
-            break;
-        }
-    }
-    if !ok {
-        bail!("genesis: the servo walls did not reach the isotropic stress {sigma0:.0} Pa in 40,000 steps");
-    }
-    for &w in &ids {
-        world.walls_mut()[w].control = WallControl::Fixed;
-    }
-
+    let groups: Vec<&[usize]> = ids.iter().map(std::slice::from_ref).collect();
+    install_isotropic_stress(&mut world, &groups, side_min, &params).context("genesis")?;
     // Floaters: fewer than MIN_COORDINATION contacts (walls included).
-    let coord = world.ball_coordination();
-    let keep: Vec<bool> = coord.iter().map(|&c| c >= MIN_COORDINATION).collect();
-    let floaters = keep.iter().filter(|k| !**k).count();
-    if floaters > 0 {
-        world.retain_balls(&keep);
-    }
+    let floaters = remove_floaters(&mut world);
     let mut lo = [0.0; 3];
     let mut hi = [0.0; 3];
     for k in 0..3 {
