@@ -77,14 +77,16 @@ pub fn load_params(arg: Option<&str>) -> Result<(MicroParams, String)> {
     };
     match arg {
         Some("table4") => Ok((MicroParams::paper_table4(), "the paper's Table 4 (`--params table4`)".into())),
-        Some(p) => {
+        // The calibration's own output path falls back like the default, so the documented
+        // command works before `calibrate` has written it; any other missing file is an error.
+        Some(p) if p != CALIBRATED_PARAMS => {
             let path = Path::new(p);
             if !path.exists() {
                 bail!("--params {p}: no such file (omit --params to use {CALIBRATED_PARAMS} or, while it does not exist, the paper's Table 4; or pass `--params table4`)");
             }
             Ok((read(path)?, format!("`{p}`")))
         }
-        None => {
+        _ => {
             let path = Path::new(CALIBRATED_PARAMS);
             if path.exists() {
                 Ok((read(path)?, format!("`{CALIBRATED_PARAMS}`")))
@@ -184,6 +186,9 @@ fn run_inner(args: &Args, threads: usize) -> Result<()> {
         schedule.name, n, copts.resolution
     );
     let out = run_pipeline(&params, &schedule, &copts, &popts, &args.out)?;
+    for f in &out.result.failures {
+        eprintln!("warning: test failed (left out of its state's mean): {f}");
+    }
     eprintln!(
         "campaign {}: {} tests computed, {} reused; tests {:.0} s, fit {:.1} s, stability {:.1} s; report in {}",
         schedule.name,

@@ -386,6 +386,7 @@ struct Summary<'a> {
     states: Vec<StateSummary>,
     sigma2_effect: &'a [Sigma2Effect],
     crack_fabric: &'a [CrackFabric],
+    failures: &'a [String],
     commands: &'a [String],
 }
 
@@ -427,6 +428,7 @@ pub fn write_campaign_report(dir: &Path, inp: &ReportInputs) -> Result<()> {
                 .collect(),
             sigma2_effect: &eff,
             crack_fabric: &fabric,
+            failures: &res.failures,
             commands: inp.commands,
         },
     )?;
@@ -478,12 +480,22 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
         t.threads, t.load_start, t.load_end
     );
     if !res.failures.is_empty() {
-        let _ = writeln!(s, "**{} tests failed** and were left out of their state's mean (a rerun retries them):\n", res.failures.len());
+        let _ = writeln!(s, "**{} of {} tests failed** and were left out of their state's mean (a rerun retries them; the full \
+            messages are in `campaign.json`):\n", res.failures.len(), n_tests);
         for f in &res.failures {
-            let _ = writeln!(s, "- {f}");
+            let label = f.split(':').next().unwrap_or(f);
+            let why = if f.contains("raising σ1 = σ2") {
+                "the sample failed while σ1 = σ2 was being raised to σ2 (the servo walls could not settle): this state \
+                 lies beyond the model's strength on the σ1 = σ2 path, so the strength at this σ3 is below σ1 = σ2"
+            } else if f.contains("hydrostatic") {
+                "the hydrostatic stage to σ3 did not settle"
+            } else {
+                "see campaign.json"
+            };
+            let _ = writeln!(s, "- `{label}`: {why}");
         }
         for d in &res.dropped {
-            let _ = writeln!(s, "- state σ3 = {}, σ2 = {} MPa dropped: every seed failed", d.sigma3_mpa, d.sigma2_mpa);
+            let _ = writeln!(s, "- state σ3 = {}, σ2 = {} MPa dropped from the table: every seed failed", d.sigma3_mpa, d.sigma2_mpa);
         }
         s.push('\n');
     }

@@ -93,14 +93,17 @@ pub struct RunnerOptions {
     pub progress: bool,
 }
 
-/// The checkpoint key of a job under given run options (cache folder and progress excluded:
-/// they do not change the outcome).
+/// The checkpoint key of a job under given run options (cache folder, progress and VTK output
+/// excluded: they do not change the outcome).
 pub fn job_key(job: &Job, run: &RunOptions) -> String {
     let mut o = run.clone();
     o.cache_dir = None;
     o.progress = false;
+    o.vtk_dir = None;
     serde_json::to_string(&(
         RECORD_VERSION,
+        // A new genesis packs other samples from the same spec.
+        crate::labtest::genesis::GENESIS_VERSION,
         &job.params,
         &job.sample,
         &job.test,
