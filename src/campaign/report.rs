@@ -705,9 +705,9 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
         let worst = ranked.last().unwrap();
         let spread = ranked[2].1 - ranked[0].1;
         let resolved = if spread > 2.0 * noise {
-            format!("the gap from the first to the third ({spread:.3} MPa) is more than twice the noise floor ({noise:.3} MPa), so the order is resolved")
+            format!("the gap from the first to the third ({spread:.3} MPa) is more than twice the noise floor (2 × {noise:.3} MPa), so the order is resolved")
         } else {
-            format!("the gap from the first to the third ({spread:.3} MPa) is within twice the noise floor ({noise:.3} MPa), so their order is not resolved by this campaign")
+            format!("the gap from the first to the third ({spread:.3} MPa) is within twice the noise floor (2 × {noise:.3} MPa), so their order is not resolved by this campaign")
         };
         let mut paper_sorted: Vec<(CriterionKind, f64)> = PAPER_RMSE_MPA.to_vec();
         paper_sorted.sort_by(|a, b| a.1.total_cmp(&b.1));
@@ -820,11 +820,11 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
                 .map(|x| x.0);
             let _ = writeln!(
                 s,
-                "{}. **Is Mogi the most stable under limited data?**{} ({} mode) Prediction RMSE on all points after fitting \
+                "{}. **Is Mogi the most stable under limited data?**{} ({} mode.) Prediction RMSE on all points after fitting \
                  the lowest σ2: best {}. {}. Among the paper's three (Mogi, modified Lade, modified Wiebols–Cook; paper \
                  0.23 / 0.40 / 0.47): {} — {}.",
                 if m == p { 3 } else { 4 },
-                if m == p { "" } else { " (the same question)" },
+                if m == p { "" } else { " (again)" },
                 m.label(),
                 listed.join(", "),
                 if mogi_best {
