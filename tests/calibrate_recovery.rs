@@ -117,6 +117,8 @@ fn recovers_known_micro_parameters() {
         rel_tol: REL_TOL,
         within_noise: false,
         polish_iters: 0,
+        // the targets' φ is fitted over every confinement (macro_props): measure it so
+        friction_all_confinements: true,
         ..DriverConfig::default()
     };
     let cal = calibrate(&eval, &targets, &cfg).unwrap();

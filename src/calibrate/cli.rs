@@ -46,8 +46,14 @@ pub struct Args {
     #[arg(long, default_value_t = 10)]
     pub max_iters: u64,
     /// Nelder–Mead iterations of the joint (σ̄c, τ̄c, μ) polish; 0 switches it off.
-    #[arg(long, default_value_t = 4)]
+    /// (2 by default: each iteration costs 1–3 evaluations of UCS, one triaxial and a
+    /// Brazilian test on every seed; 4 gave the previous, slower report.)
+    #[arg(long, default_value_t = 2)]
     pub polish_iters: u64,
+    /// Read φ in stage 5 and the polish from every lab confinement, not only UCS and the
+    /// highest confinement (slower; the check stages use every confinement either way).
+    #[arg(long)]
+    pub friction_all_confinements: bool,
     /// Starting micro-parameters (JSON MicroParams; default the paper's Table 4).
     #[arg(long)]
     pub start: Option<PathBuf>,
@@ -143,6 +149,7 @@ pub fn run(args: Args) -> Result<()> {
         rel_tol: args.tolerance,
         max_iters: args.max_iters,
         polish_iters: args.polish_iters,
+        friction_all_confinements: args.friction_all_confinements,
         ..DriverConfig::default()
     };
     let pool = {

@@ -72,6 +72,11 @@ pub struct DriverConfig {
     pub max_iters: u64,
     /// Nelder–Mead iterations of the polish (0: no polish).
     pub polish_iters: u64,
+    /// Stage 5 and the polish read φ from UCS + every lab confinement (true) or from
+    /// UCS + the highest confinement only (false, the default: a triaxial costs 1.3–1.6
+    /// UCS tests, and the two ends of the σ3 range fix the Mohr–Coulomb slope; the
+    /// check stages always report φ over every confinement).
+    pub friction_all_confinements: bool,
     /// Bond strength used for "very high" in stages 1–3, MPa.
     pub elastic_strength_mpa: f64,
     /// Search ranges.
@@ -91,6 +96,7 @@ impl Default for DriverConfig {
             max_elastic_rounds: 3,
             max_iters: 10,
             polish_iters: 8,
+            friction_all_confinements: false,
             elastic_strength_mpa: 1e6,
             modulus_range_gpa: (0.01, 1000.0),
             // below 1 too: with kr = 1 this model's ν is ≈ 0.27 (L/Dmin 10–15), above
@@ -165,6 +171,16 @@ fn compression_tests(t: &Targets) -> Vec<VirtualTest> {
     v
 }
 
+/// The tests stage 5 and the polish read φ from: UCS plus all confinements, or
+/// plus the highest only (see `DriverConfig::friction_all_confinements`).
+pub fn friction_tests(t: &Targets, all: bool) -> Vec<VirtualTest> {
+    let max = t.confinements_mpa.iter().cloned().fold(f64::NAN, f64::max);
+    if all || max.is_nan() {
+        return compression_tests(t);
+    }
+    vec![VirtualTest::Ucs, VirtualTest::Triaxial { sigma3_mpa: max }]
+}
+
 /// Read every model property off a full evaluation.
 pub fn model_props(stats: Vec<TestStats>) -> Result<ModelProps> {
     let mc = measure::mohr_coulomb(&stats).ok();
@@ -213,6 +229,11 @@ fn solve_1d(
                 _ if ratio.is_finite() && ratio > 0.0 => last.x * ratio,
                 _ => last.x * if last.residual < 0.0 { 2.0 } else { 0.5 },
             };
+            if prev.is_some() && last.x > 0.0 {
+                // a secant through two noisy probes can shoot far past the root (GAA stage 5:
+                // μ 0.53 → 0.10 for a root at 0.30, one wasted 12-test probe): at most ×/÷ 2.5
+                x = x.clamp(last.x / 2.5, last.x * 2.5);
+            }
             let dir = if last.residual < 0.0 { 1.0 } else { -1.0 };
             if !x.is_finite() || (x - last.x) * dir <= 0.0 {
                 x = last.x * if dir > 0.0 { 1.5 } else { 1.0 / 1.5 }; // non-monotone noise: step on
@@ -329,7 +350,7 @@ pub fn calibrate(eval: &Evaluator, targets: &Targets, cfg: &DriverConfig) -> Res
     let t_e = target(Quantity::YoungsModulus, targets.youngs_modulus_gpa, cfg);
     let t_nu = target(Quantity::PoissonRatio, targets.poisson_ratio, cfg);
     let t_ucs = target(Quantity::Ucs, targets.ucs_mpa, cfg);
-    let comp = compression_tests(targets);
+    let comp = friction_tests(targets, cfg.friction_all_confinements);
     let mut round = 0;
     let mut sequence_note = String::new();
     // (1)–(3): Ec for E, kr for ν, repeated until E still holds at the new kr
@@ -481,7 +502,11 @@ pub fn calibrate(eval: &Evaluator, targets: &Targets, cfg: &DriverConfig) -> Res
         let pp = PolishProblem {
             eval,
             base: p.clone(),
-            tests: full_tests(targets),
+            tests: {
+                let mut v = friction_tests(targets, cfg.friction_all_confinements);
+                v.push(VirtualTest::Brazilian);
+                v
+            },
             targets: ts,
             probes: Mutex::new(Vec::new()),
         };
