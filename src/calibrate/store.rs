@@ -83,3 +83,59 @@ impl Store {
         self.len() == 0
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lab::Curve;
+
+    /// Stored outcomes feed later probes (proportional steps, the polish simplex), whose
+    /// checkpoint keys then depend on every bit of the reloaded f64: a value parsed one
+    /// ulp off makes a resumed run recompute (seen on GAA before serde_json's
+    /// `float_roundtrip`: 9 of 228 tests re-run). Reloaded values must be bit-identical.
+    #[test]
+    fn reloaded_outcomes_are_bit_identical() {
+        let dir = std::env::temp_dir().join(format!("rockfit_store_rt_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("checkpoint.json");
+        let _ = std::fs::remove_file(&path);
+        // a deterministic spread of awkward doubles (LCG mantissas over many exponents)
+        let mut s: u64 = 0x9E37_79B9_7F4A_7C15;
+        let mut vals = Vec::new();
+        for i in 0..5000 {
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            let m = (s >> 11) as f64 / (1u64 << 53) as f64;
+            vals.push((m + 0.5) * 10f64.powi((i % 17) as i32 - 8));
+        }
+        let outcome = Outcome {
+            peak_mpa: vals[0],
+            youngs_modulus_gpa: Some(vals[1]),
+            poisson_ratio: Some(vals[2]),
+            cracks_tension: 0,
+            cracks_shear: 0,
+            steps: 1,
+            wall_s: vals[3],
+            stop: "strain_limit".into(),
+            curve: Curve {
+                axial_strain: vals.clone(),
+                axial_stress_mpa: vals.iter().map(|v| v * 3.7).collect(),
+                lateral_strain: None,
+            },
+        };
+        let store = Store::open(Some(&path)).unwrap();
+        store.put("k".into(), outcome.clone()).unwrap();
+        let back = Store::open(Some(&path)).unwrap().get("k").unwrap();
+        let bits = |o: &Outcome| -> Vec<u64> {
+            o.curve
+                .axial_strain
+                .iter()
+                .chain(&o.curve.axial_stress_mpa)
+                .chain([&o.peak_mpa, &o.wall_s])
+                .map(|v| v.to_bits())
+                .collect()
+        };
+        assert_eq!(bits(&back), bits(&outcome));
+        assert_eq!(back, outcome);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
