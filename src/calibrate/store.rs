@@ -134,8 +134,10 @@ mod tests {
                 .map(|v| v.to_bits())
                 .collect()
         };
-        assert_eq!(bits(&back), bits(&outcome));
-        assert_eq!(back, outcome);
+        let (a, b) = (bits(&back), bits(&outcome));
+        let off = a.iter().zip(&b).filter(|(x, y)| x != y).count();
+        assert_eq!(off, 0, "{off} of {} values reloaded with other bits", b.len());
+        assert!(back == outcome);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
