@@ -13,17 +13,6 @@ pub struct Series {
     pub light: bool,
 }
 
-const PALETTE: [RGBColor; 8] = [
-    RGBColor(31, 119, 180),
-    RGBColor(255, 127, 14),
-    RGBColor(44, 160, 44),
-    RGBColor(214, 39, 40),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-    RGBColor(227, 119, 194),
-    RGBColor(127, 127, 127),
-];
-
 fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
     anyhow!("plotting: {e:?}")
 }
@@ -85,7 +74,7 @@ pub fn chart_svg(
             .draw()
             .map_err(err)?;
         for (i, s) in series.iter().enumerate() {
-            let c = PALETTE[i % PALETTE.len()];
+            let c = crate::criteria::plot::colour(i);
             let style = if s.light {
                 c.mix(0.55).stroke_width(1)
             } else {

@@ -44,7 +44,8 @@ fn plot_num(v: f64) -> String {
     }
 }
 
-fn colour(i: usize) -> RGBColor {
+/// The report palette (matplotlib's tab10), shared by every SVG plot of the crate.
+pub fn colour(i: usize) -> RGBColor {
     PALETTE[i % PALETTE.len()]
 }
 
