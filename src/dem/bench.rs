@@ -233,6 +233,13 @@ pub fn time_threads(
         });
         finals.push(snapshot::to_bytes(snapshot::KIND_WORLD, &w)?);
     }
+    // Engine work checks that a change keeps the results bit for bit: compare the files
+    // two builds write here.
+    if let (Some(dir), Some(last)) = (std::env::var_os("ROCKFIT_BENCH_STATE_DIR"), finals.last()) {
+        let path = Path::new(&dir).join("bench_final_state.bin");
+        crate::io::write_atomic(&path, last)
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
     let identical = finals.windows(2).all(|p| p[0] == p[1]);
     Ok((lines, identical))
 }
