@@ -139,10 +139,29 @@ pub(crate) fn bond_block(
     dt: f64,
 ) -> bool {
     #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx512f") {
+        // SAFETY: the CPU has AVX-512F (checked just above).
+        return unsafe { bond_block_avx512(laws, balls, bonds, out, dt) };
+    }
+    #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU has AVX2 (checked just above).
         return unsafe { bond_block_avx2(laws, balls, bonds, out, dt) };
     }
+    bond_block_any(laws, balls, bonds, out, dt)
+}
+
+/// `bond_block` compiled for AVX-512F: eight lanes per instruction, still no fused
+/// multiply-add (Rust never contracts), so the bits are those of the AVX2 and scalar builds.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn bond_block_avx512(
+    laws: &Laws,
+    balls: &Balls,
+    bonds: &mut [Bond],
+    out: &mut [PairOut],
+    dt: f64,
+) -> bool {
     bond_block_any(laws, balls, bonds, out, dt)
 }
 
