@@ -301,9 +301,14 @@ pub(crate) fn soa_bond_block(
         b.mt_nm = a[MT][k];
         b.mb_nm = Vec3::new(a[MBX][k], a[MBY][k], a[MBZ][k]);
         b.contact.fs = Vec3::new(a[CFX][k], a[CFY][k], a[CFZ][k]);
-        if a[OV][k] <= 0.0 {
-            b.contact.mr = Vec3::zeros();
-        }
+        // Rolling moment cleared once apart, as a bit mask: touching and apart bonds are
+        // interleaved, and a branch here mispredicts often. Same bits as the branch
+        // (all-zero bits are +0.0, as Vec3::zeros()).
+        let m = ((a[OV][k] <= 0.0) as u64).wrapping_sub(1);
+        let mr = &mut b.contact.mr;
+        mr.x = f64::from_bits(mr.x.to_bits() & m);
+        mr.y = f64::from_bits(mr.y.to_bits() & m);
+        mr.z = f64::from_bits(mr.z.to_bits() & m);
         let mode = a[MODE][k];
         if mode != 0.0 {
             b.intact = false;
