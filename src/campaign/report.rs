@@ -771,16 +771,29 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
         sxy / sxx
     });
     let ratio = poly / tri;
-    let miss = within > 2.0 * noise && ratio < 0.75;
+    // The σ2 gain paired by seed cancels each packing's common offset, so it resolves a σ2
+    // effect that the state-mean noise floor alone would hide.
+    let paired = eff
+        .iter()
+        .filter(|e| e.max_gain_pct > 2.0 * e.max_gain_pm_pct && e.max_gain_pct > 0.0)
+        .max_by(|a, b| a.max_gain_pct.total_cmp(&b.max_gain_pct));
+    let sigma2_real = within > 2.0 * noise || paired.is_some();
+    let miss = sigma2_real && ratio < 0.75;
+    let paired_note = paired.map_or(String::new(), |e| {
+        format!(
+            " The seed-paired σ2 gain reaches {:.1} ± {:.1} % (σ3 = {} MPa), well beyond its uncertainty.",
+            e.max_gain_pct, e.max_gain_pm_pct, e.sigma3_mpa
+        )
+    });
     let _ = writeln!(
         s,
         "2. **Do Mohr–Coulomb and Hoek–Brown miss the σ2 effect?** {} Their best RMSE is {:.3} MPa against {:.3} MPa for \
          {} (ratio {:.2}; the paper: 0.200 / 0.664 = 0.30). Within each σ3 level σ1 varies by {:.3} MPa RMS with σ2 — \
          a variation a σ3-only criterion cannot follow — against a noise floor of {:.3} MPa; the Mohr–Coulomb residual \
-         (observed − predicted) rises by {:.3} MPa per MPa of σ2 − σ3.",
+         (observed − predicted) rises by {:.3} MPa per MPa of σ2 − σ3.{}",
         if miss {
             "Yes."
-        } else if within > 2.0 * noise {
+        } else if sigma2_real {
             "Partly: the σ2 effect is real here but the σ2-aware criteria do not gain much on them."
         } else {
             "Not measurably here: the σ2 effect is within the seed noise of this campaign."
@@ -791,7 +804,8 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
         ratio,
         within,
         noise,
-        slope
+        slope,
+        paired_note
     );
     // Q3: is Mogi the most stable under limited data?
     if let Some(st) = inp.stability {
@@ -820,11 +834,10 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
                 .map(|x| x.0);
             let _ = writeln!(
                 s,
-                "{}. **Is Mogi the most stable under limited data?**{} ({} mode.) Prediction RMSE on all points after fitting \
+                "{}. **Is Mogi the most stable under limited data?** ({} mode.) Prediction RMSE on all points after fitting \
                  the lowest σ2: best {}. {}. Among the paper's three (Mogi, modified Lade, modified Wiebols–Cook; paper \
                  0.23 / 0.40 / 0.47): {} — {}.",
-                if m == p { 3 } else { 4 },
-                if m == p { "" } else { " (again)" },
+                if m == p { "3" } else { "4" },
                 m.label(),
                 listed.join(", "),
                 if mogi_best {
