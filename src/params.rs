@@ -53,8 +53,8 @@ pub struct MicroParams {
     /// Pairs whose gap is below this fraction of the mean radius of the pair are also bonded at
     /// genesis (wider bonding range). 0 = bond only pairs in contact.
     pub bond_gap_ratio: f64,
-    /// Fraction of genesis contacts left unbonded and gapped open, to mimic pre-existing
-    /// microcracks that close under load (concave toe). 0 = off.
+    /// Fraction of genesis contacts left unbonded, to mimic pre-existing microcracks: they
+    /// carry compression and friction but no tension or moment. 0 = off.
     pub initial_crack_fraction: f64,
     /// Rolling-resistance coefficient μr (moment limit μr·R̃·Fn). 0 = off.
     pub rolling_resistance: f64,

@@ -301,3 +301,34 @@ fn contact_bond_pulls_with_kn_and_breaks_at_normal_strength() {
     assert_eq!(broke_at, Some(expect_k));
     assert_eq!(w.cracks()[0].mode, CrackMode::Tension);
 }
+
+/// The initial-crack extension leaves that fraction of the genesis contacts unbonded (a
+/// binomial draw: within 4 standard deviations), and 0 bonds every contact.
+#[test]
+fn initial_crack_fraction_leaves_that_share_of_contacts_unbonded() {
+    let lattice = |fraction: f64| {
+        let mut p = MicroParams::default();
+        p.bond_gap_ratio = 0.1;
+        p.initial_crack_fraction = fraction;
+        let mut w = World::new(p, SimSettings::default());
+        for i in 0..12 {
+            for j in 0..12 {
+                for k in 0..12 {
+                    w.add_ball(Vec3::new(i as f64, j as f64, k as f64) * 2.0 * R, R);
+                }
+            }
+        }
+        w.bond_contacts(7)
+    };
+    let all = lattice(0.0);
+    assert_eq!(all, 3 * 11 * 12 * 12, "every face-touching pair of the lattice is bonded");
+    let f = 0.3;
+    let kept = lattice(f) as f64;
+    let n = all as f64;
+    let sd = (n * f * (1.0 - f)).sqrt();
+    assert!(
+        (kept - n * (1.0 - f)).abs() < 4.0 * sd,
+        "kept {kept} of {n} bonds with fraction {f}"
+    );
+    assert_eq!(lattice(1.0), 0);
+}

@@ -2,7 +2,7 @@
 //! the step that ties them together: interaction forces in parallel, crack logging, wall
 //! forces, fixed-order gather and integration, wall motion, Verlet bookkeeping, health.
 
-use rand::SeedableRng;
+use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 use rayon::prelude::*;
@@ -580,7 +580,8 @@ impl World {
     }
 
     /// Bond every ball pair in contact (or with a gap ≤ params.bond_gap_ratio × R̃) with the
-    /// bond of params.bond_kind. Strengths are drawn per bond from truncated normals with a
+    /// bond of params.bond_kind, except a random `params.initial_crack_fraction` of them, which
+    /// stay unbonded (pre-existing cracks). Strengths are drawn per bond from truncated normals with a
     /// ChaCha8 generator seeded by `seed`, in (i, j) order. Returns the number of new bonds.
     /// An unstable state found while rebuilding is reported by the next `step`.
     pub fn bond_contacts(&mut self, seed: u64) -> usize {
@@ -604,6 +605,11 @@ impl World {
                 .binary_search_by_key(&(i, j), |b| (b.i, b.j))
                 .is_ok()
             {
+                continue;
+            }
+            // Pre-existing microcracks: the pair stays an ordinary frictional contact. The draw
+            // is only made when the extension is on, so the default bonds are unchanged.
+            if p.initial_crack_fraction > 0.0 && rng.gen::<f64>() < p.initial_crack_fraction {
                 continue;
             }
             let contact = match self.pairs.binary_search_by_key(&(i, j), |q| (q.i, q.j)) {
