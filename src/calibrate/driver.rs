@@ -354,38 +354,27 @@ pub fn calibrate(eval: &Evaluator, targets: &Targets, cfg: &DriverConfig) -> Res
     let mut round = 0;
     let mut sequence_note = String::new();
     // (1)–(3): Ec for E, kr for ν, repeated until E still holds at the new kr
+    // One elastic 1-D solve: `knob` on strong bonds, matched on the elastic test alone.
+    let elastic_stage = |p: &mut MicroParams,
+                         stages: &mut Vec<StageReport>,
+                         knob: Knob,
+                         t: Target,
+                         range,
+                         name: &str| {
+        eval.set_stage(name);
+        let pr = mk(&strong(p), knob, vec![VirtualTest::Elastic], t);
+        let r = solve_1d(&pr, knob.get(p), range, cfg.max_iters, name)?;
+        knob.apply(p, r.value);
+        stages.push(r);
+        anyhow::Ok(())
+    };
     let mut elastic = |p: &mut MicroParams, stages: &mut Vec<StageReport>| -> Result<()> {
         for _ in 0..cfg.max_elastic_rounds.max(1) {
             round += 1;
             let name = format!("1 E (round {round})");
-            eval.set_stage(&name);
-            let pr = mk(&strong(p), Knob::Modulus, vec![VirtualTest::Elastic], t_e);
-            let r = solve_1d(
-                &pr,
-                Knob::Modulus.get(p),
-                cfg.modulus_range_gpa,
-                cfg.max_iters,
-                &name,
-            )?;
-            Knob::Modulus.apply(p, r.value);
-            stages.push(r);
+            elastic_stage(p, stages, Knob::Modulus, t_e, cfg.modulus_range_gpa, &name)?;
             let name = format!("2 ν (round {round})");
-            eval.set_stage(&name);
-            let pr = mk(
-                &strong(p),
-                Knob::StiffnessRatio,
-                vec![VirtualTest::Elastic],
-                t_nu,
-            );
-            let r = solve_1d(
-                &pr,
-                Knob::StiffnessRatio.get(p),
-                cfg.ratio_range,
-                cfg.max_iters,
-                &name,
-            )?;
-            Knob::StiffnessRatio.apply(p, r.value);
-            stages.push(r);
+            elastic_stage(p, stages, Knob::StiffnessRatio, t_nu, cfg.ratio_range, &name)?;
             // (3) does E still hold at the new kr?
             eval.set_stage("3 check E");
             let s = eval.evaluate(&strong(p), &[VirtualTest::Elastic])?;

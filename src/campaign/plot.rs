@@ -1,8 +1,10 @@
 //! Small SVG line charts for campaign and study reports: series of points with optional
 //! error bars (seed scatter), drawn with plotters into a string.
 
-use anyhow::{anyhow, Result};
+use anyhow::Result;
 use plotters::prelude::*;
+
+use crate::criteria::plot::err;
 
 /// One series: label, points (x, y, ± error), and whether to join the points.
 pub struct Series {
@@ -11,10 +13,6 @@ pub struct Series {
     pub line: bool,
     /// Dashed-looking (thin, lighter) style.
     pub light: bool,
-}
-
-fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
-    anyhow!("plotting: {e:?}")
 }
 
 fn range(v: impl Iterator<Item = f64>) -> (f64, f64) {
