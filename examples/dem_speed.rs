@@ -23,7 +23,11 @@ fn main() {
         Err(_) => {
             let t = Instant::now();
             let (w, _) = dem_support::packed_cube(n, 0.16, 1e5, 1, MicroParams::default());
-            eprintln!("genesis {:.1} s, {} steps", t.elapsed().as_secs_f64(), w.steps());
+            eprintln!(
+                "genesis {:.1} s, {} steps",
+                t.elapsed().as_secs_f64(),
+                w.steps()
+            );
             std::fs::write(&cache, bincode::serialize(&w).unwrap()).unwrap();
             w
         }
@@ -52,7 +56,10 @@ fn main() {
         Err(_) => vec![1, 2],
     };
     for threads in counts {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
         let mut w = world.clone();
         let builds0 = w.neighbour_builds();
         let t = Instant::now();

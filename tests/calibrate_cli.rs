@@ -51,14 +51,16 @@ fn non_number_names_file_line_and_field() {
 
 #[test]
 fn unknown_test_type_and_bad_row_length() {
-    let (ok, err, _) = calibrate(
-        "type",
-        &format!("{HEADER}uniaxial,U1,0,5.2,\n"),
-        &[],
+    let (ok, err, _) = calibrate("type", &format!("{HEADER}uniaxial,U1,0,5.2,\n"), &[]);
+    assert!(
+        !ok && err.contains("rock.csv:2") && err.contains("uniaxial"),
+        "{err}"
     );
-    assert!(!ok && err.contains("rock.csv:2") && err.contains("uniaxial"), "{err}");
     let (ok, err, _) = calibrate("len", &format!("{HEADER}ucs,U1,0\n"), &[]);
-    assert!(!ok && err.contains("rock.csv:2") && err.contains("fields"), "{err}");
+    assert!(
+        !ok && err.contains("rock.csv:2") && err.contains("fields"),
+        "{err}"
+    );
 }
 
 #[test]

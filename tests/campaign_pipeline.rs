@@ -5,7 +5,9 @@
 use std::path::{Path, PathBuf};
 
 use rockfit::campaign::runner::RunnerOptions;
-use rockfit::campaign::{run_campaign, run_pipeline, strengths_csv, CampaignOptions, PipelineOptions, Schedule};
+use rockfit::campaign::{
+    run_campaign, run_pipeline, strengths_csv, CampaignOptions, PipelineOptions, Schedule,
+};
 use rockfit::criteria::{CriterionKind, FitMode, FitOptions};
 use rockfit::labtest::RunOptions;
 use rockfit::params::MicroParams;
@@ -26,7 +28,11 @@ fn opts(dir: &Path, seeds: u64) -> CampaignOptions {
         ucs_mpa: None,
         runner: RunnerOptions {
             checkpoint_dir: Some(dir.join("runs")),
-            run: RunOptions { cache_dir: None, max_steps: 200_000, ..Default::default() },
+            run: RunOptions {
+                cache_dir: None,
+                max_steps: 200_000,
+                ..Default::default()
+            },
             ..Default::default()
         },
     }
@@ -35,7 +41,13 @@ fn opts(dir: &Path, seeds: u64) -> CampaignOptions {
 fn records(dir: &Path) -> usize {
     std::fs::read_dir(dir.join("runs"))
         .unwrap()
-        .filter(|e| e.as_ref().unwrap().path().extension().is_some_and(|x| x == "json"))
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .path()
+                .extension()
+                .is_some_and(|x| x == "json")
+        })
         .count()
 }
 
@@ -52,13 +64,28 @@ fn tiny_campaign_end_to_end_through_fit_and_stability() {
     )
     .unwrap();
     let popts = PipelineOptions {
-        fit: FitOptions { grid_n: 30, beta_n: 21, ..Default::default() },
-        stability: Some(StudyOptions { bootstrap: 5, limited_lowest: 1, ..Default::default() }),
+        fit: FitOptions {
+            grid_n: 30,
+            beta_n: 21,
+            ..Default::default()
+        },
+        stability: Some(StudyOptions {
+            bootstrap: 5,
+            limited_lowest: 1,
+            ..Default::default()
+        }),
         commands: vec!["cargo test --release --test campaign_pipeline".into()],
         params_source: "Table 4".into(),
         threads: 2,
     };
-    let out = run_pipeline(&MicroParams::paper_table4(), &schedule, &opts(&dir, 2), &popts, &dir).unwrap();
+    let out = run_pipeline(
+        &MicroParams::paper_table4(),
+        &schedule,
+        &opts(&dir, 2),
+        &popts,
+        &dir,
+    )
+    .unwrap();
     assert!(out.result.failures.is_empty(), "{:?}", out.result.failures);
     assert_eq!(out.result.states.len(), 6);
     assert_eq!(out.result.counts.computed, 12);
@@ -77,26 +104,58 @@ fn tiny_campaign_end_to_end_through_fit_and_stability() {
     assert!(out.table.rows[4].sigma1_mpa > out.table.rows[0].sigma1_mpa);
     // Every criterion fitted in both modes; direct never worse than paper mode.
     for k in CriterionKind::ALL {
-        let (p, d) = (out.fits.rmse(k, FitMode::Paper), out.fits.rmse(k, FitMode::Direct));
-        assert!(d.is_finite() && d <= p + 1e-9, "{k:?}: direct {d} paper {p}");
+        let (p, d) = (
+            out.fits.rmse(k, FitMode::Paper),
+            out.fits.rmse(k, FitMode::Direct),
+        );
+        assert!(
+            d.is_finite() && d <= p + 1e-9,
+            "{k:?}: direct {d} paper {p}"
+        );
     }
     let st = out.stability.as_ref().unwrap();
     assert_eq!(st.limited.rows.len(), 3);
     assert!(!st.ranking.is_empty());
-    for f in ["strengths.csv", "strengths.svg", "sigma2_effect.svg", "campaign.json", "README.md",
-              "criteria/README.md", "criteria/fits.json", "criteria/stability.json",
-              "criteria/plots/modified_lade.svg", "stereonets/s3_0.000_s2_0.000.svg",
-              "stereonets/s3_1.200_s2_1.800.svg", "runs/.gitignore"] {
+    for f in [
+        "strengths.csv",
+        "strengths.svg",
+        "sigma2_effect.svg",
+        "campaign.json",
+        "README.md",
+        "criteria/README.md",
+        "criteria/fits.json",
+        "criteria/stability.json",
+        "criteria/plots/modified_lade.svg",
+        "stereonets/s3_0.000_s2_0.000.svg",
+        "stereonets/s3_1.200_s2_1.800.svg",
+        "runs/.gitignore",
+    ] {
         assert!(dir.join(f).exists(), "{f} missing");
     }
     let md = std::fs::read_to_string(dir.join("README.md")).unwrap();
-    for h in ["## Strengths", "## σ2 effect", "## Criteria: σ1 RMSE", "## Limited against full data",
-              "## Crack normals", "## The paper's questions", "0.669", "Mogi"] {
+    for h in [
+        "## Strengths",
+        "## σ2 effect",
+        "## Criteria: σ1 RMSE",
+        "## Limited against full data",
+        "## Crack normals",
+        "## The paper's questions",
+        "0.669",
+        "Mogi",
+    ] {
         assert!(md.contains(h), "README lacks {h}");
     }
     // `rockfit stability` reads strengths.csv as written.
     let o = std::process::Command::new(env!("CARGO_BIN_EXE_rockfit"))
-        .args(["stability", dir.join("strengths.csv").to_str().unwrap(), "--bootstrap", "0", "--no-leave-one-out", "--grid", "10"])
+        .args([
+            "stability",
+            dir.join("strengths.csv").to_str().unwrap(),
+            "--bootstrap",
+            "0",
+            "--no-leave-one-out",
+            "--grid",
+            "10",
+        ])
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));

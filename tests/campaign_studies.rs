@@ -10,7 +10,12 @@ use rockfit::params::{BondKind, MicroParams};
 #[test]
 fn committed_specs_parse_and_apply() {
     let base = MicroParams::paper_table4();
-    for f in ["study_resolution", "study_bond_cov", "study_friction", "study_bond_model"] {
+    for f in [
+        "study_resolution",
+        "study_bond_cov",
+        "study_friction",
+        "study_bond_model",
+    ] {
         let s = StudySpec::read(format!("experiments/{f}.json").as_ref()).unwrap();
         assert!(!s.values.is_empty(), "{f}");
     }
@@ -33,13 +38,18 @@ fn bad_specs_are_rejected() {
     assert!(e.contains("fricton") && e.contains("neither"), "{e}");
     let e = bad(r#"{"name":"x","vary":"friction","values":[-0.5],"tests":[{"kind":"ucs"}]}"#);
     assert!(e.contains("friction must be a non-negative"), "{e}");
-    let e = bad(r#"{"name":"x","vary":"friction","values":[0.5],"tests":[{"kind":"ucs","confining_mpa":1}]}"#);
+    let e = bad(
+        r#"{"name":"x","vary":"friction","values":[0.5],"tests":[{"kind":"ucs","confining_mpa":1}]}"#,
+    );
     assert!(e.contains("unknown field `confining_mpa`"), "{e}");
-    let e = bad(r#"{"name":"x","vary":"friction","values":[0.5],"tests":[{"kind":"true_triaxial","sigma3_mpa":2,"sigma2_mpa":1}]}"#);
+    let e = bad(
+        r#"{"name":"x","vary":"friction","values":[0.5],"tests":[{"kind":"true_triaxial","sigma3_mpa":2,"sigma2_mpa":1}]}"#,
+    );
     assert!(e.contains("σ2 ≥ σ3"), "{e}");
     let e = bad(r#"{"name":"x","vary":"bond_kind","values":["glue"],"tests":[{"kind":"ucs"}]}"#);
     assert!(e.contains("glue"), "{e}");
-    let e = bad(r#"{"name":"x","vary":"friction","values":[0.5],"tests":[{"kind":"ucs"}],"seed":3}"#);
+    let e =
+        bad(r#"{"name":"x","vary":"friction","values":[0.5],"tests":[{"kind":"ucs"}],"seed":3}"#);
     assert!(e.contains("unknown field `seed`"), "{e}");
 }
 
@@ -54,10 +64,22 @@ fn tiny_friction_study_envelope_is_the_two_point_closed_form() {
     .unwrap();
     let runner = RunnerOptions {
         checkpoint_dir: Some(dir.join("runs")),
-        run: RunOptions { cache_dir: None, ..Default::default() },
+        run: RunOptions {
+            cache_dir: None,
+            ..Default::default()
+        },
         ..Default::default()
     };
-    let r = run_and_report(&spec, &MicroParams::paper_table4(), "Table 4", None, &runner, &dir, "test").unwrap();
+    let r = run_and_report(
+        &spec,
+        &MicroParams::paper_table4(),
+        "Table 4",
+        None,
+        &runner,
+        &dir,
+        "test",
+    )
+    .unwrap();
     assert_eq!(r.rows.len(), 4);
     assert_eq!(r.counts.computed, 4);
     assert_eq!(r.envelopes.len(), 2);
@@ -71,11 +93,29 @@ fn tiny_friction_study_envelope_is_the_two_point_closed_form() {
         assert!((e.c0_mpa - ucs).abs() < 1e-6);
         assert!((e.c_mpa - ucs / (2.0 * q.sqrt())).abs() < 1e-6);
     }
-    for f in ["README.md", "results.csv", "study.json", "ucs_peak.svg", "ucs_modulus.svg", "ucs_curves.svg", "friction_angle.svg", "cohesion.svg"] {
+    for f in [
+        "README.md",
+        "results.csv",
+        "study.json",
+        "ucs_peak.svg",
+        "ucs_modulus.svg",
+        "ucs_curves.svg",
+        "friction_angle.svg",
+        "cohesion.svg",
+    ] {
         assert!(dir.join(f).exists(), "{f}");
     }
     // A rerun is served from the checkpoint.
-    let r2 = run_and_report(&spec, &MicroParams::paper_table4(), "Table 4", None, &runner, &dir, "test").unwrap();
+    let r2 = run_and_report(
+        &spec,
+        &MicroParams::paper_table4(),
+        "Table 4",
+        None,
+        &runner,
+        &dir,
+        "test",
+    )
+    .unwrap();
     assert_eq!((r2.counts.computed, r2.counts.reused), (0, 4));
     assert_eq!(r2.rows[1].peak_mpa, r.rows[1].peak_mpa);
     std::fs::remove_dir_all(dir).ok();

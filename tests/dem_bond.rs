@@ -321,7 +321,11 @@ fn initial_crack_fraction_leaves_that_share_of_contacts_unbonded() {
         w.bond_contacts(7)
     };
     let all = lattice(0.0);
-    assert_eq!(all, 3 * 11 * 12 * 12, "every face-touching pair of the lattice is bonded");
+    assert_eq!(
+        all,
+        3 * 11 * 12 * 12,
+        "every face-touching pair of the lattice is bonded"
+    );
     let f = 0.3;
     let kept = lattice(f) as f64;
     let n = all as f64;

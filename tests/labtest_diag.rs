@@ -10,10 +10,20 @@ use rockfit::params::MicroParams;
 #[test]
 #[ignore]
 fn relaxation_at_fixed_platens() {
-    let res: f64 = std::env::var("RF_RES").ok().and_then(|v| v.parse().ok()).unwrap_or(10.0);
-    let target: f64 = std::env::var("RF_HOLD_MPA").ok().and_then(|v| v.parse().ok()).unwrap_or(2.0) * 1e6;
+    let res: f64 = std::env::var("RF_RES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(10.0);
+    let target: f64 = std::env::var("RF_HOLD_MPA")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(2.0)
+        * 1e6;
     let spec = SampleSpec::cube(0.16, res, 1);
-    let opts = RunOptions { cache_dir: Some("/tmp/lt/cache".into()), ..RunOptions::default() };
+    let opts = RunOptions {
+        cache_dir: Some("/tmp/lt/cache".into()),
+        ..RunOptions::default()
+    };
     let (packed, _) = packed_sample(&spec, opts.cache_dir.as_deref()).unwrap();
     let mut sp = prepare(&MicroParams::paper_table4(), &packed, &opts).unwrap();
     let w = sp.walls;
@@ -31,7 +41,9 @@ fn relaxation_at_fixed_platens() {
     for &i in &w[4..6] {
         world.walls_mut()[i].control = WallControl::Velocity { speed_m_s: speed };
     }
-    let stress = |world: &rockfit::dem::World| 0.5 * (world.wall_force_n(w[4]) + world.wall_force_n(w[5])) / area;
+    let stress = |world: &rockfit::dem::World| {
+        0.5 * (world.wall_force_n(w[4]) + world.wall_force_n(w[5])) / area
+    };
     while stress(world) < target {
         world.cycle(20).unwrap();
     }
@@ -39,7 +51,11 @@ fn relaxation_at_fixed_platens() {
         world.walls_mut()[i].control = WallControl::Fixed;
     }
     let e = (h0 - (world.walls()[w[5]].point[2] - world.walls()[w[4]].point[2])) / h0;
-    eprintln!("held at strain {e:.5}, stress {:.4} MPa, cracks {}", stress(world) * 1e-6, world.cracks().len());
+    eprintln!(
+        "held at strain {e:.5}, stress {:.4} MPa, cracks {}",
+        stress(world) * 1e-6,
+        world.cracks().len()
+    );
     for k in 0..20 {
         world.cycle(1000).unwrap();
         eprintln!(
@@ -87,10 +103,27 @@ fn packing_statistics() {
 fn disc_statistics() {
     let spec = SampleSpec::disc(0.05, 10.0, 3);
     let d = rockfit::labtest::genesis::pack(&spec).unwrap();
-    let vs: f64 = d.radius.iter().map(|r| 4.0 / 3.0 * std::f64::consts::PI * r.powi(3)).sum();
-    eprintln!("disc: {} balls, floaters {}, centre {:?}, lo {:?} hi {:?}, solid {vs:.3e}", d.pos.len(), d.floaters_removed, d.centre, d.box_lo, d.box_hi);
+    let vs: f64 = d
+        .radius
+        .iter()
+        .map(|r| 4.0 / 3.0 * std::f64::consts::PI * r.powi(3))
+        .sum();
+    eprintln!(
+        "disc: {} balls, floaters {}, centre {:?}, lo {:?} hi {:?}, solid {vs:.3e}",
+        d.pos.len(),
+        d.floaters_removed,
+        d.centre,
+        d.box_lo,
+        d.box_hi
+    );
     let ys: Vec<f64> = d.pos.iter().map(|p| p[1]).collect();
-    eprintln!("y range {:?}", (ys.iter().cloned().fold(f64::INFINITY, f64::min), ys.iter().cloned().fold(f64::NEG_INFINITY, f64::max)));
+    eprintln!(
+        "y range {:?}",
+        (
+            ys.iter().cloned().fold(f64::INFINITY, f64::min),
+            ys.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+        )
+    );
 }
 
 #[test]
@@ -98,7 +131,10 @@ fn disc_statistics() {
 fn brazilian_platen_contact() {
     use rockfit::labtest::specimen::ball_extent;
     let spec = SampleSpec::disc(0.16, 14.4, 1);
-    let opts = RunOptions { cache_dir: None, ..RunOptions::default() };
+    let opts = RunOptions {
+        cache_dir: None,
+        ..RunOptions::default()
+    };
     let (packed, _) = packed_sample(&spec, None).unwrap();
     let mut sp = prepare(&MicroParams::paper_table4(), &packed, &opts).unwrap();
     let (zl, zh) = (sp.walls[4], sp.walls[5]);

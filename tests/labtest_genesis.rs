@@ -66,7 +66,15 @@ fn disc_is_packed_to_size_without_floaters() {
     let coord = geometric_coordination(&d.pos, &d.radius, 1e-6);
     assert!(coord.iter().all(|&k| k >= 1), "a loose ball survived");
     // About the solid volume of the disc.
-    let vs: f64 = d.radius.iter().map(|r| 4.0 / 3.0 * std::f64::consts::PI * r.powi(3)).sum();
+    let vs: f64 = d
+        .radius
+        .iter()
+        .map(|r| 4.0 / 3.0 * std::f64::consts::PI * r.powi(3))
+        .sum();
     let vd = 0.25 * std::f64::consts::PI * diameter_m * diameter_m * thickness_m;
-    assert!((0.45..0.75).contains(&(vs / vd)), "solid fraction {}", vs / vd);
+    assert!(
+        (0.45..0.75).contains(&(vs / vd)),
+        "solid fraction {}",
+        vs / vd
+    );
 }

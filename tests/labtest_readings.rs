@@ -60,7 +60,12 @@ fn halving_the_default_rate_changes_the_ucs_peak_by_less_than_2_percent() {
     };
     let (m, mh) = (mean(&|c| c.peak_pa), mean(&|c| c.peak_half_rate_pa));
     let change = (mh - m) / m;
-    eprintln!("mean over 3 seeds: {:.4} vs {:.4} MPa ({:+.2} %)", m * 1e-6, mh * 1e-6, 100.0 * change);
+    eprintln!(
+        "mean over 3 seeds: {:.4} vs {:.4} MPa ({:+.2} %)",
+        m * 1e-6,
+        mh * 1e-6,
+        100.0 * change
+    );
     assert!(change.abs() < 0.02, "mean peak change {change}");
 }
 
@@ -96,8 +101,16 @@ fn ucs_readings_cracks_by_mode_wall_and_sphere_stress_and_vtk_frames() {
     let pts = rockfit::labtest::stereonet::stereonet_points(&r.cracks);
     assert_eq!(pts.len(), r.cracks.len());
     // Wall and sphere stresses are both read; the peak is the wall curve's maximum.
-    let wall_max = r.curve.iter().map(|p| p.axial_stress_pa).fold(0.0, f64::max);
-    let sphere_max = r.curve.iter().map(|p| p.sphere_axial_pa).fold(0.0, f64::max);
+    let wall_max = r
+        .curve
+        .iter()
+        .map(|p| p.axial_stress_pa)
+        .fold(0.0, f64::max);
+    let sphere_max = r
+        .curve
+        .iter()
+        .map(|p| p.sphere_axial_pa)
+        .fold(0.0, f64::max);
     assert_eq!(wall_max, r.peak_stress_pa);
     assert_eq!(sphere_max, r.sphere_peak_stress_pa);
     assert!(sphere_max > 0.0);
@@ -107,7 +120,11 @@ fn ucs_readings_cracks_by_mode_wall_and_sphere_stress_and_vtk_frames() {
     assert_eq!(r.vtk_files.len() % 3, 0);
     let frames = r.vtk_files.len() / 3;
     let expect = (last.axial_strain / 1e-3).floor() as usize + 1;
-    assert!(frames >= expect && frames <= expect + 1, "{frames} frames for strain {}", last.axial_strain);
+    assert!(
+        frames >= expect && frames <= expect + 1,
+        "{frames} frames for strain {}",
+        last.axial_strain
+    );
     for f in &r.vtk_files {
         let text = std::fs::read_to_string(f).unwrap();
         assert!(text.contains("<VTKFile"), "{}", f.display());
@@ -131,12 +148,28 @@ fn true_triaxial_follows_the_paper_path() {
     .unwrap();
     // Axial loading starts from σ1 = σ2 (stage 2 of the path), with σ3 on x and σ2 on y.
     let first = r.curve[0];
-    assert!((first.axial_stress_pa / s2 - 1.0).abs() < 0.05, "σ1 start {}", first.axial_stress_pa);
-    assert!((first.stress_x_pa / s3 - 1.0).abs() < 0.05, "σ3 start {}", first.stress_x_pa);
-    assert!((first.stress_y_pa / s2 - 1.0).abs() < 0.05, "σ2 start {}", first.stress_y_pa);
+    assert!(
+        (first.axial_stress_pa / s2 - 1.0).abs() < 0.05,
+        "σ1 start {}",
+        first.axial_stress_pa
+    );
+    assert!(
+        (first.stress_x_pa / s3 - 1.0).abs() < 0.05,
+        "σ3 start {}",
+        first.stress_x_pa
+    );
+    assert!(
+        (first.stress_y_pa / s2 - 1.0).abs() < 0.05,
+        "σ2 start {}",
+        first.stress_y_pa
+    );
     assert!(r.peak_stress_pa > s2);
     // E from the stress increment above the start, positive and of the UCS order.
-    assert!(r.young_modulus_pa > 0.2e9 && r.young_modulus_pa < 5e9, "E {}", r.young_modulus_pa);
+    assert!(
+        r.young_modulus_pa > 0.2e9 && r.young_modulus_pa < 5e9,
+        "E {}",
+        r.young_modulus_pa
+    );
 }
 
 fn rockfit() -> Command {
@@ -148,33 +181,65 @@ fn simulate_cli_writes_outputs_and_rejects_bad_params() {
     let d = tmp("cli");
     let out = d.join("out");
     let o = rockfit()
-        .args(["simulate", "ucs", "--resolution", "8", "--no-cache", "--vtk", "--vtk-every-strain", "0.002", "--out"])
+        .args([
+            "simulate",
+            "ucs",
+            "--resolution",
+            "8",
+            "--no-cache",
+            "--vtk",
+            "--vtk-every-strain",
+            "0.002",
+            "--out",
+        ])
         .arg(&out)
         .output()
         .unwrap();
     let stdout = String::from_utf8_lossy(&o.stdout);
-    assert!(o.status.success(), "{stdout}\n{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        o.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     assert!(stdout.contains("peak σ1"), "{stdout}");
-    for f in ["curve.csv", "summary.json", "cracks.csv", "curve.svg", "stereonet.svg"] {
+    for f in [
+        "curve.csv",
+        "summary.json",
+        "cracks.csv",
+        "curve.svg",
+        "stereonet.svg",
+    ] {
         let p = out.join(format!("ucs_res8_seed1_{f}"));
         assert!(p.exists(), "{} missing", p.display());
     }
     let csv = std::fs::read_to_string(out.join("ucs_res8_seed1_curve.csv")).unwrap();
     assert!(csv.starts_with("step,axial_strain,"));
     assert!(csv.lines().count() > 10);
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("ucs_res8_seed1_summary.json")).unwrap()).unwrap();
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join("ucs_res8_seed1_summary.json")).unwrap(),
+    )
+    .unwrap();
     assert!(summary["peak_stress_pa"].as_f64().unwrap() > 0.0);
     assert!(summary["sphere_peak_stress_pa"].as_f64().unwrap() > 0.0);
     let svg = std::fs::read_to_string(out.join("ucs_res8_seed1_curve.svg")).unwrap();
     assert!(svg.contains("<svg"));
-    assert!(out.join("ucs_res8_seed1_vtk").join("ucs_0000_particles.vtp").exists());
+    assert!(out
+        .join("ucs_res8_seed1_vtk")
+        .join("ucs_0000_particles.vtp")
+        .exists());
 
     // A parameter file with a bad value: error names the file and the field, exit ≠ 0.
     let bad = d.join("bad.json");
     std::fs::write(&bad, "{\n  \"friction\": -1.0\n}\n").unwrap();
     let o = rockfit()
-        .args(["simulate", "ucs", "--resolution", "8", "--no-cache", "--params"])
+        .args([
+            "simulate",
+            "ucs",
+            "--resolution",
+            "8",
+            "--no-cache",
+            "--params",
+        ])
         .arg(&bad)
         .arg("--out")
         .arg(d.join("out2"))
@@ -182,12 +247,22 @@ fn simulate_cli_writes_outputs_and_rejects_bad_params() {
         .unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success());
-    assert!(err.contains("bad.json") && err.contains("friction"), "{err}");
+    assert!(
+        err.contains("bad.json") && err.contains("friction"),
+        "{err}"
+    );
     assert!(!d.join("out2").exists(), "no output on error");
     // A syntax/type error: the message names the file and the line.
     std::fs::write(&bad, "{\n  \"friction\": \"high\"\n}\n").unwrap();
     let o = rockfit()
-        .args(["simulate", "ucs", "--resolution", "8", "--no-cache", "--params"])
+        .args([
+            "simulate",
+            "ucs",
+            "--resolution",
+            "8",
+            "--no-cache",
+            "--params",
+        ])
         .arg(&bad)
         .arg("--out")
         .arg(d.join("out2"))

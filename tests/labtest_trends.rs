@@ -171,7 +171,10 @@ fn brazilian_strength_is_well_below_ucs_with_tensile_cracks() {
     assert_eq!(st, bz.peak_stress_pa);
     // σt = 2P/(πDt) with the peak platen force P, the disc's D and t.
     let (d, t) = match bz.sample.shape {
-        rockfit::labtest::SampleShape::Disc { diameter_m, thickness_m } => (diameter_m, thickness_m),
+        rockfit::labtest::SampleShape::Disc {
+            diameter_m,
+            thickness_m,
+        } => (diameter_m, thickness_m),
         _ => unreachable!(),
     };
     let p = bz.peak_platen_force_n;

@@ -266,7 +266,10 @@ fn solve_1d(
         let solver = BrentRoot::new(a, b, 0.01 * b.abs());
         let res = Executor::new(ProblemRef(problem), solver)
             .configure(|s| s.max_iters(max_iters))
-            .add_observer(bar.for_solver(), argmin::core::observers::ObserverMode::Always)
+            .add_observer(
+                bar.for_solver(),
+                argmin::core::observers::ObserverMode::Always,
+            )
             .run();
         if let Err(e) = res {
             if e.to_string().contains("interrupted") {
@@ -374,7 +377,14 @@ pub fn calibrate(eval: &Evaluator, targets: &Targets, cfg: &DriverConfig) -> Res
             let name = format!("1 E (round {round})");
             elastic_stage(p, stages, Knob::Modulus, t_e, cfg.modulus_range_gpa, &name)?;
             let name = format!("2 ν (round {round})");
-            elastic_stage(p, stages, Knob::StiffnessRatio, t_nu, cfg.ratio_range, &name)?;
+            elastic_stage(
+                p,
+                stages,
+                Knob::StiffnessRatio,
+                t_nu,
+                cfg.ratio_range,
+                &name,
+            )?;
             // (3) does E still hold at the new kr?
             eval.set_stage("3 check E");
             let s = eval.evaluate(&strong(p), &[VirtualTest::Elastic])?;
@@ -416,7 +426,12 @@ pub fn calibrate(eval: &Evaluator, targets: &Targets, cfg: &DriverConfig) -> Res
             } else {
                 Knob::BondStrength.get(&p)
             };
-            ucs_stage(&mut p, &mut stages, &format!("4 UCS (pass {pass}.{sub})"), x0)?;
+            ucs_stage(
+                &mut p,
+                &mut stages,
+                &format!("4 UCS (pass {pass}.{sub})"),
+                x0,
+            )?;
             let Some(phi) = targets.friction_angle_deg else {
                 break;
             };

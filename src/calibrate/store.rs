@@ -103,7 +103,9 @@ mod tests {
         let mut s: u64 = 0x9E37_79B9_7F4A_7C15;
         let mut vals = Vec::new();
         for i in 0..5000 {
-            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             let m = (s >> 11) as f64 / (1u64 << 53) as f64;
             vals.push((m + 0.5) * 10f64.powi((i % 17) as i32 - 8));
         }
@@ -136,7 +138,12 @@ mod tests {
         };
         let (a, b) = (bits(&back), bits(&outcome));
         let off = a.iter().zip(&b).filter(|(x, y)| x != y).count();
-        assert_eq!(off, 0, "{off} of {} values reloaded with other bits", b.len());
+        assert_eq!(
+            off,
+            0,
+            "{off} of {} values reloaded with other bits",
+            b.len()
+        );
         assert!(back == outcome);
         std::fs::remove_dir_all(&dir).unwrap();
     }

@@ -154,11 +154,7 @@ pub fn run_campaign(
             failures.push(format!("{}: {e}", j.label));
         }
     }
-    test_time += results
-        .iter()
-        .flatten()
-        .map(|r| r.wall_time_s)
-        .sum::<f64>();
+    test_time += results.iter().flatten().map(|r| r.wall_time_s).sum::<f64>();
     let n = seeds.len();
     let mut out = Vec::new();
     let mut balls_per_sample = vec![0; n];

@@ -25,7 +25,11 @@ pub struct Args {
     #[arg(long)]
     pub params: Option<String>,
     /// Schedule of (σ3, σ2) states (JSON).
-    #[arg(long, default_value = "experiments/paper_true_triaxial.json", conflicts_with = "study")]
+    #[arg(
+        long,
+        default_value = "experiments/paper_true_triaxial.json",
+        conflicts_with = "study"
+    )]
     pub schedule: PathBuf,
     /// Run a parameter study spec instead of a schedule (JSON).
     #[arg(long)]
@@ -76,7 +80,10 @@ pub fn load_params(arg: Option<&str>) -> Result<(MicroParams, String)> {
         Ok(m)
     };
     match arg {
-        Some("table4") => Ok((MicroParams::paper_table4(), "the paper's Table 4 (`--params table4`)".into())),
+        Some("table4") => Ok((
+            MicroParams::paper_table4(),
+            "the paper's Table 4 (`--params table4`)".into(),
+        )),
         // The calibration's own output path falls back like the default, so the documented
         // command works before `calibrate` has written it; any other missing file is an error.
         Some(p) if p != CALIBRATED_PARAMS => {
@@ -94,7 +101,9 @@ pub fn load_params(arg: Option<&str>) -> Result<(MicroParams, String)> {
                 eprintln!("note: {CALIBRATED_PARAMS} not found; using the paper's Table 4");
                 Ok((
                     MicroParams::paper_table4(),
-                    format!("the paper's Table 4 ({CALIBRATED_PARAMS} did not exist when this ran)"),
+                    format!(
+                        "the paper's Table 4 ({CALIBRATED_PARAMS} did not exist when this ran)"
+                    ),
                 ))
             }
         }
@@ -103,7 +112,10 @@ pub fn load_params(arg: Option<&str>) -> Result<(MicroParams, String)> {
 
 /// Run `rockfit campaign`.
 pub fn run(args: Args) -> Result<()> {
-    let threads = args.threads.unwrap_or_else(rayon::current_num_threads).max(1);
+    let threads = args
+        .threads
+        .unwrap_or_else(rayon::current_num_threads)
+        .max(1);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -119,7 +131,9 @@ fn run_inner(args: &Args, threads: usize) -> Result<()> {
         args.resolution
     };
     // The step cap scales with the resolution of the run (the loading rate per step does).
-    let res_for_cap = resolution.unwrap_or(DEFAULT_RESOLUTION).max(DEFAULT_RESOLUTION);
+    let res_for_cap = resolution
+        .unwrap_or(DEFAULT_RESOLUTION)
+        .max(DEFAULT_RESOLUTION);
     let runner = RunnerOptions {
         checkpoint_dir: Some(args.out.join("runs")),
         run: RunOptions {
@@ -138,7 +152,15 @@ fn run_inner(args: &Args, threads: usize) -> Result<()> {
     );
     if let Some(study) = &args.study {
         let spec = StudySpec::read(study)?;
-        let r = run_and_report(&spec, &params, &params_source, resolution, &runner, &args.out, &command)?;
+        let r = run_and_report(
+            &spec,
+            &params,
+            &params_source,
+            resolution,
+            &runner,
+            &args.out,
+            &command,
+        )?;
         eprintln!(
             "study {}: {} rows, {} tests computed, {} reused, {:.0} s; report in {}",
             spec.name,
@@ -157,7 +179,9 @@ fn run_inner(args: &Args, threads: usize) -> Result<()> {
         }
     }
     let copts = CampaignOptions {
-        resolution: resolution.or(schedule.resolution).unwrap_or(DEFAULT_RESOLUTION),
+        resolution: resolution
+            .or(schedule.resolution)
+            .unwrap_or(DEFAULT_RESOLUTION),
         seeds: args.seeds.unwrap_or(schedule.seeds),
         seed_base: schedule.seed_base,
         side_m: schedule.side_mm * 1e-3,

@@ -32,7 +32,10 @@ pub const PAPER_RMSE_MPA: [(CriterionKind, f64); 8] = [
 /// The paper's fitted parameters where it quotes them.
 pub const PAPER_PARAMS: [(CriterionKind, &str); 5] = [
     (CriterionKind::ModifiedLade, "c = 1.97 MPa, φ = 20.38°"),
-    (CriterionKind::ModifiedWiebolsCook, "c = 1.82 MPa, φ = 21.88°"),
+    (
+        CriterionKind::ModifiedWiebolsCook,
+        "c = 1.82 MPa, φ = 21.88°",
+    ),
     (CriterionKind::MogiLinear, "τoct = 0.1718·(σ1+σ3) + 1.7478"),
     (CriterionKind::ModifiedMogi, "β = 0.04"),
     (CriterionKind::DruckerPragerFree, "√J2 = 0.3652·J1 + 2.6377"),
@@ -209,7 +212,11 @@ pub fn noise_floor(states: &[StateResult]) -> (f64, f64) {
     }
     // Removing one offset per seed from n_states states leaves a factor n/(n−1) of variance.
     let corr = if n_st > 1.0 { n_st / (n_st - 1.0) } else { 1.0 };
-    let floor = if dof > 0.0 { (corr * ss / dof).sqrt() } else { f64::NAN };
+    let floor = if dof > 0.0 {
+        (corr * ss / dof).sqrt()
+    } else {
+        f64::NAN
+    };
     (rms_std, floor)
 }
 
@@ -444,7 +451,12 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
     let p = FitMode::Paper;
     let mut s = String::new();
     let n_tests = res.states.len() * res.seeds.len();
-    let balls = Stats::of(&res.balls_per_sample.iter().map(|&b| b as f64).collect::<Vec<_>>());
+    let balls = Stats::of(
+        &res.balls_per_sample
+            .iter()
+            .map(|&b| b as f64)
+            .collect::<Vec<_>>(),
+    );
     let _ = writeln!(s, "# True-triaxial campaign: {}\n", res.name);
     let _ = writeln!(
         s,
@@ -495,7 +507,11 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
             let _ = writeln!(s, "- `{label}`: {why}");
         }
         for d in &res.dropped {
-            let _ = writeln!(s, "- state σ3 = {}, σ2 = {} MPa dropped from the table: every seed failed", d.sigma3_mpa, d.sigma2_mpa);
+            let _ = writeln!(
+                s,
+                "- state σ3 = {}, σ2 = {} MPa dropped from the table: every seed failed",
+                d.sigma3_mpa, d.sigma2_mpa
+            );
         }
         s.push('\n');
     }
@@ -505,7 +521,10 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
 
     // Strengths.
     let _ = writeln!(s, "## Strengths (paper Fig. 19)\n");
-    let _ = writeln!(s, "σ1 is the wall-method peak, mean ± sample std over seeds; cracks are seed means.\n");
+    let _ = writeln!(
+        s,
+        "σ1 is the wall-method peak, mean ± sample std over seeds; cracks are seed means.\n"
+    );
     let _ = writeln!(s, "| σ3 (MPa) | σ2 (MPa) | σ1 (MPa) | min–max | σ1 sphere | E (GPa) | tensile / shear cracks at peak | at end |");
     let _ = writeln!(s, "|---:|---:|---:|---:|---:|---:|---:|---:|");
     for r in &res.states {
@@ -538,11 +557,19 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
 
     // σ2 effect.
     let _ = writeln!(s, "## σ2 effect\n");
-    let _ = writeln!(s, "Gain of σ1 over the state σ2 = σ3 at the same σ3 (± standard error of the difference).\n");
+    let _ = writeln!(
+        s,
+        "Gain of σ1 over the state σ2 = σ3 at the same σ3 (± standard error of the difference).\n"
+    );
     let _ = writeln!(s, "| σ3 (MPa) | σ1 at σ2 = σ3 | largest gain | at σ2 (MPa) | gains along σ2 (%) | falls after the maximum |");
     let _ = writeln!(s, "|---:|---:|---:|---:|---|---|");
     for e in eff {
-        let g: Vec<String> = e.gains.iter().skip(1).map(|g| format!("{:.1}", g.1)).collect();
+        let g: Vec<String> = e
+            .gains
+            .iter()
+            .skip(1)
+            .map(|g| format!("{:.1}", g.1))
+            .collect();
         let _ = writeln!(
             s,
             "| {} | {} | {:.1} ± {:.1} % | {} | {} | {} |",
@@ -559,7 +586,9 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
         .iter()
         .max_by(|a, b| a.max_gain_pct.total_cmp(&b.max_gain_pct));
     if let Some(b) = best {
-        let cmp = if (b.max_gain_pct - PAPER_MAX_SIGMA2_GAIN_PCT).abs() <= 2.0 * b.max_gain_pm_pct.max(2.5) {
+        let cmp = if (b.max_gain_pct - PAPER_MAX_SIGMA2_GAIN_PCT).abs()
+            <= 2.0 * b.max_gain_pm_pct.max(2.5)
+        {
             "about the same as"
         } else if b.max_gain_pct > PAPER_MAX_SIGMA2_GAIN_PCT {
             "larger than"
@@ -578,7 +607,10 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
     let _ = writeln!(s, "![σ2 effect](sigma2_effect.svg)\n");
 
     // RMSE table.
-    let _ = writeln!(s, "## Criteria: σ1 RMSE, ours against the paper's (Figs. 22–39)\n");
+    let _ = writeln!(
+        s,
+        "## Criteria: σ1 RMSE, ours against the paper's (Figs. 22–39)\n"
+    );
     let _ = writeln!(s, "RMSE = √(Σ(σ1,pred − σ1,obs)²/n), MPa, on the {} seed-mean strengths. *paper mode*: the paper's \
         regressions and (c, φ) grid; *direct*: Nelder–Mead on the RMSE itself. Details, equations and plots: \
         [{cd}/README.md]({cd}/README.md).\n", inp.table.len());
@@ -607,9 +639,12 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
     for f in &fits.failures {
         let _ = writeln!(s, "\nNot fitted: {f}");
     }
-    let _ = writeln!(s, "\nRMSE landscapes: [modified Lade over (c, φ)]({cd}/maps/modified_lade_rmse_map.svg), \
+    let _ = writeln!(
+        s,
+        "\nRMSE landscapes: [modified Lade over (c, φ)]({cd}/maps/modified_lade_rmse_map.svg), \
         [modified Wiebols–Cook over (c, φ)]({cd}/maps/modified_wiebols_cook_rmse_map.svg), \
-        [modified Mogi against β]({cd}/maps/modified_mogi_rmse_vs_beta.svg).\n");
+        [modified Mogi against β]({cd}/maps/modified_mogi_rmse_vs_beta.svg).\n"
+    );
 
     // Limited vs full.
     if let Some(st) = inp.stability {
@@ -619,7 +654,12 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
         let _ = writeln!(s, "| criterion | full fit (direct) | limited fit, paper mode | predict all, paper mode | limited fit, direct | predict all, direct | paper: limited fit | paper: predict all |");
         let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|---:|---:|");
         for k in CriterionKind::ALL {
-            let lf = |m: FitMode| st.limited.fits.iter().find(|f| f.criterion == k && f.mode == m);
+            let lf = |m: FitMode| {
+                st.limited
+                    .fits
+                    .iter()
+                    .find(|f| f.criterion == k && f.mode == m)
+            };
             if lf(d).is_none() && lf(p).is_none() {
                 continue;
             }
@@ -637,8 +677,11 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
                 pl.map_or("–".into(), |x| f2(x.2)),
             );
         }
-        let _ = writeln!(s, "\nCross-validation, bootstrap intervals and the ranking by leave-one-out error: \
-            [{cd}/README.md#stability]({cd}/README.md#stability).\n");
+        let _ = writeln!(
+            s,
+            "\nCross-validation, bootstrap intervals and the ranking by leave-one-out error: \
+            [{cd}/README.md#stability]({cd}/README.md#stability).\n"
+        );
     }
 
     // Stereonets.
@@ -652,7 +695,14 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
             let _ = writeln!(
                 s,
                 "| {} | {} | [svg]({}) | {} | {} | {:.3} | {:.3} | {:.3} |",
-                f.state.sigma3_mpa, f.state.sigma2_mpa, f.file, f.tensile, f.shear, f.n2[0], f.n2[1], f.n2[2]
+                f.state.sigma3_mpa,
+                f.state.sigma2_mpa,
+                f.file,
+                f.tensile,
+                f.shear,
+                f.n2[0],
+                f.n2[1],
+                f.n2[2]
             );
         }
         // How the fabric moves with σ2 − σ3 at each σ3.
@@ -660,7 +710,10 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
         let mut s3s: Vec<f64> = fabric.iter().map(|f| f.state.sigma3_mpa).collect();
         s3s.dedup_by(|a, b| (*a - *b).abs() < 1e-6);
         for l in s3s {
-            let mut g: Vec<&CrackFabric> = fabric.iter().filter(|f| (f.state.sigma3_mpa - l).abs() < 1e-6).collect();
+            let mut g: Vec<&CrackFabric> = fabric
+                .iter()
+                .filter(|f| (f.state.sigma3_mpa - l).abs() < 1e-6)
+                .collect();
             g.sort_by(|a, b| a.state.sigma2_mpa.total_cmp(&b.state.sigma2_mpa));
             if g.len() < 2 {
                 continue;
@@ -685,9 +738,18 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
                 i.e. cracks open against the least stress and strike parallel to the σ1–σ2 plane.\n", lines.join("; "));
         }
         let mut grid: Vec<&CrackFabric> = fabric.iter().collect();
-        grid.sort_by(|a, b| a.state.sigma3_mpa.total_cmp(&b.state.sigma3_mpa).then(a.state.sigma2_mpa.total_cmp(&b.state.sigma2_mpa)));
+        grid.sort_by(|a, b| {
+            a.state
+                .sigma3_mpa
+                .total_cmp(&b.state.sigma3_mpa)
+                .then(a.state.sigma2_mpa.total_cmp(&b.state.sigma2_mpa))
+        });
         for f in grid {
-            let _ = writeln!(s, "<img src=\"{}\" width=\"31%\" alt=\"σ3 = {}, σ2 = {}\">", f.file, f.state.sigma3_mpa, f.state.sigma2_mpa);
+            let _ = writeln!(
+                s,
+                "<img src=\"{}\" width=\"31%\" alt=\"σ3 = {}, σ2 = {}\">",
+                f.file, f.state.sigma3_mpa, f.state.sigma2_mpa
+            );
         }
         s.push('\n');
     }
@@ -701,7 +763,11 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
         .collect();
     ranked.sort_by(|a, b| a.1.total_cmp(&b.1));
     if ranked.len() >= 3 {
-        let top: Vec<String> = ranked.iter().take(3).map(|(k, r)| format!("{} ({:.3} MPa)", k.label(), r)).collect();
+        let top: Vec<String> = ranked
+            .iter()
+            .take(3)
+            .map(|(k, r)| format!("{} ({:.3} MPa)", k.label(), r))
+            .collect();
         let worst = ranked.last().unwrap();
         let spread = ranked[2].1 - ranked[0].1;
         let resolved = if spread > 2.0 * noise {
@@ -712,7 +778,11 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
         let mut paper_sorted: Vec<(CriterionKind, f64)> = PAPER_RMSE_MPA.to_vec();
         paper_sorted.sort_by(|a, b| a.1.total_cmp(&b.1));
         let paper_top: Vec<CriterionKind> = paper_sorted.iter().take(3).map(|x| x.0).collect();
-        let overlap = ranked.iter().take(3).filter(|(k, _)| paper_top.contains(k)).count();
+        let overlap = ranked
+            .iter()
+            .take(3)
+            .filter(|(k, _)| paper_top.contains(k))
+            .count();
         let both: Vec<(f64, f64)> = PAPER_RMSE_MPA
             .iter()
             .filter_map(|&(k, v)| {
@@ -720,7 +790,10 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
                 o.is_finite().then_some((o, v))
             })
             .collect();
-        let rho = spearman(&both.iter().map(|x| x.0).collect::<Vec<_>>(), &both.iter().map(|x| x.1).collect::<Vec<_>>());
+        let rho = spearman(
+            &both.iter().map(|x| x.0).collect::<Vec<_>>(),
+            &both.iter().map(|x| x.1).collect::<Vec<_>>(),
+        );
         let _ = writeln!(
             s,
             "1. **Which criteria fit best?** By direct-mode RMSE: {}; worst {} ({:.3} MPa); {}. The paper's best three were \
@@ -737,7 +810,9 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
         );
     }
     // Q2: do MC and HB miss the σ2 effect?
-    let tri = fits.rmse(CriterionKind::MohrCoulomb, d).min(fits.rmse(CriterionKind::HoekBrown, d));
+    let tri = fits
+        .rmse(CriterionKind::MohrCoulomb, d)
+        .min(fits.rmse(CriterionKind::HoekBrown, d));
     let poly_k = [
         CriterionKind::ModifiedLade,
         CriterionKind::ModifiedWiebolsCook,
@@ -755,21 +830,31 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
     let (levels, level_of) = inp.table.level_of_rows();
     let mut within = 0.0;
     for l in 0..levels.len() {
-        let v: Vec<f64> = (0..inp.table.len()).filter(|&i| level_of[i] == l).map(|i| inp.table.rows[i].sigma1_mpa).collect();
+        let v: Vec<f64> = (0..inp.table.len())
+            .filter(|&i| level_of[i] == l)
+            .map(|i| inp.table.rows[i].sigma1_mpa)
+            .collect();
         let m = v.iter().sum::<f64>() / v.len().max(1) as f64;
         within += v.iter().map(|x| (x - m).powi(2)).sum::<f64>();
     }
     let within = (within / inp.table.len().max(1) as f64).sqrt();
     // Residual trend of MC with σ2 − σ3 (observed − predicted against σ2 − σ3).
-    let slope = fits.get(CriterionKind::MohrCoulomb, d).map_or(f64::NAN, |f| {
-        let xs: Vec<f64> = inp.table.rows.iter().map(|r| r.sigma2_mpa - r.sigma3_mpa).collect();
-        let ys: Vec<f64> = f.points.iter().map(|q| -q.residual_mpa).collect();
-        let n = xs.len() as f64;
-        let (mx, my) = (xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
-        let sxy: f64 = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum();
-        let sxx: f64 = xs.iter().map(|x| (x - mx).powi(2)).sum();
-        sxy / sxx
-    });
+    let slope = fits
+        .get(CriterionKind::MohrCoulomb, d)
+        .map_or(f64::NAN, |f| {
+            let xs: Vec<f64> = inp
+                .table
+                .rows
+                .iter()
+                .map(|r| r.sigma2_mpa - r.sigma3_mpa)
+                .collect();
+            let ys: Vec<f64> = f.points.iter().map(|q| -q.residual_mpa).collect();
+            let n = xs.len() as f64;
+            let (mx, my) = (xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
+            let sxy: f64 = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum();
+            let sxx: f64 = xs.iter().map(|x| (x - mx).powi(2)).sum();
+            sxy / sxx
+        });
     let ratio = poly / tri;
     // The σ2 gain paired by seed cancels each packing's common offset, so it resolves a σ2
     // effect that the state-mean noise floor alone would hide.
@@ -821,10 +906,18 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
             if v.is_empty() {
                 continue;
             }
-            let listed: Vec<String> = v.iter().take(4).map(|x| format!("{} {:.3}", x.0.label(), x.2)).collect();
+            let listed: Vec<String> = v
+                .iter()
+                .take(4)
+                .map(|x| format!("{} {:.3}", x.0.label(), x.2))
+                .collect();
             let trio: Vec<String> = PAPER_LIMITED_MPA
                 .iter()
-                .filter_map(|&(k, _, _)| v.iter().find(|x| x.0 == k).map(|x| format!("{} {:.3}", k.label(), x.2)))
+                .filter_map(|&(k, _, _)| {
+                    v.iter()
+                        .find(|x| x.0 == k)
+                        .map(|x| format!("{} {:.3}", k.label(), x.2))
+                })
                 .collect();
             let mogi_best = is_mogi(v[0].0);
             let trio_best = PAPER_LIMITED_MPA
@@ -855,8 +948,14 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
         }
     }
     // Why we may agree or disagree.
-    let _ = writeln!(s, "\n### Where and why our result may differ from the paper's\n");
-    let base = res.states.iter().find(|r| r.state.sigma3_mpa.abs() < 1e-9 && r.state.sigma2_mpa.abs() < 1e-9);
+    let _ = writeln!(
+        s,
+        "\n### Where and why our result may differ from the paper's\n"
+    );
+    let base = res
+        .states
+        .iter()
+        .find(|r| r.state.sigma3_mpa.abs() < 1e-9 && r.state.sigma2_mpa.abs() < 1e-9);
     if let Some(b) = base {
         let _ = writeln!(
             s,

@@ -99,7 +99,8 @@ impl Schedule {
     pub fn parse(file: &str, text: &str) -> Result<Schedule> {
         let s: Schedule =
             serde_json::from_str(text).with_context(|| format!("schedule {file}: invalid"))?;
-        s.validate().map_err(|e| anyhow::anyhow!("schedule {file}: {e}"))?;
+        s.validate()
+            .map_err(|e| anyhow::anyhow!("schedule {file}: {e}"))?;
         Ok(s)
     }
 
@@ -115,7 +116,10 @@ impl Schedule {
             return Err("field `seeds` must be at least 1".into());
         }
         if !(self.side_mm.is_finite() && self.side_mm > 0.0) {
-            return Err(format!("field `side_mm` must be positive, got {}", self.side_mm));
+            return Err(format!(
+                "field `side_mm` must be positive, got {}",
+                self.side_mm
+            ));
         }
         if let Some(r) = self.resolution {
             if !(r.is_finite() && (3.0..=200.0).contains(&r)) {
@@ -157,8 +161,8 @@ impl Schedule {
                 }
                 _ => {
                     return Err(format!(
-                        "{at}: give either `sigma2` (a list) or both `sigma2_step` and `sigma2_count`"
-                    ))
+                    "{at}: give either `sigma2` (a list) or both `sigma2_step` and `sigma2_count`"
+                ))
                 }
             }
         }

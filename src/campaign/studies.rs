@@ -174,7 +174,12 @@ impl StudySpec {
     }
 
     /// The parameters and resolution for one value of the varied quantity.
-    pub fn apply(&self, base: &MicroParams, v: &Value, resolution: f64) -> Result<(MicroParams, f64)> {
+    pub fn apply(
+        &self,
+        base: &MicroParams,
+        v: &Value,
+        resolution: f64,
+    ) -> Result<(MicroParams, f64)> {
         let mut obj = serde_json::to_value(base)?;
         let map = obj.as_object_mut().expect("params are an object");
         if let Some(extra) = &self.params {
@@ -275,7 +280,8 @@ pub fn run_study(
     resolution: Option<f64>,
     runner: &RunnerOptions,
 ) -> Result<(Vec<StudyRow>, Vec<Envelope>, RunCounts)> {
-    spec.validate(base).map_err(|e| anyhow!("study {}: {e}", spec.name))?;
+    spec.validate(base)
+        .map_err(|e| anyhow!("study {}: {e}", spec.name))?;
     let res0 = resolution.or(spec.resolution).unwrap_or(DEFAULT_RESOLUTION);
     let seeds: Vec<u64> = (0..spec.seeds).map(|k| spec.seed_base + k).collect();
     let mut jobs = Vec::new();
@@ -315,7 +321,11 @@ pub fn run_study(
         let v = &spec.values[iv];
         rows.push(StudyRow {
             value: value_label(v),
-            x: if numeric { v.as_f64().unwrap() } else { iv as f64 },
+            x: if numeric {
+                v.as_f64().unwrap()
+            } else {
+                iv as f64
+            },
             test: t.label(),
             resolution: res,
             balls: st(|r| r.balls as f64).mean,
@@ -346,7 +356,8 @@ pub fn run_study(
                     (s3, s3, r.peak_mpa.mean)
                 })
                 .collect();
-            let table = StressTable::from_triples(&format!("{} = {}", spec.vary, value_label(v)), &triples);
+            let table =
+                StressTable::from_triples(&format!("{} = {}", spec.vary, value_label(v)), &triples);
             let fits = fit_all(
                 &table,
                 &FitOptions {
@@ -364,7 +375,11 @@ pub fn run_study(
                 };
                 envelopes.push(Envelope {
                     value: value_label(v),
-                    x: if numeric { v.as_f64().unwrap() } else { iv as f64 },
+                    x: if numeric {
+                        v.as_f64().unwrap()
+                    } else {
+                        iv as f64
+                    },
                     c_mpa: q("c"),
                     phi_deg: q("phi"),
                     c0_mpa: q("C0"),
@@ -414,7 +429,10 @@ fn results_csv(rows: &[StudyRow], vary: &str) -> String {
 /// Write results.csv, envelopes.csv, study.json, the plots and README.md.
 pub fn write_study_report(dir: &Path, r: &StudyResult) -> Result<()> {
     let spec = &r.spec;
-    write_atomic(&dir.join("results.csv"), results_csv(&r.rows, &spec.vary).as_bytes())?;
+    write_atomic(
+        &dir.join("results.csv"),
+        results_csv(&r.rows, &spec.vary).as_bytes(),
+    )?;
     write_json(&dir.join("study.json"), r)?;
     let numeric = spec.numeric();
     let ticks: Vec<String> = spec.values.iter().map(value_label).collect();
@@ -431,37 +449,78 @@ pub fn write_study_report(dir: &Path, r: &StudyResult) -> Result<()> {
             light,
         };
         let brazil = matches!(t, StudyTest::Brazilian {});
-        let peak_name = if brazil { "tensile strength" } else { "peak σ1" };
-        let mut peak = vec![ser(&format!("{peak_name}, wall method"), &|x| &x.peak_mpa, false)];
+        let peak_name = if brazil {
+            "tensile strength"
+        } else {
+            "peak σ1"
+        };
+        let mut peak = vec![ser(
+            &format!("{peak_name}, wall method"),
+            &|x| &x.peak_mpa,
+            false,
+        )];
         if !brazil {
-            peak.push(ser("peak σ1, measurement sphere", &|x| &x.sphere_peak_mpa, false));
+            peak.push(ser(
+                "peak σ1, measurement sphere",
+                &|x| &x.sphere_peak_mpa,
+                false,
+            ));
         }
         let f = format!("{tl}_peak.svg");
         write_atomic(
             &dir.join(&f),
-            chart_svg(&format!("{}: {tl} {peak_name} against {xl}", spec.name), xl, "MPa", &peak, ticks_opt)?.as_bytes(),
+            chart_svg(
+                &format!("{}: {tl} {peak_name} against {xl}", spec.name),
+                xl,
+                "MPa",
+                &peak,
+                ticks_opt,
+            )?
+            .as_bytes(),
         )?;
         plots.push((format!("{tl}: {peak_name} (wall and sphere)"), f));
         if !brazil {
             let e = vec![
                 ser("E, wall method", &|x| &x.young_modulus_gpa, false),
-                ser("E, measurement sphere", &|x| &x.sphere_young_modulus_gpa, false),
+                ser(
+                    "E, measurement sphere",
+                    &|x| &x.sphere_young_modulus_gpa,
+                    false,
+                ),
             ];
             let f = format!("{tl}_modulus.svg");
             write_atomic(
                 &dir.join(&f),
-                chart_svg(&format!("{}: {tl} Young's modulus against {xl}", spec.name), xl, "E (GPa)", &e, ticks_opt)?.as_bytes(),
+                chart_svg(
+                    &format!("{}: {tl} Young's modulus against {xl}", spec.name),
+                    xl,
+                    "E (GPa)",
+                    &e,
+                    ticks_opt,
+                )?
+                .as_bytes(),
             )?;
             plots.push((format!("{tl}: Young's modulus (wall and sphere)"), f));
         }
         let c = vec![
-            ser("tensile cracks at peak", &|x| &x.cracks_tension_at_peak, false),
+            ser(
+                "tensile cracks at peak",
+                &|x| &x.cracks_tension_at_peak,
+                false,
+            ),
             ser("shear cracks at peak", &|x| &x.cracks_shear_at_peak, false),
         ];
         let f = format!("{tl}_cracks.svg");
         write_atomic(
             &dir.join(&f),
-            chart_svg(&format!("{}: {tl} cracks at peak against {xl}", spec.name), xl, "cracks", &c, ticks_opt)?.as_bytes(),
+            chart_svg(
+                &format!("{}: {tl} cracks at peak against {xl}", spec.name),
+                xl,
+                "cracks",
+                &c,
+                ticks_opt,
+            )?
+            .as_bytes(),
         )?;
         plots.push((format!("{tl}: cracks at peak by mode"), f));
         let curves: Vec<Series> = rows
@@ -476,7 +535,14 @@ pub fn write_study_report(dir: &Path, r: &StudyResult) -> Result<()> {
         let f = format!("{tl}_curves.svg");
         write_atomic(
             &dir.join(&f),
-            chart_svg(&format!("{}: {tl} stress–strain (first seed)", spec.name), "axial strain (%)", "axial stress (MPa)", &curves, None)?.as_bytes(),
+            chart_svg(
+                &format!("{}: {tl} stress–strain (first seed)", spec.name),
+                "axial strain (%)",
+                "axial stress (MPa)",
+                &curves,
+                None,
+            )?
+            .as_bytes(),
         )?;
         plots.push((format!("{tl}: stress–strain curves"), f));
     }
@@ -490,13 +556,27 @@ pub fn write_study_report(dir: &Path, r: &StudyResult) -> Result<()> {
         let f = "friction_angle.svg".to_string();
         write_atomic(
             &dir.join(&f),
-            chart_svg(&format!("{}: Mohr–Coulomb friction angle against {xl}", spec.name), xl, "φ (°)", &[one("φ", |e| e.phi_deg)], ticks_opt)?.as_bytes(),
+            chart_svg(
+                &format!("{}: Mohr–Coulomb friction angle against {xl}", spec.name),
+                xl,
+                "φ (°)",
+                &[one("φ", |e| e.phi_deg)],
+                ticks_opt,
+            )?
+            .as_bytes(),
         )?;
         plots.push(("Mohr–Coulomb friction angle φ".into(), f));
         let f = "cohesion.svg".to_string();
         write_atomic(
             &dir.join(&f),
-            chart_svg(&format!("{}: Mohr–Coulomb cohesion against {xl}", spec.name), xl, "c (MPa)", &[one("c", |e| e.c_mpa)], ticks_opt)?.as_bytes(),
+            chart_svg(
+                &format!("{}: Mohr–Coulomb cohesion against {xl}", spec.name),
+                xl,
+                "c (MPa)",
+                &[one("c", |e| e.c_mpa)],
+                ticks_opt,
+            )?
+            .as_bytes(),
         )?;
         plots.push(("Mohr–Coulomb cohesion c".into(), f));
     }
@@ -513,7 +593,11 @@ pub fn write_study_report(dir: &Path, r: &StudyResult) -> Result<()> {
         "Varied: `{}` over {}; tests: {}; {} seeds each; base micro-parameters: {}.\n",
         spec.vary,
         ticks.join(", "),
-        spec.tests.iter().map(|t| t.label()).collect::<Vec<_>>().join(", "),
+        spec.tests
+            .iter()
+            .map(|t| t.label())
+            .collect::<Vec<_>>()
+            .join(", "),
         spec.seeds,
         r.params_source
     );
@@ -541,9 +625,21 @@ pub fn write_study_report(dir: &Path, r: &StudyResult) -> Result<()> {
     }
     if !r.envelopes.is_empty() {
         let _ = writeln!(s, "\n## Mohr–Coulomb envelope per value (paper-mode regression on the conventional tests)\n");
-        let _ = writeln!(s, "| {} | c (MPa) | φ (°) | C0 (MPa) | RMSE (MPa) |\n|---|---:|---:|---:|---:|", spec.vary);
+        let _ = writeln!(
+            s,
+            "| {} | c (MPa) | φ (°) | C0 (MPa) | RMSE (MPa) |\n|---|---:|---:|---:|---:|",
+            spec.vary
+        );
         for e in &r.envelopes {
-            let _ = writeln!(s, "| {} | {} | {:.2} | {} | {} |", e.value, f3(e.c_mpa), e.phi_deg, f3(e.c0_mpa), f3(e.rmse_mpa));
+            let _ = writeln!(
+                s,
+                "| {} | {} | {:.2} | {} | {} |",
+                e.value,
+                f3(e.c_mpa),
+                e.phi_deg,
+                f3(e.c0_mpa),
+                f3(e.rmse_mpa)
+            );
         }
     }
     // Trends, worded from the numbers.
@@ -570,12 +666,20 @@ pub fn write_study_report(dir: &Path, r: &StudyResult) -> Result<()> {
         if !matches!(t, StudyTest::Brazilian {}) {
             let diffs: Vec<String> = rows
                 .iter()
-                .map(|x| format!("{} {:+.1} %", x.value, 100.0 * (x.sphere_peak_mpa.mean / x.peak_mpa.mean - 1.0)))
+                .map(|x| {
+                    format!(
+                        "{} {:+.1} %",
+                        x.value,
+                        100.0 * (x.sphere_peak_mpa.mean / x.peak_mpa.mean - 1.0)
+                    )
+                })
                 .collect();
             let agree = rows
                 .iter()
                 .find(|x| (x.sphere_peak_mpa.mean / x.peak_mpa.mean - 1.0).abs() < 0.05)
-                .map_or("at none of the values".to_string(), |x| format!("first at {} = {}", spec.vary, x.value));
+                .map_or("at none of the values".to_string(), |x| {
+                    format!("first at {} = {}", spec.vary, x.value)
+                });
             let _ = writeln!(
                 s,
                 "  Sphere against wall peak: {}; they agree within 5 % {agree} (the paper: agreement from L/Dmin ≈ 60–80).",

@@ -77,7 +77,8 @@ pub fn packed_sample(spec: &SampleSpec, dir: Option<&Path>) -> Result<(Arc<Packe
 fn read_file(path: &Path, spec: &SampleSpec) -> Option<PackedSample> {
     let bytes = std::fs::read(path).ok()?;
     let d: DiskSample = bincode::deserialize(&bytes).ok()?;
-    let ok = d.version == GENESIS_VERSION && d.key == cache_key(spec) && d.pos.len() == d.radius.len();
+    let ok =
+        d.version == GENESIS_VERSION && d.key == cache_key(spec) && d.pos.len() == d.radius.len();
     ok.then(|| PackedSample {
         version: d.version,
         spec: *spec,

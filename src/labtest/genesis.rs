@@ -346,7 +346,10 @@ fn pack_box(size: [f64; 3], rmin: f64, ratio: f64, seed: u64) -> Result<Block> {
     }
     let b = world.balls();
     if std::env::var_os("RF_DEBUG").is_some() {
-        eprintln!("block: n {n}, kept {}, floaters {floaters}, lo {lo:?}, hi {hi:?}", b.len());
+        eprintln!(
+            "block: n {n}, kept {}, floaters {floaters}, lo {lo:?}, hi {hi:?}",
+            b.len()
+        );
     }
     Ok(Block {
         pos: b.pos.iter().map(|p| [p[0], p[1], p[2]]).collect(),
@@ -468,10 +471,7 @@ pub fn remove_floaters_geometric(
     let mut removed = 0;
     loop {
         let coord = geometric_coordination(&pos, &radius, 1e-6);
-        let keep: Vec<bool> = coord
-            .iter()
-            .map(|&c| c >= min_contacts)
-            .collect();
+        let keep: Vec<bool> = coord.iter().map(|&c| c >= min_contacts).collect();
         let gone = keep.iter().filter(|k| !**k).count();
         if gone == 0 {
             return (pos, radius, removed);

@@ -36,7 +36,10 @@ pub fn run_test(
     let t_pack = t0.elapsed().as_secs_f64();
     let mut sp = specimen::prepare(params, &packed, opts)?;
     if std::env::var_os("RF_DEBUG").is_some() {
-        eprintln!("timing: packed {t_pack:.3} s, prepared {:.3} s", t0.elapsed().as_secs_f64());
+        eprintln!(
+            "timing: packed {t_pack:.3} s, prepared {:.3} s",
+            t0.elapsed().as_secs_f64()
+        );
     }
     let info = SampleInfo {
         balls: sp.world.balls().len(),
