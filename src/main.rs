@@ -18,26 +18,26 @@ enum Command {
     /// Calibrate micro-parameters to a laboratory data file.
     Calibrate(rockfit::calibrate::cli::Args),
     /// Run one virtual laboratory test.
-    Simulate(rockfit::labtest::cli::Args),
+    Simulate(rockfit::virtual_lab::cli::Args),
     /// Run a true-triaxial campaign and fit criteria to its strengths.
     Campaign(rockfit::campaign::cli::Args),
     /// Fit the failure criteria to a σ3, σ2, σ1 table and write a report.
     Fit(rockfit::criteria::cli::Args),
     /// Stability studies of the criteria on a σ3, σ2, σ1 table.
-    Stability(rockfit::study::cli::Args),
+    Stability(rockfit::stability::cli::Args),
     /// Benchmark the DEM engine.
-    Bench(rockfit::dem::cli::Args),
+    Bench(rockfit::bench::cli::Args),
 }
 
 fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Calibrate(a) => rockfit::calibrate::cli::run(a),
-        Command::Simulate(a) => rockfit::labtest::cli::run(a),
+        Command::Simulate(a) => rockfit::virtual_lab::cli::run(a),
         Command::Campaign(a) => rockfit::campaign::cli::run(a),
         Command::Fit(a) => rockfit::criteria::cli::run(a),
-        Command::Stability(a) => rockfit::study::cli::run(a),
-        Command::Bench(a) => rockfit::dem::cli::run(a),
+        Command::Stability(a) => rockfit::stability::cli::run(a),
+        Command::Bench(a) => rockfit::bench::cli::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

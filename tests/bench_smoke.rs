@@ -2,7 +2,7 @@
 //! end, report consistent counts and identical results on 1 and 2 threads. No timing
 //! is asserted.
 
-use rockfit::dem::bench::{
+use rockfit::bench::{
     build_sample, cached_sample, measure_memory, parse_yade_result, time_threads, BenchSpec,
 };
 

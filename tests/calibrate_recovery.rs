@@ -6,7 +6,7 @@
 //! driver's match band carried through the model's sensitivities, measured here.
 
 use nalgebra::{Matrix4, Vector4};
-use rockfit::calibrate::dem_lab::DemLab;
+use rockfit::calibrate::dem_backend::DemLab;
 use rockfit::calibrate::problems::{set_strengths, Knob};
 use rockfit::calibrate::{calibrate, DriverConfig, Evaluator, Store, Targets, VirtualTest};
 use rockfit::params::MicroParams;
@@ -49,7 +49,7 @@ fn macro_props(eval: &Evaluator, x: &Vector4<f64>) -> Vector4<f64> {
         el[0].youngs_modulus_gpa.as_ref().unwrap().mean,
         el[0].poisson_ratio.as_ref().unwrap().mean,
         comp[0].peak_mpa.mean,
-        rockfit::lab::fit_mohr_coulomb(&pts)
+        rockfit::measured::fit_mohr_coulomb(&pts)
             .unwrap()
             .friction_angle_deg,
     )

@@ -9,9 +9,9 @@ use rockfit::campaign::{
     run_campaign, run_pipeline, strengths_csv, CampaignOptions, PipelineOptions, Schedule,
 };
 use rockfit::criteria::{CriterionKind, FitMode, FitOptions};
-use rockfit::labtest::RunOptions;
 use rockfit::params::MicroParams;
-use rockfit::study::StudyOptions;
+use rockfit::stability::StudyOptions;
+use rockfit::virtual_lab::RunOptions;
 
 fn tmp(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("rockfit-campaign-{name}-{}", std::process::id()));

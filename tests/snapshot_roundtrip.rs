@@ -1,7 +1,7 @@
 //! Snapshots: a world saved mid-test and restored continues bit-identically with the
 //! original, and damaged or foreign files are refused with a clear error.
 
-use rockfit::dem::bench::{build_sample, set_uniaxial_loading, BenchSpec};
+use rockfit::bench::{build_sample, set_uniaxial_loading, BenchSpec};
 use rockfit::dem::snapshot;
 
 fn bytes(w: &rockfit::dem::World) -> Vec<u8> {

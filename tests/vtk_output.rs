@@ -1,7 +1,7 @@
 //! VTK output: the .vtp files carry exactly the world's numbers, crack discs lie in
 //! the crack plane at the bond radius, and a written world leaves no temp files.
 
-use rockfit::dem::bench::{build_sample, BenchSpec};
+use rockfit::bench::{build_sample, BenchSpec};
 use rockfit::dem::vtk::{
     cracks_vtp, pairs_vtp, particles_vtp, write_world, PairLine, ParticleData,
 };

@@ -7,14 +7,14 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 
-use super::dem_lab::DemLab;
+use super::dem_backend::DemLab;
 use super::driver::{calibrate, DriverConfig, Targets};
 use super::evaluate::Evaluator;
 use super::observer::History;
 use super::report::{write_report, RunInfo};
 use super::store::Store;
-use super::virtual_lab::VirtualLab;
-use crate::lab::{read_lab_file, MacroProps};
+use super::virtual_tests::VirtualLab;
+use crate::measured::{read_lab_file, MacroProps};
 use crate::params::MicroParams;
 
 /// Default resolution (cube side / Dmin) of `rockfit calibrate`: coarse enough to

@@ -14,8 +14,8 @@ use super::evaluate::{Evaluator, TestStats};
 use super::measure::{self, Measured};
 use super::observer::StageBar;
 use super::problems::{set_strengths, Knob, MatchProblem, PolishProblem, Probe, Quantity, Target};
-use super::virtual_lab::VirtualTest;
-use crate::lab::MacroProps;
+use super::virtual_tests::VirtualTest;
+use crate::measured::MacroProps;
 use crate::params::MicroParams;
 
 /// Lab targets of a calibration.
@@ -33,7 +33,7 @@ pub struct Targets {
 
 impl Targets {
     pub fn from_macro(m: &MacroProps) -> Result<Targets> {
-        let need = |o: &Option<crate::lab::Stat>, what: &str| {
+        let need = |o: &Option<crate::measured::Stat>, what: &str| {
             o.as_ref()
                 .map(|s| s.mean)
                 .ok_or_else(|| anyhow!("the lab file gives no {what}; calibration needs it"))
@@ -584,8 +584,8 @@ mod tests {
     //! laws with seed noise, so the sequence must find the known parameters.
     use super::*;
     use crate::calibrate::store::Store;
-    use crate::calibrate::virtual_lab::{Outcome, VirtualLab};
-    use crate::lab::Curve;
+    use crate::calibrate::virtual_tests::{Outcome, VirtualLab};
+    use crate::measured::Curve;
 
     struct ClosedForm;
 

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use super::observer::{EvalObserver, EvalRecord};
 use super::store::{key, Store};
-use super::virtual_lab::{Outcome, VirtualLab, VirtualTest};
+use super::virtual_tests::{Outcome, VirtualLab, VirtualTest};
 use crate::params::MicroParams;
 
 /// Mean, seed-to-seed standard deviation and the values themselves.

@@ -6,8 +6,8 @@ use anyhow::{anyhow, Result};
 use serde::{Deserialize, Serialize};
 
 use super::evaluate::TestStats;
-use super::virtual_lab::VirtualTest;
-use crate::lab::fit_mohr_coulomb;
+use super::virtual_tests::VirtualTest;
+use crate::measured::fit_mohr_coulomb;
 
 /// A model property: value (from seed means), seed-to-seed std, and standard error of the value.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

@@ -3,7 +3,7 @@
 //! averaged over sample seeds, checkpointed, observed and reported.
 
 pub mod cli;
-pub mod dem_lab;
+pub mod dem_backend;
 pub mod driver;
 pub mod evaluate;
 pub mod measure;
@@ -12,9 +12,9 @@ pub mod plots;
 pub mod problems;
 pub mod report;
 pub mod store;
-pub mod virtual_lab;
+pub mod virtual_tests;
 
 pub use driver::{calibrate, Calibration, DriverConfig, ModelProps, Targets};
 pub use evaluate::{Evaluator, SeedStats, TestStats};
 pub use store::Store;
-pub use virtual_lab::{Outcome, VirtualLab, VirtualTest};
+pub use virtual_tests::{Outcome, VirtualLab, VirtualTest};

@@ -9,7 +9,7 @@ use argmin::core::{Error, State, KV};
 use serde::{Deserialize, Serialize};
 
 use super::evaluate::TestStats;
-use super::virtual_lab::VirtualTest;
+use super::virtual_tests::VirtualTest;
 use crate::params::MicroParams;
 
 /// Seed statistics of one test in a history record.

@@ -8,8 +8,8 @@ use anyhow::{anyhow, Result};
 use plotters::prelude::*;
 
 use super::driver::{Calibration, ModelProps};
-use super::virtual_lab::VirtualTest;
-use crate::lab::{fit_mohr_coulomb, LabData, MacroProps};
+use super::virtual_tests::VirtualTest;
+use crate::measured::{fit_mohr_coulomb, LabData, MacroProps};
 
 const LAB: RGBColor = RGBColor(20, 20, 20);
 const PAPER: RGBColor = RGBColor(200, 40, 40);
@@ -28,7 +28,7 @@ pub fn write_sigma1_sigma3_svg(path: &Path, lab: &LabData, cal: &Calibration) ->
     let lab_pts: Vec<(f64, f64)> = lab
         .compression
         .iter()
-        .filter(|t| t.kind != crate::lab::CompressionKind::TrueTriaxial)
+        .filter(|t| t.kind != crate::measured::CompressionKind::TrueTriaxial)
         .map(|t| (t.sigma3_mpa, t.sigma1_peak_mpa))
         .collect();
     let mut models = vec![(

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use super::evaluate::{Evaluator, TestStats};
 use super::measure::{self, Measured};
-use super::virtual_lab::VirtualTest;
+use super::virtual_tests::VirtualTest;
 use crate::params::MicroParams;
 
 /// Relative std of bond strengths (the paper: 25 % of the mean).

@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 use super::driver::{Calibration, ModelProps};
 use super::measure::Measured;
 use super::observer::{EvalRecord, History};
-use crate::lab::{LabData, MacroProps, Stat};
+use crate::measured::{LabData, MacroProps, Stat};
 use crate::params::MicroParams;
 
 /// How the calibration was run.

@@ -9,7 +9,7 @@ use std::sync::Mutex;
 use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
 
-use super::virtual_lab::{Outcome, VirtualTest};
+use super::virtual_tests::{Outcome, VirtualTest};
 use crate::params::MicroParams;
 
 /// Bumped when the meaning of a stored outcome changes; older files are ignored.
@@ -87,7 +87,7 @@ impl Store {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::lab::Curve;
+    use crate::measured::Curve;
 
     /// Stored outcomes feed later probes (proportional steps, the polish simplex), whose
     /// checkpoint keys then depend on every bit of the reloaded f64: a value parsed one

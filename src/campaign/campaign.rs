@@ -10,8 +10,8 @@ use serde::{Deserialize, Serialize};
 
 use super::runner::{run_jobs, run_jobs_soft, Job, RunCounts, RunnerOptions, Stats, TestRecord};
 use super::schedule::{check_ucs, Schedule, State};
-use crate::labtest::{SampleSpec, TestSpec};
 use crate::params::MicroParams;
+use crate::virtual_lab::{SampleSpec, TestSpec};
 
 /// How the campaign is run (sample, seeds, runner).
 #[derive(Clone, Debug)]

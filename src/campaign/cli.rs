@@ -7,12 +7,12 @@ use anyhow::{bail, Context, Result};
 
 use super::runner::RunnerOptions;
 use super::schedule::Schedule;
-use super::studies::{run_and_report, StudySpec};
+use super::sweeps::{run_and_report, StudySpec};
 use super::{run_pipeline, CampaignOptions, PipelineOptions};
 use crate::criteria::FitOptions;
-use crate::labtest::{RunOptions, DEFAULT_RESOLUTION, PAPER_RESOLUTION};
 use crate::params::MicroParams;
-use crate::study::StudyOptions;
+use crate::stability::StudyOptions;
+use crate::virtual_lab::{RunOptions, DEFAULT_RESOLUTION, PAPER_RESOLUTION};
 
 /// Where `calibrate` writes the GAA calibration.
 pub const CALIBRATED_PARAMS: &str = "reports/calibration/gaa/params.json";

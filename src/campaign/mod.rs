@@ -3,7 +3,7 @@
 //! studied for stability, reported against the paper; plus the paper's parameter studies.
 //!
 //! API: [`run_pipeline`] (campaign → strengths.csv → fit → stability → report) and
-//! [`studies::run_study`] (one parameter study → results.csv, plots, README).
+//! [`sweeps::run_study`] (one parameter study → results.csv, plots, README).
 
 pub mod campaign;
 pub mod cli;
@@ -11,7 +11,7 @@ pub mod plot;
 pub mod report;
 pub mod runner;
 pub mod schedule;
-pub mod studies;
+pub mod sweeps;
 
 pub use campaign::{run_campaign, strengths_csv, CampaignOptions, CampaignResult, StateResult};
 pub use runner::{run_jobs, Job, RunCounts, RunnerOptions, Stats, TestRecord};
@@ -24,7 +24,7 @@ use anyhow::Result;
 
 use crate::criteria::{fit_all, write_fit_report, FitOptions, ReadOptions, StressTable};
 use crate::params::MicroParams;
-use crate::study::{self, StudyOptions};
+use crate::stability::{self, StudyOptions};
 
 /// What to do after the tests.
 #[derive(Clone, Debug)]
@@ -44,7 +44,7 @@ pub struct PipelineOutput {
     pub result: CampaignResult,
     pub table: StressTable,
     pub fits: crate::criteria::FitSet,
-    pub stability: Option<crate::study::StabilityReport>,
+    pub stability: Option<crate::stability::StabilityReport>,
     pub timing: report::Timing,
 }
 
@@ -90,7 +90,7 @@ pub fn run_pipeline(
     let fits = fit_all(&table, &popts.fit);
     let fit_s = t1.elapsed().as_secs_f64();
     let t2 = Instant::now();
-    let stability = popts.stability.as_ref().map(|o| study::run(&table, o));
+    let stability = popts.stability.as_ref().map(|o| stability::run(&table, o));
     let stability_s = t2.elapsed().as_secs_f64();
     write_fit_report(
         &out.join("criteria"),

@@ -14,8 +14,8 @@ use super::runner::Stats;
 use super::schedule::State;
 use crate::criteria::{format_params, CriterionKind, FitMode, FitSet, StressTable};
 use crate::io::{write_atomic, write_json};
-use crate::labtest::stereonet::{project, write_stereonet_svg};
-use crate::study::StabilityReport;
+use crate::stability::StabilityReport;
+use crate::virtual_lab::stereonet::{project, write_stereonet_svg};
 
 /// The paper's (Mehranpour & Kulatilake 2016) published full-data σ1 RMSE, MPa
 /// (`../shared/DESIGN.md`). Its Drucker–Prager is a free fit.

@@ -10,9 +10,9 @@ use anyhow::{anyhow, Context, Result};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::labtest::curve::analyse;
-use crate::labtest::{run_test, CrackCounts, RunOptions, SampleSpec, StopReason, TestSpec};
 use crate::params::MicroParams;
+use crate::virtual_lab::curve::analyse;
+use crate::virtual_lab::{run_test, CrackCounts, RunOptions, SampleSpec, StopReason, TestSpec};
 
 /// Bumped when the meaning of a stored record changes; older records are recomputed.
 pub const RECORD_VERSION: u32 = 1;
@@ -103,7 +103,7 @@ pub fn job_key(job: &Job, run: &RunOptions) -> String {
     serde_json::to_string(&(
         RECORD_VERSION,
         // A new genesis packs other samples from the same spec.
-        crate::labtest::genesis::GENESIS_VERSION,
+        crate::virtual_lab::genesis::GENESIS_VERSION,
         &job.params,
         &job.sample,
         &job.test,

@@ -46,7 +46,7 @@ pub struct Schedule {
     pub seeds: u64,
     #[serde(default = "default_seed_base")]
     pub seed_base: u64,
-    /// Sample resolution L/Dmin; the CLI may override (None: the labtest default).
+    /// Sample resolution L/Dmin; the CLI may override (None: the virtual_lab default).
     #[serde(default)]
     pub resolution: Option<f64>,
     /// Cube side, mm (default 160, the paper's).

@@ -12,7 +12,7 @@ use super::{
     fit_all, write_fit_report, CriterionKind, FitMode, FitOptions, ReadOptions, Sigma2BelowSigma3,
     StressTable,
 };
-use crate::study::{self, StudyOptions};
+use crate::stability::{self, StudyOptions};
 
 /// Arguments of `rockfit fit`.
 #[derive(clap::Args, Debug)]
@@ -148,7 +148,7 @@ pub fn run(mut args: Args) -> Result<()> {
             None
         } else {
             let t1 = Instant::now();
-            let s = study::run(&table, &study_opts);
+            let s = stability::run(&table, &study_opts);
             eprintln!(
                 "{name}: stability studies in {:.1} s",
                 t1.elapsed().as_secs_f64()

@@ -5,11 +5,11 @@
 //!
 //! ```no_run
 //! use rockfit::criteria::{fit_all, write_fit_report, FitOptions, ReadOptions, StressTable};
-//! use rockfit::study::{self, StudyOptions};
+//! use rockfit::stability::{self, StudyOptions};
 //! let table = StressTable::read_csv("rock.csv".as_ref(), &ReadOptions::default())?;
 //! // or StressTable::from_triples("campaign", &[(s3, s2, s1), ...])
 //! let fits = fit_all(&table, &FitOptions::default());          // every criterion, both modes
-//! let stab = study::run(&table, &StudyOptions::default());      // limited data, CV, bootstrap
+//! let stab = stability::run(&table, &StudyOptions::default());      // limited data, CV, bootstrap
 //! write_fit_report("reports/rock".as_ref(), "rock", &table, &fits, Some(&stab))?;
 //! # Ok::<(), anyhow::Error>(())
 //! ```

@@ -14,7 +14,7 @@ use super::model::CriterionKind;
 use super::table::StressTable;
 use super::{format_params, plot};
 use crate::io::{write_atomic, write_json};
-use crate::study::StabilityReport;
+use crate::stability::StabilityReport;
 
 #[derive(Serialize)]
 struct FitsJson<'a> {

@@ -4,9 +4,7 @@
 
 pub mod adjacency;
 pub mod balls;
-pub mod bench;
 pub mod bond;
-pub mod cli;
 pub mod contact_bond;
 pub mod crack;
 pub mod error;

@@ -4,8 +4,8 @@
 //! confinement rises; a UCS curve has a peak, a post-peak drop and sensible E and ν.
 
 use rayon::prelude::*;
-use rockfit::labtest::{run_test, RunOptions, SampleSpec, StopReason, TestResult, TestSpec};
 use rockfit::params::MicroParams;
+use rockfit::virtual_lab::{run_test, RunOptions, SampleSpec, StopReason, TestResult, TestSpec};
 
 const RES: f64 = 9.0;
 
@@ -171,7 +171,7 @@ fn brazilian_strength_is_well_below_ucs_with_tensile_cracks() {
     assert_eq!(st, bz.peak_stress_pa);
     // σt = 2P/(πDt) with the peak platen force P, the disc's D and t.
     let (d, t) = match bz.sample.shape {
-        rockfit::labtest::SampleShape::Disc {
+        rockfit::virtual_lab::SampleShape::Disc {
             diameter_m,
             thickness_m,
         } => (diameter_m, thickness_m),

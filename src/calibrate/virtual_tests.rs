@@ -1,10 +1,10 @@
 //! The calibration's view of the virtual laboratory: which test to run, what
 //! it returns, and the trait the driver calls. The DEM-backed implementation
-//! (`DemLab`, in `dem_lab.rs`) runs `labtest`; the driver knows only this trait.
+//! (`DemLab`, in `dem_backend.rs`) runs `virtual_lab`; the driver knows only this trait.
 
 use serde::{Deserialize, Serialize};
 
-use crate::lab::Curve;
+use crate::measured::Curve;
 use crate::params::MicroParams;
 
 /// A virtual test as the calibration asks for it. Stresses in MPa.

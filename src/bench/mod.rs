@@ -2,15 +2,17 @@
 //! sample (built once, then loaded from a snapshot cache), timed under uniaxial
 //! loading on 1..n rayon threads, plus the memory a 100,000-ball state takes.
 
+pub mod cli;
+
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 use serde::{Deserialize, Serialize};
 
-use super::{snapshot, SimSettings, Vec3, WallControl, World};
-use crate::labtest::SampleSpec;
+use crate::dem::{snapshot, SimSettings, Vec3, WallControl, World};
 use crate::params::MicroParams;
+use crate::virtual_lab::SampleSpec;
 
 /// YADE 2023.02a's figure quoted in the engine issue (7,127 balls, 26,955 interactions, one
 /// core, `yade -n -x -j1 ../shared/peers/yade_bonded_uniax.py 10000 1000`). Used, labelled
@@ -26,14 +28,14 @@ pub const YADE_BOND_GAP_RATIO: f64 = 0.4;
 /// How the bench sample is made; part of the cache key.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct BenchSpec {
-    /// Packed geometry (labtest genesis): cube side, L/Dmin, Rmax/Rmin, seed.
+    /// Packed geometry (virtual_lab genesis): cube side, L/Dmin, Rmax/Rmin, seed.
     pub sample: SampleSpec,
     /// Pairs bonded at genesis: in contact or with gap below this × the pair's mean radius.
     pub bond_gap_ratio: f64,
 }
 
-/// Porosity labtest's genesis grows the balls to; used to pick the resolution for a ball count.
-const GENESIS_POROSITY: f64 = crate::labtest::genesis::GROWTH_POROSITY;
+/// Porosity virtual_lab's genesis grows the balls to; used to pick the resolution for a ball count.
+const GENESIS_POROSITY: f64 = crate::virtual_lab::genesis::GROWTH_POROSITY;
 
 impl BenchSpec {
     /// A 160 mm cube (YADE's and the paper's) with about `balls` balls, radii uniform in
@@ -49,7 +51,7 @@ impl BenchSpec {
     pub fn cache_name(&self) -> String {
         format!(
             "bench_{}_gap{}_v{}.snap",
-            crate::labtest::cache::cache_key(&self.sample),
+            crate::virtual_lab::cache::cache_key(&self.sample),
             (self.bond_gap_ratio * 1e4).round() as i64,
             snapshot::FORMAT_VERSION
         )
@@ -70,9 +72,9 @@ impl BenchSpec {
 /// L/Dmin that gives about `balls` balls of radius ratio `ratio` in a cube of side `side_m`
 /// at the genesis porosity.
 pub fn resolution_for(balls: usize, side_m: f64, ratio: f64) -> f64 {
-    let unit = crate::labtest::genesis::mean_ball_volume(1.0, ratio);
+    let unit = crate::virtual_lab::genesis::mean_ball_volume(1.0, ratio);
     let rmin = ((1.0 - GENESIS_POROSITY) * side_m.powi(3) / (balls.max(1) as f64 * unit)).cbrt();
-    // Rounded so the labtest cache key (resolution to 1e-4) is stable.
+    // Rounded so the virtual_lab cache key (resolution to 1e-4) is stable.
     (side_m / (2.0 * rmin) * 1e4).round() / 1e4
 }
 
@@ -84,16 +86,16 @@ pub fn bench_params(spec: &BenchSpec) -> MicroParams {
     }
 }
 
-/// Build the bench sample with labtest's genesis (packed geometry cached under
+/// Build the bench sample with virtual_lab's genesis (packed geometry cached under
 /// `samples_dir`): bond every pair within the bonding range, release the walls, relax.
 pub fn build_sample(spec: &BenchSpec, samples_dir: Option<&Path>) -> Result<World> {
     spec.validate()?;
-    let (packed, _) = crate::labtest::cache::packed_sample(&spec.sample, samples_dir)?;
-    let opts = crate::labtest::RunOptions {
+    let (packed, _) = crate::virtual_lab::cache::packed_sample(&spec.sample, samples_dir)?;
+    let opts = crate::virtual_lab::RunOptions {
         cache_dir: samples_dir.map(Path::to_path_buf),
         ..Default::default()
     };
-    let specimen = crate::labtest::specimen::prepare(&bench_params(spec), &packed, &opts)
+    let specimen = crate::virtual_lab::specimen::prepare(&bench_params(spec), &packed, &opts)
         .context("bonding and relaxing the bench sample")?;
     let mut world = specimen.world;
     world.reorder_spatially();

@@ -3,9 +3,9 @@
 //! is the closed form of its two conventional tests.
 
 use rockfit::campaign::runner::RunnerOptions;
-use rockfit::campaign::studies::{run_and_report, StudySpec};
-use rockfit::labtest::RunOptions;
+use rockfit::campaign::sweeps::{run_and_report, StudySpec};
 use rockfit::params::{BondKind, MicroParams};
+use rockfit::virtual_lab::RunOptions;
 
 #[test]
 fn committed_specs_parse_and_apply() {

@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use rockfit::lab::{parse_lab, read_lab_file, CompressionKind, MacroProps};
+use rockfit::measured::{parse_lab, read_lab_file, CompressionKind, MacroProps};
 
 fn gaa_path() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("lab_data/gaa.csv")

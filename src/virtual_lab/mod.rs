@@ -6,7 +6,7 @@
 //! # Library API (for `calibrate` and `campaign`)
 //!
 //! ```no_run
-//! use rockfit::labtest::{run_test, RunOptions, SampleSpec, TestSpec};
+//! use rockfit::virtual_lab::{run_test, RunOptions, SampleSpec, TestSpec};
 //! use rockfit::params::MicroParams;
 //! let params = MicroParams::paper_table4();
 //! let sample = SampleSpec::cube(0.16, 15.0, 1);          // 160 mm cube, L/Dmin = 15, seed 1

@@ -15,8 +15,8 @@ use super::plot::{chart_svg, Series};
 use super::runner::{run_jobs, Job, RunCounts, RunnerOptions, Stats, TestRecord};
 use crate::criteria::{fit_all, CriterionKind, FitMode, FitOptions, StressTable};
 use crate::io::{write_atomic, write_json};
-use crate::labtest::{SampleSpec, TestSpec, DEFAULT_RESOLUTION};
 use crate::params::MicroParams;
+use crate::virtual_lab::{SampleSpec, TestSpec, DEFAULT_RESOLUTION};
 
 /// One lab test of a study, stresses in MPa.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -85,7 +85,7 @@ pub struct StudySpec {
     pub seeds: u64,
     #[serde(default = "one")]
     pub seed_base: u64,
-    /// Resolution for studies that do not vary it (None: the labtest default, 15).
+    /// Resolution for studies that do not vary it (None: the virtual_lab default, 15).
     #[serde(default)]
     pub resolution: Option<f64>,
     #[serde(default = "side")]

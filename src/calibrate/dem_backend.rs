@@ -1,4 +1,4 @@
-//! The virtual laboratory the calibration runs: `labtest` tests on DEM samples
+//! The virtual laboratory the calibration runs: `virtual_lab` tests on DEM samples
 //! (a cube of the lab's size at L/Dmin = resolution, a Brazilian disc of the
 //! lab's diameter at D/Dmin = max(resolution, 15)), translated into calibration outcomes.
 
@@ -6,10 +6,10 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 
-use super::virtual_lab::{thin_curve, Outcome, VirtualLab, VirtualTest};
-use crate::lab::Curve;
-use crate::labtest::{run_test, RunOptions, SampleSpec, TestSpec};
+use super::virtual_tests::{thin_curve, Outcome, VirtualLab, VirtualTest};
+use crate::measured::Curve;
 use crate::params::MicroParams;
+use crate::virtual_lab::{run_test, RunOptions, SampleSpec, TestSpec};
 
 /// Curve points kept per outcome in the checkpoint.
 const CURVE_POINTS: usize = 150;

@@ -2,10 +2,10 @@
 //! at fixed platens, used to separate a loading-rate effect from step-count drift.
 
 use rockfit::dem::WallControl;
-use rockfit::labtest::cache::packed_sample;
-use rockfit::labtest::specimen::prepare;
-use rockfit::labtest::{RunOptions, SampleSpec};
 use rockfit::params::MicroParams;
+use rockfit::virtual_lab::cache::packed_sample;
+use rockfit::virtual_lab::specimen::prepare;
+use rockfit::virtual_lab::{RunOptions, SampleSpec};
 
 #[test]
 #[ignore]
@@ -34,8 +34,8 @@ fn relaxation_at_fixed_platens() {
     world.prepare().unwrap();
     let dt = world.dt_s();
     let h0 = world.walls()[w[5]].point[2] - world.walls()[w[4]].point[2];
-    let (xl, xh) = rockfit::labtest::specimen::ball_extent(world, 0);
-    let (yl, yh) = rockfit::labtest::specimen::ball_extent(world, 1);
+    let (xl, xh) = rockfit::virtual_lab::specimen::ball_extent(world, 0);
+    let (yl, yh) = rockfit::virtual_lab::specimen::ball_extent(world, 1);
     let area = (xh - xl) * (yh - yl);
     let speed = 0.5 * 1e-6 * h0 / dt;
     for &i in &w[4..6] {
@@ -75,7 +75,7 @@ fn relaxation_at_fixed_platens() {
 fn packing_statistics() {
     for res in [8.0, 10.0, 15.0] {
         let spec = SampleSpec::cube(0.16, res, 1);
-        let p = rockfit::labtest::genesis::pack(&spec).unwrap();
+        let p = rockfit::virtual_lab::genesis::pack(&spec).unwrap();
         let side: Vec<f64> = (0..3).map(|k| p.box_hi[k] - p.box_lo[k]).collect();
         // Porosity of the inner core (one Rmax away from the walls) excludes the wall layer.
         let rmax = 1.66 * spec.rmin_m();
@@ -102,7 +102,7 @@ fn packing_statistics() {
 #[ignore]
 fn disc_statistics() {
     let spec = SampleSpec::disc(0.05, 10.0, 3);
-    let d = rockfit::labtest::genesis::pack(&spec).unwrap();
+    let d = rockfit::virtual_lab::genesis::pack(&spec).unwrap();
     let vs: f64 = d
         .radius
         .iter()
@@ -129,7 +129,7 @@ fn disc_statistics() {
 #[test]
 #[ignore]
 fn brazilian_platen_contact() {
-    use rockfit::labtest::specimen::ball_extent;
+    use rockfit::virtual_lab::specimen::ball_extent;
     let spec = SampleSpec::disc(0.16, 14.4, 1);
     let opts = RunOptions {
         cache_dir: None,

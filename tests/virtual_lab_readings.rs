@@ -6,8 +6,8 @@
 use std::path::PathBuf;
 use std::process::Command;
 
-use rockfit::labtest::{run_test, run_with_rate_check, RunOptions, SampleSpec, TestSpec};
 use rockfit::params::MicroParams;
+use rockfit::virtual_lab::{run_test, run_with_rate_check, RunOptions, SampleSpec, TestSpec};
 
 fn tmp(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("rockfit-labtest-{}-{name}", std::process::id()));
@@ -55,7 +55,7 @@ fn halving_the_default_rate_changes_the_ucs_peak_by_less_than_2_percent() {
         assert!(check.relative_change.abs() < 0.04, "{check:?}");
     }
     // The systematic rate effect: change of the mean peak over the seeds.
-    let mean = |f: &dyn Fn(&rockfit::labtest::RateCheck) -> f64| {
+    let mean = |f: &dyn Fn(&rockfit::virtual_lab::RateCheck) -> f64| {
         runs.iter().map(|r| f(&r.2)).sum::<f64>() / runs.len() as f64
     };
     let (m, mh) = (mean(&|c| c.peak_pa), mean(&|c| c.peak_half_rate_pa));
@@ -98,7 +98,7 @@ fn ucs_readings_cracks_by_mode_wall_and_sphere_stress_and_vtk_frames() {
         let n = (c.normal.iter().map(|v| v * v).sum::<f64>()).sqrt();
         assert!((n - 1.0).abs() < 1e-9);
     }
-    let pts = rockfit::labtest::stereonet::stereonet_points(&r.cracks);
+    let pts = rockfit::virtual_lab::stereonet::stereonet_points(&r.cracks);
     assert_eq!(pts.len(), r.cracks.len());
     // Wall and sphere stresses are both read; the peak is the wall curve's maximum.
     let wall_max = r

@@ -1,9 +1,9 @@
 //! Sample genesis: deterministic packings, the on-disk cache round trip, a dense
 //! packing without floaters, and a disc (packed in its own mould) of the asked size.
 
-use rockfit::labtest::cache::{cache_path, packed_sample};
-use rockfit::labtest::genesis::{geometric_coordination, pack};
-use rockfit::labtest::{SampleShape, SampleSpec};
+use rockfit::virtual_lab::cache::{cache_path, packed_sample};
+use rockfit::virtual_lab::genesis::{geometric_coordination, pack};
+use rockfit::virtual_lab::{SampleShape, SampleSpec};
 
 #[test]
 fn cube_packing_is_dense_deterministic_and_cached() {
@@ -38,7 +38,7 @@ fn cube_packing_is_dense_deterministic_and_cached() {
     assert!(!cached1 && cached2);
     assert_eq!(s1, s2);
     // A fresh process (memory cache cleared) reads the disk file.
-    rockfit::labtest::cache::clear_memory_cache();
+    rockfit::virtual_lab::cache::clear_memory_cache();
     let (s3, cached3) = packed_sample(&spec, Some(&dir)).unwrap();
     assert!(cached3);
     assert_eq!(*s3, a);

@@ -6,13 +6,13 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Result};
 
-use super::bench::{self, BenchReport, BenchSpec};
+use crate::bench::{self as bench, BenchReport, BenchSpec};
 
 /// Arguments of `rockfit bench`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// About this many balls in the 160 mm bench cube (sets the resolution L/Dmin of
-    /// labtest's genesis; the packing decides the exact count).
+    /// virtual_lab's genesis; the packing decides the exact count).
     #[arg(long, default_value_t = 7000)]
     pub balls: usize,
     /// Timed loading steps per thread count.
@@ -52,7 +52,7 @@ pub struct Args {
     /// "given"). Default without `--yade`: 1.25e6, quoted from the engine issue.
     #[arg(long)]
     pub yade_particle_steps_per_s: Option<f64>,
-    /// Cache folder: packed geometry in DIR/samples (labtest's), bonded bench samples as
+    /// Cache folder: packed geometry in DIR/samples (virtual_lab's), bonded bench samples as
     /// snapshots in DIR/bench, both keyed by the sample spec.
     #[arg(long, default_value = "cache")]
     pub cache: PathBuf,
@@ -111,7 +111,7 @@ pub fn run(args: Args) -> Result<()> {
         );
     }
     if let Some(dir) = &args.vtk {
-        let paths = super::vtk::write_world(dir, "bench_sample", &sample)?;
+        let paths = crate::dem::vtk::write_world(dir, "bench_sample", &sample)?;
         if !args.json {
             for p in paths {
                 println!("wrote {}", p.display());

@@ -5,7 +5,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 use rockfit::criteria::{CriterionKind as K, FitMode, FitOptions, StressTable};
-use rockfit::study::{self, limited::lowest_sigma2_rows, StabilityReport, StudyOptions};
+use rockfit::stability::{self, limited::lowest_sigma2_rows, StabilityReport, StudyOptions};
 
 /// A polyaxial table from modified Lade (c = 20 MPa, φ = 30°) with optional noise.
 fn lade_table(noise_mpa: f64, seed: u64) -> StressTable {
@@ -62,7 +62,7 @@ fn exact_data_cross_validate_to_zero_and_rank_the_true_criterion_first() {
     let t = lade_table(0.0, 1);
     let mut o = small_opts(vec![K::MohrCoulomb, K::ModifiedLade]);
     o.bootstrap = 0;
-    let r = study::run(&t, &o);
+    let r = stability::run(&t, &o);
     for list in [&r.leave_one_out, &r.k_fold, &r.leave_level_out] {
         let lade = StabilityReport::cv_rmse(list, K::ModifiedLade, FitMode::Direct);
         let mc = StabilityReport::cv_rmse(list, K::MohrCoulomb, FitMode::Direct);
@@ -90,7 +90,7 @@ fn bootstrap_intervals_cover_the_truth() {
     o.bootstrap = 40;
     o.leave_one_out = false;
     o.k_folds = 0;
-    let r = study::run(&t, &o);
+    let r = stability::run(&t, &o);
     for (name, truth) in [("c", 20.0), ("phi", 30.0)] {
         let p = r
             .bootstrap
@@ -119,15 +119,15 @@ fn same_seed_same_result_on_one_thread_or_many() {
         K::ModifiedWiebolsCook,
         K::ModifiedMogi,
     ]);
-    let a = serde_json::to_string(&study::run(&t, &o)).unwrap();
+    let a = serde_json::to_string(&stability::run(&t, &o)).unwrap();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
         .build()
         .unwrap();
-    let b = pool.install(|| serde_json::to_string(&study::run(&t, &o)).unwrap());
+    let b = pool.install(|| serde_json::to_string(&stability::run(&t, &o)).unwrap());
     assert_eq!(a, b);
     let mut o2 = o.clone();
     o2.seed += 1;
-    let c = serde_json::to_string(&study::run(&t, &o2)).unwrap();
+    let c = serde_json::to_string(&stability::run(&t, &o2)).unwrap();
     assert_ne!(a, c, "the seed must matter for k-fold and bootstrap");
 }
