@@ -18,10 +18,17 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let name = path
         .file_name()
         .with_context(|| format!("{} has no file name", path.display()))?;
+    // Unique per host, process and call: cluster tasks on several nodes (same pids possible)
+    // or threads of one process may write the same file of a shared folder at once, and each
+    // must rename a complete file of its own.
+    static SEQ: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let host = fs::read_to_string("/proc/sys/kernel/hostname").unwrap_or_default();
     let tmp = path.with_file_name(format!(
-        ".{}.tmp{}",
+        ".{}.tmp.{}.{}.{}",
         name.to_string_lossy(),
-        std::process::id()
+        host.trim(),
+        std::process::id(),
+        SEQ.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
     ));
     {
         let mut f =
@@ -61,6 +68,27 @@ mod tests {
         assert_eq!(fs::read_to_string(&p).unwrap(), "two");
         let n = fs::read_dir(p.parent().unwrap()).unwrap().count();
         assert_eq!(n, 1);
+        fs::remove_dir_all(dir).ok();
+    }
+
+    #[test]
+    fn concurrent_writers_of_one_file_leave_one_complete_file() {
+        let dir = std::env::temp_dir().join(format!("rockfit-io-race-{}", std::process::id()));
+        let p = dir.join("rec.json");
+        let bodies: Vec<Vec<u8>> = (0..8u8).map(|i| vec![b'a' + i; 100_000]).collect();
+        std::thread::scope(|s| {
+            for b in &bodies {
+                let p = &p;
+                s.spawn(move || write_atomic(p, b).unwrap());
+            }
+        });
+        let got = fs::read(&p).unwrap();
+        assert!(bodies.contains(&got), "the file is a mix of writers");
+        assert_eq!(
+            fs::read_dir(&dir).unwrap().count(),
+            1,
+            "a temp file is left"
+        );
         fs::remove_dir_all(dir).ok();
     }
 }

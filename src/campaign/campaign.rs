@@ -127,23 +127,7 @@ pub fn run_campaign(
     let k = ucs.as_ref().map_or(1.0, |u| u.ucs_mpa);
     let states = schedule.states(k);
     let nets = schedule.stereonet_states(k);
-    let mut jobs = Vec::new();
-    for st in &states {
-        let keep = nets.iter().any(|n| same(n, st));
-        for &s in &seeds {
-            jobs.push(Job {
-                label: format!("{}_seed{s}", st.label()),
-                params: params.clone(),
-                sample: sample(s),
-                test: TestSpec::TrueTriaxial {
-                    sigma2_pa: st.sigma2_mpa * 1e6,
-                    sigma3_pa: st.sigma3_mpa * 1e6,
-                },
-                keep_cracks: keep,
-                keep_curve: false,
-            });
-        }
-    }
+    let jobs = state_jobs(params, schedule, opts, k);
     let (results, c) = run_jobs_soft(&jobs, &opts.runner)?;
     counts.computed += c.computed;
     counts.reused += c.reused;
@@ -201,6 +185,36 @@ pub fn run_campaign(
         failures,
         dropped,
     })
+}
+
+/// The true-triaxial tests of a campaign, state by state and seed by seed (the order of the
+/// cluster task list); `ucs_mpa` scales a fractional schedule (ignored for MPa).
+pub fn state_jobs(
+    params: &MicroParams,
+    schedule: &Schedule,
+    opts: &CampaignOptions,
+    ucs_mpa: f64,
+) -> Vec<Job> {
+    let nets = schedule.stereonet_states(ucs_mpa);
+    let mut jobs = Vec::new();
+    for st in &schedule.states(ucs_mpa) {
+        let keep = nets.iter().any(|n| same(n, st));
+        for k in 0..opts.seeds {
+            let s = opts.seed_base + k;
+            jobs.push(Job {
+                label: format!("{}_seed{s}", st.label()),
+                params: params.clone(),
+                sample: SampleSpec::cube(opts.side_m, opts.resolution, s),
+                test: TestSpec::TrueTriaxial {
+                    sigma2_pa: st.sigma2_mpa * 1e6,
+                    sigma3_pa: st.sigma3_mpa * 1e6,
+                },
+                keep_cracks: keep,
+                keep_curve: false,
+            });
+        }
+    }
+    jobs
 }
 
 fn g(v: f64) -> String {

@@ -7,6 +7,7 @@ use anyhow::{bail, Context, Result};
 
 use super::runner::RunnerOptions;
 use super::schedule::Schedule;
+use super::slurm;
 use super::sweeps::{run_and_report, StudySpec};
 use super::{run_pipeline, CampaignOptions, PipelineOptions};
 use crate::criteria::FitOptions;
@@ -69,6 +70,8 @@ pub struct Args {
     /// not hours; a normal test takes about 2,000 × L/Dmin steps.
     #[arg(long)]
     pub max_steps: Option<u64>,
+    #[command(flatten)]
+    pub cluster: super::slurm::ClusterArgs,
 }
 
 /// The micro-parameters and a description of where they came from.
@@ -134,7 +137,7 @@ fn run_inner(args: &Args, threads: usize) -> Result<()> {
     let res_for_cap = resolution
         .unwrap_or(DEFAULT_RESOLUTION)
         .max(DEFAULT_RESOLUTION);
-    let runner = RunnerOptions {
+    let mut runner = RunnerOptions {
         checkpoint_dir: Some(args.out.join("runs")),
         run: RunOptions {
             cache_dir: Some(args.cache.clone()),
@@ -145,6 +148,7 @@ fn run_inner(args: &Args, threads: usize) -> Result<()> {
         },
         max_computed: None,
         progress: crate::progress::enabled(),
+        stored_only: false,
     };
     let command = format!(
         "cargo run --release -- campaign {}",
@@ -152,6 +156,10 @@ fn run_inner(args: &Args, threads: usize) -> Result<()> {
     );
     if let Some(study) = &args.study {
         let spec = StudySpec::read(study)?;
+        let tasks = |r: &RunnerOptions| slurm::study_tasks(&spec, &params, resolution, r);
+        if slurm::intercept(&args.cluster, tasks, &mut runner, &args.out)? {
+            return Ok(());
+        }
         let r = run_and_report(
             &spec,
             &params,
@@ -178,7 +186,7 @@ fn run_inner(args: &Args, threads: usize) -> Result<()> {
             bail!("--seeds must be at least 1");
         }
     }
-    let copts = CampaignOptions {
+    let mut copts = CampaignOptions {
         resolution: resolution
             .or(schedule.resolution)
             .unwrap_or(DEFAULT_RESOLUTION),
@@ -204,6 +212,11 @@ fn run_inner(args: &Args, threads: usize) -> Result<()> {
         params_source,
         threads,
     };
+    let c0 = copts.clone();
+    let tasks = |r: &RunnerOptions| slurm::campaign_tasks(&params, &schedule, &c0, r);
+    if slurm::intercept(&args.cluster, tasks, &mut copts.runner, &args.out)? {
+        return Ok(());
+    }
     let n = schedule.states(1.0).len() as u64 * copts.seeds;
     eprintln!(
         "campaign {}: {} tests at L/Dmin = {} on {threads} threads",

@@ -11,6 +11,7 @@ pub mod plot;
 pub mod report;
 pub mod runner;
 pub mod schedule;
+pub mod slurm;
 pub mod sweeps;
 
 pub use campaign::{run_campaign, strengths_csv, CampaignOptions, CampaignResult, StateResult};

@@ -91,6 +91,9 @@ pub struct RunnerOptions {
     pub max_computed: Option<usize>,
     /// Show a progress bar (on a terminal).
     pub progress: bool,
+    /// Compute nothing: a job without a stored record comes back as its stored failure, or as
+    /// "no stored record" (`--collect` builds the report from the store only).
+    pub stored_only: bool,
 }
 
 /// The checkpoint key of a job under given run options (cache folder, progress and VTK output
@@ -119,10 +122,89 @@ pub fn record_path(dir: &Path, label: &str) -> PathBuf {
     dir.join(format!("{label}.json"))
 }
 
-fn load(dir: &Path, job: &Job, key: &str) -> Option<TestRecord> {
+/// The stored record of a job, if there is one with this key.
+pub fn load(dir: &Path, job: &Job, key: &str) -> Option<TestRecord> {
     let text = std::fs::read_to_string(record_path(dir, &job.label)).ok()?;
     let r: TestRecord = serde_json::from_str(&text).ok()?;
     (r.version == RECORD_VERSION && r.key == key).then_some(r)
+}
+
+/// A test that failed (e.g. its servo walls could not settle), stored beside the records so
+/// that `--collect` can tell a failed test from one that never ran. Failures are still
+/// retried by a whole-campaign rerun.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FailedRecord {
+    pub key: String,
+    pub label: String,
+    pub error: String,
+}
+
+/// Path of a job's failure record (not `.json`: it is not a result).
+pub fn failure_path(dir: &Path, label: &str) -> PathBuf {
+    dir.join(format!("{label}.failed"))
+}
+
+/// The stored failure of a job, if there is one with this key.
+pub fn load_failure(dir: &Path, job: &Job, key: &str) -> Option<String> {
+    let f: FailedRecord = crate::io::read_json(&failure_path(dir, &job.label)).ok()?;
+    (f.key == key).then_some(f.error)
+}
+
+/// Names of the parts of a [`job_key`], in its order.
+const KEY_PARTS: [&str; 8] = [
+    "record version",
+    "genesis version",
+    "params",
+    "sample",
+    "test",
+    "run options",
+    "keep_cracks",
+    "keep_curve",
+];
+
+/// A key as named inputs (the JSON written to a cluster task list).
+pub fn key_inputs(key: &str) -> Option<serde_json::Value> {
+    let v: Vec<serde_json::Value> = serde_json::from_str(key).ok()?;
+    (v.len() == KEY_PARTS.len()).then(|| {
+        serde_json::Value::Object(
+            KEY_PARTS
+                .iter()
+                .map(|n| n.replace(' ', "_"))
+                .zip(v)
+                .collect(),
+        )
+    })
+}
+
+/// Where a stored key differs from the current one, as `part.field: stored → now` lines
+/// (e.g. `params.friction: 0.5 → 0.6`, `genesis version: 2 → 3`).
+pub fn key_diff(stored: &str, now: &str) -> Vec<String> {
+    fn walk(path: &str, a: &serde_json::Value, b: &serde_json::Value, out: &mut Vec<String>) {
+        use serde_json::Value::Object;
+        match (a, b) {
+            (Object(x), Object(y)) => {
+                let mut keys: Vec<&String> = x.keys().chain(y.keys()).collect();
+                keys.sort();
+                keys.dedup();
+                for k in keys {
+                    let null = serde_json::Value::Null;
+                    let (p, q) = (x.get(k).unwrap_or(&null), y.get(k).unwrap_or(&null));
+                    walk(&format!("{path}.{k}"), p, q, out);
+                }
+            }
+            _ if a != b => out.push(format!("{path}: {a} → {b}")),
+            _ => {}
+        }
+    }
+    let (Some(a), Some(b)) = (key_inputs(stored), key_inputs(now)) else {
+        return vec!["the stored key is not a rockfit record key of this version".into()];
+    };
+    let mut out = Vec::new();
+    for n in KEY_PARTS {
+        let f = n.replace(' ', "_");
+        walk(n, &a[&f], &b[&f], &mut out);
+    }
+    out
 }
 
 fn round3(v: f64) -> f32 {
@@ -235,6 +317,10 @@ pub fn run_jobs_soft(
                     pb.inc(1);
                     return Ok(r);
                 }
+                if opts.stored_only {
+                    return Err(load_failure(d, job, &key)
+                        .unwrap_or_else(|| "no stored record (collect computes nothing)".into()));
+                }
             }
             // Claim a slot atomically, so exactly `max` tests start under a budget.
             let n = started.fetch_add(1, Ordering::SeqCst);
@@ -245,11 +331,26 @@ pub fn run_jobs_soft(
                 }
             }
             computed.fetch_add(1, Ordering::SeqCst);
-            let r = run_job(job, &opts.run).map_err(|e| format!("{e:#}"))?;
+            let r = run_job(job, &opts.run).map_err(|e| format!("{e:#}"));
             if let Some(d) = &opts.checkpoint_dir {
-                crate::io::write_json(&record_path(d, &job.label), &r)
-                    .map_err(|e| format!("{e:#}"))?;
+                let failed = failure_path(d, &job.label);
+                match &r {
+                    Ok(r) => {
+                        crate::io::write_json(&record_path(d, &job.label), r)
+                            .map_err(|e| format!("{e:#}"))?;
+                        std::fs::remove_file(failed).ok();
+                    }
+                    Err(e) => {
+                        let f = FailedRecord {
+                            key: key.clone(),
+                            label: job.label.clone(),
+                            error: e.clone(),
+                        };
+                        crate::io::write_json(&failed, &f).map_err(|e| format!("{e:#}"))?;
+                    }
+                }
             }
+            let r = r?;
             pb.inc(1);
             Ok(r)
         })

@@ -273,13 +273,14 @@ pub struct StudyResult {
     pub command: String,
 }
 
-/// Run a study: every value × test × seed through the checkpointed runner.
-pub fn run_study(
+/// The tests of a study (value by value, test by test, seed by seed: the order of the cluster
+/// task list), with (value index, test, resolution) per group of seeds.
+#[allow(clippy::type_complexity)]
+pub(crate) fn study_jobs(
     spec: &StudySpec,
     base: &MicroParams,
     resolution: Option<f64>,
-    runner: &RunnerOptions,
-) -> Result<(Vec<StudyRow>, Vec<Envelope>, RunCounts)> {
+) -> Result<(Vec<Job>, Vec<(usize, StudyTest, f64)>)> {
     spec.validate(base)
         .map_err(|e| anyhow!("study {}: {e}", spec.name))?;
     let res0 = resolution.or(spec.resolution).unwrap_or(DEFAULT_RESOLUTION);
@@ -311,8 +312,19 @@ pub fn run_study(
             meta.push((iv, *t, res));
         }
     }
+    Ok((jobs, meta))
+}
+
+/// Run a study: every value × test × seed through the checkpointed runner.
+pub fn run_study(
+    spec: &StudySpec,
+    base: &MicroParams,
+    resolution: Option<f64>,
+    runner: &RunnerOptions,
+) -> Result<(Vec<StudyRow>, Vec<Envelope>, RunCounts)> {
+    let (jobs, meta) = study_jobs(spec, base, resolution)?;
     let (recs, counts) = run_jobs(&jobs, runner)?;
-    let n = seeds.len();
+    let n = spec.seeds as usize;
     let numeric = spec.numeric();
     let mut rows = Vec::new();
     for (k, &(iv, t, res)) in meta.iter().enumerate() {
