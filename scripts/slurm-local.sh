@@ -77,6 +77,11 @@ start() {
     node="$(hostname -s 2>/dev/null || echo localhost)"
     [ -n "$node" ] || node=localhost
     cpus="$(nproc)"
+    # The node as slurmd sees the hardware (sockets, cores, threads, memory), so that it is not
+    # drained for a mismatch; config_overrides below covers what this misses.
+    local hw
+    hw="$(slurmd -C 2>/dev/null | head -n1 | tr ' ' '\n' | grep -E '^(CPUs|Boards|SocketsPerBoard|CoresPerSocket|ThreadsPerCore|RealMemory)=' | tr '\n' ' ')" || true
+    [ -n "$hw" ] || hw="CPUs=$cpus"
     cat > "$conf" <<CONF
 # Written by scripts/slurm-local.sh: a single-node test cluster on localhost.
 ClusterName=rockfit-local
@@ -102,8 +107,9 @@ JobAcctGatherType=jobacct_gather/none
 AccountingStorageType=accounting_storage/none
 MpiDefault=none
 ReturnToService=2
+SlurmdParameters=config_overrides
 MinJobAge=600
-NodeName=$node NodeAddr=127.0.0.1 NodeHostname=$node CPUs=$cpus State=UNKNOWN
+NodeName=$node NodeAddr=127.0.0.1 NodeHostname=$node ${hw}State=UNKNOWN
 PartitionName=debug Nodes=ALL Default=YES MaxTime=INFINITE State=UP
 CONF
     slurmctld -c || die "slurmctld did not start: $(tail -n 5 "$dir/slurmctld.log" 2>/dev/null)"
