@@ -172,8 +172,8 @@ fn tasks_without_slurm_are_safe_on_a_shared_store() {
     assert!(e.contains("params.friction: 0.6 → 0.5"), "{e}");
     // A record of another genesis version is refused, naming it; --list-missing lists it.
     let path = runs.join("s3_0.000_s2_0.000_seed1.json");
-    let mut rec: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
+    let good = std::fs::read(&path).unwrap();
+    let mut rec: serde_json::Value = serde_json::from_slice(&good).unwrap();
     let mut key: Vec<serde_json::Value> =
         serde_json::from_str(rec["key"].as_str().unwrap()).unwrap();
     let g = key[1].as_u64().unwrap();
@@ -188,6 +188,59 @@ fn tasks_without_slurm_are_safe_on_a_shared_store() {
     let o = campaign(&dir, "o", &["--list-missing"]);
     ok(&o);
     assert_eq!(String::from_utf8_lossy(&o.stdout).trim(), "0-11");
+
+    // A shell loop over the remaining tasks, one of them a stored failure (its key from
+    // tasks.json): collect leaves it out of its state's mean, lists it, and succeeds.
+    std::fs::write(&path, &good).unwrap();
+    ok(&campaign(&dir, "o", &["--emit-slurm", "o/slurm"]));
+    let tasks: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("o/slurm/tasks.json")).unwrap()).unwrap();
+    assert_eq!(tasks["n_tasks"], 12);
+    let t5 = &tasks["tasks"][5];
+    assert_eq!(t5["label"], "s3_0.600_s2_0.600_seed2");
+    let failed = serde_json::json!({"key": t5["key"], "label": t5["label"], "error": "servo walls did not settle"});
+    std::fs::write(
+        runs.join("s3_0.600_s2_0.600_seed2.failed"),
+        failed.to_string(),
+    )
+    .unwrap();
+    for i in (1..12).filter(|&i| i != 5) {
+        ok(&campaign(
+            &dir,
+            "o",
+            &["--threads", "1", "--task", &i.to_string()],
+        ));
+    }
+    let o = campaign(&dir, "o", &["--list-missing"]);
+    ok(&o);
+    assert_eq!(
+        String::from_utf8_lossy(&o.stdout).trim(),
+        "",
+        "a failure is not missing"
+    );
+    let e = ok(&campaign(&dir, "o", &["--collect"]));
+    assert!(
+        e.contains("11 stored, 1 failed, 0 without a valid record"),
+        "{e}"
+    );
+    assert!(e.contains("0 tests computed, 11 reused"), "{e}");
+    let csv = std::fs::read_to_string(dir.join("o/strengths.csv")).unwrap();
+    let row = csv
+        .lines()
+        .find(|l| l.starts_with("s3_0.600_s2_0.600,"))
+        .unwrap();
+    assert_eq!(
+        row.split(',').nth(7),
+        Some("1"),
+        "n_seeds of the state with the failure: {row}"
+    );
+    let md = std::fs::read_to_string(dir.join("o/README.md")).unwrap();
+    assert!(
+        md.contains("1 of 12 tests failed"),
+        "the report does not count the failure"
+    );
+    let json = std::fs::read_to_string(dir.join("o/campaign.json")).unwrap();
+    assert!(json.contains("s3_0.600_s2_0.600_seed2: servo walls did not settle"));
     std::fs::remove_dir_all(dir).ok();
 }
 
