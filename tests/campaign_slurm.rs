@@ -1,8 +1,9 @@
 //! Campaigns on a cluster: `--task I` / `--collect` without Slurm (a re-queued duplicate
-//! leaves one valid record, a killed task none, stale and failed records are named), and a
+//! leaves one valid record, a killed task none, stale and failed records are named; a study's
+//! tasks collect into the local study's results.csv), and a
 //! tiny campaign through a real single-node Slurm (`scripts/slurm-local.sh`) whose
 //! strengths.csv equals the same campaign run locally, with a cancelled task resubmitted
-//! alone by `submit.sh --missing`. Without Slurm the second test fails in CI and skips
+//! alone by `submit.sh --missing`. Without Slurm that test fails in CI and skips
 //! (loudly) elsewhere.
 
 use std::collections::BTreeMap;
@@ -241,6 +242,40 @@ fn tasks_without_slurm_are_safe_on_a_shared_store() {
     );
     let json = std::fs::read_to_string(dir.join("o/campaign.json")).unwrap();
     assert!(json.contains("s3_0.600_s2_0.600_seed2: servo walls did not settle"));
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn study_tasks_and_collect_equal_the_local_study() {
+    let dir = tmp("study");
+    std::fs::write(
+        dir.join("fric.json"),
+        r#"{"name":"fric","vary":"friction","values":[0.3,0.6],"seeds":1,"resolution":8,
+            "tests":[{"kind":"ucs"},{"kind":"triaxial","confining_mpa":1}]}"#,
+    )
+    .unwrap();
+    let study = |out: &str, extra: &[&str]| {
+        Command::new(BIN)
+            .current_dir(&dir)
+            .args(["campaign", "--params", "table4", "--study", "fric.json"])
+            .args(["--out", out, "--threads", "1"])
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    ok(&study("local", &[]));
+    let o = study("t", &["--list-missing"]);
+    ok(&o);
+    assert_eq!(String::from_utf8_lossy(&o.stdout).trim(), "0-3");
+    for i in 0..4 {
+        ok(&study("t", &["--task", &i.to_string()]));
+    }
+    let e = ok(&study("t", &["--collect"]));
+    assert!(e.contains("0 tests computed, 4 reused"), "{e}");
+    assert_eq!(
+        std::fs::read_to_string(dir.join("t/results.csv")).unwrap(),
+        std::fs::read_to_string(dir.join("local/results.csv")).unwrap()
+    );
     std::fs::remove_dir_all(dir).ok();
 }
 
