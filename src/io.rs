@@ -18,8 +18,15 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let name = path
         .file_name()
         .with_context(|| format!("{} has no file name", path.display()))?;
+    // Unique per process and call: threads of one run, and processes of one store (Slurm
+    // tasks on several hosts share pids), never write through the same temp file.
+    static CALLS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.subsec_nanos());
     let tmp = path.with_file_name(format!(
-        ".{}.tmp{}",
+        ".{}.tmp{}-{call}-{nanos}",
         name.to_string_lossy(),
         std::process::id()
     ));
@@ -32,6 +39,15 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     }
     fs::rename(&tmp, path)
         .with_context(|| format!("renaming {} to {}", tmp.display(), path.display()))?;
+    Ok(())
+}
+
+/// The one rule for counts such as `--seeds` and `--threads` in every command: at least 1
+/// (omit `--threads` for all cores); the message names the option.
+pub fn check_count(option: &str, n: usize) -> Result<()> {
+    if n == 0 {
+        anyhow::bail!("{option} must be at least 1, got 0");
+    }
     Ok(())
 }
 

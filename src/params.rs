@@ -2,6 +2,9 @@
 //! SI units inside (Pa, m, kg). Extensions default to values that mean "off",
 //! so a params file written today stays valid when a model extension is added.
 
+use std::path::Path;
+
+use anyhow::{bail, Context, Result};
 use serde::{Deserialize, Serialize};
 
 /// Which bond is installed between particles in contact at genesis.
@@ -91,6 +94,51 @@ impl MicroParams {
         }
     }
 
+    /// Read a params file: the one place a MicroParams is loaded from disk. It must be a JSON
+    /// object (an array would fill the fields by position), every field known, every value
+    /// valid and inside the plausibility bounds of `crate::params_bounds`; errors name the
+    /// file and the field (parse errors also the line).
+    pub fn read_file(path: &Path) -> Result<MicroParams> {
+        let text = std::fs::read_to_string(path)
+            .with_context(|| format!("reading params file {}", path.display()))?;
+        Self::parse(&path.display().to_string(), &text)
+    }
+
+    /// As [`read_file`](Self::read_file), from text; `file` names it in errors.
+    pub fn parse(file: &str, text: &str) -> Result<MicroParams> {
+        let v: serde_json::Value = serde_json::from_str(text)
+            .with_context(|| format!("params file {file}: not valid JSON"))?;
+        if !v.is_object() {
+            let kind = match v {
+                serde_json::Value::Array(_) => "an array",
+                serde_json::Value::Number(_) => "a number",
+                serde_json::Value::String(_) => "a string",
+                serde_json::Value::Bool(_) => "a boolean",
+                _ => "null",
+            };
+            bail!("params file {file}: must be a JSON object of MicroParams fields (e.g. {{\"friction\": 0.5}}), got {kind}");
+        }
+        // From the text, not the Value, so a type error keeps its line and column.
+        let p: MicroParams = serde_json::from_str(text)
+            .with_context(|| format!("params file {file}: invalid MicroParams field"))?;
+        p.validate()
+            .and_then(|_| crate::params_bounds::check(&p))
+            .map_err(|e| anyhow::anyhow!("params file {file}: {e}"))?;
+        Ok(p)
+    }
+
+    /// A short stable hash of every field (FNV-1a 64 over the exact JSON), 16 hex digits:
+    /// tells two parameter sets apart in file names and summaries.
+    pub fn hash_hex(&self) -> String {
+        let text = serde_json::to_string(self).expect("params serialize");
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        for b in text.bytes() {
+            h ^= b as u64;
+            h = h.wrapping_mul(0x0100_0000_01b3);
+        }
+        format!("{h:016x}")
+    }
+
     /// Check physical sense; the message names the offending field.
     pub fn validate(&self) -> Result<(), String> {
         let positive = [
@@ -151,6 +199,33 @@ mod tests {
         assert_eq!(partial.friction, 0.5);
         assert_eq!(partial.contact_modulus_pa, 1.25e9);
         assert!(serde_json::from_str::<MicroParams>(r#"{"fricton": 0.5}"#).is_err());
+    }
+
+    #[test]
+    fn only_objects_are_params_files() {
+        let e = format!("{:#}", MicroParams::parse("a.json", "[1,2,3]").unwrap_err());
+        assert!(
+            e.contains("a.json") && e.contains("JSON object") && e.contains("array"),
+            "{e}"
+        );
+        let e = format!(
+            "{:#}",
+            MicroParams::parse("b.json", "{\"density_kg_m3\": 1e300}").unwrap_err()
+        );
+        assert!(e.contains("b.json") && e.contains("density_kg_m3"), "{e}");
+        let e = format!(
+            "{:#}",
+            MicroParams::parse("c.json", "{\n\"friction\": \"x\"}").unwrap_err()
+        );
+        assert!(e.contains("line 2"), "{e}");
+        assert_eq!(
+            MicroParams::parse("d.json", "{}").unwrap(),
+            MicroParams::paper_table4()
+        );
+        let mut p = MicroParams::paper_table4();
+        assert_eq!(p.hash_hex(), MicroParams::paper_table4().hash_hex());
+        p.friction = 0.5;
+        assert_ne!(p.hash_hex(), MicroParams::paper_table4().hash_hex());
     }
 
     #[test]

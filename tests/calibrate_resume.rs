@@ -95,14 +95,29 @@ fn killed_calibration_resumes_without_recomputing() {
     assert!(after > before);
     let params = std::fs::read_to_string(out.join("params.json")).unwrap();
 
-    // 3. run again: nothing left to compute, same result
+    // 3. run again: nothing left to compute, same result, and the results files are left
+    // exactly as the computing run wrote them (its timings included)
+    let table = std::fs::read_to_string(out.join("table.md")).unwrap();
+    let summary_text = std::fs::read_to_string(out.join("summary.json")).unwrap();
     let st = calibrate_cmd(&lab, &out).output().unwrap();
     assert!(
         st.status.success(),
         "{}",
         String::from_utf8_lossy(&st.stderr)
     );
-    assert_eq!(summary(&out)["run"]["tests_computed"].as_u64().unwrap(), 0);
+    let last: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("last_run.json")).unwrap()).unwrap();
+    assert_eq!(last["tests_computed"].as_u64().unwrap(), 0);
+    assert!(last["tests_reused"].as_u64().unwrap() > 0);
+    assert_eq!(
+        std::fs::read_to_string(out.join("table.md")).unwrap(),
+        table
+    );
+    assert_eq!(
+        std::fs::read_to_string(out.join("summary.json")).unwrap(),
+        summary_text
+    );
+    assert!(table.contains(&format!("{computed} tests run")), "{table}");
     assert_eq!(
         std::fs::read_to_string(out.join("params.json")).unwrap(),
         params

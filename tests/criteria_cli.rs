@@ -173,7 +173,8 @@ fn bad_file_fails_cleanly_without_output() {
     // σ2 below σ3 under --sigma2-below-sigma3 refuse.
     std::fs::write(
         &data,
-        "sigma3_mpa,sigma2_mpa,sigma1_mpa\n0,0,5\n10,9.5,30\n",
+        // three rows: a 2-parameter criterion needs more points than parameters
+        "sigma3_mpa,sigma2_mpa,sigma1_mpa\n0,0,5\n10,9.5,30\n5,5,18\n",
     )
     .unwrap();
     let o = rockfit()

@@ -202,6 +202,9 @@ fn simulate_cli_writes_outputs_and_rejects_bad_params() {
         String::from_utf8_lossy(&o.stderr)
     );
     assert!(stdout.contains("peak σ1"), "{stdout}");
+    // names carry the params hash (Table 4 here), so parameter sets never collide
+    let hash = rockfit::params::MicroParams::paper_table4().hash_hex();
+    let stem = format!("ucs_res8_seed1_p{}", &hash[..8]);
     for f in [
         "curve.csv",
         "summary.json",
@@ -209,22 +212,24 @@ fn simulate_cli_writes_outputs_and_rejects_bad_params() {
         "curve.svg",
         "stereonet.svg",
     ] {
-        let p = out.join(format!("ucs_res8_seed1_{f}"));
+        let p = out.join(format!("{stem}_{f}"));
         assert!(p.exists(), "{} missing", p.display());
     }
-    let csv = std::fs::read_to_string(out.join("ucs_res8_seed1_curve.csv")).unwrap();
+    let csv = std::fs::read_to_string(out.join(format!("{stem}_curve.csv"))).unwrap();
     assert!(csv.starts_with("step,axial_strain,"));
     assert!(csv.lines().count() > 10);
     let summary: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(out.join("ucs_res8_seed1_summary.json")).unwrap(),
+        &std::fs::read_to_string(out.join(format!("{stem}_summary.json"))).unwrap(),
     )
     .unwrap();
     assert!(summary["peak_stress_pa"].as_f64().unwrap() > 0.0);
     assert!(summary["sphere_peak_stress_pa"].as_f64().unwrap() > 0.0);
-    let svg = std::fs::read_to_string(out.join("ucs_res8_seed1_curve.svg")).unwrap();
+    assert_eq!(summary["params_hash"].as_str().unwrap(), hash);
+    assert_eq!(summary["micro_params"]["friction"].as_f64().unwrap(), 0.6);
+    let svg = std::fs::read_to_string(out.join(format!("{stem}_curve.svg"))).unwrap();
     assert!(svg.contains("<svg"));
     assert!(out
-        .join("ucs_res8_seed1_vtk")
+        .join(format!("{stem}_vtk"))
         .join("ucs_0000_particles.vtp")
         .exists());
 

@@ -10,6 +10,7 @@ use crate::bench::{self as bench, BenchReport, BenchSpec};
 
 /// Arguments of `rockfit bench`.
 #[derive(clap::Args, Debug)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// About this many balls in the 160 mm bench cube (sets the resolution L/Dmin of
     /// virtual_lab's genesis; the packing decides the exact count).
@@ -81,6 +82,22 @@ pub fn run(args: Args) -> Result<()> {
     }
     if args.threads.contains(&0) {
         bail!("--threads: a thread count must be at least 1");
+    }
+    crate::io::check_count("--steps", args.steps as usize)?;
+    if args.balls < 100 {
+        bail!("--balls must be at least 100, got {}", args.balls);
+    }
+    if !(args.platen_speed.is_finite() && args.platen_speed > 0.0) {
+        bail!(
+            "--platen-speed must be a positive number (m/s), got {}",
+            args.platen_speed
+        );
+    }
+    if !(args.bond_gap_ratio.is_finite() && (0.0..=1.0).contains(&args.bond_gap_ratio)) {
+        bail!(
+            "--bond-gap-ratio must be in [0, 1], got {}",
+            args.bond_gap_ratio
+        );
     }
     if let Some(y) = args.yade_particle_steps_per_s {
         if !(y.is_finite() && y > 0.0) {

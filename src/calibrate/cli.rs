@@ -23,6 +23,7 @@ pub const DEFAULT_RESOLUTION: f64 = 10.0;
 
 /// Arguments of `rockfit calibrate`.
 #[derive(clap::Args, Debug, Clone)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// Lab data file (format: lab_data/README.md).
     #[arg(long)]
@@ -31,24 +32,24 @@ pub struct Args {
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Virtual sample resolution: cube side / Dmin (disc: diameter / Dmin). The paper: 59.3.
-    #[arg(long, default_value_t = DEFAULT_RESOLUTION)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = DEFAULT_RESOLUTION)]
     pub resolution: f64,
     /// Sample seeds per evaluation (averaged; their scatter is the model noise).
-    #[arg(long, default_value_t = 3)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 3)]
     pub seeds: usize,
     /// First sample seed.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 1)]
     pub seed: u64,
     /// Relative tolerance of each match (widened to the model noise where larger).
-    #[arg(long, default_value_t = 0.02)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 0.02)]
     pub tolerance: f64,
     /// Solver iterations per 1-D stage.
-    #[arg(long, default_value_t = 10)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 10)]
     pub max_iters: u64,
     /// Nelder–Mead iterations of the joint (σ̄c, τ̄c, μ) polish; 0 switches it off.
     /// (2 by default: each iteration costs 1–3 evaluations of UCS, one triaxial and a
     /// Brazilian test on every seed; 4 gave the previous, slower report.)
-    #[arg(long, default_value_t = 2)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 2)]
     pub polish_iters: u64,
     /// Read φ in stage 5 and the polish from every lab confinement, not only UCS and the
     /// highest confinement (slower; the check stages use every confinement either way).
@@ -58,10 +59,10 @@ pub struct Args {
     #[arg(long)]
     pub start: Option<PathBuf>,
     /// Axial strain per DEM step (loading rate) of the virtual tests.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub strain_per_step: Option<f64>,
-    /// Threads (default: all cores).
-    #[arg(long)]
+    /// Threads, at least 1 (default: all cores).
+    #[arg(long, allow_hyphen_values = true)]
     pub threads: Option<usize>,
     /// Ignore (and overwrite) an existing checkpoint.
     #[arg(long)]
@@ -70,13 +71,50 @@ pub struct Args {
     #[arg(long, default_value = "cache/samples")]
     pub sample_cache: PathBuf,
     /// Stop with an error after this many newly computed tests (to exercise resuming).
-    #[arg(long, hide = true)]
+    #[arg(long, allow_hyphen_values = true, hide = true)]
     pub max_runs: Option<usize>,
+}
+
+/// Refuse out-of-range options before anything is read or written; messages name the option.
+pub fn validate_args(a: &Args) -> Result<()> {
+    use anyhow::bail;
+    if !(a.resolution.is_finite() && (3.0..=200.0).contains(&a.resolution)) {
+        bail!(
+            "--resolution (cube side / Dmin) must be in [3, 200], got {}",
+            a.resolution
+        );
+    }
+    crate::io::check_count("--seeds", a.seeds)?;
+    if let Some(t) = a.threads {
+        crate::io::check_count("--threads", t)?;
+    }
+    if !(a.tolerance > 0.0 && a.tolerance < 0.5) {
+        bail!("--tolerance must be in (0, 0.5), got {}", a.tolerance);
+    }
+    crate::io::check_count("--max-iters", a.max_iters as usize)?;
+    if let Some(r) = a.strain_per_step {
+        if !(r.is_finite() && (1e-10..=1e-3).contains(&r)) {
+            bail!("--strain-per-step must be in [1e-10, 1e-3], got {r}");
+        }
+    }
+    if a.seed.checked_add(a.seeds as u64).is_none() {
+        bail!("--seed {} + --seeds {} overflows", a.seed, a.seeds);
+    }
+    Ok(())
+}
+
+/// The report already in `out` when it was made from exactly these results: a rerun
+/// that computed nothing keeps it (and the timings of the run that computed it).
+fn previous_run(out: &std::path::Path, cal: &super::driver::Calibration) -> Option<RunInfo> {
+    let v: serde_json::Value = crate::io::read_json(&out.join("summary.json")).ok()?;
+    let same = v.get("calibration")? == &serde_json::to_value(cal).ok()?;
+    same.then(|| serde_json::from_value(v.get("run")?.clone()).ok())?
 }
 
 /// Run `rockfit calibrate`.
 pub fn run(args: Args) -> Result<()> {
     let t0 = Instant::now();
+    validate_args(&args)?;
     let lab = read_lab_file(&args.lab)?;
     let mac = MacroProps::from_lab(&lab);
     eprintln!(
@@ -94,22 +132,14 @@ pub fn run(args: Args) -> Result<()> {
         );
     }
     let targets = Targets::from_macro(&mac).with_context(|| format!("{}", args.lab.display()))?;
-    anyhow::ensure!(args.seeds >= 1, "--seeds must be at least 1");
-    anyhow::ensure!(
-        args.tolerance > 0.0 && args.tolerance < 0.5,
-        "--tolerance must be in (0, 0.5)"
-    );
     let out = args
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("reports/calibration").join(&lab.name));
     let start: MicroParams = match &args.start {
-        Some(p) => crate::io::read_json(p)?,
+        Some(p) => MicroParams::read_file(p).context("--start")?,
         None => MicroParams::paper_table4(),
     };
-    start
-        .validate()
-        .map_err(|e| anyhow::anyhow!("--start: {e}"))?;
     let cube_m = lab.sample_size_mm.unwrap_or(160.0) / 1000.0;
     let disc_m = if lab.brazilian.is_empty() {
         0.05
@@ -127,6 +157,9 @@ pub fn run(args: Args) -> Result<()> {
     if let Some(r) = args.strain_per_step {
         dem.options.strain_per_step = Some(r);
     }
+    // Held to the end: a second calibration of this folder waits, then resumes from
+    // everything this one stored instead of computing it again.
+    let _lock = crate::lock::FolderLock::acquire(&out, crate::lock::Wait::Yes)?;
     let ckpt = out.join("checkpoint.json");
     if args.fresh && ckpt.exists() {
         std::fs::remove_file(&ckpt).with_context(|| format!("removing {}", ckpt.display()))?;
@@ -161,7 +194,7 @@ pub fn run(args: Args) -> Result<()> {
     };
     let threads = pool.current_num_threads();
     let cal = pool.install(|| calibrate(&eval, &targets, &cfg))?;
-    let run = RunInfo {
+    let this = RunInfo {
         lab_file: args.lab.display().to_string(),
         resolution: dem.resolution(),
         disc_resolution: dem.disc_resolution,
@@ -170,10 +203,36 @@ pub fn run(args: Args) -> Result<()> {
         wall_time_s: t0.elapsed().as_secs_f64(),
         tests_computed: eval.computed.load(std::sync::atomic::Ordering::SeqCst),
         tests_reused: eval.reused.load(std::sync::atomic::Ordering::SeqCst),
+        tests_repeated: eval.repeated.load(std::sync::atomic::Ordering::SeqCst),
         threads,
         command: std::env::args().collect::<Vec<_>>().join(" "),
     };
-    write_report(&out, &lab, &mac, &cal, &history.snapshot(), &run)?;
+    // Results files change only when results do: a run that computed nothing and reached
+    // the calibration already reported leaves the report (and its timings) as it is.
+    let kept = (this.tests_computed == 0)
+        .then(|| previous_run(&out, &cal))
+        .flatten();
+    let run = match kept {
+        Some(prev) => {
+            eprintln!(
+                "results unchanged: all {} tests came from {}; the report keeps the run that computed them ({:.0} s); this run took {:.1} s (in last_run.json)",
+                this.tests_reused + this.tests_repeated,
+                ckpt.display(),
+                prev.wall_time_s,
+                this.wall_time_s
+            );
+            prev
+        }
+        None => {
+            write_report(&out, &lab, &mac, &cal, &history.snapshot(), &this)?;
+            this.clone()
+        }
+    };
+    crate::io::write_json(&out.join("last_run.json"), &this)?;
+    eprintln!(
+        "calibrate: this run computed {} tests, took {} from the checkpoint an earlier run left and served {} repeats, in {:.1} s",
+        this.tests_computed, this.tests_reused, this.tests_repeated, this.wall_time_s
+    );
     println!("{}", super::report::table_md(&lab, &mac, &cal, &run));
     println!("wrote {}", out.display());
     Ok(())

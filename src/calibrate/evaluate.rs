@@ -76,7 +76,10 @@ pub struct Evaluator<'a> {
     evaluations: AtomicUsize,
     /// Tests actually run (not served from the checkpoint).
     pub computed: AtomicUsize,
+    /// Served from the checkpoint an earlier run left.
     pub reused: AtomicUsize,
+    /// Served from a test computed earlier in this run (stages revisit points).
+    pub repeated: AtomicUsize,
     /// Stop with an error after this many computed tests (simulates an interruption in tests).
     pub max_computed: Option<usize>,
 }
@@ -92,6 +95,7 @@ impl<'a> Evaluator<'a> {
             evaluations: AtomicUsize::new(0),
             computed: AtomicUsize::new(0),
             reused: AtomicUsize::new(0),
+            repeated: AtomicUsize::new(0),
             max_computed: None,
         }
     }
@@ -122,6 +126,11 @@ impl<'a> Evaluator<'a> {
             .map(|&(t, seed)| {
                 let k = key(params, &tests[t], seed, &fp);
                 if let Some(o) = self.store.get(&k) {
+                    if self.store.from_earlier_run(&k) {
+                        self.reused.fetch_add(1, Ordering::SeqCst);
+                    } else {
+                        self.repeated.fetch_add(1, Ordering::SeqCst);
+                    }
                     return Ok((o, false));
                 }
                 if let Some(max) = self.max_computed {
@@ -152,7 +161,6 @@ impl<'a> Evaluator<'a> {
             }
             per_test[t].push(o);
         }
-        self.reused.fetch_add(old, Ordering::SeqCst);
         let stats: Vec<TestStats> = tests
             .iter()
             .cloned()

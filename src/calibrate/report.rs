@@ -25,7 +25,11 @@ pub struct RunInfo {
     pub lab_fingerprint: String,
     pub wall_time_s: f64,
     pub tests_computed: usize,
+    /// Tests served from the checkpoint an earlier run left.
     pub tests_reused: usize,
+    /// Tests served from this run's own earlier results (stages revisit points).
+    #[serde(default)]
+    pub tests_repeated: usize,
     pub threads: usize,
     pub command: String,
 }
@@ -126,14 +130,25 @@ pub fn table_md(lab: &LabData, mac: &MacroProps, cal: &Calibration, run: &RunInf
         lab.name, run.lab_file
     );
     s += &format!(
-        "Virtual samples: cube side / Dmin = {:.1}{}, {} seeds ({:?}); {} tests run, {} reused from the checkpoint; wall time {:.0} s on {} threads.\n\n",
+        "Virtual samples: cube side / Dmin = {:.1}{}, {} seeds ({:?}); {} tests run{}{}; wall time {:.0} s on {} threads.\n\n",
         run.resolution,
         if cal.targets.tensile_mpa.is_some() {
             format!(", Brazilian disc D/Dmin = {:.1}", run.disc_resolution)
         } else {
             String::new()
         },
-        run.seeds.len(), run.seeds, run.tests_computed, run.tests_reused, run.wall_time_s, run.threads
+        run.seeds.len(), run.seeds, run.tests_computed,
+        if run.tests_reused > 0 {
+            format!(", {} taken from the checkpoint an earlier run left (`checkpoint.json`)", run.tests_reused)
+        } else {
+            String::new()
+        },
+        if run.tests_repeated > 0 {
+            format!(", {} repeats of a test already run served from its result", run.tests_repeated)
+        } else {
+            String::new()
+        },
+        run.wall_time_s, run.threads
     );
     s += "Model values are the mean over seeds ± the seed-to-seed standard deviation; lab values ± their sample standard deviation (c, φ: ± the regression's standard error). ✓: within the model's seed std or 5 % of the lab value, whichever is larger.\n\n";
     s += "| Property | Lab | Model, σ̄c = τ̄c (paper-style) | Error | Model, polished (σ̄c ≠ τ̄c) | Error | Paper's PFC model |\n|---|---|---|---|---|---|---|\n";

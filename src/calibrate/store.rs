@@ -25,6 +25,8 @@ struct StoreFile {
 pub struct Store {
     path: Option<PathBuf>,
     inner: Mutex<StoreFile>,
+    /// Keys that were in the file when it was opened: what an earlier run left.
+    earlier: std::collections::HashSet<String>,
 }
 
 /// The key of one test: exact JSON of everything that determines its outcome
@@ -55,9 +57,11 @@ impl Store {
                 }
             }
         }
+        let earlier = file.entries.keys().cloned().collect();
         Ok(Store {
             path: path.map(Path::to_path_buf),
             inner: Mutex::new(file),
+            earlier,
         })
     }
 
@@ -74,6 +78,17 @@ impl Store {
             crate::io::write_atomic(p, &text)?;
         }
         Ok(())
+    }
+
+    /// Whether `key` was already in the checkpoint file when this run opened it (as
+    /// opposed to computed earlier in this run).
+    pub fn from_earlier_run(&self, key: &str) -> bool {
+        self.earlier.contains(key)
+    }
+
+    /// Entries the file held when this run opened it.
+    pub fn earlier_len(&self) -> usize {
+        self.earlier.len()
     }
 
     pub fn len(&self) -> usize {

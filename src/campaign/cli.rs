@@ -19,6 +19,7 @@ pub const CALIBRATED_PARAMS: &str = "reports/calibration/gaa/params.json";
 
 /// Arguments of `rockfit campaign`.
 #[derive(clap::Args, Debug)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// Micro-parameters (MicroParams JSON), or `table4` for the paper's Table 4. Default:
     /// reports/calibration/gaa/params.json when it exists, else Table 4 (said in the report).
@@ -38,19 +39,19 @@ pub struct Args {
     #[arg(long)]
     pub out: PathBuf,
     /// Sample resolution L/Dmin (default: the schedule's, else 15; the paper's is 59.26).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub resolution: Option<f64>,
     /// Use the paper's resolution (L/Dmin = 160/2.7).
     #[arg(long, conflicts_with = "resolution")]
     pub paper_resolution: bool,
     /// Seeds per state (default: the schedule's).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub seeds: Option<u64>,
     /// UCS (MPa) for schedules given as fractions of the UCS (default: measured by virtual UCS tests).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub ucs_mpa: Option<f64>,
-    /// Worker threads (default: all cores).
-    #[arg(long)]
+    /// Worker threads, at least 1 (default: all cores).
+    #[arg(long, allow_hyphen_values = true)]
     pub threads: Option<usize>,
     /// Sample cache folder.
     #[arg(long, default_value = "cache/samples")]
@@ -59,26 +60,21 @@ pub struct Args {
     #[arg(long)]
     pub no_stability: bool,
     /// Bootstrap resamples of the stability study.
-    #[arg(long, default_value_t = 100)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 100)]
     pub bootstrap: usize,
     /// Points per axis of the (c, φ) grid of the report fits.
-    #[arg(long, default_value_t = 100)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 100)]
     pub grid: usize,
     /// Step cap of one test (confinement stages get a quarter). Default 20,000 × L/Dmin: a
     /// state beyond the sample's strength (its servo walls cannot settle) fails in minutes,
     /// not hours; a normal test takes about 2,000 × L/Dmin steps.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub max_steps: Option<u64>,
 }
 
 /// The micro-parameters and a description of where they came from.
 pub fn load_params(arg: Option<&str>) -> Result<(MicroParams, String)> {
-    let read = |p: &Path| -> Result<MicroParams> {
-        let m: MicroParams = crate::io::read_json(p)?;
-        m.validate()
-            .map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
-        Ok(m)
-    };
+    let read = |p: &Path| -> Result<MicroParams> { MicroParams::read_file(p) };
     match arg {
         Some("table4") => Ok((
             MicroParams::paper_table4(),
@@ -110,12 +106,49 @@ pub fn load_params(arg: Option<&str>) -> Result<(MicroParams, String)> {
     }
 }
 
+/// Refuse out-of-range options before anything is read or written (the schedule and the
+/// params are read, not written, before the run starts); messages name the option.
+pub fn validate_args(a: &Args) -> Result<()> {
+    if let Some(r) = a.resolution {
+        if !(r.is_finite() && (3.0..=200.0).contains(&r)) {
+            bail!("--resolution (L/Dmin) must be in [3, 200], got {r}");
+        }
+    }
+    if let Some(s) = a.seeds {
+        crate::io::check_count("--seeds", s as usize)?;
+    }
+    if let Some(t) = a.threads {
+        crate::io::check_count("--threads", t)?;
+    }
+    if let Some(u) = a.ucs_mpa {
+        if !(u.is_finite() && u > 0.0) {
+            bail!("--ucs-mpa must be a positive number, got {u}");
+        }
+    }
+    if a.grid < 2 {
+        bail!("--grid must be at least 2, got {}", a.grid);
+    }
+    if let Some(m) = a.max_steps {
+        crate::io::check_count("--max-steps", m as usize)?;
+    }
+    if a.study.is_some() {
+        for (set, name) in [
+            (a.seeds.is_some(), "--seeds"),
+            (a.ucs_mpa.is_some(), "--ucs-mpa"),
+            (a.no_stability, "--no-stability"),
+        ] {
+            if set {
+                bail!("{name} does not apply to --study (a study spec sets its own seeds and runs no criteria)");
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Run `rockfit campaign`.
 pub fn run(args: Args) -> Result<()> {
-    let threads = args
-        .threads
-        .unwrap_or_else(rayon::current_num_threads)
-        .max(1);
+    validate_args(&args)?;
+    let threads = args.threads.unwrap_or_else(rayon::current_num_threads);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -152,6 +185,7 @@ fn run_inner(args: &Args, threads: usize) -> Result<()> {
     );
     if let Some(study) = &args.study {
         let spec = StudySpec::read(study)?;
+        let _lock = crate::lock::FolderLock::acquire(&args.out, crate::lock::Wait::Yes)?;
         let r = run_and_report(
             &spec,
             &params,
@@ -173,11 +207,6 @@ fn run_inner(args: &Args, threads: usize) -> Result<()> {
         return Ok(());
     }
     let schedule = Schedule::read(&args.schedule)?;
-    if let Some(s) = args.seeds {
-        if s == 0 {
-            bail!("--seeds must be at least 1");
-        }
-    }
     let copts = CampaignOptions {
         resolution: resolution
             .or(schedule.resolution)
@@ -209,6 +238,12 @@ fn run_inner(args: &Args, threads: usize) -> Result<()> {
         "campaign {}: {} tests at L/Dmin = {} on {threads} threads",
         schedule.name, n, copts.resolution
     );
+    crate::virtual_lab::SampleSpec::cube(copts.side_m, copts.resolution, copts.seed_base)
+        .validate()
+        .map_err(|e| anyhow::anyhow!("{}: {e}", args.schedule.display()))?;
+    // The whole campaign owns the folder (see crate::lock): a second campaign on it waits,
+    // then reuses every record this one stored.
+    let _lock = crate::lock::FolderLock::acquire(&args.out, crate::lock::Wait::Yes)?;
     let out = run_pipeline(&params, &schedule, &copts, &popts, &args.out)?;
     for f in &out.result.failures {
         eprintln!("warning: test failed (left out of its state's mean): {f}");
@@ -216,8 +251,8 @@ fn run_inner(args: &Args, threads: usize) -> Result<()> {
     eprintln!(
         "campaign {}: {} tests computed, {} reused; tests {:.0} s, fit {:.1} s, stability {:.1} s; report in {}",
         schedule.name,
-        out.result.counts.computed,
-        out.result.counts.reused,
+        out.run_counts.computed,
+        out.run_counts.reused,
         out.timing.tests_s,
         out.timing.fit_s,
         out.timing.stability_s,

@@ -41,7 +41,10 @@ pub struct PipelineOptions {
 
 /// What the pipeline produced.
 pub struct PipelineOutput {
+    /// As reported: a rerun that computed nothing carries the computing run's counts.
     pub result: CampaignResult,
+    /// What this run itself computed and reused.
+    pub run_counts: RunCounts,
     pub table: StressTable,
     pub fits: crate::criteria::FitSet,
     pub stability: Option<crate::stability::StabilityReport>,
@@ -54,6 +57,16 @@ pub fn load_average() -> String {
         .ok()
         .map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
         .unwrap_or_else(|| "n/a".into())
+}
+
+/// Timing, counts and commands of the report already in `out` (None without one).
+fn previous_run(out: &Path) -> Option<(report::Timing, RunCounts, Vec<String>)> {
+    let v: serde_json::Value = crate::io::read_json(&out.join("campaign.json")).ok()?;
+    Some((
+        serde_json::from_value(v.get("timing")?.clone()).ok()?,
+        serde_json::from_value(v.get("counts")?.clone()).ok()?,
+        serde_json::from_value(v.get("commands")?.clone()).ok()?,
+    ))
 }
 
 /// Run the campaign, write `<out>/strengths.csv`, read it back as `rockfit fit` would, fit
@@ -99,7 +112,7 @@ pub fn run_pipeline(
         &fits,
         stability.as_ref(),
     )?;
-    let timing = report::Timing {
+    let mut timing = report::Timing {
         tests_s,
         fit_s,
         stability_s,
@@ -108,6 +121,25 @@ pub fn run_pipeline(
         load_start,
         load_end: load_average(),
     };
+    let run_counts = result.counts;
+    let mut result = result;
+    let mut commands = popts.commands.clone();
+    // A rerun that computed nothing reports the run that computed the results (its timing,
+    // counts and command), so the report changes only when the results do; its own time
+    // goes to stderr.
+    if result.counts.computed == 0 {
+        if let Some((t, c, cmd)) = previous_run(out) {
+            eprintln!(
+                "every test came from {}: the report keeps the timing of the run that computed them ({:.0} s); this run took {:.1} s",
+                out.join("runs").display(),
+                t.total_s,
+                timing.total_s
+            );
+            timing = t;
+            result.counts = c;
+            commands = cmd;
+        }
+    }
     report::write_campaign_report(
         out,
         &report::ReportInputs {
@@ -117,13 +149,14 @@ pub fn run_pipeline(
             stability: stability.as_ref(),
             params_source: &popts.params_source,
             params,
-            commands: &popts.commands,
+            commands: &commands,
             timing: &timing,
             criteria_dir: "criteria",
         },
     )?;
     Ok(PipelineOutput {
         result,
+        run_counts,
         table,
         fits,
         stability,

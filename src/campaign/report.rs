@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use anyhow::Result;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::campaign::{CampaignResult, StateResult};
 use super::plot::{chart_svg, Series};
@@ -55,7 +55,7 @@ pub const PAPER_MODEL_UCS_MPA: f64 = 5.63;
 pub const PAPER_BALLS: usize = 103_663;
 
 /// What the run took and under which load.
-#[derive(Clone, Debug, Default, Serialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct Timing {
     pub tests_s: f64,
     pub fit_s: f64,

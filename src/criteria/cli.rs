@@ -16,6 +16,7 @@ use crate::stability::{self, StudyOptions};
 
 /// Arguments of `rockfit fit`.
 #[derive(clap::Args, Debug)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// CSV files with columns sigma3_mpa, sigma2_mpa, sigma1_mpa (MPa, compression positive).
     #[arg(required_unless_present = "polyaxial")]
@@ -95,14 +96,49 @@ pub fn csv_files_in(dir: &std::path::Path) -> Result<Vec<PathBuf>> {
     Ok(v)
 }
 
+/// The options shared by `fit` and `stability`, checked before anything is read or written.
+/// (`--bootstrap 0` is valid: no bootstrap.)
+pub fn check_study_options(grid: usize, k_folds: usize) -> Result<()> {
+    if grid < 2 {
+        bail!("--grid must be at least 2, got {grid}");
+    }
+    if k_folds < 2 {
+        bail!("--k-folds must be at least 2, got {k_folds}");
+    }
+    Ok(())
+}
+
+/// Split `kinds` into those a table of `n` points can test and the rest: a criterion with
+/// at least as many parameters as points fits any data exactly (RMSE 0), which says
+/// nothing. The message for each left-out criterion is returned for the report.
+pub fn testable_kinds(
+    kinds: &[CriterionKind],
+    n: usize,
+    source: &str,
+) -> (Vec<CriterionKind>, Vec<String>) {
+    let mut ok = Vec::new();
+    let mut left_out = Vec::new();
+    for &k in kinds {
+        let p = k.param_names().len();
+        if p >= n {
+            left_out.push(format!(
+                "{}: {p} parameters and only {n} data points in {source} (an exact fit with RMSE 0 tests nothing; needs at least {} points)",
+                k.label(),
+                p + 1
+            ));
+        } else {
+            ok.push(k);
+        }
+    }
+    (ok, left_out)
+}
+
 /// Run `rockfit fit`.
 pub fn run(mut args: Args) -> Result<()> {
     let kinds = parse_kinds(&args.criteria)?;
+    check_study_options(args.grid, args.k_folds)?;
     if let Some(dir) = &args.polyaxial {
         args.data.extend(csv_files_in(dir)?);
-    }
-    if args.grid < 2 {
-        bail!("--grid must be at least 2");
     }
     // Read everything first so a bad file stops the run before any output is written.
     let tables: Vec<StressTable> = args
@@ -110,6 +146,11 @@ pub fn run(mut args: Args) -> Result<()> {
         .iter()
         .map(|p| read_table(p, args.sigma2_below_sigma3))
         .collect::<Result<_>>()?;
+    for (path, table) in args.data.iter().zip(&tables) {
+        if testable_kinds(&kinds, table.len(), "").0.is_empty() {
+            bail!("{}: {} data points are too few for every chosen criterion (each needs more points than parameters)", path.display(), table.len());
+        }
+    }
     let fit_opts = FitOptions {
         kinds: kinds.clone(),
         grid_n: args.grid,
@@ -130,8 +171,20 @@ pub fn run(mut args: Args) -> Result<()> {
             .file_stem()
             .map(|s| s.to_string_lossy().to_string())
             .unwrap_or_else(|| "data".into());
+        let (ok, left_out) =
+            testable_kinds(&fit_opts.kinds, table.len(), &path.display().to_string());
+        for w in &left_out {
+            eprintln!("warning: not fitted: {w}");
+        }
+        let fit_opts = FitOptions {
+            kinds: ok.clone(),
+            ..fit_opts.clone()
+        };
+        let mut study_opts = study_opts.clone();
+        study_opts.fit.kinds = ok;
         let t0 = Instant::now();
-        let fits = fit_all(&table, &fit_opts);
+        let mut fits = fit_all(&table, &fit_opts);
+        fits.failures.extend(left_out);
         let dt = t0.elapsed().as_secs_f64();
         eprintln!(
             "{name}: fitted {} criteria in both modes ({}×{} grids) on {} points in {:.3} s",

@@ -12,6 +12,7 @@ use crate::io::{write_atomic, write_json};
 
 /// Arguments of `rockfit stability`.
 #[derive(clap::Args, Debug)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// CSV file with columns sigma3_mpa, sigma2_mpa, sigma1_mpa.
     pub data: PathBuf,
@@ -42,7 +43,22 @@ pub struct Args {
 
 /// Run `rockfit stability`.
 pub fn run(args: Args) -> Result<()> {
+    crate::criteria::cli::check_study_options(args.grid, args.k_folds)?;
+    crate::io::check_count("--limited-lowest", args.limited_lowest)?;
+    let kinds = parse_kinds(&args.criteria)?;
     let table = read_table(&args.data, args.sigma2_below_sigma3)?;
+    let (kinds, left_out) =
+        crate::criteria::cli::testable_kinds(&kinds, table.len(), &args.data.display().to_string());
+    for w in &left_out {
+        eprintln!("warning: not studied: {w}");
+    }
+    if kinds.is_empty() {
+        anyhow::bail!(
+            "{}: {} data points are too few for every chosen criterion (each needs more points than parameters)",
+            args.data.display(),
+            table.len()
+        );
+    }
     let mut opts = super::StudyOptions {
         limited_lowest: args.limited_lowest,
         k_folds: args.k_folds,
@@ -52,11 +68,15 @@ pub fn run(args: Args) -> Result<()> {
         progress: true,
         ..Default::default()
     };
-    opts.fit.kinds = parse_kinds(&args.criteria)?;
-    opts.fit.grid_n = args.grid.max(2);
+    opts.fit.kinds = kinds;
+    opts.fit.grid_n = args.grid;
     let rep = super::run(&table, &opts);
+    let not_studied: String = left_out
+        .iter()
+        .map(|w| format!("\nNot studied: {w}\n"))
+        .collect();
     let md = format!(
-        "# Stability: {}\n{}",
+        "# Stability: {}\n{not_studied}{}",
         table.source,
         stability_markdown(&rep)
     );

@@ -22,6 +22,7 @@ pub enum TestKind {
 
 /// Arguments of `rockfit simulate`.
 #[derive(clap::Args, Debug)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// Which test.
     #[arg(value_enum)]
@@ -29,38 +30,39 @@ pub struct Args {
     /// Micro-parameters (JSON, fields of MicroParams; missing fields take the paper's Table 4).
     #[arg(long)]
     pub params: Option<PathBuf>,
-    /// σ3 (x walls), MPa; for `triaxial` the confining pressure σ2 = σ3.
-    #[arg(long, default_value_t = 0.0)]
-    pub sigma3_mpa: f64,
+    /// σ3 (x walls), MPa; for `triaxial` the confining pressure σ2 = σ3 (default 0).
+    /// Triaxial and true-triaxial only.
+    #[arg(long, allow_hyphen_values = true)]
+    pub sigma3_mpa: Option<f64>,
     /// σ2 (y walls), MPa (true-triaxial only; default σ3).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub sigma2_mpa: Option<f64>,
     /// Resolution: cube side (disc diameter) over Dmin. Quick default 15; the paper ≈ 59.3.
-    #[arg(long, default_value_t = DEFAULT_RESOLUTION)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = DEFAULT_RESOLUTION)]
     pub resolution: f64,
     /// Cube side or disc diameter, mm (default 160 for the cube, 50 for the disc).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub size_mm: Option<f64>,
     /// Rmax/Rmin.
-    #[arg(long, default_value_t = PAPER_RADIUS_RATIO)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = PAPER_RADIUS_RATIO)]
     pub radius_ratio: f64,
     /// Packing seed (first seed with --seeds).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 1)]
     pub seed: u64,
     /// Run this many seeds (seed, seed+1, …) and report the scatter.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 1)]
     pub seeds: u64,
     /// Axial strain per step (loading rate); default 3e-6 / resolution.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub strain_per_step: Option<f64>,
     /// Density scaling factor (reported).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub density_scale: Option<f64>,
     /// Stop at this axial strain.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub max_strain: Option<f64>,
     /// Post-peak stop fraction.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub stop_fraction: Option<f64>,
     /// Also run at half the loading rate and report the change of the peak (quasi-static check).
     #[arg(long = "rate-check", alias = "check-rate")]
@@ -69,7 +71,7 @@ pub struct Args {
     #[arg(long)]
     pub vtk: bool,
     /// Axial strain between VTK frames.
-    #[arg(long, default_value_t = 1e-3)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 1e-3)]
     pub vtk_every_strain: f64,
     /// Output folder.
     #[arg(long, default_value = "reports/simulate")]
@@ -80,27 +82,95 @@ pub struct Args {
     /// Do not read or write the on-disk sample cache.
     #[arg(long)]
     pub no_cache: bool,
-    /// Worker threads (default: all cores).
-    #[arg(long)]
+    /// Worker threads, at least 1 (default: all cores).
+    #[arg(long, allow_hyphen_values = true)]
     pub threads: Option<usize>,
+}
+
+/// Refuse every option that is out of its range or does not apply to the chosen test,
+/// before anything is read or written; the message names the option.
+pub fn validate_args(a: &Args) -> Result<()> {
+    use anyhow::bail;
+    let confined = matches!(a.test, TestKind::Triaxial | TestKind::TrueTriaxial);
+    let name = a
+        .test
+        .to_possible_value()
+        .map(|v| v.get_name().to_string())
+        .unwrap_or_default();
+    if a.sigma3_mpa.is_some() && !confined {
+        bail!("--sigma3-mpa does not apply to the {name} test (triaxial and true-triaxial only)");
+    }
+    if a.sigma2_mpa.is_some() && !matches!(a.test, TestKind::TrueTriaxial) {
+        bail!("--sigma2-mpa does not apply to the {name} test (true-triaxial only)");
+    }
+    let s3 = a.sigma3_mpa.unwrap_or(0.0);
+    if !(s3.is_finite() && s3 >= 0.0) {
+        bail!("--sigma3-mpa must be a finite number ≥ 0 (compression positive), got {s3}");
+    }
+    if let Some(s2) = a.sigma2_mpa {
+        if !(s2.is_finite() && s2 >= s3) {
+            bail!("--sigma2-mpa must be a finite number ≥ σ3 = {s3} MPa, got {s2}");
+        }
+    }
+    if !(a.resolution.is_finite() && (3.0..=200.0).contains(&a.resolution)) {
+        bail!(
+            "--resolution (size / Dmin) must be in [3, 200], got {}",
+            a.resolution
+        );
+    }
+    if let Some(v) = a.size_mm {
+        if !(v.is_finite() && v > 0.0 && v <= 10_000.0) {
+            bail!("--size-mm must be in (0, 10000] mm, got {v}");
+        }
+    }
+    if !(a.radius_ratio.is_finite() && (1.0..=5.0).contains(&a.radius_ratio)) {
+        bail!(
+            "--radius-ratio (Rmax/Rmin) must be in [1, 5], got {}",
+            a.radius_ratio
+        );
+    }
+    crate::io::check_count("--seeds", a.seeds as usize)?;
+    if let Some(t) = a.threads {
+        crate::io::check_count("--threads", t)?;
+    }
+    if a.seed.checked_add(a.seeds).is_none() {
+        bail!("--seed {} + --seeds {} overflows", a.seed, a.seeds);
+    }
+    // The run options' own ranges, named by their options here.
+    let ranges = [
+        ("--strain-per-step", a.strain_per_step, 1e-10, 1e-3),
+        ("--density-scale", a.density_scale, 1e-6, 1e12),
+        ("--max-strain", a.max_strain, 1e-5, 0.5),
+        ("--stop-fraction", a.stop_fraction, 0.0, 1.0),
+        ("--vtk-every-strain", Some(a.vtk_every_strain), 1e-6, 0.5),
+    ];
+    for (name, v, lo, hi) in ranges {
+        if let Some(v) = v {
+            if !(v.is_finite() && v >= lo && v <= hi) {
+                bail!("{name} must be in [{lo:e}, {hi:e}], got {v}");
+            }
+        }
+    }
+    if a.vtk_every_strain != 1e-3 && !a.vtk {
+        bail!("--vtk-every-strain applies only with --vtk");
+    }
+    Ok(())
+}
+
+/// The micro-parameters of a run and where they came from.
+fn load_params(path: Option<&std::path::Path>) -> Result<MicroParams> {
+    match path {
+        Some(p) => MicroParams::read_file(p),
+        None => Ok(MicroParams::paper_table4()),
+    }
 }
 
 /// Run `rockfit simulate`.
 pub fn run(args: Args) -> Result<()> {
-    let params: MicroParams = match &args.params {
-        Some(p) => crate::io::read_json(p)?,
-        None => MicroParams::paper_table4(),
-    };
-    params.validate().map_err(|e| {
-        anyhow::anyhow!(
-            "{}: {e}",
-            args.params
-                .as_ref()
-                .map(|p| p.display().to_string())
-                .unwrap_or("Table 4 defaults".into())
-        )
-    })?;
-    let s3 = args.sigma3_mpa * 1e6;
+    validate_args(&args)?;
+    let params = load_params(args.params.as_deref())?;
+    let params_hash = params.hash_hex();
+    let s3 = args.sigma3_mpa.unwrap_or(0.0) * 1e6;
     let test = match args.test {
         TestKind::Ucs => TestSpec::Ucs,
         TestKind::Triaxial => TestSpec::Triaxial { confining_pa: s3 },
@@ -147,7 +217,14 @@ pub fn run(args: Args) -> Result<()> {
                 ..SampleSpec::cube(args.size_mm.unwrap_or(160.0) * 1e-3, args.resolution, seed)
             },
         };
-        let stem = format!("{}_res{}_seed{}", test.name(), args.resolution, seed);
+        // The params hash keeps runs of different parameter sets in one folder apart.
+        let stem = format!(
+            "{}_res{}_seed{}_p{}",
+            test.name(),
+            args.resolution,
+            seed,
+            &params_hash[..8]
+        );
         let mut opts = opts.clone();
         opts.vtk_every_strain = args.vtk_every_strain;
         opts.vtk_dir = args.vtk.then(|| args.out.join(format!("{stem}_vtk")));
@@ -155,7 +232,7 @@ pub fn run(args: Args) -> Result<()> {
         let r = if args.check_rate {
             let (full, half, check) =
                 pool.install(|| run_with_rate_check(&params, &sample, &test, &opts))?;
-            write_outputs(&args.out, &format!("{stem}_halfrate"), &half)?;
+            write_outputs(&args.out, &format!("{stem}_halfrate"), &half, &params)?;
             crate::io::write_json(&args.out.join(format!("{stem}_ratecheck.json")), &check)?;
             println!(
                 "quasi-static check: peak {:.4} MPa at the rate, {:.4} MPa at half: change {:+.2} % ({})",
@@ -169,7 +246,7 @@ pub fn run(args: Args) -> Result<()> {
         } else {
             pool.install(|| run_test(&params, &sample, &test, &opts))?
         };
-        let files = write_outputs(&args.out, &stem, &r)?;
+        let files = write_outputs(&args.out, &stem, &r, &params)?;
         print_summary(&r);
         println!(
             "  wrote {}",

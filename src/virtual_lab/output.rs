@@ -54,9 +54,14 @@ pub fn curve_csv(curve: &[CurvePoint]) -> Result<String> {
 }
 
 /// Write `<stem>_curve.csv`, `<stem>_summary.json` (the whole result without the
-/// long arrays), `<stem>_cracks.csv`, `<stem>_curve.svg` and `<stem>_stereonet.svg`.
-/// Returns the written paths.
-pub fn write_outputs(dir: &Path, stem: &str, result: &TestResult) -> Result<Vec<PathBuf>> {
+/// long arrays, plus the micro-parameters and their hash), `<stem>_cracks.csv`,
+/// `<stem>_curve.svg` and `<stem>_stereonet.svg`. Returns the written paths.
+pub fn write_outputs(
+    dir: &Path,
+    stem: &str,
+    result: &TestResult,
+    params: &crate::params::MicroParams,
+) -> Result<Vec<PathBuf>> {
     let mut written = vec![];
     let p = dir.join(format!("{stem}_curve.csv"));
     crate::io::write_atomic(&p, curve_csv(&result.curve)?.as_bytes())?;
@@ -66,6 +71,8 @@ pub fn write_outputs(dir: &Path, stem: &str, result: &TestResult) -> Result<Vec<
     if let Some(obj) = summary.as_object_mut() {
         obj.remove("curve");
         obj.remove("cracks");
+        obj.insert("params_hash".into(), params.hash_hex().into());
+        obj.insert("micro_params".into(), serde_json::to_value(params)?);
     }
     let p = dir.join(format!("{stem}_summary.json"));
     crate::io::write_json(&p, &summary)?;

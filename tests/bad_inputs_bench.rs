@@ -1,0 +1,44 @@
+//! `rockfit bench` refuses bad options before building a sample.
+
+mod bad_inputs_support;
+use bad_inputs_support::{run_cases, Case};
+
+fn o(name: &'static str, args: &'static str, needle: &'static str, code: i32) -> Case {
+    Case {
+        name,
+        args,
+        files: vec![],
+        needle,
+        code,
+    }
+}
+
+#[test]
+fn bench_refuses_bad_inputs() {
+    let cases = [
+        o("threads_zero", "bench --threads 0", "--threads", 1),
+        o("threads_list_zero", "bench --threads 1,0", "--threads", 1),
+        o("threads_negative", "bench --threads -1", "--threads", 2),
+        o("steps_zero", "bench --steps 0", "--steps", 1),
+        o("balls_few", "bench --balls 5", "--balls", 1),
+        o(
+            "platen_speed",
+            "bench --platen-speed -1",
+            "--platen-speed",
+            1,
+        ),
+        o(
+            "bond_gap",
+            "bench --bond-gap-ratio -0.5",
+            "--bond-gap-ratio",
+            1,
+        ),
+        o(
+            "yade_rate",
+            "bench --yade-particle-steps-per-s -1",
+            "--yade-particle-steps-per-s",
+            1,
+        ),
+    ];
+    run_cases("bench", &cases);
+}

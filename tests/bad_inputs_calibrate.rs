@@ -1,0 +1,83 @@
+//! `rockfit calibrate` refuses every bad input before any virtual test runs or anything is
+//! written: lab files (file, line, field), options, starting params files.
+
+mod bad_inputs_support;
+use bad_inputs_support::{run_cases, Case};
+
+const GOOD: &str = "test_type,id,sigma3_mpa,sigma1_mpa,value\nucs,U1,0,5.2,\nproperty,youngs_modulus_gpa,,,1.0\nproperty,poisson_ratio,,,0.2\n";
+const CAL: &str = "calibrate --lab rock.csv --out out --resolution 6";
+
+/// A lab file `rock.csv` with `body`.
+fn lab(name: &'static str, body: &'static str, needle: &'static str) -> Case {
+    Case {
+        name,
+        args: CAL,
+        files: vec![("rock.csv", body)],
+        needle,
+        code: 1,
+    }
+}
+
+/// The good lab file and extra options.
+fn opt(name: &'static str, args: &'static str, needle: &'static str, code: i32) -> Case {
+    Case {
+        name,
+        args,
+        files: vec![("rock.csv", GOOD)],
+        needle,
+        code,
+    }
+}
+
+/// The good lab file and a `--start start.json` with `body`.
+fn start(name: &'static str, body: &'static str, needle: &'static str) -> Case {
+    Case {
+        name,
+        args: "calibrate --lab rock.csv --out out --start start.json",
+        files: vec![("rock.csv", GOOD), ("start.json", body)],
+        needle,
+        code: 1,
+    }
+}
+
+#[test]
+fn calibrate_refuses_bad_inputs() {
+    let cases = [
+        // lab files
+        lab("empty", "", "test_type"),
+        lab("header_only", "test_type,id,sigma3_mpa,sigma1_mpa,value\n", "no test rows"),
+        lab("not_a_number", "test_type,id,sigma3_mpa,sigma1_mpa,value\nucs,U1,0,5.2,\nucs,U2,0,five,\nproperty,youngs_modulus_gpa,,,1.0\nproperty,poisson_ratio,,,0.2\n", "rock.csv:3: field `sigma1_mpa`"),
+        lab("unknown_type", "test_type,id,sigma3_mpa,sigma1_mpa,value\nuniaxial,U1,0,5.2,\n", "uniaxial"),
+        lab("short_row", "test_type,id,sigma3_mpa,sigma1_mpa,value\nucs,U1,0\n", "rock.csv:2"),
+        lab("no_modulus", "test_type,id,sigma3_mpa,sigma1_mpa,value\nucs,U1,0,5.2,\n", "Young's modulus"),
+        lab("negative_ucs", "test_type,id,sigma3_mpa,sigma1_mpa,value\nucs,U1,0,-5.2,\nproperty,youngs_modulus_gpa,,,1.0\nproperty,poisson_ratio,,,0.2\n", "field `sigma1_mpa`"),
+        lab("poisson", "test_type,id,sigma3_mpa,sigma1_mpa,value\nucs,U1,0,5.2,\nproperty,youngs_modulus_gpa,,,1.0\nproperty,poisson_ratio,,,0.7\n", "poisson_ratio"),
+        lab("modulus_negative", "test_type,id,sigma3_mpa,sigma1_mpa,value\nucs,U1,0,5.2,\nproperty,youngs_modulus_gpa,,,-1.0\nproperty,poisson_ratio,,,0.2\n", "youngs_modulus_gpa"),
+        lab("sigma3_negative", "test_type,id,sigma3_mpa,sigma1_mpa,value\ntriaxial,T1,-1,5.2,\nproperty,youngs_modulus_gpa,,,1.0\nproperty,poisson_ratio,,,0.2\n", "field `sigma3_mpa`"),
+        lab("unknown_property", "test_type,id,sigma3_mpa,sigma1_mpa,value\nucs,U1,0,5.2,\nproperty,density,,,1.0\n", "density"),
+        lab("no_header_column", "kind,id,sigma1_mpa\nucs,U1,5.2\n", "test_type"),
+        Case { name: "lab_missing", args: "calibrate --lab nope.csv --out out", files: vec![], needle: "nope.csv", code: 1 },
+        Case { name: "lab_option_missing", args: "calibrate --out out", files: vec![], needle: "--lab", code: 2 },
+        // options
+        opt("resolution_zero", "calibrate --lab rock.csv --out out --resolution 0", "--resolution", 1),
+        opt("resolution_negative", "calibrate --lab rock.csv --out out --resolution -5", "--resolution", 1),
+        opt("resolution_huge", "calibrate --lab rock.csv --out out --resolution 500", "--resolution", 1),
+        opt("seeds_zero", "calibrate --lab rock.csv --out out --seeds 0", "--seeds", 1),
+        opt("seeds_negative", "calibrate --lab rock.csv --out out --seeds -2", "--seeds", 2),
+        opt("seeds_text", "calibrate --lab rock.csv --out out --seeds abc", "--seeds", 2),
+        opt("threads_zero", "calibrate --lab rock.csv --out out --threads 0", "--threads", 1),
+        opt("tolerance_big", "calibrate --lab rock.csv --out out --tolerance 0.9", "--tolerance", 1),
+        opt("tolerance_zero", "calibrate --lab rock.csv --out out --tolerance 0", "--tolerance", 1),
+        opt("tolerance_negative", "calibrate --lab rock.csv --out out --tolerance -0.1", "--tolerance", 1),
+        opt("max_iters_zero", "calibrate --lab rock.csv --out out --max-iters 0", "--max-iters", 1),
+        opt("rate_negative", "calibrate --lab rock.csv --out out --strain-per-step -1e-6", "--strain-per-step", 1),
+        opt("seed_overflow", "calibrate --lab rock.csv --out out --seed 18446744073709551615", "--seed", 1),
+        opt("start_missing", "calibrate --lab rock.csv --out out --start nope.json", "nope.json", 1),
+        // starting params
+        start("start_array", "[1,2,3]", "JSON object"),
+        start("start_density", "{\"density_kg_m3\": 1e300}", "density_kg_m3"),
+        start("start_unknown", "{\"friction_coefficient\": 0.5}", "friction_coefficient"),
+        start("start_type", "{\n\"friction\": true\n}", "line 2"),
+    ];
+    run_cases("calibrate", &cases);
+}

@@ -1,0 +1,105 @@
+//! `rockfit campaign` refuses every bad input before anything is written (not even `runs/`):
+//! options, params files, schedules, study specs.
+
+mod bad_inputs_support;
+use bad_inputs_support::{run_cases, Case};
+
+const SCHED: &str =
+    r#"{"name": "t", "seeds": 1, "resolution": 6, "levels": [{"sigma3": 0, "sigma2": [0, 1]}]}"#;
+
+/// The good schedule `s.json` and options.
+fn opt(name: &'static str, args: &'static str, needle: &'static str, code: i32) -> Case {
+    Case {
+        name,
+        args,
+        files: vec![("s.json", SCHED)],
+        needle,
+        code,
+    }
+}
+
+/// A schedule `s.json` with `body`.
+fn sched(name: &'static str, body: &'static str, needle: &'static str) -> Case {
+    Case {
+        name,
+        args: "campaign --params table4 --schedule s.json --out out",
+        files: vec![("s.json", body)],
+        needle,
+        code: 1,
+    }
+}
+
+/// The good schedule and a params file `p.json` with `body`.
+fn params(name: &'static str, body: &'static str, needle: &'static str) -> Case {
+    Case {
+        name,
+        args: "campaign --params p.json --schedule s.json --out out",
+        files: vec![("s.json", SCHED), ("p.json", body)],
+        needle,
+        code: 1,
+    }
+}
+
+/// A study spec `st.json` with `body`.
+fn study(name: &'static str, body: &'static str, needle: &'static str) -> Case {
+    Case {
+        name,
+        args: "campaign --params table4 --study st.json --out out",
+        files: vec![("st.json", body)],
+        needle,
+        code: 1,
+    }
+}
+
+const C: &str = "campaign --params table4 --schedule s.json --out out";
+
+#[test]
+fn campaign_refuses_bad_inputs() {
+    let cases = [
+        // options (issue 13 items 3, 4, 6)
+        opt("resolution_zero", "campaign --params table4 --schedule s.json --out out --resolution 0", "--resolution", 1),
+        opt("resolution_negative", "campaign --params table4 --schedule s.json --out out --resolution -5", "--resolution", 1),
+        opt("resolution_huge", "campaign --params table4 --schedule s.json --out out --resolution 900", "--resolution", 1),
+        opt("seeds_zero", "campaign --params table4 --schedule s.json --out out --seeds 0", "--seeds", 1),
+        opt("seeds_negative", "campaign --params table4 --schedule s.json --out out --seeds -1", "--seeds", 2),
+        opt("threads_zero", "campaign --params table4 --schedule s.json --out out --threads 0", "--threads", 1),
+        opt("ucs_zero", "campaign --params table4 --schedule s.json --out out --ucs-mpa 0", "--ucs-mpa", 1),
+        opt("ucs_negative", "campaign --params table4 --schedule s.json --out out --ucs-mpa -3", "--ucs-mpa", 1),
+        opt("grid_one", "campaign --params table4 --schedule s.json --out out --grid 1", "--grid", 1),
+        opt("max_steps_zero", "campaign --params table4 --schedule s.json --out out --max-steps 0", "--max-steps", 1),
+        opt("paper_and_resolution", "campaign --params table4 --schedule s.json --out out --resolution 8 --paper-resolution", "--paper-resolution", 2),
+        opt("no_out", "campaign --params table4 --schedule s.json", "--out", 2),
+        opt("params_missing", "campaign --params nope.json --schedule s.json --out out", "nope.json", 1),
+        opt("schedule_missing", "campaign --params table4 --schedule nope.json --out out", "nope.json", 1),
+        opt("study_missing", "campaign --params table4 --study nope.json --out out", "nope.json", 1),
+        Case { name: "study_and_seeds", args: "campaign --params table4 --study st.json --out out --seeds 2", files: vec![("st.json", "{}")], needle: "--seeds", code: 1 },
+        Case { name: "study_and_ucs", args: "campaign --params table4 --study st.json --out out --ucs-mpa 5", files: vec![("st.json", "{}")], needle: "--ucs-mpa", code: 1 },
+        // params files
+        params("params_array", "[1,2,3]", "JSON object"),
+        params("params_density", "{\"density_kg_m3\": 1e300}", "density_kg_m3"),
+        params("params_unknown", "{\"frction\": 1}", "frction"),
+        params("params_syntax", "{\n\"friction\": ,\n}", "line 2"),
+        // schedules
+        sched("schedule_syntax", "{\n\"name\": \"t\",,\n}", "line 2"),
+        sched("schedule_array", "[]", "s.json"),
+        sched("schedule_unknown_key", r#"{"name": "t", "levls": []}"#, "levls"),
+        sched("schedule_no_levels", r#"{"name": "t", "levels": []}"#, "levels"),
+        sched("schedule_empty_name", r#"{"name": "", "levels": [{"sigma3": 0, "sigma2": [0]}]}"#, "name"),
+        sched("schedule_seeds_zero", r#"{"name": "t", "seeds": 0, "levels": [{"sigma3": 0, "sigma2": [0]}]}"#, "seeds"),
+        sched("schedule_resolution_zero", r#"{"name": "t", "resolution": 0, "levels": [{"sigma3": 0, "sigma2": [0]}]}"#, "resolution"),
+        sched("schedule_sigma3_negative", r#"{"name": "t", "levels": [{"sigma3": -1, "sigma2": [0]}]}"#, "sigma3"),
+        sched("schedule_sigma2_below", r#"{"name": "t", "levels": [{"sigma3": 2, "sigma2": [1]}]}"#, "sigma2"),
+        sched("schedule_sigma2_empty", r#"{"name": "t", "levels": [{"sigma3": 0, "sigma2": []}]}"#, "sigma2"),
+        sched("schedule_step_zero", r#"{"name": "t", "levels": [{"sigma3": 0, "sigma2_step": 0, "sigma2_count": 2}]}"#, "sigma2_step"),
+        sched("schedule_count_zero", r#"{"name": "t", "levels": [{"sigma3": 0, "sigma2_step": 1, "sigma2_count": 0}]}"#, "sigma2_count"),
+        sched("schedule_side_zero", r#"{"name": "t", "side_mm": 0, "levels": [{"sigma3": 0, "sigma2": [0]}]}"#, "side"),
+        sched("schedule_stereonet_negative", r#"{"name": "t", "levels": [{"sigma3": 0, "sigma2": [0]}], "stereonets": [[-1, 0]]}"#, "stereonets"),
+        // study specs
+        study("study_syntax", "{\n\"name\": ,\n}", "line 2"),
+        study("study_unknown_vary", r#"{"name": "s", "vary": "colour", "values": [1], "tests": [{"kind": "ucs"}]}"#, "colour"),
+        study("study_no_values", r#"{"name": "s", "vary": "friction", "values": [], "tests": [{"kind": "ucs"}]}"#, "values"),
+        study("study_bad_value", r#"{"name": "s", "vary": "friction", "values": [-1], "tests": [{"kind": "ucs"}]}"#, "friction"),
+    ];
+    let _ = C;
+    run_cases("campaign", &cases);
+}
