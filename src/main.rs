@@ -9,6 +9,9 @@ use clap::{Parser, Subcommand};
     about = "Calibrate a bonded-particle model of rock, run virtual true-triaxial tests, fit failure criteria"
 )]
 struct Cli {
+    /// No progress output on stderr (bars on a terminal, plain lines otherwise).
+    #[arg(long, global = true)]
+    quiet: bool,
     #[command(subcommand)]
     command: Command,
 }
@@ -31,6 +34,7 @@ enum Command {
 
 fn main() {
     let cli = Cli::parse();
+    rockfit::progress::set_quiet(cli.quiet);
     let result = match cli.command {
         Command::Calibrate(a) => rockfit::calibrate::cli::run(a),
         Command::Simulate(a) => rockfit::virtual_lab::cli::run(a),

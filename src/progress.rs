@@ -1,27 +1,141 @@
-//! Progress bars for long work: shown on a terminal, silent in CI or when
-//! stderr is redirected.
+//! Progress of long work on stderr: a bar on a terminal, and where stderr is not a
+//! terminal (redirected, CI) a plain line at a modest interval (what, done / planned,
+//! elapsed, eta); nothing at all under `--quiet`.
 
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle, TermLike};
 use std::io::IsTerminal;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
 
-/// Whether progress should be drawn (stderr is a terminal and `CI` is unset).
+static QUIET: AtomicBool = AtomicBool::new(false);
+
+/// Seconds between plain progress lines (env `ROCKFIT_PROGRESS_INTERVAL_S` overrides).
+pub const LINE_INTERVAL_S: f64 = 20.0;
+
+/// Switch progress off for the whole process (`--quiet`).
+pub fn set_quiet(quiet: bool) {
+    QUIET.store(quiet, Ordering::SeqCst);
+}
+
+/// Whether progress is reported at all (false only under `--quiet`).
 pub fn enabled() -> bool {
+    !QUIET.load(Ordering::SeqCst)
+}
+
+/// Whether progress is drawn as a live bar (stderr is a terminal and `CI` is unset).
+pub fn live() -> bool {
     std::io::stderr().is_terminal() && std::env::var_os("CI").is_none()
 }
 
-/// A bar of `len` steps labelled `msg`; hidden where [`enabled`] is false.
+fn interval() -> Duration {
+    let s = std::env::var("ROCKFIT_PROGRESS_INTERVAL_S")
+        .ok()
+        .and_then(|v| v.parse::<f64>().ok())
+        .filter(|v| v.is_finite() && *v >= 0.0)
+        .unwrap_or(LINE_INTERVAL_S);
+    Duration::from_secs_f64(s)
+}
+
+/// A "terminal" that prints a bar's state as one plain stderr line at most every
+/// `every`: what a log file or CI can show.
+#[derive(Debug)]
+struct PlainLines {
+    every: Duration,
+    last: Mutex<Option<Instant>>,
+}
+
+impl TermLike for PlainLines {
+    fn width(&self) -> u16 {
+        160
+    }
+    fn move_cursor_up(&self, _: usize) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn move_cursor_down(&self, _: usize) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn move_cursor_right(&self, _: usize) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn move_cursor_left(&self, _: usize) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn write_line(&self, s: &str) -> std::io::Result<()> {
+        self.write_str(s)
+    }
+    fn write_str(&self, s: &str) -> std::io::Result<()> {
+        let s = s.trim();
+        if s.is_empty() {
+            return Ok(());
+        }
+        let mut last = self.last.lock().unwrap();
+        if last.is_none_or(|t| t.elapsed() >= self.every) {
+            eprintln!("progress: {s}");
+            *last = Some(Instant::now());
+        }
+        Ok(())
+    }
+    fn clear_line(&self) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn flush(&self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+/// A bar of `len` steps labelled `msg`: live on a terminal, plain lines elsewhere,
+/// hidden under `--quiet`.
 pub fn bar(len: u64, msg: &str) -> ProgressBar {
     if !enabled() {
         return ProgressBar::hidden();
     }
-    let pb = ProgressBar::new(len);
+    if live() {
+        let pb = ProgressBar::new(len);
+        pb.set_style(
+            ProgressStyle::with_template(
+                "{msg:>14} [{bar:40}] {pos}/{len} {elapsed_precise} eta {eta}",
+            )
+            .unwrap()
+            .progress_chars("=> "),
+        );
+        pb.set_message(msg.to_string());
+        return pb;
+    }
+    let term = PlainLines {
+        every: interval(),
+        last: Mutex::new(None),
+    };
+    let pb = ProgressBar::with_draw_target(
+        Some(len),
+        ProgressDrawTarget::term_like_with_hz(Box::new(term), 2),
+    );
     pb.set_style(
-        ProgressStyle::with_template(
-            "{msg:>14} [{bar:40}] {pos}/{len} {elapsed_precise} eta {eta}",
-        )
-        .unwrap()
-        .progress_chars("=> "),
+        ProgressStyle::with_template("{msg} {pos}/{len} done, {elapsed} elapsed, eta {eta}")
+            .unwrap(),
     );
     pb.set_message(msg.to_string());
+    // Ticks redraw, so a stage with rare steps still prints its elapsed time each interval.
+    pb.enable_steady_tick(Duration::from_secs(1));
+    pb
+}
+
+/// A spinner for work of unknown length (`msg` says what and the estimate), ticking on
+/// its own so a long silent step still shows it is alive.
+pub fn spinner(msg: &str) -> ProgressBar {
+    let pb = bar(0, msg);
+    if pb.is_hidden() {
+        return pb;
+    }
+    pb.set_length(0);
+    pb.set_style(
+        ProgressStyle::with_template(if live() {
+            "{spinner} {msg} {elapsed_precise}"
+        } else {
+            "{msg}, {elapsed} elapsed"
+        })
+        .unwrap(),
+    );
+    pb.enable_steady_tick(Duration::from_millis(250));
     pb
 }

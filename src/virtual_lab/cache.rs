@@ -55,7 +55,15 @@ pub fn packed_sample(spec: &SampleSpec, dir: Option<&Path>) -> Result<(Arc<Packe
             }
         }
         generated_here = true;
+        let plan = GenesisPlan::of(spec);
+        // Only a genesis worth waiting for is announced (campaigns pack many small ones).
+        let pb = if plan.seconds >= GENESIS_ANNOUNCE_S {
+            crate::progress::spinner(&format!("genesis {}: {}", cache_key(spec), plan.describe()))
+        } else {
+            indicatif::ProgressBar::hidden()
+        };
         let s = genesis::pack(spec).map_err(|e| format!("{e:#}"))?;
+        pb.finish_and_clear();
         if let Some(dir) = dir {
             let bytes = bincode::serialize(&DiskSample::from(&s)).map_err(|e| e.to_string())?;
             crate::io::write_atomic(&cache_path(dir, spec), &bytes)
@@ -69,6 +77,55 @@ pub fn packed_sample(spec: &SampleSpec, dir: Option<&Path>) -> Result<(Arc<Packe
             "sample genesis failed for {}: {e}",
             cache_key(spec)
         )),
+    }
+}
+
+/// A genesis announces itself (planned size, a spinner) when expected to take this long, s.
+pub const GENESIS_ANNOUNCE_S: f64 = 5.0;
+
+/// What a genesis will cost, estimated before it starts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GenesisPlan {
+    /// Expected balls (sample volume × (1 − porosity 0.42) / mean ball volume; genesis
+    /// keeps porosities of 0.41–0.43 after removing floaters).
+    pub balls: f64,
+    /// Expected peak memory, bytes (about 2 kB per ball with its contacts and bonds, as
+    /// `rockfit bench` measures: 183.6 MB for 100,000 balls).
+    pub bytes: f64,
+    /// Expected wall time, s, on the current thread pool.
+    pub seconds: f64,
+}
+
+/// Genesis wall time per (ball × resolution), s, divided by √threads: its steps grow with
+/// the resolution (wave crossings). Measured with 2 threads at load 14 on 2 cores: 1,493
+/// balls at L/Dmin 15 in 15 s, 7,009 at 25 in 110 s (both 9e-4); a quiet machine is
+/// several times faster, so the estimate takes 2e-4.
+pub const GENESIS_S_PER_BALL_RES: f64 = 2.0e-4;
+
+impl GenesisPlan {
+    pub fn of(spec: &SampleSpec) -> GenesisPlan {
+        let v = match spec.shape {
+            SampleShape::Cube { side_m } => side_m.powi(3),
+            SampleShape::Disc {
+                diameter_m,
+                thickness_m,
+            } => 0.25 * std::f64::consts::PI * diameter_m * diameter_m * thickness_m,
+        };
+        let balls = v * (1.0 - 0.42) / genesis::mean_ball_volume(spec.rmin_m(), spec.radius_ratio);
+        let threads = rayon::current_num_threads().max(1) as f64;
+        GenesisPlan {
+            balls,
+            bytes: 2.0e3 * balls,
+            seconds: GENESIS_S_PER_BALL_RES * balls * spec.resolution / threads.sqrt(),
+        }
+    }
+    pub fn describe(&self) -> String {
+        format!(
+            "about {:.0} balls, {:.0} MB, {:.0} s (estimate)",
+            self.balls,
+            self.bytes / 1e6,
+            self.seconds
+        )
     }
 }
 
@@ -125,4 +182,19 @@ impl From<&PackedSample> for DiskSample {
 /// Drop the in-memory cache (tests; long campaigns that change samples).
 pub fn clear_memory_cache() {
     memory().lock().unwrap().clear();
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The plan printed before a genesis: the 160 mm cube at L/Dmin 15 packed 1,493 balls
+    /// (seed 1, genesis of this commit); the estimate must be within 10 %.
+    #[test]
+    fn genesis_plan_estimates_the_ball_count() {
+        let plan = GenesisPlan::of(&SampleSpec::cube(0.16, 15.0, 1));
+        assert!((plan.balls / 1493.0 - 1.0).abs() < 0.1, "{plan:?}");
+        assert!(plan.bytes > 1e6 && plan.seconds > 0.0);
+        assert!(plan.describe().contains("balls"));
+    }
 }

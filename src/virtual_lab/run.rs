@@ -50,9 +50,10 @@ pub fn run_test(
         rmin_m: sample.rmin_m(),
         from_cache,
     };
+    let expect = expected_end_strain(params, test);
     let run = match test {
-        TestSpec::Brazilian => brazilian(&mut sp, sample, opts),
-        _ => compression(&mut sp, sample, test, opts),
+        TestSpec::Brazilian => brazilian(&mut sp, sample, opts, expect),
+        _ => compression(&mut sp, sample, test, opts, expect),
     }
     .with_context(|| format!("{} test on {}", test.name(), cache::cache_key(sample)))?;
     finish(
@@ -317,12 +318,54 @@ fn take_cracks(
     *from = all.len();
 }
 
+/// The axial strain at which a test is expected to stop, for the progress bar only: bonds
+/// fail near σ̄c/Ec, confinement carries the peak further. (σ̄c + 2.5·σ3)/Ec matches the
+/// default UCS (Table 4 ends near 3.4e-3: 18,400 steps at L/Dmin 15, 2e-7 per step) and the
+/// triaxial peaks of README's table (the strain about doubles from σ3 = 0 to 1.64 MPa).
+pub fn expected_end_strain(params: &MicroParams, test: &TestSpec) -> f64 {
+    let (_, s3) = test.lateral_stresses_pa();
+    (params.bond_tensile_mean_pa + 2.5 * s3) / params.contact_modulus_pa
+}
+
+/// Progress of an axial stage in steps. Its length is the steps to the expected end
+/// strain (the step cap would put the ETA far off), stretched when a test runs past it.
+struct StrainBar {
+    pb: indicatif::ProgressBar,
+    rate: f64,
+    cap: u64,
+}
+
+impl StrainBar {
+    fn new(show: bool, expect: f64, max_strain: f64, rate: f64, name: &str) -> StrainBar {
+        let cap = (max_strain / rate) as u64;
+        let len = ((expect.min(max_strain) / rate) as u64).clamp(1, cap.max(1));
+        let pb = if show {
+            crate::progress::bar(len, name)
+        } else {
+            indicatif::ProgressBar::hidden()
+        };
+        StrainBar { pb, rate, cap }
+    }
+    fn set(&self, strain: f64) {
+        let pos = (strain / self.rate).max(0.0) as u64;
+        let len = self.pb.length().unwrap_or(1);
+        if pos * 10 > len * 9 && len < self.cap {
+            self.pb.set_length((pos * 5 / 4).min(self.cap));
+        }
+        self.pb.set_position(pos);
+    }
+    fn finish_and_clear(&self) {
+        self.pb.finish_and_clear();
+    }
+}
+
 /// UCS, triaxial and true-triaxial tests on a cube.
 fn compression(
     sp: &mut Specimen,
     sample: &SampleSpec,
     test: &TestSpec,
     opts: &RunOptions,
+    expect: f64,
 ) -> Result<Run> {
     let rate = opts.strain_per_step_for(sample);
     let record_every = opts.record_every_for(rate);
@@ -403,11 +446,13 @@ fn compression(
     let mut cracks = vec![];
     let mut counts = CrackCounts::default();
     let mut seen = world.cracks().len();
-    let pb = if opts.progress {
-        crate::progress::bar((opts.max_axial_strain / rate) as u64, test.name())
-    } else {
-        indicatif::ProgressBar::hidden()
-    };
+    let pb = StrainBar::new(
+        opts.progress,
+        expect,
+        opts.max_axial_strain,
+        rate,
+        test.name(),
+    );
     let mut vtk = VtkFrames::new(opts, test);
     let stop;
     loop {
@@ -465,7 +510,7 @@ fn compression(
             platen_force_n: fz,
         };
         curve.push(p);
-        pb.set_position((ez / rate).max(0.0) as u64);
+        pb.set(ez);
         vtk.maybe(world, ez, false)?;
         match rule.feed(ez, p.axial_stress_pa) {
             StopVerdict::PostPeakDrop => {
@@ -514,7 +559,12 @@ fn sp_rmin(world: &World) -> f64 {
 pub const BRAZILIAN_PERSISTENCE: f64 = 1.0;
 
 /// Brazilian test: the disc (axis y) between the z platens.
-fn brazilian(sp: &mut Specimen, sample: &SampleSpec, opts: &RunOptions) -> Result<Run> {
+fn brazilian(
+    sp: &mut Specimen,
+    sample: &SampleSpec,
+    opts: &RunOptions,
+    expect: f64,
+) -> Result<Run> {
     let SampleShape::Disc {
         diameter_m,
         thickness_m,
@@ -542,11 +592,13 @@ fn brazilian(sp: &mut Specimen, sample: &SampleSpec, opts: &RunOptions) -> Resul
         .with_persistence(BRAZILIAN_PERSISTENCE);
     let (mut curve, mut cracks, mut counts) = (vec![], vec![], CrackCounts::default());
     let mut seen = world.cracks().len();
-    let pb = if opts.progress {
-        crate::progress::bar((opts.max_axial_strain / rate) as u64, "brazilian")
-    } else {
-        indicatif::ProgressBar::hidden()
-    };
+    let pb = StrainBar::new(
+        opts.progress,
+        expect,
+        opts.max_axial_strain,
+        rate,
+        "brazilian",
+    );
     let mut vtk = VtkFrames::new(opts, &TestSpec::Brazilian);
     let stop;
     loop {
@@ -575,7 +627,7 @@ fn brazilian(sp: &mut Specimen, sample: &SampleSpec, opts: &RunOptions) -> Resul
             platen_force_n: p_n,
         };
         curve.push(p);
-        pb.set_position((e / rate).max(0.0) as u64);
+        pb.set(e);
         vtk.maybe(world, e, false)?;
         match rule.feed(e, sigma_t) {
             StopVerdict::PostPeakDrop => {
