@@ -66,10 +66,13 @@ pub fn write_stress_strain_svg(path: &Path, result: &TestResult) -> Result<()> {
                 "axial stress σ1 (MPa)",
             )
         };
+        let (fx, fy) = (tick_format(x1 - x0), tick_format(y1 - y0));
         chart
             .configure_mesh()
             .x_desc(xl)
             .y_desc(yl)
+            .x_label_formatter(&fx)
+            .y_label_formatter(&fy)
             .draw()
             .map_err(|e| anyhow!("{e}"))?;
         let blue = RGBColor(30, 60, 200);
@@ -82,7 +85,11 @@ pub fn write_stress_strain_svg(path: &Path, result: &TestResult) -> Result<()> {
                 blue.stroke_width(2),
             ))
             .map_err(|e| anyhow!("{e}"))?
-            .label("wall method vs axial strain")
+            .label(if brazilian {
+                "wall method vs platen displacement / D"
+            } else {
+                "wall method vs axial strain"
+            })
             .legend(move |(x, y)| {
                 PathElement::new(vec![(x, y), (x + 18, y)], blue.stroke_width(2))
             });
@@ -127,16 +134,20 @@ pub fn write_stress_strain_svg(path: &Path, result: &TestResult) -> Result<()> {
             .map(|p| p.cracks_tension.max(p.cracks_shear))
             .max()
             .unwrap_or(0)
-            .max(1) as f64;
+            .max(1);
+        // Integer axis: crack counts are whole numbers (ticks read 500, not 500.0).
+        let cmax = ((cmax as f64 * 1.05).ceil() as u64).max(1);
         let mut chart = ChartBuilder::on(&bottom)
             .caption("cracks (bond breaks) by mode", ("sans-serif", 16))
             .margin(15)
             .x_label_area_size(45)
             .y_label_area_size(65)
-            .build_cartesian_2d(cx0..cx1, 0.0..cmax * 1.05)
+            .build_cartesian_2d(cx0..cx1, 0u64..cmax)
             .map_err(|e| anyhow!("{e}"))?;
+        let fcx = tick_format(cx1 - cx0);
         chart
             .configure_mesh()
+            .x_label_formatter(&fcx)
             .x_desc(if brazilian {
                 "platen displacement / D (%)"
             } else {
@@ -149,7 +160,7 @@ pub fn write_stress_strain_svg(path: &Path, result: &TestResult) -> Result<()> {
         chart
             .draw_series(LineSeries::new(
                 c.iter()
-                    .map(|p| (pct(p.axial_strain), p.cracks_tension as f64)),
+                    .map(|p| (pct(p.axial_strain), p.cracks_tension as u64)),
                 red.stroke_width(2),
             ))
             .map_err(|e| anyhow!("{e}"))?
@@ -158,7 +169,7 @@ pub fn write_stress_strain_svg(path: &Path, result: &TestResult) -> Result<()> {
         chart
             .draw_series(LineSeries::new(
                 c.iter()
-                    .map(|p| (pct(p.axial_strain), p.cracks_shear as f64)),
+                    .map(|p| (pct(p.axial_strain), p.cracks_shear as u64)),
                 blue.stroke_width(2),
             ))
             .map_err(|e| anyhow!("{e}"))?
@@ -176,4 +187,36 @@ pub fn write_stress_strain_svg(path: &Path, result: &TestResult) -> Result<()> {
         root.present().map_err(|e| anyhow!("{e}"))?;
     }
     crate::io::write_atomic(path, svg.as_bytes())
+}
+
+/// Tick labels with as many decimals as a span of about 8 ticks needs, and never "-0.0"
+/// (a tick at zero reached from below).
+fn tick_format(span: f64) -> impl Fn(&f64) -> String {
+    let d = if span > 0.0 && span.is_finite() {
+        (-(span / 8.0).log10()).ceil().clamp(0.0, 9.0) as usize
+    } else {
+        1
+    };
+    move |v: &f64| {
+        let s = format!("{v:.d$}");
+        if s.trim_start_matches('-')
+            .chars()
+            .all(|c| c == '0' || c == '.')
+        {
+            s.trim_start_matches('-').to_string()
+        } else {
+            s
+        }
+    }
+}
+
+#[cfg(test)]
+mod tick_tests {
+    #[test]
+    fn no_negative_zero_and_enough_decimals() {
+        let f = super::tick_format(0.4);
+        assert_eq!(f(&-0.00001), "0.00");
+        assert_eq!(f(&-0.05), "-0.05");
+        assert_eq!(super::tick_format(800.0)(&500.0), "500");
+    }
 }
