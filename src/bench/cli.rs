@@ -84,8 +84,8 @@ pub fn run(args: Args) -> Result<()> {
         bail!("--threads: a thread count must be at least 1");
     }
     crate::io::check_count("--steps", args.steps as usize)?;
-    if args.balls < 100 {
-        bail!("--balls must be at least 100, got {}", args.balls);
+    if args.balls < 20 {
+        bail!("--balls must be at least 20, got {}", args.balls);
     }
     if !(args.platen_speed.is_finite() && args.platen_speed > 0.0) {
         bail!(
