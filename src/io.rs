@@ -42,6 +42,15 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     Ok(())
 }
 
+/// The one rule for counts such as `--seeds` and `--threads` in every command: at least 1
+/// (omit `--threads` for all cores); the message names the option.
+pub fn check_count(option: &str, n: usize) -> Result<()> {
+    if n == 0 {
+        anyhow::bail!("{option} must be at least 1, got 0");
+    }
+    Ok(())
+}
+
 /// Serialize `value` as pretty JSON and write it atomically.
 pub fn write_json<T: serde::Serialize>(path: &Path, value: &T) -> Result<()> {
     let mut text = serde_json::to_string_pretty(value)?;
