@@ -16,4 +16,5 @@ pub mod measured;
 pub mod params;
 pub mod progress;
 pub mod stability;
+pub mod svg;
 pub mod virtual_lab;

@@ -10,6 +10,7 @@ use plotters::prelude::*;
 use super::driver::{Calibration, ModelProps};
 use super::virtual_tests::VirtualTest;
 use crate::measured::{fit_mohr_coulomb, LabData, MacroProps};
+use crate::svg::clipped_line;
 
 const LAB: RGBColor = RGBColor(20, 20, 20);
 const PAPER: RGBColor = RGBColor(200, 40, 40);
@@ -79,7 +80,7 @@ pub fn write_sigma1_sigma3_svg(path: &Path, lab: &LabData, cal: &Calibration) ->
         .legend(|(x, y)| Circle::new((x, y), 5, LAB.filled()));
         if let Some(l) = line(&lab_pts) {
             let f = fit_mohr_coulomb(&lab_pts).unwrap();
-            ch.draw_series(LineSeries::new(l, LAB.stroke_width(1)))
+            ch.draw_series(clipped_line(&ch, &l, LAB.stroke_width(1)))
                 .map_err(|e| anyhow!("{e}"))?
                 .label(format!(
                     "lab Mohr–Coulomb: c = {:.2} MPa, φ = {:.1}°",
@@ -107,7 +108,7 @@ pub fn write_sigma1_sigma3_svg(path: &Path, lab: &LabData, cal: &Calibration) ->
             .legend(move |(x, y)| TriangleMarker::new((x, y), 6, col.filled()));
             let xy: Vec<(f64, f64)> = pts.iter().map(|p| (p.0 - dx, p.1)).collect();
             if let (Some(l), Some(f)) = (line(&xy), fit_mohr_coulomb(&xy)) {
-                ch.draw_series(LineSeries::new(l, col.stroke_width(2)))
+                ch.draw_series(clipped_line(&ch, &l, col.stroke_width(2)))
                     .map_err(|e| anyhow!("{e}"))?
                     .label(format!(
                         "c = {:.2} MPa, φ = {:.1}°",
@@ -210,7 +211,7 @@ pub fn write_stress_strain_svg(
                     .map(|(e, s)| (e * 100.0, *s))
                     .collect();
                 let series = ch
-                    .draw_series(LineSeries::new(ax, col.stroke_width(2)))
+                    .draw_series(clipped_line(&ch, &ax, col.stroke_width(2)))
                     .map_err(|e| anyhow!("{e}"))?;
                 if i == 0 {
                     series
@@ -226,7 +227,7 @@ pub fn write_stress_strain_svg(
                         .map(|(e, s)| (e * 100.0, *s))
                         .take_while(|p| p.0 >= lat_floor)
                         .collect();
-                    ch.draw_series(LineSeries::new(lat, col.mix(0.6).stroke_width(1)))
+                    ch.draw_series(clipped_line(&ch, &lat, col.mix(0.6).stroke_width(1)))
                         .map_err(|e| anyhow!("{e}"))?;
                 }
             }
@@ -234,8 +235,9 @@ pub fn write_stress_strain_svg(
         if lab_curves.is_empty() {
             if let (Some(e), Some(u)) = (&mac.youngs_modulus_gpa, &mac.ucs_mpa) {
                 let eps = u.mean / (e.mean * 1000.0) * 100.0;
-                ch.draw_series(LineSeries::new(
-                    vec![(0.0, 0.0), (eps, u.mean)],
+                ch.draw_series(clipped_line(
+                    &ch,
+                    &vec![(0.0, 0.0), (eps, u.mean)],
                     LAB.stroke_width(2),
                 ))
                 .map_err(|e| anyhow!("{e}"))?
@@ -245,8 +247,9 @@ pub fn write_stress_strain_svg(
                 ))
                 .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], LAB.stroke_width(2)));
                 if let Some(nu) = &mac.poisson_ratio {
-                    ch.draw_series(LineSeries::new(
-                        vec![(0.0, 0.0), (-eps * nu.mean, u.mean)],
+                    ch.draw_series(clipped_line(
+                        &ch,
+                        &vec![(0.0, 0.0), (-eps * nu.mean, u.mean)],
                         LAB.stroke_width(1),
                     ))
                     .map_err(|e| anyhow!("{e}"))?
@@ -268,7 +271,7 @@ pub fn write_stress_strain_svg(
                     .map(|(e, s)| (e * 100.0, *s))
                     .collect();
                 let s = ch
-                    .draw_series(LineSeries::new(ax, LAB.stroke_width(2)))
+                    .draw_series(clipped_line(&ch, &ax, LAB.stroke_width(2)))
                     .map_err(|e| anyhow!("{e}"))?;
                 if i == 0 {
                     s.label("lab").legend(|(x, y)| {
@@ -281,7 +284,7 @@ pub fn write_stress_strain_svg(
                         .zip(&c.axial_stress_mpa)
                         .map(|(e, s)| (e * 100.0, *s))
                         .collect();
-                    ch.draw_series(LineSeries::new(lat, LAB.stroke_width(1)))
+                    ch.draw_series(clipped_line(&ch, &lat, LAB.stroke_width(1)))
                         .map_err(|e| anyhow!("{e}"))?;
                 }
             }

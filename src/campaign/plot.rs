@@ -4,7 +4,7 @@
 use anyhow::Result;
 use plotters::prelude::*;
 
-use crate::criteria::plot::err;
+use crate::svg::{clipped_line, colour, err};
 
 /// One series: label, points (x, y, ± error), and whether to join the points.
 pub struct Series {
@@ -72,16 +72,22 @@ pub fn chart_svg(
             .draw()
             .map_err(err)?;
         for (i, s) in series.iter().enumerate() {
-            let c = crate::criteria::plot::colour(i);
+            let c = colour(i);
             let style = if s.light {
                 c.mix(0.55).stroke_width(1)
             } else {
                 c.stroke_width(2)
             };
-            let pts: Vec<(f64, f64)> = s.points.iter().map(|p| (p.0, p.1)).collect();
+            let line: Vec<(f64, f64)> = s.points.iter().map(|p| (p.0, p.1)).collect();
+            // a missing (non-finite) point is left out: it breaks the line and gets no marker
+            let pts: Vec<(f64, f64)> = line
+                .iter()
+                .copied()
+                .filter(|p| p.0.is_finite() && p.1.is_finite())
+                .collect();
             if s.line && pts.len() > 1 {
                 chart
-                    .draw_series(LineSeries::new(pts.clone(), style))
+                    .draw_series(clipped_line(&chart, &line, style))
                     .map_err(err)?
                     .label(s.label.clone())
                     .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], c));
@@ -97,7 +103,7 @@ pub fn chart_svg(
             let bars: Vec<_> = s
                 .points
                 .iter()
-                .filter(|p| p.2 > 0.0 && p.2.is_finite())
+                .filter(|p| p.2 > 0.0 && p.2.is_finite() && p.0.is_finite() && p.1.is_finite())
                 .map(|&(x, y, e)| PathElement::new(vec![(x, y - e), (x, y + e)], c.stroke_width(1)))
                 .collect();
             chart.draw_series(bars).map_err(err)?;

@@ -1,26 +1,14 @@
 //! SVG pictures of fits: σ1 against σ2 per σ3 level with each criterion's curves over
 //! the data (the paper's Figs. 23–35), (c, φ) RMSE maps, and RMSE against β.
 
-use anyhow::{anyhow, Result};
+use anyhow::Result;
 use plotters::prelude::*;
 
 use super::fit::{FitMode, FitSet};
 use super::maps::{BetaCurve, RmseMap};
 use super::model::CriterionKind;
 use super::table::StressTable;
-
-const PALETTE: [RGBColor; 10] = [
-    RGBColor(31, 119, 180),
-    RGBColor(255, 127, 14),
-    RGBColor(44, 160, 44),
-    RGBColor(214, 39, 40),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-    RGBColor(227, 119, 194),
-    RGBColor(127, 127, 127),
-    RGBColor(188, 189, 34),
-    RGBColor(23, 190, 207),
-];
+use crate::svg::{clip_polyline, clipped_line, colour, err};
 
 /// A number with at most four decimals and no trailing zeros.
 pub fn short(v: f64) -> String {
@@ -42,16 +30,6 @@ fn plot_num(v: f64) -> String {
     } else {
         format!("{v:.2}")
     }
-}
-
-/// The report palette (matplotlib's tab10), shared by every SVG plot of the crate.
-pub fn colour(i: usize) -> RGBColor {
-    PALETTE[i % PALETTE.len()]
-}
-
-/// A plotters error as an anyhow error (every SVG plot of the crate uses it).
-pub(crate) fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
-    anyhow!("plotting: {e:?}")
 }
 
 /// Contiguous runs of unflagged curve points (a flagged point breaks the line).
@@ -166,9 +144,14 @@ pub fn criterion_svg(
             .max_light_lines(1)
             .draw()
             .map_err(err)?;
+        let x_range = (s2_min - pad_x, s2_max + pad_x);
+        let y_range = (y_lo - pad_y, y_hi + pad_y);
         for (l, solid, pts) in &curves {
             let c = colour(*l);
-            for run in runs(pts) {
+            let inside = runs(pts)
+                .into_iter()
+                .flat_map(|r| clip_polyline(&r, x_range, y_range));
+            for run in inside {
                 if *solid {
                     chart
                         .draw_series(LineSeries::new(run, c.stroke_width(2)))
@@ -215,19 +198,13 @@ pub fn criterion_svg(
             }
         }
         chart
-            .draw_series(std::iter::once(PathElement::new(
-                vec![(s2_min, y_lo - 10.0 * pad_y - 1e9)],
-                BLACK,
-            )))
+            .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
             .map_err(err)?
             .label("direct fit")
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
         if paper.is_some() {
             chart
-                .draw_series(std::iter::once(PathElement::new(
-                    vec![(s2_min, y_lo - 10.0 * pad_y - 1e9)],
-                    BLACK,
-                )))
+                .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
                 .map_err(err)?
                 .label("paper fit")
                 .legend(|(x, y)| {
@@ -419,7 +396,7 @@ pub fn beta_svg(curve: &BetaCurve, name: &str) -> Result<String> {
             .draw()
             .map_err(err)?;
         chart
-            .draw_series(LineSeries::new(pts, colour(0).stroke_width(2)))
+            .draw_series(clipped_line(&chart, &pts, colour(0).stroke_width(2)))
             .map_err(err)?
             .label("RMSE, τoct = a(σ1 + βσ2 + σ3) + b regressed per β")
             .legend(|(x, y)| {
@@ -516,4 +493,58 @@ pub fn comparison_svg(sets: &[(String, FitSet)], kinds: &[CriterionKind]) -> Res
         root.present().map_err(err)?;
     }
     Ok(svg)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::criteria::mohr_coulomb::MohrCoulomb;
+    use crate::criteria::{fit_all, FitOptions, Model};
+
+    /// Every x,y pair of every `points="…"` attribute of an SVG.
+    fn polyline_points(svg: &str) -> Vec<(f64, f64)> {
+        svg.split("points=\"")
+            .skip(1)
+            .flat_map(|s| s.split('"').next().unwrap().split_whitespace())
+            .map(|p| {
+                let (x, y) = p.split_once(',').unwrap();
+                (x.parse().unwrap(), y.parse().unwrap())
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_curve_far_outside_the_plotted_range_is_clipped_to_the_picture() {
+        let table = StressTable::from_triples(
+            "far",
+            &[
+                (0.0, 0.0, 10.0),
+                (0.0, 4.0, 12.0),
+                (5.0, 5.0, 30.0),
+                (5.0, 15.0, 34.0),
+            ],
+        );
+        let opts = FitOptions {
+            kinds: vec![CriterionKind::MohrCoulomb],
+            keep_maps: false,
+            ..FitOptions::default()
+        };
+        let mut fits = fit_all(&table, &opts);
+        // σ1 = 10 + 1e5·σ3: in the chart at σ3 = 0, 5·10⁵ MPa (10⁷ pixels up) at σ3 = 5
+        for f in &mut fits.fits {
+            f.model = Model::MohrCoulomb(MohrCoulomb {
+                c0_mpa: 10.0,
+                q: 1e5,
+            });
+        }
+        let svg = criterion_svg(&table, &fits, CriterionKind::MohrCoulomb, "far").unwrap();
+        let pts = polyline_points(&svg);
+        assert!(pts.len() >= 4, "the σ3 = 0 curves are drawn: {pts:?}");
+        for (x, y) in pts {
+            assert!(
+                (0.0..=900.0).contains(&x) && (0.0..=650.0).contains(&y),
+                "({x}, {y}) off the picture"
+            );
+        }
+    }
 }

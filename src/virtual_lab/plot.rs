@@ -8,6 +8,7 @@ use anyhow::{anyhow, Result};
 use plotters::prelude::*;
 
 use super::result::TestResult;
+use crate::svg::clipped_line;
 
 fn range(vals: impl Iterator<Item = f64> + Clone) -> (f64, f64) {
     let lo = vals.clone().fold(f64::INFINITY, f64::min);
@@ -76,9 +77,11 @@ pub fn write_stress_strain_svg(path: &Path, result: &TestResult) -> Result<()> {
         let orange = RGBColor(230, 120, 20);
         let green = RGBColor(20, 140, 60);
         chart
-            .draw_series(LineSeries::new(
-                c.iter()
-                    .map(|p| (pct(p.axial_strain), mpa(p.axial_stress_pa))),
+            .draw_series(clipped_line(
+                &chart,
+                &c.iter()
+                    .map(|p| (pct(p.axial_strain), mpa(p.axial_stress_pa)))
+                    .collect::<Vec<_>>(),
                 blue.stroke_width(2),
             ))
             .map_err(|e| anyhow!("{e}"))?
@@ -92,9 +95,11 @@ pub fn write_stress_strain_svg(path: &Path, result: &TestResult) -> Result<()> {
             "measurement sphere σzz"
         };
         chart
-            .draw_series(LineSeries::new(
-                c.iter()
-                    .map(|p| (pct(p.axial_strain), mpa(p.sphere_axial_pa))),
+            .draw_series(clipped_line(
+                &chart,
+                &c.iter()
+                    .map(|p| (pct(p.axial_strain), mpa(p.sphere_axial_pa)))
+                    .collect::<Vec<_>>(),
                 orange,
             ))
             .map_err(|e| anyhow!("{e}"))?
@@ -102,9 +107,11 @@ pub fn write_stress_strain_svg(path: &Path, result: &TestResult) -> Result<()> {
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], orange));
         if !brazilian {
             chart
-                .draw_series(LineSeries::new(
-                    c.iter()
-                        .map(|p| (pct(p.lateral_strain), mpa(p.axial_stress_pa))),
+                .draw_series(clipped_line(
+                    &chart,
+                    &c.iter()
+                        .map(|p| (pct(p.lateral_strain), mpa(p.axial_stress_pa)))
+                        .collect::<Vec<_>>(),
                     green.stroke_width(2),
                 ))
                 .map_err(|e| anyhow!("{e}"))?
@@ -147,18 +154,22 @@ pub fn write_stress_strain_svg(path: &Path, result: &TestResult) -> Result<()> {
             .map_err(|e| anyhow!("{e}"))?;
         let red = RGBColor(200, 30, 30);
         chart
-            .draw_series(LineSeries::new(
-                c.iter()
-                    .map(|p| (pct(p.axial_strain), p.cracks_tension as f64)),
+            .draw_series(clipped_line(
+                &chart,
+                &c.iter()
+                    .map(|p| (pct(p.axial_strain), p.cracks_tension as f64))
+                    .collect::<Vec<_>>(),
                 red.stroke_width(2),
             ))
             .map_err(|e| anyhow!("{e}"))?
             .label("tensile")
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], red.stroke_width(2)));
         chart
-            .draw_series(LineSeries::new(
-                c.iter()
-                    .map(|p| (pct(p.axial_strain), p.cracks_shear as f64)),
+            .draw_series(clipped_line(
+                &chart,
+                &c.iter()
+                    .map(|p| (pct(p.axial_strain), p.cracks_shear as f64))
+                    .collect::<Vec<_>>(),
                 blue.stroke_width(2),
             ))
             .map_err(|e| anyhow!("{e}"))?
