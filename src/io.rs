@@ -64,3 +64,22 @@ mod tests {
         fs::remove_dir_all(dir).ok();
     }
 }
+
+/// A wall time as people read it: "47 s", "3 min 47 s", "1 h 05 min".
+pub fn duration_text(wall_s: f64) -> String {
+    let t = wall_s.max(0.0).round() as u64;
+    match t {
+        0..=59 => format!("{t} s"),
+        60..=3599 => format!("{} min {} s", t / 60, t % 60),
+        _ => format!("{} h {:02} min", t / 3600, (t % 3600) / 60),
+    }
+}
+
+/// The first lines of every committed report: the command that regenerates it and the
+/// wall time it took.
+pub fn report_header(command: &str, wall_s: f64) -> String {
+    format!(
+        "Regenerate: `{command}`\n\nWall time: {}\n\n",
+        duration_text(wall_s)
+    )
+}

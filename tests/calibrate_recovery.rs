@@ -1,5 +1,8 @@
-//! Calibration recovers known micro-parameters: "lab" targets are produced by
-//! the DEM virtual lab itself from chosen parameters, and the Yang sequence,
+//! Calibration recovers known micro-parameters, and says which it cannot pin.
+//! On a closed-form lab with seed noise, over several truths (one where φ is flat
+//! in μ), every parameter lies within the interval the calibration reports, and μ on
+//! the plateau is flagged as not identified. On the DEM lab, "lab" targets are produced
+//! by the DEM virtual lab itself from chosen parameters, and the Yang sequence,
 //! started from the paper's Table 4, must find them again. The targets come from
 //! the same sample seeds and resolution the calibration uses, so seed scatter
 //! does not blur what is tested (the sequence); each parameter's tolerance is the
@@ -7,8 +10,13 @@
 
 use nalgebra::{Matrix4, Vector4};
 use rockfit::calibrate::dem_backend::DemLab;
+use rockfit::calibrate::identify::Identification;
 use rockfit::calibrate::problems::{set_strengths, Knob};
-use rockfit::calibrate::{calibrate, DriverConfig, Evaluator, Store, Targets, VirtualTest};
+use rockfit::calibrate::{
+    calibrate, Calibration, DriverConfig, Evaluator, Outcome, Store, Targets, VirtualLab,
+    VirtualTest,
+};
+use rockfit::measured::Curve;
 use rockfit::params::MicroParams;
 
 const RESOLUTION: f64 = 6.0;
@@ -53,6 +61,132 @@ fn macro_props(eval: &Evaluator, x: &Vector4<f64>) -> Vector4<f64> {
             .unwrap()
             .friction_angle_deg,
     )
+}
+
+const KNOBS: [Knob; 4] = [
+    Knob::Modulus,
+    Knob::StiffnessRatio,
+    Knob::BondStrength,
+    Knob::Friction,
+];
+
+fn identification(cal: &Calibration, knob: Knob) -> Identification {
+    *cal.identification
+        .iter()
+        .find(|i| i.knob == knob)
+        .unwrap_or_else(|| panic!("no identification reported for {}", knob.label()))
+}
+
+/// Smooth monotone laws with ±1 % seed noise; above μ = 0.5 φ no longer depends on μ.
+struct ClosedForm;
+
+const PLATEAU_MU: f64 = 0.5;
+
+/// (E GPa, ν, UCS MPa, Mohr–Coulomb slope q) of the closed-form lab, noise-free.
+fn closed_form(x: &Vector4<f64>) -> (f64, f64, f64, f64) {
+    let (ec, kr, s, mu) = (x[0], x[1], x[2], x[3]);
+    (
+        0.9 * ec / (0.8 + 0.1 * kr),
+        0.3 * (kr - 1.0) / (kr + 1.5),
+        1.1 * s,
+        1.5 + 1.2 * mu.min(PLATEAU_MU),
+    )
+}
+
+fn noise(seed: u64) -> f64 {
+    [0.01, -0.008, 0.004, -0.006][(seed % 4) as usize]
+}
+
+impl VirtualLab for ClosedForm {
+    fn run(&self, p: &MicroParams, test: &VirtualTest, seed: u64) -> anyhow::Result<Outcome> {
+        let x = Vector4::new(
+            p.contact_modulus_pa / 1e9,
+            p.contact_stiffness_ratio,
+            p.bond_tensile_mean_pa / 1e6,
+            p.friction,
+        );
+        let (e, nu, ucs, q) = closed_form(&x);
+        let peak = match test {
+            VirtualTest::Elastic => 1e9,
+            VirtualTest::Ucs => ucs,
+            VirtualTest::Triaxial { sigma3_mpa } => ucs + q * sigma3_mpa,
+            VirtualTest::Brazilian => 0.3 * x[2],
+        } * (1.0 + noise(seed));
+        Ok(Outcome {
+            peak_mpa: peak,
+            youngs_modulus_gpa: Some(e * (1.0 + noise(seed + 1))),
+            poisson_ratio: Some(nu * (1.0 + noise(seed + 2))),
+            cracks_tension: 0,
+            cracks_shear: 0,
+            steps: 0,
+            wall_s: 0.0,
+            stop: "strain_limit".into(),
+            curve: Curve {
+                axial_strain: vec![0.0, 0.001],
+                axial_stress_mpa: vec![0.0, 1.0],
+                lateral_strain: None,
+            },
+        })
+    }
+    fn fingerprint(&self) -> String {
+        "closed-form".into()
+    }
+    fn resolution(&self) -> f64 {
+        1.0
+    }
+}
+
+#[test]
+fn reported_intervals_hold_the_truth_and_flag_mu_where_phi_is_flat() {
+    // (Ec GPa, kr, σ̄c = τ̄c MPa, μ): two truths where φ moves with μ, one on the plateau
+    let truths = [
+        Vector4::new(2.0, 3.0, 4.0, 0.3),
+        Vector4::new(1.0, 2.0, 8.0, 0.15),
+        Vector4::new(2.0, 3.0, 4.0, 1.2),
+    ];
+    for truth in truths {
+        let (e, nu, ucs, q) = closed_form(&truth);
+        let targets = Targets {
+            youngs_modulus_gpa: e,
+            poisson_ratio: nu,
+            ucs_mpa: ucs,
+            friction_angle_deg: Some((2.0 * q.sqrt().atan()).to_degrees() - 90.0),
+            tensile_mpa: None,
+            confinements_mpa: CONFINEMENTS_MPA.to_vec(),
+        };
+        let store = Store::open(None).unwrap();
+        let eval = Evaluator::new(&ClosedForm, &store, vec![1, 2, 3]);
+        let cfg = DriverConfig {
+            rel_tol: 0.005,
+            polish_iters: 0,
+            ..DriverConfig::default()
+        };
+        let cal = calibrate(&eval, &targets, &cfg).unwrap();
+        for (j, knob) in KNOBS.into_iter().enumerate() {
+            let id = identification(&cal, knob);
+            eprintln!("truth {:.3}: {id:?}", truth[j]);
+            assert_eq!(id.value, knob.get(&cal.params), "{}", knob.label());
+            let on_plateau = knob == Knob::Friction && truth[3] > PLATEAU_MU;
+            if on_plateau {
+                assert!(
+                    !id.identified,
+                    "μ = {} is on the φ plateau, yet reported identified: {id:?}",
+                    truth[3]
+                );
+                continue;
+            }
+            assert!(id.identified, "{}: {id:?}", knob.label());
+            // a ±1 standard-error interval, doubled for the match band the driver accepts
+            assert!(
+                (id.value - truth[j]).abs() <= 2.0 * id.half_width,
+                "{}: found {:.4}, truth {:.4}, reported ±{:.4}",
+                knob.label(),
+                id.value,
+                truth[j],
+                id.half_width
+            );
+        }
+    }
 }
 
 #[test]
@@ -149,6 +283,19 @@ fn recovers_known_micro_parameters() {
             found[j],
             truth[j],
             tol[j]
+        );
+    }
+    // the calibration's own interval (seed scatter / measured sensitivity) holds the truth
+    for (j, knob) in KNOBS.into_iter().enumerate() {
+        let id = identification(&cal, knob);
+        eprintln!("{}: reported {id:?}", names[j]);
+        assert!(
+            (found[j] - truth[j]).abs() <= id.half_width,
+            "{}: found {:.4}, truth {:.4}, reported ±{:.4}",
+            names[j],
+            found[j],
+            truth[j],
+            id.half_width
         );
     }
     assert_eq!(p.bond_tensile_mean_pa, p.bond_shear_mean_pa);

@@ -176,7 +176,10 @@ fn interrupted_campaign_resumes_with_only_the_missing_tests() {
     let mut o = opts(&dir, 2);
     o.runner.max_computed = Some(2);
     let e = run_campaign(&p, &schedule, &o).unwrap_err();
-    assert!(format!("{e:#}").contains("interrupted"), "{e:#}");
+    assert!(
+        rockfit::interrupt::Interrupted::is(&e),
+        "not an interruption: {e:#}"
+    );
     assert_eq!(records(&dir), 2);
     // Resume: only the 4 missing tests run.
     let o = opts(&dir, 2);

@@ -15,6 +15,7 @@ use super::measure::{self, Measured};
 use super::observer::StageBar;
 use super::problems::{set_strengths, Knob, MatchProblem, PolishProblem, Probe, Quantity, Target};
 use super::virtual_tests::VirtualTest;
+use crate::interrupt::Interrupted;
 use crate::measured::MacroProps;
 use crate::params::MicroParams;
 
@@ -150,6 +151,9 @@ pub struct Calibration {
     /// How the sequence (1)–(5) ended (empty when E and ν held after a full pass).
     #[serde(default)]
     pub sequence_note: String,
+    /// How well the lab data pin each parameter of the sequence (interval, flag).
+    #[serde(default)]
+    pub identification: Vec<super::identify::Identification>,
 }
 
 /// The tests that give the full macro picture at one parameter set.
@@ -272,7 +276,7 @@ fn solve_1d(
             )
             .run();
         if let Err(e) = res {
-            if e.to_string().contains("interrupted") {
+            if Interrupted::is(&e) {
                 return Err(e);
             }
             note = format!("Brent root finder stopped: {e}");
@@ -535,7 +539,7 @@ pub fn calibrate(eval: &Evaluator, targets: &Targets, cfg: &DriverConfig) -> Res
             .add_observer(bar, argmin::core::observers::ObserverMode::Always)
             .run();
         let mut note = match res {
-            Err(e) if e.to_string().contains("interrupted") => return Err(e),
+            Err(e) if Interrupted::is(&e) => return Err(e),
             Err(e) => format!("Nelder–Mead stopped: {e}"),
             Ok(r) => format!(
                 "Nelder–Mead: {:?} after {} iterations",
@@ -570,6 +574,7 @@ pub fn calibrate(eval: &Evaluator, targets: &Targets, cfg: &DriverConfig) -> Res
         targets: targets.clone(),
         params: p,
         model,
+        identification: super::identify::identify_all(&stages),
         stages,
         polished,
         polish_note,

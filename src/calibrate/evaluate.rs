@@ -12,6 +12,7 @@ use serde::{Deserialize, Serialize};
 use super::observer::{EvalObserver, EvalRecord};
 use super::store::{key, Store};
 use super::virtual_tests::{Outcome, VirtualLab, VirtualTest};
+use crate::interrupt::Interrupted;
 use crate::params::MicroParams;
 
 /// Mean, seed-to-seed standard deviation and the values themselves.
@@ -126,7 +127,7 @@ impl<'a> Evaluator<'a> {
                 }
                 if let Some(max) = self.max_computed {
                     if self.computed.fetch_add(1, Ordering::SeqCst) >= max {
-                        return Err(anyhow!("interrupted: test budget of {max} runs used up"));
+                        return Err(Interrupted { max_computed: max }.into());
                     }
                 } else {
                     self.computed.fetch_add(1, Ordering::SeqCst);

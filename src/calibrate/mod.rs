@@ -6,6 +6,7 @@ pub mod cli;
 pub mod dem_backend;
 pub mod driver;
 pub mod evaluate;
+pub mod identify;
 pub mod measure;
 pub mod observer;
 pub mod plots;

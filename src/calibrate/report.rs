@@ -8,6 +8,7 @@ use anyhow::Result;
 use serde::{Deserialize, Serialize};
 
 use super::driver::{Calibration, ModelProps};
+use super::identify::{Identification, MAX_REL_HALF_WIDTH};
 use super::measure::Measured;
 use super::observer::{EvalRecord, History};
 use crate::measured::{LabData, MacroProps, Stat};
@@ -121,7 +122,8 @@ pub fn table_md(lab: &LabData, mac: &MacroProps, cal: &Calibration, run: &RunInf
             "0.22",
         ),
     ];
-    let mut s = format!(
+    let mut s = crate::io::report_header(&run.command, run.wall_time_s);
+    s += &format!(
         "# Calibration of `{}` against {}\n\n",
         lab.name, run.lab_file
     );
@@ -191,6 +193,7 @@ pub fn table_md(lab: &LabData, mac: &MacroProps, cal: &Calibration, run: &RunInf
             st.note
         );
     }
+    s += &identification_md(&cal.identification);
     if !cal.sequence_note.is_empty() {
         s += &format!("\nSequence: {}\n", cal.sequence_note);
     }
@@ -206,6 +209,29 @@ pub fn table_md(lab: &LabData, mac: &MacroProps, cal: &Calibration, run: &RunInf
         s += "\n";
     }
     s += "\nFiles: `params.json` (paper-style, loadable by `rockfit simulate --params` and `rockfit campaign`), `params_polished.json`, `summary.json`, `history.csv`/`history.json` (every evaluation), `checkpoint.json` (every virtual test; re-running resumes from it), `sigma1_sigma3.svg`, `stress_strain.svg`.\n";
+    s
+}
+
+/// How well the lab data pin each parameter: interval and flag per knob.
+fn identification_md(ids: &[Identification]) -> String {
+    if ids.is_empty() {
+        return String::new();
+    }
+    let mut s = format!(
+        "\n## Identification\n\nEach parameter is known to ± (seed standard error of its property) / (the property's sensitivity to it, from the stage's probes); wider than {:.0} % of the value, it is not identified by the lab data.\n\n| Knob | Value | Sensitivity | Interval | Identified |\n|---|---|---|---|---|\n",
+        100.0 * MAX_REL_HALF_WIDTH
+    );
+    for i in ids {
+        s += &format!(
+            "| {} | {:.4} | {} | ± {:.4} | {} |\n",
+            i.knob.label(),
+            i.value,
+            i.sensitivity
+                .map_or("not measured".into(), |k| format!("{k:.4}")),
+            i.half_width,
+            if i.identified { "yes" } else { "**no**" }
+        );
+    }
     s
 }
 

@@ -10,6 +10,7 @@ use anyhow::{anyhow, Context, Result};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use crate::interrupt::Interrupted;
 use crate::params::MicroParams;
 use crate::virtual_lab::curve::analyse;
 use crate::virtual_lab::{run_test, CrackCounts, RunOptions, SampleSpec, StopReason, TestSpec};
@@ -241,7 +242,7 @@ pub fn run_jobs_soft(
             if let Some(max) = opts.max_computed {
                 if n >= max {
                     interrupted.fetch_add(1, Ordering::SeqCst);
-                    return Err(format!("interrupted: test budget of {max} runs used up"));
+                    return Err(Interrupted { max_computed: max }.to_string());
                 }
             }
             computed.fetch_add(1, Ordering::SeqCst);
@@ -259,12 +260,13 @@ pub fn run_jobs_soft(
         computed: computed.load(Ordering::SeqCst),
         reused: reused.load(Ordering::SeqCst),
     };
-    if interrupted.load(Ordering::SeqCst) > 0 {
-        return Err(anyhow!(
-            "interrupted after {} computed tests ({} reused); rerun to resume",
-            counts.computed,
-            counts.reused
-        ));
+    if let (true, Some(max)) = (interrupted.load(Ordering::SeqCst) > 0, opts.max_computed) {
+        return Err(
+            anyhow::Error::new(Interrupted { max_computed: max }).context(format!(
+                "stopped after {} computed tests ({} reused); rerun to resume",
+                counts.computed, counts.reused
+            )),
+        );
     }
     Ok((results, counts))
 }
