@@ -140,11 +140,20 @@ fn tiny_campaign_end_to_end_through_fit_and_stability() {
         "## Limited against full data",
         "## Crack normals",
         "## The paper's questions",
-        "0.669",
         "Mogi",
     ] {
         assert!(md.contains(h), "README lacks {h}");
     }
+    // The RMSE table carries the fitted numbers, not only the paper's.
+    let mc = format!(
+        "| {:.3} |",
+        out.fits.rmse(CriterionKind::MohrCoulomb, FitMode::Direct)
+    );
+    assert!(
+        md.lines()
+            .any(|l| l.contains("[Mohr–Coulomb]") && l.contains(&mc)),
+        "the README's Mohr–Coulomb row lacks the fitted RMSE {mc}"
+    );
     // `rockfit stability` reads strengths.csv as written.
     let o = std::process::Command::new(env!("CARGO_BIN_EXE_rockfit"))
         .args([

@@ -29,7 +29,8 @@ fn cube_packing_is_dense_deterministic_and_cached() {
     let side = a.box_hi[0] - a.box_lo[0];
     assert!((side / 0.16 - 1.0).abs() < 0.05, "box side {side}");
 
-    let dir = std::env::temp_dir().join(format!("rockfit-labtest-cache-{}", std::process::id()));
+    let dir =
+        std::env::temp_dir().join(format!("rockfit-virtual-lab-cache-{}", std::process::id()));
     let (s1, cached1) = packed_sample(&spec, Some(&dir)).unwrap();
     assert!(cache_path(&dir, &spec).exists());
     assert_eq!(*s1, a);

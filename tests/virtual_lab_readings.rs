@@ -10,7 +10,7 @@ use rockfit::params::MicroParams;
 use rockfit::virtual_lab::{run_test, run_with_rate_check, RunOptions, SampleSpec, TestSpec};
 
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("rockfit-labtest-{}-{name}", std::process::id()));
+    let d = std::env::temp_dir().join(format!("rockfit-virtual-lab-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     d

@@ -1,5 +1,9 @@
-//! Diagnostics (ignored by default; run with `--ignored --nocapture`): stress relaxation
-//! at fixed platens, used to separate a loading-rate effect from step-count drift.
+//! Diagnostic scripts of the virtual lab (they print, nothing to assert): stress relaxation
+//! at fixed platens (separates a loading-rate effect from step-count drift), packing and
+//! disc statistics, and the Brazilian platen contact. Samples are cached under target/.
+//!
+//!     cargo run --release --example virtual_lab_diag -- relaxation|packing|disc|brazilian
+//!     (relaxation reads RF_RES, default 10, and RF_HOLD_MPA, default 2)
 
 use rockfit::dem::WallControl;
 use rockfit::params::MicroParams;
@@ -7,8 +11,6 @@ use rockfit::virtual_lab::cache::packed_sample;
 use rockfit::virtual_lab::specimen::prepare;
 use rockfit::virtual_lab::{RunOptions, SampleSpec};
 
-#[test]
-#[ignore]
 fn relaxation_at_fixed_platens() {
     let res: f64 = std::env::var("RF_RES")
         .ok()
@@ -21,7 +23,7 @@ fn relaxation_at_fixed_platens() {
         * 1e6;
     let spec = SampleSpec::cube(0.16, res, 1);
     let opts = RunOptions {
-        cache_dir: Some("/tmp/lt/cache".into()),
+        cache_dir: Some(concat!(env!("CARGO_MANIFEST_DIR"), "/target/virtual_lab_diag").into()),
         ..RunOptions::default()
     };
     let (packed, _) = packed_sample(&spec, opts.cache_dir.as_deref()).unwrap();
@@ -70,8 +72,6 @@ fn relaxation_at_fixed_platens() {
     }
 }
 
-#[test]
-#[ignore]
 fn packing_statistics() {
     for res in [8.0, 10.0, 15.0] {
         let spec = SampleSpec::cube(0.16, res, 1);
@@ -98,8 +98,6 @@ fn packing_statistics() {
     }
 }
 
-#[test]
-#[ignore]
 fn disc_statistics() {
     let spec = SampleSpec::disc(0.05, 10.0, 3);
     let d = rockfit::virtual_lab::genesis::pack(&spec).unwrap();
@@ -126,8 +124,6 @@ fn disc_statistics() {
     );
 }
 
-#[test]
-#[ignore]
 fn brazilian_platen_contact() {
     use rockfit::virtual_lab::specimen::ball_extent;
     let spec = SampleSpec::disc(0.16, 14.4, 1);
@@ -159,5 +155,18 @@ fn brazilian_platen_contact() {
     for k in 0..30 {
         world.cycle(1000).unwrap();
         show(world, &format!("{k}"));
+    }
+}
+
+fn main() {
+    match std::env::args().nth(1).as_deref() {
+        Some("relaxation") => relaxation_at_fixed_platens(),
+        Some("packing") => packing_statistics(),
+        Some("disc") => disc_statistics(),
+        Some("brazilian") => brazilian_platen_contact(),
+        _ => {
+            eprintln!("usage: virtual_lab_diag relaxation|packing|disc|brazilian");
+            std::process::exit(2);
+        }
     }
 }

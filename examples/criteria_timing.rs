@@ -1,5 +1,7 @@
-//! Measures (prints, never asserts) the time to fit every criterion in both modes with
-//! the 100×100 (c, φ) grids on a 30-point table, and checks direct ≤ paper there.
+//! Time to fit every criterion in both modes with the 100×100 (c, φ) grids on a 30-point
+//! table (the number quoted in docs/criteria.md); a timing, so an example, not a test.
+//!
+//!     cargo run --release --example criteria_timing
 
 use std::time::Instant;
 
@@ -8,8 +10,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 use rockfit::criteria::{fit_all, CriterionKind as K, FitMode, FitOptions, StressTable};
 
-#[test]
-fn thirty_points_all_criteria_both_modes() {
+fn main() {
     let m = K::ModifiedWiebolsCook.model(&[2.0, 22.0]).unwrap();
     let mut rng = ChaCha8Rng::seed_from_u64(3);
     let nd = Normal::new(0.0, 0.2).unwrap();
