@@ -22,7 +22,7 @@ enum Command {
     /// Run a true-triaxial campaign and fit criteria to its strengths.
     Campaign(rockfit::campaign::cli::Args),
     /// Fit the failure criteria to a σ3, σ2, σ1 table and write a report.
-    Fit(rockfit::criteria::cli::Args),
+    Fit(rockfit::stability::fit_cli::Args),
     /// Stability studies of the criteria on a σ3, σ2, σ1 table.
     Stability(rockfit::stability::cli::Args),
     /// Benchmark the DEM engine.
@@ -35,7 +35,7 @@ fn main() {
         Command::Calibrate(a) => rockfit::calibrate::cli::run(a),
         Command::Simulate(a) => rockfit::virtual_lab::cli::run(a),
         Command::Campaign(a) => rockfit::campaign::cli::run(a),
-        Command::Fit(a) => rockfit::criteria::cli::run(a),
+        Command::Fit(a) => rockfit::stability::fit_cli::run(a),
         Command::Stability(a) => rockfit::stability::cli::run(a),
         Command::Bench(a) => rockfit::bench::cli::run(a),
     };

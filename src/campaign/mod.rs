@@ -22,8 +22,9 @@ use std::time::Instant;
 
 use anyhow::Result;
 
-use crate::criteria::{fit_all, write_fit_report, FitOptions, ReadOptions, StressTable};
+use crate::criteria::{fit_all, FitOptions, ReadOptions, StressTable};
 use crate::params::MicroParams;
+use crate::stability::report::write_fit_report_with_stability;
 use crate::stability::{self, StudyOptions};
 
 /// What to do after the tests.
@@ -92,12 +93,14 @@ pub fn run_pipeline(
     let t2 = Instant::now();
     let stability = popts.stability.as_ref().map(|o| stability::run(&table, o));
     let stability_s = t2.elapsed().as_secs_f64();
-    write_fit_report(
+    let command = popts.commands.first().map_or("", String::as_str);
+    write_fit_report_with_stability(
         &out.join("criteria"),
         &schedule.name,
         &table,
         &fits,
         stability.as_ref(),
+        &crate::io::report_header(command, t0.elapsed().as_secs_f64()),
     )?;
     let timing = report::Timing {
         tests_s,

@@ -1,16 +1,16 @@
 //! Intact-rock failure criteria, stress-state tables and fitting. Knows nothing of
 //! DEM: it fits any σ1, σ2, σ3 table (MPa, compression positive), measured or simulated.
 //!
-//! # Library API (what `rockfit fit` and the campaign call)
+//! # Library API (what `rockfit fit` and the campaign call; the stability studies, the
+//! layer above, add their section with `stability::report::write_fit_report_with_stability`)
 //!
 //! ```no_run
 //! use rockfit::criteria::{fit_all, write_fit_report, FitOptions, ReadOptions, StressTable};
-//! use rockfit::stability::{self, StudyOptions};
 //! let table = StressTable::read_csv("rock.csv".as_ref(), &ReadOptions::default())?;
 //! // or StressTable::from_triples("campaign", &[(s3, s2, s1), ...])
 //! let fits = fit_all(&table, &FitOptions::default());          // every criterion, both modes
-//! let stab = stability::run(&table, &StudyOptions::default());      // limited data, CV, bootstrap
-//! write_fit_report("reports/rock".as_ref(), "rock", &table, &fits, Some(&stab))?;
+//! let header = rockfit::io::report_header("rockfit fit rock.csv --out reports/rock", 0.3);
+//! write_fit_report("reports/rock".as_ref(), "rock", &table, &fits, &header, "")?;
 //! # Ok::<(), anyhow::Error>(())
 //! ```
 //!

@@ -14,7 +14,6 @@ use super::model::CriterionKind;
 use super::table::StressTable;
 use super::{format_params, plot};
 use crate::io::{write_atomic, write_json};
-use crate::stability::StabilityReport;
 
 #[derive(Serialize)]
 struct FitsJson<'a> {
@@ -69,7 +68,8 @@ fn beta_csv(c: &BetaCurve) -> String {
     s
 }
 
-fn f3(v: f64) -> String {
+/// Three decimals, or – when not finite (every report table of the crate).
+pub fn f3(v: f64) -> String {
     if v.is_finite() {
         format!("{v:.3}")
     } else {
@@ -77,14 +77,16 @@ fn f3(v: f64) -> String {
     }
 }
 
-/// Write the report of one table into `dir` (created): fits.json, README.md, plots/,
-/// maps/, and stability.json when `stability` is given. Every file is written atomically.
+/// Write the report of one table into `dir` (created): fits.json, README.md (opening with
+/// `header`, the command and wall time, and closing with `appendix`, e.g. the stability
+/// section of the layer above), plots/ and maps/. Every file is written atomically.
 pub fn write_fit_report(
     dir: &Path,
     name: &str,
     table: &StressTable,
     fits: &FitSet,
-    stability: Option<&StabilityReport>,
+    header: &str,
+    appendix: &str,
 ) -> Result<()> {
     let mut slim = fits.clone();
     slim.lade_map = None;
@@ -131,22 +133,24 @@ pub fn write_fit_report(
             plot::beta_svg(c, name)?.as_bytes(),
         )?;
     }
-    if let Some(s) = stability {
-        write_json(&dir.join("stability.json"), s)?;
-    }
-    write_atomic(
-        &dir.join("README.md"),
-        markdown(name, table, fits, stability).as_bytes(),
-    )?;
+    let md = [header, &markdown(name, table, fits), appendix].concat();
+    write_atomic(&dir.join("README.md"), md.as_bytes())?;
     Ok(())
 }
 
-fn markdown(
-    name: &str,
-    table: &StressTable,
-    fits: &FitSet,
-    stab: Option<&StabilityReport>,
-) -> String {
+/// The README of one table, one function per section.
+fn markdown(name: &str, table: &StressTable, fits: &FitSet) -> String {
+    [
+        data_md(name, table),
+        rmse_table_md(fits),
+        equations_md(table, fits),
+        plots_md(fits),
+    ]
+    .concat()
+}
+
+/// Title, the data's source and σ3 levels, reading warnings.
+fn data_md(name: &str, table: &StressTable) -> String {
     let mut s = String::new();
     let levels = table.sigma3_levels();
     let _ = writeln!(s, "# Failure-criterion fits: {name}\n");
@@ -169,6 +173,12 @@ fn markdown(
         }
         s.push('\n');
     }
+    s
+}
+
+/// σ1 RMSE and parameters of every criterion in both modes.
+fn rmse_table_md(fits: &FitSet) -> String {
+    let mut s = String::new();
     let grid = fits
         .lade_map
         .as_ref()
@@ -207,6 +217,12 @@ fn markdown(
          Mohr–Coulomb (c, φ) above (its meaning in Colmenares & Zoback); in *direct* mode their (c, φ) are \
          fitted freely, which reparametrises the free cone, so they equal it wherever the form can reach it."
     );
+    s
+}
+
+/// The direct fits' equations, flagged points by file line, how each paper fit was found.
+fn equations_md(table: &StressTable, fits: &FitSet) -> String {
+    let mut s = String::new();
     let _ = writeln!(s, "\nEquations (direct fits):\n");
     for f in fits.fits.iter().filter(|f| f.mode == FitMode::Direct) {
         let _ = writeln!(s, "- {}: {}", f.label, f.equation);
@@ -240,6 +256,12 @@ fn markdown(
     for f in fits.fits.iter().filter(|f| f.mode == FitMode::Paper) {
         let _ = writeln!(s, "- {}: {}", f.label, f.method);
     }
+    s
+}
+
+/// Links to the fit plots, RMSE maps and β curve.
+fn plots_md(fits: &FitSet) -> String {
+    let mut s = String::new();
     let _ = writeln!(s, "\n## Plots\n\nσ1 against σ2, one colour per σ3 level, direct fit solid, paper fit dashed:\n");
     for k in CriterionKind::ALL
         .into_iter()
@@ -274,151 +296,49 @@ fn markdown(
     if let Some(c) = &fits.beta_curve {
         let _ = writeln!(s, "- [modified Mogi RMSE against β](maps/modified_mogi_rmse_vs_beta.svg): least {:.3} MPa at β = {:.3}", c.rmse_mpa[c.best_index], c.beta[c.best_index]);
     }
-    if let Some(st) = stab {
-        s.push_str(&stability_markdown(st));
-    }
     s
 }
 
-/// The stability section of a report (also used by `rockfit stability`).
-pub fn stability_markdown(st: &StabilityReport) -> String {
-    let mut s = String::new();
-    let o = &st.options;
-    let _ = writeln!(s, "\n## Stability\n");
-    let _ = writeln!(
-        s,
-        "Refits use a {n}×{n} (c, φ) grid, {b} β values and {st_} Nelder–Mead starts; seed {seed}.\n",
-        n = o.fit.grid_n,
-        b = o.fit.beta_n,
-        st_ = o.fit.starts,
-        seed = o.seed
-    );
-    let _ = writeln!(
-        s,
-        "### Limited data (the paper's study)\n\nFitted on the lowest {} σ2 of each σ3 level ({} of {} points); \
-         fit RMSE on those, prediction RMSE on all points (MPa).\n",
-        o.limited_lowest,
-        st.limited.rows.len(),
-        st.n_points
-    );
-    let _ = writeln!(
-        s,
-        "| criterion | fit paper | predict paper | fit direct | predict direct |"
-    );
-    let _ = writeln!(s, "|---|---:|---:|---:|---:|");
-    for k in CriterionKind::ALL {
-        let g = |m: FitMode| {
-            st.limited
-                .fits
-                .iter()
-                .find(|f| f.criterion == k && f.mode == m)
-        };
-        if g(FitMode::Direct).is_none() && g(FitMode::Paper).is_none() {
-            continue;
-        }
-        let v = |m: FitMode, pred: bool| {
-            f3(g(m).map_or(f64::NAN, |f| {
-                if pred {
-                    f.predict_rmse_mpa
-                } else {
-                    f.fit_rmse_mpa
-                }
-            }))
-        };
-        let _ = writeln!(
-            s,
-            "| {} | {} | {} | {} | {} |",
-            k.label(),
-            v(FitMode::Paper, false),
-            v(FitMode::Paper, true),
-            v(FitMode::Direct, false),
-            v(FitMode::Direct, true)
-        );
-    }
-    let _ = writeln!(s, "\n### Predictive error and ranking (direct mode)\n");
-    let by = st
-        .ranking
-        .first()
-        .map_or("–".to_string(), |r| r.ranked_by.clone());
-    let _ = writeln!(s, "Pooled prediction RMSE (MPa) on held-out points; ranked by {by}. *fit rank* is the order by fit RMSE alone.\n");
-    let _ = writeln!(s, "| rank | criterion | fit RMSE | leave-one-out | {}-fold | leave-one-σ3-level-out | fit rank |", o.k_folds);
-    let _ = writeln!(s, "|---:|---|---:|---:|---:|---:|---:|");
-    for r in &st.ranking {
-        let _ = writeln!(
-            s,
-            "| {} | {} | {} | {} | {} | {} | {} |",
-            r.rank,
-            r.criterion.label(),
-            f3(r.fit_rmse_mpa),
-            f3(r.leave_one_out_rmse_mpa),
-            f3(r.k_fold_rmse_mpa),
-            f3(r.leave_level_out_rmse_mpa),
-            r.fit_rank
-        );
-    }
-    let pflag: usize = st
-        .leave_level_out
-        .iter()
-        .chain(&st.leave_one_out)
-        .chain(&st.k_fold)
-        .filter(|c| c.mode == FitMode::Direct)
-        .map(|c| c.n_flagged)
-        .sum();
-    if pflag > 0 {
-        let _ = writeln!(s, "\n{pflag} held-out predictions (all studies, direct mode) were flagged (no σ1 ≥ σ2; predicted σ2).");
-    }
-    if !st.bootstrap.is_empty() {
-        let _ = writeln!(
-            s,
-            "\n### Bootstrap ({} resamples, 95 % percentile intervals, direct fits)\n",
-            o.bootstrap
-        );
-        let _ = writeln!(
-            s,
-            "| criterion | parameter | estimate | median | 2.5 % | 97.5 % |"
-        );
-        let _ = writeln!(s, "|---|---|---:|---:|---:|---:|");
-        for p in &st.bootstrap {
-            let unit = if p.unit.is_empty() {
-                String::new()
-            } else {
-                format!(" ({})", p.unit)
-            };
-            let _ = writeln!(
-                s,
-                "| {} | {}{} | {} | {} | {} | {} |",
-                p.criterion.label(),
-                p.name,
-                unit,
-                f3(p.estimate),
-                f3(p.median),
-                f3(p.lo_2_5),
-                f3(p.hi_97_5)
-            );
-        }
-    }
-    for n in &st.notes {
-        let _ = writeln!(s, "\nNote: {n}");
-    }
-    s
+/// A data set of a comparison: its name (the sub-folder), table and fits.
+pub type NamedFits = (String, StressTable, FitSet);
+
+/// A comparison README (and bar chart) over several reports written in sub-folders of
+/// `dir`: `header` (command and wall time), then one section per function below, with
+/// `middle` (the layer above's additions, e.g. leave-one-out errors) after the RMSE table.
+pub fn write_comparison(dir: &Path, sets: &[NamedFits], header: &str, middle: &str) -> Result<()> {
+    let shown = [
+        CriterionKind::MohrCoulomb,
+        CriterionKind::HoekBrown,
+        CriterionKind::ModifiedLade,
+        CriterionKind::ModifiedWiebolsCook,
+        CriterionKind::MogiLinear,
+        CriterionKind::DruckerPragerFree,
+    ];
+    let pairs: Vec<(String, FitSet)> = sets.iter().map(|x| (x.0.clone(), x.2.clone())).collect();
+    write_atomic(
+        &dir.join("rmse_relative_to_mohr_coulomb.svg"),
+        plot::comparison_svg(&pairs, &shown)?.as_bytes(),
+    )?;
+    let md = [
+        header,
+        &comparison_rmse_md(sets),
+        middle,
+        &sigma2_matters_md(sets),
+        &cones_and_mogi_md(sets),
+        &best_three_md(sets),
+        "\n![RMSE relative to Mohr–Coulomb](rmse_relative_to_mohr_coulomb.svg)\n",
+    ]
+    .concat();
+    write_atomic(&dir.join("README.md"), md.as_bytes())
 }
 
-/// A comparison README (and bar chart) over several reports written in sub-folders of `dir`.
-pub fn write_comparison(
-    dir: &Path,
-    sets: &[(String, StressTable, FitSet, Option<StabilityReport>)],
-    command: &str,
-) -> Result<()> {
+/// Direct (paper) σ1 RMSE of every criterion on every set.
+fn comparison_rmse_md(sets: &[NamedFits]) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "# Failure criteria on {} data sets\n", sets.len());
-    let _ = writeln!(
-        s,
-        "Reproduce with (from the repository root):\n\n```\n{command}\n```\n"
-    );
     let _ = writeln!(s, "Direct-mode σ1 RMSE (MPa; paper mode in brackets). Per-set details, plots and stability in the sub-folders.\n");
-    let kinds = CriterionKind::ALL;
     let _ = write!(s, "| criterion |");
-    for (n, t, _, _) in sets {
+    for (n, t, _) in sets {
         let _ = write!(s, " [{n}]({n}/README.md) (n = {}) |", t.len());
     }
     let _ = write!(s, "\n|---|");
@@ -426,9 +346,9 @@ pub fn write_comparison(
         s.push_str("---:|");
     }
     s.push('\n');
-    for k in kinds {
+    for k in CriterionKind::ALL {
         let _ = write!(s, "| {} |", k.label());
-        for (_, _, f, _) in sets {
+        for (_, _, f) in sets {
             let _ = write!(
                 s,
                 " {} ({}) |",
@@ -438,28 +358,12 @@ pub fn write_comparison(
         }
         s.push('\n');
     }
-    if sets.iter().any(|x| x.3.is_some()) {
-        let _ = writeln!(s, "\nLeave-one-out prediction RMSE (MPa, direct mode):\n");
-        let _ = write!(s, "| criterion |");
-        for (n, _, _, _) in sets {
-            let _ = write!(s, " {n} |");
-        }
-        let _ = write!(s, "\n|---|");
-        for _ in sets {
-            s.push_str("---:|");
-        }
-        s.push('\n');
-        for k in kinds {
-            let _ = write!(s, "| {} |", k.label());
-            for (_, _, _, st) in sets {
-                let v = st.as_ref().map_or(f64::NAN, |st| {
-                    StabilityReport::cv_rmse(&st.leave_one_out, k, FitMode::Direct)
-                });
-                let _ = write!(s, " {} |", f3(v));
-            }
-            s.push('\n');
-        }
-    }
+    s
+}
+
+/// Colmenares & Zoback's question per set: do the polyaxial criteria beat the triaxial ones?
+fn sigma2_matters_md(sets: &[NamedFits]) -> String {
+    let mut s = String::new();
     let _ = writeln!(s, "\n## Does σ2 matter? (Colmenares & Zoback 2002)\n");
     let _ = writeln!(
         s,
@@ -476,7 +380,7 @@ pub fn write_comparison(
         "| data | MC | HB | Lade | WC | ratio | found | published | agrees |"
     );
     let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|---|---|---|");
-    for (n, _, f, _) in sets {
+    for (n, _, f) in sets {
         let c = Sigma2Comparison::of(f);
         let published = colmenares_zoback_finding(n);
         let agrees = match published {
@@ -496,13 +400,19 @@ pub fn write_comparison(
             published.map_or("–", |p| p.label()),
         );
     }
+    s
+}
+
+/// The Drucker–Prager cones' C0 against Mohr–Coulomb's, and the Mogi misfits.
+fn cones_and_mogi_md(sets: &[NamedFits]) -> String {
+    let mut s = String::new();
     let _ = writeln!(
         s,
         "\nDrucker–Prager C0 (paper-mode cones from the Mohr–Coulomb c, φ) and the Mogi misfit:\n"
     );
     let _ = writeln!(s, "| data | inscribed DP C0 | MC C0 | circumscribed DP C0 | Mogi linear RMSE | Mogi power RMSE |");
     let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|");
-    for (n, _, f, _) in sets {
+    for (n, _, f) in sets {
         let d = FitMode::Direct;
         let c0 = |k: CriterionKind| {
             f.get(k, FitMode::Paper)
@@ -525,9 +435,15 @@ pub fn write_comparison(
          passes through the Mohr–Coulomb compressive meridian, so its C0 equals the Mohr–Coulomb C0, and the \
          inscribed cone's C0 lies below it."
     );
+    s
+}
+
+/// The three lowest direct-mode RMSE per set.
+fn best_three_md(sets: &[NamedFits]) -> String {
+    let mut s = String::new();
     let _ = writeln!(s, "\nBest three by fit RMSE (direct):\n");
-    for (n, _, f, _) in sets {
-        let mut v: Vec<(f64, CriterionKind)> = kinds
+    for (n, _, f) in sets {
+        let mut v: Vec<(f64, CriterionKind)> = CriterionKind::ALL
             .iter()
             .map(|&k| (f.rmse(k, FitMode::Direct), k))
             .filter(|x| x.0.is_finite())
@@ -540,25 +456,7 @@ pub fn write_comparison(
             .collect();
         let _ = writeln!(s, "- {n}: {}", top.join("; "));
     }
-    let shown = [
-        CriterionKind::MohrCoulomb,
-        CriterionKind::HoekBrown,
-        CriterionKind::ModifiedLade,
-        CriterionKind::ModifiedWiebolsCook,
-        CriterionKind::MogiLinear,
-        CriterionKind::DruckerPragerFree,
-    ];
-    let pairs: Vec<(String, FitSet)> = sets.iter().map(|x| (x.0.clone(), x.2.clone())).collect();
-    write_atomic(
-        &dir.join("rmse_relative_to_mohr_coulomb.svg"),
-        plot::comparison_svg(&pairs, &shown)?.as_bytes(),
-    )?;
-    let _ = writeln!(
-        s,
-        "\n![RMSE relative to Mohr–Coulomb](rmse_relative_to_mohr_coulomb.svg)"
-    );
-    write_atomic(&dir.join("README.md"), s.as_bytes())?;
-    Ok(())
+    s
 }
 
 /// How much better the polyaxial criteria fit than the triaxial ones (direct mode).

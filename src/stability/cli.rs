@@ -6,7 +6,6 @@ use std::path::PathBuf;
 use anyhow::Result;
 
 use crate::criteria::cli::{parse_kinds, read_table};
-use crate::criteria::report::stability_markdown;
 use crate::criteria::Sigma2BelowSigma3;
 use crate::io::{write_atomic, write_json};
 
@@ -54,11 +53,17 @@ pub fn run(args: Args) -> Result<()> {
     };
     opts.fit.kinds = parse_kinds(&args.criteria)?;
     opts.fit.grid_n = args.grid.max(2);
+    let t0 = std::time::Instant::now();
     let rep = super::run(&table, &opts);
+    let command = format!(
+        "cargo run --release -- {}",
+        std::env::args().skip(1).collect::<Vec<_>>().join(" ")
+    );
     let md = format!(
-        "# Stability: {}\n{}",
+        "{}# Stability: {}\n{}",
+        crate::io::report_header(&command, t0.elapsed().as_secs_f64()),
         table.source,
-        stability_markdown(&rep)
+        super::report::markdown(&rep)
     );
     print!("{md}");
     if let Some(dir) = &args.out {

@@ -7,8 +7,10 @@
 pub mod bootstrap;
 pub mod cli;
 pub mod cross_validation;
+pub mod fit_cli;
 pub mod limited;
 pub mod ranking;
+pub mod report;
 
 use serde::{Deserialize, Serialize};
 

@@ -1,0 +1,149 @@
+//! `rockfit fit`: read one or more σ3, σ2, σ1 tables, fit every criterion in both
+//! modes, run the stability studies, and write a report folder per table (plus a
+//! comparison README when several tables are given). It lives above `criteria`
+//! because it runs the studies too.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::{bail, Result};
+
+use super::report::{leave_one_out_table, write_fit_report_with_stability};
+use super::{StabilityReport, StudyOptions};
+use crate::criteria::cli::{csv_files_in, parse_kinds, read_table};
+use crate::criteria::report::{write_comparison, NamedFits};
+use crate::criteria::{fit_all, FitMode, FitOptions, Sigma2BelowSigma3, StressTable};
+use crate::io::report_header;
+
+/// Arguments of `rockfit fit`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// CSV files with columns sigma3_mpa, sigma2_mpa, sigma1_mpa (MPa, compression positive).
+    #[arg(required_unless_present = "polyaxial")]
+    pub data: Vec<PathBuf>,
+    /// A folder of such CSV files (e.g. ../shared/data/polyaxial): every `*.csv` in it,
+    /// in name order, is fitted as if named on the command line.
+    #[arg(long, value_name = "DIR")]
+    pub polyaxial: Option<PathBuf>,
+    /// Report folder (with several files: one sub-folder per file and a comparison README).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// What to do with σ2 slightly below σ3 (digitizing error).
+    #[arg(long, value_enum, default_value_t = Sigma2BelowSigma3::Clamp)]
+    pub sigma2_below_sigma3: Sigma2BelowSigma3,
+    /// Points per axis of the (c, φ) grid.
+    #[arg(long, default_value_t = 100)]
+    pub grid: usize,
+    /// Only these criteria (comma-separated slugs, e.g. mohr_coulomb,modified_lade).
+    #[arg(long, value_delimiter = ',')]
+    pub criteria: Vec<String>,
+    /// Skip the stability studies.
+    #[arg(long)]
+    pub no_stability: bool,
+    /// Bootstrap resamples of the stability study.
+    #[arg(long, default_value_t = 100)]
+    pub bootstrap: usize,
+    /// Folds of the k-fold study.
+    #[arg(long, default_value_t = 5)]
+    pub k_folds: usize,
+    /// Seed of the k-fold shuffle and the bootstrap.
+    #[arg(long, default_value_t = 20160203)]
+    pub seed: u64,
+}
+
+/// Run `rockfit fit`.
+pub fn run(mut args: Args) -> Result<()> {
+    let start = Instant::now();
+    // The exact invocation, so every report says how to reproduce itself.
+    let cmd = format!(
+        "cargo run --release -- {}",
+        std::env::args().skip(1).collect::<Vec<_>>().join(" ")
+    );
+    let kinds = parse_kinds(&args.criteria)?;
+    if let Some(dir) = &args.polyaxial {
+        args.data.extend(csv_files_in(dir)?);
+    }
+    if args.grid < 2 {
+        bail!("--grid must be at least 2");
+    }
+    // Read everything first so a bad file stops the run before any output is written.
+    let tables: Vec<StressTable> = args
+        .data
+        .iter()
+        .map(|p| read_table(p, args.sigma2_below_sigma3))
+        .collect::<Result<_>>()?;
+    let fit_opts = FitOptions {
+        kinds: kinds.clone(),
+        grid_n: args.grid,
+        ..Default::default()
+    };
+    let mut study_opts = StudyOptions {
+        bootstrap: args.bootstrap,
+        k_folds: args.k_folds,
+        seed: args.seed,
+        progress: true,
+        ..Default::default()
+    };
+    study_opts.fit.kinds = kinds;
+    let several = tables.len() > 1 || args.polyaxial.is_some();
+    let mut done = Vec::new();
+    for (path, table) in args.data.iter().zip(tables) {
+        let name = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().to_string())
+            .unwrap_or_else(|| "data".into());
+        let t0 = Instant::now();
+        let fits = fit_all(&table, &fit_opts);
+        let dt = t0.elapsed().as_secs_f64();
+        eprintln!(
+            "{name}: fitted {} criteria in both modes ({}×{} grids) on {} points in {:.3} s",
+            fit_opts.kinds.len(),
+            args.grid,
+            args.grid,
+            table.len(),
+            dt
+        );
+        for f in &fits.failures {
+            eprintln!("warning: {name}: {f}");
+        }
+        let stab = if args.no_stability {
+            None
+        } else {
+            let t1 = Instant::now();
+            let s = super::run(&table, &study_opts);
+            eprintln!(
+                "{name}: stability studies in {:.1} s",
+                t1.elapsed().as_secs_f64()
+            );
+            Some(s)
+        };
+        let dir = if several {
+            args.out.join(&name)
+        } else {
+            args.out.clone()
+        };
+        let header = report_header(&cmd, t0.elapsed().as_secs_f64());
+        write_fit_report_with_stability(&dir, &name, &table, &fits, stab.as_ref(), &header)?;
+        let best = fits
+            .fits
+            .iter()
+            .filter(|f| f.mode == FitMode::Direct)
+            .min_by(|a, b| a.rmse_mpa.total_cmp(&b.rmse_mpa))
+            .map(|f| format!("{} {:.3} MPa", f.label, f.rmse_mpa))
+            .unwrap_or_default();
+        eprintln!("{name}: report in {} (best fit: {best})", dir.display());
+        done.push((name, table, fits, stab));
+    }
+    if several {
+        let loo: Vec<(String, Option<&StabilityReport>)> =
+            done.iter().map(|d| (d.0.clone(), d.3.as_ref())).collect();
+        let sets: Vec<NamedFits> = done
+            .iter()
+            .map(|d| (d.0.clone(), d.1.clone(), d.2.clone()))
+            .collect();
+        let header = report_header(&cmd, start.elapsed().as_secs_f64());
+        write_comparison(&args.out, &sets, &header, &leave_one_out_table(&loo))?;
+        eprintln!("comparison in {}", args.out.join("README.md").display());
+    }
+    Ok(())
+}
