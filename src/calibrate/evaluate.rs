@@ -9,7 +9,6 @@ use anyhow::{anyhow, Result};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::observer::{EvalObserver, EvalRecord};
 use super::store::{key, Store};
 use super::virtual_tests::{Outcome, VirtualLab, VirtualTest};
 use crate::interrupt::Interrupted;
@@ -165,7 +164,7 @@ impl<'a> Evaluator<'a> {
             index,
             stage: self.stage.lock().unwrap().clone(),
             params: params.clone(),
-            tests: stats.iter().map(super::observer::TestSummary::of).collect(),
+            tests: stats.iter().map(TestSummary::of).collect(),
             computed: new,
             reused: old,
         };
@@ -174,4 +173,47 @@ impl<'a> Evaluator<'a> {
         }
         Ok(stats)
     }
+}
+
+/// Seed statistics of one test in a history record.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TestSummary {
+    pub test: VirtualTest,
+    pub peak_mpa: f64,
+    pub peak_std_mpa: f64,
+    pub youngs_modulus_gpa: Option<f64>,
+    pub youngs_modulus_std_gpa: Option<f64>,
+    pub poisson_ratio: Option<f64>,
+    pub poisson_ratio_std: Option<f64>,
+}
+
+impl TestSummary {
+    pub fn of(s: &TestStats) -> TestSummary {
+        TestSummary {
+            test: s.test.clone(),
+            peak_mpa: s.peak_mpa.mean,
+            peak_std_mpa: s.peak_mpa.std,
+            youngs_modulus_gpa: s.youngs_modulus_gpa.as_ref().map(|v| v.mean),
+            youngs_modulus_std_gpa: s.youngs_modulus_gpa.as_ref().map(|v| v.std),
+            poisson_ratio: s.poisson_ratio.as_ref().map(|v| v.mean),
+            poisson_ratio_std: s.poisson_ratio.as_ref().map(|v| v.std),
+        }
+    }
+}
+
+/// One evaluation: a parameter point and what its tests gave.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EvalRecord {
+    pub index: usize,
+    pub stage: String,
+    pub params: MicroParams,
+    pub tests: Vec<TestSummary>,
+    /// Test runs computed now, and served from the checkpoint.
+    pub computed: usize,
+    pub reused: usize,
+}
+
+/// Told about every evaluation as it finishes.
+pub trait EvalObserver: Sync {
+    fn observe(&self, record: &EvalRecord);
 }

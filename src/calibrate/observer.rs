@@ -6,54 +6,8 @@ use std::sync::Mutex;
 
 use argmin::core::observers::Observe;
 use argmin::core::{Error, State, KV};
-use serde::{Deserialize, Serialize};
 
-use super::evaluate::TestStats;
-use super::virtual_tests::VirtualTest;
-use crate::params::MicroParams;
-
-/// Seed statistics of one test in a history record.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct TestSummary {
-    pub test: VirtualTest,
-    pub peak_mpa: f64,
-    pub peak_std_mpa: f64,
-    pub youngs_modulus_gpa: Option<f64>,
-    pub youngs_modulus_std_gpa: Option<f64>,
-    pub poisson_ratio: Option<f64>,
-    pub poisson_ratio_std: Option<f64>,
-}
-
-impl TestSummary {
-    pub fn of(s: &TestStats) -> TestSummary {
-        TestSummary {
-            test: s.test.clone(),
-            peak_mpa: s.peak_mpa.mean,
-            peak_std_mpa: s.peak_mpa.std,
-            youngs_modulus_gpa: s.youngs_modulus_gpa.as_ref().map(|v| v.mean),
-            youngs_modulus_std_gpa: s.youngs_modulus_gpa.as_ref().map(|v| v.std),
-            poisson_ratio: s.poisson_ratio.as_ref().map(|v| v.mean),
-            poisson_ratio_std: s.poisson_ratio.as_ref().map(|v| v.std),
-        }
-    }
-}
-
-/// One evaluation: a parameter point and what its tests gave.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct EvalRecord {
-    pub index: usize,
-    pub stage: String,
-    pub params: MicroParams,
-    pub tests: Vec<TestSummary>,
-    /// Test runs computed now, and served from the checkpoint.
-    pub computed: usize,
-    pub reused: usize,
-}
-
-/// Told about every evaluation as it finishes.
-pub trait EvalObserver: Sync {
-    fn observe(&self, record: &EvalRecord);
-}
+use super::evaluate::{EvalObserver, EvalRecord};
 
 /// Keeps every evaluation, in order.
 #[derive(Default)]

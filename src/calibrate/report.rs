@@ -8,9 +8,10 @@ use anyhow::Result;
 use serde::{Deserialize, Serialize};
 
 use super::driver::{Calibration, ModelProps};
+use super::evaluate::EvalRecord;
 use super::identify::{Identification, MAX_REL_HALF_WIDTH};
 use super::measure::Measured;
-use super::observer::{EvalRecord, History};
+use super::observer::History;
 use crate::measured::{LabData, MacroProps, Stat};
 use crate::params::MicroParams;
 

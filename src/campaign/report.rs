@@ -29,6 +29,22 @@ pub const PAPER_RMSE_MPA: [(CriterionKind, f64); 8] = [
     (CriterionKind::ModifiedMogi, 0.200),
     (CriterionKind::DruckerPragerFree, 0.754),
 ];
+/// The paper's RMSE of a criterion (NaN where it published none).
+fn paper_rmse(k: CriterionKind) -> f64 {
+    PAPER_RMSE_MPA
+        .iter()
+        .find(|x| x.0 == k)
+        .map_or(f64::NAN, |x| x.1)
+}
+
+/// The paper's lowest RMSE over some criteria.
+fn paper_best(kinds: &[CriterionKind]) -> f64 {
+    kinds
+        .iter()
+        .map(|&k| paper_rmse(k))
+        .fold(f64::NAN, f64::min)
+}
+
 /// The paper's fitted parameters where it quotes them.
 pub const PAPER_PARAMS: [(CriterionKind, &str); 5] = [
     (CriterionKind::ModifiedLade, "c = 1.97 MPa, φ = 20.38°"),
@@ -449,7 +465,7 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
     let cd = inp.criteria_dir;
     let d = FitMode::Direct;
     let p = FitMode::Paper;
-    let mut s = String::new();
+    let mut s = crate::io::report_header(&inp.commands.join(" && "), inp.timing.total_s);
     let n_tests = res.states.len() * res.seeds.len();
     let balls = Stats::of(
         &res.balls_per_sample
@@ -478,14 +494,10 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
             u.ucs_mpa, u.source
         );
     }
-    let _ = writeln!(s, "Reproduce (from the repository root):\n\n```");
-    for c in inp.commands {
-        let _ = writeln!(s, "{c}");
-    }
     let t = inp.timing;
     let _ = writeln!(
         s,
-        "```\n\nMeasured: {:.0} s in all ({:.0} s of tests — {} computed, {} from the checkpoint —, {:.1} s fitting, \
+        "Measured: {:.0} s in all ({:.0} s of tests — {} computed, {} from the checkpoint —, {:.1} s fitting, \
          {:.1} s stability) on {} threads; load average {} at the start and {} at the end \
          (a shared 2-core machine, so times are noisy). Scale to the paper's resolution with `--resolution 59.26`.\n",
         t.total_s, t.tests_s, res.counts.computed, res.counts.reused, t.fit_s, t.stability_s,
@@ -794,15 +806,19 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
             &both.iter().map(|x| x.0).collect::<Vec<_>>(),
             &both.iter().map(|x| x.1).collect::<Vec<_>>(),
         );
+        let paper_names: Vec<&str> = paper_top.iter().map(|k| k.label()).collect();
         let _ = writeln!(
             s,
             "1. **Which criteria fit best?** By direct-mode RMSE: {}; worst {} ({:.3} MPa); {}. The paper's best three were \
-             modified Mogi, Mogi power and modified Lade (0.200–0.212 MPa); {} of our best three are among them. \
+             {} ({:.3}–{:.3} MPa); {} of our best three are among them. \
              Rank correlation (Spearman) of our RMSE with the paper's over the {} criteria it published: {:.2} ({}).",
             top.join(", "),
             worst.0.label(),
             worst.1,
             resolved,
+            paper_names.join(", "),
+            paper_sorted[0].1,
+            paper_sorted[2].1,
             overlap,
             both.len(),
             rho,
@@ -870,10 +886,12 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
             e.max_gain_pct, e.max_gain_pm_pct, e.sigma3_mpa
         )
     });
+    let paper_tri = paper_best(&[CriterionKind::MohrCoulomb, CriterionKind::HoekBrown]);
+    let paper_poly = paper_best(&poly_k);
     let _ = writeln!(
         s,
         "2. **Do Mohr–Coulomb and Hoek–Brown miss the σ2 effect?** {} Their best RMSE is {:.3} MPa against {:.3} MPa for \
-         {} (ratio {:.2}; the paper: 0.200 / 0.664 = 0.30). Within each σ3 level σ1 varies by {:.3} MPa RMS with σ2 — \
+         {} (ratio {:.2}; the paper: {:.3} / {:.3} = {:.2}). Within each σ3 level σ1 varies by {:.3} MPa RMS with σ2 — \
          a variation a σ3-only criterion cannot follow — against a noise floor of {:.3} MPa; the Mohr–Coulomb residual \
          (observed − predicted) rises by {:.3} MPa per MPa of σ2 − σ3.{}",
         if miss {
@@ -887,6 +905,9 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
         poly,
         poly_kind.label(),
         ratio,
+        paper_poly,
+        paper_tri,
+        paper_poly / paper_tri,
         within,
         noise,
         slope,
@@ -973,9 +994,9 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
     let _ = writeln!(
         s,
         "- Resolution: L/Dmin = {} with ≈ {:.0} balls against the paper's 59.3 and {} balls. Coarse samples have more \
-         seed scatter (here {:.3} MPa RMS std per test) than the paper's best RMSE (0.200 MPa); the paper ran one sample \
+         seed scatter (here {:.3} MPa RMS std per test) than the paper's best RMSE ({:.3} MPa); the paper ran one sample \
          per state, so its RMSE includes that sample's noise, while ours fits seed means (noise floor {:.3} MPa).",
-        res.resolution, balls.mean, PAPER_BALLS, scatter, noise
+        res.resolution, balls.mean, PAPER_BALLS, scatter, paper_best(&CriterionKind::ALL), noise
     );
     if let Some(b) = best {
         let _ = writeln!(

@@ -580,7 +580,7 @@ pub fn write_study_report(dir: &Path, r: &StudyResult) -> Result<()> {
         )?;
         plots.push(("Mohr–Coulomb cohesion c".into(), f));
     }
-    let mut s = String::new();
+    let mut s = crate::io::report_header(&r.command, r.wall_time_s);
     let _ = writeln!(s, "# Parameter study: {}\n", spec.name);
     if !spec.description.is_empty() {
         let _ = writeln!(s, "{}\n", spec.description);
@@ -603,8 +603,8 @@ pub fn write_study_report(dir: &Path, r: &StudyResult) -> Result<()> {
     );
     let _ = writeln!(
         s,
-        "Reproduce:\n\n```\n{}\n```\n\nMeasured: {:.0} s ({} tests computed, {} from the checkpoint); load average {} at the start, {} at the end (shared 2-core machine).\n",
-        r.command, r.wall_time_s, r.counts.computed, r.counts.reused, r.load_start, r.load_end
+        "Measured: {:.0} s ({} tests computed, {} from the checkpoint); load average {} at the start, {} at the end (shared 2-core machine).\n",
+        r.wall_time_s, r.counts.computed, r.counts.reused, r.load_start, r.load_end
     );
     let _ = writeln!(s, "## Results (mean ± std over seeds)\n");
     let _ = writeln!(s, "| {} | test | L/Dmin | balls | peak, wall (MPa) | peak, sphere (MPa) | sphere/wall | E wall (GPa) | E sphere (GPa) | ν | cracks t/s at peak |", spec.vary);

@@ -9,6 +9,7 @@ use super::drucker_prager::DruckerPrager;
 use super::hoek_brown::HoekBrown;
 use super::invariants::{c_phi_from_c0_q, mean_stress, sqrt_j2, tau_oct};
 use super::maps::{beta_curve, grid_box, rmse_map, BetaCurve, RmseMap};
+pub use super::model::rmse_of;
 use super::model::{CriterionKind, Model};
 use super::mogi::{Mogi, MogiG};
 use super::mohr_coulomb::MohrCoulomb;
@@ -115,19 +116,6 @@ impl FitSet {
     pub fn rmse(&self, kind: CriterionKind, mode: FitMode) -> f64 {
         self.get(kind, mode).map(|f| f.rmse_mpa).unwrap_or(f64::NAN)
     }
-}
-
-/// σ1 RMSE (MPa) of a model on a table; flagged points count with σ1 = σ2.
-pub fn rmse_of(model: &Model, table: &StressTable) -> f64 {
-    if table.rows.is_empty() {
-        return f64::NAN;
-    }
-    let mut ss = 0.0;
-    for r in &table.rows {
-        let p = model.predict(r.sigma2_mpa, r.sigma3_mpa);
-        ss += (p.sigma1_mpa - r.sigma1_mpa).powi(2);
-    }
-    (ss / table.rows.len() as f64).sqrt()
 }
 
 /// A fit record with per-point predictions.

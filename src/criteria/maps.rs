@@ -5,9 +5,8 @@
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::fit::rmse_of;
 use super::invariants::tau_oct;
-use super::model::{CriterionKind, Model};
+use super::model::{rmse_of, CriterionKind, Model};
 use super::mogi::{Mogi, MogiG};
 use super::regression;
 use super::table::StressTable;

@@ -11,6 +11,7 @@ use super::modified_wiebols_cook::ModifiedWiebolsCook;
 use super::mogi::{Mogi, MogiG};
 use super::mohr_coulomb::MohrCoulomb;
 use super::solve::{solve_sigma1, Prediction};
+use super::table::StressTable;
 use super::QuotedParam;
 
 /// Every criterion rockfit fits. Modified Mogi uses the linear g with a fitted β.
@@ -312,4 +313,17 @@ impl Model {
             Model::DruckerPragerFromCPhi { cone, .. } => cone.equation(),
         }
     }
+}
+
+/// σ1 RMSE (MPa) of a model on a table; flagged points count with σ1 = σ2.
+pub fn rmse_of(model: &Model, table: &StressTable) -> f64 {
+    if table.rows.is_empty() {
+        return f64::NAN;
+    }
+    let mut ss = 0.0;
+    for r in &table.rows {
+        let p = model.predict(r.sigma2_mpa, r.sigma3_mpa);
+        ss += (p.sigma1_mpa - r.sigma1_mpa).powi(2);
+    }
+    (ss / table.rows.len() as f64).sqrt()
 }
