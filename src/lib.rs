@@ -17,5 +17,6 @@ pub mod measured;
 pub mod params;
 pub mod progress;
 pub mod stability;
+pub mod stats;
 pub mod svg;
 pub mod virtual_lab;

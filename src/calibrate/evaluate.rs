@@ -18,21 +18,20 @@ use crate::params::MicroParams;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SeedStats {
     pub mean: f64,
-    /// Sample standard deviation over seeds (0 with one seed).
+    /// Sample standard deviation over seeds (`crate::stats::mean_std`; one seed: no
+    /// scatter known, stored as 0 so that the noise band is the tolerance alone).
     pub std: f64,
     pub values: Vec<f64>,
 }
 
 impl SeedStats {
     pub fn of(values: Vec<f64>) -> SeedStats {
-        let n = values.len().max(1) as f64;
-        let mean = values.iter().sum::<f64>() / n;
-        let std = if values.len() > 1 {
-            (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
-        } else {
-            0.0
-        };
-        SeedStats { mean, std, values }
+        let (mean, std) = crate::stats::mean_std(&values).unwrap_or((f64::NAN, None));
+        SeedStats {
+            mean,
+            std: std.unwrap_or(0.0),
+            values,
+        }
     }
     /// Standard error of the mean: the noise of `mean` as an estimate.
     pub fn sem(&self) -> f64 {

@@ -293,15 +293,11 @@ impl Stats {
                 n,
             };
         }
-        let mean = v.iter().sum::<f64>() / n as f64;
-        let std = if n > 1 {
-            (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt()
-        } else {
-            0.0
-        };
+        let (mean, std) = crate::stats::mean_std(v).unwrap_or((f64::NAN, None));
         Stats {
             mean,
-            std,
+            // one seed: no scatter known, shown as 0 (`crate::stats::mean_std`)
+            std: std.unwrap_or(0.0),
             min: v.iter().cloned().fold(f64::INFINITY, f64::min),
             max: v.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
             n,

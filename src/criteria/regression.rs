@@ -1,26 +1,7 @@
 //! Ordinary least-squares straight lines, as the paper's spreadsheet trendlines do
 //! (σ1 on σ3, τoct on σ1+σ3, √J2 on J1, and log–log for power laws).
 
-/// Intercept and slope of y = b + m·x by least squares; None when x has no spread.
-pub fn line(x: &[f64], y: &[f64]) -> Option<(f64, f64)> {
-    let n = x.len();
-    if n < 2 || n != y.len() {
-        return None;
-    }
-    let nf = n as f64;
-    let mx = x.iter().sum::<f64>() / nf;
-    let my = y.iter().sum::<f64>() / nf;
-    let (mut sxx, mut sxy) = (0.0, 0.0);
-    for (xi, yi) in x.iter().zip(y) {
-        sxx += (xi - mx) * (xi - mx);
-        sxy += (xi - mx) * (yi - my);
-    }
-    if sxx <= 1e-12 * (1.0 + mx * mx) * nf {
-        return None;
-    }
-    let m = sxy / sxx;
-    Some((my - m * mx, m))
-}
+pub use crate::stats::line;
 
 /// (a, n) of y = a·xⁿ by least squares on ln y against ln x, using the pairs with x, y > 0.
 pub fn power(x: &[f64], y: &[f64]) -> Option<(f64, f64)> {

@@ -1,76 +1,108 @@
-//! Reading E and ν off a measured stress–strain curve the way a lab does: the
-//! tangent at 50 % of the peak, a least-squares slope over the pre-peak points
-//! between 40 % and 60 % of the peak (interpolated when too few points lie there).
+//! Reading a stress–strain curve the way a laboratory does, one function for measured
+//! and simulated curves alike (the diagnosis compares them): peak, Young's modulus and
+//! Poisson ratio at 50 % of peak (tangent over the 40–60 % window, and secant).
+
+use serde::{Deserialize, Serialize};
 
 use super::data::Curve;
 
-/// Tangent Young's modulus (MPa per unit strain → returned in GPa) and
-/// Poisson's ratio at 50 % of the peak; ν is None without a lateral strain.
-pub fn modulus_at_half_peak(c: &Curve) -> Option<(f64, Option<f64>)> {
-    let n = c.len();
-    if n < 2 {
-        return None;
-    }
-    let (ipk, peak) = c
-        .axial_stress_mpa
-        .iter()
-        .enumerate()
-        .fold(
-            (0, f64::MIN),
-            |acc, (i, &s)| if s > acc.1 { (i, s) } else { acc },
-        );
-    if ipk == 0 || peak <= 0.0 {
-        return None;
-    }
-    let (lo, hi) = (0.4 * peak, 0.6 * peak);
-    let idx: Vec<usize> = (0..=ipk)
-        .filter(|&i| (lo..=hi).contains(&c.axial_stress_mpa[i]))
-        .collect();
-    let (xs, ys, ls): (Vec<f64>, Vec<f64>, Option<Vec<f64>>) = if idx.len() >= 3 {
-        (
-            idx.iter().map(|&i| c.axial_strain[i]).collect(),
-            idx.iter().map(|&i| c.axial_stress_mpa[i]).collect(),
-            c.lateral_strain
-                .as_ref()
-                .map(|l| idx.iter().map(|&i| l[i]).collect()),
-        )
-    } else {
-        // too few points in the window: secant between the first crossings of 40 % and 60 %
-        let at = |level: f64| -> Option<(f64, Option<f64>)> {
-            let k = (1..=ipk).find(|&k| c.axial_stress_mpa[k] >= level)?;
-            let (s0, s1) = (c.axial_stress_mpa[k - 1], c.axial_stress_mpa[k]);
-            let w = if s1 > s0 {
-                (level - s0) / (s1 - s0)
-            } else {
-                1.0
-            };
-            let e = c.axial_strain[k - 1] + w * (c.axial_strain[k] - c.axial_strain[k - 1]);
-            let l = c
-                .lateral_strain
-                .as_ref()
-                .map(|l| l[k - 1] + w * (l[k] - l[k - 1]));
-            Some((e, l))
-        };
-        let (a, b) = (at(lo)?, at(hi)?);
-        (
-            vec![a.0, b.0],
-            vec![lo, hi],
-            a.1.zip(b.1).map(|(x, y)| vec![x, y]),
-        )
-    };
-    let e_mpa = slope(&xs, &ys)?;
-    let nu = ls.and_then(|l| slope(&xs, &l)).map(|s| -s);
-    Some((e_mpa / 1000.0, nu))
+/// Readings of one stress–strain curve (see `curve::analyse`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CurveReading {
+    /// Index of the peak in the curve.
+    pub peak_index: usize,
+    /// Peak stress, Pa.
+    pub peak_pa: f64,
+    /// Axial strain at the peak.
+    pub peak_strain: f64,
+    /// Tangent Young's modulus: least-squares slope of Δσ vs ε over the pre-peak points
+    /// between 40 % and 60 % of the peak stress increment.
+    pub e_tangent_pa: f64,
+    /// Secant Young's modulus from the start of loading to 50 % of the peak increment.
+    pub e_secant_pa: f64,
+    /// Tangent Poisson ratio −dε_lat/dε_axial over the same window.
+    pub nu_tangent: f64,
+    /// Secant Poisson ratio −ε_lat/ε_axial at 50 % of the peak increment.
+    pub nu_secant: f64,
 }
 
-/// Least-squares slope of y on x; None when x does not vary.
-pub fn slope(x: &[f64], y: &[f64]) -> Option<f64> {
-    let n = x.len() as f64;
-    let mx = x.iter().sum::<f64>() / n;
-    let my = y.iter().sum::<f64>() / n;
-    let sxx: f64 = x.iter().map(|a| (a - mx).powi(2)).sum();
-    let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
-    (sxx > 0.0).then(|| sxy / sxx)
+/// Analyse a curve: `strain` axial strain, `stress` axial stress, `lateral` lateral strain
+/// (extension negative), all measured from the start of axial loading (the first point is
+/// the reference). Moduli use the stress increment above the first point, so a triaxial
+/// curve gives E from σ1 − σ1(start).
+///
+/// Tangent values: least-squares slopes over the pre-peak points whose increment lies in
+/// [40 %, 60 %] of the peak increment (at least the 3 points nearest 50 %). Secant values:
+/// at the first crossing of 50 %, linearly interpolated, from the first point.
+pub fn analyse(strain: &[f64], stress: &[f64], lateral: &[f64]) -> Option<CurveReading> {
+    let n = strain.len();
+    if n < 3 || stress.len() != n || lateral.len() != n {
+        return None;
+    }
+    let (e0, s0, l0) = (strain[0], stress[0], lateral[0]);
+    let (ipk, &peak) = stress
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.total_cmp(b.1))?;
+    let qpk = peak - s0;
+    if !(qpk > 0.0) || ipk == 0 {
+        return None;
+    }
+    let q = |i: usize| stress[i] - s0;
+    // First crossing of 50 % on the pre-peak branch.
+    let half = 0.5 * qpk;
+    let i50 = (1..=ipk).find(|&i| q(i) >= half)?;
+    let (qa, qb) = (q(i50 - 1), q(i50));
+    let t = if qb > qa {
+        ((half - qa) / (qb - qa)).clamp(0.0, 1.0)
+    } else {
+        1.0
+    };
+    let eps50 = strain[i50 - 1] + t * (strain[i50] - strain[i50 - 1]) - e0;
+    let lat50 = lateral[i50 - 1] + t * (lateral[i50] - lateral[i50 - 1]) - l0;
+    let e_secant = if eps50 > 0.0 { half / eps50 } else { f64::NAN };
+    let nu_secant = if eps50 > 0.0 {
+        -lat50 / eps50
+    } else {
+        f64::NAN
+    };
+
+    let mut window: Vec<usize> = (0..=ipk)
+        .filter(|&i| (0.4 * qpk..=0.6 * qpk).contains(&q(i)))
+        .collect();
+    if window.len() < 3 {
+        let lo = i50.saturating_sub(1);
+        let hi = (lo + 3).min(ipk + 1);
+        window = (hi.saturating_sub(3)..hi).collect();
+    }
+    let xs: Vec<f64> = window.iter().map(|&i| strain[i]).collect();
+    let ys: Vec<f64> = window.iter().map(|&i| stress[i]).collect();
+    let ls: Vec<f64> = window.iter().map(|&i| -lateral[i]).collect();
+    let e_tangent = crate::stats::slope(&xs, &ys).unwrap_or(e_secant);
+    let nu_tangent = crate::stats::slope(&xs, &ls).unwrap_or(nu_secant);
+    Some(CurveReading {
+        peak_index: ipk,
+        peak_pa: peak,
+        peak_strain: strain[ipk] - e0,
+        e_tangent_pa: e_tangent,
+        e_secant_pa: e_secant,
+        nu_tangent,
+        nu_secant,
+    })
+}
+
+/// Tangent Young's modulus (GPa) and Poisson's ratio at 50 % of the peak of a measured
+/// curve (MPa), read by [`analyse`] like every simulated curve; ν is None without a
+/// lateral strain.
+pub fn modulus_at_half_peak(c: &Curve) -> Option<(f64, Option<f64>)> {
+    let stress_pa: Vec<f64> = c.axial_stress_mpa.iter().map(|s| s * 1e6).collect();
+    let zeros = vec![0.0; c.len()];
+    let lateral = c.lateral_strain.as_deref().unwrap_or(&zeros);
+    let r = analyse(&c.axial_strain, &stress_pa, lateral)?;
+    Some((
+        r.e_tangent_pa / 1e9,
+        c.lateral_strain.as_ref().map(|_| r.nu_tangent),
+    ))
 }
 
 #[cfg(test)]

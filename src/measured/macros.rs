@@ -19,14 +19,12 @@ pub struct Stat {
 impl Stat {
     /// None for an empty slice.
     pub fn of(v: &[f64]) -> Option<Stat> {
-        if v.is_empty() {
-            return None;
-        }
-        let n = v.len();
-        let mean = v.iter().sum::<f64>() / n as f64;
-        let std = (n > 1)
-            .then(|| (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n as f64 - 1.0)).sqrt());
-        Some(Stat { mean, std, n })
+        let (mean, std) = crate::stats::mean_std(v)?;
+        Some(Stat {
+            mean,
+            std,
+            n: v.len(),
+        })
     }
     /// Standard deviation, 0 when unknown.
     pub fn std_or_zero(&self) -> f64 {

@@ -63,25 +63,7 @@ pub enum StopReason {
     StepLimit,
 }
 
-/// Readings of one stress–strain curve (see `curve::analyse`).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct CurveReading {
-    /// Index of the peak in the curve.
-    pub peak_index: usize,
-    /// Peak stress, Pa.
-    pub peak_pa: f64,
-    /// Axial strain at the peak.
-    pub peak_strain: f64,
-    /// Tangent Young's modulus: least-squares slope of Δσ vs ε over the pre-peak points
-    /// between 40 % and 60 % of the peak stress increment.
-    pub e_tangent_pa: f64,
-    /// Secant Young's modulus from the start of loading to 50 % of the peak increment.
-    pub e_secant_pa: f64,
-    /// Tangent Poisson ratio −dε_lat/dε_axial over the same window.
-    pub nu_tangent: f64,
-    /// Secant Poisson ratio −ε_lat/ε_axial at 50 % of the peak increment.
-    pub nu_secant: f64,
-}
+pub use crate::measured::curve::CurveReading;
 
 /// Crack counts by mode.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
