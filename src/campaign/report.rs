@@ -459,20 +459,77 @@ pub fn write_campaign_report(dir: &Path, inp: &ReportInputs) -> Result<()> {
     write_atomic(&dir.join("README.md"), md.as_bytes())
 }
 
+/// What every section of the campaign README reads.
+#[derive(Clone, Copy)]
+struct Ctx<'a> {
+    inp: &'a ReportInputs<'a>,
+    eff: &'a [Sigma2Effect],
+    fabric: &'a [CrackFabric],
+    res: &'a CampaignResult,
+    fits: &'a FitSet,
+    cd: &'a str,
+    d: FitMode,
+    p: FitMode,
+    n_tests: usize,
+    balls: Stats,
+    /// RMS seed std per test and the noise floor of a state mean (see `noise_floor`).
+    scatter: f64,
+    noise: f64,
+    /// The level with the largest σ2 gain.
+    best: Option<&'a Sigma2Effect>,
+}
+
+/// The campaign README: the header (command, wall time), then one function per section.
 fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) -> String {
     let res = inp.result;
-    let fits = inp.fits;
-    let cd = inp.criteria_dir;
-    let d = FitMode::Direct;
-    let p = FitMode::Paper;
-    let mut s = crate::io::report_header(&inp.commands.join(" && "), inp.timing.total_s);
-    let n_tests = res.states.len() * res.seeds.len();
-    let balls = Stats::of(
-        &res.balls_per_sample
+    let (scatter, noise) = noise_floor(&res.states);
+    let c = Ctx {
+        inp,
+        eff,
+        fabric,
+        res,
+        fits: inp.fits,
+        cd: inp.criteria_dir,
+        d: FitMode::Direct,
+        p: FitMode::Paper,
+        n_tests: res.states.len() * res.seeds.len(),
+        balls: Stats::of(
+            &res.balls_per_sample
+                .iter()
+                .map(|&b| b as f64)
+                .collect::<Vec<_>>(),
+        ),
+        scatter,
+        noise,
+        best: eff
             .iter()
-            .map(|&b| b as f64)
-            .collect::<Vec<_>>(),
-    );
+            .max_by(|a, b| a.max_gain_pct.total_cmp(&b.max_gain_pct)),
+    };
+    [
+        crate::io::report_header(&inp.commands.join(" && "), inp.timing.total_s),
+        intro_md(&c),
+        strengths_md(&c),
+        sigma2_md(&c),
+        rmse_md(&c),
+        limited_md(&c),
+        cracks_md(&c),
+        questions_md(&c),
+        differences_md(&c),
+    ]
+    .concat()
+}
+
+/// Title, the run (states, seeds, resolution, micro-parameters), its timing, failed tests and files.
+fn intro_md(c: &Ctx) -> String {
+    let Ctx {
+        inp,
+        res,
+        cd,
+        n_tests,
+        balls,
+        ..
+    } = *c;
+    let mut s = String::new();
     let _ = writeln!(s, "# True-triaxial campaign: {}\n", res.name);
     let _ = writeln!(
         s,
@@ -531,7 +588,18 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
         (per-seed peaks, σ2 effect, crack fabric, timing), `{cd}/` (the criterion report: fits.json, plots, RMSE maps, \
         stability.json), `stereonets/`, `runs/` (the checkpoint, not committed).\n");
 
-    // Strengths.
+    s
+}
+
+/// Strength per state with its seed scatter (the paper's Fig. 19) and the noise floor.
+fn strengths_md(c: &Ctx) -> String {
+    let Ctx {
+        res,
+        scatter,
+        noise,
+        ..
+    } = *c;
+    let mut s = String::new();
     let _ = writeln!(s, "## Strengths (paper Fig. 19)\n");
     let _ = writeln!(
         s,
@@ -557,7 +625,6 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
         );
     }
     let _ = writeln!(s, "\n![σ1 against σ2](strengths.svg)\n");
-    let (scatter, noise) = noise_floor(&res.states);
     let _ = writeln!(
         s,
         "Seed-to-seed scatter of σ1: RMS std {:.3} MPa per state. Every state of a seed uses the same packing, so part of \
@@ -567,7 +634,13 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
         scatter, noise
     );
 
-    // σ2 effect.
+    s
+}
+
+/// How σ2 raises the strength at each σ3, against the paper's largest gain.
+fn sigma2_md(c: &Ctx) -> String {
+    let Ctx { eff, best, .. } = *c;
+    let mut s = String::new();
     let _ = writeln!(s, "## σ2 effect\n");
     let _ = writeln!(
         s,
@@ -594,9 +667,6 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
             if e.falls_after_max { "yes" } else { "no" }
         );
     }
-    let best = eff
-        .iter()
-        .max_by(|a, b| a.max_gain_pct.total_cmp(&b.max_gain_pct));
     if let Some(b) = best {
         let cmp = if (b.max_gain_pct - PAPER_MAX_SIGMA2_GAIN_PCT).abs()
             <= 2.0 * b.max_gain_pm_pct.max(2.5)
@@ -618,7 +688,20 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
     }
     let _ = writeln!(s, "![σ2 effect](sigma2_effect.svg)\n");
 
-    // RMSE table.
+    s
+}
+
+/// Every criterion's σ1 RMSE in both modes beside the paper's published values.
+fn rmse_md(c: &Ctx) -> String {
+    let Ctx {
+        inp,
+        fits,
+        cd,
+        d,
+        p,
+        ..
+    } = *c;
+    let mut s = String::new();
     let _ = writeln!(
         s,
         "## Criteria: σ1 RMSE, ours against the paper's (Figs. 22–39)\n"
@@ -658,7 +741,20 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
         [modified Mogi against β]({cd}/maps/modified_mogi_rmse_vs_beta.svg).\n"
     );
 
-    // Limited vs full.
+    s
+}
+
+/// The limited-data study beside the paper's.
+fn limited_md(c: &Ctx) -> String {
+    let Ctx {
+        inp,
+        fits,
+        cd,
+        d,
+        p,
+        ..
+    } = *c;
+    let mut s = String::new();
     if let Some(st) = inp.stability {
         let _ = writeln!(s, "## Limited against full data\n");
         let _ = writeln!(s, "Fitted on the lowest {} σ2 of each σ3 level ({} of {} points), predicted on all points (MPa). \
@@ -696,7 +792,13 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
         );
     }
 
-    // Stereonets.
+    s
+}
+
+/// Crack normals per stress state (the paper's Fig. 20).
+fn cracks_md(c: &Ctx) -> String {
+    let Ctx { fabric, .. } = *c;
+    let mut s = String::new();
     if !fabric.is_empty() {
         let _ = writeln!(s, "## Crack normals (paper Fig. 20)\n");
         let _ = writeln!(s, "Equal-area lower-hemisphere nets about σ1 (z); x = σ3, y = σ2; every crack to the end of \
@@ -766,7 +868,21 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
         s.push('\n');
     }
 
-    // Answers.
+    s
+}
+
+/// The paper's questions answered from the numbers above.
+fn questions_md(c: &Ctx) -> String {
+    let Ctx {
+        inp,
+        eff,
+        fits,
+        d,
+        p,
+        noise,
+        ..
+    } = *c;
+    let mut s = String::new();
     let _ = writeln!(s, "## The paper's questions, answered with these numbers\n");
     let mut ranked: Vec<(CriterionKind, f64)> = CriterionKind::ALL
         .iter()
@@ -968,7 +1084,20 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
             );
         }
     }
-    // Why we may agree or disagree.
+    s
+}
+
+/// Where and why this result may differ from the paper's.
+fn differences_md(c: &Ctx) -> String {
+    let Ctx {
+        res,
+        balls,
+        scatter,
+        noise,
+        best,
+        ..
+    } = *c;
+    let mut s = String::new();
     let _ = writeln!(
         s,
         "\n### Where and why our result may differ from the paper's\n"
