@@ -580,7 +580,21 @@ pub fn write_study_report(dir: &Path, r: &StudyResult) -> Result<()> {
         )?;
         plots.push(("Mohr–Coulomb cohesion c".into(), f));
     }
-    let mut s = crate::io::report_header(&r.command, r.wall_time_s);
+    let md = [
+        crate::io::report_header(&r.command, r.wall_time_s),
+        intro_md(spec, r, &ticks),
+        results_md(spec, r),
+        envelope_md(spec, r),
+        numbers_md(spec, r),
+        plots_md(spec, &plots),
+    ]
+    .concat();
+    write_atomic(&dir.join("README.md"), md.as_bytes())
+}
+
+/// Title, what was varied and how, what the run took.
+fn intro_md(spec: &StudySpec, r: &StudyResult, ticks: &[String]) -> String {
+    let mut s = String::new();
     let _ = writeln!(s, "# Parameter study: {}\n", spec.name);
     if !spec.description.is_empty() {
         let _ = writeln!(s, "{}\n", spec.description);
@@ -606,6 +620,12 @@ pub fn write_study_report(dir: &Path, r: &StudyResult) -> Result<()> {
         "Measured: {:.0} s ({} tests computed, {} from the checkpoint); load average {} at the start, {} at the end (shared 2-core machine).\n",
         r.wall_time_s, r.counts.computed, r.counts.reused, r.load_start, r.load_end
     );
+    s
+}
+
+/// Every value and test: strengths, moduli, cracks (mean ± std over seeds).
+fn results_md(spec: &StudySpec, r: &StudyResult) -> String {
+    let mut s = String::new();
     let _ = writeln!(s, "## Results (mean ± std over seeds)\n");
     let _ = writeln!(s, "| {} | test | L/Dmin | balls | peak, wall (MPa) | peak, sphere (MPa) | sphere/wall | E wall (GPa) | E sphere (GPa) | ν | cracks t/s at peak |", spec.vary);
     let _ = writeln!(s, "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
@@ -623,6 +643,12 @@ pub fn write_study_report(dir: &Path, r: &StudyResult) -> Result<()> {
             x.cracks_tension_at_peak.mean, x.cracks_shear_at_peak.mean
         );
     }
+    s
+}
+
+/// The Mohr–Coulomb envelope at each value.
+fn envelope_md(spec: &StudySpec, r: &StudyResult) -> String {
+    let mut s = String::new();
     if !r.envelopes.is_empty() {
         let _ = writeln!(s, "\n## Mohr–Coulomb envelope per value (paper-mode regression on the conventional tests)\n");
         let _ = writeln!(
@@ -643,6 +669,12 @@ pub fn write_study_report(dir: &Path, r: &StudyResult) -> Result<()> {
         }
     }
     // Trends, worded from the numbers.
+    s
+}
+
+/// What the numbers say: the change from the first to the last value against its noise.
+fn numbers_md(spec: &StudySpec, r: &StudyResult) -> String {
+    let mut s = String::new();
     let _ = writeln!(s, "\n## What the numbers say\n");
     for t in &spec.tests {
         let tl = t.label();
@@ -695,14 +727,20 @@ pub fn write_study_report(dir: &Path, r: &StudyResult) -> Result<()> {
             spec.vary, a.value, b.value, a.phi_deg, b.phi_deg, a.c_mpa, b.c_mpa
         );
     }
+    s
+}
+
+/// Links to the plots.
+fn plots_md(spec: &StudySpec, plots: &[(String, String)]) -> String {
+    let mut s = String::new();
     let _ = writeln!(s, "\n## Plots\n");
-    for (t, f) in &plots {
+    for (t, f) in plots {
         let _ = writeln!(s, "- [{t}]({f})");
     }
     if let Some((_, f)) = plots.first() {
         let _ = writeln!(s, "\n![{}]({f})", spec.name);
     }
-    write_atomic(&dir.join("README.md"), s.as_bytes())
+    s
 }
 
 /// Run a study and write its report; `command` is recorded in the README.
