@@ -10,7 +10,7 @@
 
 use nalgebra::{Matrix4, Vector4};
 use rockfit::calibrate::dem_backend::DemLab;
-use rockfit::calibrate::identify::Identification;
+use rockfit::calibrate::identify::{identify_all, Identification};
 use rockfit::calibrate::problems::{set_strengths, Knob};
 use rockfit::calibrate::{
     calibrate, Calibration, DriverConfig, Evaluator, Outcome, Store, Targets, VirtualLab,
@@ -71,7 +71,7 @@ const KNOBS: [Knob; 4] = [
 ];
 
 fn identification(cal: &Calibration, knob: Knob) -> Identification {
-    *cal.identification
+    *identify_all(&cal.stages)
         .iter()
         .find(|i| i.knob == knob)
         .unwrap_or_else(|| panic!("no identification reported for {}", knob.label()))

@@ -151,9 +151,6 @@ pub struct Calibration {
     /// How the sequence (1)–(5) ended (empty when E and ν held after a full pass).
     #[serde(default)]
     pub sequence_note: String,
-    /// How well the lab data pin each parameter of the sequence (interval, flag).
-    #[serde(default)]
-    pub identification: Vec<super::identify::Identification>,
 }
 
 /// The tests that give the full macro picture at one parameter set.
@@ -574,7 +571,6 @@ pub fn calibrate(eval: &Evaluator, targets: &Targets, cfg: &DriverConfig) -> Res
         targets: targets.clone(),
         params: p,
         model,
-        identification: super::identify::identify_all(&stages),
         stages,
         polished,
         polish_note,

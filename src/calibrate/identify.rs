@@ -1,7 +1,8 @@
 //! Whether the lab data pin each calibrated parameter: the seed scatter of the matched
 //! property divided by the property's sensitivity to the parameter (measured from the
 //! stage's own probes) is the interval the parameter is known to; a parameter whose
-//! interval is wide is reported as not identified rather than as found.
+//! interval is wide is reported as not identified rather than as found (in table.md and
+//! summary.json).
 
 use serde::{Deserialize, Serialize};
 

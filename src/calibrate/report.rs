@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use super::driver::{Calibration, ModelProps};
 use super::evaluate::EvalRecord;
-use super::identify::{Identification, MAX_REL_HALF_WIDTH};
+use super::identify::{identify_all, Identification, MAX_REL_HALF_WIDTH};
 use super::measure::Measured;
 use super::observer::History;
 use crate::measured::{LabData, MacroProps, Stat};
@@ -38,6 +38,8 @@ pub struct Summary<'a> {
     pub run: &'a RunInfo,
     pub lab: &'a MacroProps,
     pub calibration: &'a Calibration,
+    /// How well the lab data pin each parameter of the sequence (interval, flag).
+    pub identification: &'a [Identification],
 }
 
 /// Whether a model value matches a lab value in the acceptance sense:
@@ -194,7 +196,7 @@ pub fn table_md(lab: &LabData, mac: &MacroProps, cal: &Calibration, run: &RunInf
             st.note
         );
     }
-    s += &identification_md(&cal.identification);
+    s += &identification_md(&identify_all(&cal.stages));
     if !cal.sequence_note.is_empty() {
         s += &format!("\nSequence: {}\n", cal.sequence_note);
     }
@@ -255,6 +257,7 @@ pub fn write_report(
             run,
             lab: mac,
             calibration: cal,
+            identification: &identify_all(&cal.stages),
         },
     )?;
     crate::io::write_json(&dir.join("history.json"), &history)?;
