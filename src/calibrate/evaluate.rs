@@ -9,30 +9,29 @@ use anyhow::{anyhow, Result};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::observer::{EvalObserver, EvalRecord};
 use super::store::{key, Store};
 use super::virtual_tests::{Outcome, VirtualLab, VirtualTest};
+use crate::interrupt::Interrupted;
 use crate::params::MicroParams;
 
 /// Mean, seed-to-seed standard deviation and the values themselves.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SeedStats {
     pub mean: f64,
-    /// Sample standard deviation over seeds (0 with one seed).
+    /// Sample standard deviation over seeds (`crate::stats::mean_std`; one seed: no
+    /// scatter known, stored as 0 so that the noise band is the tolerance alone).
     pub std: f64,
     pub values: Vec<f64>,
 }
 
 impl SeedStats {
     pub fn of(values: Vec<f64>) -> SeedStats {
-        let n = values.len().max(1) as f64;
-        let mean = values.iter().sum::<f64>() / n;
-        let std = if values.len() > 1 {
-            (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
-        } else {
-            0.0
-        };
-        SeedStats { mean, std, values }
+        let (mean, std) = crate::stats::mean_std(&values).unwrap_or((f64::NAN, None));
+        SeedStats {
+            mean,
+            std: std.unwrap_or(0.0),
+            values,
+        }
     }
     /// Standard error of the mean: the noise of `mean` as an estimate.
     pub fn sem(&self) -> f64 {
@@ -135,7 +134,7 @@ impl<'a> Evaluator<'a> {
                 }
                 if let Some(max) = self.max_computed {
                     if self.computed.fetch_add(1, Ordering::SeqCst) >= max {
-                        return Err(anyhow!("interrupted: test budget of {max} runs used up"));
+                        return Err(Interrupted { max_computed: max }.into());
                     }
                 } else {
                     self.computed.fetch_add(1, Ordering::SeqCst);
@@ -172,7 +171,7 @@ impl<'a> Evaluator<'a> {
             index,
             stage: self.stage.lock().unwrap().clone(),
             params: params.clone(),
-            tests: stats.iter().map(super::observer::TestSummary::of).collect(),
+            tests: stats.iter().map(TestSummary::of).collect(),
             computed: new,
             reused: old,
         };
@@ -181,4 +180,47 @@ impl<'a> Evaluator<'a> {
         }
         Ok(stats)
     }
+}
+
+/// Seed statistics of one test in a history record.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TestSummary {
+    pub test: VirtualTest,
+    pub peak_mpa: f64,
+    pub peak_std_mpa: f64,
+    pub youngs_modulus_gpa: Option<f64>,
+    pub youngs_modulus_std_gpa: Option<f64>,
+    pub poisson_ratio: Option<f64>,
+    pub poisson_ratio_std: Option<f64>,
+}
+
+impl TestSummary {
+    pub fn of(s: &TestStats) -> TestSummary {
+        TestSummary {
+            test: s.test.clone(),
+            peak_mpa: s.peak_mpa.mean,
+            peak_std_mpa: s.peak_mpa.std,
+            youngs_modulus_gpa: s.youngs_modulus_gpa.as_ref().map(|v| v.mean),
+            youngs_modulus_std_gpa: s.youngs_modulus_gpa.as_ref().map(|v| v.std),
+            poisson_ratio: s.poisson_ratio.as_ref().map(|v| v.mean),
+            poisson_ratio_std: s.poisson_ratio.as_ref().map(|v| v.std),
+        }
+    }
+}
+
+/// One evaluation: a parameter point and what its tests gave.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EvalRecord {
+    pub index: usize,
+    pub stage: String,
+    pub params: MicroParams,
+    pub tests: Vec<TestSummary>,
+    /// Test runs computed now, and served from the checkpoint.
+    pub computed: usize,
+    pub reused: usize,
+}
+
+/// Told about every evaluation as it finishes.
+pub trait EvalObserver: Sync {
+    fn observe(&self, record: &EvalRecord);
 }

@@ -10,6 +10,7 @@ use anyhow::{anyhow, Context, Result};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use crate::interrupt::Interrupted;
 use crate::params::MicroParams;
 use crate::virtual_lab::curve::analyse;
 use crate::virtual_lab::{run_test, CrackCounts, RunOptions, SampleSpec, StopReason, TestSpec};
@@ -327,7 +328,7 @@ pub fn run_jobs_soft(
             if let Some(max) = opts.max_computed {
                 if n >= max {
                     interrupted.fetch_add(1, Ordering::SeqCst);
-                    return Err(format!("interrupted: test budget of {max} runs used up"));
+                    return Err(Interrupted { max_computed: max }.to_string());
                 }
             }
             computed.fetch_add(1, Ordering::SeqCst);
@@ -360,12 +361,13 @@ pub fn run_jobs_soft(
         computed: computed.load(Ordering::SeqCst),
         reused: reused.load(Ordering::SeqCst),
     };
-    if interrupted.load(Ordering::SeqCst) > 0 {
-        return Err(anyhow!(
-            "interrupted after {} computed tests ({} reused); rerun to resume",
-            counts.computed,
-            counts.reused
-        ));
+    if let (true, Some(max)) = (interrupted.load(Ordering::SeqCst) > 0, opts.max_computed) {
+        return Err(
+            anyhow::Error::new(Interrupted { max_computed: max }).context(format!(
+                "stopped after {} computed tests ({} reused); rerun to resume",
+                counts.computed, counts.reused
+            )),
+        );
     }
     Ok((results, counts))
 }
@@ -392,15 +394,11 @@ impl Stats {
                 n,
             };
         }
-        let mean = v.iter().sum::<f64>() / n as f64;
-        let std = if n > 1 {
-            (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt()
-        } else {
-            0.0
-        };
+        let (mean, std) = crate::stats::mean_std(v).unwrap_or((f64::NAN, None));
         Stats {
             mean,
-            std,
+            // one seed: no scatter known, shown as 0 (`crate::stats::mean_std`)
+            std: std.unwrap_or(0.0),
             min: v.iter().cloned().fold(f64::INFINITY, f64::min),
             max: v.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
             n,

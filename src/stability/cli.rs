@@ -6,7 +6,6 @@ use std::path::PathBuf;
 use anyhow::Result;
 
 use crate::criteria::cli::{parse_kinds, read_table};
-use crate::criteria::report::stability_markdown;
 use crate::criteria::Sigma2BelowSigma3;
 use crate::io::{write_atomic, write_json};
 
@@ -70,15 +69,21 @@ pub fn run(args: Args) -> Result<()> {
     };
     opts.fit.kinds = kinds;
     opts.fit.grid_n = args.grid;
+    let t0 = std::time::Instant::now();
     let rep = super::run(&table, &opts);
     let not_studied: String = left_out
         .iter()
         .map(|w| format!("\nNot studied: {w}\n"))
         .collect();
+    let command = format!(
+        "cargo run --release -- {}",
+        std::env::args().skip(1).collect::<Vec<_>>().join(" ")
+    );
     let md = format!(
-        "# Stability: {}\n{not_studied}{}",
+        "{}# Stability: {}\n{not_studied}{}",
+        crate::io::report_header(&command, t0.elapsed().as_secs_f64()),
         table.source,
-        stability_markdown(&rep)
+        super::report::markdown(&rep)
     );
     print!("{md}");
     if let Some(dir) = &args.out {

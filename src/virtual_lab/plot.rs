@@ -8,6 +8,7 @@ use anyhow::{anyhow, Result};
 use plotters::prelude::*;
 
 use super::result::TestResult;
+use crate::svg::clipped_line;
 
 fn range(vals: impl Iterator<Item = f64> + Clone) -> (f64, f64) {
     let lo = vals.clone().fold(f64::INFINITY, f64::min);
@@ -79,9 +80,11 @@ pub fn write_stress_strain_svg(path: &Path, result: &TestResult) -> Result<()> {
         let orange = RGBColor(230, 120, 20);
         let green = RGBColor(20, 140, 60);
         chart
-            .draw_series(LineSeries::new(
-                c.iter()
-                    .map(|p| (pct(p.axial_strain), mpa(p.axial_stress_pa))),
+            .draw_series(clipped_line(
+                &chart,
+                &c.iter()
+                    .map(|p| (pct(p.axial_strain), mpa(p.axial_stress_pa)))
+                    .collect::<Vec<_>>(),
                 blue.stroke_width(2),
             ))
             .map_err(|e| anyhow!("{e}"))?
@@ -99,9 +102,11 @@ pub fn write_stress_strain_svg(path: &Path, result: &TestResult) -> Result<()> {
             "measurement sphere σzz"
         };
         chart
-            .draw_series(LineSeries::new(
-                c.iter()
-                    .map(|p| (pct(p.axial_strain), mpa(p.sphere_axial_pa))),
+            .draw_series(clipped_line(
+                &chart,
+                &c.iter()
+                    .map(|p| (pct(p.axial_strain), mpa(p.sphere_axial_pa)))
+                    .collect::<Vec<_>>(),
                 orange,
             ))
             .map_err(|e| anyhow!("{e}"))?
@@ -109,9 +114,11 @@ pub fn write_stress_strain_svg(path: &Path, result: &TestResult) -> Result<()> {
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], orange));
         if !brazilian {
             chart
-                .draw_series(LineSeries::new(
-                    c.iter()
-                        .map(|p| (pct(p.lateral_strain), mpa(p.axial_stress_pa))),
+                .draw_series(clipped_line(
+                    &chart,
+                    &c.iter()
+                        .map(|p| (pct(p.lateral_strain), mpa(p.axial_stress_pa)))
+                        .collect::<Vec<_>>(),
                     green.stroke_width(2),
                 ))
                 .map_err(|e| anyhow!("{e}"))?
@@ -135,19 +142,20 @@ pub fn write_stress_strain_svg(path: &Path, result: &TestResult) -> Result<()> {
             .max()
             .unwrap_or(0)
             .max(1);
-        // Integer axis: crack counts are whole numbers (ticks read 500, not 500.0).
-        let cmax = ((cmax as f64 * 1.05).ceil() as u64).max(1);
+        let cmax = (cmax as f64 * 1.05).ceil();
         let mut chart = ChartBuilder::on(&bottom)
             .caption("cracks (bond breaks) by mode", ("sans-serif", 16))
             .margin(15)
             .x_label_area_size(45)
             .y_label_area_size(65)
-            .build_cartesian_2d(cx0..cx1, 0u64..cmax)
+            .build_cartesian_2d(cx0..cx1, 0.0..cmax)
             .map_err(|e| anyhow!("{e}"))?;
         let fcx = tick_format(cx1 - cx0);
         chart
             .configure_mesh()
             .x_label_formatter(&fcx)
+            // Crack counts are whole numbers: ticks read 500, not 500.0.
+            .y_label_formatter(&|v: &f64| format!("{v:.0}"))
             .x_desc(if brazilian {
                 "platen displacement / D (%)"
             } else {
@@ -158,18 +166,22 @@ pub fn write_stress_strain_svg(path: &Path, result: &TestResult) -> Result<()> {
             .map_err(|e| anyhow!("{e}"))?;
         let red = RGBColor(200, 30, 30);
         chart
-            .draw_series(LineSeries::new(
-                c.iter()
-                    .map(|p| (pct(p.axial_strain), p.cracks_tension as u64)),
+            .draw_series(clipped_line(
+                &chart,
+                &c.iter()
+                    .map(|p| (pct(p.axial_strain), p.cracks_tension as f64))
+                    .collect::<Vec<_>>(),
                 red.stroke_width(2),
             ))
             .map_err(|e| anyhow!("{e}"))?
             .label("tensile")
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], red.stroke_width(2)));
         chart
-            .draw_series(LineSeries::new(
-                c.iter()
-                    .map(|p| (pct(p.axial_strain), p.cracks_shear as u64)),
+            .draw_series(clipped_line(
+                &chart,
+                &c.iter()
+                    .map(|p| (pct(p.axial_strain), p.cracks_shear as f64))
+                    .collect::<Vec<_>>(),
                 blue.stroke_width(2),
             ))
             .map_err(|e| anyhow!("{e}"))?
