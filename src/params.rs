@@ -13,6 +13,9 @@ pub enum BondKind {
     Parallel,
     /// Contact bond: point bond with normal and shear strength, no moment.
     Contact,
+    /// Flat joint (Potyondy 2012): a flat interface of elements that break one by one and
+    /// keep resisting rotation while any is in contact (dem/laws/flat_joint.rs).
+    FlatJoint,
 }
 
 /// Micro-parameters of the particle model. Defaults: the paper's Table 4
@@ -58,6 +61,41 @@ pub struct MicroParams {
     pub initial_crack_fraction: f64,
     /// Rolling-resistance coefficient μr (moment limit μr·R̃·Fn). 0 = off.
     pub rolling_resistance: f64,
+    /// Fraction of genesis contacts given an initial normal gap and left unbonded (gapped
+    /// contacts: no force until the gap closes; a crack-closure toe). 0 = off.
+    #[serde(default)]
+    pub gapped_contact_fraction: f64,
+    /// Largest initial gap of a gapped contact over the pair's mean radius R̃ (gaps uniform
+    /// in [0, this·R̃]).
+    #[serde(default)]
+    pub gapped_contact_max_ratio: f64,
+    /// Flat joint (`bond_kind: "flat_joint"`): rings of elements across the interface.
+    #[serde(default = "default_fj_radial_elements")]
+    pub fj_radial_elements: u32,
+    /// Flat joint: elements around each ring.
+    #[serde(default = "default_fj_angular_elements")]
+    pub fj_angular_elements: u32,
+    /// Flat joint: fraction of elements gapped at genesis (unbonded, open by a gap).
+    #[serde(default)]
+    pub fj_gapped_fraction: f64,
+    /// Flat joint: fraction of elements slit at genesis (unbonded, closed).
+    #[serde(default)]
+    pub fj_slit_fraction: f64,
+    /// Flat joint: largest initial gap of a gapped element over min(R1, R2) (uniform).
+    #[serde(default)]
+    pub fj_gap_max_ratio: f64,
+    /// Flat joint: friction angle φ̄b of the bonded elements' shear strength c̄ + σ·tan φ̄b,
+    /// degrees (c̄ = bond_shear_mean_pa, σ̄c = bond_tensile_mean_pa).
+    #[serde(default)]
+    pub fj_friction_angle_deg: f64,
+}
+
+fn default_fj_radial_elements() -> u32 {
+    1
+}
+
+fn default_fj_angular_elements() -> u32 {
+    4
 }
 
 impl Default for MicroParams {
@@ -88,6 +126,14 @@ impl MicroParams {
             bond_gap_ratio: 0.0,
             initial_crack_fraction: 0.0,
             rolling_resistance: 0.0,
+            gapped_contact_fraction: 0.0,
+            gapped_contact_max_ratio: 0.0,
+            fj_radial_elements: default_fj_radial_elements(),
+            fj_angular_elements: default_fj_angular_elements(),
+            fj_gapped_fraction: 0.0,
+            fj_slit_fraction: 0.0,
+            fj_gap_max_ratio: 0.0,
+            fj_friction_angle_deg: 0.0,
         }
     }
 

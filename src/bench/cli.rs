@@ -31,6 +31,12 @@ pub struct Args {
     /// Default 0.4 = YADE's JCFpm sample (bonds within 1.2 × (R1 + R2)).
     #[arg(long, default_value_t = bench::YADE_BOND_GAP_RATIO)]
     pub bond_gap_ratio: f64,
+    /// Bond installed at genesis: parallel, contact or flat-joint (flat_joint also works).
+    #[arg(long, default_value = "parallel", value_parser = parse_bond_kind)]
+    pub bond_kind: crate::params::BondKind,
+    /// Fraction of genesis contacts made gapped contacts (0 = none).
+    #[arg(long, default_value_t = 0.0)]
+    pub gapped_contact_fraction: f64,
     /// Platen speed of the uniaxial loading, m/s (YADE's script moves its top layer at 0.05).
     #[arg(long, default_value_t = 0.05)]
     pub platen_speed: f64,
@@ -70,6 +76,11 @@ pub struct Args {
     pub json: bool,
 }
 
+fn parse_bond_kind(s: &str) -> Result<crate::params::BondKind, String> {
+    serde_json::from_value(serde_json::Value::String(s.replace('-', "_")))
+        .map_err(|_| format!("unknown bond kind {s:?} (parallel, contact, flat-joint)"))
+}
+
 fn mb(bytes: usize) -> f64 {
     bytes as f64 / 1e6
 }
@@ -89,6 +100,8 @@ pub fn run(args: Args) -> Result<()> {
     }
     let spec = BenchSpec {
         bond_gap_ratio: args.bond_gap_ratio,
+        bond_kind: args.bond_kind,
+        gapped_contact_fraction: args.gapped_contact_fraction,
         ..BenchSpec::yade_like(args.balls, args.seed)
     };
     spec.validate()?;

@@ -11,7 +11,7 @@ use anyhow::{bail, Context, Result};
 use serde::{Deserialize, Serialize};
 
 use crate::dem::{snapshot, SimSettings, Vec3, WallControl, World};
-use crate::params::MicroParams;
+use crate::params::{BondKind, MicroParams};
 use crate::virtual_lab::SampleSpec;
 
 /// YADE 2023.02a's figure quoted in the engine issue (7,127 balls, 26,955 interactions, one
@@ -32,7 +32,16 @@ pub struct BenchSpec {
     pub sample: SampleSpec,
     /// Pairs bonded at genesis: in contact or with gap below this × the pair's mean radius.
     pub bond_gap_ratio: f64,
+    /// Bond installed at genesis (the laws' relative speed: `rockfit bench --bond-kind`).
+    #[serde(default)]
+    pub bond_kind: BondKind,
+    /// Fraction of genesis contacts made gapped contacts (gaps uniform in [0, 0.05·R̃]).
+    #[serde(default)]
+    pub gapped_contact_fraction: f64,
 }
+
+/// Largest gap of the bench's gapped contacts over R̃.
+pub const BENCH_GAP_MAX_RATIO: f64 = 0.05;
 
 /// Porosity virtual_lab's genesis grows the balls to; used to pick the resolution for a ball count.
 const GENESIS_POROSITY: f64 = crate::virtual_lab::genesis::GROWTH_POROSITY;
@@ -44,13 +53,22 @@ impl BenchSpec {
         BenchSpec {
             sample: SampleSpec::cube(0.160, resolution_for(balls, 0.160, 1.66), seed),
             bond_gap_ratio: YADE_BOND_GAP_RATIO,
+            bond_kind: BondKind::Parallel,
+            gapped_contact_fraction: 0.0,
         }
     }
 
     /// File name of the cached bonded sample: every field is in it, so a changed spec rebuilds.
     pub fn cache_name(&self) -> String {
+        let mut law = String::new();
+        if self.bond_kind != BondKind::Parallel {
+            law += &format!("_{:?}", self.bond_kind).to_lowercase();
+        }
+        if self.gapped_contact_fraction > 0.0 {
+            law += &format!("_gc{}", (self.gapped_contact_fraction * 1e4).round() as i64);
+        }
         format!(
-            "bench_{}_gap{}_v{}.snap",
+            "bench_{}_gap{}{law}_v{}.snap",
             crate::virtual_lab::cache::cache_key(&self.sample),
             (self.bond_gap_ratio * 1e4).round() as i64,
             snapshot::FORMAT_VERSION
@@ -63,6 +81,12 @@ impl BenchSpec {
             bail!(
                 "bench: bond_gap_ratio must be >= 0, got {}",
                 self.bond_gap_ratio
+            );
+        }
+        if !(0.0..=1.0).contains(&self.gapped_contact_fraction) {
+            bail!(
+                "bench: gapped_contact_fraction must be in [0, 1], got {}",
+                self.gapped_contact_fraction
             );
         }
         Ok(())
@@ -82,6 +106,9 @@ pub fn resolution_for(balls: usize, side_m: f64, ratio: f64) -> f64 {
 pub fn bench_params(spec: &BenchSpec) -> MicroParams {
     MicroParams {
         bond_gap_ratio: spec.bond_gap_ratio,
+        bond_kind: spec.bond_kind,
+        gapped_contact_fraction: spec.gapped_contact_fraction,
+        gapped_contact_max_ratio: BENCH_GAP_MAX_RATIO,
         ..MicroParams::paper_table4()
     }
 }

@@ -1,21 +1,26 @@
-//! Bond record shared by the bond laws: the pair, the bond's geometry, its accumulated
-//! forces and moments, its strengths, and the contact history of the same pair (a bond
-//! acts in parallel with the contact, and after breaking the pair is an ordinary contact).
+//! Pair record of the laws that keep state beyond an ordinary contact (bonds, flat joints,
+//! gapped contacts): the pair, the law, its geometry, accumulated forces and moments,
+//! strengths, the contact history of the same pair (a parallel bond acts beside the contact,
+//! and a broken bond becomes an ordinary contact), and any law-owned state.
 
-use serde::{Deserialize, Serialize};
+use serde::de::{self, SeqAccess, Visitor};
+use serde::ser::SerializeTuple;
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use super::crack::CrackMode;
-use super::linear_contact::ContactState;
+use super::laws::linear_contact::ContactState;
+use super::laws::{LawKind, LawState};
 use super::Vec3;
-use crate::params::BondKind;
 
-/// One bond between balls `i < j` (current indices). Forces and moments act on ball j;
+/// One record between balls `i < j` (current indices). Forces and moments act on ball j;
 /// ball i gets the opposite.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Bond {
     pub i: u32,
     pub j: u32,
-    pub kind: BondKind,
+    pub kind: LawKind,
+    /// The record's law is live. Bonds clear it when they break (the pair goes on as an
+    /// ordinary contact); flat joints and gapped contacts keep it for the life of the pair.
     pub intact: bool,
     /// Bond radius R̄ (parallel: λ̄·min(R1,R2); contact bond: min(R1,R2)), m.
     pub radius_m: f64,
@@ -35,13 +40,89 @@ pub struct Bond {
     pub contact: ContactState,
     /// Set in the step it broke, cleared when the crack is logged.
     pub(crate) just_broke: Option<CrackMode>,
+    /// Law-owned state (flat-joint elements); None for the other laws.
+    pub state: Option<Box<LawState>>,
+}
+
+/// Fields before `state`, in snapshot order.
+const SHARED_FIELDS: usize = 14;
+
+/// Snapshot encoding: the shared fields in declaration order, then the law state only for
+/// laws that have one, so records of the other laws encode exactly as before it existed.
+impl Serialize for Bond {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut t = s.serialize_tuple(SHARED_FIELDS + self.state.is_some() as usize)?;
+        t.serialize_element(&self.i)?;
+        t.serialize_element(&self.j)?;
+        t.serialize_element(&self.kind)?;
+        t.serialize_element(&self.intact)?;
+        t.serialize_element(&self.radius_m)?;
+        t.serialize_element(&self.d0_m)?;
+        t.serialize_element(&self.fn_n)?;
+        t.serialize_element(&self.fs_n)?;
+        t.serialize_element(&self.mt_nm)?;
+        t.serialize_element(&self.mb_nm)?;
+        t.serialize_element(&self.tensile_strength_pa)?;
+        t.serialize_element(&self.shear_strength_pa)?;
+        t.serialize_element(&self.contact)?;
+        t.serialize_element(&self.just_broke)?;
+        if let Some(st) = &self.state {
+            t.serialize_element(st.as_ref())?;
+        }
+        t.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for Bond {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Bond, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = Bond;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a bond record")
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut a: A) -> Result<Bond, A::Error> {
+                let mut k = 0;
+                macro_rules! next {
+                    () => {{
+                        k += 1;
+                        a.next_element()?
+                            .ok_or_else(|| de::Error::invalid_length(k - 1, &self))?
+                    }};
+                }
+                let mut b = Bond {
+                    i: next!(),
+                    j: next!(),
+                    kind: next!(),
+                    intact: next!(),
+                    radius_m: next!(),
+                    d0_m: next!(),
+                    fn_n: next!(),
+                    fs_n: next!(),
+                    mt_nm: next!(),
+                    mb_nm: next!(),
+                    tensile_strength_pa: next!(),
+                    shear_strength_pa: next!(),
+                    contact: next!(),
+                    just_broke: next!(),
+                    state: None,
+                };
+                if b.kind.has_state() {
+                    let st: LawState = next!();
+                    b.state = Some(Box::new(st));
+                }
+                Ok(b)
+            }
+        }
+        d.deserialize_tuple(SHARED_FIELDS + 1, V)
+    }
 }
 
 impl Bond {
     pub(crate) fn new(
         i: u32,
         j: u32,
-        kind: BondKind,
+        kind: LawKind,
         radius_m: f64,
         d0_m: f64,
         tensile_strength_pa: f64,
@@ -63,6 +144,7 @@ impl Bond {
             shear_strength_pa,
             contact,
             just_broke: None,
+            state: None,
         }
     }
 
@@ -88,6 +170,11 @@ impl Bond {
         self.mb_nm = -self.mb_nm;
         self.contact.fs = -self.contact.fs;
         self.contact.mr = -self.contact.mr;
+        if let Some(st) = self.state.as_deref_mut() {
+            match st {
+                LawState::FlatJoint(fj) => fj.flip(),
+            }
+        }
     }
 
     /// Forget the bond's own forces (it broke).

@@ -7,9 +7,9 @@ use serde::{Deserialize, Serialize};
 use super::balls::Balls;
 use super::bond::Bond;
 use super::geometry::PairGeom;
+use super::laws::linear_contact::{ContactState, LinearContact};
 use super::laws::Laws;
-use super::linear_contact::ContactState;
-use super::soa_kernel::{eligible, soa_bond_block, Lanes};
+use super::soa_kernel::{eligible, soa_bond_block, soa_bond_subset, Lanes};
 use super::Vec3;
 
 /// An unbonded candidate pair i < j within the Verlet cut-off.
@@ -42,8 +42,11 @@ pub struct ContactInfo {
     pub overlap_m: f64,
     /// Force on ball j in the last step, N.
     pub force_n: Vec3,
-    /// Some(index into `World::bonds()`) if bonded (intact or just broken).
+    /// Some(index into `World::bonds()`) if the pair has a record (bond, flat joint, gapped
+    /// contact; live or just broken).
     pub bond: Option<usize>,
+    /// The record still bonds the pair (an intact bond, a flat joint with a bonded element).
+    pub bonded: bool,
 }
 
 #[inline(always)]
@@ -114,7 +117,7 @@ pub(crate) fn pair_kernel(laws: &Laws, balls: &Balls, p: &mut Pair, dt: f64) -> 
     // Cheap reject before the full kinematics: most far candidates never touch.
     let dx = balls.pos[j] - balls.pos[i];
     let rs = balls.radius[i] + balls.radius[j];
-    if dx.norm_squared() >= rs * rs {
+    if !LinearContact::touching(dx.norm_squared(), rs) {
         p.contact = ContactState::default();
         return PairOut::default();
     }
@@ -191,10 +194,36 @@ fn bond_block_any(
     let mut gs = [PairGeom::zero(); BLOCK];
     let mut lanes = Lanes::new();
     let mut broke = false;
+    let mut idx = [0u8; BLOCK];
     for (bs, os) in bonds.chunks_mut(BLOCK).zip(out.chunks_mut(BLOCK)) {
         if eligible(laws, bs) {
             broke |= soa_bond_block(laws, balls, bs, os, dt, &mut lanes);
             continue;
+        }
+        // A block that mixes parallel bonds with live records of laws without a vector
+        // kernel: the bonds in the vector kernel, the rest scalar. Blocks holding a broken
+        // bond stay all scalar, as before there were such laws (the two builds agree to
+        // rounding, not bit for bit, so moving bonds between them would change results).
+        if laws.contact.rolling == 0.0 && bs.iter().all(|b| b.intact) {
+            let mut n = 0;
+            let mut vector = [false; BLOCK];
+            for (k, b) in bs.iter().enumerate() {
+                if laws.vectorised(b) {
+                    idx[n] = k as u8;
+                    vector[k] = true;
+                    n += 1;
+                }
+            }
+            if n > 0 {
+                broke |= soa_bond_subset(laws, balls, bs, os, &idx[..n], dt, &mut lanes);
+                for ((b, o), v) in bs.iter_mut().zip(os.iter_mut()).zip(vector) {
+                    if !v {
+                        let g = geom(balls, b.i as usize, b.j as usize, dt);
+                        broke |= bond_law(laws, b, &g, dt, o);
+                    }
+                }
+                continue;
+            }
         }
         for (g, b) in gs.iter_mut().zip(bs.iter()) {
             *g = geom(balls, b.i as usize, b.j as usize, dt);
@@ -206,8 +235,8 @@ fn bond_block_any(
     broke
 }
 
-/// Bond kernel for given kinematics: the bond law (if intact) in parallel with the contact
-/// law; writes the output, returns true if the bond broke in this step.
+/// Record kernel for given kinematics: the record's law (if live) and the frictional contact
+/// where it acts beside it; writes the output, returns true if a bond broke in this step.
 #[inline(always)]
 pub(crate) fn bond_law(
     laws: &Laws,
@@ -220,11 +249,10 @@ pub(crate) fn bond_law(
     let mut f = Vec3::zeros();
     let mut m = Vec3::zeros();
     let mut broke = false;
-    let contact_acts = !b.intact || Laws::contact_beside_bond(b.kind);
+    let contact_acts = laws.contact_beside(b);
     if b.intact {
-        let (fb, mb, mode) = laws.bond_update(b, &g, dt);
+        let (fb, mb, mode) = laws.update(b, &g, dt);
         if let Some(mode) = mode {
-            b.intact = false;
             b.just_broke = Some(mode);
             broke = true;
         }

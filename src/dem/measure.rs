@@ -43,13 +43,12 @@ impl World {
         let bonds = det_sum(self.bonds.len(), |k| {
             let mut bd = self.bonds[k].clone();
             let g = geom(b, bd.i as usize, bd.j as usize, dt);
-            let contact_acts = !bd.intact || Laws::contact_beside_bond(bd.kind);
+            let contact_acts = laws.contact_beside(&bd);
             let mut e = 0.0;
             if bd.intact {
-                let (_, _, mode) = laws.bond_update(&mut bd, &g, dt);
-                if mode.is_none() {
-                    e += laws.bond_energy(&bd, g.r1, g.r2);
-                }
+                laws.update(&mut bd, &g, dt);
+                // A bond that broke in that update has no forces left, hence no energy.
+                e += laws.energy(&bd, &g);
             }
             if contact_acts {
                 let mut c = bd.contact;
@@ -120,8 +119,9 @@ impl World {
             let r = b.radius[i] + b.radius[j];
             (b.pos[j] - b.pos[i]).norm_squared() < r * r
         };
+        let laws = Laws::from_params(&self.params);
         for bd in &self.bonds {
-            if bd.intact || touching(bd.i, bd.j) {
+            if laws.acts(bd, &geom(b, bd.i as usize, bd.j as usize, 0.0)) {
                 c[bd.i as usize] += 1;
                 c[bd.j as usize] += 1;
             }

@@ -7,18 +7,14 @@ use super::balls::Balls;
 use super::bond::Bond;
 use super::crack::CrackMode;
 use super::interaction::{PairOut, BLOCK};
-use super::laws::{ContactLaw, Laws};
+use super::laws::Laws;
 use super::Vec3;
-use crate::params::BondKind;
 
-/// Can `soa_bond_block` handle these bonds? (intact parallel bonds, no rolling resistance)
+/// Can `soa_bond_block` handle these bonds? (records whose law declares this kernel, i.e.
+/// intact parallel bonds; no rolling resistance)
 #[inline]
 pub(crate) fn eligible(laws: &Laws, bonds: &[Bond]) -> bool {
-    let ContactLaw::Linear(c) = laws.contact;
-    c.rolling == 0.0
-        && bonds
-            .iter()
-            .all(|b| b.intact && b.kind == BondKind::Parallel)
+    laws.contact.rolling == 0.0 && bonds.iter().all(|b| laws.vectorised(b))
 }
 
 /// Scratch of `soa_bond_block`: one array per scalar, `BLOCK` lanes.
@@ -106,13 +102,56 @@ pub(crate) fn soa_bond_block(
     s: &mut Lanes,
 ) -> bool {
     debug_assert!(bonds.len() <= BLOCK && out.len() == bonds.len());
-    let ContactLaw::Linear(lc) = laws.contact;
+    let n = bonds.len();
+    soa_lanes(laws, balls, bonds, out, n, |k| k, dt, s)
+}
+
+/// The same for the intact parallel bonds `idx` of a block that also holds records of laws
+/// without a vector kernel (gapped contacts, flat joints); the caller runs those.
+#[inline(always)]
+pub(crate) fn soa_bond_subset(
+    laws: &Laws,
+    balls: &Balls,
+    bonds: &mut [Bond],
+    out: &mut [PairOut],
+    idx: &[u8],
+    dt: f64,
+    s: &mut Lanes,
+) -> bool {
+    debug_assert!(idx.len() <= BLOCK && out.len() == bonds.len());
+    soa_lanes(
+        laws,
+        balls,
+        bonds,
+        out,
+        idx.len(),
+        |k| idx[k] as usize,
+        dt,
+        s,
+    )
+}
+
+/// Lane k holds bond `at(k)`, for k < n.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn soa_lanes(
+    laws: &Laws,
+    balls: &Balls,
+    bonds: &mut [Bond],
+    out: &mut [PairOut],
+    n: usize,
+    at: impl Fn(usize) -> usize,
+    dt: f64,
+    s: &mut Lanes,
+) -> bool {
+    let lc = laws.contact;
     let pb = laws.parallel;
     // Lanes past bonds.len() hold stale values of an earlier block: computed, never stored.
     let a = &mut s.0;
     // Gather: the balls' state and the bond's, copied in; the kinematics are computed in
     // the vector loop below.
-    for (k, b) in bonds.iter().enumerate() {
+    for k in 0..n {
+        let b = &bonds[at(k)];
         let (i, j) = (b.i as usize, b.j as usize);
         let dx = balls.pos[j] - balls.pos[i];
         let dv = balls.vel[j] - balls.vel[i];
@@ -295,7 +334,9 @@ pub(crate) fn soa_bond_block(
     }
     // Scatter back.
     let mut broke = false;
-    for (k, (b, o)) in bonds.iter_mut().zip(out.iter_mut()).enumerate() {
+    for k in 0..n {
+        let m = at(k);
+        let (b, o) = (&mut bonds[m], &mut out[m]);
         b.fn_n = a[FN][k];
         b.fs_n = Vec3::new(a[FSX][k], a[FSY][k], a[FSZ][k]);
         b.mt_nm = a[MT][k];
@@ -304,11 +345,11 @@ pub(crate) fn soa_bond_block(
         // Rolling moment cleared once apart, as a bit mask: touching and apart bonds are
         // interleaved, and a branch here mispredicts often. Same bits as the branch
         // (all-zero bits are +0.0, as Vec3::zeros()).
-        let m = ((a[OV][k] <= 0.0) as u64).wrapping_sub(1);
+        let mask = ((a[OV][k] <= 0.0) as u64).wrapping_sub(1);
         let mr = &mut b.contact.mr;
-        mr.x = f64::from_bits(mr.x.to_bits() & m);
-        mr.y = f64::from_bits(mr.y.to_bits() & m);
-        mr.z = f64::from_bits(mr.z.to_bits() & m);
+        mr.x = f64::from_bits(mr.x.to_bits() & mask);
+        mr.y = f64::from_bits(mr.y.to_bits() & mask);
+        mr.z = f64::from_bits(mr.z.to_bits() & mask);
         let mode = a[MODE][k];
         if mode != 0.0 {
             b.intact = false;
@@ -332,7 +373,8 @@ pub(crate) fn soa_bond_block(
 mod tests {
     use super::*;
     use crate::dem::interaction::{bond_law, geom};
-    use crate::dem::linear_contact::ContactState;
+    use crate::dem::laws::linear_contact::ContactState;
+    use crate::dem::laws::LawKind;
     use crate::params::MicroParams;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
@@ -391,7 +433,7 @@ mod tests {
             let mut b = Bond::new(
                 i,
                 j,
-                BondKind::Parallel,
+                LawKind::Parallel,
                 0.5 * r1.min(r2),
                 (r1 + r2) * rng.gen_range(0.98..1.02),
                 s,
@@ -428,6 +470,32 @@ mod tests {
             assert!(close(x.fn_n, y.fn_n) && close(x.mt_nm, y.mt_nm));
             assert!(close3(&x.fs_n, &y.fs_n) && close3(&x.mb_nm, &y.mb_nm));
             assert!(close3(&x.contact.fs, &y.contact.fs) && x.contact.mr == y.contact.mr);
+        }
+        for (x, y) in oa.iter().zip(&ob) {
+            assert!(close3(&x.f2, &y.f2) && close3(&x.t[0], &y.t[0]) && close3(&x.t[1], &y.t[1]));
+        }
+        // Blocks that mix in records of a law without a vector kernel (every third one a
+        // gapped contact): the parallel bonds through `soa_bond_subset`, the same results.
+        let mut mixed = bonds.clone();
+        for b in mixed.iter_mut().step_by(3) {
+            b.kind = LawKind::Gapped;
+        }
+        let mut a = mixed.clone();
+        let mut b = mixed;
+        crate::dem::interaction::bond_block(&laws, &balls, &mut a, &mut oa, dt);
+        for (bd, o) in b.iter_mut().zip(ob.iter_mut()) {
+            let g = geom(&balls, bd.i as usize, bd.j as usize, dt);
+            bond_law(&laws, bd, &g, dt, o);
+        }
+        assert!(a.iter().filter(|x| !x.intact).count() > 5);
+        assert_eq!(
+            a.iter().filter(|x| x.kind == LawKind::Gapped).count(),
+            n.div_ceil(3)
+        );
+        for (x, y) in a.iter().zip(&b) {
+            assert_eq!(x.intact, y.intact);
+            assert!(close(x.fn_n, y.fn_n) && close3(&x.fs_n, &y.fs_n));
+            assert!(close3(&x.contact.fs, &y.contact.fs));
         }
         for (x, y) in oa.iter().zip(&ob) {
             assert!(close3(&x.f2, &y.f2) && close3(&x.t[0], &y.t[0]) && close3(&x.t[1], &y.t[1]));

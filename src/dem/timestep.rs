@@ -46,7 +46,7 @@ pub fn critical_dt(
         let (kn, ks) = laws.contact.stiffness(0.5 * (r1 + r2));
         add(i, j, kn, ks, 0.0, 0.0);
         if b.intact {
-            let (bn, bs, bb, bt) = laws.bond_stiffness(b, r1, r2);
+            let [bn, bs, bb, bt] = laws.stiffness(b, r1, r2);
             add(i, j, bn, bs, bb, bt);
         }
     }

@@ -217,7 +217,6 @@ pub fn cracks_vtp(cracks: &[Crack], sides: usize) -> String {
 
 /// The interactions of `world` that touch or are bonded, as lines.
 pub fn world_pairs(world: &World) -> Vec<PairLine> {
-    let bonds = world.bonds();
     world
         .contacts()
         .into_iter()
@@ -227,7 +226,7 @@ pub fn world_pairs(world: &World) -> Vec<PairLine> {
             PairLine {
                 a: c.i,
                 b: c.j,
-                bonded: c.bond.is_some_and(|k| bonds[k].intact),
+                bonded: c.bonded,
                 normal_force_n: -fn_along,
                 shear_force_n: (c.force_n - fn_along * c.normal).norm(),
             }

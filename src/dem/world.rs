@@ -15,8 +15,10 @@ use super::crack::Crack;
 use super::error::DemError;
 use super::integrator::gather_and_integrate;
 use super::interaction::{bond_block, geom, pair_block, ContactInfo, Pair, PairOut, BLOCK};
+use super::laws::flat_joint::FlatJointState;
+use super::laws::linear_contact::{ContactState, LinearContact};
 use super::laws::Laws;
-use super::linear_contact::ContactState;
+use super::laws::{LawKind, LawState};
 use super::morton::morton_order;
 use super::neighbour::candidate_pairs;
 use super::settings::SimSettings;
@@ -321,6 +323,7 @@ impl World {
     fn rebuild(&mut self, full: bool) -> Result<(), DemError> {
         if full {
             self.params.validate().map_err(DemError::InvalidParams)?;
+            super::laws::validate_params(&self.params).map_err(DemError::InvalidParams)?;
             if !(self.settings.dt_safety > 0.0 && self.settings.density_scale > 0.0) {
                 return Err(DemError::Setup(format!(
                     "dt_safety ({}) and density_scale ({}) must be positive",
@@ -619,10 +622,70 @@ impl World {
             let sigma = truncated_normal(&mut rng, p.bond_tensile_mean_pa, p.bond_tensile_std_pa);
             let tau = truncated_normal(&mut rng, p.bond_shear_mean_pa, p.bond_shear_std_pa);
             let radius = match p.bond_kind {
-                BondKind::Parallel => p.bond_radius_multiplier * r1.min(r2),
+                BondKind::Parallel | BondKind::FlatJoint => p.bond_radius_multiplier * r1.min(r2),
                 BondKind::Contact => r1.min(r2),
             };
-            new.push(Bond::new(i, j, p.bond_kind, radius, d, sigma, tau, contact));
+            let kind = LawKind::of_bond(p.bond_kind);
+            let mut b = Bond::new(i, j, kind, radius, d, sigma, tau, contact);
+            if kind == LawKind::FlatJoint {
+                let n = (self.balls.pos[ju] - self.balls.pos[iu]) / d;
+                let st = FlatJointState::new(&n, &p, r1.min(r2), &mut rng);
+                b.state = Some(Box::new(LawState::FlatJoint(st)));
+            }
+            new.push(b);
+        }
+        let count = new.len();
+        self.bonds.extend(new);
+        self.bonds.sort_unstable_by_key(|b| (b.i, b.j));
+        if self.rebuild(true).is_err() {
+            self.dirty = true;
+        }
+        count
+    }
+
+    /// Gapped contacts (laws/gapped_contact.rs): of the pairs within the bonding range that
+    /// have no record yet, a random `fraction` is given a normal gap uniform in
+    /// [0, `max_ratio`·R̃] and left unbonded (`bond_contacts` skips pairs with a record).
+    /// ChaCha8 draws seeded by `seed` in (i, j) order; returns the number installed.
+    pub fn add_gapped_contacts(&mut self, seed: u64, fraction: f64, max_ratio: f64) -> usize {
+        if self.ensure_built().is_err() {
+            self.dirty = true;
+        }
+        let gap_ratio = self.params.bond_gap_ratio;
+        let rmax = self.balls.max_radius();
+        let cand = candidate_pairs(&self.balls.pos, &self.balls.radius, gap_ratio * rmax);
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut new = Vec::new();
+        for (i, j) in cand {
+            let (iu, ju) = (i as usize, j as usize);
+            let (r1, r2) = (self.balls.radius[iu], self.balls.radius[ju]);
+            let d = (self.balls.pos[ju] - self.balls.pos[iu]).norm();
+            let rt = 0.5 * (r1 + r2);
+            if d - r1 - r2 > gap_ratio * rt
+                || self
+                    .bonds
+                    .binary_search_by_key(&(i, j), |b| (b.i, b.j))
+                    .is_ok()
+                || rng.gen::<f64>() >= fraction
+            {
+                continue;
+            }
+            let gap = rng.gen::<f64>() * max_ratio * rt;
+            let contact = match self.pairs.binary_search_by_key(&(i, j), |q| (q.i, q.j)) {
+                Ok(k) => self.pairs[k].contact,
+                Err(_) => ContactState::default(),
+            };
+            // The record's d0 is the closure distance R1 + R2 − g; no strengths (never breaks).
+            new.push(Bond::new(
+                i,
+                j,
+                LawKind::Gapped,
+                r1.min(r2),
+                r1 + r2 - gap,
+                0.0,
+                0.0,
+                contact,
+            ));
         }
         let count = new.len();
         self.bonds.extend(new);
@@ -726,16 +789,21 @@ impl World {
 
     /// Every ball pair that touches or is bonded, with its last-step force (for export).
     pub fn contacts(&self) -> Vec<ContactInfo> {
+        let laws = Laws::from_params(&self.params);
         let mut v = Vec::new();
         let nb = self.bonds.len();
         let iter = self
             .bonds
             .iter()
-            .map(|b| (b.i, b.j, b.intact))
-            .chain(self.pairs.iter().map(|p| (p.i, p.j, false)));
-        for (k, (i, j, intact)) in iter.enumerate() {
+            .map(|b| (b.i, b.j, Some(b)))
+            .chain(self.pairs.iter().map(|p| (p.i, p.j, None)));
+        for (k, (i, j, rec)) in iter.enumerate() {
             let g = geom(&self.balls, i as usize, j as usize, 0.0);
-            if g.overlap > 0.0 || intact {
+            let acts = match rec {
+                Some(b) => laws.acts(b, &g),
+                None => laws.contact.acts(&g),
+            };
+            if acts {
                 v.push(ContactInfo {
                     i: i as usize,
                     j: j as usize,
@@ -744,26 +812,30 @@ impl World {
                     overlap_m: g.overlap,
                     force_n: self.out.get(k).map(|o| o.f2).unwrap_or_default(),
                     bond: (k < nb).then_some(k),
+                    bonded: rec.is_some_and(|b| laws.bonded(b)),
                 });
             }
         }
         v
     }
 
+    /// Records that still bond their pair (intact bonds, flat joints with a bonded element).
     pub fn num_bonds(&self) -> usize {
-        self.bonds.iter().filter(|b| b.intact).count()
+        let laws = Laws::from_params(&self.params);
+        self.bonds.iter().filter(|b| laws.bonded(b)).count()
     }
 
-    /// Ball–ball pairs touching or bonded.
+    /// Ball–ball pairs that exert force: touching, bonded, or a closed gapped contact.
     pub fn num_contacts(&self) -> usize {
+        let laws = Laws::from_params(&self.params);
         let touching = |i: u32, j: u32| {
             let (i, j) = (i as usize, j as usize);
             let r = self.balls.radius[i] + self.balls.radius[j];
-            (self.balls.pos[j] - self.balls.pos[i]).norm_squared() < r * r
+            LinearContact::touching((self.balls.pos[j] - self.balls.pos[i]).norm_squared(), r)
         };
         self.bonds
             .iter()
-            .filter(|b| b.intact || touching(b.i, b.j))
+            .filter(|b| laws.acts(b, &geom(&self.balls, b.i as usize, b.j as usize, 0.0)))
             .count()
             + self.pairs.iter().filter(|p| touching(p.i, p.j)).count()
     }

@@ -70,6 +70,7 @@ pub fn prepare(params: &MicroParams, packed: &PackedSample, opts: &RunOptions) -
     if cube {
         world.set_box_walls(walls);
     }
+    install_gapped_contacts(&mut world, params, packed.spec.seed);
     let bonds = world.bond_contacts(packed.spec.seed ^ 0xB0_4D5);
     // Release: move every wall clear of the sample, relax to equilibrium, then bring each
     // wall back to touch the relaxed sample.
@@ -91,6 +92,18 @@ pub fn prepare(params: &MicroParams, packed: &PackedSample, opts: &RunOptions) -
         preparation_steps: steps,
         bonds,
     })
+}
+
+/// Gapped contacts (model extension, off by default): before bonding, give a fraction of the
+/// contacts an initial normal gap so that they stay unbonded (dem/laws/gapped_contact.rs).
+fn install_gapped_contacts(world: &mut World, params: &MicroParams, seed: u64) {
+    if params.gapped_contact_fraction > 0.0 {
+        world.add_gapped_contacts(
+            seed ^ 0x6A_99ED,
+            params.gapped_contact_fraction,
+            params.gapped_contact_max_ratio,
+        );
+    }
 }
 
 /// Put each existing wall on the sample's current extent (touching, no overlap).

@@ -2,10 +2,11 @@
 //! and shear force, twisting and bending moment, k̄n = Ēc/L, k̄s = k̄n/k̄r; breaks when the rim
 //! stress σmax = −F̄n/A + |M̄b|R̄/I reaches σ̄c (tension) or τmax = |F̄s|/A + |M̄t|R̄/J reaches τ̄c.
 
-use super::bond::Bond;
-use super::crack::CrackMode;
-use super::geometry::{to_tangent_plane, PairGeom};
-use super::Vec3;
+use super::RecordLaw;
+use crate::dem::bond::Bond;
+use crate::dem::crack::CrackMode;
+use crate::dem::geometry::{to_tangent_plane, PairGeom};
+use crate::dem::Vec3;
 use crate::params::MicroParams;
 
 /// Parameters of the parallel bond law.
@@ -27,7 +28,7 @@ impl ParallelBondLaw {
 
     /// Normal and shear stiffness per area (k̄n = Ēc/L, k̄s), Pa/m, with L = R1 + R2.
     #[inline]
-    pub fn stiffness(&self, r1: f64, r2: f64) -> (f64, f64) {
+    pub fn unit_stiffness(&self, r1: f64, r2: f64) -> (f64, f64) {
         let kn = self.modulus_pa / (r1 + r2);
         (kn, kn / self.stiffness_ratio)
     }
@@ -35,7 +36,7 @@ impl ParallelBondLaw {
     /// Advance the bond one step; returns force and moment on ball j and the failure mode
     /// if it broke this step (then its forces are already zero).
     #[inline(always)]
-    pub fn update(&self, b: &mut Bond, g: &PairGeom, dt: f64) -> (Vec3, Vec3, Option<CrackMode>) {
+    pub fn advance(&self, b: &mut Bond, g: &PairGeom, dt: f64) -> (Vec3, Vec3, Option<CrackMode>) {
         let kn = self.modulus_pa / (g.r1 + g.r2);
         let ks = kn * self.inv_stiffness_ratio;
         let r2 = b.radius_m * b.radius_m;
@@ -57,10 +58,20 @@ impl ParallelBondLaw {
         }
         (n * b.fn_n + b.fs_n, n * b.mt_nm + b.mb_nm, None)
     }
+}
 
-    /// Strain energy of the bond, J.
-    pub fn energy(&self, b: &Bond, r1: f64, r2: f64) -> f64 {
-        let (kn, ks) = self.stiffness(r1, r2);
+impl RecordLaw for ParallelBondLaw {
+    #[inline(always)]
+    fn update(&self, b: &mut Bond, g: &PairGeom, dt: f64) -> (Vec3, Vec3, Option<CrackMode>) {
+        let r = self.advance(b, g, dt);
+        if r.2.is_some() {
+            b.intact = false;
+        }
+        r
+    }
+
+    fn energy(&self, b: &Bond, g: &PairGeom) -> f64 {
+        let (kn, ks) = self.unit_stiffness(g.r1, g.r2);
         let a = b.area_m2();
         let i = b.inertia_m4();
         let j = 2.0 * i;
@@ -68,6 +79,28 @@ impl ParallelBondLaw {
             + b.fs_n.norm_squared() / (ks * a)
             + b.mt_nm * b.mt_nm / (ks * j)
             + b.mb_nm.norm_squared() / (kn * i))
+    }
+
+    fn stiffness(&self, b: &Bond, r1: f64, r2: f64) -> [f64; 4] {
+        let (kn, ks) = self.unit_stiffness(r1, r2);
+        let a = b.area_m2();
+        let i = b.inertia_m4();
+        [kn * a, ks * a, kn * i, ks * 2.0 * i]
+    }
+
+    /// An intact bond always acts.
+    fn acts(&self, _b: &Bond, _g: &PairGeom) -> bool {
+        true
+    }
+
+    /// The frictional contact acts beside the cement (Potyondy & Cundall 2004).
+    fn contact_beside(&self) -> bool {
+        true
+    }
+
+    /// `soa_kernel` holds the vector build of `advance` (with the contact beside it).
+    fn vectorised(&self, _b: &Bond) -> bool {
+        true
     }
 }
 

@@ -2,11 +2,12 @@
 //! carrying tension and shear but no moment and no slip; breaks when the tensile normal force
 //! reaches σ̄c·A or the shear force reaches τ̄c·A (A = π·min(R1,R2)²).
 
-use super::bond::Bond;
-use super::crack::CrackMode;
-use super::geometry::{to_tangent_plane, PairGeom};
 use super::linear_contact::LinearContact;
-use super::Vec3;
+use super::RecordLaw;
+use crate::dem::bond::Bond;
+use crate::dem::crack::CrackMode;
+use crate::dem::geometry::{to_tangent_plane, PairGeom};
+use crate::dem::Vec3;
 
 /// Contact bond law; stiffness from the linear contact law's parameters.
 #[derive(Clone, Copy, Debug)]
@@ -14,9 +15,9 @@ pub struct ContactBondLaw {
     pub contact: LinearContact,
 }
 
-impl ContactBondLaw {
+impl RecordLaw for ContactBondLaw {
     #[inline(always)]
-    pub fn update(&self, b: &mut Bond, g: &PairGeom, dt: f64) -> (Vec3, Vec3, Option<CrackMode>) {
+    fn update(&self, b: &mut Bond, g: &PairGeom, dt: f64) -> (Vec3, Vec3, Option<CrackMode>) {
         let rt = g.mean_radius();
         let kn = self.contact.kn(rt);
         let ks = kn / self.contact.stiffness_ratio;
@@ -39,14 +40,25 @@ impl ContactBondLaw {
                 Vec3::zeros()
             };
             b.clear_forces();
+            b.intact = false;
             return (Vec3::zeros(), Vec3::zeros(), mode);
         }
         (g.n * b.fn_n + b.fs_n, Vec3::zeros(), None)
     }
 
-    pub fn energy(&self, b: &Bond, rt: f64) -> f64 {
-        let kn = self.contact.kn(rt);
+    fn energy(&self, b: &Bond, g: &PairGeom) -> f64 {
+        let kn = self.contact.kn(g.mean_radius());
         let ks = kn / self.contact.stiffness_ratio;
         0.5 * (b.fn_n * b.fn_n / kn + b.fs_n.norm_squared() / ks)
+    }
+
+    fn stiffness(&self, _b: &Bond, r1: f64, r2: f64) -> [f64; 4] {
+        let (kn, ks) = self.contact.stiffness(0.5 * (r1 + r2));
+        [kn, ks, 0.0, 0.0]
+    }
+
+    /// An intact bond acts in tension and compression.
+    fn acts(&self, _b: &Bond, _g: &PairGeom) -> bool {
+        true
     }
 }

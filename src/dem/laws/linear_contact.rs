@@ -4,8 +4,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::geometry::{to_tangent_plane, PairGeom};
-use super::Vec3;
+use crate::dem::geometry::{to_tangent_plane, PairGeom};
+use crate::dem::Vec3;
 use crate::params::MicroParams;
 
 /// History of one contact: shear force and rolling moment on ball 2.
@@ -44,6 +44,25 @@ impl LinearContact {
     #[inline]
     pub fn ks(&self, mean_radius: f64) -> f64 {
         self.kn(mean_radius) / self.stiffness_ratio
+    }
+
+    /// Normal and shear stiffness of a contact with mean radius R̃ (time step), N/m.
+    #[inline]
+    pub fn stiffness(&self, mean_radius: f64) -> (f64, f64) {
+        (self.kn(mean_radius), self.ks(mean_radius))
+    }
+
+    /// Does the contact act in this geometry (the balls overlap)?
+    #[inline(always)]
+    pub fn acts(&self, g: &PairGeom) -> bool {
+        g.overlap > 0.0
+    }
+
+    /// The same test before the kinematics, from the squared centre distance and the sum of
+    /// the radii (the cheap reject of the pair kernel).
+    #[inline(always)]
+    pub fn touching(d2: f64, radius_sum: f64) -> bool {
+        d2 < radius_sum * radius_sum
     }
 
     /// Force and moment on ball 2 (ball 1 gets the opposite); updates the history.
