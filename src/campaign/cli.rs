@@ -34,6 +34,9 @@ pub struct Args {
     /// Run a parameter study spec instead of a schedule (JSON).
     #[arg(long)]
     pub study: Option<PathBuf>,
+    /// Run a model-extension reach spec instead of a schedule (JSON, campaign/reach.rs).
+    #[arg(long, conflicts_with = "study")]
+    pub reach: Option<PathBuf>,
     /// Output folder (report, strengths.csv, checkpoint in runs/).
     #[arg(long)]
     pub out: PathBuf,
@@ -150,6 +153,27 @@ fn run_inner(args: &Args, threads: usize) -> Result<()> {
         "cargo run --release -- campaign {}",
         std::env::args().skip(2).collect::<Vec<_>>().join(" ")
     );
+    if let Some(path) = &args.reach {
+        let spec = super::reach::ReachSpec::read(path)?;
+        let r = super::reach::run_and_report(
+            &spec,
+            &params,
+            &params_source,
+            &runner,
+            &args.out,
+            &command,
+        )?;
+        eprintln!(
+            "reach {}: {} rows, {} tests computed, {} reused, {:.0} s; report in {}",
+            spec.name,
+            r.rows.len(),
+            r.counts.computed,
+            r.counts.reused,
+            r.wall_time_s,
+            args.out.join("README.md").display()
+        );
+        return Ok(());
+    }
     if let Some(study) = &args.study {
         let spec = StudySpec::read(study)?;
         let r = run_and_report(

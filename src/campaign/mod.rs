@@ -8,6 +8,7 @@
 pub mod campaign;
 pub mod cli;
 pub mod plot;
+pub mod reach;
 pub mod report;
 pub mod runner;
 pub mod schedule;

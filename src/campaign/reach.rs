@@ -1,0 +1,583 @@
+//! The measured reach of the model extensions (issue 10): for each named setting (micro-
+//! parameters set on top of the base), resolution and seed, a UCS, a Brazilian and triaxial
+//! tests give UCS/T, the Mohr–Coulomb c and φ, E, ν and the crack-closure toe of the UCS
+//! curve; written as README.md with the table, two SVG plots and prose from the numbers.
+
+use std::fmt::Write as _;
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::{anyhow, bail, Context, Result};
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+
+use super::plot::{chart_svg, Series};
+use super::runner::{run_jobs_soft, Job, RunCounts, RunnerOptions, Stats, TestRecord};
+use crate::criteria::{fit_all, CriterionKind, FitMode, FitOptions, StressTable};
+use crate::io::{write_atomic, write_json};
+use crate::params::MicroParams;
+use crate::virtual_lab::{SampleSpec, TestSpec};
+
+/// One setting of an extension.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReachSetting {
+    /// Row label, e.g. `gapped 30 %`.
+    pub name: String,
+    /// The extension it shows (`base` for the model without extensions).
+    pub extension: String,
+    /// MicroParams fields set on top of the base parameters.
+    #[serde(default)]
+    pub params: serde_json::Map<String, Value>,
+}
+
+/// A reach spec file (experiments/reach_*.json).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReachSpec {
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    pub settings: Vec<ReachSetting>,
+    /// L/Dmin of the samples.
+    pub resolutions: Vec<f64>,
+    pub seeds: u64,
+    #[serde(default = "one")]
+    pub seed_base: u64,
+    /// Confining stresses of the triaxial tests, MPa (with the UCS: the envelope).
+    pub confining_mpa: Vec<f64>,
+    #[serde(default = "side")]
+    pub side_mm: f64,
+    #[serde(default = "disc")]
+    pub disc_mm: f64,
+}
+
+fn one() -> u64 {
+    1
+}
+fn side() -> f64 {
+    160.0
+}
+fn disc() -> f64 {
+    50.0
+}
+
+impl ReachSpec {
+    pub fn read(path: &Path) -> Result<ReachSpec> {
+        let text = std::fs::read_to_string(path)
+            .with_context(|| format!("reading reach spec {}", path.display()))?;
+        let s: ReachSpec = serde_json::from_str(&text)
+            .with_context(|| format!("reach spec {}: invalid", path.display()))?;
+        s.validate(&MicroParams::paper_table4())
+            .map_err(|e| anyhow!("reach spec {}: {e}", path.display()))?;
+        Ok(s)
+    }
+
+    pub fn validate(&self, base: &MicroParams) -> Result<(), String> {
+        if self.settings.is_empty() || self.resolutions.is_empty() || self.seeds == 0 {
+            return Err("needs at least one setting, one resolution and one seed".into());
+        }
+        if self.confining_mpa.len() < 2 || self.confining_mpa.iter().any(|&c| !(c > 0.0)) {
+            return Err("`confining_mpa` needs at least two positive stresses".into());
+        }
+        for s in &self.settings {
+            let p = s.apply(base).map_err(|e| format!("{e:#}"))?;
+            p.validate()
+                .and_then(|_| crate::dem::laws::validate_params(&p))
+                .map_err(|e| format!("setting {:?}: {e}", s.name))?;
+        }
+        for &r in &self.resolutions {
+            SampleSpec::cube(self.side_mm * 1e-3, r, 1).validate()?;
+        }
+        Ok(())
+    }
+}
+
+impl ReachSetting {
+    pub fn apply(&self, base: &MicroParams) -> Result<MicroParams> {
+        let mut obj = serde_json::to_value(base)?;
+        let map = obj.as_object_mut().expect("params are an object");
+        for (k, v) in &self.params {
+            if !map.contains_key(k) {
+                bail!("setting {:?}: `{k}` is not a micro-parameter", self.name);
+            }
+            map.insert(k.clone(), v.clone());
+        }
+        serde_json::from_value(obj).with_context(|| format!("setting {:?}", self.name))
+    }
+}
+
+/// The crack-closure toe of a loading curve (axial strain, σ1 MPa): the initial tangent
+/// modulus (least squares over σ ≤ 10 % of the peak) over E50 (least squares over 40–60 % of
+/// the peak), and the closure stress: the first stress at which the tangent over a window of
+/// 10 % of the peak reaches 90 % of E50 (0 if it does from the start). Pre-peak branch only;
+/// None when a range holds fewer than 3 points.
+pub fn toe_measure(curve: &[[f64; 2]]) -> Option<(f64, f64)> {
+    let ipk = (0..curve.len()).max_by(|&a, &b| curve[a][1].total_cmp(&curve[b][1]))?;
+    let pre = &curve[..=ipk];
+    let peak = pre[ipk][1];
+    let slope = |lo: f64, hi: f64| -> Option<f64> {
+        let pts: Vec<&[f64; 2]> = pre
+            .iter()
+            .filter(|p| p[1] >= lo * peak && p[1] <= hi * peak)
+            .collect();
+        if pts.len() < 3 {
+            return None;
+        }
+        let n = pts.len() as f64;
+        let (mx, my) = (
+            pts.iter().map(|p| p[0]).sum::<f64>() / n,
+            pts.iter().map(|p| p[1]).sum::<f64>() / n,
+        );
+        let sxy: f64 = pts.iter().map(|p| (p[0] - mx) * (p[1] - my)).sum();
+        let sxx: f64 = pts.iter().map(|p| (p[0] - mx).powi(2)).sum();
+        (sxx > 0.0).then(|| sxy / sxx)
+    };
+    let e50 = slope(0.4, 0.6)?;
+    let e0 = slope(0.0, 0.1)?;
+    let mut closure = f64::NAN;
+    for k in 0..9 {
+        let lo = 0.05 * k as f64;
+        if let Some(e) = slope(lo, lo + 0.1) {
+            if e >= 0.9 * e50 {
+                closure = lo * peak;
+                break;
+            }
+        }
+    }
+    Some((e0 / e50, closure))
+}
+
+/// One (setting, resolution) over its seeds.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct ReachRow {
+    pub setting: String,
+    pub extension: String,
+    pub resolution: f64,
+    pub balls: f64,
+    pub ucs_mpa: Stats,
+    pub tensile_mpa: Stats,
+    pub ucs_over_t: f64,
+    pub c_mpa: f64,
+    pub phi_deg: f64,
+    pub young_modulus_gpa: Stats,
+    pub poisson_ratio: Stats,
+    pub toe_ratio: Stats,
+    pub closure_mpa: Stats,
+    /// First seed's UCS curve (axial strain, σ1 MPa).
+    pub ucs_curve: Vec<[f64; 2]>,
+}
+
+/// Everything the report is made of.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct ReachResult {
+    pub spec: ReachSpec,
+    pub params_source: String,
+    pub rows: Vec<ReachRow>,
+    pub counts: RunCounts,
+    /// Tests that failed (label: message); left out of the statistics.
+    pub failed: Vec<String>,
+    pub wall_time_s: f64,
+    pub load_start: String,
+    pub load_end: String,
+    pub command: String,
+}
+
+/// Mohr–Coulomb (c, φ) through (σ3, σ1) peaks, by the criteria engine's paper fit.
+fn mohr_coulomb(label: &str, pts: &[(f64, f64)]) -> (f64, f64) {
+    let triples: Vec<(f64, f64, f64)> = pts.iter().map(|&(s3, s1)| (s3, s3, s1)).collect();
+    let table = StressTable::from_triples(label, &triples);
+    let fits = fit_all(
+        &table,
+        &FitOptions {
+            kinds: vec![CriterionKind::MohrCoulomb],
+            keep_maps: false,
+            ..Default::default()
+        },
+    );
+    let Some(f) = fits.get(CriterionKind::MohrCoulomb, FitMode::Paper) else {
+        return (f64::NAN, f64::NAN);
+    };
+    let q = |name: &str| {
+        f.params
+            .iter()
+            .find(|p| p.name == name)
+            .map_or(f64::NAN, |p| p.value)
+    };
+    (q("c"), q("phi"))
+}
+
+/// Run every setting × resolution × test × seed through the checkpointed runner.
+pub fn run_reach(
+    spec: &ReachSpec,
+    base: &MicroParams,
+    runner: &RunnerOptions,
+) -> Result<(Vec<ReachRow>, RunCounts, Vec<String>)> {
+    spec.validate(base)
+        .map_err(|e| anyhow!("reach {}: {e}", spec.name))?;
+    let seeds: Vec<u64> = (0..spec.seeds).map(|k| spec.seed_base + k).collect();
+    let mut tests = vec![("ucs".to_string(), TestSpec::Ucs)];
+    tests.push(("brazilian".into(), TestSpec::Brazilian));
+    for &c in &spec.confining_mpa {
+        tests.push((
+            format!("triaxial_{c:.3}"),
+            TestSpec::Triaxial {
+                confining_pa: c * 1e6,
+            },
+        ));
+    }
+    let mut jobs = Vec::new();
+    for (is, s) in spec.settings.iter().enumerate() {
+        let p = s.apply(base)?;
+        for &res in &spec.resolutions {
+            for (name, t) in &tests {
+                for &seed in &seeds {
+                    let sample = match t {
+                        TestSpec::Brazilian => SampleSpec::disc(spec.disc_mm * 1e-3, res, seed),
+                        _ => SampleSpec::cube(spec.side_mm * 1e-3, res, seed),
+                    };
+                    jobs.push(Job {
+                        label: format!("s{is}_res{res}_{name}_seed{seed}"),
+                        params: p.clone(),
+                        sample,
+                        test: t.clone(),
+                        keep_cracks: false,
+                        keep_curve: matches!(t, TestSpec::Ucs),
+                    });
+                }
+            }
+        }
+    }
+    // A test that fails (e.g. a disc whose genesis servo does not settle) is reported and
+    // left out of its row's statistics; the others still count.
+    let (results, counts) = run_jobs_soft(&jobs, runner)?;
+    let mut failed = Vec::new();
+    let recs: Vec<Option<TestRecord>> = results
+        .into_iter()
+        .zip(&jobs)
+        .map(|(r, j)| match r {
+            Ok(rec) => Some(rec),
+            Err(e) => {
+                failed.push(format!("{}: {e}", j.label));
+                None
+            }
+        })
+        .collect();
+    let (nt, ns) = (tests.len(), seeds.len());
+    let mut rows = Vec::new();
+    let mut k = 0;
+    for s in &spec.settings {
+        for &res in &spec.resolutions {
+            let block = &recs[k..k + nt * ns];
+            k += nt * ns;
+            let of = |it: usize| -> Vec<&TestRecord> {
+                block[it * ns..(it + 1) * ns].iter().flatten().collect()
+            };
+            let st = |rs: Vec<&TestRecord>, f: fn(&TestRecord) -> f64| {
+                Stats::of(&rs.into_iter().map(f).collect::<Vec<_>>())
+            };
+            let ucs = st(of(0), |r| r.peak_mpa);
+            let t = st(of(1), |r| r.tensile_strength_mpa.unwrap_or(f64::NAN));
+            let mut env = vec![(0.0, ucs.mean)];
+            for (ic, &c) in spec.confining_mpa.iter().enumerate() {
+                env.push((c, st(of(2 + ic), |r| r.peak_mpa).mean));
+            }
+            let (c_mpa, phi_deg) = mohr_coulomb(&s.name, &env);
+            let toes: Vec<(f64, f64)> =
+                of(0).iter().filter_map(|r| toe_measure(&r.curve)).collect();
+            rows.push(ReachRow {
+                setting: s.name.clone(),
+                extension: s.extension.clone(),
+                resolution: res,
+                balls: st(of(0), |r| r.balls as f64).mean,
+                ucs_over_t: ucs.mean / t.mean,
+                ucs_mpa: ucs,
+                tensile_mpa: t,
+                c_mpa,
+                phi_deg,
+                young_modulus_gpa: st(of(0), |r| r.young_modulus_gpa),
+                poisson_ratio: st(of(0), |r| r.poisson_ratio),
+                toe_ratio: Stats::of(&toes.iter().map(|x| x.0).collect::<Vec<_>>()),
+                closure_mpa: Stats::of(&toes.iter().map(|x| x.1).collect::<Vec<_>>()),
+                ucs_curve: of(0).first().map(|r| r.curve.clone()).unwrap_or_default(),
+            });
+        }
+    }
+    Ok((rows, counts, failed))
+}
+
+fn pm(s: &Stats, digits: usize) -> String {
+    if !s.mean.is_finite() {
+        return "–".into();
+    }
+    if s.n > 1 && s.std.is_finite() {
+        format!("{:.*} ± {:.*}", digits, s.mean, digits, s.std)
+    } else {
+        format!("{:.*}", digits, s.mean)
+    }
+}
+
+/// Goal lines of the issue, worded from the rows.
+fn findings(rows: &[ReachRow]) -> Vec<String> {
+    let mut out = Vec::new();
+    let name = |r: &ReachRow| format!("{} (L/Dmin {})", r.setting, r.resolution);
+    let toe_ok: Vec<String> = rows
+        .iter()
+        .filter(|r| r.toe_ratio.mean <= 0.5)
+        .map(name)
+        .collect();
+    let lowest = rows
+        .iter()
+        .filter(|r| r.toe_ratio.mean.is_finite())
+        .min_by(|a, b| a.toe_ratio.mean.total_cmp(&b.toe_ratio.mean));
+    out.push(match (toe_ok.is_empty(), lowest) {
+        (false, _) => format!("Toe ratio ≤ 0.5 reached by: {}.", toe_ok.join(", ")),
+        (true, Some(r)) => format!(
+            "Toe ratio ≤ 0.5 not reached; lowest {:.2} by {}.",
+            r.toe_ratio.mean,
+            name(r)
+        ),
+        (true, None) => "No toe ratio could be measured.".into(),
+    });
+    let both: Vec<String> = rows
+        .iter()
+        .filter(|r| r.ucs_over_t >= 15.0 && r.phi_deg >= 45.0)
+        .map(name)
+        .collect();
+    let best_ratio = rows
+        .iter()
+        .filter(|r| r.ucs_over_t.is_finite())
+        .max_by(|a, b| a.ucs_over_t.total_cmp(&b.ucs_over_t));
+    let best_phi = rows
+        .iter()
+        .filter(|r| r.phi_deg.is_finite())
+        .max_by(|a, b| a.phi_deg.total_cmp(&b.phi_deg));
+    out.push(if both.is_empty() {
+        format!(
+            "UCS/T ≥ 15 with φ ≥ 45° not reached; highest UCS/T {}, highest φ {}.",
+            best_ratio.map_or("–".into(), |r| format!(
+                "{:.1} by {}",
+                r.ucs_over_t,
+                name(r)
+            )),
+            best_phi.map_or("–".into(), |r| format!(
+                "{:.1}° by {}",
+                r.phi_deg,
+                name(r)
+            ))
+        )
+    } else {
+        format!("UCS/T ≥ 15 with φ ≥ 45° reached by: {}.", both.join(", "))
+    });
+    let base: Vec<&ReachRow> = rows.iter().filter(|r| r.extension == "base").collect();
+    if !base.is_empty() {
+        let range = |f: fn(&ReachRow) -> f64| {
+            let v: Vec<f64> = base
+                .iter()
+                .map(|r| f(r))
+                .filter(|x| x.is_finite())
+                .collect();
+            let lo = v.iter().cloned().fold(f64::INFINITY, f64::min);
+            let hi = v.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+            format!("{lo:.2}–{hi:.2}")
+        };
+        out.push(format!(
+            "Base model: UCS/T {}, φ {}°, toe ratio {}.",
+            range(|r| r.ucs_over_t),
+            range(|r| r.phi_deg),
+            range(|r| r.toe_ratio.mean)
+        ));
+    }
+    out
+}
+
+/// Write reach.json, the two plots and README.md into `dir`.
+pub fn write_reach_report(dir: &Path, r: &ReachResult) -> Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    write_json(&dir.join("reach.json"), r)?;
+    // UCS/T against φ, one series per extension.
+    let mut exts: Vec<&str> = r.rows.iter().map(|x| x.extension.as_str()).collect();
+    exts.dedup();
+    let map: Vec<Series> = exts
+        .iter()
+        .map(|e| Series {
+            label: e.to_string(),
+            points: r
+                .rows
+                .iter()
+                .filter(|x| x.extension == *e && x.phi_deg.is_finite())
+                .map(|x| (x.phi_deg, x.ucs_over_t, 0.0))
+                .collect(),
+            line: false,
+            light: false,
+        })
+        .collect();
+    write_atomic(
+        &dir.join("ucs_t_vs_phi.svg"),
+        chart_svg("UCS/T against φ", "φ (°)", "UCS/T", &map, None)?.as_bytes(),
+    )?;
+    // One UCS curve without and one with the most pronounced toe.
+    let base = r.rows.iter().find(|x| x.extension == "base");
+    let toe = r
+        .rows
+        .iter()
+        .filter(|x| x.toe_ratio.mean.is_finite())
+        .min_by(|a, b| a.toe_ratio.mean.total_cmp(&b.toe_ratio.mean));
+    let curves: Vec<Series> = [base, toe]
+        .into_iter()
+        .flatten()
+        .map(|x| Series {
+            label: format!("{} (toe ratio {:.2})", x.setting, x.toe_ratio.mean),
+            points: x
+                .ucs_curve
+                .iter()
+                .map(|p| (p[0] * 100.0, p[1], 0.0))
+                .collect(),
+            line: true,
+            light: false,
+        })
+        .collect();
+    write_atomic(
+        &dir.join("ucs_toe.svg"),
+        chart_svg("UCS curves", "axial strain (%)", "σ1 (MPa)", &curves, None)?.as_bytes(),
+    )?;
+    let mut s = String::new();
+    let _ = writeln!(s, "# Reach of the model extensions\n");
+    let _ = writeln!(s, "Reproduce:\n\n```\n{}\n```\n", r.command);
+    let _ = writeln!(
+        s,
+        "Measured: {:.0} s ({} tests computed, {} from the checkpoint); load average {} at the start, {} at the end (shared 2-core machine).\n",
+        r.wall_time_s, r.counts.computed, r.counts.reused, r.load_start, r.load_end
+    );
+    if !r.spec.description.is_empty() {
+        let _ = writeln!(s, "{}\n", r.spec.description);
+    }
+    let _ = writeln!(
+        s,
+        "Base micro-parameters: {}. Tests per setting and resolution: UCS, Brazilian (T), triaxial at {} MPa; {} seed(s) each (mean ± std). c and φ: Mohr–Coulomb through the UCS and triaxial peaks. Toe ratio: initial tangent modulus over 0–10 % of the UCS peak / E50 (tangent over 40–60 %); closure stress: where the tangent over a 10 %-of-peak window first reaches 0.9·E50.\n",
+        r.params_source,
+        r.spec.confining_mpa.iter().map(|c| format!("{c}")).collect::<Vec<_>>().join(", "),
+        r.spec.seeds
+    );
+    let _ = writeln!(s, "| setting | extension | L/Dmin | balls | UCS (MPa) | T (MPa) | UCS/T | c (MPa) | φ (°) | E (GPa) | ν | toe ratio | closure (MPa) |");
+    let _ = writeln!(
+        s,
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+    );
+    for x in &r.rows {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {:.0} | {} | {} | {:.1} | {:.2} | {:.1} | {} | {} | {} | {} |",
+            x.setting,
+            x.extension,
+            x.resolution,
+            x.balls,
+            pm(&x.ucs_mpa, 2),
+            pm(&x.tensile_mpa, 3),
+            x.ucs_over_t,
+            x.c_mpa,
+            x.phi_deg,
+            pm(&x.young_modulus_gpa, 3),
+            pm(&x.poisson_ratio, 3),
+            pm(&x.toe_ratio, 2),
+            pm(&x.closure_mpa, 2)
+        );
+    }
+    if !r.failed.is_empty() {
+        let _ = writeln!(
+            s,
+            "\n{} test(s) failed and are left out of their rows:\n",
+            r.failed.len()
+        );
+        for f in &r.failed {
+            let _ = writeln!(s, "- {f}");
+        }
+    }
+    let _ = writeln!(s, "\n## What the numbers say\n");
+    for f in findings(&r.rows) {
+        let _ = writeln!(s, "- {f}");
+    }
+    let _ = writeln!(
+        s,
+        "\nPlots: [UCS/T against φ](ucs_t_vs_phi.svg), [UCS curves with and without the toe](ucs_toe.svg). Settings: see `reach.json` (`spec`)."
+    );
+    write_atomic(&dir.join("README.md"), s.as_bytes())?;
+    Ok(())
+}
+
+/// Run the reach study and write its report.
+pub fn run_and_report(
+    spec: &ReachSpec,
+    base: &MicroParams,
+    params_source: &str,
+    runner: &RunnerOptions,
+    out: &Path,
+    command: &str,
+) -> Result<ReachResult> {
+    let load_start = super::load_average();
+    let t0 = Instant::now();
+    let (rows, counts, failed) = run_reach(spec, base, runner)?;
+    let r = ReachResult {
+        spec: spec.clone(),
+        params_source: params_source.to_string(),
+        rows,
+        counts,
+        failed,
+        wall_time_s: t0.elapsed().as_secs_f64(),
+        load_start,
+        load_end: super::load_average(),
+        command: command.to_string(),
+    };
+    write_reach_report(out, &r)?;
+    Ok(r)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A curve with a toe: σ = E·(ε − ε_c·(1 − e^{−ε/ε_c})) stiffens from 0 to E; its initial
+    /// tangent over 0–10 % of the peak is far below E50, and a linear curve has ratio 1.
+    #[test]
+    fn toe_measure_finds_the_toe_and_not_on_a_line() {
+        let e = 1000.0;
+        let line: Vec<[f64; 2]> = (0..=200)
+            .map(|k| [k as f64 * 1e-5, e * k as f64 * 1e-5])
+            .collect();
+        let (ratio, closure) = toe_measure(&line).unwrap();
+        assert!((ratio - 1.0).abs() < 1e-9 && closure == 0.0);
+        let ec = 1e-3;
+        let toe: Vec<[f64; 2]> = (0..=400)
+            .map(|k| {
+                let x = k as f64 * 1e-5;
+                [x, e * (x - ec * (1.0 - (-x / ec).exp()))]
+            })
+            .collect();
+        let (ratio, closure) = toe_measure(&toe).unwrap();
+        assert!(ratio < 0.5, "toe ratio {ratio}");
+        let peak = toe.last().unwrap()[1];
+        assert!(
+            closure > 0.05 * peak && closure < 0.6 * peak,
+            "closure {closure} of {peak}"
+        );
+    }
+
+    #[test]
+    fn spec_rejects_unknown_fields_and_bad_settings() {
+        let good = r#"{"name":"x","settings":[{"name":"base","extension":"base"}],"resolutions":[6],"seeds":1,"confining_mpa":[1,2]}"#;
+        let s: ReachSpec = serde_json::from_str(good).unwrap();
+        assert!(s.validate(&MicroParams::paper_table4()).is_ok());
+        let bad = good.replace(
+            r#""extension":"base""#,
+            r#""extension":"base","params":{"fricton":0.1}"#,
+        );
+        let s: ReachSpec = serde_json::from_str(&bad).unwrap();
+        assert!(s
+            .validate(&MicroParams::paper_table4())
+            .unwrap_err()
+            .contains("fricton"));
+        let bad = good.replace(r#""confining_mpa":[1,2]"#, r#""confining_mpa":[1]"#);
+        let s: ReachSpec = serde_json::from_str(&bad).unwrap();
+        assert!(s.validate(&MicroParams::paper_table4()).is_err());
+    }
+}
