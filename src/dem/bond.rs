@@ -22,9 +22,11 @@ pub struct Bond {
     /// The record's law is live. Bonds clear it when they break (the pair goes on as an
     /// ordinary contact); flat joints and gapped contacts keep it for the life of the pair.
     pub intact: bool,
-    /// Bond radius R̄ (parallel: λ̄·min(R1,R2); contact bond: min(R1,R2)), m.
+    /// Bond radius R̄ (parallel bond, flat-joint interface: λ̄·min(R1,R2); contact bond,
+    /// gapped contact: min(R1,R2)), m.
     pub radius_m: f64,
-    /// Centre distance when bonded, m (zero-force length of the bond).
+    /// Centre distance when bonded, m (zero-force length; gapped contact: closure distance
+    /// R1 + R2 − g).
     pub d0_m: f64,
     /// Normal force, compression positive, N.
     pub fn_n: f64,
