@@ -169,6 +169,7 @@ impl MicroParams {
             .with_context(|| format!("params file {file}: invalid MicroParams field"))?;
         p.validate()
             .and_then(|_| crate::params_bounds::check(&p))
+            .and_then(|_| crate::dem::laws::validate_params(&p))
             .map_err(|e| anyhow::anyhow!("params file {file}: {e}"))?;
         Ok(p)
     }

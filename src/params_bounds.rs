@@ -25,6 +25,16 @@ pub const BOUNDS: &[(&str, f64, f64, &str)] = &[
     ("bond_gap_ratio", 0.0, 1.0, ""),
     ("initial_crack_fraction", 0.0, 1.0, ""),
     ("rolling_resistance", 0.0, 1.0, ""),
+    // Extensions (src/dem/laws/gapped_contact.rs, flat_joint.rs); their combined rules
+    // (gapped + slit ≤ 1) are checked by `laws::validate_params`.
+    ("gapped_contact_fraction", 0.0, 1.0, ""),
+    ("gapped_contact_max_ratio", 0.0, 0.1, ""),
+    ("fj_radial_elements", 1.0, 16.0, ""),
+    ("fj_angular_elements", 1.0, 16.0, ""),
+    ("fj_gapped_fraction", 0.0, 1.0, ""),
+    ("fj_slit_fraction", 0.0, 1.0, ""),
+    ("fj_gap_max_ratio", 0.0, 0.1, ""),
+    ("fj_friction_angle_deg", 0.0, 89.9, "°"),
 ];
 
 /// Refuse any numeric field outside its [`BOUNDS`] row; the message names the field, its
