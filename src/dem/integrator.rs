@@ -6,7 +6,7 @@ use rayon::prelude::*;
 
 use super::adjacency::Adjacency;
 use super::balls::Balls;
-use super::interaction::PairOut;
+use super::pair_out::PairOut;
 use super::Vec3;
 
 /// f − α·|f|·sign(v) per component, sign(0) = 0. The sign is built from comparisons, not

@@ -9,6 +9,8 @@ use super::bond::Bond;
 use super::geometry::PairGeom;
 use super::laws::linear_contact::{ContactState, LinearContact};
 use super::laws::Laws;
+pub use super::pair_out::PairOut;
+use super::pair_out::BLOCK;
 use super::soa_kernel::{eligible, soa_bond_block, soa_bond_subset, Lanes};
 use super::Vec3;
 
@@ -18,15 +20,6 @@ pub struct Pair {
     pub i: u32,
     pub j: u32,
     pub contact: ContactState,
-}
-
-/// What one interaction exerts in a step: force on ball j (ball i gets −f2) and the
-/// torques on ball i (`t[0]`) and ball j (`t[1]`), indexed by side so the gather needs no
-/// branch.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct PairOut {
-    pub f2: Vec3,
-    pub t: [Vec3; 2],
 }
 
 /// Read-only view of one ball–ball interaction for export (VTK) and inspection.
@@ -125,9 +118,6 @@ pub(crate) fn pair_kernel(laws: &Laws, balls: &Balls, p: &mut Pair, dt: f64) -> 
     let (f, m) = laws.contact.force(&g, &mut p.contact, dt);
     output(&g, f, m)
 }
-
-/// Interactions per block of `bond_block`.
-pub(crate) const BLOCK: usize = 64;
 
 /// Bond kernels over a run of bonds, block by block: first the geometry of the whole block
 /// (short independent iterations that the CPU overlaps, hiding the latency of the square

@@ -6,8 +6,8 @@
 use super::balls::Balls;
 use super::bond::Bond;
 use super::crack::CrackMode;
-use super::interaction::{PairOut, BLOCK};
 use super::laws::Laws;
+use super::pair_out::{PairOut, BLOCK};
 use super::Vec3;
 
 /// Can `soa_bond_block` handle these bonds? (records whose law declares this kernel, i.e.
