@@ -4,6 +4,9 @@
 
 use serde::{Deserialize, Serialize};
 
+pub mod provenance;
+pub use provenance::Provenance;
+
 /// Which bond is installed between particles in contact at genesis.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -15,8 +18,16 @@ pub enum BondKind {
     Contact,
 }
 
+/// Default bonding gap of genesis (`bond_gap_ratio`), PFC's bonding-gap interval: pairs
+/// closer than 5 % of their mean radius are bonded too. The smallest gap measured to bring
+/// ν at kr = 1 below 0.20 (L/Dmin 15, Table 4: 0.21 → 0.18), so rocks of ν ≈ 0.2 calibrate
+/// with kr ≥ 1; wider gaps lower ν at kr = 2.5 no further and raise E and UCS
+/// (docs/virtual_lab.md, "Genesis v4").
+pub const DEFAULT_BOND_GAP_RATIO: f64 = 0.05;
+
 /// Micro-parameters of the particle model. Defaults: the paper's Table 4
-/// (Mehranpour & Kulatilake 2016), calibrated for the GAA gypsum–sand rock.
+/// (Mehranpour & Kulatilake 2016), calibrated for the GAA gypsum–sand rock, plus the
+/// default bonding gap (the paper does not state PFC's).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct MicroParams {
@@ -48,10 +59,13 @@ pub struct MicroParams {
     pub wall_stiffness_factor: f64,
     /// Local non-viscous damping coefficient α.
     pub local_damping: f64,
+    /// Where these parameters were calibrated (`calibrate` writes it); None (null): not
+    /// recorded. Always serialized: bincode snapshots cannot skip fields.
+    pub provenance: Option<Provenance>,
 
     // --- model extensions; the defaults switch them off ---
     /// Pairs whose gap is below this fraction of the mean radius of the pair are also bonded at
-    /// genesis (wider bonding range). 0 = bond only pairs in contact.
+    /// genesis (bonding-gap interval). Default DEFAULT_BOND_GAP_RATIO; 0 = contacts only.
     pub bond_gap_ratio: f64,
     /// Fraction of genesis contacts left unbonded, to mimic pre-existing microcracks: they
     /// carry compression and friction but no tension or moment. 0 = off.
@@ -85,7 +99,8 @@ impl MicroParams {
             bond_shear_std_pa: 1.06e6,
             wall_stiffness_factor: 1.0,
             local_damping: 0.7,
-            bond_gap_ratio: 0.0,
+            provenance: None,
+            bond_gap_ratio: DEFAULT_BOND_GAP_RATIO,
             initial_crack_fraction: 0.0,
             rolling_resistance: 0.0,
         }

@@ -166,6 +166,8 @@ pub fn run(args: Args) -> Result<()> {
         resolution: dem.resolution(),
         disc_resolution: dem.disc_resolution,
         seeds,
+        cube_side_m: dem.cube_side_m,
+        disc_diameter_m: dem.disc_diameter_m,
         lab_fingerprint: dem.fingerprint(),
         wall_time_s: t0.elapsed().as_secs_f64(),
         tests_computed: eval.computed.load(std::sync::atomic::Ordering::SeqCst),

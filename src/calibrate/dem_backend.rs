@@ -117,7 +117,8 @@ impl VirtualLab for DemLab {
     fn fingerprint(&self) -> String {
         let o = &self.options;
         format!(
-            "dem-lab v2: cube {} m, disc {} m, L/Dmin {}, disc D/Dmin {}, rr 1.66, elastic strain {}, rate {}, density scale {}, stop {}, max strain {}, chi {}",
+            "dem-lab v2: genesis v{}, cube {} m, disc {} m, L/Dmin {}, disc D/Dmin {}, rr 1.66, elastic strain {}, rate {}, density scale {}, stop {}, max strain {}, chi {}",
+            crate::virtual_lab::genesis::GENESIS_VERSION,
             self.cube_side_m,
             self.disc_diameter_m,
             self.resolution,

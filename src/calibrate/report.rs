@@ -22,6 +22,11 @@ pub struct RunInfo {
     #[serde(default)]
     pub disc_resolution: f64,
     pub seeds: Vec<u64>,
+    /// Cube side and disc diameter of the virtual samples, m.
+    #[serde(default)]
+    pub cube_side_m: f64,
+    #[serde(default)]
+    pub disc_diameter_m: f64,
     pub lab_fingerprint: String,
     pub wall_time_s: f64,
     pub tests_computed: usize,
@@ -36,6 +41,20 @@ pub struct Summary<'a> {
     pub run: &'a RunInfo,
     pub lab: &'a MacroProps,
     pub calibration: &'a Calibration,
+}
+
+/// The samples a calibration ran on, for params.json.
+pub fn provenance(run: &RunInfo) -> crate::params::Provenance {
+    crate::params::Provenance {
+        resolution: run.resolution,
+        disc_resolution: run.disc_resolution,
+        radius_ratio: crate::virtual_lab::spec::PAPER_RADIUS_RATIO,
+        genesis_version: crate::virtual_lab::genesis::GENESIS_VERSION,
+        cube_side_m: run.cube_side_m,
+        disc_diameter_m: run.disc_diameter_m,
+        seeds: run.seeds.clone(),
+        written_by: run.command.clone(),
+    }
 }
 
 /// Whether a model value matches a lab value in the acceptance sense:
@@ -218,9 +237,14 @@ pub fn write_report(
     history: &[EvalRecord],
     run: &RunInfo,
 ) -> Result<()> {
-    crate::io::write_json(&dir.join("params.json"), &cal.params)?;
+    // Both files say which samples they hold for (`simulate` and `campaign` default to it).
+    let stamp = |p: &crate::params::MicroParams| crate::params::MicroParams {
+        provenance: Some(provenance(run)),
+        ..p.clone()
+    };
+    crate::io::write_json(&dir.join("params.json"), &stamp(&cal.params))?;
     if let Some((p, _)) = &cal.polished {
-        crate::io::write_json(&dir.join("params_polished.json"), p)?;
+        crate::io::write_json(&dir.join("params_polished.json"), &stamp(p))?;
     }
     crate::io::write_json(
         &dir.join("summary.json"),

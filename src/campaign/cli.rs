@@ -124,11 +124,29 @@ pub fn run(args: Args) -> Result<()> {
 }
 
 fn run_inner(args: &Args, threads: usize) -> Result<()> {
-    let (params, params_source) = load_params(args.params.as_deref())?;
-    let resolution = if args.paper_resolution {
+    let (mut params, params_source) = load_params(args.params.as_deref())?;
+    let explicit = if args.paper_resolution {
         Some(PAPER_RESOLUTION)
     } else {
         args.resolution
+    };
+    // A calibrated params file runs at its own resolution unless told otherwise (warned).
+    let provenance = params.provenance.take();
+    let resolution = match (&provenance, explicit) {
+        (None, r) => r,
+        (Some(p), r) => {
+            let (r, warnings) = crate::params::provenance::resolve_resolution(
+                r,
+                Some(p),
+                |p| p.resolution,
+                DEFAULT_RESOLUTION,
+                &params_source,
+            );
+            for w in warnings {
+                eprintln!("{w}");
+            }
+            Some(r)
+        }
     };
     // The step cap scales with the resolution of the run (the loading rate per step does).
     let res_for_cap = resolution

@@ -12,8 +12,9 @@ use super::World;
 
 /// First bytes of every snapshot file.
 pub const MAGIC: [u8; 8] = *b"RFSNAP\r\n";
-/// Bumped whenever the header or the meaning of the payload changes incompatibly.
-pub const FORMAT_VERSION: u32 = 1;
+/// Bumped whenever the header or the meaning of the payload changes incompatibly
+/// (2: MicroParams gained `provenance`).
+pub const FORMAT_VERSION: u32 = 2;
 /// Payload kind of a whole DEM world.
 pub const KIND_WORLD: &str = "rockfit::dem::World";
 

@@ -8,7 +8,7 @@ use std::sync::{Arc, Mutex, OnceLock};
 
 use anyhow::{anyhow, Result};
 
-use super::genesis::{self, PackedSample, GENESIS_VERSION};
+use super::genesis::{self, CoreStats, PackedSample, GENESIS_VERSION};
 use super::spec::{SampleShape, SampleSpec};
 
 type Slot = Arc<OnceLock<Result<Arc<PackedSample>, String>>>;
@@ -89,6 +89,8 @@ fn read_file(path: &Path, spec: &SampleSpec) -> Option<PackedSample> {
         centre: d.centre,
         genesis_steps: d.genesis_steps,
         floaters_removed: d.floaters_removed,
+        floaters_grown: d.floaters_grown,
+        core: d.core,
     })
 }
 
@@ -104,6 +106,8 @@ struct DiskSample {
     centre: [f64; 3],
     genesis_steps: u64,
     floaters_removed: usize,
+    floaters_grown: usize,
+    core: CoreStats,
 }
 
 impl From<&PackedSample> for DiskSample {
@@ -118,6 +122,8 @@ impl From<&PackedSample> for DiskSample {
             centre: s.centre,
             genesis_steps: s.genesis_steps,
             floaters_removed: s.floaters_removed,
+            floaters_grown: s.floaters_grown,
+            core: s.core,
         }
     }
 }

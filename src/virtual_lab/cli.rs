@@ -35,9 +35,10 @@ pub struct Args {
     /// σ2 (y walls), MPa (true-triaxial only; default σ3).
     #[arg(long)]
     pub sigma2_mpa: Option<f64>,
-    /// Resolution: cube side (disc diameter) over Dmin. Quick default 15; the paper ≈ 59.3.
-    #[arg(long, default_value_t = DEFAULT_RESOLUTION)]
-    pub resolution: f64,
+    /// Resolution: cube side (disc diameter) over Dmin. Default: the one a calibrated
+    /// --params file records (its provenance), else the quick 15; the paper ≈ 59.3.
+    #[arg(long)]
+    pub resolution: Option<f64>,
     /// Cube side or disc diameter, mm (default 160 for the cube, 50 for the disc).
     #[arg(long)]
     pub size_mm: Option<f64>,
@@ -87,10 +88,33 @@ pub struct Args {
 
 /// Run `rockfit simulate`.
 pub fn run(args: Args) -> Result<()> {
-    let params: MicroParams = match &args.params {
+    let mut params: MicroParams = match &args.params {
         Some(p) => crate::io::read_json(p)?,
         None => MicroParams::paper_table4(),
     };
+    let source = args
+        .params
+        .as_ref()
+        .map_or("Table 4".to_string(), |p| p.display().to_string());
+    let brazilian = matches!(args.test, TestKind::Brazilian);
+    let (resolution, warnings) = crate::params::provenance::resolve_resolution(
+        args.resolution,
+        params.provenance.as_ref(),
+        |p| {
+            if brazilian {
+                p.disc_resolution
+            } else {
+                p.resolution
+            }
+        },
+        DEFAULT_RESOLUTION,
+        &source,
+    );
+    for w in warnings {
+        eprintln!("{w}");
+    }
+    // The provenance describes the file, not the run (and stays out of the summary's params).
+    params.provenance = None;
     params.validate().map_err(|e| {
         anyhow::anyhow!(
             "{}: {e}",
@@ -140,14 +164,14 @@ pub fn run(args: Args) -> Result<()> {
         let sample = match args.test {
             TestKind::Brazilian => SampleSpec {
                 radius_ratio: args.radius_ratio,
-                ..SampleSpec::disc(args.size_mm.unwrap_or(50.0) * 1e-3, args.resolution, seed)
+                ..SampleSpec::disc(args.size_mm.unwrap_or(50.0) * 1e-3, resolution, seed)
             },
             _ => SampleSpec {
                 radius_ratio: args.radius_ratio,
-                ..SampleSpec::cube(args.size_mm.unwrap_or(160.0) * 1e-3, args.resolution, seed)
+                ..SampleSpec::cube(args.size_mm.unwrap_or(160.0) * 1e-3, resolution, seed)
             },
         };
-        let stem = format!("{}_res{}_seed{}", test.name(), args.resolution, seed);
+        let stem = format!("{}_res{}_seed{}", test.name(), resolution, seed);
         let mut opts = opts.clone();
         opts.vtk_every_strain = args.vtk_every_strain;
         opts.vtk_dir = args.vtk.then(|| args.out.join(format!("{stem}_vtk")));
@@ -225,6 +249,16 @@ fn print_summary(r: &TestResult) {
             ""
         }
     );
+    println!(
+        "  core (2 Dmin in): {} balls, porosity {:.3}, contacts/ball {:.2}, bonds/ball {:.2}, floaters {}; genesis grew {} floaters, removed {}",
+        i.core.balls,
+        i.core.porosity,
+        i.core.coordination,
+        i.core_bond_coordination,
+        i.core.floaters,
+        i.floaters_grown,
+        i.floaters_removed
+    );
     if let Some(t) = r.tensile_strength_pa {
         println!(
             "  tensile strength 2P/(πDt) {:.3} MPa (sphere {:.3} MPa)",
@@ -241,6 +275,11 @@ fn print_summary(r: &TestResult) {
             r.young_modulus_secant_pa * 1e-9,
             r.poisson_ratio,
             r.poisson_ratio_secant
+        );
+        println!(
+            "  core-ball strain fit: E {:.3} GPa, ν {:.3} (tangent at 50 %)",
+            r.young_modulus_core_pa * 1e-9,
+            r.poisson_ratio_core
         );
     }
     println!(

@@ -1,7 +1,8 @@
 //! Sample genesis, PFC style: balls placed without overlap at reduced radius in a
 //! walled box (cube) or a 36-face prism mould (disc), grown to a dense packing,
 //! equilibrated (frictionless), a small isotropic stress installed by servo walls,
-//! floaters removed. The result is the
+//! floaters grown into contact within the radius bounds (Potyondy & Cundall 2004), the
+//! few that cannot be removed; core porosity and coordination recorded. The result is the
 //! unbonded geometry only, independent of the micro-parameters, so it is cached
 //! (see `cache`) and reused by every calibration trial.
 
@@ -16,15 +17,34 @@ use crate::params::MicroParams;
 use super::spec::{SampleShape, SampleSpec};
 
 /// Bumped whenever the genesis procedure changes, so stale cache files are ignored.
-pub const GENESIS_VERSION: u32 = 3;
+/// 4: floaters grown into contact instead of deleted; core statistics recorded.
+pub const GENESIS_VERSION: u32 = 4;
 /// Porosity the balls are grown to before the isotropic stress is installed.
 pub const GROWTH_POROSITY: f64 = 0.37;
 /// Isotropic stress installed at genesis, as a fraction of the genesis contact modulus
 /// (1.25 GPa × 4e-5 = 50 kPa, ≈ 1 % of the paper's UCS). Small so that it barely
 /// depends on the micro-parameters installed later.
 pub const ISOTROPIC_STRAIN: f64 = 4e-5;
-/// Balls with fewer contacts than this are floaters and removed.
+/// Balls with fewer contacts than this are floaters: grown into contact, else removed.
 pub const MIN_COORDINATION: u32 = 3;
+/// Rounds of floater growth (grow, re-equilibrate, recount) before the rest are removed.
+pub const FLOATER_ROUNDS: usize = 6;
+/// Depth of the faces' layer left out of the core statistics, in Dmin (the 2 Dmin).
+pub const CORE_DEPTH_DMIN: f64 = 2.0;
+
+/// Packing statistics of the core (balls whose centre lies more than CORE_DEPTH_DMIN·Dmin
+/// inside every face), free of the loose layer along the walls.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct CoreStats {
+    pub balls: usize,
+    /// 1 − (volume of the core balls) / (core volume); balls counted by centre, so the
+    /// balls crossing the core's boundary cancel on average.
+    pub porosity: f64,
+    /// Mean ball–ball contacts (gap ≤ 1e-6 × the pair's mean radius) of a core ball.
+    pub coordination: f64,
+    /// Core balls with fewer than MIN_COORDINATION contacts.
+    pub floaters: usize,
+}
 
 /// The packed, unbonded geometry of a sample. Positions in m; the cube occupies the box
 /// [box_lo, box_hi] (the servo walls' final positions); a disc is centred at `centre`.
@@ -41,6 +61,10 @@ pub struct PackedSample {
     pub genesis_steps: u64,
     /// Floaters removed.
     pub floaters_removed: usize,
+    /// Floaters grown into contact (radius raised within [Rmin, ratio·Rmin]).
+    pub floaters_grown: usize,
+    /// Core statistics of the packed geometry.
+    pub core: CoreStats,
 }
 
 impl PackedSample {
@@ -62,6 +86,51 @@ impl PackedSample {
             } => 0.25 * std::f64::consts::PI * diameter_m * diameter_m * thickness_m,
         };
         1.0 - vs / v
+    }
+
+    /// Whether a centre lies in the core: more than CORE_DEPTH_DMIN·Dmin inside every face
+    /// (cube box; disc rim and faces).
+    pub fn in_core(&self, p: &[f64; 3]) -> bool {
+        let d = CORE_DEPTH_DMIN * self.spec.rmin_m() * 2.0;
+        let (lo, hi, c) = (self.box_lo, self.box_hi, self.centre);
+        match self.spec.shape {
+            SampleShape::Cube { .. } => (0..3).all(|k| p[k] > lo[k] + d && p[k] < hi[k] - d),
+            SampleShape::Disc { .. } => {
+                (p[0] - c[0]).hypot(p[2] - c[2]) < 0.5 * (hi[0] - lo[0]) - d
+                    && (p[1] - c[1]).abs() < 0.5 * (hi[1] - lo[1]) - d
+            }
+        }
+    }
+
+    /// Porosity, coordination and floaters of the core (see `in_core`).
+    pub fn core_stats(&self) -> CoreStats {
+        let d = CORE_DEPTH_DMIN * self.spec.rmin_m() * 2.0;
+        let (lo, hi) = (self.box_lo, self.box_hi);
+        let volume = match self.spec.shape {
+            SampleShape::Cube { .. } => {
+                (0..3).map(|k| (hi[k] - lo[k] - 2.0 * d).max(0.0)).product()
+            }
+            SampleShape::Disc { .. } => {
+                let r = (0.5 * (hi[0] - lo[0]) - d).max(0.0);
+                std::f64::consts::PI * r * r * (hi[1] - lo[1] - 2.0 * d).max(0.0)
+            }
+        };
+        let coord = geometric_coordination(&self.pos, &self.radius, 1e-6);
+        let (mut n, mut vs, mut z, mut floaters) = (0usize, 0.0, 0usize, 0usize);
+        for (i, p) in self.pos.iter().enumerate() {
+            if self.in_core(p) {
+                n += 1;
+                vs += 4.0 / 3.0 * std::f64::consts::PI * self.radius[i].powi(3);
+                z += coord[i];
+                floaters += usize::from(coord[i] < MIN_COORDINATION as usize);
+            }
+        }
+        CoreStats {
+            balls: n,
+            porosity: if volume > 0.0 { 1.0 - vs / volume } else { 0.0 },
+            coordination: z as f64 / n.max(1) as f64,
+            floaters,
+        }
     }
 }
 
@@ -92,22 +161,25 @@ pub fn pack(spec: &SampleSpec) -> Result<PackedSample> {
         SampleShape::Cube { side_m } => {
             // Floaters were removed in the box (wall contacts count, as in PFC).
             let block = pack_box([side_m; 3], rmin, spec.radius_ratio, spec.seed)?;
-            let (pos, radius, floaters) = (block.pos, block.radius, 0);
             let mut centre = [0.0; 3];
             for k in 0..3 {
                 centre[k] = 0.5 * (block.lo[k] + block.hi[k]);
             }
-            Ok(PackedSample {
+            let mut s = PackedSample {
                 version: GENESIS_VERSION,
                 spec: *spec,
-                pos,
-                radius,
+                pos: block.pos,
+                radius: block.radius,
                 box_lo: block.lo,
                 box_hi: block.hi,
                 centre,
                 genesis_steps: block.steps,
-                floaters_removed: block.floaters + floaters,
-            })
+                floaters_removed: block.floaters,
+                floaters_grown: block.grown,
+                core: CoreStats::default(),
+            };
+            s.core = s.core_stats();
+            Ok(s)
         }
         SampleShape::Disc {
             diameter_m,
@@ -124,7 +196,7 @@ pub fn pack(spec: &SampleSpec) -> Result<PackedSample> {
                     d.pos.len()
                 );
             }
-            Ok(PackedSample {
+            let mut s = PackedSample {
                 version: GENESIS_VERSION,
                 spec: *spec,
                 pos: d.pos,
@@ -138,7 +210,11 @@ pub fn pack(spec: &SampleSpec) -> Result<PackedSample> {
                 ],
                 genesis_steps: d.steps,
                 floaters_removed: d.floaters,
-            })
+                floaters_grown: d.grown,
+                core: CoreStats::default(),
+            };
+            s.core = s.core_stats();
+            Ok(s)
         }
     }
 }
@@ -198,7 +274,7 @@ fn pack_disc(diameter: f64, thickness: f64, rmin: f64, ratio: f64, seed: u64) ->
     ];
     install_isotropic_stress(&mut world, &groups, thickness.min(diameter), &params)
         .context("genesis (disc)")?;
-    let floaters = remove_floaters(&mut world);
+    let (grown, floaters) = treat_floaters(&mut world, rmin * ratio)?;
     // Final mould: mean distance of the faces from the centre, y walls as they are.
     let r_final = (0..DISC_FACES)
         .map(|k| -(world.walls()[ids[k]].point - centre).dot(&world.walls()[ids[k]].normal))
@@ -214,6 +290,7 @@ fn pack_disc(diameter: f64, thickness: f64, rmin: f64, ratio: f64, seed: u64) ->
         hi: [c[0] + r_final, y_hi, c[2] + r_final],
         steps: world.steps(),
         floaters,
+        grown,
     })
 }
 
@@ -277,6 +354,91 @@ fn install_isotropic_stress(
     Ok(())
 }
 
+/// Floater treatment of Potyondy & Cundall (2004): a ball with fewer than MIN_COORDINATION
+/// contacts (walls included) is grown until it touches its MIN_COORDINATION-th nearest
+/// neighbour surface, at most to `r_max` (the radius bounds stay [Rmin, ratio·Rmin]); the
+/// packing re-equilibrates with the walls fixed and the count repeats. Deleting floaters
+/// instead leaves a hole per floater (8 % of the balls at L/Dmin 15) and no bonds there.
+/// Returns (balls grown at least once, floaters left and removed).
+fn treat_floaters(world: &mut World, r_max: f64) -> Result<(usize, usize)> {
+    let mut grown = vec![false; world.balls().len()];
+    for _ in 0..FLOATER_ROUNDS {
+        let coord = world.ball_coordination();
+        let floaters: Vec<usize> = (0..coord.len())
+            .filter(|&i| coord[i] < MIN_COORDINATION)
+            .collect();
+        if floaters.is_empty() {
+            break;
+        }
+        let targets = floater_radii(world, &floaters, r_max);
+        let b = world.balls_mut();
+        let mut changed = false;
+        for (&i, r_new) in floaters.iter().zip(targets) {
+            let f = r_new / b.radius[i];
+            if f > 1.0 + 1e-9 {
+                // Mass ∝ r³, inertia ∝ r⁵ (density scaling included in both).
+                b.radius[i] = r_new;
+                b.mass[i] *= f.powi(3);
+                b.inertia[i] *= f.powi(5);
+                grown[i] = true;
+                changed = true;
+            }
+        }
+        if !changed {
+            break;
+        }
+        world.zero_velocities();
+        equilibrate(world, 1e-2, 4_000).context("genesis: re-equilibrating grown floaters")?;
+    }
+    let n_grown = grown.iter().filter(|g| **g).count();
+    Ok((n_grown, remove_floaters(world)))
+}
+
+/// Radius at which each listed ball touches its MIN_COORDINATION-th nearest ball or wall
+/// surface (slightly overlapping), capped at `r_max` and never below its radius.
+fn floater_radii(world: &World, list: &[usize], r_max: f64) -> Vec<f64> {
+    let b = world.balls();
+    let reach = 4.0 * r_max;
+    let key = |p: &Vec3| [0, 1, 2].map(|k| (p[k] / reach).floor() as i64);
+    let mut grid: std::collections::HashMap<[i64; 3], Vec<usize>> =
+        std::collections::HashMap::new();
+    for (i, p) in b.pos.iter().enumerate() {
+        grid.entry(key(p)).or_default().push(i);
+    }
+    let walls: Vec<&Wall> = world
+        .walls()
+        .iter()
+        .enumerate()
+        .filter(|(w, _)| world.wall_enabled(*w))
+        .map(|(_, w)| w)
+        .collect();
+    let need = MIN_COORDINATION as usize;
+    list.iter()
+        .map(|&i| {
+            let p = b.pos[i];
+            let c = key(&p);
+            // Radius needed to touch each neighbour: centre distance − its radius.
+            let mut d: Vec<f64> = walls.iter().map(|w| w.distance(&p)).collect();
+            for dx in -1..=1 {
+                for dy in -1..=1 {
+                    for dz in -1..=1 {
+                        if let Some(l) = grid.get(&[c[0] + dx, c[1] + dy, c[2] + dz]) {
+                            d.extend(
+                                l.iter()
+                                    .filter(|&&j| j != i)
+                                    .map(|&j| (b.pos[j] - p).norm() - b.radius[j]),
+                            );
+                        }
+                    }
+                }
+            }
+            d.sort_by(f64::total_cmp);
+            let touch = d.get(need - 1).copied().unwrap_or(f64::INFINITY) * (1.0 + 1e-3);
+            touch.min(r_max).max(b.radius[i])
+        })
+        .collect()
+}
+
 /// Remove balls with fewer than MIN_COORDINATION contacts (walls included, as in PFC).
 fn remove_floaters(world: &mut World) -> usize {
     let coord = world.ball_coordination();
@@ -295,6 +457,7 @@ struct Block {
     hi: [f64; 3],
     steps: u64,
     floaters: usize,
+    grown: usize,
 }
 
 /// Pack a walled box of sides `size` with radii uniform in [rmin, ratio·rmin].
@@ -337,7 +500,7 @@ fn pack_box(size: [f64; 3], rmin: f64, ratio: f64, seed: u64) -> Result<Block> {
     let groups: Vec<&[usize]> = ids.iter().map(std::slice::from_ref).collect();
     install_isotropic_stress(&mut world, &groups, side_min, &params).context("genesis")?;
     // Floaters: fewer than MIN_COORDINATION contacts (walls included).
-    let floaters = remove_floaters(&mut world);
+    let (grown, floaters) = treat_floaters(&mut world, rmin * ratio)?;
     let mut lo = [0.0; 3];
     let mut hi = [0.0; 3];
     for k in 0..3 {
@@ -358,6 +521,7 @@ fn pack_box(size: [f64; 3], rmin: f64, ratio: f64, seed: u64) -> Result<Block> {
         hi,
         steps: world.steps(),
         floaters,
+        grown,
     })
 }
 

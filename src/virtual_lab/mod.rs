@@ -41,6 +41,7 @@
 
 pub mod cache;
 pub mod cli;
+pub mod core_strain;
 pub mod curve;
 pub mod genesis;
 pub mod output;

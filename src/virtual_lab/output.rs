@@ -9,7 +9,7 @@ use super::result::{CurvePoint, TestResult};
 use super::{plot, stereonet};
 
 /// Header of the curve CSV (units in the names).
-pub const CURVE_HEADER: [&str; 14] = [
+pub const CURVE_HEADER: [&str; 17] = [
     "step",
     "axial_strain",
     "strain_x",
@@ -24,6 +24,9 @@ pub const CURVE_HEADER: [&str; 14] = [
     "cracks_tension",
     "cracks_shear",
     "platen_force_n",
+    "core_strain_x",
+    "core_strain_y",
+    "core_strain_z",
 ];
 
 /// The curve as CSV text (stresses in MPa, strains dimensionless).
@@ -48,6 +51,9 @@ pub fn curve_csv(curve: &[CurvePoint]) -> Result<String> {
             p.cracks_tension.to_string(),
             p.cracks_shear.to_string(),
             format!("{:.6e}", p.platen_force_n),
+            e(p.core_strain[0]),
+            e(p.core_strain[1]),
+            e(p.core_strain[2]),
         ])?;
     }
     Ok(String::from_utf8(w.into_inner()?)?)

@@ -36,6 +36,10 @@ pub struct CurvePoint {
     /// Mean of the two platen forces, N (the Brazilian P).
     #[serde(default)]
     pub platen_force_n: f64,
+    /// Strains x, y, z (compression positive) of the least-squares affine fit to the core
+    /// balls' displacements (`core_strain`); 0 where not measured (Brazilian).
+    #[serde(default)]
+    pub core_strain: [f64; 3],
 }
 
 /// A bond break, in the form the stereonet and reports use.
@@ -116,6 +120,17 @@ pub struct SampleInfo {
     pub rmin_m: f64,
     /// Whether the packed geometry came from the cache.
     pub from_cache: bool,
+    /// Packing statistics of the core, 2 Dmin in from the faces (genesis geometry).
+    #[serde(default)]
+    pub core: super::genesis::CoreStats,
+    /// Mean bonds per core ball as bonded for this test (the bonding gap included).
+    #[serde(default)]
+    pub core_bond_coordination: f64,
+    /// Floaters grown into contact at genesis, and floaters left and removed.
+    #[serde(default)]
+    pub floaters_grown: usize,
+    #[serde(default)]
+    pub floaters_removed: usize,
 }
 
 /// Everything a test returns.
@@ -156,6 +171,12 @@ pub struct TestResult {
     /// Platen speed (each platen), m/s, in the (density-scaled) simulation time.
     pub platen_speed_m_s: f64,
     pub wall_time_s: f64,
+    /// E and ν read the same way (tangent at 50 %) from the core-ball strain fit instead of
+    /// the platens and faces; 0 where not measured.
+    #[serde(default)]
+    pub young_modulus_core_pa: f64,
+    #[serde(default)]
+    pub poisson_ratio_core: f64,
     /// How `young_modulus_pa` and `poisson_ratio` were read (the tangent; secants beside).
     #[serde(default)]
     pub moduli_method: String,

@@ -10,7 +10,9 @@ use crate::dem::{WallControl, World};
 use crate::params::MicroParams;
 
 use super::cache;
+use super::core_strain::CoreStrain;
 use super::curve::{analyse, StopRule, StopVerdict};
+use super::genesis::CORE_DEPTH_DMIN;
 use super::result::{
     CrackCounts, CrackRecord, CurvePoint, RateCheck, SampleInfo, StopReason, TestResult,
 };
@@ -49,6 +51,10 @@ pub fn run_test(
         porosity: packed.porosity(),
         rmin_m: sample.rmin_m(),
         from_cache,
+        core: packed.core,
+        core_bond_coordination: sp.core_bond_coordination,
+        floaters_grown: packed.floaters_grown,
+        floaters_removed: packed.floaters_removed,
     };
     let run = match test {
         TestSpec::Brazilian => brazilian(&mut sp, sample, opts),
@@ -173,6 +179,18 @@ fn finish(
     };
     let cracks_at_peak = count(peak_strain_abs);
     let cracks_total = count(f64::INFINITY);
+    // The same reading on the core-ball strains (none on a Brazilian disc).
+    let core_z: Vec<f64> = c.iter().map(|p| p.core_strain[2]).collect();
+    let core_lat: Vec<f64> = c
+        .iter()
+        .map(|p| 0.5 * (p.core_strain[0] + p.core_strain[1]))
+        .collect();
+    let (e_core, nu_core) = match analyse(&core_z, &stress, &core_lat) {
+        Some(r) if !run.brazilian && core_z.iter().any(|&e| e != 0.0) => {
+            (r.e_tangent_pa, r.nu_tangent)
+        }
+        _ => (0.0, 0.0),
+    };
     let (e, es, nu, nus, ts) = if run.brazilian {
         (0.0, 0.0, 0.0, 0.0, Some(reading.peak_pa))
     } else {
@@ -196,6 +214,8 @@ fn finish(
         young_modulus_secant_pa: es,
         poisson_ratio: nu,
         poisson_ratio_secant: nus,
+        young_modulus_core_pa: e_core,
+        poisson_ratio_core: nu_core,
         tensile_strength_pa: ts,
         peak_platen_force_n: c[reading.peak_index].platen_force_n,
         cracks_at_peak,
@@ -397,6 +417,7 @@ fn compression(
         [0.5 * (xl + xh), 0.5 * (yl + yh)]
     };
     let sphere_r = opts.sphere_radius_fraction * 0.5 * h0.min(wx0).min(wy0);
+    let core = CoreStrain::new(world, CORE_DEPTH_DMIN * 2.0 * rmin);
 
     let mut rule = StopRule::new(opts.stop_fraction, opts.max_axial_strain, 1e-4);
     let mut curve = vec![];
@@ -463,6 +484,7 @@ fn compression(
             cracks_tension: counts.tension,
             cracks_shear: counts.shear,
             platen_force_n: fz,
+            core_strain: core.as_ref().map_or([0.0; 3], |c| c.strains(world)),
         };
         curve.push(p);
         pb.set_position((ez / rate).max(0.0) as u64);
@@ -573,6 +595,7 @@ fn brazilian(sp: &mut Specimen, sample: &SampleSpec, opts: &RunOptions) -> Resul
             cracks_tension: counts.tension,
             cracks_shear: counts.shear,
             platen_force_n: p_n,
+            core_strain: [0.0; 3],
         };
         curve.push(p);
         pb.set_position((e / rate).max(0.0) as u64);

@@ -20,6 +20,8 @@ pub struct Specimen {
     /// Steps spent bonding and relaxing.
     pub preparation_steps: u64,
     pub bonds: usize,
+    /// Mean bonds per core ball (`PackedSample::in_core`) right after bonding.
+    pub core_bond_coordination: f64,
 }
 
 /// Extent of the balls along `axis`: (min of x−r, max of x+r).
@@ -71,6 +73,7 @@ pub fn prepare(params: &MicroParams, packed: &PackedSample, opts: &RunOptions) -
         world.set_box_walls(walls);
     }
     let bonds = world.bond_contacts(packed.spec.seed ^ 0xB0_4D5);
+    let core_bond_coordination = core_bond_coordination(&world, packed);
     // Release: move every wall clear of the sample, relax to equilibrium, then bring each
     // wall back to touch the relaxed sample.
     let gap = 0.5 * packed.spec.rmin_m();
@@ -90,7 +93,24 @@ pub fn prepare(params: &MicroParams, packed: &PackedSample, opts: &RunOptions) -
         walls,
         preparation_steps: steps,
         bonds,
+        core_bond_coordination,
     })
+}
+
+/// Mean number of bonds of the balls whose centre lies in the packing's core.
+fn core_bond_coordination(world: &World, packed: &PackedSample) -> f64 {
+    let b = world.balls();
+    let core: Vec<bool> = b
+        .pos
+        .iter()
+        .map(|p| packed.in_core(&[p[0], p[1], p[2]]))
+        .collect();
+    let ends: usize = world
+        .bonds()
+        .iter()
+        .map(|bd| usize::from(core[bd.i as usize]) + usize::from(core[bd.j as usize]))
+        .sum();
+    ends as f64 / core.iter().filter(|c| **c).count().max(1) as f64
 }
 
 /// Put each existing wall on the sample's current extent (touching, no overlap).
