@@ -99,9 +99,10 @@ impl Default for DriverConfig {
             friction_all_confinements: false,
             elastic_strength_mpa: 1e6,
             modulus_range_gpa: (0.01, 1000.0),
-            // below 1 too: with kr = 1 this model's ν is ≈ 0.27 (L/Dmin 10–15), above
-            // many rocks' (GAA: 0.20), and only shear springs stiffer than normal lower it
-            ratio_range: (0.3, 10.0),
+            // kr ≥ 1: shear springs stiffer than normal ones are not a physical contact
+            // (genesis v4 with its bonding gap gives ν ≈ 0.18 at kr = 1, L/Dmin 15, so ν of
+            // most rocks is reachable; where it is not, the stage reports the closest)
+            ratio_range: (1.0, 10.0),
             strength_range_mpa: (0.01, 1000.0),
             friction_range: (0.05, 3.0),
         }
@@ -514,18 +515,44 @@ pub fn calibrate(eval: &Evaluator, targets: &Targets, cfg: &DriverConfig) -> Res
             targets: ts,
             probes: Mutex::new(Vec::new()),
         };
-        let s0 = p.bond_tensile_mean_pa / 1e6;
-        let t_ratio = match &model.tensile_mpa {
-            Some(m) if m.value > 0.0 => (targets.tensile_mpa.unwrap() / m.value).clamp(0.3, 3.0),
-            _ => 1.2,
-        };
-        // the simplex starts at the paper-style point and steps σ̄c by the T miss (T follows σ̄c)
-        let x0 = vec![s0, s0, p.friction];
+        // First alternate 1-D solves: σ̄c for T on the Brazilian test (tension-driven), then
+        // τ̄c for UCS (with kr ≥ 1 the UCS-peak cracks are largely shear), twice; a joint
+        // simplex over (σ̄c, τ̄c, μ) from ~5 % steps cannot move both strengths by the
+        // 20–40 % that matching T and UCS together asks (it stopped at UCS +18 %).
+        let mut q = p.clone();
+        let t_t = target(Quantity::Tensile, targets.tensile_mpa.unwrap(), cfg);
+        for round in 1..=2 {
+            for (knob, test, t, what) in [
+                (
+                    Knob::TensileStrength,
+                    VirtualTest::Brazilian,
+                    t_t,
+                    "σ̄c for T",
+                ),
+                (Knob::ShearStrength, VirtualTest::Ucs, t_ucs, "τ̄c for UCS"),
+            ] {
+                let name = format!("7 polish {what} (round {round})");
+                eval.set_stage(&name);
+                let pr = mk(&q, knob, vec![test], t);
+                let r = solve_1d(
+                    &pr,
+                    knob.get(&q),
+                    cfg.strength_range_mpa,
+                    cfg.max_iters,
+                    &name,
+                )?;
+                knob.apply(&mut q, r.value);
+                stages.push(r);
+            }
+        }
+        let (s0, c0) = (q.bond_tensile_mean_pa / 1e6, q.bond_shear_mean_pa / 1e6);
+        // then the simplex from there (φ joins the misses), small steps around it
+        let x0 = vec![s0, c0, p.friction];
         let simplex = vec![
             x0.clone(),
-            vec![s0 * t_ratio, s0, p.friction],
-            vec![s0, s0 * if t_ratio > 1.0 { 0.85 } else { 1.15 }, p.friction],
-            vec![s0, s0, (p.friction * 1.5).max(p.friction + 0.2)],
+            vec![s0 * 1.05, c0, p.friction],
+            vec![s0, c0 * 1.05, p.friction],
+            vec![s0, c0, p.friction * 1.15],
         ];
         eval.set_stage("7 polish");
         let solver = NelderMead::new(simplex).with_sd_tolerance(1e-4)?;

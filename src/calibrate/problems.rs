@@ -29,6 +29,10 @@ pub enum Knob {
     BondStrength,
     /// μ.
     Friction,
+    /// σ̄c alone (std 25 %), MPa (the polish).
+    TensileStrength,
+    /// τ̄c alone (std 25 %), MPa (the polish).
+    ShearStrength,
 }
 
 impl Knob {
@@ -44,6 +48,8 @@ impl Knob {
             }
             Knob::BondStrength => set_strengths(p, x, x),
             Knob::Friction => p.friction = x,
+            Knob::TensileStrength => set_strengths(p, x, p.bond_shear_mean_pa / 1e6),
+            Knob::ShearStrength => set_strengths(p, p.bond_tensile_mean_pa / 1e6, x),
         }
     }
     pub fn get(self, p: &MicroParams) -> f64 {
@@ -52,6 +58,8 @@ impl Knob {
             Knob::StiffnessRatio => p.contact_stiffness_ratio,
             Knob::BondStrength => p.bond_tensile_mean_pa / 1e6,
             Knob::Friction => p.friction,
+            Knob::TensileStrength => p.bond_tensile_mean_pa / 1e6,
+            Knob::ShearStrength => p.bond_shear_mean_pa / 1e6,
         }
     }
     pub fn label(self) -> &'static str {
@@ -60,6 +68,8 @@ impl Knob {
             Knob::StiffnessRatio => "kr = k̄r",
             Knob::BondStrength => "σ̄c = τ̄c (MPa)",
             Knob::Friction => "μ",
+            Knob::TensileStrength => "σ̄c (MPa)",
+            Knob::ShearStrength => "τ̄c (MPa)",
         }
     }
 }
