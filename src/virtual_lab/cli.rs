@@ -37,9 +37,10 @@ pub struct Args {
     /// σ2 (y walls), MPa (true-triaxial only; default σ3).
     #[arg(long, allow_hyphen_values = true)]
     pub sigma2_mpa: Option<f64>,
-    /// Resolution: cube side (disc diameter) over Dmin. Quick default 15; the paper ≈ 59.3.
-    #[arg(long, allow_hyphen_values = true, default_value_t = DEFAULT_RESOLUTION)]
-    pub resolution: f64,
+    /// Resolution: cube side (disc diameter) over Dmin. Default: the one a calibrated
+    /// --params file records (its provenance), else the quick 15; the paper ≈ 59.3.
+    #[arg(long, allow_hyphen_values = true)]
+    pub resolution: Option<f64>,
     /// Cube side or disc diameter, mm (default 160 for the cube, 50 for the disc).
     #[arg(long, allow_hyphen_values = true)]
     pub size_mm: Option<f64>,
@@ -112,11 +113,10 @@ pub fn validate_args(a: &Args) -> Result<()> {
             bail!("--sigma2-mpa must be a finite number ≥ σ3 = {s3} MPa, got {s2}");
         }
     }
-    if !(a.resolution.is_finite() && (3.0..=200.0).contains(&a.resolution)) {
-        bail!(
-            "--resolution (size / Dmin) must be in [3, 200], got {}",
-            a.resolution
-        );
+    if let Some(r) = a.resolution {
+        if !(r.is_finite() && (3.0..=200.0).contains(&r)) {
+            bail!("--resolution (size / Dmin) must be in [3, 200], got {r}");
+        }
     }
     if let Some(v) = a.size_mm {
         if !(v.is_finite() && v > 0.0 && v <= 10_000.0) {
@@ -168,7 +168,31 @@ fn load_params(path: Option<&std::path::Path>) -> Result<MicroParams> {
 /// Run `rockfit simulate`.
 pub fn run(args: Args) -> Result<()> {
     validate_args(&args)?;
-    let params = load_params(args.params.as_deref())?;
+    let mut params = load_params(args.params.as_deref())?;
+    let source = args
+        .params
+        .as_ref()
+        .map_or("Table 4".to_string(), |p| p.display().to_string());
+    let brazilian = matches!(args.test, TestKind::Brazilian);
+    let (resolution, warnings) = crate::params::provenance::resolve_resolution(
+        args.resolution,
+        params.provenance.as_ref(),
+        |p| {
+            if brazilian {
+                p.disc_resolution
+            } else {
+                p.resolution
+            }
+        },
+        DEFAULT_RESOLUTION,
+        &source,
+    );
+    for w in warnings {
+        eprintln!("{w}");
+    }
+    // The provenance describes the file, not the run (and stays out of the summary's params
+    // and their hash).
+    params.provenance = None;
     let params_hash = params.hash_hex();
     let s3 = args.sigma3_mpa.unwrap_or(0.0) * 1e6;
     let test = match args.test {
@@ -210,18 +234,18 @@ pub fn run(args: Args) -> Result<()> {
         let sample = match args.test {
             TestKind::Brazilian => SampleSpec {
                 radius_ratio: args.radius_ratio,
-                ..SampleSpec::disc(args.size_mm.unwrap_or(50.0) * 1e-3, args.resolution, seed)
+                ..SampleSpec::disc(args.size_mm.unwrap_or(50.0) * 1e-3, resolution, seed)
             },
             _ => SampleSpec {
                 radius_ratio: args.radius_ratio,
-                ..SampleSpec::cube(args.size_mm.unwrap_or(160.0) * 1e-3, args.resolution, seed)
+                ..SampleSpec::cube(args.size_mm.unwrap_or(160.0) * 1e-3, resolution, seed)
             },
         };
         // The params hash keeps runs of different parameter sets in one folder apart.
         let stem = format!(
             "{}_res{}_seed{}_p{}",
             test.name(),
-            args.resolution,
+            resolution,
             seed,
             &params_hash[..8]
         );
@@ -302,6 +326,16 @@ fn print_summary(r: &TestResult) {
             ""
         }
     );
+    println!(
+        "  core (2 Dmin in): {} balls, porosity {:.3}, contacts/ball {:.2}, bonds/ball {:.2}, floaters {}; genesis grew {} floaters, removed {}",
+        i.core.balls,
+        i.core.porosity,
+        i.core.coordination,
+        i.core_bond_coordination,
+        i.core.floaters,
+        i.floaters_grown,
+        i.floaters_removed
+    );
     if let Some(t) = r.tensile_strength_pa {
         println!(
             "  tensile strength 2P/(πDt) {:.3} MPa (sphere {:.3} MPa)",
@@ -318,6 +352,11 @@ fn print_summary(r: &TestResult) {
             r.young_modulus_secant_pa * 1e-9,
             r.poisson_ratio,
             r.poisson_ratio_secant
+        );
+        println!(
+            "  core-ball strain fit: E {:.3} GPa, ν {:.3} (tangent at 50 %)",
+            r.young_modulus_core_pa * 1e-9,
+            r.poisson_ratio_core
         );
     }
     println!(

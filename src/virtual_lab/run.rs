@@ -10,7 +10,9 @@ use crate::dem::{WallControl, World};
 use crate::params::MicroParams;
 
 use super::cache;
+use super::core_strain::CoreStrain;
 use super::curve::{analyse, StopRule, StopVerdict};
+use super::genesis::CORE_DEPTH_DMIN;
 use super::result::{
     CrackCounts, CrackRecord, CurvePoint, RateCheck, SampleInfo, StopReason, TestResult,
 };
@@ -49,6 +51,10 @@ pub fn run_test(
         porosity: packed.porosity(),
         rmin_m: sample.rmin_m(),
         from_cache,
+        core: packed.core,
+        core_bond_coordination: sp.core_bond_coordination,
+        floaters_grown: packed.floaters_grown,
+        floaters_removed: packed.floaters_removed,
     };
     let expect = expected_end_strain(params, test);
     let run = match test {
@@ -174,6 +180,18 @@ fn finish(
     };
     let cracks_at_peak = count(peak_strain_abs);
     let cracks_total = count(f64::INFINITY);
+    // The same reading on the core-ball strains (none on a Brazilian disc).
+    let core_z: Vec<f64> = c.iter().map(|p| p.core_strain[2]).collect();
+    let core_lat: Vec<f64> = c
+        .iter()
+        .map(|p| 0.5 * (p.core_strain[0] + p.core_strain[1]))
+        .collect();
+    let (e_core, nu_core) = match analyse(&core_z, &stress, &core_lat) {
+        Some(r) if !run.brazilian && core_z.iter().any(|&e| e != 0.0) => {
+            (r.e_tangent_pa, r.nu_tangent)
+        }
+        _ => (0.0, 0.0),
+    };
     let (e, es, nu, nus, ts) = if run.brazilian {
         (0.0, 0.0, 0.0, 0.0, Some(reading.peak_pa))
     } else {
@@ -197,6 +215,8 @@ fn finish(
         young_modulus_secant_pa: es,
         poisson_ratio: nu,
         poisson_ratio_secant: nus,
+        young_modulus_core_pa: e_core,
+        poisson_ratio_core: nu_core,
         tensile_strength_pa: ts,
         peak_platen_force_n: c[reading.peak_index].platen_force_n,
         cracks_at_peak,
@@ -440,6 +460,7 @@ fn compression(
         [0.5 * (xl + xh), 0.5 * (yl + yh)]
     };
     let sphere_r = opts.sphere_radius_fraction * 0.5 * h0.min(wx0).min(wy0);
+    let core = CoreStrain::new(world, CORE_DEPTH_DMIN * 2.0 * rmin);
 
     let mut rule = StopRule::new(opts.stop_fraction, opts.max_axial_strain, 1e-4);
     let mut curve = vec![];
@@ -508,6 +529,7 @@ fn compression(
             cracks_tension: counts.tension,
             cracks_shear: counts.shear,
             platen_force_n: fz,
+            core_strain: core.as_ref().map_or([0.0; 3], |c| c.strains(world)),
         };
         curve.push(p);
         pb.set(ez);
@@ -625,6 +647,7 @@ fn brazilian(
             cracks_tension: counts.tension,
             cracks_shear: counts.shear,
             platen_force_n: p_n,
+            core_strain: [0.0; 3],
         };
         curve.push(p);
         pb.set(e);

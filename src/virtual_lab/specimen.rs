@@ -20,6 +20,8 @@ pub struct Specimen {
     /// Steps spent bonding and relaxing.
     pub preparation_steps: u64,
     pub bonds: usize,
+    /// Mean bonds per core ball (`PackedSample::in_core`) right after bonding.
+    pub core_bond_coordination: f64,
 }
 
 /// Extent of the balls along `axis`: (min of x−r, max of x+r).
@@ -72,6 +74,7 @@ pub fn prepare(params: &MicroParams, packed: &PackedSample, opts: &RunOptions) -
     }
     install_gapped_contacts(&mut world, params, packed.spec.seed);
     let bonds = world.bond_contacts(packed.spec.seed ^ 0xB0_4D5);
+    let core_bond_coordination = core_bond_coordination(&world, packed);
     // Release: move every wall clear of the sample, relax to equilibrium, then bring each
     // wall back to touch the relaxed sample.
     let gap = 0.5 * packed.spec.rmin_m();
@@ -91,6 +94,7 @@ pub fn prepare(params: &MicroParams, packed: &PackedSample, opts: &RunOptions) -
         walls,
         preparation_steps: steps,
         bonds,
+        core_bond_coordination,
     })
 }
 
@@ -104,6 +108,24 @@ fn install_gapped_contacts(world: &mut World, params: &MicroParams, seed: u64) {
             params.gapped_contact_max_ratio,
         );
     }
+}
+
+/// Mean number of bonds of the balls whose centre lies in the packing's core.
+fn core_bond_coordination(world: &World, packed: &PackedSample) -> f64 {
+    let b = world.balls();
+    let core: Vec<bool> = b
+        .pos
+        .iter()
+        .map(|p| packed.in_core(&[p[0], p[1], p[2]]))
+        .collect();
+    let ends: usize = world
+        .bonds()
+        .iter()
+        // Gapped contacts are records but not bonds.
+        .filter(|bd| bd.kind != crate::dem::laws::LawKind::Gapped)
+        .map(|bd| usize::from(core[bd.i as usize]) + usize::from(core[bd.j as usize]))
+        .sum();
+    ends as f64 / core.iter().filter(|c| **c).count().max(1) as f64
 }
 
 /// Put each existing wall on the sample's current extent (touching, no overlap).
