@@ -120,3 +120,10 @@ pub fn report_header(command: &str, wall_s: f64) -> String {
         duration_text(wall_s)
     )
 }
+
+/// Deserialize an f64 that serde_json may have written as `null` (it writes NaN and ±inf
+/// so): a stored record with a reading that could not be made (NaN) still loads, as NaN.
+pub fn f64_or_nan<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    use serde::Deserialize;
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+}

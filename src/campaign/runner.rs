@@ -51,14 +51,20 @@ pub struct TestRecord {
     pub balls: usize,
     pub bonds: usize,
     /// Peak σ1 by the wall method, MPa.
+    #[serde(deserialize_with = "crate::io::f64_or_nan")]
     pub peak_mpa: f64,
     /// Peak σ1 by the measurement sphere, MPa.
+    #[serde(deserialize_with = "crate::io::f64_or_nan")]
     pub sphere_peak_mpa: f64,
+    #[serde(deserialize_with = "crate::io::f64_or_nan")]
     pub peak_axial_strain: f64,
     /// Tangent E at 50 % of the peak, wall stress against wall strain, GPa.
+    #[serde(deserialize_with = "crate::io::f64_or_nan")]
     pub young_modulus_gpa: f64,
     /// Tangent E at 50 % of the sphere peak, sphere stress against wall strain, GPa.
+    #[serde(deserialize_with = "crate::io::f64_or_nan")]
     pub sphere_young_modulus_gpa: f64,
+    #[serde(deserialize_with = "crate::io::f64_or_nan")]
     pub poisson_ratio: f64,
     /// Brazilian tensile strength, MPa (Brazilian tests only).
     pub tensile_strength_mpa: Option<f64>,

@@ -187,7 +187,13 @@ fn finish(
         .map(|p| 0.5 * (p.core_strain[0] + p.core_strain[1]))
         .collect();
     let (e_core, nu_core) = match analyse(&core_z, &stress, &core_lat) {
-        Some(r) if !run.brazilian && core_z.iter().any(|&e| e != 0.0) => {
+        // A core too thin to fit (a few balls at L/Dmin ≲ 6) reads non-finite: not measured.
+        Some(r)
+            if !run.brazilian
+                && core_z.iter().any(|&e| e != 0.0)
+                && r.e_tangent_pa.is_finite()
+                && r.nu_tangent.is_finite() =>
+        {
             (r.e_tangent_pa, r.nu_tangent)
         }
         _ => (0.0, 0.0),
