@@ -127,3 +127,10 @@ pub fn f64_or_nan<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Erro
     use serde::Deserialize;
     Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
+
+/// The command that regenerates a report, as the README writes it: this run's arguments
+/// after `cargo run --release --`, whatever binary path it was started by.
+pub fn regenerate_command() -> String {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    format!("cargo run --release -- {}", args.join(" "))
+}

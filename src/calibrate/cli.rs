@@ -207,7 +207,7 @@ pub fn run(args: Args) -> Result<()> {
         tests_reused: eval.reused.load(std::sync::atomic::Ordering::SeqCst),
         tests_repeated: eval.repeated.load(std::sync::atomic::Ordering::SeqCst),
         threads,
-        command: std::env::args().collect::<Vec<_>>().join(" "),
+        command: crate::io::regenerate_command(),
     };
     // Results files change only when results do: a run that computed nothing and reached
     // the calibration already reported leaves the report (and its timings) as it is.

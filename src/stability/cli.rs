@@ -75,10 +75,7 @@ pub fn run(args: Args) -> Result<()> {
         .iter()
         .map(|w| format!("\nNot studied: {w}\n"))
         .collect();
-    let command = format!(
-        "cargo run --release -- {}",
-        std::env::args().skip(1).collect::<Vec<_>>().join(" ")
-    );
+    let command = crate::io::regenerate_command();
     let md = format!(
         "{}# Stability: {}\n{not_studied}{}",
         crate::io::report_header(&command, t0.elapsed().as_secs_f64()),

@@ -58,10 +58,7 @@ pub struct Args {
 pub fn run(mut args: Args) -> Result<()> {
     let start = Instant::now();
     // The exact invocation, so every report says how to reproduce itself.
-    let cmd = format!(
-        "cargo run --release -- {}",
-        std::env::args().skip(1).collect::<Vec<_>>().join(" ")
-    );
+    let cmd = crate::io::regenerate_command();
     let kinds = parse_kinds(&args.criteria)?;
     check_study_options(args.grid, args.k_folds)?;
     if let Some(dir) = &args.polyaxial {
