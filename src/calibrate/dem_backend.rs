@@ -14,10 +14,7 @@ use crate::virtual_lab::{run_test, RunOptions, SampleSpec, TestSpec};
 /// Curve points kept per outcome in the checkpoint.
 const CURVE_POINTS: usize = 150;
 
-/// Coarsest Brazilian disc, D/Dmin. Below it the disc is a handful of balls across:
-/// genesis can fail (D/Dmin 10, seed 1: the servo never reaches the isotropic stress)
-/// and σt scatters from 0.19 to 1.75 MPa over six seeds at the same parameters.
-pub const MIN_DISC_RESOLUTION: f64 = 15.0;
+pub use crate::virtual_lab::spec::MIN_DISC_RESOLUTION;
 
 /// DEM-backed virtual lab.
 #[derive(Clone, Debug)]

@@ -233,7 +233,12 @@ pub fn run_reach(
             for (name, t) in &tests {
                 for &seed in &seeds {
                     let sample = match t {
-                        TestSpec::Brazilian => SampleSpec::disc(spec.disc_mm * 1e-3, res, seed),
+                        // Discs no coarser than the calibration's (finer cubes keep their own).
+                        TestSpec::Brazilian => SampleSpec::disc(
+                            spec.disc_mm * 1e-3,
+                            res.max(crate::virtual_lab::spec::MIN_DISC_RESOLUTION),
+                            seed,
+                        ),
                         _ => SampleSpec::cube(spec.side_mm * 1e-3, res, seed),
                     };
                     jobs.push(Job {
@@ -442,8 +447,8 @@ pub fn write_reach_report(dir: &Path, r: &ReachResult) -> Result<()> {
         chart_svg("UCS curves", "axial strain (%)", "σ1 (MPa)", &curves, None)?.as_bytes(),
     )?;
     let mut s = String::new();
+    s.push_str(&crate::io::report_header(&r.command, r.wall_time_s));
     let _ = writeln!(s, "# Reach of the model extensions\n");
-    let _ = writeln!(s, "Reproduce:\n\n```\n{}\n```\n", r.command);
     let _ = writeln!(
         s,
         "Measured: {:.0} s ({} tests computed, {} from the checkpoint); load average {} at the start, {} at the end (shared 2-core machine).\n",
@@ -454,7 +459,7 @@ pub fn write_reach_report(dir: &Path, r: &ReachResult) -> Result<()> {
     }
     let _ = writeln!(
         s,
-        "Base micro-parameters: {}. Tests per setting and resolution: UCS, Brazilian (T), triaxial at {} MPa; {} seed(s) each (mean ± std). c and φ: Mohr–Coulomb through the UCS and triaxial peaks. Toe ratio: initial tangent modulus over 0–10 % of the UCS peak / E50 (tangent over 40–60 %); closure stress: where the tangent over a 10 %-of-peak window first reaches 0.9·E50.\n",
+        "Base micro-parameters: {}. Tests per setting and resolution: UCS, Brazilian (T; disc D/Dmin = max(L/Dmin, 15), as the calibration's), triaxial at {} MPa; {} seed(s) each (mean ± std). c and φ: Mohr–Coulomb through the UCS and triaxial peaks. Toe ratio: initial tangent modulus over 0–10 % of the UCS peak / E50 (tangent over 40–60 %); closure stress: where the tangent over a 10 %-of-peak window first reaches 0.9·E50.\n",
         r.params_source,
         r.spec.confining_mpa.iter().map(|c| format!("{c}")).collect::<Vec<_>>().join(", "),
         r.spec.seeds

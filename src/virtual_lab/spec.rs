@@ -8,6 +8,10 @@ use serde::{Deserialize, Serialize};
 
 /// Default resolution L/Dmin for quick work: ≈ 1,500 balls in a cube, a UCS in seconds.
 pub const DEFAULT_RESOLUTION: f64 = 15.0;
+/// Coarsest Brazilian disc, D/Dmin. Below it the disc is a handful of balls across:
+/// genesis can fail (D/Dmin 10, seed 1: the servo never reaches the isotropic stress)
+/// and σt scatters from 0.19 to 1.75 MPa over six seeds at the same parameters.
+pub const MIN_DISC_RESOLUTION: f64 = 15.0;
 /// The paper's resolution: 160 mm cube, Dmin = 2.7 mm (≈ 103,663 balls).
 pub const PAPER_RESOLUTION: f64 = 160.0 / 2.7;
 /// Auto loading rate: strain per step = this / resolution (2e-7 at L/Dmin = 15). A wave
