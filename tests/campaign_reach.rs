@@ -50,12 +50,12 @@ fn tiny_reach_study_runs_into_its_report() {
         assert!(dir.join(f).exists(), "{f}");
     }
     let text = std::fs::read_to_string(dir.join("README.md")).unwrap();
-    assert!(text.starts_with("# Reach of the model extensions\n\nReproduce:\n\n```\ntest\n```"));
+    assert!(text.starts_with("Regenerate: `test`\n\nWall time: "), "{text}");
+    assert!(text.contains("\n# Reach of the model extensions\n"), "{text}");
     let r2 = run_and_report(&spec, &base, "Table 4", &runner, &dir, "test").unwrap();
-    // Served from the checkpoint (a record holding a NaN, written as JSON null, is not
-    // reloaded by the runner and is computed again: at most the Brazilian ones here).
+    // Served from the checkpoint, records with NaN readings (JSON null) included.
     assert_eq!(r2.counts.computed + r2.counts.reused, 12);
-    assert!(r2.counts.reused >= 9, "{:?}", r2.counts);
+    assert_eq!(r2.counts.reused, 12, "{:?}", r2.counts);
     assert_eq!(r2.rows[0].ucs_mpa, r.rows[0].ucs_mpa);
     let _ = std::fs::remove_dir_all(&dir);
 }
