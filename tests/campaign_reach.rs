@@ -50,8 +50,14 @@ fn tiny_reach_study_runs_into_its_report() {
         assert!(dir.join(f).exists(), "{f}");
     }
     let text = std::fs::read_to_string(dir.join("README.md")).unwrap();
-    assert!(text.starts_with("Regenerate: `test`\n\nWall time: "), "{text}");
-    assert!(text.contains("\n# Reach of the model extensions\n"), "{text}");
+    assert!(
+        text.starts_with("Regenerate: `test`\n\nWall time: "),
+        "{text}"
+    );
+    assert!(
+        text.contains("\n# Reach of the model extensions\n"),
+        "{text}"
+    );
     let r2 = run_and_report(&spec, &base, "Table 4", &runner, &dir, "test").unwrap();
     // Served from the checkpoint, records with NaN readings (JSON null) included.
     assert_eq!(r2.counts.computed + r2.counts.reused, 12);
