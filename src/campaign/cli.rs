@@ -204,10 +204,7 @@ fn run_inner(args: &Args, threads: usize) -> Result<()> {
         progress: crate::progress::enabled(),
         stored_only: false,
     };
-    let command = format!(
-        "cargo run --release -- campaign {}",
-        std::env::args().skip(2).collect::<Vec<_>>().join(" ")
-    );
+    let command = crate::io::regenerate_command();
     if let Some(path) = &args.reach {
         let spec = super::reach::ReachSpec::read(path)?;
         let r = super::reach::run_and_report(
