@@ -386,7 +386,13 @@ fn emit(c: &ClusterArgs, t: &TaskList, out: &Path, dir: &Path) -> Result<()> {
     let exe = std::env::current_exe().context("path of the rockfit executable")?;
     let out_abs = std::path::absolute(out)?;
     let logs = out_abs.join("logs");
-    let raw: Vec<String> = std::env::args().skip(2).collect();
+    // The campaign's own arguments: those after the subcommand (global flags such as
+    // --quiet may stand before it).
+    let raw: Vec<String> = std::env::args()
+        .skip(1)
+        .skip_while(|a| a != "campaign")
+        .skip(1)
+        .collect();
     let args = task_args(&raw);
     let argline = args.iter().map(|a| sh(a)).collect::<Vec<_>>().join(" ");
     let store = std::path::absolute(t.store())?;
