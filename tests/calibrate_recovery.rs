@@ -28,8 +28,8 @@ const REL_TOL: f64 = 0.01;
 /// (Ec GPa, kr, σ̄c = τ̄c MPa, μ) → micro-parameters.
 fn params(x: &Vector4<f64>) -> MicroParams {
     let mut p = MicroParams::paper_table4();
-    Knob::Modulus.apply(&mut p, x[0]);
-    Knob::StiffnessRatio.apply(&mut p, x[1]);
+    Knob::modulus().apply(&mut p, x[0]);
+    Knob::stiffness_ratio().apply(&mut p, x[1]);
     set_strengths(&mut p, x[2], x[2]);
     p.friction = x[3];
     p
@@ -63,17 +63,20 @@ fn macro_props(eval: &Evaluator, x: &Vector4<f64>) -> Vector4<f64> {
     )
 }
 
-const KNOBS: [Knob; 4] = [
-    Knob::Modulus,
-    Knob::StiffnessRatio,
-    Knob::BondStrength,
-    Knob::Friction,
-];
+fn knobs() -> [Knob; 4] {
+    [
+        Knob::modulus(),
+        Knob::stiffness_ratio(),
+        Knob::bond_strength(),
+        Knob::friction(),
+    ]
+}
 
-fn identification(cal: &Calibration, knob: Knob) -> Identification {
-    *identify_all(&cal.stages)
+fn identification(cal: &Calibration, knob: &Knob) -> Identification {
+    identify_all(&cal.stages)
         .iter()
-        .find(|i| i.knob == knob)
+        .find(|i| i.knob == *knob)
+        .cloned()
         .unwrap_or_else(|| panic!("no identification reported for {}", knob.label()))
 }
 
@@ -162,11 +165,11 @@ fn reported_intervals_hold_the_truth_and_flag_mu_where_phi_is_flat() {
             ..DriverConfig::default()
         };
         let cal = calibrate(&eval, &targets, &cfg).unwrap();
-        for (j, knob) in KNOBS.into_iter().enumerate() {
-            let id = identification(&cal, knob);
+        for (j, knob) in knobs().into_iter().enumerate() {
+            let id = identification(&cal, &knob);
             eprintln!("truth {:.3}: {id:?}", truth[j]);
             assert_eq!(id.value, knob.get(&cal.params), "{}", knob.label());
-            let on_plateau = knob == Knob::Friction && truth[3] > PLATEAU_MU;
+            let on_plateau = knob == Knob::friction() && truth[3] > PLATEAU_MU;
             if on_plateau {
                 assert!(
                     !id.identified,
@@ -288,8 +291,8 @@ fn recovers_known_micro_parameters() {
         );
     }
     // the calibration's own interval (seed scatter / measured sensitivity) holds the truth
-    for (j, knob) in KNOBS.into_iter().enumerate() {
-        let id = identification(&cal, knob);
+    for (j, knob) in knobs().into_iter().enumerate() {
+        let id = identification(&cal, &knob);
         eprintln!("{}: reported {id:?}", names[j]);
         assert!(
             (found[j] - truth[j]).abs() <= id.half_width,

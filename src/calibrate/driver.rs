@@ -2,6 +2,7 @@
 //! (1) Ec = Ēc for E and (2) kr = k̄r for ν with unbreakable bonds, (3) repeated
 //! until both hold; (4) σ̄c = τ̄c for UCS; (5) μ for φ; (6) Brazilian T checked,
 //! then a Nelder–Mead polish over (σ̄c, τ̄c, μ), kept apart from the paper-style result.
+//! The sequence itself is a `Plan` (plan.rs); this file runs plans with argmin solvers.
 
 use anyhow::{anyhow, bail, Result};
 use argmin::core::{Executor, State};
@@ -11,9 +12,11 @@ use serde::{Deserialize, Serialize};
 use std::sync::Mutex;
 
 use super::evaluate::{Evaluator, TestStats};
+use super::knob::{set_strengths, Knob};
 use super::measure::{self, Measured};
 use super::observer::StageBar;
-use super::problems::{set_strengths, Knob, MatchProblem, PolishProblem, Probe, Quantity, Target};
+use super::plan::{Plan, Simplex, Stage, Start, FRICTION_RELAXATION_SLOPE};
+use super::problems::{MatchProblem, Probe, Quantity, SimplexProblem};
 use super::virtual_tests::VirtualTest;
 use crate::interrupt::Interrupted;
 use crate::measured::MacroProps;
@@ -292,7 +295,7 @@ fn solve_1d(
     }
     Ok(StageReport {
         stage: stage.to_string(),
-        knob: problem.knob,
+        knob: problem.knob.clone(),
         quantity: target.quantity,
         target: target.value,
         value: best.x,
@@ -314,9 +317,9 @@ impl argmin::core::CostFunction for ProblemRef<'_, '_> {
     }
 }
 
-struct PolishRef<'p, 'a>(&'p PolishProblem<'a>);
+struct SimplexRef<'p, 'a>(&'p SimplexProblem<'a>);
 
-impl argmin::core::CostFunction for PolishRef<'_, '_> {
+impl argmin::core::CostFunction for SimplexRef<'_, '_> {
     type Param = Vec<f64>;
     type Output = f64;
     fn cost(&self, x: &Vec<f64>) -> Result<f64, argmin::core::Error> {
@@ -324,154 +327,172 @@ impl argmin::core::CostFunction for PolishRef<'_, '_> {
     }
 }
 
-fn target(q: Quantity, value: f64, cfg: &DriverConfig) -> Target {
-    Target {
-        quantity: q,
-        value,
-        rel_tol: cfg.rel_tol,
-        within_noise: cfg.within_noise,
-    }
+/// Run the Yang et al. sequence and the polish (`Plan::yang`).
+pub fn calibrate(eval: &Evaluator, targets: &Targets, cfg: &DriverConfig) -> Result<Calibration> {
+    run_plan(eval, targets, &Plan::yang(targets, cfg), &cfg.start)
 }
 
-/// Run the whole sequence.
-pub fn calibrate(eval: &Evaluator, targets: &Targets, cfg: &DriverConfig) -> Result<Calibration> {
-    let mut p = cfg.start.clone();
-    let mut stages = Vec::new();
-    let mk = |base: &MicroParams, knob, tests: Vec<VirtualTest>, t: Target| MatchProblem {
-        eval,
-        base: base.clone(),
-        knob,
-        tests,
-        target: t,
-        probes: Mutex::new(Vec::new()),
-    };
+/// Runs a plan's stages on an evaluator.
+struct Runner<'a> {
+    eval: &'a Evaluator<'a>,
+    plan: &'a Plan,
+    stages: Vec<StageReport>,
+}
 
-    // (1)–(3) elastic constants with bonds too strong to break
-    let strong = |p: &MicroParams| {
+impl Runner<'_> {
+    /// p with bonds too strong to break.
+    fn strong(&self, p: &MicroParams) -> MicroParams {
         let mut q = p.clone();
-        set_strengths(&mut q, cfg.elastic_strength_mpa, cfg.elastic_strength_mpa);
+        let s = self.plan.elastic_strength_mpa;
+        set_strengths(&mut q, s, s);
         q
-    };
-    let t_e = target(Quantity::YoungsModulus, targets.youngs_modulus_gpa, cfg);
-    let t_nu = target(Quantity::PoissonRatio, targets.poisson_ratio, cfg);
-    let t_ucs = target(Quantity::Ucs, targets.ucs_mpa, cfg);
-    let comp = friction_tests(targets, cfg.friction_all_confinements);
-    let mut round = 0;
-    let mut sequence_note = String::new();
-    // (1)–(3): Ec for E, kr for ν, repeated until E still holds at the new kr
-    // One elastic 1-D solve: `knob` on strong bonds, matched on the elastic test alone.
-    let elastic_stage = |p: &mut MicroParams,
-                         stages: &mut Vec<StageReport>,
-                         knob: Knob,
-                         t: Target,
-                         range,
-                         name: &str| {
-        eval.set_stage(name);
-        let pr = mk(&strong(p), knob, vec![VirtualTest::Elastic], t);
-        let r = solve_1d(&pr, knob.get(p), range, cfg.max_iters, name)?;
-        knob.apply(p, r.value);
-        stages.push(r);
-        anyhow::Ok(())
-    };
-    let mut elastic = |p: &mut MicroParams, stages: &mut Vec<StageReport>| -> Result<()> {
-        for _ in 0..cfg.max_elastic_rounds.max(1) {
-            round += 1;
-            let name = format!("1 E (round {round})");
-            elastic_stage(p, stages, Knob::Modulus, t_e, cfg.modulus_range_gpa, &name)?;
-            let name = format!("2 ν (round {round})");
-            elastic_stage(
-                p,
-                stages,
-                Knob::StiffnessRatio,
-                t_nu,
-                cfg.ratio_range,
-                &name,
-            )?;
-            // (3) does E still hold at the new kr?
-            eval.set_stage("3 check E");
-            let s = eval.evaluate(&strong(p), &[VirtualTest::Elastic])?;
-            if t_e.residual(&measure::youngs_modulus(&s)?) == 0.0 {
-                break;
+    }
+
+    /// One 1-D solve from x0; moves p to the stage's best value.
+    fn solve(&mut self, p: &mut MicroParams, s: &Stage, name: &str, x0: f64) -> Result<()> {
+        self.eval.set_stage(name);
+        let base = if s.strong_bonds {
+            self.strong(p)
+        } else {
+            p.clone()
+        };
+        let pr = MatchProblem {
+            eval: self.eval,
+            base,
+            knob: s.knob.clone(),
+            tests: s.tests.clone(),
+            target: s.target,
+            probes: Mutex::new(Vec::new()),
+        };
+        let r = solve_1d(&pr, x0, s.range, self.plan.max_iters, name)?;
+        s.knob.apply(p, r.value);
+        self.stages.push(r);
+        Ok(())
+    }
+
+    /// Whether every stage's target holds at p (one evaluation per distinct test set).
+    fn hold(&self, p: &MicroParams, stages: &[&Stage], name: &str) -> Result<bool> {
+        self.eval.set_stage(name);
+        let mut last: Option<(bool, &[VirtualTest], Vec<TestStats>)> = None;
+        for s in stages {
+            let stats = match last.take() {
+                Some((strong, tests, stats)) if strong == s.strong_bonds && tests == s.tests => {
+                    stats
+                }
+                _ => {
+                    let q = if s.strong_bonds {
+                        self.strong(p)
+                    } else {
+                        p.clone()
+                    };
+                    self.eval.evaluate(&q, &s.tests)?
+                }
+            };
+            if s.target.residual(&s.target.quantity.read(&stats)?) != 0.0 {
+                return Ok(false);
+            }
+            last = Some((s.strong_bonds, &s.tests, stats));
+        }
+        Ok(true)
+    }
+
+    fn holds(&self, p: &MicroParams, s: &Stage, name: &str) -> Result<bool> {
+        self.hold(p, &[s], name)
+    }
+
+    /// (1)–(2) repeated until (3) the first elastic match still holds after the others.
+    fn elastic(&mut self, p: &mut MicroParams, round: &mut usize) -> Result<()> {
+        let plan = self.plan;
+        for _ in 0..plan.max_elastic_rounds.max(1) {
+            *round += 1;
+            for s in &plan.elastic {
+                let x0 = s.knob.get(p);
+                self.solve(p, s, &format!("{} (round {round})", s.name), x0)?;
+            }
+            match plan.elastic.first() {
+                Some(first) if !self.holds(p, first, "3 check E")? => {}
+                _ => break,
             }
         }
         Ok(())
+    }
+
+    /// Whether every elastic match still holds at p.
+    fn elastic_hold(&self, p: &MicroParams, name: &str) -> Result<bool> {
+        let stages: Vec<&Stage> = self.plan.elastic.iter().collect();
+        self.hold(p, &stages, name)
+    }
+
+    fn start(&self, p: &MicroParams, s: &Stage, first: bool) -> f64 {
+        match s.start {
+            Start::TargetTimes(f)
+                if first && s.knob.get(p) >= 0.1 * self.plan.elastic_strength_mpa =>
+            {
+                s.target.value * f
+            }
+            _ => s.knob.get(p),
+        }
+    }
+}
+
+/// Run a plan from `start`.
+pub fn run_plan(
+    eval: &Evaluator,
+    targets: &Targets,
+    plan: &Plan,
+    start: &MicroParams,
+) -> Result<Calibration> {
+    let mut p = start.clone();
+    let mut run = Runner {
+        eval,
+        plan,
+        stages: Vec::new(),
     };
-    let ucs_stage = |p: &mut MicroParams, stages: &mut Vec<StageReport>, name: &str, x0: f64| {
-        eval.set_stage(name);
-        let pr = mk(p, Knob::BondStrength, vec![VirtualTest::Ucs], t_ucs);
-        let r = solve_1d(&pr, x0, cfg.strength_range_mpa, cfg.max_iters, name)?;
-        Knob::BondStrength.apply(p, r.value);
-        stages.push(r);
-        anyhow::Ok(())
-    };
-    let elastic_hold = |p: &MicroParams, name: &str| -> Result<bool> {
-        eval.set_stage(name);
-        let s = eval.evaluate(&strong(p), &[VirtualTest::Elastic])?;
-        Ok(t_e.residual(&measure::youngs_modulus(&s)?) == 0.0
-            && t_nu.residual(&measure::poisson_ratio(&s)?) == 0.0)
-    };
+    let mut round = 0;
+    let mut sequence_note = String::new();
     // μ and the strengths feed back on E and ν (slip at contacts): the whole
     // sequence is repeated until E and ν still hold after (4)–(5)
     let mut consistent = false;
     let mut mu_pass: Option<(f64, f64)> = None; // (μ into stage 5, μ it solved) of the last pass
-    for pass in 1..=cfg.max_passes.max(1) {
+    for pass in 1..=plan.max_passes.max(1) {
         let mut mu_relaxed = false;
-        elastic(&mut p, &mut stages)?;
+        run.elastic(&mut p, &mut round)?;
 
         // (4) bond strength for UCS, (5) friction for φ, (4) again if (5) moved UCS off
         for sub in 1..=2 {
-            let x0 = if pass == 1
-                && sub == 1
-                && p.bond_tensile_mean_pa >= 0.1e6 * cfg.elastic_strength_mpa
-            {
-                targets.ucs_mpa * 0.755 // the paper's σ̄c / UCS
-            } else {
-                Knob::BondStrength.get(&p)
-            };
-            ucs_stage(
-                &mut p,
-                &mut stages,
-                &format!("4 UCS (pass {pass}.{sub})"),
-                x0,
-            )?;
-            let Some(phi) = targets.friction_angle_deg else {
+            let s = &plan.strength;
+            let x0 = run.start(&p, s, pass == 1 && sub == 1);
+            run.solve(&mut p, s, &format!("{} (pass {pass}.{sub})", s.name), x0)?;
+            let Some(f) = &plan.friction else {
                 break;
             };
             if sub == 2 {
                 break;
             }
-            let name = format!("5 φ (pass {pass})");
-            eval.set_stage(&name);
-            let pr = mk(
-                &p,
-                Knob::Friction,
-                comp.clone(),
-                target(Quantity::FrictionAngle, phi, cfg),
-            );
-            let r = solve_1d(&pr, p.friction, cfg.friction_range, cfg.max_iters, &name)?;
+            let mu_in = f.knob.get(&p);
+            run.solve(&mut p, f, &format!("{} (pass {pass})", f.name), mu_in)?;
+            let solved = f.knob.get(&p);
             // μ ↦ (stages 1–5) ↦ μ' is a fixed-point map whose passes oscillate (φ
             // depends on kr, ν on μ through contact slip); a secant on the last two
             // passes (Aitken) damps the oscillation instead of waiting it out
-            let mu_in = p.friction;
-            p.friction = match mu_pass {
+            let (lo, hi) = FRICTION_RELAXATION_SLOPE;
+            let relaxed = match mu_pass {
                 Some((in0, out0)) if (mu_in - in0).abs() > 1e-9 * mu_in.abs() => {
-                    let slope = ((r.value - out0) / (mu_in - in0)).clamp(-3.0, 0.5);
-                    (mu_in + (r.value - mu_in) / (1.0 - slope))
-                        .clamp(cfg.friction_range.0, cfg.friction_range.1)
+                    let slope = ((solved - out0) / (mu_in - in0)).clamp(lo, hi);
+                    (mu_in + (solved - mu_in) / (1.0 - slope)).clamp(f.range.0, f.range.1)
                 }
-                _ => r.value,
+                _ => solved,
             };
-            mu_relaxed = (p.friction - r.value).abs() > 1e-3 * r.value.abs();
-            mu_pass = Some((mu_in, r.value));
-            stages.push(r);
-            let s = eval.evaluate(&p, &[VirtualTest::Ucs])?;
-            if t_ucs.residual(&measure::ucs(&s)?) == 0.0 {
+            f.knob.apply(&mut p, relaxed);
+            mu_relaxed = (relaxed - solved).abs() > 1e-3 * solved.abs();
+            mu_pass = Some((mu_in, solved));
+            if run.holds(&p, s, &format!("{} (pass {pass})", f.name))? {
                 break;
             }
         }
 
         // do E and ν still hold at the final μ?
-        if !mu_relaxed && elastic_hold(&p, &format!("check E, ν (pass {pass})"))? {
+        if !mu_relaxed && run.elastic_hold(&p, &format!("check E, ν (pass {pass})"))? {
             consistent = true;
             break;
         }
@@ -479,130 +500,117 @@ pub fn calibrate(eval: &Evaluator, targets: &Targets, cfg: &DriverConfig) -> Res
     if !consistent {
         // μ moved E or ν off in the last pass: close with (1)–(4) at the final μ, so the
         // paper-style result always reproduces E, ν and UCS together (φ is then what it is)
-        elastic(&mut p, &mut stages)?;
-        let x0 = Knob::BondStrength.get(&p);
-        ucs_stage(&mut p, &mut stages, "4 UCS (closing)", x0)?;
-        let hold = elastic_hold(&p, "check E, ν (closing)")?;
+        run.elastic(&mut p, &mut round)?;
+        let s = &plan.strength;
+        let x0 = s.knob.get(&p);
+        run.solve(&mut p, s, &format!("{} (closing)", s.name), x0)?;
+        let hold = run.elastic_hold(&p, "check E, ν (closing)")?;
         sequence_note = format!(
             "E or ν no longer held after {} passes of (1)–(5): closed with (1)–(4) at the final μ{}",
-            cfg.max_passes.max(1),
+            plan.max_passes.max(1),
             if hold { "" } else { "; E or ν still off after closing" }
         );
+    }
+    for s in &plan.extra {
+        let x0 = s.knob.get(&p);
+        run.solve(&mut p, s, &s.name, x0)?;
     }
 
     // (6) the full picture at the paper-style result, Brazilian included
     eval.set_stage("6 check");
-    let model = model_props(eval.evaluate(&p, &full_tests(targets))?)?;
+    let model = model_props(eval.evaluate(&p, &plan.check_tests)?)?;
 
-    // polish: free σ̄c ≠ τ̄c and μ to match UCS, T and φ together
     let mut polished = None;
-    let polish_note;
-    if cfg.polish_iters > 0 && targets.tensile_mpa.is_some() {
-        let mut ts = vec![
-            t_ucs,
-            target(Quantity::Tensile, targets.tensile_mpa.unwrap(), cfg),
-        ];
-        if let Some(phi) = targets.friction_angle_deg {
-            ts.push(target(Quantity::FrictionAngle, phi, cfg));
-        }
-        let pp = PolishProblem {
-            eval,
-            base: p.clone(),
-            tests: {
-                let mut v = friction_tests(targets, cfg.friction_all_confinements);
-                v.push(VirtualTest::Brazilian);
-                v
-            },
-            targets: ts,
-            probes: Mutex::new(Vec::new()),
-        };
-        // First alternate 1-D solves: σ̄c for T on the Brazilian test (tension-driven), then
-        // τ̄c for UCS (with kr ≥ 1 the UCS-peak cracks are largely shear), twice; a joint
-        // simplex over (σ̄c, τ̄c, μ) from ~5 % steps cannot move both strengths by the
-        // 20–40 % that matching T and UCS together asks (it stopped at UCS +18 %).
-        let mut q = p.clone();
-        let t_t = target(Quantity::Tensile, targets.tensile_mpa.unwrap(), cfg);
-        for round in 1..=2 {
-            for (knob, test, t, what) in [
-                (
-                    Knob::TensileStrength,
-                    VirtualTest::Brazilian,
-                    t_t,
-                    "σ̄c for T",
-                ),
-                (Knob::ShearStrength, VirtualTest::Ucs, t_ucs, "τ̄c for UCS"),
-            ] {
-                let name = format!("7 polish {what} (round {round})");
-                eval.set_stage(&name);
-                let pr = mk(&q, knob, vec![test], t);
-                let r = solve_1d(
-                    &pr,
-                    knob.get(&q),
-                    cfg.strength_range_mpa,
-                    cfg.max_iters,
-                    &name,
-                )?;
-                knob.apply(&mut q, r.value);
-                stages.push(r);
+    let polish_note = match &plan.polish {
+        None => plan.no_polish_note.clone(),
+        Some(pol) => {
+            let mut q = p.clone();
+            for round in 1..=pol.rounds {
+                for s in &pol.stages {
+                    let x0 = s.knob.get(&q);
+                    run.solve(&mut q, s, &format!("{} (round {round})", s.name), x0)?;
+                }
+            }
+            let (note, best) = simplex(eval, &pol.simplex, &p, &q)?;
+            if let Some((x, j)) = best {
+                let q = {
+                    let mut b = p.clone();
+                    for (k, &v) in pol.simplex.knobs.iter().zip(&x) {
+                        k.apply(&mut b, v);
+                    }
+                    b
+                };
+                eval.set_stage(&format!("{} check", pol.simplex.name));
+                let m = model_props(eval.evaluate(&q, &plan.check_tests)?)?;
+                polished = Some((q, m));
+                note + &format!("; best sum of squared relative misses {j:.4}")
+            } else {
+                note
             }
         }
-        let (s0, c0) = (q.bond_tensile_mean_pa / 1e6, q.bond_shear_mean_pa / 1e6);
-        // then the simplex from there (φ joins the misses), small steps around it
-        let x0 = vec![s0, c0, p.friction];
-        let simplex = vec![
-            x0.clone(),
-            vec![s0 * 1.05, c0, p.friction],
-            vec![s0, c0 * 1.05, p.friction],
-            vec![s0, c0, p.friction * 1.15],
-        ];
-        eval.set_stage("7 polish");
-        let solver = NelderMead::new(simplex).with_sd_tolerance(1e-4)?;
-        let bar = StageBar::new(cfg.polish_iters, "7 polish");
-        let res = Executor::new(PolishRef(&pp), solver)
-            .configure(|s| s.max_iters(cfg.polish_iters))
-            .add_observer(bar, argmin::core::observers::ObserverMode::Always)
-            .run();
-        let mut note = match res {
-            Err(e) if Interrupted::is(&e) => return Err(e),
-            Err(e) => format!("Nelder–Mead stopped: {e}"),
-            Ok(r) => format!(
-                "Nelder–Mead: {:?} after {} iterations",
-                r.state().get_termination_status(),
-                r.state().get_iter()
-            ),
-        };
-        let best = pp
-            .probes
-            .lock()
-            .unwrap()
-            .iter()
-            .min_by(|a, b| a.1.partial_cmp(&b.1).unwrap())
-            .cloned();
-        if let Some((x, j, _)) = best {
-            let q = pp.params_at(&x);
-            eval.set_stage("7 polish check");
-            let m = model_props(eval.evaluate(&q, &full_tests(targets))?)?;
-            note += &format!("; best sum of squared relative misses {j:.4}");
-            polished = Some((q, m));
-        }
-        polish_note = note;
-    } else if targets.tensile_mpa.is_none() {
-        polish_note = "no Brazilian tests in the lab file: no polish".into();
-    } else {
-        polish_note = "polish switched off (--polish-iters 0)".into();
-    }
-    if stages.is_empty() {
+    };
+    if run.stages.is_empty() {
         bail!("no stage ran");
     }
     Ok(Calibration {
         targets: targets.clone(),
         params: p,
         model,
-        stages,
+        stages: run.stages,
         polished,
         polish_note,
         sequence_note,
     })
+}
+
+/// Nelder–Mead over the simplex stage's knobs from their values at `from` (on `base`):
+/// the solver's note and the best (x, cost) it evaluated.
+fn simplex(
+    eval: &Evaluator,
+    s: &Simplex,
+    base: &MicroParams,
+    from: &MicroParams,
+) -> Result<(String, Option<(Vec<f64>, f64)>)> {
+    let pp = SimplexProblem {
+        eval,
+        base: base.clone(),
+        knobs: s.knobs.clone(),
+        bounds: s.bounds.clone(),
+        tests: s.tests.clone(),
+        targets: s.targets.clone(),
+        probes: Mutex::new(Vec::new()),
+    };
+    let x0: Vec<f64> = s.knobs.iter().map(|k| k.get(from)).collect();
+    let mut simplex = vec![x0.clone()];
+    for (i, f) in s.step_factors.iter().enumerate() {
+        let mut v = x0.clone();
+        v[i] *= f;
+        simplex.push(v);
+    }
+    eval.set_stage(&s.name);
+    let solver = NelderMead::new(simplex).with_sd_tolerance(1e-4)?;
+    let bar = StageBar::new(s.iters, &s.name);
+    let res = Executor::new(SimplexRef(&pp), solver)
+        .configure(|st| st.max_iters(s.iters))
+        .add_observer(bar, argmin::core::observers::ObserverMode::Always)
+        .run();
+    let note = match res {
+        Err(e) if Interrupted::is(&e) => return Err(e),
+        Err(e) => format!("Nelder–Mead stopped: {e}"),
+        Ok(r) => format!(
+            "Nelder–Mead: {:?} after {} iterations",
+            r.state().get_termination_status(),
+            r.state().get_iter()
+        ),
+    };
+    let best = pp
+        .probes
+        .lock()
+        .unwrap()
+        .iter()
+        .min_by(|a, b| a.1.partial_cmp(&b.1).unwrap())
+        .map(|(x, j, _)| (x.clone(), *j));
+    Ok((note, best))
 }
 
 #[cfg(test)]
@@ -611,6 +619,7 @@ mod tests {
     //! DEM-backed recovery test is tests/calibrate_recovery.rs): smooth monotone
     //! laws with seed noise, so the sequence must find the known parameters.
     use super::*;
+    use crate::calibrate::problems::Target;
     use crate::calibrate::store::Store;
     use crate::calibrate::virtual_tests::{Outcome, VirtualLab};
     use crate::measured::Curve;
@@ -636,7 +645,8 @@ mod tests {
                 VirtualTest::Elastic => 1e9,
                 VirtualTest::Ucs => ucs,
                 VirtualTest::Triaxial { sigma3_mpa } => ucs + q * sigma3_mpa,
-                VirtualTest::Brazilian => 0.3 * s,
+                // rolling resistance stands in for an extension only T feels (0 in Table 4)
+                VirtualTest::Brazilian => 0.3 * s * (1.0 + p.rolling_resistance),
             } * (1.0 + noise(seed));
             let curve = Curve {
                 axial_strain: vec![0.0, 0.001],
@@ -724,5 +734,67 @@ mod tests {
             miss(&cal.model)
         );
         assert_ne!(pp.bond_tensile_mean_pa, pp.bond_shear_mean_pa);
+    }
+
+    #[test]
+    fn an_appended_stage_fits_an_extension_parameter_after_the_sequence() {
+        let lab = ClosedForm;
+        let store = Store::open(None).unwrap();
+        let eval = Evaluator::new(&lab, &store, vec![1, 2, 3]);
+        // truth: Ec 2 GPa, kr 3, σ̄c = τ̄c 4 MPa, μ 0.5, and the hidden extension at 0.4
+        let (ec, kr, s, mu, rr) = (2.0, 3.0, 4.0, 0.5_f64, 0.4);
+        let q = 1.5 + 1.2 * mu;
+        let targets = Targets {
+            youngs_modulus_gpa: 0.9 * ec / (0.8 + 0.1 * kr),
+            poisson_ratio: 0.3 * (kr - 1.0) / (kr + 1.5),
+            ucs_mpa: 0.6 * s + 0.5 * s * mu.sqrt(),
+            friction_angle_deg: Some((2.0 * q.sqrt().atan()).to_degrees() - 90.0),
+            tensile_mpa: Some(0.3 * s * (1.0 + rr)),
+            confinements_mpa: vec![0.5, 1.0, 1.5],
+        };
+        let cfg = DriverConfig {
+            rel_tol: 0.005,
+            polish_iters: 0,
+            ..DriverConfig::default()
+        };
+        let mut plan = Plan::yang(&targets, &cfg);
+        assert!(plan.polish.is_none());
+        let knob = Knob::field("rolling_resistance").unwrap();
+        let t = Target {
+            quantity: Quantity::Tensile,
+            value: targets.tensile_mpa.unwrap(),
+            rel_tol: cfg.rel_tol,
+            within_noise: true,
+        };
+        plan.push_extra(Stage {
+            name: "8 rolling resistance for T".into(),
+            knob: knob.clone(),
+            target: t,
+            tests: vec![VirtualTest::Brazilian],
+            range: (0.0, 2.0),
+            strong_bonds: false,
+            start: Start::Current,
+        })
+        .unwrap();
+        let mut start = cfg.start.clone();
+        start.rolling_resistance = 0.1;
+        let cal = run_plan(&eval, &targets, &plan, &start).unwrap();
+        let last = cal.stages.last().unwrap();
+        assert_eq!(last.knob, knob);
+        assert!(last.matched, "{last:?}");
+        assert!(
+            (cal.params.rolling_resistance / rr - 1.0).abs() < 0.05,
+            "{:?}",
+            cal.params
+        );
+        // the sequence before it is the paper's
+        assert!((cal.params.bond_tensile_mean_pa / 1e6 / s - 1.0).abs() < 0.05);
+        assert!(plan
+            .clone()
+            .push_extra(Stage {
+                tests: vec![],
+                ..plan.extra[0].clone()
+            })
+            .is_err());
     }
 }

@@ -7,13 +7,13 @@
 use serde::{Deserialize, Serialize};
 
 use super::driver::StageReport;
-use super::problems::Knob;
+use super::knob::Knob;
 
 /// Relative half-width of the interval above which a parameter counts as not identified.
 pub const MAX_REL_HALF_WIDTH: f64 = 0.10;
 
 /// How well one calibrated parameter is pinned by its lab property.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Identification {
     pub knob: Knob,
     /// The calibrated value (the knob's unit).
@@ -75,7 +75,7 @@ pub fn identify_all(stages: &[StageReport]) -> Vec<Identification> {
     let mut knobs: Vec<Knob> = Vec::new();
     for s in stages {
         if !knobs.contains(&s.knob) {
-            knobs.push(s.knob);
+            knobs.push(s.knob.clone());
         }
     }
     knobs

@@ -1,5 +1,5 @@
-//! The calibration's argmin problems: a knob (which micro-parameter a solver
-//! moves), a target (a lab property with its tolerance band) and the virtual
+//! The calibration's argmin problems: a knob (which micro-parameters a solver
+//! moves, knob.rs), a target (a lab property with its tolerance band) and the virtual
 //! tests that measure it. The cost is the relative miss, zero inside the band
 //! max(tolerance, model noise), so no solver chases the model's own noise.
 
@@ -10,77 +10,10 @@ use argmin::core::{CostFunction, Error};
 use serde::{Deserialize, Serialize};
 
 use super::evaluate::{Evaluator, TestStats};
+pub use super::knob::{set_strengths, Knob, STRENGTH_STD_FRACTION};
 use super::measure::{self, Measured};
 use super::virtual_tests::VirtualTest;
 use crate::params::MicroParams;
-
-/// Relative std of bond strengths (the paper: 25 % of the mean).
-pub const STRENGTH_STD_FRACTION: f64 = 0.25;
-
-/// The micro-parameter a 1-D stage moves, under the paper's assumptions.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Knob {
-    /// Ec = Ēc, GPa.
-    Modulus,
-    /// kr = k̄r.
-    StiffnessRatio,
-    /// σ̄c = τ̄c (std 25 %), MPa.
-    BondStrength,
-    /// μ.
-    Friction,
-    /// σ̄c alone (std 25 %), MPa (the polish).
-    TensileStrength,
-    /// τ̄c alone (std 25 %), MPa (the polish).
-    ShearStrength,
-}
-
-impl Knob {
-    pub fn apply(self, p: &mut MicroParams, x: f64) {
-        match self {
-            Knob::Modulus => {
-                p.contact_modulus_pa = x * 1e9;
-                p.bond_modulus_pa = x * 1e9;
-            }
-            Knob::StiffnessRatio => {
-                p.contact_stiffness_ratio = x;
-                p.bond_stiffness_ratio = x;
-            }
-            Knob::BondStrength => set_strengths(p, x, x),
-            Knob::Friction => p.friction = x,
-            Knob::TensileStrength => set_strengths(p, x, p.bond_shear_mean_pa / 1e6),
-            Knob::ShearStrength => set_strengths(p, p.bond_tensile_mean_pa / 1e6, x),
-        }
-    }
-    pub fn get(self, p: &MicroParams) -> f64 {
-        match self {
-            Knob::Modulus => p.contact_modulus_pa / 1e9,
-            Knob::StiffnessRatio => p.contact_stiffness_ratio,
-            Knob::BondStrength => p.bond_tensile_mean_pa / 1e6,
-            Knob::Friction => p.friction,
-            Knob::TensileStrength => p.bond_tensile_mean_pa / 1e6,
-            Knob::ShearStrength => p.bond_shear_mean_pa / 1e6,
-        }
-    }
-    pub fn label(self) -> &'static str {
-        match self {
-            Knob::Modulus => "Ec = Ēc (GPa)",
-            Knob::StiffnessRatio => "kr = k̄r",
-            Knob::BondStrength => "σ̄c = τ̄c (MPa)",
-            Knob::Friction => "μ",
-            Knob::TensileStrength => "σ̄c (MPa)",
-            Knob::ShearStrength => "τ̄c (MPa)",
-        }
-    }
-}
-
-/// Set bond tensile and shear strength means (MPa), std 25 % of each.
-pub fn set_strengths(p: &mut MicroParams, tensile_mpa: f64, shear_mpa: f64) {
-    p.bond_tensile_mean_pa = tensile_mpa * 1e6;
-    p.bond_tensile_std_pa = STRENGTH_STD_FRACTION * tensile_mpa * 1e6;
-    p.bond_shear_mean_pa = shear_mpa * 1e6;
-    p.bond_shear_std_pa = STRENGTH_STD_FRACTION * shear_mpa * 1e6;
-}
 
 /// A macro property the model must reproduce.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -202,31 +135,40 @@ impl CostFunction for MatchProblem<'_> {
     }
 }
 
-/// The joint polish: (σ̄c, τ̄c in MPa, μ) against UCS, T and φ together.
-pub struct PolishProblem<'a> {
+/// A joint problem over several knobs (the polish: σ̄c, τ̄c, μ against UCS, T and φ):
+/// the sum of squared relative misses.
+pub struct SimplexProblem<'a> {
     pub eval: &'a Evaluator<'a>,
     pub base: MicroParams,
+    pub knobs: Vec<Knob>,
+    /// The physical box of each coordinate, open below, closed above: outside it the
+    /// cost is a wall the simplex turns back from.
+    pub bounds: Vec<(f64, f64)>,
     pub tests: Vec<VirtualTest>,
     pub targets: Vec<Target>,
     /// (x, sum of squared residuals, measured values in target order)
     pub probes: Mutex<Vec<(Vec<f64>, f64, Vec<Measured>)>>,
 }
 
-impl<'a> PolishProblem<'a> {
+impl<'a> SimplexProblem<'a> {
     pub fn params_at(&self, x: &[f64]) -> MicroParams {
         let mut p = self.base.clone();
-        set_strengths(&mut p, x[0], x[1]);
-        p.friction = x[2];
+        for (k, &v) in self.knobs.iter().zip(x) {
+            k.apply(&mut p, v);
+        }
         p
     }
 }
 
-impl CostFunction for PolishProblem<'_> {
+impl CostFunction for SimplexProblem<'_> {
     type Param = Vec<f64>;
     type Output = f64;
     fn cost(&self, x: &Vec<f64>) -> Result<f64, Error> {
-        if x.iter().any(|v| !(*v > 0.0)) || x[2] > 5.0 {
-            return Ok(1e6); // outside the physical box: a wall the simplex turns back from
+        if x.iter()
+            .zip(&self.bounds)
+            .any(|(v, b)| !(*v > b.0) || *v > b.1)
+        {
+            return Ok(1e6);
         }
         let stats = self.eval.evaluate(&self.params_at(x), &self.tests)?;
         let mut j = 0.0;

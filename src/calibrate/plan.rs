@@ -1,0 +1,249 @@
+//! The calibration sequence as data: each stage names its knob, target, virtual tests,
+//! search range and start; `Plan::yang` builds the paper's sequence and callers (the
+//! diagnosis) append stages for an extension's parameters. driver.rs runs a plan.
+
+use anyhow::{bail, Result};
+
+use super::driver::{friction_tests, full_tests, DriverConfig, Targets};
+use super::knob::Knob;
+use super::problems::{Quantity, Target};
+use super::virtual_tests::VirtualTest;
+
+/// The paper's σ̄c / UCS (Table 4 against Table 3): the first strength guess when the
+/// start holds no usable strength.
+pub const PAPER_STRENGTH_TO_UCS: f64 = 0.755;
+/// Clamp of the secant slope in the Aitken relaxation of μ between passes: a noisy
+/// slope near 1 would throw μ out of its range.
+pub const FRICTION_RELAXATION_SLOPE: (f64, f64) = (-3.0, 0.5);
+
+/// Where a 1-D stage starts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Start {
+    /// The knob's current value.
+    Current,
+    /// factor × target on the first pass when the knob still holds the elastic stages'
+    /// "very high" strength (≥ 10 % of it), else the current value.
+    TargetTimes(f64),
+}
+
+/// One 1-D stage: move `knob` within `range` until `target` holds on `tests`.
+#[derive(Clone, Debug)]
+pub struct Stage {
+    /// Stage label ("1 E"); the driver adds the round or pass.
+    pub name: String,
+    pub knob: Knob,
+    pub target: Target,
+    pub tests: Vec<VirtualTest>,
+    pub range: (f64, f64),
+    /// Evaluate with bonds too strong to break (the elastic stages).
+    pub strong_bonds: bool,
+    pub start: Start,
+}
+
+/// A joint Nelder–Mead stage over several knobs.
+#[derive(Clone, Debug)]
+pub struct Simplex {
+    pub name: String,
+    pub knobs: Vec<Knob>,
+    /// Physical box per knob (open below, closed above).
+    pub bounds: Vec<(f64, f64)>,
+    /// The starting simplex: the start, then each knob in turn times its factor.
+    pub step_factors: Vec<f64>,
+    pub targets: Vec<Target>,
+    pub tests: Vec<VirtualTest>,
+    pub iters: u64,
+}
+
+/// The polish after the paper-style result: alternating 1-D solves, then a simplex.
+#[derive(Clone, Debug)]
+pub struct Polish {
+    pub rounds: usize,
+    pub stages: Vec<Stage>,
+    pub simplex: Simplex,
+}
+
+/// A whole calibration.
+#[derive(Clone, Debug)]
+pub struct Plan {
+    /// (1)–(2) on unbreakable bonds, repeated until (3) the first stage's match still holds.
+    pub elastic: Vec<Stage>,
+    pub max_elastic_rounds: usize,
+    /// Bond strength standing for "unbreakable", MPa.
+    pub elastic_strength_mpa: f64,
+    /// (4) strength for UCS.
+    pub strength: Stage,
+    /// (5) friction for φ, None without triaxial data; then (4) again if UCS moved off.
+    pub friction: Option<Stage>,
+    /// Passes of (1)–(5), repeated while the elastic matches drift.
+    pub max_passes: usize,
+    /// Stages appended after (1)–(5), run once on the paper-style result (an extension's
+    /// parameters, say); they change the paper-style result.
+    pub extra: Vec<Stage>,
+    /// (6) the tests of the full picture.
+    pub check_tests: Vec<VirtualTest>,
+    pub polish: Option<Polish>,
+    /// Why there is no polish, when there is none.
+    pub no_polish_note: String,
+    /// Solver iterations per 1-D stage.
+    pub max_iters: u64,
+}
+
+fn target(q: Quantity, value: f64, cfg: &DriverConfig) -> Target {
+    Target {
+        quantity: q,
+        value,
+        rel_tol: cfg.rel_tol,
+        within_noise: cfg.within_noise,
+    }
+}
+
+fn stage(name: &str, knob: Knob, t: Target, tests: Vec<VirtualTest>, range: (f64, f64)) -> Stage {
+    Stage {
+        name: name.into(),
+        knob,
+        target: t,
+        tests,
+        range,
+        strong_bonds: false,
+        start: Start::Current,
+    }
+}
+
+impl Plan {
+    /// The Yang et al. (2015) sequence for these targets, then the polish.
+    pub fn yang(t: &Targets, cfg: &DriverConfig) -> Plan {
+        let elastic = |name: &str, knob, q, value, range| Stage {
+            strong_bonds: true,
+            ..stage(
+                name,
+                knob,
+                target(q, value, cfg),
+                vec![VirtualTest::Elastic],
+                range,
+            )
+        };
+        let t_ucs = target(Quantity::Ucs, t.ucs_mpa, cfg);
+        let friction_tests = friction_tests(t, cfg.friction_all_confinements);
+        let friction = t.friction_angle_deg.map(|phi| {
+            let t_phi = target(Quantity::FrictionAngle, phi, cfg);
+            stage(
+                "5 φ",
+                Knob::friction(),
+                t_phi,
+                friction_tests.clone(),
+                cfg.friction_range,
+            )
+        });
+        let (polish, no_polish_note) = match t.tensile_mpa {
+            None => (
+                None,
+                "no Brazilian tests in the lab file: no polish".to_string(),
+            ),
+            Some(_) if cfg.polish_iters == 0 => {
+                (None, "polish switched off (--polish-iters 0)".to_string())
+            }
+            Some(tensile) => (Some(Self::polish(t, tensile, cfg)), String::new()),
+        };
+        Plan {
+            elastic: vec![
+                elastic(
+                    "1 E",
+                    Knob::modulus(),
+                    Quantity::YoungsModulus,
+                    t.youngs_modulus_gpa,
+                    cfg.modulus_range_gpa,
+                ),
+                elastic(
+                    "2 ν",
+                    Knob::stiffness_ratio(),
+                    Quantity::PoissonRatio,
+                    t.poisson_ratio,
+                    cfg.ratio_range,
+                ),
+            ],
+            max_elastic_rounds: cfg.max_elastic_rounds,
+            elastic_strength_mpa: cfg.elastic_strength_mpa,
+            strength: Stage {
+                start: Start::TargetTimes(PAPER_STRENGTH_TO_UCS),
+                ..stage(
+                    "4 UCS",
+                    Knob::bond_strength(),
+                    t_ucs,
+                    vec![VirtualTest::Ucs],
+                    cfg.strength_range_mpa,
+                )
+            },
+            friction,
+            max_passes: cfg.max_passes,
+            extra: Vec::new(),
+            check_tests: full_tests(t),
+            polish,
+            no_polish_note,
+            max_iters: cfg.max_iters,
+        }
+    }
+
+    /// Free σ̄c ≠ τ̄c and μ to match UCS, T and φ together. First alternate 1-D solves: σ̄c
+    /// for T on the Brazilian test (tension-driven), then τ̄c for UCS (with kr ≥ 1 the
+    /// UCS-peak cracks are largely shear), twice; a joint simplex from ~5 % steps cannot
+    /// move both strengths by the 20–40 % that matching T and UCS together asks (it
+    /// stopped at UCS +18 %). Then the simplex from there, φ joining the misses.
+    fn polish(t: &Targets, tensile_mpa: f64, cfg: &DriverConfig) -> Polish {
+        let t_ucs = target(Quantity::Ucs, t.ucs_mpa, cfg);
+        let t_t = target(Quantity::Tensile, tensile_mpa, cfg);
+        let mut targets = vec![t_ucs, t_t];
+        if let Some(phi) = t.friction_angle_deg {
+            targets.push(target(Quantity::FrictionAngle, phi, cfg));
+        }
+        let mut tests = friction_tests(t, cfg.friction_all_confinements);
+        tests.push(VirtualTest::Brazilian);
+        let r = cfg.strength_range_mpa;
+        Polish {
+            rounds: 2,
+            stages: vec![
+                stage(
+                    "7 polish σ̄c for T",
+                    Knob::tensile_strength(),
+                    t_t,
+                    vec![VirtualTest::Brazilian],
+                    r,
+                ),
+                stage(
+                    "7 polish τ̄c for UCS",
+                    Knob::shear_strength(),
+                    t_ucs,
+                    vec![VirtualTest::Ucs],
+                    r,
+                ),
+            ],
+            simplex: Simplex {
+                name: "7 polish".into(),
+                knobs: vec![
+                    Knob::tensile_strength(),
+                    Knob::shear_strength(),
+                    Knob::friction(),
+                ],
+                bounds: vec![(0.0, f64::INFINITY), (0.0, f64::INFINITY), (0.0, 5.0)],
+                step_factors: vec![1.05, 1.05, 1.15],
+                targets,
+                tests,
+                iters: cfg.polish_iters,
+            },
+        }
+    }
+
+    /// Append a stage run after (1)–(5) (an extension's parameter, say).
+    pub fn push_extra(&mut self, s: Stage) -> Result<()> {
+        if s.range.0 > s.range.1 || !s.range.0.is_finite() || !s.range.1.is_finite() {
+            bail!("stage {}: range {:?} is not an interval", s.name, s.range);
+        }
+        if s.tests.is_empty() {
+            bail!(
+                "stage {}: no virtual tests to measure its target on",
+                s.name
+            );
+        }
+        self.extra.push(s);
+        Ok(())
+    }
+}
