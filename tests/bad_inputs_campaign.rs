@@ -99,6 +99,14 @@ fn campaign_refuses_bad_inputs() {
         study("study_unknown_vary", r#"{"name": "s", "vary": "colour", "values": [1], "tests": [{"kind": "ucs"}]}"#, "colour"),
         study("study_no_values", r#"{"name": "s", "vary": "friction", "values": [], "tests": [{"kind": "ucs"}]}"#, "values"),
         study("study_bad_value", r#"{"name": "s", "vary": "friction", "values": [-1], "tests": [{"kind": "ucs"}]}"#, "friction"),
+        // the tests of a study (TestSpec in its MPa form): stray, foreign or missing fields,
+        // unknown kinds and bad stresses are refused with the line
+        study("study_test_stray_field", "{\"name\": \"s\", \"vary\": \"friction\", \"values\": [1],\n\"tests\": [{\"kind\": \"triaxial\", \"confining_mpa\": 1, \"colour\": 2}]}", "unknown field `colour`"),
+        study("study_test_stray_field_line", "{\"name\": \"s\", \"vary\": \"friction\", \"values\": [1],\n\"tests\": [{\"kind\": \"ucs\", \"colour\": 2}]}", "line 2"),
+        study("study_test_foreign_field", r#"{"name": "s", "vary": "friction", "values": [1], "tests": [{"kind": "ucs", "sigma3_mpa": 1}]}"#, "unknown field `sigma3_mpa`"),
+        study("study_test_unknown_kind", r#"{"name": "s", "vary": "friction", "values": [1], "tests": [{"kind": "shear"}]}"#, "shear"),
+        study("study_test_missing_stress", r#"{"name": "s", "vary": "friction", "values": [1], "tests": [{"kind": "true_triaxial", "sigma3_mpa": 1}]}"#, "sigma2_mpa"),
+        study("study_test_bad_stresses", r#"{"name": "s", "vary": "friction", "values": [1], "tests": [{"kind": "triaxial", "sigma3_mpa": -1}]}"#, "σ2 ≥ σ3 ≥ 0"),
     ];
     let _ = C;
     run_cases("campaign", &cases);

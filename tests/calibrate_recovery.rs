@@ -18,6 +18,7 @@ use rockfit::calibrate::{
 };
 use rockfit::measured::Curve;
 use rockfit::params::MicroParams;
+use rockfit::virtual_lab::TestSpec;
 
 const RESOLUTION: f64 = 6.0;
 const SEEDS: [u64; 2] = [1, 2];
@@ -42,11 +43,11 @@ fn macro_props(eval: &Evaluator, x: &Vector4<f64>) -> Vector4<f64> {
     let mut strong = p.clone();
     set_strengths(&mut strong, 1e6, 1e6);
     let el = eval.evaluate(&strong, &[VirtualTest::Elastic]).unwrap();
-    let mut tests = vec![VirtualTest::Ucs];
+    let mut tests = vec![VirtualTest::ucs()];
     tests.extend(
         CONFINEMENTS_MPA
             .iter()
-            .map(|&s| VirtualTest::Triaxial { sigma3_mpa: s }),
+            .map(|&s| VirtualTest::triaxial_mpa(s)),
     );
     let comp = eval.evaluate(&p, &tests).unwrap();
     let pts: Vec<(f64, f64)> = comp
@@ -111,9 +112,8 @@ impl VirtualLab for ClosedForm {
         let (e, nu, ucs, q) = closed_form(&x);
         let peak = match test {
             VirtualTest::Elastic => 1e9,
-            VirtualTest::Ucs => ucs,
-            VirtualTest::Triaxial { sigma3_mpa } => ucs + q * sigma3_mpa,
-            VirtualTest::Brazilian => 0.3 * x[2],
+            VirtualTest::Test(TestSpec::Brazilian) => 0.3 * x[2],
+            VirtualTest::Test(t) => ucs + q * t.sigma3_mpa(),
         } * (1.0 + noise(seed));
         Ok(Outcome {
             peak_mpa: peak,

@@ -59,7 +59,7 @@ fn tiny_friction_study_envelope_is_the_two_point_closed_form() {
     let spec = StudySpec::parse(
         "tiny",
         r#"{"name":"tiny_friction","vary":"friction","values":[0.3,0.9],
-            "tests":[{"kind":"ucs"},{"kind":"triaxial","confining_mpa":1.128}],"seeds":1,"resolution":8}"#,
+            "tests":[{"kind":"ucs"},{"kind":"triaxial","sigma3_mpa":1.128}],"seeds":1,"resolution":8}"#,
     )
     .unwrap();
     let runner = RunnerOptions {

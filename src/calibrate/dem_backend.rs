@@ -58,31 +58,20 @@ impl DemLab {
 impl VirtualLab for DemLab {
     fn run(&self, params: &MicroParams, test: &VirtualTest, seed: u64) -> Result<Outcome> {
         let mut opts = self.options.clone();
-        let (sample, spec) = match test {
+        let spec = match *test {
             VirtualTest::Elastic => {
                 opts.max_axial_strain = self.elastic_strain;
-                (
-                    SampleSpec::cube(self.cube_side_m, self.resolution, seed),
-                    TestSpec::Ucs,
-                )
+                TestSpec::Ucs
             }
-            VirtualTest::Ucs => (
-                SampleSpec::cube(self.cube_side_m, self.resolution, seed),
-                TestSpec::Ucs,
-            ),
-            VirtualTest::Triaxial { sigma3_mpa } => (
-                SampleSpec::cube(self.cube_side_m, self.resolution, seed),
-                TestSpec::Triaxial {
-                    confining_pa: sigma3_mpa * 1e6,
-                },
-            ),
-            VirtualTest::Brazilian => (
-                SampleSpec::disc(self.disc_diameter_m, self.disc_resolution, seed),
-                TestSpec::Brazilian,
-            ),
+            VirtualTest::Test(t) => t,
+        };
+        let sample = if spec.needs_disc() {
+            SampleSpec::disc(self.disc_diameter_m, self.disc_resolution, seed)
+        } else {
+            SampleSpec::cube(self.cube_side_m, self.resolution, seed)
         };
         let r = run_test(params, &sample, &spec, &opts)?;
-        let brazilian = matches!(test, VirtualTest::Brazilian);
+        let brazilian = spec.needs_disc();
         let curve = Curve {
             axial_strain: r.curve.iter().map(|p| p.axial_strain).collect(),
             axial_stress_mpa: r.curve.iter().map(|p| p.axial_stress_pa / 1e6).collect(),

@@ -161,17 +161,17 @@ pub struct Calibration {
 pub fn full_tests(t: &Targets) -> Vec<VirtualTest> {
     let mut v = compression_tests(t);
     if t.tensile_mpa.is_some() {
-        v.push(VirtualTest::Brazilian);
+        v.push(VirtualTest::brazilian());
     }
     v
 }
 
 fn compression_tests(t: &Targets) -> Vec<VirtualTest> {
-    let mut v = vec![VirtualTest::Ucs];
+    let mut v = vec![VirtualTest::ucs()];
     v.extend(
         t.confinements_mpa
             .iter()
-            .map(|&s| VirtualTest::Triaxial { sigma3_mpa: s }),
+            .map(|&s| VirtualTest::triaxial_mpa(s)),
     );
     v
 }
@@ -183,7 +183,7 @@ pub fn friction_tests(t: &Targets, all: bool) -> Vec<VirtualTest> {
     if all || max.is_nan() {
         return compression_tests(t);
     }
-    vec![VirtualTest::Ucs, VirtualTest::Triaxial { sigma3_mpa: max }]
+    vec![VirtualTest::ucs(), VirtualTest::triaxial_mpa(max)]
 }
 
 /// Read every model property off a full evaluation.
@@ -623,6 +623,7 @@ mod tests {
     use crate::calibrate::store::Store;
     use crate::calibrate::virtual_tests::{Outcome, VirtualLab};
     use crate::measured::Curve;
+    use crate::virtual_lab::TestSpec;
 
     struct ClosedForm;
 
@@ -643,10 +644,9 @@ mod tests {
             let q = 1.5 + 1.2 * mu;
             let peak = match test {
                 VirtualTest::Elastic => 1e9,
-                VirtualTest::Ucs => ucs,
-                VirtualTest::Triaxial { sigma3_mpa } => ucs + q * sigma3_mpa,
                 // rolling resistance stands in for an extension only T feels (0 in Table 4)
-                VirtualTest::Brazilian => 0.3 * s * (1.0 + p.rolling_resistance),
+                VirtualTest::Test(TestSpec::Brazilian) => 0.3 * s * (1.0 + p.rolling_resistance),
+                VirtualTest::Test(t) => ucs + q * t.sigma3_mpa(),
             } * (1.0 + noise(seed));
             let curve = Curve {
                 axial_strain: vec![0.0, 0.001],
@@ -770,7 +770,7 @@ mod tests {
             name: "8 rolling resistance for T".into(),
             knob: knob.clone(),
             target: t,
-            tests: vec![VirtualTest::Brazilian],
+            tests: vec![VirtualTest::brazilian()],
             range: (0.0, 2.0),
             strong_bonds: false,
             start: Start::Current,

@@ -37,9 +37,7 @@ fn find<'a>(stats: &'a [TestStats], pred: impl Fn(&VirtualTest) -> bool) -> Resu
 
 /// E (GPa) of the first test that reports one (elastic or UCS).
 pub fn youngs_modulus(stats: &[TestStats]) -> Result<Measured> {
-    let s = find(stats, |t| {
-        matches!(t, VirtualTest::Elastic | VirtualTest::Ucs)
-    })?;
+    let s = find(stats, |t| t.is_ucs_like())?;
     let e = s
         .youngs_modulus_gpa
         .as_ref()
@@ -49,9 +47,7 @@ pub fn youngs_modulus(stats: &[TestStats]) -> Result<Measured> {
 
 /// ν of the first test that reports one (elastic or UCS).
 pub fn poisson_ratio(stats: &[TestStats]) -> Result<Measured> {
-    let s = find(stats, |t| {
-        matches!(t, VirtualTest::Elastic | VirtualTest::Ucs)
-    })?;
+    let s = find(stats, |t| t.is_ucs_like())?;
     let v = s
         .poisson_ratio
         .as_ref()
@@ -62,14 +58,14 @@ pub fn poisson_ratio(stats: &[TestStats]) -> Result<Measured> {
 /// Peak of the UCS test, MPa.
 pub fn ucs(stats: &[TestStats]) -> Result<Measured> {
     Ok(Measured::from_values(
-        &find(stats, |t| *t == VirtualTest::Ucs)?.peak_mpa.values,
+        &find(stats, |t| *t == VirtualTest::ucs())?.peak_mpa.values,
     ))
 }
 
 /// Peak Brazilian tensile strength, MPa.
 pub fn tensile(stats: &[TestStats]) -> Result<Measured> {
     Ok(Measured::from_values(
-        &find(stats, |t| *t == VirtualTest::Brazilian)?
+        &find(stats, |t| *t == VirtualTest::brazilian())?
             .peak_mpa
             .values,
     ))
@@ -78,10 +74,7 @@ pub fn tensile(stats: &[TestStats]) -> Result<Measured> {
 /// Friction angle (deg) and cohesion (MPa) of the Mohr–Coulomb regression of
 /// σ1 on σ3 over the UCS and triaxial tests in `stats`.
 pub fn mohr_coulomb(stats: &[TestStats]) -> Result<(Measured, Measured)> {
-    let comp: Vec<&TestStats> = stats
-        .iter()
-        .filter(|s| matches!(s.test, VirtualTest::Ucs | VirtualTest::Triaxial { .. }))
-        .collect();
+    let comp: Vec<&TestStats> = stats.iter().filter(|s| s.test.is_compression()).collect();
     let mean_pts: Vec<(f64, f64)> = comp
         .iter()
         .map(|s| (s.test.sigma3_mpa(), s.peak_mpa.mean))

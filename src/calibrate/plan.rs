@@ -169,7 +169,7 @@ impl Plan {
                     "4 UCS",
                     Knob::bond_strength(),
                     t_ucs,
-                    vec![VirtualTest::Ucs],
+                    vec![VirtualTest::ucs()],
                     cfg.strength_range_mpa,
                 )
             },
@@ -196,7 +196,7 @@ impl Plan {
             targets.push(target(Quantity::FrictionAngle, phi, cfg));
         }
         let mut tests = friction_tests(t, cfg.friction_all_confinements);
-        tests.push(VirtualTest::Brazilian);
+        tests.push(VirtualTest::brazilian());
         let r = cfg.strength_range_mpa;
         Polish {
             rounds: 2,
@@ -205,14 +205,14 @@ impl Plan {
                     "7 polish σ̄c for T",
                     Knob::tensile_strength(),
                     t_t,
-                    vec![VirtualTest::Brazilian],
+                    vec![VirtualTest::brazilian()],
                     r,
                 ),
                 stage(
                     "7 polish τ̄c for UCS",
                     Knob::shear_strength(),
                     t_ucs,
-                    vec![VirtualTest::Ucs],
+                    vec![VirtualTest::ucs()],
                     r,
                 ),
             ],

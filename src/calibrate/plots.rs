@@ -19,7 +19,7 @@ const POLISH: RGBColor = RGBColor(30, 90, 200);
 fn model_points(m: &ModelProps) -> Vec<(f64, f64, f64)> {
     m.tests
         .iter()
-        .filter(|t| matches!(t.test, VirtualTest::Ucs | VirtualTest::Triaxial { .. }))
+        .filter(|t| t.test.is_compression())
         .map(|t| (t.test.sigma3_mpa(), t.peak_mpa.mean, t.peak_mpa.std))
         .collect()
 }
@@ -140,7 +140,12 @@ pub fn write_stress_strain_svg(
     mac: &MacroProps,
     cal: &Calibration,
 ) -> Result<()> {
-    let ucs_of = |m: &ModelProps| m.tests.iter().find(|t| t.test == VirtualTest::Ucs).cloned();
+    let ucs_of = |m: &ModelProps| {
+        m.tests
+            .iter()
+            .find(|t| t.test == VirtualTest::ucs())
+            .cloned()
+    };
     let mut sets = vec![("model, paper-style", PAPER, ucs_of(&cal.model))];
     if let Some((_, m)) = &cal.polished {
         sets.push(("model, polished", POLISH, ucs_of(m)));

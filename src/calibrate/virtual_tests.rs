@@ -6,38 +6,88 @@ use serde::{Deserialize, Serialize};
 
 use crate::measured::Curve;
 use crate::params::MicroParams;
+use crate::virtual_lab::spec::{TestSpec, TestSpecMpa};
 
-/// A virtual test as the calibration asks for it. Stresses in MPa.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
+/// A virtual test as the calibration asks for it: a [`TestSpec`], or the elastic probe.
+/// Stored in the MPa form of `TestSpec` (`{"kind": "triaxial", "sigma3_mpa": 1.11}`) plus
+/// `{"kind": "elastic"}`: the checkpoint keys and histories of earlier runs read unchanged.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(into = "TestSpecMpa", try_from = "TestSpecMpa")]
 pub enum VirtualTest {
     /// UCS loaded only to a small axial strain (bonds made unbreakable by the
     /// caller): E and ν without paying for a failure.
     Elastic,
-    /// Unconfined compression to failure.
-    Ucs,
-    /// Conventional triaxial, σ2 = σ3.
-    Triaxial { sigma3_mpa: f64 },
-    /// Brazilian disc.
-    Brazilian,
+    /// A test to failure (UCS, triaxial, Brazilian).
+    Test(TestSpec),
 }
 
+const ELASTIC: &str = "elastic";
+
 impl VirtualTest {
+    pub fn ucs() -> Self {
+        VirtualTest::Test(TestSpec::Ucs)
+    }
+    /// Conventional triaxial, σ2 = σ3 = `sigma3_mpa`.
+    pub fn triaxial_mpa(sigma3_mpa: f64) -> Self {
+        VirtualTest::Test(TestSpec::triaxial_mpa(sigma3_mpa))
+    }
+    pub fn brazilian() -> Self {
+        VirtualTest::Test(TestSpec::Brazilian)
+    }
     /// Short label for tables and histories.
     pub fn label(&self) -> String {
         match self {
-            VirtualTest::Elastic => "elastic".into(),
-            VirtualTest::Ucs => "ucs".into(),
-            VirtualTest::Triaxial { sigma3_mpa } => format!("triaxial σ3={sigma3_mpa}"),
-            VirtualTest::Brazilian => "brazilian".into(),
+            VirtualTest::Elastic => ELASTIC.into(),
+            VirtualTest::Test(t) => t.caption(),
         }
     }
     /// Confinement σ3, MPa (0 for UCS-like tests).
     pub fn sigma3_mpa(&self) -> f64 {
         match self {
-            VirtualTest::Triaxial { sigma3_mpa } => *sigma3_mpa,
-            _ => 0.0,
+            VirtualTest::Elastic => 0.0,
+            VirtualTest::Test(t) => t.sigma3_mpa(),
         }
+    }
+    /// Whether this is a UCS or conventional triaxial test to failure (a point of σ1(σ3)).
+    pub fn is_compression(&self) -> bool {
+        matches!(self, VirtualTest::Test(t) if t.conventional_sigma3_mpa().is_some())
+    }
+    /// The UCS-loaded probe or the UCS itself: both give E and ν.
+    pub fn is_ucs_like(&self) -> bool {
+        matches!(
+            self,
+            VirtualTest::Elastic | VirtualTest::Test(TestSpec::Ucs)
+        )
+    }
+}
+
+impl From<VirtualTest> for TestSpecMpa {
+    fn from(t: VirtualTest) -> Self {
+        match t {
+            VirtualTest::Elastic => TestSpecMpa {
+                kind: ELASTIC.into(),
+                ..Default::default()
+            },
+            VirtualTest::Test(t) => t.into(),
+        }
+    }
+}
+
+impl TryFrom<TestSpecMpa> for VirtualTest {
+    type Error = String;
+    fn try_from(w: TestSpecMpa) -> Result<Self, String> {
+        if w.kind == ELASTIC {
+            let empty = TestSpecMpa {
+                kind: ELASTIC.into(),
+                ..Default::default()
+            };
+            return if w == empty {
+                Ok(VirtualTest::Elastic)
+            } else {
+                Err("test `elastic` takes no stresses".into())
+            };
+        }
+        TestSpec::try_from(w).map(VirtualTest::Test)
     }
 }
 
@@ -97,5 +147,63 @@ pub fn thin_curve(c: &Curve, max: usize) -> Curve {
             .lateral_strain
             .as_ref()
             .map(|l| idx.iter().map(|&i| l[i]).collect()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The checkpoint keys (`store::key`) and the histories hold these exact texts, written
+    /// when `VirtualTest` was its own enum: they must read and write unchanged.
+    #[test]
+    fn stored_forms_are_those_of_earlier_runs() {
+        let forms = [
+            (VirtualTest::Elastic, r#"{"kind":"elastic"}"#),
+            (VirtualTest::ucs(), r#"{"kind":"ucs"}"#),
+            (
+                VirtualTest::triaxial_mpa(0.53),
+                r#"{"kind":"triaxial","sigma3_mpa":0.53}"#,
+            ),
+            (
+                VirtualTest::triaxial_mpa(1.11),
+                r#"{"kind":"triaxial","sigma3_mpa":1.11}"#,
+            ),
+            (
+                VirtualTest::triaxial_mpa(1.64),
+                r#"{"kind":"triaxial","sigma3_mpa":1.64}"#,
+            ),
+            (VirtualTest::brazilian(), r#"{"kind":"brazilian"}"#),
+        ];
+        for (t, text) in forms {
+            assert_eq!(serde_json::to_string(&t).unwrap(), text);
+            assert_eq!(serde_json::from_str::<VirtualTest>(text).unwrap(), t);
+        }
+        let key = crate::calibrate::store::key(
+            &MicroParams::paper_table4(),
+            &VirtualTest::triaxial_mpa(1.11),
+            2,
+            "fp",
+        );
+        assert!(
+            key.ends_with(r#",{"kind":"triaxial","sigma3_mpa":1.11},2,"fp"]"#),
+            "{key}"
+        );
+        // the triaxial runs at the stress the lab file gives, in Pa
+        assert_eq!(
+            VirtualTest::triaxial_mpa(1.11),
+            VirtualTest::Test(TestSpec::Triaxial {
+                confining_pa: 1.11 * 1e6
+            })
+        );
+        assert_eq!(VirtualTest::triaxial_mpa(1.11).label(), "triaxial σ3=1.11");
+        assert_eq!(VirtualTest::Elastic.label(), "elastic");
+        for bad in [
+            r#"{"kind":"elastic","sigma3_mpa":1}"#,
+            r#"{"kind":"ucs","colour":1}"#,
+            r#"{"kind":"shear"}"#,
+        ] {
+            assert!(serde_json::from_str::<VirtualTest>(bad).is_err(), "{bad}");
+        }
     }
 }

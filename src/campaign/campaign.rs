@@ -205,10 +205,7 @@ pub fn state_jobs(
                 label: format!("{}_seed{s}", st.label()),
                 params: params.clone(),
                 sample: SampleSpec::cube(opts.side_m, opts.resolution, s),
-                test: TestSpec::TrueTriaxial {
-                    sigma2_pa: st.sigma2_mpa * 1e6,
-                    sigma3_pa: st.sigma3_mpa * 1e6,
-                },
+                test: TestSpec::true_triaxial_mpa(st.sigma2_mpa, st.sigma3_mpa),
                 keep_cracks: keep,
                 keep_curve: false,
             });

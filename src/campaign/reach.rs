@@ -216,36 +216,33 @@ pub fn run_reach(
     spec.validate(base)
         .map_err(|e| anyhow!("reach {}: {e}", spec.name))?;
     let seeds: Vec<u64> = (0..spec.seeds).map(|k| spec.seed_base + k).collect();
-    let mut tests = vec![("ucs".to_string(), TestSpec::Ucs)];
-    tests.push(("brazilian".into(), TestSpec::Brazilian));
-    for &c in &spec.confining_mpa {
-        tests.push((
-            format!("triaxial_{c:.3}"),
-            TestSpec::Triaxial {
-                confining_pa: c * 1e6,
-            },
-        ));
-    }
+    let mut tests = vec![TestSpec::Ucs, TestSpec::Brazilian];
+    tests.extend(
+        spec.confining_mpa
+            .iter()
+            .map(|&c| TestSpec::triaxial_mpa(c)),
+    );
     let mut jobs = Vec::new();
     for (is, s) in spec.settings.iter().enumerate() {
         let p = s.apply(base)?;
         for &res in &spec.resolutions {
-            for (name, t) in &tests {
+            for t in &tests {
                 for &seed in &seeds {
-                    let sample = match t {
+                    let sample = if t.needs_disc() {
                         // Discs no coarser than the calibration's (finer cubes keep their own).
-                        TestSpec::Brazilian => SampleSpec::disc(
+                        SampleSpec::disc(
                             spec.disc_mm * 1e-3,
                             res.max(crate::virtual_lab::spec::MIN_DISC_RESOLUTION),
                             seed,
-                        ),
-                        _ => SampleSpec::cube(spec.side_mm * 1e-3, res, seed),
+                        )
+                    } else {
+                        SampleSpec::cube(spec.side_mm * 1e-3, res, seed)
                     };
                     jobs.push(Job {
-                        label: format!("s{is}_res{res}_{name}_seed{seed}"),
+                        label: format!("s{is}_res{res}_{}_seed{seed}", t.label()),
                         params: p.clone(),
                         sample,
-                        test: t.clone(),
+                        test: *t,
                         keep_cracks: false,
                         keep_curve: matches!(t, TestSpec::Ucs),
                     });

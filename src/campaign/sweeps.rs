@@ -18,55 +18,6 @@ use crate::io::{write_atomic, write_json};
 use crate::params::MicroParams;
 use crate::virtual_lab::{SampleSpec, TestSpec, DEFAULT_RESOLUTION};
 
-/// One lab test of a study, stresses in MPa.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
-pub enum StudyTest {
-    // Empty struct variants (not unit ones) so that serde rejects stray fields on them.
-    Ucs {},
-    Triaxial { confining_mpa: f64 },
-    TrueTriaxial { sigma3_mpa: f64, sigma2_mpa: f64 },
-    Brazilian {},
-}
-
-impl StudyTest {
-    pub fn label(&self) -> String {
-        match *self {
-            StudyTest::Ucs {} => "ucs".into(),
-            StudyTest::Triaxial { confining_mpa } => format!("triaxial_{confining_mpa:.3}"),
-            StudyTest::TrueTriaxial {
-                sigma3_mpa,
-                sigma2_mpa,
-            } => format!("true_triaxial_{sigma3_mpa:.3}_{sigma2_mpa:.3}"),
-            StudyTest::Brazilian {} => "brazilian".into(),
-        }
-    }
-    fn spec(&self) -> TestSpec {
-        match *self {
-            StudyTest::Ucs {} => TestSpec::Ucs,
-            StudyTest::Triaxial { confining_mpa } => TestSpec::Triaxial {
-                confining_pa: confining_mpa * 1e6,
-            },
-            StudyTest::TrueTriaxial {
-                sigma3_mpa,
-                sigma2_mpa,
-            } => TestSpec::TrueTriaxial {
-                sigma2_pa: sigma2_mpa * 1e6,
-                sigma3_pa: sigma3_mpa * 1e6,
-            },
-            StudyTest::Brazilian {} => TestSpec::Brazilian,
-        }
-    }
-    /// σ3 of a conventional (σ2 = σ3) test, for the Mohr–Coulomb envelope.
-    fn conventional_sigma3(&self) -> Option<f64> {
-        match *self {
-            StudyTest::Ucs {} => Some(0.0),
-            StudyTest::Triaxial { confining_mpa } => Some(confining_mpa),
-            _ => None,
-        }
-    }
-}
-
 /// A study spec file.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -80,7 +31,9 @@ pub struct StudySpec {
     /// `resolution`, `bond_cov` (std/mean of both bond strengths) or a MicroParams field.
     pub vary: String,
     pub values: Vec<Value>,
-    pub tests: Vec<StudyTest>,
+    /// The tests, in their MPa form (`{"kind": "triaxial", "sigma3_mpa": 1.128}`).
+    #[serde(with = "crate::virtual_lab::spec::mpa::vec")]
+    pub tests: Vec<TestSpec>,
     #[serde(default = "two")]
     pub seeds: u64,
     #[serde(default = "one")]
@@ -145,20 +98,7 @@ impl StudySpec {
             return Err("field `seeds` must be at least 1".into());
         }
         for t in &self.tests {
-            let bad = match *t {
-                StudyTest::Triaxial { confining_mpa } => !(confining_mpa >= 0.0),
-                StudyTest::TrueTriaxial {
-                    sigma3_mpa,
-                    sigma2_mpa,
-                } => !(sigma3_mpa >= 0.0 && sigma2_mpa >= sigma3_mpa),
-                _ => false,
-            };
-            if bad {
-                return Err(format!(
-                    "test {}: stresses must satisfy σ2 ≥ σ3 ≥ 0",
-                    t.label()
-                ));
-            }
+            t.check_stresses()?;
         }
         for v in &self.values {
             let (p, res) = self
@@ -281,7 +221,7 @@ pub(crate) fn study_jobs(
     spec: &StudySpec,
     base: &MicroParams,
     resolution: Option<f64>,
-) -> Result<(Vec<Job>, Vec<(usize, StudyTest, f64)>)> {
+) -> Result<(Vec<Job>, Vec<(usize, TestSpec, f64)>)> {
     spec.validate(base)
         .map_err(|e| anyhow!("study {}: {e}", spec.name))?;
     let res0 = resolution.or(spec.resolution).unwrap_or(DEFAULT_RESOLUTION);
@@ -292,9 +232,10 @@ pub(crate) fn study_jobs(
         let (p, res) = spec.apply(base, v, res0)?;
         for t in &spec.tests {
             for &s in &seeds {
-                let sample = match t {
-                    StudyTest::Brazilian {} => SampleSpec::disc(spec.disc_mm * 1e-3, res, s),
-                    _ => SampleSpec::cube(spec.side_mm * 1e-3, res, s),
+                let sample = if t.needs_disc() {
+                    SampleSpec::disc(spec.disc_mm * 1e-3, res, s)
+                } else {
+                    SampleSpec::cube(spec.side_mm * 1e-3, res, s)
                 };
                 jobs.push(Job {
                     label: format!(
@@ -305,7 +246,7 @@ pub(crate) fn study_jobs(
                     ),
                     params: p.clone(),
                     sample,
-                    test: t.spec(),
+                    test: *t,
                     keep_cracks: false,
                     keep_curve: s == seeds[0],
                 });
@@ -358,7 +299,7 @@ pub fn run_study(
         .tests
         .iter()
         .enumerate()
-        .filter_map(|(i, t)| t.conventional_sigma3().map(|s| (i, s)))
+        .filter_map(|(i, t)| t.conventional_sigma3_mpa().map(|s| (i, s)))
         .collect();
     if conv.len() >= 2 {
         for (iv, v) in spec.values.iter().enumerate() {
@@ -461,7 +402,7 @@ pub fn write_study_report(dir: &Path, r: &StudyResult) -> Result<()> {
             line: true,
             light,
         };
-        let brazil = matches!(t, StudyTest::Brazilian {});
+        let brazil = t.needs_disc();
         let peak_name = if brazil {
             "tensile strength"
         } else {
@@ -708,7 +649,7 @@ fn numbers_md(spec: &StudySpec, r: &StudyResult) -> String {
             change(|x| x.young_modulus_gpa.mean),
             change(|x| x.cracks_tension_at_peak.mean),
         );
-        if !matches!(t, StudyTest::Brazilian {}) {
+        if !t.needs_disc() {
             let diffs: Vec<String> = rows
                 .iter()
                 .map(|x| {
@@ -782,4 +723,90 @@ pub fn run_and_report(
     };
     write_study_report(out, &r)?;
     Ok(r)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::campaign::runner::job_key;
+    use crate::virtual_lab::RunOptions;
+
+    /// A study file as written before the tests were one `TestSpec` (the `StudyTest` form:
+    /// `confining_mpa`; true triaxial σ3 before σ2).
+    const OLD: &str = r#"{
+  "name": "old", "vary": "friction", "values": [0.2, 1.0],
+  "tests": [ { "kind": "ucs" }, { "kind": "triaxial", "confining_mpa": 1.128 },
+             { "kind": "true_triaxial", "sigma3_mpa": 1.128, "sigma2_mpa": 2.256 },
+             { "kind": "brazilian" } ],
+  "seeds": 2, "resolution": 8
+}"#;
+
+    #[test]
+    fn a_study_file_in_the_old_form_loads_identically() {
+        let spec = StudySpec::parse("old.json", OLD).unwrap();
+        // what StudyTest::spec() made of it: MPa × 1e6, bit for bit
+        assert_eq!(
+            spec.tests,
+            [
+                TestSpec::Ucs,
+                TestSpec::Triaxial {
+                    confining_pa: 1.128 * 1e6
+                },
+                TestSpec::TrueTriaxial {
+                    sigma2_pa: 2.256 * 1e6,
+                    sigma3_pa: 1.128 * 1e6
+                },
+                TestSpec::Brazilian,
+            ]
+        );
+        let (jobs, meta) = study_jobs(&spec, &MicroParams::paper_table4(), None).unwrap();
+        assert_eq!(jobs.len(), 2 * 4 * 2);
+        assert_eq!(meta.len(), 2 * 4);
+        // record names and keys as before, so the committed runs/ records are reused
+        let labels: Vec<&str> = jobs[..8].iter().map(|j| j.label.as_str()).collect();
+        assert_eq!(
+            labels,
+            [
+                "friction_0.2_ucs_seed1",
+                "friction_0.2_ucs_seed2",
+                "friction_0.2_triaxial_1.128_seed1",
+                "friction_0.2_triaxial_1.128_seed2",
+                "friction_0.2_true_triaxial_1.128_2.256_seed1",
+                "friction_0.2_true_triaxial_1.128_2.256_seed2",
+                "friction_0.2_brazilian_seed1",
+                "friction_0.2_brazilian_seed2",
+            ]
+        );
+        let key = job_key(&jobs[2], &RunOptions::default());
+        assert!(
+            key.contains(r#"{"kind":"triaxial","confining_pa":1128000.0}"#),
+            "{key}"
+        );
+        let key = job_key(&jobs[4], &RunOptions::default());
+        assert!(
+            key.contains(r#"{"kind":"true_triaxial","sigma2_pa":2256000.0,"sigma3_pa":1128000.0}"#),
+            "{key}"
+        );
+        assert!(matches!(
+            jobs[6].sample.shape,
+            crate::virtual_lab::SampleShape::Disc { .. }
+        ));
+        // saved in the one MPa form, which loads to the same tests
+        let saved = serde_json::to_string(&spec).unwrap();
+        assert!(
+            saved.contains(r#"{"kind":"triaxial","sigma3_mpa":1.128}"#),
+            "{saved}"
+        );
+        assert_eq!(StudySpec::parse("saved", &saved).unwrap().tests, spec.tests);
+        // a stray field on a test is refused with the file and line
+        let bad = OLD.replace(
+            r#""confining_mpa": 1.128"#,
+            r#""confining_mpa": 1.128, "sigma": 1"#,
+        );
+        let e = format!("{:#}", StudySpec::parse("old.json", &bad).unwrap_err());
+        assert!(
+            e.contains("old.json") && e.contains("unknown field `sigma`") && e.contains("line 3"),
+            "{e}"
+        );
+    }
 }

@@ -5,28 +5,21 @@
 use std::path::PathBuf;
 
 use anyhow::{Context, Result};
-use clap::ValueEnum;
+use clap::builder::{PossibleValuesParser, TypedValueParser};
 
 use super::output::write_outputs;
 use super::spec::{RunOptions, SampleSpec, TestSpec, DEFAULT_RESOLUTION, PAPER_RADIUS_RATIO};
 use super::{run_test, run_with_rate_check, TestResult};
 use crate::params::MicroParams;
 
-#[derive(Clone, Copy, Debug, ValueEnum)]
-pub enum TestKind {
-    Ucs,
-    Triaxial,
-    TrueTriaxial,
-    Brazilian,
-}
-
 /// Arguments of `rockfit simulate`.
 #[derive(clap::Args, Debug)]
 #[command(allow_negative_numbers = true)]
 pub struct Args {
-    /// Which test.
-    #[arg(value_enum)]
-    pub test: TestKind,
+    /// Which test (its stresses come from --sigma3-mpa / --sigma2-mpa).
+    #[arg(value_parser = PossibleValuesParser::new(TestSpec::NAMES)
+        .map(|n| TestSpec::from_name(&n).expect("a listed name")))]
+    pub test: TestSpec,
     /// Micro-parameters (JSON, fields of MicroParams; missing fields take the paper's Table 4).
     #[arg(long)]
     pub params: Option<PathBuf>,
@@ -92,16 +85,15 @@ pub struct Args {
 /// before anything is read or written; the message names the option.
 pub fn validate_args(a: &Args) -> Result<()> {
     use anyhow::bail;
-    let confined = matches!(a.test, TestKind::Triaxial | TestKind::TrueTriaxial);
-    let name = a
-        .test
-        .to_possible_value()
-        .map(|v| v.get_name().to_string())
-        .unwrap_or_default();
+    let confined = matches!(
+        a.test,
+        TestSpec::Triaxial { .. } | TestSpec::TrueTriaxial { .. }
+    );
+    let name = a.test.name();
     if a.sigma3_mpa.is_some() && !confined {
         bail!("--sigma3-mpa does not apply to the {name} test (triaxial and true-triaxial only)");
     }
-    if a.sigma2_mpa.is_some() && !matches!(a.test, TestKind::TrueTriaxial) {
+    if a.sigma2_mpa.is_some() && !matches!(a.test, TestSpec::TrueTriaxial { .. }) {
         bail!("--sigma2-mpa does not apply to the {name} test (true-triaxial only)");
     }
     let s3 = a.sigma3_mpa.unwrap_or(0.0);
@@ -173,7 +165,7 @@ pub fn run(args: Args) -> Result<()> {
         .params
         .as_ref()
         .map_or("Table 4".to_string(), |p| p.display().to_string());
-    let brazilian = matches!(args.test, TestKind::Brazilian);
+    let brazilian = args.test.needs_disc();
     let (resolution, warnings) = crate::params::provenance::resolve_resolution(
         args.resolution,
         params.provenance.as_ref(),
@@ -194,16 +186,9 @@ pub fn run(args: Args) -> Result<()> {
     // and their hash).
     params.provenance = None;
     let params_hash = params.hash_hex();
-    let s3 = args.sigma3_mpa.unwrap_or(0.0) * 1e6;
-    let test = match args.test {
-        TestKind::Ucs => TestSpec::Ucs,
-        TestKind::Triaxial => TestSpec::Triaxial { confining_pa: s3 },
-        TestKind::TrueTriaxial => TestSpec::TrueTriaxial {
-            sigma2_pa: args.sigma2_mpa.map(|v| v * 1e6).unwrap_or(s3),
-            sigma3_pa: s3,
-        },
-        TestKind::Brazilian => TestSpec::Brazilian,
-    };
+    let test = args
+        .test
+        .at_mpa(args.sigma2_mpa, args.sigma3_mpa.unwrap_or(0.0));
     let mut opts = RunOptions {
         progress: true,
         ..RunOptions::default()
@@ -231,15 +216,16 @@ pub fn run(args: Args) -> Result<()> {
     let mut half_peaks = vec![];
     for k in 0..args.seeds {
         let seed = args.seed + k;
-        let sample = match args.test {
-            TestKind::Brazilian => SampleSpec {
+        let sample = if brazilian {
+            SampleSpec {
                 radius_ratio: args.radius_ratio,
                 ..SampleSpec::disc(args.size_mm.unwrap_or(50.0) * 1e-3, resolution, seed)
-            },
-            _ => SampleSpec {
+            }
+        } else {
+            SampleSpec {
                 radius_ratio: args.radius_ratio,
                 ..SampleSpec::cube(args.size_mm.unwrap_or(160.0) * 1e-3, resolution, seed)
-            },
+            }
         };
         // The params hash keeps runs of different parameter sets in one folder apart.
         let stem = format!(

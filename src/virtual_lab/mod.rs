@@ -21,7 +21,8 @@
 //!   bincode), independent of the micro-parameters. Each call then only installs the
 //!   parameters, bonds every contact and relaxes (cheap).
 //! - [`TestSpec`] `::{Ucs, Triaxial{confining_pa}, TrueTriaxial{sigma2_pa, sigma3_pa},
-//!   Brazilian}`; σ1 along z, σ2 along y, σ3 along x; compression positive.
+//!   Brazilian}`; σ1 along z, σ2 along y, σ3 along x; compression positive. The one test
+//!   kind of the crate (calibration and studies too); `spec::mpa` gives its MPa JSON form.
 //! - [`run_test`]`(&MicroParams, &SampleSpec, &TestSpec, &RunOptions) -> Result<TestResult>`:
 //!   callable from many rayon tasks at once (each call owns its world).
 //!   [`run_with_rate_check`] runs it again at half the loading rate.

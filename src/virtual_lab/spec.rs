@@ -121,7 +121,10 @@ impl SampleSpec {
     }
 }
 
-/// The loading path. Stresses compression positive, Pa. σ1 is along z, σ2 along y, σ3 along x.
+/// Which test at which stresses: the one definition, used by the virtual lab, the
+/// calibration and the campaign. Compression positive, Pa; σ1 is along z, σ2 along y, σ3
+/// along x. Its derived serde form is in Pa (`{"kind": "triaxial", "confining_pa": 1.128e6}`,
+/// the campaign's record keys); files a user writes use the MPa form ([`TestSpecMpa`]).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case", tag = "kind")]
 pub enum TestSpec {
@@ -136,14 +139,117 @@ pub enum TestSpec {
     Brazilian,
 }
 
+/// MPa → Pa at the edges. A plain product, as the records and the calibration's runs were
+/// always keyed (a decimal shift would move some stresses by an ulp and recompute them).
+pub fn mpa_to_pa(mpa: f64) -> f64 {
+    mpa * 1e6
+}
+
+/// Pa → MPa, exact inverse of [`mpa_to_pa`] for every stress a person writes: of the doubles
+/// that `mpa_to_pa` maps onto `pa` (×1e6 can map two neighbours onto one value) it returns
+/// the one with the shortest decimal form, so 1.11 MPa comes back as 1.11 and a test's MPa
+/// JSON, label and checkpoint key stay what was written.
+pub fn pa_to_mpa(pa: f64) -> f64 {
+    let y = pa / 1e6;
+    if !y.is_finite() {
+        return y;
+    }
+    // The preimages lie within an ulp or two of the quotient.
+    let mut best = (usize::MAX, y);
+    let mut c = y.next_down().next_down();
+    for _ in 0..5 {
+        if mpa_to_pa(c) == pa {
+            let len = format!("{c}").len();
+            if len < best.0 || (len == best.0 && c == y) {
+                best = (len, c);
+            }
+        }
+        c = c.next_up();
+    }
+    best.1
+}
+
 impl TestSpec {
-    /// Short name used in file names and the CLI.
+    /// Every kind, with zero stresses: the list names and kinds are looked up in.
+    pub const KINDS: [TestSpec; 4] = [
+        TestSpec::Ucs,
+        TestSpec::Triaxial { confining_pa: 0.0 },
+        TestSpec::TrueTriaxial {
+            sigma2_pa: 0.0,
+            sigma3_pa: 0.0,
+        },
+        TestSpec::Brazilian,
+    ];
+    /// The CLI names, as `rockfit simulate` takes them.
+    pub const NAMES: [&'static str; 4] = ["ucs", "triaxial", "true-triaxial", "brazilian"];
+
+    /// Conventional triaxial at σ2 = σ3 = `sigma3_mpa`.
+    pub fn triaxial_mpa(sigma3_mpa: f64) -> Self {
+        TestSpec::Triaxial {
+            confining_pa: mpa_to_pa(sigma3_mpa),
+        }
+    }
+    /// True triaxial at (σ2, σ3), MPa.
+    pub fn true_triaxial_mpa(sigma2_mpa: f64, sigma3_mpa: f64) -> Self {
+        TestSpec::TrueTriaxial {
+            sigma2_pa: mpa_to_pa(sigma2_mpa),
+            sigma3_pa: mpa_to_pa(sigma3_mpa),
+        }
+    }
+    /// Short name used in file names and the CLI (`true-triaxial`).
     pub fn name(&self) -> &'static str {
+        match self {
+            TestSpec::Ucs => Self::NAMES[0],
+            TestSpec::Triaxial { .. } => Self::NAMES[1],
+            TestSpec::TrueTriaxial { .. } => Self::NAMES[2],
+            TestSpec::Brazilian => Self::NAMES[3],
+        }
+    }
+    /// The JSON `kind` tag (`true_triaxial`), in both serde forms.
+    pub fn kind(&self) -> &'static str {
         match self {
             TestSpec::Ucs => "ucs",
             TestSpec::Triaxial { .. } => "triaxial",
-            TestSpec::TrueTriaxial { .. } => "true-triaxial",
+            TestSpec::TrueTriaxial { .. } => "true_triaxial",
             TestSpec::Brazilian => "brazilian",
+        }
+    }
+    /// The kind of a CLI name, stresses zero (None: no such test).
+    pub fn from_name(name: &str) -> Option<TestSpec> {
+        Self::KINDS.into_iter().find(|t| t.name() == name)
+    }
+    /// The same kind at other stresses, MPa: σ3 for triaxial, σ2 (default σ3) and σ3 for
+    /// true triaxial; ignored by the unconfined tests.
+    pub fn at_mpa(&self, sigma2_mpa: Option<f64>, sigma3_mpa: f64) -> TestSpec {
+        match self {
+            TestSpec::Triaxial { .. } => Self::triaxial_mpa(sigma3_mpa),
+            TestSpec::TrueTriaxial { .. } => {
+                Self::true_triaxial_mpa(sigma2_mpa.unwrap_or(sigma3_mpa), sigma3_mpa)
+            }
+            t => *t,
+        }
+    }
+    /// File-name-safe label with the stresses in MPa: `ucs`, `triaxial_1.128`,
+    /// `true_triaxial_<σ3>_<σ2>`, `brazilian` (study rows and campaign record names).
+    pub fn label(&self) -> String {
+        let m = TestSpecMpa::from(*self);
+        match self {
+            TestSpec::Triaxial { .. } => format!("triaxial_{:.3}", m.sigma3()),
+            TestSpec::TrueTriaxial { .. } => {
+                format!("true_triaxial_{:.3}_{:.3}", m.sigma3(), m.sigma2())
+            }
+            _ => self.kind().into(),
+        }
+    }
+    /// Label for tables and histories, stresses as written: `triaxial σ3=1.11`.
+    pub fn caption(&self) -> String {
+        let m = TestSpecMpa::from(*self);
+        match self {
+            TestSpec::Triaxial { .. } => format!("triaxial σ3={}", m.sigma3()),
+            TestSpec::TrueTriaxial { .. } => {
+                format!("true triaxial σ2={} σ3={}", m.sigma2(), m.sigma3())
+            }
+            _ => self.kind().into(),
         }
     }
     /// (σ2, σ3) held during axial loading, Pa.
@@ -157,23 +263,196 @@ impl TestSpec {
             } => (sigma2_pa, sigma3_pa),
         }
     }
-    /// Check the spec against the sample shape.
-    pub fn validate(&self, sample: &SampleSpec) -> Result<(), String> {
+    /// σ3, MPa (0 for the unconfined tests).
+    pub fn sigma3_mpa(&self) -> f64 {
+        pa_to_mpa(self.lateral_stresses_pa().1)
+    }
+    /// σ3 of a conventional test (UCS 0, triaxial), MPa: a point of a Mohr–Coulomb envelope.
+    /// None for true triaxial and Brazilian tests.
+    pub fn conventional_sigma3_mpa(&self) -> Option<f64> {
+        matches!(self, TestSpec::Ucs | TestSpec::Triaxial { .. }).then(|| self.sigma3_mpa())
+    }
+    /// Whether the test runs on a disc (Brazilian) rather than a cube.
+    pub fn needs_disc(&self) -> bool {
+        matches!(self, TestSpec::Brazilian)
+    }
+    /// Check the stresses: σ2 ≥ σ3 ≥ 0, finite.
+    pub fn check_stresses(&self) -> Result<(), String> {
         let (s2, s3) = self.lateral_stresses_pa();
         if !(s2.is_finite() && s3.is_finite() && s3 >= 0.0 && s2 >= s3) {
             return Err(format!(
-                "lateral stresses must satisfy σ2 ≥ σ3 ≥ 0, got σ2 = {s2} Pa, σ3 = {s3} Pa"
+                "test {}: stresses must satisfy σ2 ≥ σ3 ≥ 0, got σ2 = {} MPa, σ3 = {} MPa",
+                self.kind(),
+                pa_to_mpa(s2),
+                pa_to_mpa(s3)
             ));
         }
-        match (self, sample.shape) {
-            (TestSpec::Brazilian, SampleShape::Cube { .. }) => {
-                Err("the Brazilian test needs a disc sample (SampleShape::Disc)".into())
-            }
-            (TestSpec::Brazilian, _) => Ok(()),
-            (_, SampleShape::Disc { .. }) => {
+        Ok(())
+    }
+    /// Check the spec against the sample shape.
+    pub fn validate(&self, sample: &SampleSpec) -> Result<(), String> {
+        self.check_stresses()?;
+        match (self.needs_disc(), sample.shape) {
+            (true, SampleShape::Cube { .. }) => Err(format!(
+                "the {} test needs a disc sample (SampleShape::Disc)",
+                self.name()
+            )),
+            (false, SampleShape::Disc { .. }) => {
                 Err(format!("the {} test needs a cube sample", self.name()))
             }
             _ => Ok(()),
+        }
+    }
+}
+
+/// The MPa form of a [`TestSpec`], as people write it and reports keep it:
+/// `{"kind": "ucs"}`, `{"kind": "triaxial", "sigma3_mpa": 1.128}`,
+/// `{"kind": "true_triaxial", "sigma3_mpa": 1.128, "sigma2_mpa": 2.256}`, `{"kind": "brazilian"}`.
+/// A wire struct, not a second list of kinds: it is converted to and from `TestSpec` on
+/// load ([`TryFrom`], which rejects a kind's missing or foreign fields and bad stresses) and
+/// on save. `confining_mpa` is the older study files' spelling of a triaxial's σ3.
+/// Use it through `#[serde(with = "crate::virtual_lab::spec::mpa")]` (or `mpa::vec`).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TestSpecMpa {
+    pub kind: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sigma3_mpa: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sigma2_mpa: Option<f64>,
+    #[serde(default, skip_serializing)]
+    pub confining_mpa: Option<f64>,
+}
+
+impl TestSpecMpa {
+    fn sigma3(&self) -> f64 {
+        self.sigma3_mpa.unwrap_or(0.0)
+    }
+    fn sigma2(&self) -> f64 {
+        self.sigma2_mpa.unwrap_or(0.0)
+    }
+    /// The fields given, by name (for the messages).
+    fn given(&self) -> Vec<&'static str> {
+        [
+            ("sigma3_mpa", self.sigma3_mpa),
+            ("sigma2_mpa", self.sigma2_mpa),
+            ("confining_mpa", self.confining_mpa),
+        ]
+        .into_iter()
+        .filter_map(|(n, v)| v.map(|_| n))
+        .collect()
+    }
+}
+
+impl From<TestSpec> for TestSpecMpa {
+    fn from(t: TestSpec) -> Self {
+        let (s2, s3) = t.lateral_stresses_pa();
+        let (sigma3_mpa, sigma2_mpa) = match t {
+            TestSpec::Ucs | TestSpec::Brazilian => (None, None),
+            TestSpec::Triaxial { .. } => (Some(pa_to_mpa(s3)), None),
+            TestSpec::TrueTriaxial { .. } => (Some(pa_to_mpa(s3)), Some(pa_to_mpa(s2))),
+        };
+        TestSpecMpa {
+            kind: t.kind().into(),
+            sigma3_mpa,
+            sigma2_mpa,
+            confining_mpa: None,
+        }
+    }
+}
+
+impl TryFrom<TestSpecMpa> for TestSpec {
+    type Error = String;
+    fn try_from(w: TestSpecMpa) -> Result<TestSpec, String> {
+        let Some(kind) = TestSpec::KINDS.into_iter().find(|t| t.kind() == w.kind) else {
+            let kinds: Vec<String> = TestSpec::KINDS
+                .iter()
+                .map(|t| format!("`{}`", t.kind()))
+                .collect();
+            return Err(format!(
+                "unknown test kind `{}`, expected one of {}",
+                w.kind,
+                kinds.join(", ")
+            ));
+        };
+        let given = w.given();
+        let allowed: &[&str] = match kind {
+            TestSpec::Ucs | TestSpec::Brazilian => &[],
+            TestSpec::Triaxial { .. } => &["sigma3_mpa", "confining_mpa"],
+            TestSpec::TrueTriaxial { .. } => &["sigma3_mpa", "sigma2_mpa"],
+        };
+        if let Some(f) = given.iter().find(|f| !allowed.contains(f)) {
+            return Err(format!(
+                "unknown field `{f}` for test `{}` (it takes {})",
+                w.kind,
+                if allowed.is_empty() {
+                    "no stresses".to_string()
+                } else {
+                    allowed
+                        .iter()
+                        .map(|a| format!("`{a}`"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                }
+            ));
+        }
+        let need = |v: Option<f64>, name: &str| {
+            v.ok_or_else(|| format!("test `{}` needs field `{name}` (MPa)", w.kind))
+        };
+        let t = match kind {
+            TestSpec::Triaxial { .. } => {
+                if w.sigma3_mpa.is_some() && w.confining_mpa.is_some() {
+                    return Err(format!(
+                        "test `{}`: give `sigma3_mpa` or its older name `confining_mpa`, not both",
+                        w.kind
+                    ));
+                }
+                TestSpec::triaxial_mpa(need(w.sigma3_mpa.or(w.confining_mpa), "sigma3_mpa")?)
+            }
+            TestSpec::TrueTriaxial { .. } => TestSpec::true_triaxial_mpa(
+                need(w.sigma2_mpa, "sigma2_mpa")?,
+                need(w.sigma3_mpa, "sigma3_mpa")?,
+            ),
+            t => t,
+        };
+        t.check_stresses()?;
+        Ok(t)
+    }
+}
+
+/// Serde adapter: a [`TestSpec`] field in its MPa form (`#[serde(with = "…::spec::mpa")]`).
+pub mod mpa {
+    use super::{TestSpec, TestSpecMpa};
+    use serde::{de::Error, Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(t: &TestSpec, s: S) -> Result<S::Ok, S::Error> {
+        TestSpecMpa::from(*t).serialize(s)
+    }
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<TestSpec, D::Error> {
+        TestSpec::try_from(TestSpecMpa::deserialize(d)?).map_err(D::Error::custom)
+    }
+
+    /// The same for a list of tests.
+    pub mod vec {
+        use super::{TestSpec, TestSpecMpa};
+        use serde::{de::Error, Deserialize, Deserializer, Serialize, Serializer};
+
+        pub fn serialize<S: Serializer>(t: &[TestSpec], s: S) -> Result<S::Ok, S::Error> {
+            let w: Vec<TestSpecMpa> = t.iter().map(|&t| t.into()).collect();
+            w.serialize(s)
+        }
+        pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<TestSpec>, D::Error> {
+            Vec::<Wire>::deserialize(d).map(|v| v.into_iter().map(|w| w.0).collect())
+        }
+
+        /// One element, converted as it is read, so a bad test is reported at its own line.
+        struct Wire(TestSpec);
+        impl<'de> Deserialize<'de> for Wire {
+            fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Wire, D::Error> {
+                TestSpec::try_from(TestSpecMpa::deserialize(d)?)
+                    .map(Wire)
+                    .map_err(D::Error::custom)
+            }
         }
     }
 }
@@ -279,5 +558,174 @@ impl RunOptions {
     pub fn record_every_for(&self, strain_per_step: f64) -> u64 {
         self.record_every
             .unwrap_or(((RECORD_STRAIN / strain_per_step).round() as u64).max(1))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn all() -> Vec<TestSpec> {
+        vec![
+            TestSpec::Ucs,
+            TestSpec::triaxial_mpa(1.128),
+            TestSpec::true_triaxial_mpa(2.256, 1.11),
+            TestSpec::Brazilian,
+        ]
+    }
+
+    #[derive(Debug, Serialize, Deserialize)]
+    struct One(#[serde(with = "mpa")] TestSpec);
+
+    /// As a study file holds its tests.
+    #[derive(Debug, Deserialize)]
+    struct Many {
+        #[serde(with = "mpa::vec")]
+        #[allow(dead_code)]
+        tests: Vec<TestSpec>,
+    }
+
+    #[test]
+    fn each_test_round_trips_through_its_mpa_json() {
+        let texts = [
+            r#"{"kind":"ucs"}"#,
+            r#"{"kind":"triaxial","sigma3_mpa":1.128}"#,
+            r#"{"kind":"true_triaxial","sigma3_mpa":1.11,"sigma2_mpa":2.256}"#,
+            r#"{"kind":"brazilian"}"#,
+        ];
+        for (t, text) in all().into_iter().zip(texts) {
+            assert_eq!(serde_json::to_string(&One(t)).unwrap(), text);
+            assert_eq!(serde_json::from_str::<One>(text).unwrap().0, t, "{text}");
+            // the Pa form (campaign record keys) round-trips too and carries the same tag
+            let pa = serde_json::to_value(t).unwrap();
+            assert_eq!(pa["kind"], t.kind());
+            assert_eq!(serde_json::from_value::<TestSpec>(pa).unwrap(), t);
+        }
+        // SI inside: the MPa edge multiplies, as the stored keys always did
+        assert_eq!(
+            serde_json::to_string(&TestSpec::triaxial_mpa(1.128)).unwrap(),
+            format!(
+                r#"{{"kind":"triaxial","confining_pa":{}}}"#,
+                serde_json::to_string(&(1.128f64 * 1e6)).unwrap()
+            )
+        );
+        // the older study-file spelling of a triaxial's σ3
+        let old: One =
+            serde_json::from_str(r#"{"kind":"triaxial","confining_mpa":1.128}"#).unwrap();
+        assert_eq!(old.0, TestSpec::triaxial_mpa(1.128));
+    }
+
+    #[test]
+    fn stray_foreign_and_missing_fields_are_refused_by_name() {
+        let bad = [
+            (r#"{"kind":"ucs","colour":1}"#, "unknown field `colour`"),
+            (
+                r#"{"kind":"brazilian","colour":1}"#,
+                "unknown field `colour`",
+            ),
+            (
+                r#"{"kind":"triaxial","sigma3_mpa":1,"colour":1}"#,
+                "unknown field `colour`",
+            ),
+            (
+                r#"{"kind":"true_triaxial","sigma3_mpa":1,"sigma2_mpa":2,"colour":1}"#,
+                "unknown field `colour`",
+            ),
+            (
+                r#"{"kind":"ucs","sigma3_mpa":1}"#,
+                "unknown field `sigma3_mpa` for test",
+            ),
+            (
+                r#"{"kind":"brazilian","sigma2_mpa":1}"#,
+                "unknown field `sigma2_mpa` for test",
+            ),
+            (
+                r#"{"kind":"triaxial","sigma3_mpa":1,"sigma2_mpa":2}"#,
+                "unknown field `sigma2_mpa` for test",
+            ),
+            (
+                r#"{"kind":"true_triaxial","confining_mpa":1,"sigma2_mpa":2}"#,
+                "unknown field `confining_mpa` for test",
+            ),
+            (
+                r#"{"kind":"triaxial","sigma3_mpa":1,"confining_mpa":1}"#,
+                "not both",
+            ),
+            (r#"{"kind":"triaxial"}"#, "needs field `sigma3_mpa`"),
+            (
+                r#"{"kind":"true_triaxial","sigma3_mpa":1}"#,
+                "needs field `sigma2_mpa`",
+            ),
+            (r#"{"kind":"shear"}"#, "unknown test kind `shear`"),
+            (r#"{"kind":"triaxial","sigma3_mpa":-1}"#, "σ2 ≥ σ3 ≥ 0"),
+            (
+                r#"{"kind":"true_triaxial","sigma3_mpa":2,"sigma2_mpa":1}"#,
+                "σ2 ≥ σ3 ≥ 0",
+            ),
+            (r#"{"sigma3_mpa":1}"#, "missing field `kind`"),
+        ];
+        for (text, needle) in bad {
+            let e = serde_json::from_str::<One>(text).unwrap_err().to_string();
+            assert!(e.contains(needle), "{text}: {e}");
+            // in a file, at the line of the test
+            let file = format!("{{\n\"tests\": [\n{{\"kind\": \"ucs\"}},\n{text}]}}");
+            let e = serde_json::from_str::<Many>(&file).unwrap_err().to_string();
+            assert!(e.contains(needle) && e.contains("line 4"), "{text}: {e}");
+        }
+    }
+
+    #[test]
+    fn mpa_edge_is_exact_for_written_stresses() {
+        // every stress with up to 4 decimals up to 30 MPa, and random 13-digit ones to 500 MPa
+        for k in 0..300_000u32 {
+            let x: f64 = format!("{}.{:04}", k / 10_000, k % 10_000).parse().unwrap();
+            assert_eq!(pa_to_mpa(mpa_to_pa(x)), x, "{x}");
+        }
+        let mut s = 0x9e37_79b9_7f4a_7c15u64;
+        for _ in 0..20_000 {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            let x: f64 = format!("{:.12e}", (s >> 11) as f64 / (1u64 << 53) as f64 * 500.0)
+                .parse()
+                .unwrap();
+            assert_eq!(pa_to_mpa(mpa_to_pa(x)), x, "{x}");
+            assert_eq!(TestSpec::triaxial_mpa(x).sigma3_mpa(), x);
+        }
+    }
+
+    #[test]
+    fn names_kinds_and_labels() {
+        for (t, n) in TestSpec::KINDS.iter().zip(TestSpec::NAMES) {
+            assert_eq!(t.name(), n);
+            assert_eq!(TestSpec::from_name(n), Some(*t));
+            assert_eq!(serde_json::to_value(t).unwrap()["kind"], t.kind());
+        }
+        let labels: Vec<String> = all().iter().map(TestSpec::label).collect();
+        assert_eq!(
+            labels,
+            [
+                "ucs",
+                "triaxial_1.128",
+                "true_triaxial_1.110_2.256",
+                "brazilian"
+            ]
+        );
+        assert_eq!(TestSpec::triaxial_mpa(1.11).caption(), "triaxial σ3=1.11");
+        assert_eq!(TestSpec::Ucs.conventional_sigma3_mpa(), Some(0.0));
+        assert_eq!(
+            TestSpec::triaxial_mpa(2.5).conventional_sigma3_mpa(),
+            Some(2.5)
+        );
+        assert_eq!(
+            TestSpec::true_triaxial_mpa(2.0, 1.0).conventional_sigma3_mpa(),
+            None
+        );
+        assert_eq!(
+            TestSpec::from_name("true-triaxial")
+                .unwrap()
+                .at_mpa(None, 3.0),
+            TestSpec::true_triaxial_mpa(3.0, 3.0)
+        );
     }
 }
