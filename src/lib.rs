@@ -16,7 +16,6 @@ pub mod io;
 pub mod lock;
 pub mod measured;
 pub mod params;
-pub mod params_bounds;
 pub mod progress;
 pub mod stability;
 pub mod stats;

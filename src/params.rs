@@ -7,6 +7,8 @@ use std::path::Path;
 use anyhow::{bail, Context, Result};
 use serde::{Deserialize, Serialize};
 
+pub mod bounds;
+pub mod law_fields;
 pub mod provenance;
 pub use provenance::Provenance;
 
@@ -157,7 +159,7 @@ impl MicroParams {
 
     /// Read a params file: the one place a MicroParams is loaded from disk. It must be a JSON
     /// object (an array would fill the fields by position), every field known, every value
-    /// valid and inside the plausibility bounds of `crate::params_bounds`; errors name the
+    /// valid and inside the plausibility bounds of `crate::params::bounds`; errors name the
     /// file and the field (parse errors also the line).
     pub fn read_file(path: &Path) -> Result<MicroParams> {
         let text = std::fs::read_to_string(path)
@@ -183,8 +185,8 @@ impl MicroParams {
         let p: MicroParams = serde_json::from_str(text)
             .with_context(|| format!("params file {file}: invalid MicroParams field"))?;
         p.validate()
-            .and_then(|_| crate::params_bounds::check(&p))
-            .and_then(|_| crate::dem::laws::validate_params(&p))
+            .and_then(|_| crate::params::bounds::check(&p))
+            .and_then(|_| law_fields::validate(&p))
             .map_err(|e| anyhow::anyhow!("params file {file}: {e}"))?;
         Ok(p)
     }

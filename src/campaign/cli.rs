@@ -175,6 +175,7 @@ fn run_inner(args: &Args, threads: usize) -> Result<()> {
         (None, r) => r,
         (Some(p), r) => {
             let (r, warnings) = crate::params::provenance::resolve_resolution(
+                crate::virtual_lab::genesis::GENESIS_VERSION,
                 r,
                 Some(p),
                 |p| p.resolution,

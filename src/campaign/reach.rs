@@ -124,14 +124,8 @@ pub fn toe_measure(curve: &[[f64; 2]]) -> Option<(f64, f64)> {
         if pts.len() < 3 {
             return None;
         }
-        let n = pts.len() as f64;
-        let (mx, my) = (
-            pts.iter().map(|p| p[0]).sum::<f64>() / n,
-            pts.iter().map(|p| p[1]).sum::<f64>() / n,
-        );
-        let sxy: f64 = pts.iter().map(|p| (p[0] - mx) * (p[1] - my)).sum();
-        let sxx: f64 = pts.iter().map(|p| (p[0] - mx).powi(2)).sum();
-        (sxx > 0.0).then(|| sxy / sxx)
+        let (x, y): (Vec<f64>, Vec<f64>) = pts.iter().map(|p| (p[0], p[1])).unzip();
+        crate::stats::slope(&x, &y)
     };
     let e50 = slope(0.4, 0.6)?;
     let e0 = slope(0.0, 0.1)?;

@@ -981,11 +981,7 @@ fn questions_md(c: &Ctx) -> String {
                 .map(|r| r.sigma2_mpa - r.sigma3_mpa)
                 .collect();
             let ys: Vec<f64> = f.points.iter().map(|q| -q.residual_mpa).collect();
-            let n = xs.len() as f64;
-            let (mx, my) = (xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
-            let sxy: f64 = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum();
-            let sxx: f64 = xs.iter().map(|x| (x - mx).powi(2)).sum();
-            sxy / sxx
+            crate::stats::slope(&xs, &ys).unwrap_or(f64::NAN)
         });
     let ratio = poly / tri;
     // The σ2 gain paired by seed cancels each packing's common offset, so it resolves a σ2

@@ -105,7 +105,7 @@ impl StudySpec {
                 .apply(base, v, self.resolution.unwrap_or(DEFAULT_RESOLUTION))
                 .map_err(|e| format!("{e:#}"))?;
             p.validate()
-                .and_then(|_| crate::params_bounds::check(&p))
+                .and_then(|_| crate::params::bounds::check(&p))
                 .map_err(|e| format!("value {}: {e}", value_label(v)))?;
             SampleSpec::cube(self.side_mm * 1e-3, res, 1)
                 .validate()

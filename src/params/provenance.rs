@@ -26,8 +26,10 @@ pub struct Provenance {
 /// The resolution to run a params file at: an explicit one wins (with a warning when it
 /// differs from the calibrated one); else the calibrated one; else `default` (a file without
 /// provenance predates it and is assumed to hold for the resolution it is run at). Returns
-/// the resolution and the warnings to print.
+/// the resolution and the warnings to print; `genesis_version` is the packer's now
+/// (virtual_lab::genesis::GENESIS_VERSION, passed in so params stays below the lab).
 pub fn resolve_resolution(
+    genesis_version: u32,
     explicit: Option<f64>,
     provenance: Option<&Provenance>,
     calibrated: impl Fn(&Provenance) -> f64,
@@ -50,7 +52,7 @@ pub fn resolve_resolution(
         (None, None) => default,
     };
     if let Some(p) = provenance {
-        let now = crate::virtual_lab::genesis::GENESIS_VERSION;
+        let now = genesis_version;
         if p.genesis_version != now {
             warn.push(format!(
                 "warning: {source} was calibrated on genesis version {}, this build packs version {now}: re-calibrate",
@@ -65,12 +67,15 @@ pub fn resolve_resolution(
 mod tests {
     use super::*;
 
+    /// A packer version for the tests (the lab's own is not needed to test the rule).
+    const NOW: u32 = 7;
+
     fn prov() -> Provenance {
         Provenance {
             resolution: 10.0,
             disc_resolution: 15.0,
             radius_ratio: 1.66,
-            genesis_version: crate::virtual_lab::genesis::GENESIS_VERSION,
+            genesis_version: NOW,
             cube_side_m: 0.16,
             disc_diameter_m: 0.05,
             seeds: vec![1, 2, 3],
@@ -83,29 +88,31 @@ mod tests {
         let p = prov();
         let cube = |p: &Provenance| p.resolution;
         assert_eq!(
-            resolve_resolution(None, Some(&p), cube, 15.0, "f"),
+            resolve_resolution(NOW, None, Some(&p), cube, 15.0, "f"),
             (10.0, vec![])
         );
-        let (r, w) = resolve_resolution(Some(20.0), Some(&p), cube, 15.0, "f");
+        let (r, w) = resolve_resolution(NOW, Some(20.0), Some(&p), cube, 15.0, "f");
         assert_eq!(r, 20.0);
         assert!(
             w.len() == 1 && w[0].contains("L/Dmin 10") && w[0].contains("20"),
             "{w:?}"
         );
         assert_eq!(
-            resolve_resolution(Some(10.0), Some(&p), cube, 15.0, "f")
+            resolve_resolution(NOW, Some(10.0), Some(&p), cube, 15.0, "f")
                 .1
                 .len(),
             0
         );
         // Old files (no provenance): the given or default resolution, silently.
         assert_eq!(
-            resolve_resolution(None, None, cube, 15.0, "f"),
+            resolve_resolution(NOW, None, None, cube, 15.0, "f"),
             (15.0, vec![])
         );
         let mut old = p.clone();
         old.genesis_version = 0;
-        assert!(resolve_resolution(None, Some(&old), cube, 15.0, "f").1[0].contains("genesis"));
+        assert!(
+            resolve_resolution(NOW, None, Some(&old), cube, 15.0, "f").1[0].contains("genesis")
+        );
     }
 
     #[test]

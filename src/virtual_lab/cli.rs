@@ -167,6 +167,7 @@ pub fn run(args: Args) -> Result<()> {
         .map_or("Table 4".to_string(), |p| p.display().to_string());
     let brazilian = args.test.needs_disc();
     let (resolution, warnings) = crate::params::provenance::resolve_resolution(
+        crate::virtual_lab::genesis::GENESIS_VERSION,
         args.resolution,
         params.provenance.as_ref(),
         |p| {

@@ -10,7 +10,6 @@ use crate::dem::bond::Bond;
 use crate::dem::crack::CrackMode;
 use crate::dem::geometry::PairGeom;
 use crate::dem::Vec3;
-use crate::params::MicroParams;
 
 /// Gapped contact law; stiffness and friction from the linear contact law.
 #[derive(Clone, Copy, Debug)]
@@ -51,21 +50,4 @@ impl RecordLaw for GappedContactLaw {
     fn bonded(&self, _b: &Bond) -> bool {
         false
     }
-}
-
-/// `gapped_contact_fraction` in [0, 1], `gapped_contact_max_ratio` ≥ 0.
-pub fn validate_params(p: &MicroParams) -> Result<(), String> {
-    if !(0.0..=1.0).contains(&p.gapped_contact_fraction) {
-        return Err(format!(
-            "gapped_contact_fraction must be in [0, 1], got {}",
-            p.gapped_contact_fraction
-        ));
-    }
-    if !(p.gapped_contact_max_ratio.is_finite() && p.gapped_contact_max_ratio >= 0.0) {
-        return Err(format!(
-            "gapped_contact_max_ratio must be a non-negative number, got {}",
-            p.gapped_contact_max_ratio
-        ));
-    }
-    Ok(())
 }

@@ -179,6 +179,5 @@ impl Laws {
 /// Checks of the law parameters beyond `MicroParams::validate` (run on every full
 /// rebuild); the message names the field.
 pub fn validate_params(p: &MicroParams) -> Result<(), String> {
-    flat_joint::validate_params(p)?;
-    gapped_contact::validate_params(p)
+    crate::params::law_fields::validate(p)
 }

@@ -83,7 +83,7 @@ mod tests {
             if x.is_number() {
                 assert!(
                     BOUNDS.iter().any(|b| b.0 == name),
-                    "MicroParams field `{name}` has no row in params_bounds::BOUNDS: add its plausible range"
+                    "MicroParams field `{name}` has no row in params::bounds::BOUNDS: add its plausible range"
                 );
             }
         }
