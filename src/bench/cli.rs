@@ -75,6 +75,8 @@ pub struct Args {
     /// Print the report as JSON instead of text lines.
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub genesis: crate::bench::genesis::GenesisArgs,
 }
 
 fn parse_bond_kind(s: &str) -> Result<crate::params::BondKind, String> {
@@ -93,6 +95,9 @@ pub fn run(args: Args) -> Result<()> {
     }
     if args.threads.contains(&0) {
         bail!("--threads: a thread count must be at least 1");
+    }
+    if args.genesis.genesis {
+        return crate::bench::genesis::run(&args.genesis, &args.threads, args.seed);
     }
     crate::io::check_count("--steps", args.steps as usize)?;
     if args.balls < 20 {

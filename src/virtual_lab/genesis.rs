@@ -153,14 +153,78 @@ pub fn mean_ball_volume(rmin: f64, ratio: f64) -> f64 {
     4.0 / 3.0 * std::f64::consts::PI * mean_r3
 }
 
+/// How a genesis spends its steps. `Standard` is the procedure every cached sample and
+/// committed report was made with; `Fast` is an experiment of issue 15 (off by default,
+/// not part of the cache key: use it through `pack_with`, not through `cache`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GenesisSchedule {
+    /// Wall servo to the isotropic stress; growth equilibrium to 1e-2; floater rounds of
+    /// up to 4,000 steps. Its steps grow with the resolution (wave crossings to the walls).
+    #[default]
+    Standard,
+    /// Balls renumbered along a Morton curve before the first step (memory locality: the
+    /// placement order is spatially random, so every pair and gather touches a random
+    /// cache line) and floater rounds of up to 1,000 steps. The same procedure otherwise;
+    /// a different packing of (to be confirmed) the same statistics, not bit-identical.
+    Fast,
+}
+
+/// Options of a genesis.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct GenesisOptions {
+    pub schedule: GenesisSchedule,
+}
+
+/// Where a genesis spent its steps and time, phase by phase (for `rockfit bench --genesis`).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct GenesisProfile {
+    /// (phase, steps, wall s), in the order run.
+    pub phases: Vec<(&'static str, u64, f64)>,
+}
+
+impl GenesisProfile {
+    /// Record the phase that ran since `since` (steps and clock of its start).
+    fn mark(&mut self, name: &'static str, world: &World, since: &mut (u64, std::time::Instant)) {
+        let now = std::time::Instant::now();
+        self.phases.push((
+            name,
+            world.steps() - since.0,
+            now.duration_since(since.1).as_secs_f64(),
+        ));
+        *since = (world.steps(), now);
+    }
+}
+
 /// Generate the packed geometry of a sample spec (cube directly, disc carved from a block).
 pub fn pack(spec: &SampleSpec) -> Result<PackedSample> {
+    pack_profiled(spec).map(|(s, _)| s)
+}
+
+/// `pack`, also returning where the time went.
+pub fn pack_profiled(spec: &SampleSpec) -> Result<(PackedSample, GenesisProfile)> {
+    pack_with(spec, &GenesisOptions::default())
+}
+
+/// `pack_profiled` with genesis options.
+pub fn pack_with(
+    spec: &SampleSpec,
+    opts: &GenesisOptions,
+) -> Result<(PackedSample, GenesisProfile)> {
     spec.validate().map_err(anyhow::Error::msg)?;
+    let mut prof = GenesisProfile::default();
     let rmin = spec.rmin_m();
     match spec.shape {
         SampleShape::Cube { side_m } => {
             // Floaters were removed in the box (wall contacts count, as in PFC).
-            let block = pack_box([side_m; 3], rmin, spec.radius_ratio, spec.seed)?;
+            let block = pack_box(
+                [side_m; 3],
+                rmin,
+                spec.radius_ratio,
+                spec.seed,
+                opts,
+                &mut prof,
+            )?;
             let mut centre = [0.0; 3];
             for k in 0..3 {
                 centre[k] = 0.5 * (block.lo[k] + block.hi[k]);
@@ -178,8 +242,11 @@ pub fn pack(spec: &SampleSpec) -> Result<PackedSample> {
                 floaters_grown: block.grown,
                 core: CoreStats::default(),
             };
+            let t = std::time::Instant::now();
             s.core = s.core_stats();
-            Ok(s)
+            prof.phases
+                .push(("core statistics", 0, t.elapsed().as_secs_f64()));
+            Ok((s, prof))
         }
         SampleShape::Disc {
             diameter_m,
@@ -189,7 +256,15 @@ pub fn pack(spec: &SampleSpec) -> Result<PackedSample> {
             // walls), as PFC does: the rim is then as smooth as the packing allows, so the
             // platens bear on several balls instead of one protruding ball, which a disc
             // carved from a block offers at coarse resolution.
-            let d = pack_disc(diameter_m, thickness_m, rmin, spec.radius_ratio, spec.seed)?;
+            let d = pack_disc(
+                diameter_m,
+                thickness_m,
+                rmin,
+                spec.radius_ratio,
+                spec.seed,
+                opts,
+                &mut prof,
+            )?;
             if d.pos.len() < 20 {
                 bail!(
                     "disc sample has only {} balls: raise the resolution",
@@ -213,8 +288,11 @@ pub fn pack(spec: &SampleSpec) -> Result<PackedSample> {
                 floaters_grown: d.grown,
                 core: CoreStats::default(),
             };
+            let t = std::time::Instant::now();
             s.core = s.core_stats();
-            Ok(s)
+            prof.phases
+                .push(("core statistics", 0, t.elapsed().as_secs_f64()));
+            Ok((s, prof))
         }
     }
 }
@@ -226,7 +304,16 @@ pub const DISC_FACES: usize = 36;
 /// circumscribing the circle, with two y walls; same growth, equilibrium, isotropic
 /// stress and floater removal as the cube. `lo`/`hi` of the result bound the final
 /// mould (circle of the mean wall distance).
-fn pack_disc(diameter: f64, thickness: f64, rmin: f64, ratio: f64, seed: u64) -> Result<Block> {
+fn pack_disc(
+    diameter: f64,
+    thickness: f64,
+    rmin: f64,
+    ratio: f64,
+    seed: u64,
+    opts: &GenesisOptions,
+    prof: &mut GenesisProfile,
+) -> Result<Block> {
+    let mut since = (0, std::time::Instant::now());
     let r_disc = 0.5 * diameter;
     let vol = std::f64::consts::PI * r_disc * r_disc * thickness;
     let n = ((1.0 - GROWTH_POROSITY) * vol / mean_ball_volume(rmin, ratio)).round() as usize;
@@ -249,6 +336,10 @@ fn pack_disc(diameter: f64, thickness: f64, rmin: f64, ratio: f64, seed: u64) ->
     for (p, r) in placed.iter().zip(&radii) {
         world.add_ball(Vec3::new(p[0], p[1], p[2]), r * f0);
     }
+    let fast = opts.schedule == GenesisSchedule::Fast;
+    if fast {
+        world.reorder_spatially();
+    }
     let centre = Vec3::new(c[0], c[1], c[2]);
     let face_width = 2.0 * r_disc * (std::f64::consts::PI / DISC_FACES as f64).tan();
     let mut ids = Vec::with_capacity(DISC_FACES + 2);
@@ -264,9 +355,12 @@ fn pack_disc(diameter: f64, thickness: f64, rmin: f64, ratio: f64, seed: u64) ->
         world.set_wall_area_m2(w, std::f64::consts::PI * r_disc * r_disc);
         ids.push(w);
     }
+    prof.mark("placement", &world, &mut since);
     grow(&mut world, f0).context("genesis (disc): growing the balls")?;
+    prof.mark("growth", &world, &mut since);
     equilibrate(&mut world, 1e-2, 20_000)
         .context("genesis (disc): equilibrating the grown packing")?;
+    prof.mark("equilibrium", &world, &mut since);
     let groups: [&[usize]; 3] = [
         &ids[..DISC_FACES],
         &ids[DISC_FACES..DISC_FACES + 1],
@@ -274,7 +368,9 @@ fn pack_disc(diameter: f64, thickness: f64, rmin: f64, ratio: f64, seed: u64) ->
     ];
     install_isotropic_stress(&mut world, &groups, thickness.min(diameter), &params)
         .context("genesis (disc)")?;
-    let (grown, floaters) = treat_floaters(&mut world, rmin * ratio)?;
+    prof.mark("isotropic stress", &world, &mut since);
+    let (grown, floaters) = treat_floaters(&mut world, rmin * ratio, floater_steps(opts))?;
+    prof.mark("floaters", &world, &mut since);
     // Final mould: mean distance of the faces from the centre, y walls as they are.
     let r_final = (0..DISC_FACES)
         .map(|k| -(world.walls()[ids[k]].point - centre).dot(&world.walls()[ids[k]].normal))
@@ -354,13 +450,21 @@ fn install_isotropic_stress(
     Ok(())
 }
 
+/// Most steps of one floater round's re-equilibration.
+fn floater_steps(opts: &GenesisOptions) -> u64 {
+    match opts.schedule {
+        GenesisSchedule::Standard => 4_000,
+        GenesisSchedule::Fast => 1_000,
+    }
+}
+
 /// Floater treatment of Potyondy & Cundall (2004): a ball with fewer than MIN_COORDINATION
 /// contacts (walls included) is grown until it touches its MIN_COORDINATION-th nearest
 /// neighbour surface, at most to `r_max` (the radius bounds stay [Rmin, ratio·Rmin]); the
 /// packing re-equilibrates with the walls fixed and the count repeats. Deleting floaters
 /// instead leaves a hole per floater (8 % of the balls at L/Dmin 15) and no bonds there.
 /// Returns (balls grown at least once, floaters left and removed).
-fn treat_floaters(world: &mut World, r_max: f64) -> Result<(usize, usize)> {
+fn treat_floaters(world: &mut World, r_max: f64, max_steps: u64) -> Result<(usize, usize)> {
     let mut grown = vec![false; world.balls().len()];
     for _ in 0..FLOATER_ROUNDS {
         let coord = world.ball_coordination();
@@ -388,7 +492,7 @@ fn treat_floaters(world: &mut World, r_max: f64) -> Result<(usize, usize)> {
             break;
         }
         world.zero_velocities();
-        equilibrate(world, 1e-2, 4_000).context("genesis: re-equilibrating grown floaters")?;
+        equilibrate(world, 1e-2, max_steps).context("genesis: re-equilibrating grown floaters")?;
     }
     let n_grown = grown.iter().filter(|g| **g).count();
     Ok((n_grown, remove_floaters(world)))
@@ -461,7 +565,15 @@ struct Block {
 }
 
 /// Pack a walled box of sides `size` with radii uniform in [rmin, ratio·rmin].
-fn pack_box(size: [f64; 3], rmin: f64, ratio: f64, seed: u64) -> Result<Block> {
+fn pack_box(
+    size: [f64; 3],
+    rmin: f64,
+    ratio: f64,
+    seed: u64,
+    opts: &GenesisOptions,
+    prof: &mut GenesisProfile,
+) -> Result<Block> {
+    let mut since = (0, std::time::Instant::now());
     let vol: f64 = size.iter().product();
     let n = ((1.0 - GROWTH_POROSITY) * vol / mean_ball_volume(rmin, ratio)).round() as usize;
     if n < 8 {
@@ -492,15 +604,24 @@ fn pack_box(size: [f64; 3], rmin: f64, ratio: f64, seed: u64) -> Result<Block> {
         *id = world.add_wall(Wall::new(point, normal));
     }
     world.set_box_walls(ids);
+    let fast = opts.schedule == GenesisSchedule::Fast;
+    if fast {
+        world.reorder_spatially();
+    }
 
+    prof.mark("placement", &world, &mut since);
     grow(&mut world, f0).context("genesis: growing the balls")?;
+    prof.mark("growth", &world, &mut since);
     equilibrate(&mut world, 1e-2, 20_000).context("genesis: equilibrating the grown packing")?;
+    prof.mark("equilibrium", &world, &mut since);
     // Small isotropic stress by the six servo walls, each judged on its own.
     let side_min = size.iter().cloned().fold(f64::INFINITY, f64::min);
     let groups: Vec<&[usize]> = ids.iter().map(std::slice::from_ref).collect();
     install_isotropic_stress(&mut world, &groups, side_min, &params).context("genesis")?;
+    prof.mark("isotropic stress", &world, &mut since);
     // Floaters: fewer than MIN_COORDINATION contacts (walls included).
-    let (grown, floaters) = treat_floaters(&mut world, rmin * ratio)?;
+    let (grown, floaters) = treat_floaters(&mut world, rmin * ratio, floater_steps(opts))?;
+    prof.mark("floaters", &world, &mut since);
     let mut lo = [0.0; 3];
     let mut hi = [0.0; 3];
     for k in 0..3 {

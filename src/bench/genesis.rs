@@ -1,0 +1,236 @@
+//! `rockfit bench --genesis`: time virtual_lab's sample genesis (packing, floaters, bonding)
+//! of the 160 mm cube at several ball counts and print balls, bonds, wall and CPU time,
+//! steps, time per 1,000 balls, the fitted growth exponent, memory per ball and the phases.
+
+use std::time::Instant;
+
+use anyhow::{bail, Context, Result};
+
+use crate::dem::{SimSettings, Vec3, World};
+use crate::params::MicroParams;
+use crate::virtual_lab::genesis::{pack_with, GenesisOptions, GenesisSchedule};
+use crate::virtual_lab::SampleSpec;
+
+/// Arguments of the genesis bench (flattened into `rockfit bench`).
+#[derive(clap::Args, Debug, Clone)]
+pub struct GenesisArgs {
+    /// Time the sample genesis instead of the loading steps: one genesis per ball count
+    /// of `--genesis-balls`, on a pool of the largest `--threads`, never cached.
+    #[arg(long)]
+    pub genesis: bool,
+    /// About this many balls per genesis (the 160 mm cube's L/Dmin is chosen to give them).
+    #[arg(long, value_delimiter = ',', default_value = "1000,10000,100000")]
+    pub genesis_balls: Vec<usize>,
+    /// Genesis schedule: standard (every cached sample and report) or fast (the issue-15
+    /// experiment: Morton-ordered balls, shorter floater rounds; a different packing).
+    #[arg(long, default_value = "standard", value_parser = parse_schedule)]
+    pub genesis_schedule: GenesisSchedule,
+}
+
+fn parse_schedule(s: &str) -> Result<GenesisSchedule, String> {
+    match s {
+        "standard" => Ok(GenesisSchedule::Standard),
+        "fast" => Ok(GenesisSchedule::Fast),
+        _ => Err(format!("unknown genesis schedule {s:?} (standard, fast)")),
+    }
+}
+
+/// One timed genesis.
+#[derive(Clone, Debug)]
+pub struct GenesisRow {
+    pub resolution: f64,
+    pub balls: usize,
+    pub bonds: usize,
+    pub wall_s: f64,
+    pub cpu_s: f64,
+    pub steps: u64,
+    /// World arrays (balls, pairs, bonds, outputs, adjacency) after bonding, bytes per ball.
+    pub bytes_per_ball: f64,
+    /// (phase, steps, wall s) of the packing.
+    pub phases: Vec<(&'static str, u64, f64)>,
+    /// Wall time of bonding (candidate search and bond records), s; included in `wall_s`.
+    pub bond_s: f64,
+}
+
+/// CPU time of the whole process (all threads), s: utime + stime of `/proc/self/stat`.
+fn process_cpu_s() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the parenthesised command name; utime and stime are fields 14 and 15.
+    let rest = &s[s.rfind(')')? + 2..];
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks: f64 = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
+}
+
+/// Pack the cube for about `balls` balls and bond it with Table 4 (bonding gap included),
+/// as `specimen::prepare` does before it relaxes.
+pub fn time_genesis(balls: usize, seed: u64, opts: &GenesisOptions) -> Result<GenesisRow> {
+    let ratio = crate::virtual_lab::spec::PAPER_RADIUS_RATIO;
+    let resolution = super::resolution_for(balls, 0.16, ratio);
+    let spec = SampleSpec::cube(0.16, resolution, seed);
+    let (t0, c0) = (Instant::now(), process_cpu_s());
+    let (packed, prof) = pack_with(&spec, opts)
+        .with_context(|| format!("genesis of {balls} balls (L/Dmin {resolution})"))?;
+    let tb = Instant::now();
+    let mut world = World::new(MicroParams::paper_table4(), SimSettings::default());
+    for (p, &r) in packed.pos.iter().zip(&packed.radius) {
+        world.add_ball(Vec3::new(p[0], p[1], p[2]), r);
+    }
+    let bonds = world.bond_contacts(seed ^ 0xB0_4D5);
+    let bond_s = tb.elapsed().as_secs_f64();
+    let wall_s = t0.elapsed().as_secs_f64();
+    let cpu_s = match (c0, process_cpu_s()) {
+        (Some(a), Some(b)) => b - a,
+        _ => f64::NAN,
+    };
+    let n = packed.pos.len();
+    Ok(GenesisRow {
+        resolution,
+        balls: n,
+        bonds,
+        wall_s,
+        cpu_s,
+        steps: packed.genesis_steps,
+        bytes_per_ball: world.memory_bytes() as f64 / n.max(1) as f64,
+        phases: prof.phases,
+        bond_s,
+    })
+}
+
+/// Least-squares slope of ln(wall s) on ln(balls).
+pub fn fitted_exponent(rows: &[GenesisRow]) -> Option<f64> {
+    let pts: Vec<(f64, f64)> = rows
+        .iter()
+        .filter(|r| r.balls > 0 && r.wall_s > 0.0)
+        .map(|r| ((r.balls as f64).ln(), r.wall_s.ln()))
+        .collect();
+    if pts.len() < 2 {
+        return None;
+    }
+    let m = pts.len() as f64;
+    let (mx, my) = pts
+        .iter()
+        .fold((0.0, 0.0), |(a, b), (x, y)| (a + x / m, b + y / m));
+    let sxx: f64 = pts.iter().map(|(x, _)| (x - mx) * (x - mx)).sum();
+    let sxy: f64 = pts.iter().map(|(x, y)| (x - mx) * (y - my)).sum();
+    (sxx > 0.0).then(|| sxy / sxx)
+}
+
+/// The table: one line per genesis, the exponent to the previous line, the fitted one.
+pub fn table(rows: &[GenesisRow], schedule: GenesisSchedule, threads: usize) -> String {
+    let mut s = format!(
+        "genesis ({schedule:?} schedule, {threads} thread(s), 160 mm cube, Rmax/Rmin 1.66, \
+         bonds of Table 4):\n"
+    );
+    s += &format!(
+        "{:>8} {:>8} {:>9} {:>9} {:>9} {:>8} {:>10} {:>6} {:>9}\n",
+        "L/Dmin", "balls", "bonds", "wall s", "CPU s", "steps", "s/1e3 ball", "exp", "B/ball"
+    );
+    for (k, r) in rows.iter().enumerate() {
+        let exp = (k > 0)
+            .then(|| {
+                let p = &rows[k - 1];
+                (r.wall_s / p.wall_s).ln() / (r.balls as f64 / p.balls as f64).ln()
+            })
+            .filter(|e| e.is_finite())
+            .map_or("-".to_string(), |e| format!("{e:.2}"));
+        s += &format!(
+            "{:>8.2} {:>8} {:>9} {:>9.2} {:>9.2} {:>8} {:>10.3} {:>6} {:>9.0}\n",
+            r.resolution,
+            r.balls,
+            r.bonds,
+            r.wall_s,
+            r.cpu_s,
+            r.steps,
+            r.wall_s / (r.balls as f64 / 1e3),
+            exp,
+            r.bytes_per_ball
+        );
+    }
+    if let Some(e) = fitted_exponent(rows) {
+        s += &format!("fitted exponent (wall s ∝ balls^e): e = {e:.2}\n");
+    }
+    s += "phases (steps, wall s):\n";
+    for r in rows {
+        let ph: Vec<String> = r
+            .phases
+            .iter()
+            .map(|(n, st, w)| format!("{n} {st} {w:.2}"))
+            .chain(std::iter::once(format!("bonding {:.2}", r.bond_s)))
+            .collect();
+        s += &format!("{:>8} balls: {}\n", r.balls, ph.join(" | "));
+    }
+    s
+}
+
+/// Run the genesis bench and print its table.
+pub fn run(args: &GenesisArgs, threads: &[usize], seed: u64) -> Result<()> {
+    if args.genesis_balls.is_empty() {
+        bail!("--genesis-balls needs at least one ball count");
+    }
+    if let Some(&b) = args.genesis_balls.iter().find(|&&b| b < 100) {
+        bail!("--genesis-balls: a ball count must be at least 100, got {b}");
+    }
+    let threads = threads.iter().copied().max().unwrap_or(1);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .context("building the thread pool")?;
+    let opts = GenesisOptions {
+        schedule: args.genesis_schedule,
+    };
+    let mut rows = Vec::new();
+    for &b in &args.genesis_balls {
+        let row = pool.install(|| time_genesis(b, seed, &opts))?;
+        eprintln!(
+            "genesis {} balls: {:.1} s wall, {} steps",
+            row.balls, row.wall_s, row.steps
+        );
+        rows.push(row);
+    }
+    print!("{}", table(&rows, args.genesis_schedule, threads));
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(balls: usize, wall_s: f64) -> GenesisRow {
+        GenesisRow {
+            resolution: 10.0,
+            balls,
+            bonds: 0,
+            wall_s,
+            cpu_s: wall_s,
+            steps: 1,
+            bytes_per_ball: 1.0,
+            phases: vec![],
+            bond_s: 0.0,
+        }
+    }
+
+    #[test]
+    fn fitted_exponent_recovers_a_power_law() {
+        let rows: Vec<GenesisRow> = [1e3, 1e4, 1e5]
+            .iter()
+            .map(|&n| row(n as usize, 2e-3 * n.powf(1.3)))
+            .collect();
+        let e = fitted_exponent(&rows).unwrap();
+        assert!((e - 1.3).abs() < 1e-9, "{e}");
+        assert!(table(&rows, GenesisSchedule::Standard, 1).contains("e = 1.30"));
+        assert!(fitted_exponent(&rows[..1]).is_none());
+    }
+
+    #[test]
+    fn small_genesis_is_timed_and_bonded() {
+        let r = time_genesis(300, 1, &GenesisOptions::default()).unwrap();
+        assert!(r.balls > 150 && r.bonds > r.balls, "{r:?}");
+        assert!(r.steps > 0 && r.wall_s > 0.0);
+        assert!(
+            r.bytes_per_ball > 100.0 && r.bytes_per_ball < 2000.0,
+            "{r:?}"
+        );
+        assert_eq!(r.phases.first().map(|p| p.0), Some("placement"));
+    }
+}
