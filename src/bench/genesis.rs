@@ -212,7 +212,7 @@ mod tests {
 
     #[test]
     fn fitted_exponent_recovers_a_power_law() {
-        let rows: Vec<GenesisRow> = [1e3, 1e4, 1e5]
+        let rows: Vec<GenesisRow> = [1e3f64, 1e4, 1e5]
             .iter()
             .map(|&n| row(n as usize, 2e-3 * n.powf(1.3)))
             .collect();

@@ -80,6 +80,16 @@ pub fn packed_sample(spec: &SampleSpec, dir: Option<&Path>) -> Result<(Arc<Packe
     }
 }
 
+/// Write `s` into `dir` as the cache file of its spec (atomically), so that `packed_sample`
+/// and every test reading that folder use it: how a packing made with non-default
+/// `genesis::GenesisOptions` is tested (keep such folders apart from the default cache).
+pub fn store(dir: &Path, s: &PackedSample) -> Result<PathBuf> {
+    let path = cache_path(dir, &s.spec);
+    let bytes = bincode::serialize(&DiskSample::from(s))?;
+    crate::io::write_atomic(&path, &bytes)?;
+    Ok(path)
+}
+
 /// A genesis announces itself (planned size, a spinner) when expected to take this long, s.
 pub const GENESIS_ANNOUNCE_S: f64 = 5.0;
 

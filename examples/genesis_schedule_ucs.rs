@@ -1,0 +1,67 @@
+//! Issue 15, goal 3: the Fast genesis schedule against the Standard one on the same specs —
+//! genesis time and steps, porosity, coordination, floaters, and the Table-4 UCS, E and ν
+//! at a resolution over seeds (prints a table; nothing to assert).
+//!
+//!     cargo run --release --example genesis_schedule_ucs -- [L/Dmin, default 15] [seeds, default 3]
+
+use rockfit::params::MicroParams;
+use rockfit::virtual_lab::cache::store;
+use rockfit::virtual_lab::genesis::{pack_with, GenesisOptions, GenesisSchedule};
+use rockfit::virtual_lab::{run_test, RunOptions, SampleSpec, TestSpec};
+
+fn main() -> anyhow::Result<()> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let res: f64 = args.first().map_or(Ok(15.0), |a| a.parse())?;
+    let seeds: u64 = args.get(1).map_or(Ok(3), |a| a.parse())?;
+    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/genesis_schedule");
+    println!(
+        "{:>9} {:>4} {:>6} {:>7} {:>7} {:>8} {:>7} {:>6} {:>6} {:>6} {:>8} {:>7} {:>6}",
+        "schedule",
+        "seed",
+        "balls",
+        "gen s",
+        "steps",
+        "por box",
+        "por core",
+        "Z core",
+        "grown",
+        "remov",
+        "UCS MPa",
+        "E GPa",
+        "nu"
+    );
+    for seed in 1..=seeds {
+        for schedule in [GenesisSchedule::Standard, GenesisSchedule::Fast] {
+            let spec = SampleSpec::cube(0.16, res, seed);
+            let t = std::time::Instant::now();
+            let (s, _) = pack_with(&spec, &GenesisOptions { schedule })?;
+            let gen_s = t.elapsed().as_secs_f64();
+            let dir = root.join(format!("{schedule:?}").to_lowercase());
+            store(&dir, &s)?;
+            let opts = RunOptions {
+                cache_dir: Some(dir),
+                ..RunOptions::default()
+            };
+            // The process cache is keyed by spec, not schedule: read the file just stored.
+            rockfit::virtual_lab::cache::clear_memory_cache();
+            let r = run_test(&MicroParams::paper_table4(), &spec, &TestSpec::Ucs, &opts)?;
+            println!(
+                "{:>9} {:>4} {:>6} {:>7.1} {:>7} {:>8.4} {:>7.4} {:>6.3} {:>6} {:>6} {:>8.2} {:>7.2} {:>6.3}",
+                format!("{schedule:?}"),
+                seed,
+                s.pos.len(),
+                gen_s,
+                s.genesis_steps,
+                s.porosity(),
+                s.core.porosity,
+                s.core.coordination,
+                s.floaters_grown,
+                s.floaters_removed,
+                r.peak_stress_pa * 1e-6,
+                r.young_modulus_pa * 1e-9,
+                r.poisson_ratio
+            );
+        }
+    }
+    Ok(())
+}
