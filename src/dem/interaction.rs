@@ -131,17 +131,26 @@ pub(crate) fn bond_block(
     out: &mut [PairOut],
     dt: f64,
 ) -> bool {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx512f") {
-        // SAFETY: the CPU has AVX-512F (checked just above).
-        return unsafe { bond_block_avx512(laws, balls, bonds, out, dt) };
-    }
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU has AVX2 (checked just above).
-        return unsafe { bond_block_avx2(laws, balls, bonds, out, dt) };
-    }
-    bond_block_any(laws, balls, bonds, out, dt)
+    // The lanes (20 kB) are kept per thread: zeroing fresh ones for every chunk cost as
+    // much as a fifth of the chunk's gather.
+    LANES.with(|l| {
+        let lanes = &mut *l.borrow_mut();
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the CPU has AVX-512F (checked just above).
+            return unsafe { bond_block_avx512(laws, balls, bonds, out, dt, lanes) };
+        }
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked just above).
+            return unsafe { bond_block_avx2(laws, balls, bonds, out, dt, lanes) };
+        }
+        bond_block_any(laws, balls, bonds, out, dt, lanes)
+    })
+}
+
+thread_local! {
+    static LANES: std::cell::RefCell<Box<Lanes>> = std::cell::RefCell::new(Box::new(Lanes::new()));
 }
 
 /// `bond_block` compiled for AVX-512F: eight lanes per instruction, still no fused
@@ -154,8 +163,9 @@ unsafe fn bond_block_avx512(
     bonds: &mut [Bond],
     out: &mut [PairOut],
     dt: f64,
+    lanes: &mut Lanes,
 ) -> bool {
-    bond_block_any(laws, balls, bonds, out, dt)
+    bond_block_any(laws, balls, bonds, out, dt, lanes)
 }
 
 /// `bond_block` compiled for AVX2. The same IEEE operations in wider registers (Rust never
@@ -169,8 +179,9 @@ unsafe fn bond_block_avx2(
     bonds: &mut [Bond],
     out: &mut [PairOut],
     dt: f64,
+    lanes: &mut Lanes,
 ) -> bool {
-    bond_block_any(laws, balls, bonds, out, dt)
+    bond_block_any(laws, balls, bonds, out, dt, lanes)
 }
 
 #[inline(always)]
@@ -180,14 +191,13 @@ fn bond_block_any(
     bonds: &mut [Bond],
     out: &mut [PairOut],
     dt: f64,
+    lanes: &mut Lanes,
 ) -> bool {
-    let mut gs = [PairGeom::zero(); BLOCK];
-    let mut lanes = Lanes::new();
     let mut broke = false;
     let mut idx = [0u8; BLOCK];
     for (bs, os) in bonds.chunks_mut(BLOCK).zip(out.chunks_mut(BLOCK)) {
         if eligible(laws, bs) {
-            broke |= soa_bond_block(laws, balls, bs, os, dt, &mut lanes);
+            broke |= soa_bond_block(laws, balls, bs, os, dt, lanes);
             continue;
         }
         // A block that mixes parallel bonds with live records of laws without a vector
@@ -205,7 +215,7 @@ fn bond_block_any(
                 }
             }
             if n > 0 {
-                broke |= soa_bond_subset(laws, balls, bs, os, &idx[..n], dt, &mut lanes);
+                broke |= soa_bond_subset(laws, balls, bs, os, &idx[..n], dt, lanes);
                 for ((b, o), v) in bs.iter_mut().zip(os.iter_mut()).zip(vector) {
                     if !v {
                         let g = geom(balls, b.i as usize, b.j as usize, dt);
@@ -215,6 +225,7 @@ fn bond_block_any(
                 continue;
             }
         }
+        let mut gs = [PairGeom::zero(); BLOCK];
         for (g, b) in gs.iter_mut().zip(bs.iter()) {
             *g = geom(balls, b.i as usize, b.j as usize, dt);
         }

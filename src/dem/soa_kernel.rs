@@ -148,14 +148,24 @@ fn soa_lanes(
     let pb = laws.parallel;
     // Lanes past bonds.len() hold stale values of an earlier block: computed, never stored.
     let a = &mut s.0;
+    // The ball arrays cut to one length, so that the one check of i and j below lets the
+    // compiler drop the eight bounds checks of the loads (a sixth of the gather's work).
+    let nb = balls.len();
+    let (pos, vel, angvel, radius) = (
+        &balls.pos[..nb],
+        &balls.vel[..nb],
+        &balls.angvel[..nb],
+        &balls.radius[..nb],
+    );
     // Gather: the balls' state and the bond's, copied in; the kinematics are computed in
     // the vector loop below.
     for k in 0..n {
         let b = &bonds[at(k)];
         let (i, j) = (b.i as usize, b.j as usize);
-        let dx = balls.pos[j] - balls.pos[i];
-        let dv = balls.vel[j] - balls.vel[i];
-        let (w1, w2) = (balls.angvel[i], balls.angvel[j]);
+        assert!(i < nb && j < nb, "bond ({i}, {j}) past the {nb} balls");
+        let dx = pos[j] - pos[i];
+        let dv = vel[j] - vel[i];
+        let (w1, w2) = (angvel[i], angvel[j]);
         a[DXX][k] = dx.x;
         a[DXY][k] = dx.y;
         a[DXZ][k] = dx.z;
@@ -168,8 +178,8 @@ fn soa_lanes(
         a[W2X][k] = w2.x;
         a[W2Y][k] = w2.y;
         a[W2Z][k] = w2.z;
-        a[R1][k] = balls.radius[i];
-        a[R2][k] = balls.radius[j];
+        a[R1][k] = radius[i];
+        a[R2][k] = radius[j];
         a[D0][k] = b.d0_m;
         a[RB][k] = b.radius_m;
         a[SIG][k] = b.tensile_strength_pa;
