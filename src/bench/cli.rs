@@ -6,6 +6,7 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Result};
 
+use crate::bench::performance as perf;
 use crate::bench::{self as bench, BenchReport, BenchSpec};
 
 /// Arguments of `rockfit bench`.
@@ -75,6 +76,20 @@ pub struct Args {
     /// Print the report as JSON instead of text lines.
     #[arg(long)]
     pub json: bool,
+    /// After the bench, time whole UCS tests (genesis, bonding, loading to the post-peak
+    /// stop) on Table 4's 160 mm cube at these L/Dmin (comma separated, ascending), and one
+    /// true-triaxial test at the first; print them and project to L/Dmin 59.3 and the
+    /// 29-state campaign.
+    #[arg(long, value_delimiter = ',')]
+    pub time_to_solution: Vec<f64>,
+    /// Output of YADE's bonded UCS test (`yade -n -x -j1 ../shared/peers/yade_bonded_ucs.py
+    /// 10000 0.1 > FILE`), compared with rockfit's test on the most similar sample.
+    #[arg(long)]
+    pub yade_ucs_log: Option<PathBuf>,
+    /// Write the bench and time-to-solution figures as DIR/README.md (with
+    /// --time-to-solution; reports/performance is the committed one).
+    #[arg(long)]
+    pub report: Option<PathBuf>,
 }
 
 fn parse_bond_kind(s: &str) -> Result<crate::params::BondKind, String> {
@@ -88,6 +103,7 @@ fn mb(bytes: usize) -> f64 {
 
 /// Run `rockfit bench`.
 pub fn run(args: Args) -> Result<()> {
+    let t_start = std::time::Instant::now();
     if args.threads.is_empty() {
         bail!("--threads needs at least one thread count");
     }
@@ -95,6 +111,29 @@ pub fn run(args: Args) -> Result<()> {
         bail!("--threads: a thread count must be at least 1");
     }
     crate::io::check_count("--steps", args.steps as usize)?;
+    let mut last = 0.0;
+    for &r in &args.time_to_solution {
+        if !(r.is_finite() && r >= 5.0 && r <= 200.0 && r > last) {
+            bail!("--time-to-solution: L/Dmin values must be ascending, in [5, 200], got {r}");
+        }
+        last = r;
+    }
+    if args.report.is_some() && args.time_to_solution.is_empty() {
+        bail!("--report needs --time-to-solution");
+    }
+    if args.json && !args.time_to_solution.is_empty() {
+        bail!("--time-to-solution prints text lines; drop --json");
+    }
+    if let Some(p) = &args.yade_ucs_log {
+        let text = std::fs::read_to_string(p)
+            .map_err(|e| anyhow::anyhow!("--yade-ucs-log {}: {e}", p.display()))?;
+        if perf::parse_yade_ucs(&text).is_none() {
+            bail!(
+                "--yade-ucs-log {}: no YADE_UCS line with bodies, steps, wall_s and peak_mpa",
+                p.display()
+            );
+        }
+    }
     if args.balls < 20 {
         bail!("--balls must be at least 20, got {}", args.balls);
     }
@@ -213,23 +252,32 @@ pub fn run(args: Args) -> Result<()> {
         (Some(a), Some(b)) => Some(b.particle_steps_per_s / a.particle_steps_per_s),
         _ => None,
     };
+    // What is printed is also kept for the performance report.
+    let mut said: Vec<String> = Vec::new();
+    macro_rules! say {
+        ($($t:tt)*) => {{
+            let l = format!($($t)*);
+            println!("{l}");
+            said.push(l);
+        }};
+    }
     if !args.json {
         for l in &lines {
-            println!("{}", l.text());
+            say!("{}", l.text());
         }
         for l in &lines {
             if let (Some(c), Some(r)) = (l.cpu_s, l.cpu_particle_steps_per_s) {
-                println!(
+                say!(
                     "cpu-time: threads={} cpu_s={c:.3} wall_s={:.3} particle-steps per CPU-second={r:.2e} (wall time includes waiting for a core on a shared machine; CPU time does not)",
                     l.threads, l.wall_s
                 );
             }
         }
         if let Some(n) = &yade_note {
-            println!("{n}");
+            say!("{n}");
         }
         for r in &yade_runs {
-            println!(
+            say!(
                 "yade: threads={} bodies={} interactions={} particle-steps/s={:.2e} contact-steps/s={:.2e} ({})",
                 r.threads, r.bodies, r.interactions, r.particle_steps_per_s, r.contact_steps_per_s, r.command
             );
@@ -243,15 +291,15 @@ pub fn run(args: Args) -> Result<()> {
                     )
                 })
                 .unwrap_or_default();
-            println!(
+            say!(
                 "ratio to YADE: threads={} {r:.2}× YADE -j1 ({yade_ref:.3e} particle-steps/s, {yade_source}){same}",
                 l.threads
             );
         }
         if let Some(s) = speedup {
-            println!("speed-up on 2 threads: {s:.2}×");
+            say!("speed-up on 2 threads: {s:.2}×");
         }
-        println!(
+        say!(
             "bit-identical final state across thread counts: {}",
             if identical { "yes" } else { "NO" }
         );
@@ -259,7 +307,7 @@ pub fn run(args: Args) -> Result<()> {
     let memory = if args.memory_balls > 0 {
         let m = bench::measure_memory(&sample, args.memory_balls)?;
         if !args.json {
-            println!(
+            say!(
                 "memory for {} balls and {} bonds ({} contacts): state {:.1} MB (array capacities), snapshot {:.1} MB, resident growth {} ({})",
                 m.balls,
                 m.bonds,
@@ -271,11 +319,20 @@ pub fn run(args: Args) -> Result<()> {
                     .unwrap_or_else(|| "n/a".into()),
                 m.method
             );
+            say!(
+                "memory per ball: {:.0} bytes including bonds ({} balls, {:.2} bonds per ball; goal <= 2048)",
+                m.state_bytes as f64 / m.balls as f64,
+                m.balls,
+                m.bonds as f64 / m.balls as f64
+            );
         }
         Some(m)
     } else {
         None
     };
+    if !args.time_to_solution.is_empty() {
+        time_to_solution(&args, &said, t_start, memory.as_ref())?;
+    }
     if args.json {
         let report = BenchReport {
             spec,
@@ -297,6 +354,67 @@ pub fn run(args: Args) -> Result<()> {
             memory,
         };
         println!("{}", serde_json::to_string_pretty(&report)?);
+    }
+    Ok(())
+}
+
+/// `--time-to-solution`: whole tests timed, projected, and the report written.
+fn time_to_solution(
+    args: &Args,
+    said: &[String],
+    t_start: std::time::Instant,
+    memory: Option<&bench::MemoryFigure>,
+) -> Result<()> {
+    use crate::virtual_lab::TestSpec;
+    let scratch = args.cache.join("time_to_solution");
+    let mut ucs = Vec::new();
+    for &r in &args.time_to_solution {
+        eprintln!("time to solution: UCS at L/Dmin {r} ...");
+        let l = perf::time_test(&TestSpec::Ucs, r, args.seed, &scratch)?;
+        println!("{}", l.text());
+        ucs.push(l);
+    }
+    let tt_spec = TestSpec::TrueTriaxial {
+        sigma2_pa: perf::TT_SIGMA2_MPA * 1e6,
+        sigma3_pa: perf::TT_SIGMA3_MPA * 1e6,
+    };
+    let r0 = args.time_to_solution[0];
+    eprintln!("time to solution: true triaxial at L/Dmin {r0} ...");
+    let tt = perf::time_test(&tt_spec, r0, args.seed, &scratch)?;
+    println!("{}", tt.text());
+    let projection = perf::project(&ucs, &tt);
+    if let Some(p) = &projection {
+        println!(
+            "projected at L/Dmin {}: {:.0} balls, genesis {:.0} s, UCS test {:.0} s, true-triaxial test {:.0} s, {}-state campaign {:.1} h (goal <= 6 h)",
+            perf::PAPER_RESOLUTION,
+            p.balls,
+            p.genesis_wall_s,
+            p.ucs_test_wall_s,
+            p.tt_test_wall_s,
+            perf::CAMPAIGN_STATES,
+            p.campaign_wall_s / 3600.0
+        );
+    }
+    let yade = match &args.yade_ucs_log {
+        Some(p) => {
+            let text = std::fs::read_to_string(p)?;
+            perf::parse_yade_ucs(&text).map(|y| (y, format!("its output in {}", p.display())))
+        }
+        None => None,
+    };
+    if let Some(dir) = &args.report {
+        let text = perf::render(&perf::PerfReport {
+            command: crate::io::regenerate_command(),
+            wall_s: t_start.elapsed().as_secs_f64(),
+            bench_lines: said,
+            ucs: &ucs,
+            tt: &tt,
+            projection,
+            yade,
+            bytes_per_ball: memory.map(|m| m.state_bytes as f64 / m.balls as f64),
+        });
+        perf::write(dir, &text)?;
+        println!("wrote {}", dir.join("README.md").display());
     }
     Ok(())
 }

@@ -3,6 +3,7 @@
 //! loading on 1..n rayon threads, plus the memory a 100,000-ball state takes.
 
 pub mod cli;
+pub mod performance;
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;

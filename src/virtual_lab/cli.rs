@@ -65,6 +65,11 @@ pub struct Args {
     /// Post-peak stop fraction.
     #[arg(long, allow_hyphen_values = true)]
     pub stop_fraction: Option<f64>,
+    /// Loading-rate schedule: platens this many times faster while the sample is elastic,
+    /// the set rate from the first sign of damage on (1 = constant rate). `--rate-check`
+    /// halves both stages.
+    #[arg(long, allow_hyphen_values = true, default_value_t = 1.0)]
+    pub fast_elastic: f64,
     /// Also run at half the loading rate and report the change of the peak (quasi-static check).
     #[arg(long = "rate-check", alias = "check-rate")]
     pub check_rate: bool,
@@ -219,6 +224,7 @@ pub fn run(args: Args) -> Result<()> {
     if let Some(v) = args.stop_fraction {
         opts.stop_fraction = v;
     }
+    opts.fast_elastic_factor = args.fast_elastic;
     opts.validate().map_err(anyhow::Error::msg)?;
     let pool = {
         let mut b = rayon::ThreadPoolBuilder::new();

@@ -429,9 +429,16 @@ fn compression(
     let dt = world.dt_s();
     let h0 = sep(world, w[4], w[5], 2);
     let speed = 0.5 * rate * h0 / dt;
+    // Rate schedule: fast while elastic (curve points at the same strain spacing).
+    let mut fast = opts.fast_elastic_factor > 1.0;
+    let every_fast = ((record_every as f64 / opts.fast_elastic_factor).round() as u64).max(1);
+    let fast_speed = speed * record_every as f64 / every_fast as f64;
     for &i in &w[4..6] {
-        world.walls_mut()[i].control = WallControl::Velocity { speed_m_s: speed };
+        world.walls_mut()[i].control = WallControl::Velocity {
+            speed_m_s: if fast { fast_speed } else { speed },
+        };
     }
+    let bonds0 = world.num_bonds().max(1);
     let rmin = sp_rmin(world);
     let (faces, wx0, wy0, area0) = if confined {
         (
@@ -555,8 +562,14 @@ fn compression(
             stop = StopReason::StepLimit;
             break;
         }
+        if fast && leave_fast(&curve, bonds0) {
+            fast = false;
+            for &i in &w[4..6] {
+                world.walls_mut()[i].control = WallControl::Velocity { speed_m_s: speed };
+            }
+        }
         world.set_strain_tag(ez);
-        world.cycle(record_every)?;
+        world.cycle(if fast { every_fast } else { record_every })?;
     }
     pb.finish_and_clear();
     let last = curve.last().map_or(0.0, |p| p.axial_strain);
@@ -571,6 +584,36 @@ fn compression(
         brazilian: false,
         vtk_files: vtk.files,
     })
+}
+
+/// The fast stage of the rate schedule ends when the chord modulus over the last
+/// `FAST_WINDOW` curve points falls below `FAST_TANGENT_DROP` of the largest seen (the
+/// curve bends: damage has begun), or when more than `FAST_CRACK_FRACTION` of the bonds
+/// have broken, whichever comes first.
+pub const FAST_WINDOW: usize = 5;
+pub const FAST_TANGENT_DROP: f64 = 0.9;
+pub const FAST_CRACK_FRACTION: f64 = 0.002;
+
+fn leave_fast(curve: &[CurvePoint], bonds0: usize) -> bool {
+    let Some(last) = curve.last() else {
+        return false;
+    };
+    if (last.cracks_tension + last.cracks_shear) as f64 > FAST_CRACK_FRACTION * bonds0 as f64 {
+        return true;
+    }
+    if curve.len() <= FAST_WINDOW {
+        return false;
+    }
+    let chord = |a: &CurvePoint, b: &CurvePoint| {
+        (b.axial_stress_pa - a.axial_stress_pa) / (b.axial_strain - a.axial_strain)
+    };
+    let emax = curve
+        .windows(FAST_WINDOW + 1)
+        .map(|w| chord(&w[0], &w[FAST_WINDOW]))
+        .filter(|e| e.is_finite())
+        .fold(0.0, f64::max);
+    let now = chord(&curve[curve.len() - 1 - FAST_WINDOW], last);
+    emax > 0.0 && now < FAST_TANGENT_DROP * emax
 }
 
 fn sp_rmin(world: &World) -> f64 {

@@ -212,6 +212,10 @@ pub struct RunOptions {
     pub vtk_dir: Option<PathBuf>,
     /// Axial strain between VTK frames.
     pub vtk_every_strain: f64,
+    /// Loading-rate schedule: the platens move this many times faster while the sample is
+    /// still elastic and go back to `strain_per_step` for the rest of the test at the first
+    /// sign of damage (run.rs `leave_fast`). 1 = off (constant rate).
+    pub fast_elastic_factor: f64,
 }
 
 impl Default for RunOptions {
@@ -229,6 +233,7 @@ impl Default for RunOptions {
             progress: false,
             vtk_dir: None,
             vtk_every_strain: 1e-3,
+            fast_elastic_factor: 1.0,
         }
     }
 }
@@ -255,6 +260,7 @@ impl RunOptions {
                 1.0,
             ),
             ("vtk_every_strain", self.vtk_every_strain, 1e-6, 0.5),
+            ("fast_elastic_factor", self.fast_elastic_factor, 1.0, 16.0),
         ];
         for (name, v, lo, hi) in checks {
             if !(v.is_finite() && v >= lo && v <= hi) {

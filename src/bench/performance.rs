@@ -1,0 +1,370 @@
+//! Time to solution behind `rockfit bench --time-to-solution`: whole virtual tests (genesis,
+//! bonding, loading to the post-peak stop) timed in wall and CPU time, their projection to
+//! the paper's resolution and to a 29-state campaign, and reports/performance/README.md.
+
+use std::fmt::Write as _;
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use serde::{Deserialize, Serialize};
+
+use crate::params::MicroParams;
+use crate::virtual_lab::{cache, run_test, RunOptions, SampleSpec, TestSpec};
+
+/// The paper's resolution L/Dmin.
+pub const PAPER_RESOLUTION: f64 = 59.3;
+/// True-triaxial states of the paper's campaign.
+pub const CAMPAIGN_STATES: usize = 29;
+/// The state timed for the campaign projection: a mid-range one of
+/// experiments/paper_true_triaxial.json, MPa.
+pub const TT_SIGMA3_MPA: f64 = 2.256;
+pub const TT_SIGMA2_MPA: f64 = 5.64;
+
+/// CPU time of the whole process (every thread), s: utime + stime of /proc/self/stat in
+/// USER_HZ = 100 ticks (Linux). None elsewhere.
+pub fn process_cpu_s() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the command name (which may hold spaces) start at state (field 3).
+    let rest = &s[s.rfind(')')? + 2..];
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks: u64 = f.get(11)?.parse::<u64>().ok()? + f.get(12)?.parse::<u64>().ok()?;
+    Some(ticks as f64 / 100.0)
+}
+
+/// One whole virtual test, timed.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct TtsLine {
+    pub test: String,
+    pub resolution: f64,
+    pub balls: usize,
+    pub bonds: usize,
+    /// Loading steps of the test (to the post-peak stop).
+    pub steps: u64,
+    /// Bonding and relaxation steps before loading.
+    pub preparation_steps: u64,
+    pub genesis_wall_s: f64,
+    pub genesis_cpu_s: f64,
+    /// Bonding, relaxation, confinement and loading (genesis excluded).
+    pub test_wall_s: f64,
+    pub test_cpu_s: f64,
+    pub peak_mpa: f64,
+    pub threads: usize,
+}
+
+impl TtsLine {
+    pub fn total_wall_s(&self) -> f64 {
+        self.genesis_wall_s + self.test_wall_s
+    }
+    pub fn total_cpu_s(&self) -> f64 {
+        self.genesis_cpu_s + self.test_cpu_s
+    }
+    /// The line `rockfit bench --time-to-solution` prints.
+    pub fn text(&self) -> String {
+        format!(
+            "time-to-solution: {} L/Dmin={} balls={} bonds={} steps={} (+{} preparation) peak={:.2} MPa genesis wall_s={:.1} cpu_s={:.1}, test wall_s={:.1} cpu_s={:.1}, threads={}",
+            self.test,
+            self.resolution,
+            self.balls,
+            self.bonds,
+            self.steps,
+            self.preparation_steps,
+            self.peak_mpa,
+            self.genesis_wall_s,
+            self.genesis_cpu_s,
+            self.test_wall_s,
+            self.test_cpu_s,
+            self.threads
+        )
+    }
+}
+
+/// Run one test on a 160 mm cube of Table 4 at `resolution` with a fresh packing (genesis
+/// timed apart from the test), on the current rayon pool.
+pub fn time_test(test: &TestSpec, resolution: f64, seed: u64, scratch: &Path) -> Result<TtsLine> {
+    let params = MicroParams::paper_table4();
+    let sample = SampleSpec::cube(0.160, resolution, seed);
+    // A folder of its own, emptied: the genesis is timed, never loaded from a cache.
+    let dir = scratch.join(format!("tts_{}_{resolution}_{seed}", test.name()));
+    std::fs::remove_dir_all(&dir).ok();
+    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+    let c0 = process_cpu_s().unwrap_or(f64::NAN);
+    let t0 = Instant::now();
+    cache::packed_sample(&sample, Some(&dir))?;
+    let genesis_wall_s = t0.elapsed().as_secs_f64();
+    let c1 = process_cpu_s().unwrap_or(f64::NAN);
+    let opts = RunOptions {
+        cache_dir: Some(dir.clone()),
+        ..RunOptions::default()
+    };
+    let t1 = Instant::now();
+    let r = run_test(&params, &sample, test, &opts)?;
+    let test_wall_s = t1.elapsed().as_secs_f64();
+    let c2 = process_cpu_s().unwrap_or(f64::NAN);
+    std::fs::remove_dir_all(&dir).ok();
+    Ok(TtsLine {
+        test: test.name().to_string(),
+        resolution,
+        balls: r.sample_info.balls,
+        bonds: r.sample_info.bonds,
+        steps: r.steps,
+        preparation_steps: r.preparation_steps,
+        genesis_wall_s,
+        genesis_cpu_s: c1 - c0,
+        test_wall_s,
+        test_cpu_s: c2 - c1,
+        peak_mpa: r.peak_stress_pa * 1e-6,
+        threads: rayon::current_num_threads(),
+    })
+}
+
+/// Projections to the paper's resolution from the measured lines.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Projection {
+    /// Genesis wall time grows as balls^p; p fitted to the two largest UCS samples.
+    pub genesis_exponent: f64,
+    pub balls: f64,
+    pub genesis_wall_s: f64,
+    /// Ball-steps grow as L/Dmin⁴ (balls ∝ L/Dmin³, steps ∝ L/Dmin at the default rate).
+    pub ucs_test_wall_s: f64,
+    pub tt_test_wall_s: f64,
+    /// One genesis (the campaign's states share the packed sample) + 29 true-triaxial tests.
+    pub campaign_wall_s: f64,
+}
+
+/// Project from the UCS lines (sorted by resolution) and a true-triaxial line.
+pub fn project(ucs: &[TtsLine], tt: &TtsLine) -> Option<Projection> {
+    let top = ucs.last()?;
+    let prev = ucs.get(ucs.len().checked_sub(2)?)?;
+    let p = (top.genesis_wall_s / prev.genesis_wall_s).ln()
+        / (top.balls as f64 / prev.balls as f64).ln();
+    let s = PAPER_RESOLUTION / top.resolution;
+    let balls = top.balls as f64 * s.powi(3);
+    let genesis = top.genesis_wall_s * (balls / top.balls as f64).powf(p);
+    let ucs_test = top.test_wall_s * s.powi(4);
+    // The same ball-steps per second as the UCS line at tt's resolution, and its step ratio.
+    let same_res = ucs.iter().find(|l| l.resolution == tt.resolution)?;
+    let tt_test = ucs_test * tt.test_wall_s / same_res.test_wall_s;
+    Some(Projection {
+        genesis_exponent: p,
+        balls,
+        genesis_wall_s: genesis,
+        ucs_test_wall_s: ucs_test,
+        tt_test_wall_s: tt_test,
+        campaign_wall_s: genesis + CAMPAIGN_STATES as f64 * tt_test,
+    })
+}
+
+/// YADE's bonded UCS test (../shared/peers/yade_bonded_ucs.py) as its `YADE_UCS` line gives it.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct YadeUcs {
+    pub bodies: usize,
+    pub steps: u64,
+    pub wall_s: f64,
+    pub peak_mpa: f64,
+}
+
+pub fn parse_yade_ucs(text: &str) -> Option<YadeUcs> {
+    let line = text.lines().find(|l| l.starts_with("YADE_UCS"))?;
+    let field = |k: &str| -> Option<&str> {
+        line.split_whitespace()
+            .find_map(|t| t.strip_prefix(k).and_then(|r| r.strip_prefix('=')))
+    };
+    Some(YadeUcs {
+        bodies: field("bodies")?.parse().ok()?,
+        steps: field("steps")?.parse().ok()?,
+        wall_s: field("wall_s")?.parse().ok()?,
+        peak_mpa: field("peak_mpa")?.parse().ok()?,
+    })
+}
+
+/// Everything reports/performance/README.md says.
+pub struct PerfReport<'a> {
+    pub command: String,
+    pub wall_s: f64,
+    pub bench_lines: &'a [String],
+    pub ucs: &'a [TtsLine],
+    pub tt: &'a TtsLine,
+    pub projection: Option<Projection>,
+    pub yade: Option<(YadeUcs, String)>,
+    pub bytes_per_ball: Option<f64>,
+}
+
+fn h(s: f64) -> String {
+    crate::io::duration_text(s)
+}
+
+pub fn render(r: &PerfReport) -> String {
+    let mut s = crate::io::report_header(&r.command, r.wall_s);
+    s += "# Performance: time to solution\n\n";
+    s += "Whole virtual tests on Table 4's 160 mm cube at the default loading rate, run to the \
+          post-peak stop; genesis (packing) timed apart from the test (bonding, relaxation, \
+          confinement, loading). Wall time on a shared 2-core machine includes waiting for a \
+          core; CPU time is the process's, summed over its threads.\n\n";
+    s += "## Engine bench (`rockfit bench`)\n\n```\n";
+    for l in r.bench_lines {
+        s += l;
+        s += "\n";
+    }
+    s += "```\n\n## Whole tests\n\n";
+    s += "| test | L/Dmin | balls | bonds | steps | genesis wall / CPU | test wall / CPU | total wall | peak, MPa |\n";
+    s += "|---|---|---|---|---|---|---|---|---|\n";
+    for l in r.ucs.iter().chain(std::iter::once(r.tt)) {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} / {} | {} / {} | {} | {:.2} |",
+            l.test,
+            l.resolution,
+            l.balls,
+            l.bonds,
+            l.steps,
+            h(l.genesis_wall_s),
+            h(l.genesis_cpu_s),
+            h(l.test_wall_s),
+            h(l.test_cpu_s),
+            h(l.total_wall_s()),
+            l.peak_mpa
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\nThe true-triaxial line is σ3 = {TT_SIGMA3_MPA} MPa, σ2 = {TT_SIGMA2_MPA} MPa.\n"
+    );
+    if let Some(p) = &r.projection {
+        s += "## Projected to the paper's resolution\n\n";
+        let _ = writeln!(
+            s,
+            "At L/Dmin {PAPER_RESOLUTION}: about {:.0} balls; genesis {} (wall time ∝ balls^{:.2}, \
+             fitted to the two largest UCS samples above); one UCS test {} and one true-triaxial \
+             test {} after genesis (ball-steps ∝ (L/Dmin)⁴ at the measured rate of the largest \
+             sample). The {CAMPAIGN_STATES}-state true-triaxial campaign with one seed: one \
+             genesis + {CAMPAIGN_STATES} tests = **{}** (goal ≤ 6 h). Projected, not measured: \
+             no paper-resolution test was run for this report.\n",
+            p.balls,
+            h(p.genesis_wall_s),
+            p.genesis_exponent,
+            h(p.ucs_test_wall_s),
+            h(p.tt_test_wall_s),
+            h(p.campaign_wall_s)
+        );
+    }
+    s += "## YADE's bonded UCS test\n\n";
+    match &r.yade {
+        Some((y, how)) => {
+            let similar = r.ucs.iter().min_by(|a, b| {
+                (a.balls as f64 - y.bodies as f64)
+                    .abs()
+                    .total_cmp(&(b.balls as f64 - y.bodies as f64).abs())
+            });
+            let _ = writeln!(
+                s,
+                "YADE 2023.02a, `yade -n -x -j1 ../shared/peers/yade_bonded_ucs.py 10000 0.1` \
+                 ({how}): {} bodies, {} steps, {} wall (its loading loop), peak {:.2} MPa \
+                 (its JCFpm material, not Table 4).",
+                y.bodies,
+                y.steps,
+                h(y.wall_s),
+                y.peak_mpa
+            );
+            if let Some(l) = similar {
+                let _ = writeln!(
+                    s,
+                    "\nrockfit on the most similar sample above (L/Dmin {}, {} balls, Table 4): \
+                     {} steps, test {} wall ({} with genesis), peak {:.2} MPa: YADE's loading \
+                     time / rockfit's test time = **{:.1}×** ({:.1}× with rockfit's genesis).\n",
+                    l.resolution,
+                    l.balls,
+                    l.steps,
+                    h(l.test_wall_s),
+                    h(l.total_wall_s()),
+                    l.peak_mpa,
+                    y.wall_s / l.test_wall_s,
+                    y.wall_s / l.total_wall_s()
+                );
+            }
+        }
+        None => s += "Not measured in this run (pass `--yade-ucs-log FILE`).\n\n",
+    }
+    s += "## Memory\n\n";
+    match r.bytes_per_ball {
+        Some(b) => {
+            let _ = writeln!(
+                s,
+                "{b:.0} bytes per ball including bonds, pairs, outputs and adjacency \
+                 (`World::memory_bytes` of a 100,000-ball bonded world; goal ≤ 2048)."
+            );
+        }
+        None => s += "Not measured (`--memory-balls 0`).\n",
+    }
+    s
+}
+
+/// Write the report atomically.
+pub fn write(dir: &Path, text: &str) -> Result<()> {
+    let path = dir.join("README.md");
+    crate::io::write_atomic(&path, text.as_bytes())
+        .with_context(|| format!("writing {}", path.display()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn line(res: f64, balls: usize, gen: f64, test: f64) -> TtsLine {
+        TtsLine {
+            test: "ucs".into(),
+            resolution: res,
+            balls,
+            bonds: 3 * balls,
+            steps: 100,
+            preparation_steps: 10,
+            genesis_wall_s: gen,
+            genesis_cpu_s: gen,
+            test_wall_s: test,
+            test_cpu_s: test,
+            peak_mpa: 1.0,
+            threads: 1,
+        }
+    }
+
+    /// Power laws recovered: genesis ∝ balls^1.5, test ∝ L/Dmin⁴, the campaign from both.
+    #[test]
+    fn projection_recovers_power_laws() {
+        let a = line(15.0, 1000, 2.0, 1.0);
+        let b = line(30.0, 8000, 2.0 * 8f64.powf(1.5), 16.0);
+        let mut tt = line(15.0, 1000, 2.0, 3.0);
+        tt.test = "true_triaxial".into();
+        let p = project(&[a, b], &tt).unwrap();
+        assert!((p.genesis_exponent - 1.5).abs() < 1e-12);
+        let s = PAPER_RESOLUTION / 30.0;
+        assert!((p.balls - 8000.0 * s.powi(3)).abs() < 1e-6);
+        assert!((p.ucs_test_wall_s - 16.0 * s.powi(4)).abs() < 1e-9);
+        assert!((p.tt_test_wall_s - 3.0 * p.ucs_test_wall_s).abs() < 1e-9);
+        let g = 2.0 * (p.balls / 1000.0).powf(1.5);
+        assert!((p.campaign_wall_s - (g + 29.0 * p.tt_test_wall_s)).abs() < 1e-6 * g);
+    }
+
+    #[test]
+    fn parses_yade_ucs_line() {
+        let y = parse_yade_ucs(
+            "noise\nYADE_UCS bodies=7127 steps=77000 wall_s=835.10 peak_mpa=6.390 strain_at_stop=0.01440 dt=1e-7\n",
+        )
+        .unwrap();
+        assert_eq!((y.bodies, y.steps), (7127, 77000));
+        assert!((y.wall_s - 835.1).abs() < 1e-9 && (y.peak_mpa - 6.39).abs() < 1e-12);
+        assert!(parse_yade_ucs("YADE_UCS bodies=x").is_none());
+    }
+
+    /// The process's CPU clock moves with work done (the /proc/self/stat fields are parsed).
+    #[test]
+    fn process_cpu_time_grows() {
+        let Some(a) = process_cpu_s() else { return };
+        let t = Instant::now();
+        let mut x = 0u64;
+        while process_cpu_s().unwrap() < a + 0.03 {
+            x = x.wrapping_add(std::hint::black_box(1));
+            assert!(t.elapsed().as_secs_f64() < 30.0, "CPU time did not advance");
+        }
+        assert!(x > 0);
+    }
+}
