@@ -385,14 +385,15 @@ fn time_to_solution(
     let projection = perf::project(&ucs, &tt);
     if let Some(p) = &projection {
         println!(
-            "projected at L/Dmin {}: {:.0} balls, genesis {:.0} s, UCS test {:.0} s, true-triaxial test {:.0} s, {}-state campaign {:.1} h (goal <= 6 h)",
+            "projected at L/Dmin {}: {:.0} balls, CPU time: genesis {:.0} s, UCS test {:.0} s, true-triaxial test {:.0} s, {}-state campaign {:.1} h CPU, at best {:.1} h on 2 cores (goal <= 6 h)",
             perf::PAPER_RESOLUTION,
             p.balls,
-            p.genesis_wall_s,
-            p.ucs_test_wall_s,
-            p.tt_test_wall_s,
+            p.genesis_cpu_s,
+            p.ucs_test_cpu_s,
+            p.tt_test_cpu_s,
             perf::CAMPAIGN_STATES,
-            p.campaign_wall_s / 3600.0
+            p.campaign_cpu_s / 3600.0,
+            0.5 * p.campaign_cpu_s / 3600.0
         );
     }
     let yade = match &args.yade_ucs_log {
@@ -400,7 +401,11 @@ fn time_to_solution(
             let text = std::fs::read_to_string(p)?;
             perf::parse_yade_ucs(&text).map(|y| (y, format!("its output in {}", p.display())))
         }
-        None => None,
+        // The figure of ../shared/peers/README.md, labelled as quoted.
+        None => Some((
+            perf::YADE_UCS_QUOTED,
+            "quoted from ../shared/peers/README.md, not measured in this run".to_string(),
+        )),
     };
     if let Some(dir) = &args.report {
         let text = perf::render(&perf::PerfReport {

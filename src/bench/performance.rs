@@ -121,37 +121,39 @@ pub fn time_test(test: &TestSpec, resolution: f64, seed: u64, scratch: &Path) ->
 /// Projections to the paper's resolution from the measured lines.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Projection {
-    /// Genesis wall time grows as balls^p; p fitted to the two largest UCS samples.
+    /// Genesis CPU time grows as balls^p; p fitted to the two largest UCS samples.
     pub genesis_exponent: f64,
     pub balls: f64,
-    pub genesis_wall_s: f64,
+    pub genesis_cpu_s: f64,
     /// Ball-steps grow as L/Dmin⁴ (balls ∝ L/Dmin³, steps ∝ L/Dmin at the default rate).
-    pub ucs_test_wall_s: f64,
-    pub tt_test_wall_s: f64,
+    pub ucs_test_cpu_s: f64,
+    pub tt_test_cpu_s: f64,
     /// One genesis (the campaign's states share the packed sample) + 29 true-triaxial tests.
-    pub campaign_wall_s: f64,
+    /// CPU time, not wall: on a shared machine the wall time says more about the other
+    /// users than about rockfit; on 2 cores of its own the wall time is at least half this.
+    pub campaign_cpu_s: f64,
 }
 
 /// Project from the UCS lines (sorted by resolution) and a true-triaxial line.
 pub fn project(ucs: &[TtsLine], tt: &TtsLine) -> Option<Projection> {
     let top = ucs.last()?;
     let prev = ucs.get(ucs.len().checked_sub(2)?)?;
-    let p = (top.genesis_wall_s / prev.genesis_wall_s).ln()
-        / (top.balls as f64 / prev.balls as f64).ln();
+    let p =
+        (top.genesis_cpu_s / prev.genesis_cpu_s).ln() / (top.balls as f64 / prev.balls as f64).ln();
     let s = PAPER_RESOLUTION / top.resolution;
     let balls = top.balls as f64 * s.powi(3);
-    let genesis = top.genesis_wall_s * (balls / top.balls as f64).powf(p);
-    let ucs_test = top.test_wall_s * s.powi(4);
+    let genesis = top.genesis_cpu_s * (balls / top.balls as f64).powf(p);
+    let ucs_test = top.test_cpu_s * s.powi(4);
     // The same ball-steps per second as the UCS line at tt's resolution, and its step ratio.
     let same_res = ucs.iter().find(|l| l.resolution == tt.resolution)?;
-    let tt_test = ucs_test * tt.test_wall_s / same_res.test_wall_s;
+    let tt_test = ucs_test * tt.test_cpu_s / same_res.test_cpu_s;
     Some(Projection {
         genesis_exponent: p,
         balls,
-        genesis_wall_s: genesis,
-        ucs_test_wall_s: ucs_test,
-        tt_test_wall_s: tt_test,
-        campaign_wall_s: genesis + CAMPAIGN_STATES as f64 * tt_test,
+        genesis_cpu_s: genesis,
+        ucs_test_cpu_s: ucs_test,
+        tt_test_cpu_s: tt_test,
+        campaign_cpu_s: genesis + CAMPAIGN_STATES as f64 * tt_test,
     })
 }
 
@@ -163,6 +165,15 @@ pub struct YadeUcs {
     pub wall_s: f64,
     pub peak_mpa: f64,
 }
+
+/// YADE's bonded UCS test as ../shared/peers/README.md quotes it (same machine, December
+/// 2026): used, labelled, when no `--yade-ucs-log` is given.
+pub const YADE_UCS_QUOTED: YadeUcs = YadeUcs {
+    bodies: 7127,
+    steps: 77_000,
+    wall_s: 835.0,
+    peak_mpa: 6.39,
+};
 
 pub fn parse_yade_ucs(text: &str) -> Option<YadeUcs> {
     let line = text.lines().find(|l| l.starts_with("YADE_UCS"))?;
@@ -234,56 +245,58 @@ pub fn render(r: &PerfReport) -> String {
         s += "## Projected to the paper's resolution\n\n";
         let _ = writeln!(
             s,
-            "At L/Dmin {PAPER_RESOLUTION}: about {:.0} balls; genesis {} (wall time ∝ balls^{:.2}, \
-             fitted to the two largest UCS samples above); one UCS test {} and one true-triaxial \
-             test {} after genesis (ball-steps ∝ (L/Dmin)⁴ at the measured rate of the largest \
+            "CPU time (wall time on a shared machine measures the other users). At L/Dmin \
+             {PAPER_RESOLUTION}: about {:.0} balls; genesis {} (CPU time ∝ balls^{:.2}, fitted \
+             to the two largest UCS samples above); one UCS test {} and one true-triaxial test \
+             {} after genesis (ball-steps ∝ (L/Dmin)⁴ at the measured rate of the largest \
              sample). The {CAMPAIGN_STATES}-state true-triaxial campaign with one seed: one \
-             genesis + {CAMPAIGN_STATES} tests = **{}** (goal ≤ 6 h). Projected, not measured: \
-             no paper-resolution test was run for this report.\n",
+             genesis + {CAMPAIGN_STATES} tests = **{} CPU**, at best {} on 2 cores of its own \
+             (goal ≤ 6 h). Projected, not measured: no paper-resolution test was run for this \
+             report.\n",
             p.balls,
-            h(p.genesis_wall_s),
+            h(p.genesis_cpu_s),
             p.genesis_exponent,
-            h(p.ucs_test_wall_s),
-            h(p.tt_test_wall_s),
-            h(p.campaign_wall_s)
+            h(p.ucs_test_cpu_s),
+            h(p.tt_test_cpu_s),
+            h(p.campaign_cpu_s),
+            h(0.5 * p.campaign_cpu_s)
         );
     }
     s += "## YADE's bonded UCS test\n\n";
-    match &r.yade {
-        Some((y, how)) => {
-            let similar = r.ucs.iter().min_by(|a, b| {
-                (a.balls as f64 - y.bodies as f64)
-                    .abs()
-                    .total_cmp(&(b.balls as f64 - y.bodies as f64).abs())
-            });
-            let _ = writeln!(
-                s,
-                "YADE 2023.02a, `yade -n -x -j1 ../shared/peers/yade_bonded_ucs.py 10000 0.1` \
+    if let Some((y, how)) = &r.yade {
+        let similar = r.ucs.iter().min_by(|a, b| {
+            (a.balls as f64 - y.bodies as f64)
+                .abs()
+                .total_cmp(&(b.balls as f64 - y.bodies as f64).abs())
+        });
+        let _ = writeln!(
+            s,
+            "YADE 2023.02a, `yade -n -x -j1 ../shared/peers/yade_bonded_ucs.py 10000 0.1` \
                  ({how}): {} bodies, {} steps, {} wall (its loading loop), peak {:.2} MPa \
                  (its JCFpm material, not Table 4).",
-                y.bodies,
-                y.steps,
-                h(y.wall_s),
-                y.peak_mpa
+            y.bodies,
+            y.steps,
+            h(y.wall_s),
+            y.peak_mpa
+        );
+        if let Some(l) = similar {
+            let _ = writeln!(
+                s,
+                "\nrockfit on the most similar sample above (L/Dmin {}, {} balls, Table 4, \
+                     {} threads): {} steps, test {} CPU ({} with genesis), peak {:.2} MPa: YADE's \
+                     one-core loading time / rockfit's test CPU time = **{:.1}×** ({:.1}× with \
+                     rockfit's genesis).\n",
+                l.resolution,
+                l.balls,
+                l.threads,
+                l.steps,
+                h(l.test_cpu_s),
+                h(l.total_cpu_s()),
+                l.peak_mpa,
+                y.wall_s / l.test_cpu_s,
+                y.wall_s / l.total_cpu_s()
             );
-            if let Some(l) = similar {
-                let _ = writeln!(
-                    s,
-                    "\nrockfit on the most similar sample above (L/Dmin {}, {} balls, Table 4): \
-                     {} steps, test {} wall ({} with genesis), peak {:.2} MPa: YADE's loading \
-                     time / rockfit's test time = **{:.1}×** ({:.1}× with rockfit's genesis).\n",
-                    l.resolution,
-                    l.balls,
-                    l.steps,
-                    h(l.test_wall_s),
-                    h(l.total_wall_s()),
-                    l.peak_mpa,
-                    y.wall_s / l.test_wall_s,
-                    y.wall_s / l.total_wall_s()
-                );
-            }
         }
-        None => s += "Not measured in this run (pass `--yade-ucs-log FILE`).\n\n",
     }
     s += "## Memory\n\n";
     match r.bytes_per_ball {
@@ -338,10 +351,10 @@ mod tests {
         assert!((p.genesis_exponent - 1.5).abs() < 1e-12);
         let s = PAPER_RESOLUTION / 30.0;
         assert!((p.balls - 8000.0 * s.powi(3)).abs() < 1e-6);
-        assert!((p.ucs_test_wall_s - 16.0 * s.powi(4)).abs() < 1e-9);
-        assert!((p.tt_test_wall_s - 3.0 * p.ucs_test_wall_s).abs() < 1e-9);
+        assert!((p.ucs_test_cpu_s - 16.0 * s.powi(4)).abs() < 1e-9);
+        assert!((p.tt_test_cpu_s - 3.0 * p.ucs_test_cpu_s).abs() < 1e-9);
         let g = 2.0 * (p.balls / 1000.0).powf(1.5);
-        assert!((p.campaign_wall_s - (g + 29.0 * p.tt_test_wall_s)).abs() < 1e-6 * g);
+        assert!((p.campaign_cpu_s - (g + 29.0 * p.tt_test_cpu_s)).abs() < 1e-6 * g);
     }
 
     #[test]

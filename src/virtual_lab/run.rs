@@ -592,7 +592,7 @@ fn compression(
 /// have broken, whichever comes first.
 pub const FAST_WINDOW: usize = 5;
 pub const FAST_TANGENT_DROP: f64 = 0.9;
-pub const FAST_CRACK_FRACTION: f64 = 0.002;
+pub const FAST_CRACK_FRACTION: f64 = 0.02;
 
 fn leave_fast(curve: &[CurvePoint], bonds0: usize) -> bool {
     let Some(last) = curve.last() else {
