@@ -733,3 +733,68 @@ fn brazilian(
         vtk_files: vtk.files,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn point(strain: f64, stress: f64, cracks: usize) -> CurvePoint {
+        CurvePoint {
+            step: 0,
+            axial_strain: strain,
+            strain_x: 0.0,
+            strain_y: 0.0,
+            lateral_strain: 0.0,
+            axial_stress_pa: stress,
+            stress_x_pa: 0.0,
+            stress_y_pa: 0.0,
+            sphere_axial_pa: 0.0,
+            sphere_x_pa: 0.0,
+            sphere_y_pa: 0.0,
+            cracks_tension: cracks,
+            cracks_shear: 0,
+            platen_force_n: 0.0,
+            core_strain: [0.0; 3],
+        }
+    }
+
+    /// The fast stage lasts while the curve is straight and intact, and ends when the chord
+    /// modulus falls 10 % below its largest or 2 % of the bonds have broken.
+    #[test]
+    fn fast_stage_ends_at_first_damage() {
+        let e = 1.6e9;
+        let linear: Vec<CurvePoint> = (0..30)
+            .map(|k| point(1e-5 * k as f64, e * 1e-5 * k as f64, 0))
+            .collect();
+        assert!(!leave_fast(&linear, 1000));
+        assert!(!leave_fast(&linear[..3], 1000));
+        // Softening: the last 5 points at 85 % of the modulus.
+        let mut soft = linear.clone();
+        for _ in 0..5 {
+            let p = *soft.last().unwrap();
+            soft.push(point(
+                p.axial_strain + 1e-5,
+                p.axial_stress_pa + 0.85 * e * 1e-5,
+                0,
+            ));
+        }
+        assert!(leave_fast(&soft, 1000));
+        // At 95 % it stays fast.
+        let mut mild = linear.clone();
+        for _ in 0..5 {
+            let p = *mild.last().unwrap();
+            mild.push(point(
+                p.axial_strain + 1e-5,
+                p.axial_stress_pa + 0.95 * e * 1e-5,
+                0,
+            ));
+        }
+        assert!(!leave_fast(&mild, 1000));
+        // 21 of 1000 bonds broken on a straight curve.
+        let mut cracked = linear;
+        cracked.last_mut().unwrap().cracks_tension = 21;
+        assert!(leave_fast(&cracked, 1000));
+        cracked.last_mut().unwrap().cracks_tension = 20;
+        assert!(!leave_fast(&cracked, 1000));
+    }
+}
