@@ -4,6 +4,7 @@
 
 pub mod cli;
 pub mod genesis;
+pub mod performance;
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
