@@ -11,6 +11,7 @@ pub mod calibrate;
 pub mod campaign;
 pub mod criteria;
 pub mod dem;
+pub mod diagnose;
 pub mod interrupt;
 pub mod io;
 pub mod lock;

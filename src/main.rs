@@ -30,6 +30,8 @@ enum Command {
     Stability(rockfit::stability::cli::Args),
     /// Benchmark the DEM engine.
     Bench(rockfit::bench::cli::Args),
+    /// What the calibrated model gets wrong against a lab file, why, and the extension that fixes it.
+    Diagnose(rockfit::diagnose::cli::Args),
 }
 
 fn main() {
@@ -42,6 +44,7 @@ fn main() {
         Command::Fit(a) => rockfit::stability::fit_cli::run(a),
         Command::Stability(a) => rockfit::stability::cli::run(a),
         Command::Bench(a) => rockfit::bench::cli::run(a),
+        Command::Diagnose(a) => rockfit::diagnose::cli::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

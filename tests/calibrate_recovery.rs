@@ -110,6 +110,7 @@ impl VirtualLab for ClosedForm {
             VirtualTest::Elastic => 1e9,
             VirtualTest::Ucs => ucs,
             VirtualTest::Triaxial { sigma3_mpa } => ucs + q * sigma3_mpa,
+            VirtualTest::TrueTriaxial { sigma3_mpa, .. } => ucs + q * sigma3_mpa,
             VirtualTest::Brazilian => 0.3 * x[2],
         } * (1.0 + noise(seed));
         Ok(Outcome {

@@ -76,6 +76,16 @@ impl VirtualLab for DemLab {
                     confining_pa: sigma3_mpa * 1e6,
                 },
             ),
+            VirtualTest::TrueTriaxial {
+                sigma2_mpa,
+                sigma3_mpa,
+            } => (
+                SampleSpec::cube(self.cube_side_m, self.resolution, seed),
+                TestSpec::TrueTriaxial {
+                    sigma2_pa: sigma2_mpa * 1e6,
+                    sigma3_pa: sigma3_mpa * 1e6,
+                },
+            ),
             VirtualTest::Brazilian => (
                 SampleSpec::disc(self.disc_diameter_m, self.disc_resolution, seed),
                 TestSpec::Brazilian,

@@ -636,6 +636,7 @@ mod tests {
                 VirtualTest::Elastic => 1e9,
                 VirtualTest::Ucs => ucs,
                 VirtualTest::Triaxial { sigma3_mpa } => ucs + q * sigma3_mpa,
+                VirtualTest::TrueTriaxial { sigma3_mpa, .. } => ucs + q * sigma3_mpa,
                 VirtualTest::Brazilian => 0.3 * s,
             } * (1.0 + noise(seed));
             let curve = Curve {

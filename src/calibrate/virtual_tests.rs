@@ -18,6 +18,8 @@ pub enum VirtualTest {
     Ucs,
     /// Conventional triaxial, σ2 = σ3.
     Triaxial { sigma3_mpa: f64 },
+    /// True triaxial, σ2 ≥ σ3 (the diagnosis re-simulates true-triaxial lab rows).
+    TrueTriaxial { sigma2_mpa: f64, sigma3_mpa: f64 },
     /// Brazilian disc.
     Brazilian,
 }
@@ -29,6 +31,10 @@ impl VirtualTest {
             VirtualTest::Elastic => "elastic".into(),
             VirtualTest::Ucs => "ucs".into(),
             VirtualTest::Triaxial { sigma3_mpa } => format!("triaxial σ3={sigma3_mpa}"),
+            VirtualTest::TrueTriaxial {
+                sigma2_mpa,
+                sigma3_mpa,
+            } => format!("true triaxial σ2={sigma2_mpa} σ3={sigma3_mpa}"),
             VirtualTest::Brazilian => "brazilian".into(),
         }
     }
@@ -36,6 +42,7 @@ impl VirtualTest {
     pub fn sigma3_mpa(&self) -> f64 {
         match self {
             VirtualTest::Triaxial { sigma3_mpa } => *sigma3_mpa,
+            VirtualTest::TrueTriaxial { sigma3_mpa, .. } => *sigma3_mpa,
             _ => 0.0,
         }
     }

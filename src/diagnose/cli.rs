@@ -1,0 +1,259 @@
+//! `rockfit diagnose`: read a lab file, take (or make) the base calibration, compare, flag,
+//! name causes, extend and report into reports/diagnosis/<rock>/, every virtual test through
+//! the checkpoint there so a killed run resumes with nothing recomputed.
+
+use std::path::PathBuf;
+use std::sync::atomic::Ordering;
+use std::time::Instant;
+
+use anyhow::{bail, Context, Result};
+
+use super::causes::name_causes;
+use super::compare::{observe, LabView};
+use super::extend::extend;
+use super::report::{verdict, write_all, Diagnosis, RunInfo};
+use crate::calibrate::dem_backend::DemLab;
+use crate::calibrate::{Evaluator, Store, VirtualLab};
+use crate::measured::read_lab_file;
+use crate::params::MicroParams;
+
+/// Arguments of `rockfit diagnose`.
+#[derive(clap::Args, Debug, Clone)]
+#[command(allow_negative_numbers = true)]
+pub struct Args {
+    /// Lab data file (format: lab_data/README.md).
+    #[arg(long)]
+    pub lab: PathBuf,
+    /// Folder of the base calibration (its params.json) [default: reports/calibration/<rock>
+    /// when it has one, else OUT/base, calibrated there when missing].
+    #[arg(long)]
+    pub calibration: Option<PathBuf>,
+    /// Virtual sample resolution L/Dmin [default: the calibration's (its provenance), else 10].
+    #[arg(long, allow_hyphen_values = true)]
+    pub resolution: Option<f64>,
+    /// Sample seeds per evaluation [default: as many as the calibration used, else 3].
+    #[arg(long, allow_hyphen_values = true)]
+    pub seeds: Option<usize>,
+    /// First sample seed (other seeds than the calibration's: the comparison is not scored
+    /// on the samples the parameters were fitted to).
+    #[arg(long, allow_hyphen_values = true, default_value_t = 101)]
+    pub seed: u64,
+    /// Output folder [default: reports/diagnosis/<rock>].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Brent iterations refitting each named cause's extension; 0: name causes only.
+    #[arg(long, allow_hyphen_values = true, default_value_t = 4)]
+    pub extend_iters: u64,
+    /// Threads, at least 1 (default: all cores).
+    #[arg(long, allow_hyphen_values = true)]
+    pub threads: Option<usize>,
+    /// Sample cache folder (packed geometries).
+    #[arg(long, default_value = "cache/samples")]
+    pub sample_cache: PathBuf,
+    /// Stop with an error after this many newly computed tests (to exercise resuming).
+    #[arg(long, allow_hyphen_values = true, hide = true)]
+    pub max_runs: Option<usize>,
+}
+
+fn validate(a: &Args) -> Result<()> {
+    if let Some(r) = a.resolution {
+        if !(r.is_finite() && (3.0..=200.0).contains(&r)) {
+            bail!("--resolution (cube side / Dmin) must be in [3, 200], got {r}");
+        }
+    }
+    if let Some(n) = a.seeds {
+        crate::io::check_count("--seeds", n)?;
+    }
+    if let Some(t) = a.threads {
+        crate::io::check_count("--threads", t)?;
+    }
+    if a.extend_iters > 50 {
+        bail!("--extend-iters must be at most 50, got {}", a.extend_iters);
+    }
+    Ok(())
+}
+
+/// The base parameters and the file they came from (calibrating into OUT/base when none).
+fn base_params(a: &Args, rock: &str, out: &std::path::Path) -> Result<(MicroParams, PathBuf)> {
+    if let Some(dir) = &a.calibration {
+        let p = dir.join("params.json");
+        if !p.exists() {
+            bail!("--calibration {}: no params.json in it", dir.display());
+        }
+        return Ok((MicroParams::read_file(&p).context("--calibration")?, p));
+    }
+    for dir in [
+        PathBuf::from("reports/calibration").join(rock),
+        out.join("base"),
+    ] {
+        let p = dir.join("params.json");
+        if p.exists() {
+            return Ok((MicroParams::read_file(&p)?, p));
+        }
+    }
+    eprintln!(
+        "no base calibration found: calibrating into {}",
+        out.join("base").display()
+    );
+    let cal = crate::calibrate::cli::Args {
+        lab: a.lab.clone(),
+        out: Some(out.join("base")),
+        resolution: a
+            .resolution
+            .unwrap_or(crate::calibrate::cli::DEFAULT_RESOLUTION),
+        seeds: a.seeds.unwrap_or(3),
+        seed: 1,
+        tolerance: 0.02,
+        max_iters: 10,
+        polish_iters: 2,
+        friction_all_confinements: false,
+        start: None,
+        strain_per_step: None,
+        threads: a.threads,
+        fresh: false,
+        sample_cache: a.sample_cache.clone(),
+        max_runs: a.max_runs,
+    };
+    crate::calibrate::cli::run(cal)?;
+    let p = out.join("base").join("params.json");
+    Ok((MicroParams::read_file(&p)?, p))
+}
+
+/// Run `rockfit diagnose`; returns the diagnosis (tests read it directly).
+pub fn run_diagnosis(a: &Args) -> Result<Diagnosis> {
+    let t0 = Instant::now();
+    validate(a)?;
+    let lab = read_lab_file(&a.lab)?;
+    let view = LabView::new(&lab);
+    for u in &view.unchecked {
+        eprintln!("diagnose: {u}");
+    }
+    for s in &view.assumptions {
+        eprintln!("diagnose: assumption: {s}");
+    }
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("reports/diagnosis").join(&lab.name));
+    std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+    let (base, base_file) = base_params(a, &lab.name, &out)?;
+    let prov = base.provenance.as_ref();
+    let resolution = a
+        .resolution
+        .or(prov.map(|p| p.resolution))
+        .unwrap_or(crate::calibrate::cli::DEFAULT_RESOLUTION);
+    let n_seeds = a.seeds.or(prov.map(|p| p.seeds.len())).unwrap_or(3).max(1);
+    let seeds: Vec<u64> = (0..n_seeds as u64).map(|i| a.seed + i).collect();
+    let cube_m = lab.sample_size_mm.unwrap_or(160.0) / 1000.0;
+    let disc_m = if lab.brazilian.is_empty() {
+        0.05
+    } else {
+        lab.brazilian.iter().map(|b| b.diameter_mm).sum::<f64>()
+            / lab.brazilian.len() as f64
+            / 1000.0
+    };
+    let dem = DemLab::new(cube_m, disc_m, resolution, Some(a.sample_cache.clone()));
+    let _lock = crate::lock::FolderLock::acquire(&out, crate::lock::Wait::Yes)?;
+    let ckpt = out.join("checkpoint.json");
+    let store = Store::open(Some(&ckpt))?;
+    if !store.is_empty() {
+        eprintln!(
+            "resuming: {} finished tests in {}",
+            store.len(),
+            ckpt.display()
+        );
+    }
+    let mut eval = Evaluator::new(&dem, &store, seeds.clone());
+    eval.max_computed = a.max_runs;
+    let pool = {
+        let mut b = rayon::ThreadPoolBuilder::new();
+        if let Some(n) = a.threads {
+            b = b.num_threads(n);
+        }
+        b.build()?
+    };
+    let threads = pool.current_num_threads();
+    let mut phases = Vec::new();
+    let d = pool.install(
+        || -> Result<(Diagnosis, Option<Vec<crate::calibrate::TestStats>>)> {
+            let t = Instant::now();
+            eval.set_stage("compare");
+            let bar = crate::progress::spinner("compare: every lab observation on the base model");
+            let base_stats = eval.evaluate(&base, &view.tests)?;
+            bar.finish_and_clear();
+            let obs = observe(&view, &base_stats);
+            phases.push(("compare".to_string(), t.elapsed().as_secs_f64()));
+            let causes = name_causes(&obs, &base);
+            let mut exts = Vec::new();
+            if a.extend_iters > 0 {
+                for c in &causes {
+                    let t = Instant::now();
+                    exts.push(extend(&eval, &view, &base, &obs, &c.id, a.extend_iters)?);
+                    phases.push((format!("extend {}", c.id), t.elapsed().as_secs_f64()));
+                }
+            }
+            let shown = exts.iter().find(|e| e.accepted).or(exts.first());
+            let ext_stats = match shown {
+                Some(e) => Some(eval.evaluate(&e.full_params, &view.tests)?),
+                None => None,
+            };
+            let verdict = verdict(&obs, &causes, &exts);
+            Ok((
+                Diagnosis {
+                    rock: lab.name.clone(),
+                    base_params: base.clone(),
+                    observations: obs,
+                    causes,
+                    extensions: exts,
+                    unchecked: view.unchecked.clone(),
+                    assumptions: view.assumptions.clone(),
+                    verdict,
+                    base_stats,
+                },
+                ext_stats,
+            ))
+        },
+    )?;
+    let (diag, ext_stats) = d;
+    let run = RunInfo {
+        command: crate::io::regenerate_command(),
+        lab_file: a.lab.display().to_string(),
+        base_params_file: base_file.display().to_string(),
+        resolution: dem.resolution(),
+        disc_resolution: dem.disc_resolution,
+        seeds,
+        extend_iters: a.extend_iters,
+        tests_computed: eval.computed.load(Ordering::SeqCst),
+        tests_reused: eval.reused.load(Ordering::SeqCst),
+        wall_time_s: t0.elapsed().as_secs_f64(),
+        phases,
+        threads,
+    };
+    // a rerun that computed nothing and reached the same diagnosis keeps the report (and
+    // the timings of the run that computed it)
+    let prev: Option<serde_json::Value> = crate::io::read_json(&out.join("diagnosis.json")).ok();
+    let same = prev.as_ref() == Some(&super::report::schema_json(&diag));
+    if run.tests_computed == 0 && same {
+        eprintln!(
+            "results unchanged: all tests came from {}; the report is kept ({:.1} s)",
+            ckpt.display(),
+            run.wall_time_s
+        );
+    } else {
+        write_all(&out, &view, &diag, &run, ext_stats.as_deref())?;
+    }
+    crate::io::write_json(&out.join("last_run.json"), &run)?;
+    eprintln!(
+        "diagnose: computed {} tests, {} from the checkpoint, in {:.1} s",
+        run.tests_computed, run.tests_reused, run.wall_time_s
+    );
+    println!("{}", diag.verdict);
+    println!("causes: {}", diag.cause_ids().join(", "));
+    println!("wrote {}", out.display());
+    Ok(diag)
+}
+
+/// Run `rockfit diagnose`.
+pub fn run(a: Args) -> Result<()> {
+    run_diagnosis(&a).map(|_| ())
+}
