@@ -102,7 +102,7 @@ impl LabView {
         let (strength_cov, strength_cov_source) = if ucs.len() >= 2 && sc.sd > 0.0 {
             let mean = ucs.iter().sum::<f64>() / ucs.len() as f64;
             (
-                sc.sd / mean,
+                sc.sd / mean, // Scatter::of keeps it ≥ half the assumed COV
                 format!("from {} repeated UCS specimens", ucs.len()),
             )
         } else {
@@ -255,11 +255,13 @@ impl Acc<'_> {
         per_seed: Vec<f64>,
         rows: Vec<String>,
         sigma3_mpa: Option<f64>,
+        model_floor: f64,
     ) {
         let fin: Vec<f64> = per_seed.iter().cloned().filter(|v| v.is_finite()).collect();
         let model_sd = crate::stats::mean_std(&fin)
             .and_then(|m| m.1)
-            .unwrap_or(0.0);
+            .unwrap_or(0.0)
+            .max(model_floor);
         let noise = noise::combined(lab_sd * lab_sd, model_sd, self.n_seeds);
         let score = noise::z_score(simulated, measured, noise);
         self.out.push(Observation {
@@ -325,10 +327,64 @@ fn sigma2_gain(pts: &[(f64, f64)], line: (f64, f64)) -> f64 {
     )
 }
 
+/// Seed scatter pooled over the tests of one evaluation: a floor under each test's own seed
+/// std, which from 2–3 seeds can come out near zero by chance (seen: E 1.023 and 1.021 GPa
+/// on two seeds, while the specimens scatter by 5 %).
+struct Pooled {
+    peak_cov: f64,
+    e_cov: f64,
+    nu_sd: f64,
+    toe_sd: f64,
+}
+
+fn pooled(stats: &[TestStats]) -> Pooled {
+    let rms = |v: Vec<f64>| -> f64 {
+        let v: Vec<f64> = v.into_iter().filter(|x| x.is_finite()).collect();
+        if v.is_empty() {
+            0.0
+        } else {
+            (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt()
+        }
+    };
+    let comp: Vec<&TestStats> = stats
+        .iter()
+        .filter(|s| s.test != VirtualTest::Brazilian && s.peak_mpa.values.len() >= 2)
+        .collect();
+    let toe_sd = rms(comp
+        .iter()
+        .map(|s| {
+            let t: Vec<f64> = s
+                .outcomes
+                .iter()
+                .filter_map(|o| toe_ratio(&o.curve))
+                .collect();
+            crate::stats::mean_std(&t)
+                .and_then(|m| m.1)
+                .unwrap_or(f64::NAN)
+        })
+        .collect());
+    Pooled {
+        peak_cov: rms(comp
+            .iter()
+            .map(|s| s.peak_mpa.std / s.peak_mpa.mean)
+            .collect()),
+        e_cov: rms(comp
+            .iter()
+            .filter_map(|s| s.youngs_modulus_gpa.as_ref().map(|e| e.std / e.mean))
+            .collect()),
+        nu_sd: rms(comp
+            .iter()
+            .filter_map(|s| s.poisson_ratio.as_ref().map(|e| e.std))
+            .collect()),
+        toe_sd,
+    }
+}
+
 /// Every observation of `view` against one evaluation (`stats` over `view.tests`).
 pub fn observe(view: &LabView, stats: &[TestStats]) -> Vec<Observation> {
     let lab = &view.lab;
     let n = stats.first().map_or(0, |s| s.peak_mpa.values.len());
+    let pooled = pooled(stats);
     let mut acc = Acc {
         out: Vec::new(),
         n_seeds: n,
@@ -365,6 +421,7 @@ pub fn observe(view: &LabView, stats: &[TestStats]) -> Vec<Observation> {
             s.peak_mpa.values.clone(),
             vec![t.id.clone()],
             Some(t.sigma3_mpa),
+            pooled.peak_cov * s.peak_mpa.mean,
         );
     }
     // --- Brazilian discs
@@ -385,6 +442,7 @@ pub fn observe(view: &LabView, stats: &[TestStats]) -> Vec<Observation> {
                 s.peak_mpa.values.clone(),
                 vec![b.id.clone()],
                 None,
+                0.0,
             );
         }
     }
@@ -407,6 +465,7 @@ pub fn observe(view: &LabView, stats: &[TestStats]) -> Vec<Observation> {
             s.peak_mpa.values.clone(),
             ucs_rows.clone(),
             Some(0.0),
+            pooled.peak_cov * s.peak_mpa.mean,
         );
     }
     let braz_rows: Vec<String> = lab.brazilian.iter().map(|b| b.id.clone()).collect();
@@ -425,6 +484,7 @@ pub fn observe(view: &LabView, stats: &[TestStats]) -> Vec<Observation> {
             s.peak_mpa.values.clone(),
             braz_rows.clone(),
             None,
+            0.0,
         );
         if let (Some(u), false) = (ucs_test, ucs_vals.is_empty()) {
             let (mu, mt) = (mean(&ucs_vals), m);
@@ -448,6 +508,7 @@ pub fn observe(view: &LabView, stats: &[TestStats]) -> Vec<Observation> {
                 per,
                 ucs_rows.iter().chain(&braz_rows).cloned().collect(),
                 None,
+                0.0,
             );
         }
     }
@@ -505,6 +566,7 @@ pub fn observe(view: &LabView, stats: &[TestStats]) -> Vec<Observation> {
             per_c,
             rows.clone(),
             None,
+            0.0,
         );
         acc.push(
             "friction_angle".into(),
@@ -518,6 +580,7 @@ pub fn observe(view: &LabView, stats: &[TestStats]) -> Vec<Observation> {
             per_p,
             rows,
             None,
+            0.0,
         );
     }
     // --- σ2 gain of the true-triaxial rows over each side's conventional line
@@ -585,6 +648,7 @@ pub fn observe(view: &LabView, stats: &[TestStats]) -> Vec<Observation> {
                 per,
                 lab.compression.iter().map(|t| t.id.clone()).collect(),
                 None,
+                0.0,
             );
         }
     }
@@ -616,6 +680,7 @@ pub fn observe(view: &LabView, stats: &[TestStats]) -> Vec<Observation> {
                 me.values.clone(),
                 vec!["E".into()],
                 None,
+                pooled.e_cov * me.mean,
             );
         }
     }
@@ -645,6 +710,7 @@ pub fn observe(view: &LabView, stats: &[TestStats]) -> Vec<Observation> {
                 mn.values.clone(),
                 vec!["nu".into()],
                 None,
+                pooled.nu_sd,
             );
         }
     }
@@ -698,6 +764,7 @@ pub fn observe(view: &LabView, stats: &[TestStats]) -> Vec<Observation> {
                 per,
                 rows.clone(),
                 Some(c.test.sigma3_mpa()),
+                pooled.toe_sd,
             );
         }
         if let Some((eps, e50)) = peak_strain_and_modulus(&c.curve) {
@@ -714,6 +781,7 @@ pub fn observe(view: &LabView, stats: &[TestStats]) -> Vec<Observation> {
                 per,
                 rows.clone(),
                 Some(c.test.sigma3_mpa()),
+                0.0,
             );
             let (m, per) = sims(&|c: &Curve| peak_strain_and_modulus(c).map(|r| r.1));
             acc.push(
@@ -728,6 +796,7 @@ pub fn observe(view: &LabView, stats: &[TestStats]) -> Vec<Observation> {
                 per,
                 rows,
                 Some(c.test.sigma3_mpa()),
+                pooled.e_cov * m,
             );
         }
     }

@@ -37,10 +37,14 @@ impl Scatter {
     pub fn of(values: &[f64], cov: Option<f64>, abs_sd: Option<f64>) -> Scatter {
         let (mean, std) = crate::stats::mean_std(values).unwrap_or((f64::NAN, None));
         match std {
+            // a scatter from 2–3 specimens is itself uncertain: never below half the assumed one
             Some(s) if values.len() >= 2 && s > 0.0 => Scatter {
-                sd: s,
+                sd: s.max(0.5 * cov.map_or(abs_sd.unwrap_or(0.0), |c| c * mean.abs())),
                 n: values.len(),
-                source: format!("{} specimens", values.len()),
+                source: format!(
+                    "{} specimens (at least half the assumed scatter)",
+                    values.len()
+                ),
             },
             _ => match (cov, abs_sd) {
                 (Some(c), _) => Scatter {
@@ -98,6 +102,9 @@ mod tests {
     fn repeated_specimens_give_their_std_and_one_specimen_the_assumed_cov() {
         let s = Scatter::of(&[5.0, 6.0, 7.0], Some(0.1), None);
         assert!((s.sd - 1.0).abs() < 1e-12 && s.n == 3);
+        // identical specimens do not make the scatter vanish
+        let s = Scatter::of(&[0.3, 0.3 + 1e-12], None, Some(0.1));
+        assert!((s.sd - 0.05).abs() < 1e-9, "{}", s.sd);
         let s = Scatter::of(&[8.0], Some(0.1), None);
         assert!((s.sd - 0.8).abs() < 1e-12);
         assert!(s.source.contains("assumed COV 10 %"));

@@ -1,0 +1,378 @@
+//! Hidden-effect tests of `rockfit diagnose` (issue 11, item 5): "measured" lab files made
+//! in a temp folder from the DEM engine with an extension switched on at values the
+//! diagnosis is not told (or an analytic toe curve / σ2 gain laid on engine data), plus
+//! lab-like noise; the diagnosis, given the base parameters, must flag the effect and name
+//! the right cause id, and clean controls (base model at other seeds, or other parameter
+//! values given as the base) must come back `none`. Prints the hit and false-alarm rates.
+//! CI-sized: L/Dmin 6 cubes, discs at the minimum D/Dmin, 2 diagnosis seeds.
+
+use std::path::{Path, PathBuf};
+
+use rayon::prelude::*;
+use rockfit::calibrate::dem_backend::DemLab;
+use rockfit::calibrate::{Outcome, VirtualLab, VirtualTest};
+use rockfit::diagnose::cli::{run_diagnosis, Args};
+use rockfit::params::{BondKind, MicroParams};
+
+const RES: f64 = 6.0;
+/// Seeds of the "lab specimens": other than the diagnosis's (101, 102).
+const LAB_SEEDS: [u64; 3] = [201, 202, 203];
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("rockfit_diag_{}_{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn cache() -> PathBuf {
+    let d = std::env::temp_dir().join(format!("rockfit_diag_{}_cache", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn lab() -> DemLab {
+    DemLab::new(0.16, 0.05, RES, Some(cache()))
+}
+
+fn run_all(p: &MicroParams, jobs: &[(VirtualTest, u64)]) -> Vec<Outcome> {
+    let l = lab();
+    jobs.par_iter()
+        .map(|(t, s)| l.run(p, t, *s).unwrap())
+        .collect()
+}
+
+/// Lab-like multiplicative noise, deterministic per (case, row).
+fn noisy(v: f64, cov: f64, k: u64) -> f64 {
+    use rand::SeedableRng;
+    use rand_distr::{Distribution, StandardNormal};
+    let mut r = rand_chacha::ChaCha8Rng::seed_from_u64(k);
+    let z: f64 = StandardNormal.sample(&mut r);
+    v * (1.0 + cov * z.clamp(-2.0, 2.0))
+}
+
+#[derive(Default)]
+struct Spec {
+    curves: bool,
+    /// Replace the measured UCS curves by an analytic toe curve.
+    toe: bool,
+    brazilian: usize,
+    /// True-triaxial rows (σ2, σ3) and the extra σ2 gain laid on the engine's peaks.
+    true_triaxial: Vec<(f64, f64)>,
+    sigma2_extra: f64,
+}
+
+/// σ = E ε²/(2 ε_t) up to ε_t (the toe closes at 50 % of the peak), then E (ε − ε_t/2) up to
+/// the peak, then a linear softening to 70 % of it.
+fn toe_curve(e_gpa: f64, peak_mpa: f64) -> Vec<(f64, f64)> {
+    let e = e_gpa * 1e3; // MPa
+    let et = peak_mpa / e; // closes at 50 % of the peak
+    let eps_pk = peak_mpa / e + et / 2.0;
+    let mut v = Vec::new();
+    for i in 0..=120 {
+        let x = eps_pk * 1.3 * i as f64 / 120.0;
+        let s = if x < et {
+            e * x * x / (2.0 * et)
+        } else if x <= eps_pk {
+            e * (x - et / 2.0)
+        } else {
+            peak_mpa - (x - eps_pk) / (0.3 * eps_pk) * 0.3 * peak_mpa
+        };
+        v.push((x, s));
+    }
+    v
+}
+
+/// Write a lab file of `truth` (the engine at LAB_SEEDS) into `dir`; returns its path.
+fn make_lab(dir: &Path, name: &str, truth: &MicroParams, spec: &Spec) -> PathBuf {
+    let confinements = [1.0, 2.0];
+    let mut jobs: Vec<(VirtualTest, u64)> =
+        LAB_SEEDS.iter().map(|&s| (VirtualTest::Ucs, s)).collect();
+    for &s3 in &confinements {
+        for &s in &LAB_SEEDS[..2] {
+            jobs.push((VirtualTest::Triaxial { sigma3_mpa: s3 }, s));
+        }
+    }
+    for &(s2, s3) in &spec.true_triaxial {
+        jobs.push((
+            VirtualTest::TrueTriaxial {
+                sigma2_mpa: s2,
+                sigma3_mpa: s3,
+            },
+            LAB_SEEDS[0],
+        ));
+    }
+    for i in 0..spec.brazilian {
+        jobs.push((
+            VirtualTest::Brazilian,
+            LAB_SEEDS[i % 3] + 10 * (i / 3) as u64,
+        ));
+    }
+    let out = run_all(truth, &jobs);
+    let mut csv = String::from(
+        "test_type,id,sigma3_mpa,sigma2_mpa,sigma1_mpa,diameter_mm,thickness_mm,load_kn,value,curve_file\n",
+    );
+    csv += &format!("property,name,,,,,,,{name},\nproperty,sample_size_mm,,,,,,,160,\n");
+    let mut k = 0u64;
+    let mut next = || {
+        k += 1;
+        k + 1000 * name.len() as u64
+    };
+    for ((t, _), o) in jobs.iter().zip(&out) {
+        let kk = next();
+        match t {
+            VirtualTest::Ucs | VirtualTest::Triaxial { .. } => {
+                let s3 = t.sigma3_mpa();
+                let id = format!("C{kk}");
+                let peak = noisy(o.peak_mpa, 0.03, kk);
+                let mut cf = String::new();
+                if spec.curves && *t == VirtualTest::Ucs {
+                    let pts: Vec<(f64, f64, f64)> = if spec.toe {
+                        toe_curve(o.youngs_modulus_gpa.unwrap(), peak)
+                            .into_iter()
+                            .map(|(a, b)| (a, b, 0.0))
+                            .collect()
+                    } else {
+                        let c = &o.curve;
+                        (0..c.len())
+                            .map(|i| {
+                                (
+                                    c.axial_strain[i],
+                                    c.axial_stress_mpa[i] * peak / o.peak_mpa,
+                                    c.lateral_strain.as_ref().unwrap()[i],
+                                )
+                            })
+                            .collect()
+                    };
+                    let mut s = String::from("axial_strain,axial_stress_mpa,lateral_strain\n");
+                    for p in pts {
+                        s += &format!("{},{},{}\n", p.0, p.1, p.2);
+                    }
+                    cf = format!("{id}.csv");
+                    std::fs::write(dir.join(&cf), s).unwrap();
+                }
+                if *t == VirtualTest::Ucs {
+                    csv += &format!("ucs,{id},0,,{peak},,,,,{cf}\n");
+                    csv += &format!(
+                        "property,youngs_modulus_gpa,,,,,,,{},\nproperty,poisson_ratio,,,,,,,{},\n",
+                        noisy(o.youngs_modulus_gpa.unwrap(), 0.03, kk + 7),
+                        o.poisson_ratio.unwrap() + 0.01 * (noisy(1.0, 1.0, kk + 9) - 1.0)
+                    );
+                } else {
+                    csv += &format!("triaxial,{id},{s3},,{peak},,,,,\n");
+                }
+            }
+            VirtualTest::TrueTriaxial {
+                sigma2_mpa,
+                sigma3_mpa,
+            } => {
+                let peak = noisy(o.peak_mpa * (1.0 + spec.sigma2_extra), 0.03, kk);
+                csv += &format!("true_triaxial,TT{kk},{sigma3_mpa},{sigma2_mpa},{peak},,,,,\n");
+            }
+            VirtualTest::Brazilian => {
+                let t = noisy(o.peak_mpa, 0.05, kk);
+                let load_kn = t * std::f64::consts::PI * 50.0 * 25.0 / 2.0 / 1000.0;
+                csv += &format!("brazilian,B{kk},,,,50,25,{load_kn},,\n");
+            }
+            VirtualTest::Elastic => unreachable!(),
+        }
+    }
+    let path = dir.join(format!("{name}.csv"));
+    std::fs::write(&path, csv).unwrap();
+    path
+}
+
+struct Case {
+    name: &'static str,
+    /// The data's hidden truth and what the diagnosis is told is the base model.
+    truth: MicroParams,
+    base: MicroParams,
+    spec: Spec,
+    /// None: a clean control (must give `none`).
+    expect: Option<&'static str>,
+    extend_iters: u64,
+}
+
+fn diagnose(c: &Case) -> (Vec<String>, rockfit::diagnose::report::Diagnosis) {
+    let dir = tmp(c.name);
+    let labf = make_lab(&dir, c.name, &c.truth, &c.spec);
+    let cal = dir.join("base");
+    std::fs::create_dir_all(&cal).unwrap();
+    std::fs::write(
+        cal.join("params.json"),
+        serde_json::to_string(&c.base).unwrap(),
+    )
+    .unwrap();
+    let args = Args {
+        lab: labf,
+        calibration: Some(cal),
+        resolution: Some(RES),
+        seeds: Some(2),
+        seed: 101,
+        out: Some(dir.join("out")),
+        extend_iters: c.extend_iters,
+        threads: None,
+        sample_cache: cache(),
+        max_runs: None,
+    };
+    let d = run_diagnosis(&args).unwrap();
+    for f in [
+        "diagnosis.json",
+        "README.md",
+        "residuals.svg",
+        "envelope.svg",
+    ] {
+        assert!(dir.join("out").join(f).exists(), "{}: {f} missing", c.name);
+    }
+    let ids = d.cause_ids();
+    (ids, d)
+}
+
+fn table4_kr(kr: f64) -> MicroParams {
+    let mut p = MicroParams::paper_table4();
+    p.contact_stiffness_ratio = kr;
+    p.bond_stiffness_ratio = kr;
+    p
+}
+
+#[test]
+fn hidden_effects_are_named_and_clean_controls_come_back_none() {
+    let t4 = MicroParams::paper_table4();
+    let mut other = t4.clone();
+    other.contact_modulus_pa = 2.0e9;
+    other.bond_modulus_pa = 2.0e9;
+    other.friction = 0.45;
+    rockfit::calibrate::problems::set_strengths(&mut other, 6.0, 6.0);
+    let mut strong_t = t4.clone();
+    rockfit::calibrate::problems::set_strengths(&mut strong_t, 4.25 * 2.5, 4.25 * 0.7);
+    let mut fj = t4.clone();
+    fj.bond_kind = BondKind::FlatJoint;
+    fj.fj_slit_fraction = 0.2;
+    fj.fj_friction_angle_deg = 30.0;
+    let cases = vec![
+        Case {
+            name: "control_base",
+            truth: t4.clone(),
+            base: t4.clone(),
+            spec: Spec {
+                curves: true,
+                ..Default::default()
+            },
+            expect: None,
+            extend_iters: 0,
+        },
+        Case {
+            name: "control_other",
+            truth: other.clone(),
+            base: other.clone(),
+            spec: Spec {
+                brazilian: 3,
+                true_triaxial: vec![(4.0, 1.0)],
+                ..Default::default()
+            },
+            expect: None,
+            extend_iters: 0,
+        },
+        Case {
+            name: "toe",
+            truth: t4.clone(),
+            base: t4.clone(),
+            spec: Spec {
+                curves: true,
+                toe: true,
+                ..Default::default()
+            },
+            expect: Some("crack_closure"),
+            extend_iters: 1,
+        },
+        Case {
+            name: "tensile",
+            truth: strong_t,
+            base: t4.clone(),
+            spec: Spec {
+                brazilian: 3,
+                ..Default::default()
+            },
+            expect: Some("strength_ratio"),
+            extend_iters: 0,
+        },
+        Case {
+            name: "flatjoint",
+            truth: fj,
+            base: t4.clone(),
+            spec: Spec::default(),
+            expect: Some("interlocking"),
+            extend_iters: 0,
+        },
+        Case {
+            name: "sigma2",
+            truth: t4.clone(),
+            base: t4.clone(),
+            spec: Spec {
+                true_triaxial: vec![(4.0, 1.0), (6.0, 1.0), (6.0, 2.0), (8.0, 2.0)],
+                sigma2_extra: 0.6,
+                ..Default::default()
+            },
+            expect: Some("intermediate_stress"),
+            extend_iters: 0,
+        },
+        Case {
+            name: "kr",
+            truth: table4_kr(0.4),
+            base: table4_kr(1.0),
+            spec: Spec::default(),
+            expect: Some("elastic_ratio"),
+            extend_iters: 0,
+        },
+    ];
+    let results: Vec<(Vec<String>, rockfit::diagnose::report::Diagnosis)> =
+        cases.par_iter().map(diagnose).collect();
+    let (mut hits, mut hidden, mut alarms, mut controls) = (0, 0, 0, 0);
+    let mut failures = Vec::new();
+    for (c, (ids, d)) in cases.iter().zip(&results) {
+        let flagged: Vec<String> = d
+            .observations
+            .iter()
+            .filter(|o| o.flagged)
+            .map(|o| format!("{} z={:+.1}", o.id, o.score))
+            .collect();
+        eprintln!("{}: causes {:?}; flagged {:?}", c.name, ids, flagged);
+        match c.expect {
+            Some(id) => {
+                hidden += 1;
+                if ids.iter().any(|x| x == id) {
+                    hits += 1;
+                } else {
+                    failures.push(format!("{}: expected {id}, got {ids:?}", c.name));
+                }
+            }
+            None => {
+                controls += 1;
+                if *ids != ["none"] {
+                    alarms += 1;
+                    failures.push(format!("{}: clean control gave {ids:?}", c.name));
+                }
+            }
+        }
+    }
+    // the toe case ran the extend step: it reports a gain with its held-out split
+    let toe = &results[2].1;
+    let e = toe
+        .extensions
+        .iter()
+        .find(|e| e.extension.cause == "crack_closure");
+    assert!(e.is_some(), "the toe case ran no extension");
+    let e = e.unwrap();
+    eprintln!(
+        "toe case: {} at {:.3}: fit Σz² {:.1} → {:.1}; gain {:?}; {}",
+        e.extension.name, e.knob_value, e.fit_before, e.fit_after, e.gain, e.note
+    );
+    assert!(e.gain.is_some(), "no held-out gain measured: {}", e.note);
+    println!(
+        "diagnose hidden-effect tests: hit rate {hits}/{hidden}, false-alarm rate {alarms}/{controls}"
+    );
+    eprintln!(
+        "diagnose hidden-effect tests: hit rate {hits}/{hidden}, false-alarm rate {alarms}/{controls}"
+    );
+    assert!(failures.is_empty(), "{failures:#?}");
+}
