@@ -657,7 +657,7 @@ pub fn observe(view: &LabView, stats: &[TestStats]) -> Vec<Observation> {
         if let Some(me) = &s.youngs_modulus_gpa {
             let sc = Scatter::of(&lab.youngs_modulus_gpa, Some(noise::ASSUMED_COV_E), None);
             let sd = if e.n >= 2 {
-                e.std_or_zero()
+                e.std_or_zero().max(0.5 * noise::ASSUMED_COV_E * e.mean)
             } else {
                 noise::ASSUMED_COV_E * e.mean
             };
@@ -687,7 +687,7 @@ pub fn observe(view: &LabView, stats: &[TestStats]) -> Vec<Observation> {
     if let (Some(s), Some(nu)) = (ucs_test, &view.macros.poisson_ratio) {
         if let Some(mn) = &s.poisson_ratio {
             let sd = if nu.n >= 2 {
-                nu.std_or_zero()
+                nu.std_or_zero().max(0.5 * noise::ASSUMED_SD_NU)
             } else {
                 noise::ASSUMED_SD_NU
             };
