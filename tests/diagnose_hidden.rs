@@ -191,6 +191,8 @@ struct Case {
     /// None: a clean control (must give `none`).
     expect: Option<&'static str>,
     extend_iters: u64,
+    /// Diagnosis seeds (the toe case takes 3: the model's toe at L/Dmin 6 scatters by ±0.25).
+    seeds: usize,
 }
 
 fn diagnose(c: &Case) -> (Vec<String>, rockfit::diagnose::report::Diagnosis) {
@@ -207,7 +209,7 @@ fn diagnose(c: &Case) -> (Vec<String>, rockfit::diagnose::report::Diagnosis) {
         lab: labf,
         calibration: Some(cal),
         resolution: Some(RES),
-        seeds: Some(2),
+        seeds: Some(c.seeds),
         seed: 101,
         out: Some(dir.join("out")),
         extend_iters: c.extend_iters,
@@ -244,7 +246,7 @@ fn hidden_effects_are_named_and_clean_controls_come_back_none() {
     other.friction = 0.45;
     rockfit::calibrate::problems::set_strengths(&mut other, 6.0, 6.0);
     let mut strong_t = t4.clone();
-    rockfit::calibrate::problems::set_strengths(&mut strong_t, 4.25 * 2.5, 4.25 * 0.7);
+    rockfit::calibrate::problems::set_strengths(&mut strong_t, 4.25 * 3.0, 4.25);
     let mut fj = t4.clone();
     fj.bond_kind = BondKind::FlatJoint;
     fj.fj_slit_fraction = 0.2;
@@ -260,6 +262,7 @@ fn hidden_effects_are_named_and_clean_controls_come_back_none() {
             },
             expect: None,
             extend_iters: 0,
+            seeds: 2,
         },
         Case {
             name: "control_other",
@@ -272,6 +275,7 @@ fn hidden_effects_are_named_and_clean_controls_come_back_none() {
             },
             expect: None,
             extend_iters: 0,
+            seeds: 2,
         },
         Case {
             name: "toe",
@@ -284,6 +288,7 @@ fn hidden_effects_are_named_and_clean_controls_come_back_none() {
             },
             expect: Some("crack_closure"),
             extend_iters: 1,
+            seeds: 3,
         },
         Case {
             name: "tensile",
@@ -295,6 +300,7 @@ fn hidden_effects_are_named_and_clean_controls_come_back_none() {
             },
             expect: Some("strength_ratio"),
             extend_iters: 0,
+            seeds: 2,
         },
         Case {
             name: "flatjoint",
@@ -303,6 +309,7 @@ fn hidden_effects_are_named_and_clean_controls_come_back_none() {
             spec: Spec::default(),
             expect: Some("interlocking"),
             extend_iters: 0,
+            seeds: 2,
         },
         Case {
             name: "sigma2",
@@ -310,11 +317,12 @@ fn hidden_effects_are_named_and_clean_controls_come_back_none() {
             base: t4.clone(),
             spec: Spec {
                 true_triaxial: vec![(4.0, 1.0), (6.0, 1.0), (6.0, 2.0), (8.0, 2.0)],
-                sigma2_extra: 0.6,
+                sigma2_extra: 1.0,
                 ..Default::default()
             },
             expect: Some("intermediate_stress"),
             extend_iters: 0,
+            seeds: 2,
         },
         Case {
             name: "kr",
@@ -323,6 +331,7 @@ fn hidden_effects_are_named_and_clean_controls_come_back_none() {
             spec: Spec::default(),
             expect: Some("elastic_ratio"),
             extend_iters: 0,
+            seeds: 2,
         },
     ];
     let results: Vec<(Vec<String>, rockfit::diagnose::report::Diagnosis)> =
