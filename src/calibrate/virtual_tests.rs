@@ -31,6 +31,10 @@ impl VirtualTest {
     pub fn triaxial_mpa(sigma3_mpa: f64) -> Self {
         VirtualTest::Test(TestSpec::triaxial_mpa(sigma3_mpa))
     }
+    /// True triaxial at σ2 > σ3 (MPa).
+    pub fn true_triaxial_mpa(sigma2_mpa: f64, sigma3_mpa: f64) -> Self {
+        VirtualTest::Test(TestSpec::true_triaxial_mpa(sigma2_mpa, sigma3_mpa))
+    }
     pub fn brazilian() -> Self {
         VirtualTest::Test(TestSpec::Brazilian)
     }
@@ -39,6 +43,13 @@ impl VirtualTest {
         match self {
             VirtualTest::Elastic => ELASTIC.into(),
             VirtualTest::Test(t) => t.caption(),
+        }
+    }
+    /// σ2, MPa (0 for UCS-like tests).
+    pub fn sigma2_mpa(&self) -> f64 {
+        match self {
+            VirtualTest::Elastic => 0.0,
+            VirtualTest::Test(t) => t.sigma2_mpa(),
         }
     }
     /// Confinement σ3, MPa (0 for UCS-like tests).

@@ -263,6 +263,10 @@ impl TestSpec {
             } => (sigma2_pa, sigma3_pa),
         }
     }
+    /// σ2, MPa (0 for the unconfined tests).
+    pub fn sigma2_mpa(&self) -> f64 {
+        pa_to_mpa(self.lateral_stresses_pa().0)
+    }
     /// σ3, MPa (0 for the unconfined tests).
     pub fn sigma3_mpa(&self) -> f64 {
         pa_to_mpa(self.lateral_stresses_pa().1)
