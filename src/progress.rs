@@ -2,7 +2,9 @@
 //! terminal (redirected, CI) a plain line at a modest interval (what, done / planned,
 //! elapsed, eta); nothing at all under `--quiet`.
 
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle, TermLike};
+use indicatif::{
+    HumanDuration, ProgressBar, ProgressDrawTarget, ProgressState, ProgressStyle, TermLike,
+};
 use std::io::IsTerminal;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
@@ -84,6 +86,21 @@ impl TermLike for PlainLines {
     }
 }
 
+/// Time left at the average pace so far, seconds; None before the first step. indicatif's
+/// own `{eta}` follows the recent rate, which for a few steps of minutes each swings to
+/// hours or years between steps ("eta 8070y" a second after a slow step).
+pub fn eta_s(elapsed_s: f64, pos: u64, len: u64) -> Option<f64> {
+    (pos > 0).then(|| elapsed_s / pos as f64 * len.saturating_sub(pos) as f64)
+}
+
+fn eta_key(state: &ProgressState, w: &mut dyn std::fmt::Write) {
+    let len = state.len().unwrap_or(0);
+    let _ = match eta_s(state.elapsed().as_secs_f64(), state.pos(), len) {
+        Some(s) => write!(w, "{:#}", HumanDuration(Duration::from_secs_f64(s))),
+        None => write!(w, "?"),
+    };
+}
+
 /// A bar of `len` steps labelled `msg`: live on a terminal, plain lines elsewhere,
 /// hidden under `--quiet`.
 pub fn bar(len: u64, msg: &str) -> ProgressBar {
@@ -94,9 +111,10 @@ pub fn bar(len: u64, msg: &str) -> ProgressBar {
         let pb = ProgressBar::new(len);
         pb.set_style(
             ProgressStyle::with_template(
-                "{msg:>14} [{bar:40}] {pos}/{len} {elapsed_precise} eta {eta}",
+                "{msg:>14} [{bar:40}] {pos}/{len} {elapsed_precise} eta {eta_avg}",
             )
             .unwrap()
+            .with_key("eta_avg", eta_key)
             .progress_chars("=> "),
         );
         pb.set_message(msg.to_string());
@@ -111,8 +129,9 @@ pub fn bar(len: u64, msg: &str) -> ProgressBar {
         ProgressDrawTarget::term_like_with_hz(Box::new(term), 2),
     );
     pb.set_style(
-        ProgressStyle::with_template("{msg} {pos}/{len} done, {elapsed} elapsed, eta {eta}")
-            .unwrap(),
+        ProgressStyle::with_template("{msg} {pos}/{len} done, {elapsed} elapsed, eta {eta_avg}")
+            .unwrap()
+            .with_key("eta_avg", eta_key),
     );
     pb.set_message(msg.to_string());
     // Ticks redraw, so a stage with rare steps still prints its elapsed time each interval.
@@ -138,4 +157,17 @@ pub fn spinner(msg: &str) -> ProgressBar {
     );
     pb.enable_steady_tick(Duration::from_millis(250));
     pb
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn eta_is_the_average_pace_and_unknown_before_the_first_step() {
+        assert_eq!(eta_s(30.0, 0, 5), None);
+        assert_eq!(eta_s(240.0, 3, 5), Some(160.0));
+        assert_eq!(eta_s(240.0, 5, 5), Some(0.0));
+        assert_eq!(eta_s(240.0, 7, 5), Some(0.0));
+    }
 }

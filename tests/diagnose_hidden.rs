@@ -95,10 +95,7 @@ fn make_lab(dir: &Path, name: &str, truth: &MicroParams, spec: &Spec) -> PathBuf
         }
     }
     for &(s2, s3) in &spec.true_triaxial {
-        jobs.push((
-            VirtualTest::true_triaxial_mpa(s2, s3),
-            LAB_SEEDS[0],
-        ));
+        jobs.push((VirtualTest::true_triaxial_mpa(s2, s3), LAB_SEEDS[0]));
     }
     for i in 0..spec.brazilian {
         jobs.push((

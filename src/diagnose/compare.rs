@@ -287,10 +287,7 @@ fn mean(v: &[f64]) -> f64 {
 
 /// Per-seed Mohr–Coulomb (C0, q) of the model's UCS + triaxial peaks, then of the seed means.
 fn model_lines(stats: &[TestStats], n: usize) -> (Vec<Option<(f64, f64)>>, Option<(f64, f64)>) {
-    let comp: Vec<&TestStats> = stats
-        .iter()
-        .filter(|s| s.test.is_compression())
-        .collect();
+    let comp: Vec<&TestStats> = stats.iter().filter(|s| s.test.is_compression()).collect();
     let per = (0..n)
         .map(|i| {
             let pts: Vec<(f64, f64)> = comp
