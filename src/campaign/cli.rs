@@ -15,8 +15,7 @@ use crate::params::MicroParams;
 use crate::stability::StudyOptions;
 use crate::virtual_lab::{RunOptions, DEFAULT_RESOLUTION, PAPER_RESOLUTION};
 
-/// Where `calibrate` writes the GAA calibration.
-pub const CALIBRATED_PARAMS: &str = "reports/calibration/gaa/params.json";
+use super::CALIBRATED_PARAMS;
 
 /// Arguments of `rockfit campaign`.
 #[derive(clap::Args, Debug)]

@@ -15,6 +15,10 @@ pub mod schedule;
 pub mod slurm;
 pub mod sweeps;
 
+/// Where `calibrate` writes the GAA calibration: the campaign's default parameters (cli)
+/// and its array tasks' (slurm).
+pub const CALIBRATED_PARAMS: &str = "reports/calibration/gaa/params.json";
+
 pub use campaign::{run_campaign, strengths_csv, CampaignOptions, CampaignResult, StateResult};
 pub use runner::{run_jobs, Job, RunCounts, RunnerOptions, Stats, TestRecord};
 pub use schedule::{Schedule, State, StressUnit};

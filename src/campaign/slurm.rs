@@ -364,8 +364,8 @@ fn task_args(raw: &[String]) -> Vec<String> {
         .iter()
         .any(|a| a == "--params" || a.starts_with("--params="))
     {
-        let p = if Path::new(super::cli::CALIBRATED_PARAMS).exists() {
-            super::cli::CALIBRATED_PARAMS
+        let p = if Path::new(super::CALIBRATED_PARAMS).exists() {
+            super::CALIBRATED_PARAMS
         } else {
             "table4"
         };
