@@ -97,9 +97,8 @@ impl LabView {
         let ucs: Vec<f64> = lab.ucs_tests().map(|t| t.sigma1_peak_mpa).collect();
         let sc = Scatter::of(&ucs, Some(noise::ASSUMED_COV_STRENGTH), None);
         let (strength_cov, strength_cov_source) = if ucs.len() >= 2 && sc.sd > 0.0 {
-            let mean = ucs.iter().sum::<f64>() / ucs.len() as f64;
             (
-                sc.sd / mean, // Scatter::of keeps it ≥ half the assumed COV
+                sc.sd / mean(&ucs), // Scatter::of keeps it ≥ half the assumed COV
                 format!("from {} repeated UCS specimens", ucs.len()),
             )
         } else {
@@ -281,8 +280,9 @@ impl Acc<'_> {
     }
 }
 
+/// The crate's one mean (stats::mean_std); NaN for an empty list.
 fn mean(v: &[f64]) -> f64 {
-    v.iter().sum::<f64>() / v.len() as f64
+    crate::stats::mean_std(v).map_or(f64::NAN, |m| m.0)
 }
 
 /// Per-seed Mohr–Coulomb (C0, q) of the model's UCS + triaxial peaks, then of the seed means.
