@@ -158,6 +158,11 @@ pub struct ReachRow {
     pub poisson_ratio: Stats,
     pub toe_ratio: Stats,
     pub closure_mpa: Stats,
+    /// Tensile and shear bond breaks up to the UCS peak.
+    pub ucs_cracks_tension: Stats,
+    pub ucs_cracks_shear: Stats,
+    /// Mean bond tensile strength σ̄c of the setting, MPa (UCS and T in units of it).
+    pub bond_tensile_mpa: f64,
     /// First seed's UCS curve (axial strain, σ1 MPa).
     pub ucs_curve: Vec<[f64; 2]>,
 }
@@ -217,8 +222,10 @@ pub fn run_reach(
             .map(|&c| TestSpec::triaxial_mpa(c)),
     );
     let mut jobs = Vec::new();
+    let mut sigma_c_mpa = Vec::new();
     for (is, s) in spec.settings.iter().enumerate() {
         let p = s.apply(base)?;
+        sigma_c_mpa.push(p.bond_tensile_mean_pa * 1e-6);
         for &res in &spec.resolutions {
             for t in &tests {
                 for &seed in &seeds {
@@ -262,7 +269,7 @@ pub fn run_reach(
     let (nt, ns) = (tests.len(), seeds.len());
     let mut rows = Vec::new();
     let mut k = 0;
-    for s in &spec.settings {
+    for (is, s) in spec.settings.iter().enumerate() {
         for &res in &spec.resolutions {
             let block = &recs[k..k + nt * ns];
             k += nt * ns;
@@ -295,6 +302,9 @@ pub fn run_reach(
                 poisson_ratio: st(of(0), |r| r.poisson_ratio),
                 toe_ratio: Stats::of(&toes.iter().map(|x| x.0).collect::<Vec<_>>()),
                 closure_mpa: Stats::of(&toes.iter().map(|x| x.1).collect::<Vec<_>>()),
+                ucs_cracks_tension: st(of(0), |r| r.cracks_at_peak.tension as f64),
+                ucs_cracks_shear: st(of(0), |r| r.cracks_at_peak.shear as f64),
+                bond_tensile_mpa: sigma_c_mpa[is],
                 ucs_curve: of(0).first().map(|r| r.curve.clone()).unwrap_or_default(),
             });
         }
@@ -317,15 +327,29 @@ fn pm(s: &Stats, digits: usize) -> String {
 fn findings(rows: &[ReachRow]) -> Vec<String> {
     let mut out = Vec::new();
     let name = |r: &ReachRow| format!("{} (L/Dmin {})", r.setting, r.resolution);
-    let toe_ok: Vec<String> = rows
-        .iter()
-        .filter(|r| r.toe_ratio.mean <= 0.5)
-        .map(name)
-        .collect();
     let lowest = rows
         .iter()
         .filter(|r| r.toe_ratio.mean.is_finite())
         .min_by(|a, b| a.toe_ratio.mean.total_cmp(&b.toe_ratio.mean));
+    let base_at = |res: f64| {
+        rows.iter()
+            .find(|b| b.extension == "base" && b.resolution == res)
+    };
+    // A toe bought by unbonding contacts costs strength: say how much, against the base.
+    let priced = |r: &ReachRow| match base_at(r.resolution) {
+        Some(b) if b.ucs_mpa.mean > 0.0 => format!(
+            "{} (toe {:.2}, UCS {:.0} % of the base's)",
+            name(r),
+            r.toe_ratio.mean,
+            100.0 * r.ucs_mpa.mean / b.ucs_mpa.mean
+        ),
+        _ => name(r),
+    };
+    let toe_ok: Vec<String> = rows
+        .iter()
+        .filter(|r| r.toe_ratio.mean <= 0.5)
+        .map(priced)
+        .collect();
     out.push(match (toe_ok.is_empty(), lowest) {
         (false, _) => format!("Toe ratio ≤ 0.5 reached by: {}.", toe_ok.join(", ")),
         (true, Some(r)) => format!(
@@ -365,6 +389,24 @@ fn findings(rows: &[ReachRow]) -> Vec<String> {
     } else {
         format!("UCS/T ≥ 15 with φ ≥ 45° reached by: {}.", both.join(", "))
     });
+    let phi_ok: Vec<String> = rows
+        .iter()
+        .filter(|r| r.phi_deg >= 45.0)
+        .map(|r| {
+            format!(
+                "{} (φ {:.1}°, UCS/T {:.1})",
+                name(r),
+                r.phi_deg,
+                r.ucs_over_t
+            )
+        })
+        .collect();
+    if !phi_ok.is_empty() {
+        out.push(format!("φ ≥ 45° reached by: {}.", phi_ok.join(", ")));
+    }
+    if rows.iter().all(|r| !(r.ucs_over_t >= 15.0)) {
+        out.extend(why_ucs_over_t(rows));
+    }
     let base: Vec<&ReachRow> = rows.iter().filter(|r| r.extension == "base").collect();
     if !base.is_empty() {
         let range = |f: fn(&ReachRow) -> f64| {
@@ -385,6 +427,57 @@ fn findings(rows: &[ReachRow]) -> Vec<String> {
         ));
     }
     out
+}
+
+/// Why UCS/T stays where it is, from the crack modes at the UCS peak and the strengths in
+/// units of each setting's σ̄c. None when no row has both UCS and T.
+fn why_ucs_over_t(rows: &[ReachRow]) -> Option<String> {
+    let ok: Vec<&ReachRow> = rows
+        .iter()
+        .filter(|r| r.ucs_over_t.is_finite() && r.bond_tensile_mpa > 0.0)
+        .collect();
+    if ok.is_empty() {
+        return None;
+    }
+    let span = |v: Vec<f64>| {
+        let lo = v.iter().cloned().fold(f64::INFINITY, f64::min);
+        let hi = v.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+        (lo, hi)
+    };
+    let tensile: Vec<&&ReachRow> = ok
+        .iter()
+        .filter(|r| r.ucs_cracks_tension.mean >= r.ucs_cracks_shear.mean)
+        .collect();
+    let (t_lo, t_hi) = span(
+        tensile
+            .iter()
+            .map(|r| r.ucs_cracks_tension.mean / r.ucs_cracks_shear.mean.max(1.0))
+            .collect(),
+    );
+    let (u_lo, u_hi) = span(
+        ok.iter()
+            .map(|r| r.ucs_mpa.mean / r.bond_tensile_mpa)
+            .collect(),
+    );
+    let (b_lo, b_hi) = span(
+        ok.iter()
+            .map(|r| r.tensile_mpa.mean / r.bond_tensile_mpa)
+            .collect(),
+    );
+    let (q_lo, q_hi) = span(ok.iter().map(|r| r.ucs_over_t).collect());
+    let mut line = format!(
+        "Why UCS/T stays at {q_lo:.1}–{q_hi:.1}: at the UCS peak {} of {} rows break at least as many bonds in tension as in shear",
+        tensile.len(),
+        ok.len()
+    );
+    if !tensile.is_empty() {
+        let _ = write!(line, " ({t_lo:.1}–{t_hi:.1} tensile per shear break)");
+    }
+    let _ = write!(
+        line,
+        ", so the UCS, like the Brazilian T, is a failure of bonds in tension: in units of each setting's mean σ̄c the UCS is {u_lo:.2}–{u_hi:.2} σ̄c and T {b_lo:.3}–{b_hi:.3} σ̄c. What resists shear or rotation (τ̄c or c̄ above σ̄c, φ̄b, rolling resistance, friction) raises φ but leaves UCS and T both set by σ̄c; a higher UCS/T needs the compressive failure to stop being tensile at the grain scale (interlocking grain shapes: clumped particles raise UCS/T in PFC, Cho, Martin & Sego 2007), which none of these settings provides."
+    );
+    Some(line)
 }
 
 /// Write reach.json, the two plots and README.md into `dir`.
@@ -455,15 +548,15 @@ pub fn write_reach_report(dir: &Path, r: &ReachResult) -> Result<()> {
         r.spec.confining_mpa.iter().map(|c| format!("{c}")).collect::<Vec<_>>().join(", "),
         r.spec.seeds
     );
-    let _ = writeln!(s, "| setting | extension | L/Dmin | balls | UCS (MPa) | T (MPa) | UCS/T | c (MPa) | φ (°) | E (GPa) | ν | toe ratio | closure (MPa) |");
+    let _ = writeln!(s, "| setting | extension | L/Dmin | balls | UCS (MPa) | T (MPa) | UCS/T | c (MPa) | φ (°) | E (GPa) | ν | toe ratio | closure (MPa) | cracks t/s at UCS peak |");
     let _ = writeln!(
         s,
-        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
     );
     for x in &r.rows {
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {:.0} | {} | {} | {:.1} | {:.2} | {:.1} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {:.0} | {} | {} | {:.1} | {:.2} | {:.1} | {} | {} | {} | {} | {:.0}/{:.0} |",
             x.setting,
             x.extension,
             x.resolution,
@@ -476,7 +569,9 @@ pub fn write_reach_report(dir: &Path, r: &ReachResult) -> Result<()> {
             pm(&x.young_modulus_gpa, 3),
             pm(&x.poisson_ratio, 3),
             pm(&x.toe_ratio, 2),
-            pm(&x.closure_mpa, 2)
+            pm(&x.closure_mpa, 2),
+            x.ucs_cracks_tension.mean,
+            x.ucs_cracks_shear.mean
         );
     }
     if !r.failed.is_empty() {
@@ -575,5 +670,56 @@ mod tests {
         let bad = good.replace(r#""confining_mpa":[1,2]"#, r#""confining_mpa":[1]"#);
         let s: ReachSpec = serde_json::from_str(&bad).unwrap();
         assert!(s.validate(&MicroParams::paper_table4()).is_err());
+    }
+
+    fn row(ext: &str, ucs: f64, t: f64, phi: f64, toe: f64, cracks: (f64, f64)) -> ReachRow {
+        let one = |v: f64| Stats::of(&[v]);
+        ReachRow {
+            setting: format!("{ext} setting"),
+            extension: ext.into(),
+            resolution: 10.0,
+            balls: 480.0,
+            ucs_mpa: one(ucs),
+            tensile_mpa: one(t),
+            ucs_over_t: ucs / t,
+            c_mpa: 1.0,
+            phi_deg: phi,
+            young_modulus_gpa: one(1.0),
+            poisson_ratio: one(0.3),
+            toe_ratio: one(toe),
+            closure_mpa: one(0.1),
+            ucs_cracks_tension: one(cracks.0),
+            ucs_cracks_shear: one(cracks.1),
+            bond_tensile_mpa: 4.0,
+            ucs_curve: vec![],
+        }
+    }
+
+    /// The findings are worded from the rows: the toe's price against the base, the φ goal
+    /// on its own, and the crack-mode reason only while no row reaches UCS/T 15.
+    #[test]
+    fn findings_price_the_toe_and_explain_a_low_ucs_over_t() {
+        let rows = vec![
+            row("base", 5.0, 0.8, 23.0, 0.9, (100.0, 25.0)),
+            row("gapped contacts", 2.0, 0.4, 24.0, 0.4, (60.0, 20.0)),
+            row("rolling_resistance", 4.0, 0.8, 50.0, 0.95, (40.0, 50.0)),
+        ];
+        let f = findings(&rows).join("\n");
+        assert!(f.contains("UCS 40 % of the base's"), "{f}");
+        assert!(
+            f.contains("φ ≥ 45° reached by: rolling_resistance setting"),
+            "{f}"
+        );
+        assert!(f.contains("2 of 3 rows"), "{f}");
+        assert!(f.contains("(3.0–4.0 tensile per shear break)"), "{f}");
+        assert!(f.contains("the UCS is 0.50–1.25 σ̄c"), "{f}");
+        let mut high = rows.clone();
+        high.push(row("flat joint", 15.0, 0.9, 50.0, 1.0, (10.0, 90.0)));
+        let f = findings(&high).join("\n");
+        assert!(!f.contains("Why UCS/T stays"), "{f}");
+        assert!(
+            f.contains("UCS/T ≥ 15 with φ ≥ 45° reached by: flat joint setting"),
+            "{f}"
+        );
     }
 }

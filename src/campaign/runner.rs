@@ -79,6 +79,20 @@ pub struct TestRecord {
     /// (axial strain, wall σ1 MPa), at most 200 points (only when asked for).
     #[serde(default)]
     pub curve: Vec<[f64; 2]>,
+    /// Secant ν from the start of axial loading to 50 % of the peak (steadier across seeds
+    /// than the tangent). NaN in records written before it was kept.
+    #[serde(default = "nan", deserialize_with = "crate::io::f64_or_nan")]
+    pub poisson_ratio_secant: f64,
+    /// Tangent ν at 50 % from the core balls' displacement fit (0 where not measured).
+    #[serde(default = "nan", deserialize_with = "crate::io::f64_or_nan")]
+    pub poisson_ratio_core: f64,
+    /// Bonds per core ball (centre 2 Dmin in from every face), the bonding gap included.
+    #[serde(default = "nan", deserialize_with = "crate::io::f64_or_nan")]
+    pub core_bonds_per_ball: f64,
+}
+
+fn nan() -> f64 {
+    f64::NAN
 }
 
 /// Counts of a run: how many tests were computed and how many came from the checkpoint.
@@ -270,6 +284,9 @@ pub fn run_job(job: &Job, run: &RunOptions) -> Result<TestRecord> {
         wall_time_s: r.wall_time_s,
         cracks,
         curve,
+        poisson_ratio_secant: r.poisson_ratio_secant,
+        poisson_ratio_core: r.poisson_ratio_core,
+        core_bonds_per_ball: r.sample_info.core_bond_coordination,
     })
 }
 

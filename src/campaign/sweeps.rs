@@ -183,6 +183,10 @@ pub struct StudyRow {
     pub young_modulus_gpa: Stats,
     pub sphere_young_modulus_gpa: Stats,
     pub poisson_ratio: Stats,
+    pub poisson_ratio_secant: Stats,
+    pub poisson_ratio_core: Stats,
+    /// Bonds per core ball (2 Dmin in), the bonding gap included.
+    pub core_bonds_per_ball: Stats,
     pub cracks_tension_at_peak: Stats,
     pub cracks_shear_at_peak: Stats,
     /// First seed's curve (axial strain, σ1 MPa).
@@ -288,6 +292,9 @@ pub fn run_study(
             young_modulus_gpa: st(|r| r.young_modulus_gpa),
             sphere_young_modulus_gpa: st(|r| r.sphere_young_modulus_gpa),
             poisson_ratio: st(|r| r.poisson_ratio),
+            poisson_ratio_secant: st(|r| r.poisson_ratio_secant),
+            poisson_ratio_core: st(|r| r.poisson_ratio_core),
+            core_bonds_per_ball: st(|r| r.core_bonds_per_ball),
             cracks_tension_at_peak: st(|r| r.cracks_at_peak.tension as f64),
             cracks_shear_at_peak: st(|r| r.cracks_at_peak.shear as f64),
             curve: rs[0].curve.clone(),
@@ -353,12 +360,20 @@ fn f3(v: f64) -> String {
     }
 }
 
+fn f2(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:.2}")
+    } else {
+        "–".into()
+    }
+}
+
 fn results_csv(rows: &[StudyRow], vary: &str) -> String {
-    let mut s = format!("{vary},test,resolution,balls,n_seeds,peak_mpa,peak_std_mpa,sphere_peak_mpa,sphere_peak_std_mpa,young_modulus_gpa,young_modulus_std_gpa,sphere_young_modulus_gpa,sphere_young_modulus_std_gpa,poisson_ratio,cracks_tension_at_peak,cracks_shear_at_peak\n");
+    let mut s = format!("{vary},test,resolution,balls,n_seeds,peak_mpa,peak_std_mpa,sphere_peak_mpa,sphere_peak_std_mpa,young_modulus_gpa,young_modulus_std_gpa,sphere_young_modulus_gpa,sphere_young_modulus_std_gpa,poisson_ratio,cracks_tension_at_peak,cracks_shear_at_peak,poisson_ratio_secant,poisson_ratio_core,core_bonds_per_ball\n");
     for r in rows {
         let _ = writeln!(
             s,
-            "{},{},{},{:.0},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.1},{:.1}",
+            "{},{},{},{:.0},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.1},{:.1},{:.4},{:.4},{:.3}",
             r.value,
             r.test,
             r.resolution,
@@ -374,7 +389,10 @@ fn results_csv(rows: &[StudyRow], vary: &str) -> String {
             r.sphere_young_modulus_gpa.std,
             r.poisson_ratio.mean,
             r.cracks_tension_at_peak.mean,
-            r.cracks_shear_at_peak.mean
+            r.cracks_shear_at_peak.mean,
+            r.poisson_ratio_secant.mean,
+            r.poisson_ratio_core.mean,
+            r.core_bonds_per_ball.mean
         );
     }
     s
@@ -581,12 +599,15 @@ fn intro_md(spec: &StudySpec, r: &StudyResult, ticks: &[String]) -> String {
 fn results_md(spec: &StudySpec, r: &StudyResult) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "## Results (mean ± std over seeds)\n");
-    let _ = writeln!(s, "| {} | test | L/Dmin | balls | peak, wall (MPa) | peak, sphere (MPa) | sphere/wall | E wall (GPa) | E sphere (GPa) | ν | cracks t/s at peak |", spec.vary);
-    let _ = writeln!(s, "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    let _ = writeln!(s, "| {} | test | L/Dmin | balls | peak, wall (MPa) | peak, sphere (MPa) | sphere/wall | E wall (GPa) | E sphere (GPa) | ν | ν secant | ν core | core bonds/ball | cracks t/s at peak |", spec.vary);
+    let _ = writeln!(
+        s,
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+    );
     for x in &r.rows {
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {:.0} | {} ± {} | {} ± {} | {} | {} ± {} | {} ± {} | {} | {:.0}/{:.0} |",
+            "| {} | {} | {} | {:.0} | {} ± {} | {} ± {} | {} | {} ± {} | {} ± {} | {} | {} | {} | {} | {:.0}/{:.0} |",
             x.value, x.test, x.resolution, x.balls,
             f3(x.peak_mpa.mean), f3(x.peak_mpa.std),
             f3(x.sphere_peak_mpa.mean), f3(x.sphere_peak_mpa.std),
@@ -594,6 +615,9 @@ fn results_md(spec: &StudySpec, r: &StudyResult) -> String {
             f3(x.young_modulus_gpa.mean), f3(x.young_modulus_gpa.std),
             f3(x.sphere_young_modulus_gpa.mean), f3(x.sphere_young_modulus_gpa.std),
             f3(x.poisson_ratio.mean),
+            f3(x.poisson_ratio_secant.mean),
+            f3(x.poisson_ratio_core.mean),
+            f2(x.core_bonds_per_ball.mean),
             x.cracks_tension_at_peak.mean, x.cracks_shear_at_peak.mean
         );
     }
