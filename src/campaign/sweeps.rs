@@ -697,6 +697,9 @@ fn numbers_md(spec: &StudySpec, r: &StudyResult) -> String {
             );
         }
     }
+    if spec.vary == "resolution" {
+        s.push_str(&extrapolation_md(spec, r));
+    }
     if r.envelopes.len() >= 2 {
         let (a, b) = (&r.envelopes[0], &r.envelopes[r.envelopes.len() - 1]);
         let _ = writeln!(
@@ -709,6 +712,82 @@ fn numbers_md(spec: &StudySpec, r: &StudyResult) -> String {
 }
 
 /// Links to the plots.
+/// The smallest L/Dmin a resolution extrapolation uses: below it a cube holds a few hundred
+/// balls and its strength and stiffness are dominated by the walls and the seed.
+const MIN_FIT_RESOLUTION: f64 = 10.0;
+
+/// X(L) = X∞ + a/L fitted by least squares over a resolution study's values (L = L/Dmin),
+/// returned as (X∞, X at L, RMS residual).
+fn inverse_fit(l: &[f64], y: &[f64], at: f64) -> Option<(f64, f64, f64)> {
+    let inv: Vec<f64> = l.iter().map(|v| 1.0 / v).collect();
+    let (x_inf, a) = crate::stats::line(&inv, y)?;
+    let rms = (inv
+        .iter()
+        .zip(y)
+        .map(|(u, v)| (x_inf + a * u - v).powi(2))
+        .sum::<f64>()
+        / y.len() as f64)
+        .sqrt();
+    Some((x_inf, x_inf + a / at, rms))
+}
+
+/// A resolution study's extrapolation to the paper's L/Dmin, per compression test, with
+/// the paper's PFC3D values beside it when the base is Table 4 unchanged.
+fn extrapolation_md(spec: &StudySpec, r: &StudyResult) -> String {
+    use super::report::{PAPER_MODEL_E_GPA, PAPER_MODEL_POISSON, PAPER_MODEL_UCS_MPA};
+    use crate::virtual_lab::spec::PAPER_RESOLUTION;
+    let mut s = String::new();
+    for t in spec.tests.iter().filter(|t| !t.needs_disc()) {
+        let tl = t.label();
+        let rows: Vec<&StudyRow> = r
+            .rows
+            .iter()
+            .filter(|x| x.test == tl && x.resolution >= MIN_FIT_RESOLUTION)
+            .collect();
+        if rows.len() < 3 {
+            continue;
+        }
+        let l: Vec<f64> = rows.iter().map(|x| x.resolution).collect();
+        let fit = |f: fn(&StudyRow) -> f64| {
+            let (l, y): (Vec<f64>, Vec<f64>) = l
+                .iter()
+                .zip(&rows)
+                .map(|(&l, x)| (l, f(x)))
+                .filter(|(_, y)| y.is_finite())
+                .unzip();
+            if l.len() < 3 {
+                return None;
+            }
+            inverse_fit(&l, &y, PAPER_RESOLUTION)
+        };
+        let paper = matches!(t, TestSpec::Ucs)
+            && r.params_source.contains("Table 4")
+            && spec.params.is_none();
+        let part = |name: &str, unit: &str, f: fn(&StudyRow) -> f64, paper_v: f64, d: usize| {
+            fit(f).map_or(format!("{name}: –"), |(inf, at, rms)| {
+                format!(
+                    "{name} {at:.d$}{unit} (X∞ {inf:.d$}, RMS residual {rms:.d$}{})",
+                    if paper {
+                        format!("; the paper's PFC3D {paper_v}{unit}")
+                    } else {
+                        String::new()
+                    }
+                )
+            })
+        };
+        let _ = writeln!(
+            s,
+            "- {tl}, extrapolated to the paper's L/Dmin {PAPER_RESOLUTION:.1} by a least-squares fit X(L) = X∞ + a/L over L/Dmin {}: {}; {}; {}; {}.",
+            l.iter().map(|v| v.to_string()).collect::<Vec<_>>().join(", "),
+            part("wall peak", " MPa", |x| x.peak_mpa.mean, PAPER_MODEL_UCS_MPA, 2),
+            part("E", " GPa", |x| x.young_modulus_gpa.mean, PAPER_MODEL_E_GPA, 2),
+            part("tangent ν", "", |x| x.poisson_ratio.mean, PAPER_MODEL_POISSON, 3),
+            part("secant ν", "", |x| x.poisson_ratio_secant.mean, PAPER_MODEL_POISSON, 3),
+        );
+    }
+    s
+}
+
 fn plots_md(spec: &StudySpec, plots: &[(String, String)]) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "\n## Plots\n");
@@ -832,5 +911,17 @@ mod tests {
             e.contains("old.json") && e.contains("unknown field `sigma`") && e.contains("line 3"),
             "{e}"
         );
+    }
+
+    /// The extrapolation recovers X∞ and a from data made with them, and reads X at the
+    /// paper's resolution off the fitted curve.
+    #[test]
+    fn inverse_fit_recovers_a_known_resolution_law() {
+        let l = [10.0, 15.0, 20.0, 30.0, 40.0];
+        let y: Vec<f64> = l.iter().map(|v| 7.5 - 25.0 / v).collect();
+        let (inf, at, rms) = inverse_fit(&l, &y, 59.3).unwrap();
+        assert!((inf - 7.5).abs() < 1e-9 && rms < 1e-9, "{inf} {rms}");
+        assert!((at - (7.5 - 25.0 / 59.3)).abs() < 1e-9);
+        assert!(inverse_fit(&l[..1], &y[..1], 59.3).is_none());
     }
 }
