@@ -114,9 +114,53 @@ pub(crate) fn pair_kernel(laws: &Laws, balls: &Balls, p: &mut Pair, dt: f64) -> 
         p.contact = ContactState::default();
         return PairOut::default();
     }
+    if laws.contact.frictionless() {
+        return frictionless_pair(laws, balls, p, i, j, &dx);
+    }
     let g = geom(balls, i, j, dt);
     let (f, m) = laws.contact.force(&g, &mut p.contact, dt);
     output(&g, f, m)
+}
+
+/// The pair kernel without friction and rolling resistance (genesis packs frictionless):
+/// the normal force alone, with the same operations on the same inputs as
+/// `LinearContact::force`, skipping the shear kinematics and the slip limit whose result is
+/// a zero shear force there (limit μ·Fn = 0). Velocities are not even read. The output is
+/// the same bits: the skipped shear force is ±0, and n·Fn + (±0) = n·Fn for every value
+/// but an exact −0 normal component, which needs a centre coordinate of exactly −0.0.
+#[inline(always)]
+fn frictionless_pair(
+    laws: &Laws,
+    balls: &Balls,
+    p: &mut Pair,
+    i: usize,
+    j: usize,
+    dx: &Vec3,
+) -> PairOut {
+    // As PairGeom::new, without the velocity terms.
+    let (r1, r2) = (balls.radius[i], balls.radius[j]);
+    let d = dx.norm();
+    let n = if d > 0.0 { dx * (1.0 / d) } else { Vec3::x() };
+    let overlap = r1 + r2 - d;
+    p.contact = ContactState::default();
+    if overlap <= 0.0 {
+        return PairOut::default();
+    }
+    let z = Vec3::zeros();
+    let g = PairGeom {
+        n,
+        d,
+        overlap,
+        l1: r1 - 0.5 * overlap,
+        l2: r2 - 0.5 * overlap,
+        vs: z,
+        dtheta: z,
+        spin: 0.0,
+        r1,
+        r2,
+    };
+    let fn_ = laws.contact.kn(g.mean_radius()) * overlap;
+    output(&g, n * fn_, z)
 }
 
 /// Bond kernels over a run of bonds, block by block: first the geometry of the whole block

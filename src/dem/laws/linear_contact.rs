@@ -52,6 +52,13 @@ impl LinearContact {
         (self.kn(mean_radius), self.ks(mean_radius))
     }
 
+    /// No friction and no rolling resistance: the shear force and the rolling moment stay
+    /// zero, so only the normal force needs computing (the genesis packing).
+    #[inline(always)]
+    pub fn frictionless(&self) -> bool {
+        self.friction == 0.0 && self.rolling == 0.0
+    }
+
     /// Does the contact act in this geometry (the balls overlap)?
     #[inline(always)]
     pub fn acts(&self, g: &PairGeom) -> bool {
