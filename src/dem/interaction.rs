@@ -125,9 +125,12 @@ pub(crate) fn pair_kernel(laws: &Laws, balls: &Balls, p: &mut Pair, dt: f64) -> 
 /// The pair kernel without friction and rolling resistance (genesis packs frictionless):
 /// the normal force alone, with the same operations on the same inputs as
 /// `LinearContact::force`, skipping the shear kinematics and the slip limit whose result is
-/// a zero shear force there (limit μ·Fn = 0). Velocities are not even read. The output is
-/// the same bits: the skipped shear force is ±0, and n·Fn + (±0) = n·Fn for every value
-/// but an exact −0 normal component, which needs a centre coordinate of exactly −0.0.
+/// a zero shear force there (limit μ·Fn = 0). Velocities are not even read. The outputs
+/// can differ from the full kernel's only in the sign of a zero (the skipped shear force
+/// is ±0, and n·Fn + (±0) = n·Fn but for an exact −0 component; a rounding-touching pair
+/// with overlap ≤ 0 gives PairOut::default()), and the per-ball sums that read them start
+/// at +0, so they never hold −0 and add ±0 alike: the same bits. (A branch-free version
+/// that masks far candidates instead was measured 12 % slower.)
 #[inline(always)]
 fn frictionless_pair(
     laws: &Laws,
