@@ -315,3 +315,83 @@ pub(crate) fn bond_law(
     *out = output(&g, f, m);
     broke
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// The frictionless kernel against the full law (geometry, LinearContact::force, output)
+    /// on random touching and far pairs with random velocities and a random shear history:
+    /// equal outputs, bit for bit wherever a component is not zero (a zero may differ only
+    /// in its sign, which the per-ball sums cannot see).
+    #[test]
+    fn frictionless_kernel_matches_the_full_law() {
+        let mut p = crate::params::MicroParams::paper_table4();
+        p.friction = 0.0;
+        let laws = Laws::from_params(&p);
+        assert!(laws.contact.frictionless());
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let mut balls = Balls::default();
+        let v = |rng: &mut ChaCha8Rng, s: f64| {
+            Vec3::new(
+                rng.gen_range(-s..s),
+                rng.gen_range(-s..s),
+                rng.gen_range(-s..s),
+            )
+        };
+        for k in 0..400 {
+            let r = 1e-3 * rng.gen_range(1.0..1.66);
+            let x = if k % 2 == 0 {
+                v(&mut rng, 0.05)
+            } else {
+                // Partner of the previous ball: touching or just apart.
+                let d = (r + balls.radius[k - 1]) * rng.gen_range(0.97..1.02);
+                balls.pos[k - 1] + v(&mut rng, 1.0).normalize() * d
+            };
+            balls.push(x, r, 1e-5, 1e-11, k as u32);
+            balls.vel[k] = v(&mut rng, 0.1);
+            balls.angvel[k] = v(&mut rng, 50.0);
+        }
+        let dt = 1e-7;
+        let mut touching = 0;
+        for k in (0..400).step_by(2) {
+            let history = ContactState {
+                fs: v(&mut rng, 1.0),
+                mr: Vec3::zeros(),
+            };
+            let mut full = Pair {
+                i: k as u32,
+                j: k as u32 + 1,
+                contact: history,
+            };
+            let mut fast = full;
+            let (i, j) = (k, k + 1);
+            let dx = balls.pos[j] - balls.pos[i];
+            let want =
+                if LinearContact::touching(dx.norm_squared(), balls.radius[i] + balls.radius[j]) {
+                    touching += 1;
+                    let g = geom(&balls, i, j, dt);
+                    let (f, m) = laws.contact.force(&g, &mut full.contact, dt);
+                    output(&g, f, m)
+                } else {
+                    PairOut::default()
+                };
+            let got = pair_kernel(&laws, &balls, &mut fast, dt);
+            let comps = |o: &PairOut| [o.f2, o.t[0], o.t[1]].map(|v| [v.x, v.y, v.z]);
+            for (a, b) in comps(&want)
+                .iter()
+                .flatten()
+                .zip(comps(&got).iter().flatten())
+            {
+                assert!(
+                    a == b && (*a == 0.0 || a.to_bits() == b.to_bits()),
+                    "{a} vs {b}"
+                );
+            }
+            assert_eq!(fast.contact, ContactState::default());
+        }
+        assert!(touching > 50 && touching < 200, "{touching} touching pairs");
+    }
+}
