@@ -29,6 +29,9 @@ pub struct ReachSetting {
     /// MicroParams fields set on top of the base parameters.
     #[serde(default)]
     pub params: serde_json::Map<String, Value>,
+    /// Resolutions of this setting when not all of the spec's (a slow law at fewer).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub resolutions: Option<Vec<f64>>,
 }
 
 /// A reach spec file (experiments/reach_*.json).
@@ -86,14 +89,22 @@ impl ReachSpec {
                 .and_then(|_| crate::dem::laws::validate_params(&p))
                 .map_err(|e| format!("setting {:?}: {e}", s.name))?;
         }
-        for &r in &self.resolutions {
+        for &r in self.settings.iter().flat_map(|s| s.resolutions(self)) {
             SampleSpec::cube(self.side_mm * 1e-3, r, 1).validate()?;
+        }
+        if self.settings.iter().any(|s| s.resolutions(self).is_empty()) {
+            return Err("a setting's `resolutions` is empty".into());
         }
         Ok(())
     }
 }
 
 impl ReachSetting {
+    /// The L/Dmin this setting runs at: its own list, else the spec's.
+    pub fn resolutions<'a>(&'a self, spec: &'a ReachSpec) -> &'a [f64] {
+        self.resolutions.as_deref().unwrap_or(&spec.resolutions)
+    }
+
     pub fn apply(&self, base: &MicroParams) -> Result<MicroParams> {
         let mut obj = serde_json::to_value(base)?;
         let map = obj.as_object_mut().expect("params are an object");
@@ -226,7 +237,7 @@ pub fn run_reach(
     for (is, s) in spec.settings.iter().enumerate() {
         let p = s.apply(base)?;
         sigma_c_mpa.push(p.bond_tensile_mean_pa * 1e-6);
-        for &res in &spec.resolutions {
+        for &res in s.resolutions(spec) {
             for t in &tests {
                 for &seed in &seeds {
                     let sample = if t.needs_disc() {
@@ -270,7 +281,7 @@ pub fn run_reach(
     let mut rows = Vec::new();
     let mut k = 0;
     for (is, s) in spec.settings.iter().enumerate() {
-        for &res in &spec.resolutions {
+        for &res in s.resolutions(spec) {
             let block = &recs[k..k + nt * ns];
             k += nt * ns;
             let of = |it: usize| -> Vec<&TestRecord> {
@@ -669,6 +680,21 @@ mod tests {
             .contains("fricton"));
         let bad = good.replace(r#""confining_mpa":[1,2]"#, r#""confining_mpa":[1]"#);
         let s: ReachSpec = serde_json::from_str(&bad).unwrap();
+        assert!(s.validate(&MicroParams::paper_table4()).is_err());
+        // A setting's own resolutions replace the spec's; an empty list is refused.
+        let own = good.replace(
+            r#""extension":"base""#,
+            r#""extension":"base","resolutions":[8]"#,
+        );
+        let s: ReachSpec = serde_json::from_str(&own).unwrap();
+        assert_eq!(s.settings[0].resolutions(&s), &[8.0]);
+        let s: ReachSpec = serde_json::from_str(good).unwrap();
+        assert_eq!(s.settings[0].resolutions(&s), &[6.0]);
+        let empty = good.replace(
+            r#""extension":"base""#,
+            r#""extension":"base","resolutions":[]"#,
+        );
+        let s: ReachSpec = serde_json::from_str(&empty).unwrap();
         assert!(s.validate(&MicroParams::paper_table4()).is_err());
     }
 
