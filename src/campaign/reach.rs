@@ -451,9 +451,8 @@ fn why_ucs_over_t(rows: &[ReachRow]) -> Option<String> {
         return None;
     }
     let span = |v: Vec<f64>| {
-        let lo = v.iter().cloned().fold(f64::INFINITY, f64::min);
-        let hi = v.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-        (lo, hi)
+        let s = Stats::of(&v);
+        (s.min, s.max)
     };
     let tensile: Vec<&&ReachRow> = ok
         .iter()

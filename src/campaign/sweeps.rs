@@ -352,20 +352,17 @@ pub fn run_study(
     Ok((rows, envelopes, counts))
 }
 
-fn f3(v: f64) -> String {
+/// `v` to `digits` decimals, or a dash where it could not be measured.
+fn fixed(v: f64, digits: usize) -> String {
     if v.is_finite() {
-        format!("{v:.3}")
+        format!("{v:.digits$}")
     } else {
         "–".into()
     }
 }
 
-fn f2(v: f64) -> String {
-    if v.is_finite() {
-        format!("{v:.2}")
-    } else {
-        "–".into()
-    }
+fn f3(v: f64) -> String {
+    fixed(v, 3)
 }
 
 fn results_csv(rows: &[StudyRow], vary: &str) -> String {
@@ -617,7 +614,7 @@ fn results_md(spec: &StudySpec, r: &StudyResult) -> String {
             f3(x.poisson_ratio.mean),
             f3(x.poisson_ratio_secant.mean),
             f3(x.poisson_ratio_core.mean),
-            f2(x.core_bonds_per_ball.mean),
+            fixed(x.core_bonds_per_ball.mean, 2),
             x.cracks_tension_at_peak.mean, x.cracks_shear_at_peak.mean
         );
     }
