@@ -16,6 +16,23 @@ pub fn mean_std(v: &[f64]) -> Option<(f64, Option<f64>)> {
     Some((mean, std))
 }
 
+/// Median, minimum and maximum of a list (the middle two averaged for an even count);
+/// None for an empty list or one holding a NaN.
+pub fn median_range(v: &[f64]) -> Option<(f64, f64, f64)> {
+    if v.is_empty() || v.iter().any(|x| x.is_nan()) {
+        return None;
+    }
+    let mut s = v.to_vec();
+    s.sort_by(f64::total_cmp);
+    let n = s.len();
+    let median = if n % 2 == 1 {
+        s[n / 2]
+    } else {
+        0.5 * (s[n / 2 - 1] + s[n / 2])
+    };
+    Some((median, s[0], s[n - 1]))
+}
+
 /// Intercept and slope of y = b + m·x by least squares; None with fewer than two
 /// points or when x has no spread (below 10⁻⁶ of its mean, in any unit).
 pub fn line(x: &[f64], y: &[f64]) -> Option<(f64, f64)> {
@@ -42,6 +59,14 @@ pub fn slope(x: &[f64], y: &[f64]) -> Option<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn median_of_odd_and_even_lists() {
+        assert_eq!(median_range(&[3.0, 1.0, 2.0]), Some((2.0, 1.0, 3.0)));
+        assert_eq!(median_range(&[4.0, 1.0, 2.0, 3.0]), Some((2.5, 1.0, 4.0)));
+        assert_eq!(median_range(&[]), None);
+        assert_eq!(median_range(&[1.0, f64::NAN]), None);
+    }
 
     #[test]
     fn one_value_has_no_scatter_and_a_line_needs_spread() {

@@ -104,6 +104,30 @@ fn command_line_prints_lines_and_json() {
         text.contains("1.250e6 particle-steps/s, quoted from the engine issue"),
         "{text}"
     );
+    // Alternated rounds: each round's lines, then the medians over the rounds.
+    let out = std::process::Command::new(exe)
+        .args(common)
+        .args(["--rounds", "2"])
+        .arg("--cache")
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        text.contains("round 1 of 2:") && text.contains("round 2 of 2:"),
+        "{text}"
+    );
+    assert_eq!(text.matches("threads=1 balls=").count(), 2, "{text}");
+    assert!(
+        text.contains("over 2 alternated rounds: rockfit 1 thread median")
+            && text.contains("over 2 alternated rounds: speed-up on 2 threads median"),
+        "{text}"
+    );
     let out = std::process::Command::new(exe)
         .args(common)
         .args(["--json", "--threads", "1"])

@@ -53,6 +53,11 @@ pub struct Args {
     /// Target ball count passed to the YADE script (it packs about 7,000 for 10000).
     #[arg(long, default_value_t = 10_000)]
     pub yade_balls: usize,
+    /// Alternate the timings this many times (rockfit on every thread count, then YADE with
+    /// `--yade`, then again) and print each round's lines and the median and spread of the
+    /// ratios over the rounds: one round on a shared machine says more about its neighbours.
+    #[arg(long, default_value_t = 1)]
+    pub rounds: usize,
     /// Loading steps of each YADE run.
     #[arg(long, default_value_t = 1000)]
     pub yade_steps: u64,
@@ -88,6 +93,20 @@ pub struct Args {
     /// 10000 0.1 > FILE`), compared with rockfit's test on the most similar sample.
     #[arg(long)]
     pub yade_ucs_log: Option<PathBuf>,
+    /// With --time-to-solution: also run YADE's bonded UCS test (`yade -n -x -j1 SCRIPT
+    /// 10000 0.1`, after rockfit's tests, never beside them). With it or --report, YADE's
+    /// figure is compared with a rockfit UCS test on a sample of the same ball count.
+    #[arg(long)]
+    pub yade_ucs: bool,
+    /// YADE's bonded UCS script.
+    #[arg(long, default_value = "../shared/peers/yade_bonded_ucs.py")]
+    pub yade_ucs_script: PathBuf,
+    /// With --time-to-solution: also time the loading-rate schedule (`simulate
+    /// --fast-elastic F`) on a UCS and the timed true-triaxial test at the first L/Dmin, 3
+    /// seeds each: steps and peaks at the constant rate, with the schedule, and with the
+    /// schedule at half the rate. 1 = skip.
+    #[arg(long, default_value_t = 1.0)]
+    pub fast_elastic: f64,
     /// Write the bench and time-to-solution figures as DIR/README.md (with
     /// --time-to-solution; reports/performance is the committed one).
     #[arg(long)]
@@ -192,42 +211,42 @@ pub fn run(args: Args) -> Result<()> {
             }
         }
     }
-    let (lines, identical) = bench::time_threads(
-        &sample,
-        &args.threads,
-        args.warmup,
-        args.steps,
-        args.platen_speed,
-    )?;
-    // YADE after our timings, never beside them: the machine has few cores.
-    let mut yade_runs = Vec::new();
-    let mut yade_note = None;
-    if args.yade {
-        match bench::find_yade() {
-            None => {
-                yade_note = Some("yade not found on PATH: not measured".to_string());
+    crate::io::check_count("--rounds", args.rounds)?;
+    // What is printed is also kept for the performance report.
+    let mut said: Vec<String> = Vec::new();
+    macro_rules! say {
+        ($($t:tt)*) => {{
+            let l = format!($($t)*);
+            println!("{l}");
+            said.push(l);
+        }};
+    }
+    let yade_exe = if args.yade { bench::find_yade() } else { None };
+    let mut rounds: Vec<bench::BenchRound> = Vec::new();
+    for round in 1..=args.rounds {
+        if args.rounds > 1 && !args.json {
+            say!("round {round} of {}:", args.rounds);
+        }
+        let r = bench_round(&args, &sample, yade_exe.as_deref())?;
+        if round < args.rounds && !args.json {
+            // The last round's lines are printed below with the rest of the figures.
+            for l in &r.lines {
+                say!("{}", l.text());
             }
-            Some(exe) => {
-                for &t in &args.threads {
-                    if !args.json {
-                        eprintln!("running YADE on {t} thread(s) ...");
-                    }
-                    match bench::run_yade(
-                        &exe,
-                        &args.yade_script,
-                        args.yade_balls,
-                        args.yade_steps,
-                        t,
-                    ) {
-                        Ok(r) => yade_runs.push(r),
-                        Err(e) => {
-                            yade_note = Some(format!("YADE run failed: {e:#}"));
-                            break;
-                        }
-                    }
-                }
+            for y in &r.yade_runs {
+                say!("{}", y.text());
             }
         }
+        rounds.push(r);
+    }
+    let bench::BenchRound {
+        lines,
+        identical,
+        yade_runs,
+        mut yade_note,
+    } = rounds.last().cloned().expect("at least one round");
+    if args.yade && yade_exe.is_none() {
+        yade_note = Some("yade not found on PATH: not measured".to_string());
     }
     let measured_1t = yade_runs.iter().find(|r| r.threads == 1);
     let (yade_ref, yade_source) = match (measured_1t, args.yade_particle_steps_per_s) {
@@ -257,15 +276,6 @@ pub fn run(args: Args) -> Result<()> {
         (Some(a), Some(b)) => Some(b.particle_steps_per_s / a.particle_steps_per_s),
         _ => None,
     };
-    // What is printed is also kept for the performance report.
-    let mut said: Vec<String> = Vec::new();
-    macro_rules! say {
-        ($($t:tt)*) => {{
-            let l = format!($($t)*);
-            println!("{l}");
-            said.push(l);
-        }};
-    }
     if !args.json {
         for l in &lines {
             say!("{}", l.text());
@@ -282,10 +292,7 @@ pub fn run(args: Args) -> Result<()> {
             say!("{n}");
         }
         for r in &yade_runs {
-            say!(
-                "yade: threads={} bodies={} interactions={} particle-steps/s={:.2e} contact-steps/s={:.2e} ({})",
-                r.threads, r.bodies, r.interactions, r.particle_steps_per_s, r.contact_steps_per_s, r.command
-            );
+            say!("{}", r.text());
         }
         for ((l, r), same) in lines.iter().zip(&ratio).zip(&ratio_same) {
             let same = same
@@ -306,8 +313,17 @@ pub fn run(args: Args) -> Result<()> {
         }
         say!(
             "bit-identical final state across thread counts: {}",
-            if identical { "yes" } else { "NO" }
+            if identical && rounds.iter().all(|r| r.identical) {
+                "yes"
+            } else {
+                "NO"
+            }
         );
+        if rounds.len() > 1 {
+            for l in bench::round_summary(&rounds) {
+                say!("{l}");
+            }
+        }
     }
     let memory = if args.memory_balls > 0 {
         let m = bench::measure_memory(&sample, args.memory_balls)?;
@@ -356,11 +372,50 @@ pub fn run(args: Args) -> Result<()> {
             ratio_to_yade: ratio,
             ratio_to_yade_same_threads: ratio_same,
             speedup_2_threads: speedup,
+            rounds,
             memory,
         };
         println!("{}", serde_json::to_string_pretty(&report)?);
     }
     Ok(())
+}
+
+/// One round of the bench: rockfit on every thread count, then YADE on each (after our
+/// timings, never beside them: the machine has few cores).
+fn bench_round(
+    args: &Args,
+    sample: &crate::dem::World,
+    yade: Option<&std::path::Path>,
+) -> Result<bench::BenchRound> {
+    let (lines, identical) = bench::time_threads(
+        sample,
+        &args.threads,
+        args.warmup,
+        args.steps,
+        args.platen_speed,
+    )?;
+    let mut yade_runs = Vec::new();
+    let mut yade_note = None;
+    if let Some(exe) = yade {
+        for &t in &args.threads {
+            if !args.json {
+                eprintln!("running YADE on {t} thread(s) ...");
+            }
+            match bench::run_yade(exe, &args.yade_script, args.yade_balls, args.yade_steps, t) {
+                Ok(r) => yade_runs.push(r),
+                Err(e) => {
+                    yade_note = Some(format!("YADE run failed: {e:#}"));
+                    break;
+                }
+            }
+        }
+    }
+    Ok(bench::BenchRound {
+        lines,
+        identical,
+        yade_runs,
+        yade_note,
+    })
 }
 
 /// `--time-to-solution`: whole tests timed, projected, and the report written.
@@ -401,16 +456,60 @@ fn time_to_solution(
             0.5 * p.campaign_cpu_s / 3600.0
         );
     }
-    let yade = match &args.yade_ucs_log {
-        Some(p) => {
-            let text = std::fs::read_to_string(p)?;
-            perf::parse_yade_ucs(&text).map(|y| (y, format!("its output in {}", p.display())))
+    let schedule = if args.fast_elastic > 1.0 {
+        eprintln!(
+            "time to solution: loading-rate schedule ×{} at L/Dmin {r0} ...",
+            args.fast_elastic
+        );
+        let mut checks = Vec::new();
+        for test in [&TestSpec::Ucs, &tt_spec] {
+            let rows =
+                perf::schedule_check(test, r0, args.fast_elastic, &perf::SCHEDULE_SEEDS, &scratch)?;
+            for l in perf::schedule_lines(&rows, args.fast_elastic) {
+                println!("{l}");
+            }
+            checks.push(rows);
         }
-        // The figure of ../shared/peers/README.md, labelled as quoted.
-        None => Some((
-            perf::YADE_UCS_QUOTED,
-            "quoted from ../shared/peers/README.md, not measured in this run".to_string(),
-        )),
+        Some(checks)
+    } else {
+        None
+    };
+    let yade = if args.yade_ucs {
+        match bench::find_yade() {
+            Some(exe) => {
+                eprintln!("time to solution: YADE's bonded UCS test ...");
+                let (y, command) = perf::run_yade_ucs(&exe, &args.yade_ucs_script)?;
+                Some((y, format!("measured in this run: `{command}`")))
+            }
+            None => {
+                println!("yade not found on PATH: YADE's UCS test not measured");
+                None
+            }
+        }
+    } else {
+        match &args.yade_ucs_log {
+            Some(p) => {
+                let text = std::fs::read_to_string(p)?;
+                perf::parse_yade_ucs(&text).map(|y| (y, format!("its output in {}", p.display())))
+            }
+            // The figure of ../shared/peers/README.md, labelled as quoted.
+            None => Some((
+                perf::YADE_UCS_QUOTED,
+                "quoted from ../shared/peers/README.md, not measured in this run".to_string(),
+            )),
+        }
+    };
+    // rockfit's UCS test on a sample of YADE's ball count (each its own packing).
+    let same_size = match &yade {
+        Some((y, _)) if args.report.is_some() || args.yade_ucs => {
+            let ratio = crate::virtual_lab::spec::PAPER_RADIUS_RATIO;
+            let res = (bench::resolution_for(y.bodies, 0.160, ratio) * 100.0).round() / 100.0;
+            eprintln!("time to solution: UCS at L/Dmin {res} (YADE's ball count) ...");
+            let l = perf::time_test(&TestSpec::Ucs, res, args.seed, &scratch)?;
+            println!("{}", l.text());
+            Some(l)
+        }
+        _ => None,
     };
     if let Some(dir) = &args.report {
         let text = perf::render(&perf::PerfReport {
@@ -421,7 +520,9 @@ fn time_to_solution(
             tt: &tt,
             projection,
             yade,
-            bytes_per_ball: memory.map(|m| m.state_bytes as f64 / m.balls as f64),
+            same_size: same_size.as_ref(),
+            schedule: schedule.as_deref().map(|r| (r, args.fast_elastic)),
+            bytes_per_ball: memory.map(|m| (m.state_bytes as f64 / m.balls as f64, m.balls)),
         });
         perf::write(dir, &text)?;
         println!("wrote {}", dir.join("README.md").display());

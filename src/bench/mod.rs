@@ -384,7 +384,69 @@ pub struct BenchReport {
     pub ratio_to_yade_same_threads: Vec<Option<f64>>,
     /// particle-steps/s at 2 threads over 1 thread, when both were run.
     pub speedup_2_threads: Option<f64>,
+    /// Every round of `--rounds` (the lines above are the last one's).
+    pub rounds: Vec<BenchRound>,
     pub memory: Option<MemoryFigure>,
+}
+
+/// One round of an alternated bench: rockfit on every thread count, then YADE.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct BenchRound {
+    pub lines: Vec<BenchLine>,
+    pub identical: bool,
+    pub yade_runs: Vec<YadeRun>,
+    pub yade_note: Option<String>,
+}
+
+impl BenchRound {
+    fn rate(&self, threads: usize) -> Option<f64> {
+        self.lines
+            .iter()
+            .find(|l| l.threads == threads)
+            .map(|l| l.particle_steps_per_s)
+    }
+    fn yade_rate(&self, threads: usize) -> Option<f64> {
+        self.yade_runs
+            .iter()
+            .find(|r| r.threads == threads)
+            .map(|r| r.particle_steps_per_s)
+    }
+}
+
+/// The summary lines of alternated rounds: median and spread (min–max) of rockfit's
+/// one-thread rate, YADE's, their ratio within each round and the 2-thread speed-up.
+pub fn round_summary(rounds: &[BenchRound]) -> Vec<String> {
+    let n = rounds.len();
+    let of = |f: &dyn Fn(&BenchRound) -> Option<f64>| -> Option<(f64, f64, f64)> {
+        let v: Vec<f64> = rounds.iter().filter_map(f).collect();
+        (v.len() == n)
+            .then(|| crate::stats::median_range(&v))
+            .flatten()
+    };
+    let mut out = Vec::new();
+    if let Some((m, lo, hi)) = of(&|r| r.rate(1)) {
+        out.push(format!(
+            "over {n} alternated rounds: rockfit 1 thread median {m:.2e} particle-steps/s (spread {lo:.2e}–{hi:.2e})"
+        ));
+    }
+    if let Some((m, lo, hi)) = of(&|r| r.yade_rate(1)) {
+        out.push(format!(
+            "over {n} alternated rounds: YADE -j1 median {m:.2e} particle-steps/s (spread {lo:.2e}–{hi:.2e})"
+        ));
+    }
+    for t in [1, 2] {
+        if let Some((m, lo, hi)) = of(&|r| Some(r.rate(t)? / r.yade_rate(1)?)) {
+            out.push(format!(
+                "over {n} alternated rounds: ratio to YADE -j1 (same round), rockfit {t} thread(s): median {m:.2}× (spread {lo:.2}–{hi:.2}×)"
+            ));
+        }
+    }
+    if let Some((m, lo, hi)) = of(&|r| Some(r.rate(2)? / r.rate(1)?)) {
+        out.push(format!(
+            "over {n} alternated rounds: speed-up on 2 threads median {m:.2}× (spread {lo:.2}–{hi:.2}×)"
+        ));
+    }
+    out
 }
 
 /// One run of YADE's peer benchmark (`../shared/peers/yade_bonded_uniax.py`).
@@ -399,6 +461,21 @@ pub struct YadeRun {
     pub contact_steps_per_s: f64,
     /// The command that was run.
     pub command: String,
+}
+
+impl YadeRun {
+    /// The line `rockfit bench --yade` prints.
+    pub fn text(&self) -> String {
+        format!(
+            "yade: threads={} bodies={} interactions={} particle-steps/s={:.2e} contact-steps/s={:.2e} ({})",
+            self.threads,
+            self.bodies,
+            self.interactions,
+            self.particle_steps_per_s,
+            self.contact_steps_per_s,
+            self.command
+        )
+    }
 }
 
 /// The YADE executable on PATH, if any.
@@ -472,4 +549,54 @@ pub fn run_yade(
         contact_steps_per_s: interactions as f64 * steps as f64 / wall_s,
         command,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn round(r1: f64, r2: f64, yade1: f64) -> BenchRound {
+        let line = |threads, rate| BenchLine {
+            threads,
+            balls: 100,
+            bonds: 0,
+            contacts: 0,
+            steps: 10,
+            wall_s: 1.0,
+            particle_steps_per_s: rate,
+            contact_steps_per_s: rate,
+            cpu_s: None,
+            cpu_particle_steps_per_s: None,
+        };
+        BenchRound {
+            lines: vec![line(1, r1), line(2, r2)],
+            identical: true,
+            yade_runs: vec![YadeRun {
+                threads: 1,
+                bodies: 100,
+                interactions: 0,
+                steps: 10,
+                wall_s: 1.0,
+                particle_steps_per_s: yade1,
+                contact_steps_per_s: 0.0,
+                command: "yade".into(),
+            }],
+            yade_note: None,
+        }
+    }
+
+    #[test]
+    fn round_summary_takes_ratios_within_each_round() {
+        // Round ratios 4, 5 and 8 to YADE (median 5), whatever the medians of the rates.
+        let rounds = [
+            round(4.0, 6.0, 1.0),
+            round(10.0, 19.0, 2.0),
+            round(8.0, 12.0, 1.0),
+        ];
+        let lines = round_summary(&rounds);
+        let find = |k: &str| lines.iter().find(|l| l.contains(k)).cloned().unwrap();
+        assert!(find("rockfit 1 thread(s)").contains("median 5.00× (spread 4.00–8.00×)"));
+        assert!(find("speed-up").contains("median 1.50× (spread 1.50–1.90×)"));
+        assert!(find("YADE -j1 median").contains("median 1.00e0"));
+    }
 }

@@ -118,6 +118,144 @@ pub fn time_test(test: &TestSpec, resolution: f64, seed: u64, scratch: &Path) ->
     })
 }
 
+/// Seeds of the loading-rate schedule check (the quasi-static check is on their mean).
+pub const SCHEDULE_SEEDS: [u64; 3] = [1, 2, 3];
+
+/// One seed of the loading-rate schedule check: a UCS test at the constant rate, with the
+/// schedule, and with the schedule at half the rate (both of its stages halved).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct ScheduleRow {
+    pub test: String,
+    pub seed: u64,
+    pub constant_steps: u64,
+    pub constant_peak_mpa: f64,
+    pub constant_cpu_s: f64,
+    pub fast_steps: u64,
+    pub fast_peak_mpa: f64,
+    pub fast_cpu_s: f64,
+    pub half_steps: u64,
+    pub half_peak_mpa: f64,
+}
+
+/// Time `test` on Table 4's 160 mm cube at `resolution` with and without the
+/// loading-rate schedule `factor` (RunOptions::fast_elastic_factor), one row per seed.
+pub fn schedule_check(
+    test: &TestSpec,
+    resolution: f64,
+    factor: f64,
+    seeds: &[u64],
+    scratch: &Path,
+) -> Result<Vec<ScheduleRow>> {
+    let params = MicroParams::paper_table4();
+    let dir = scratch.join(format!("schedule_{resolution}"));
+    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+    let opts = RunOptions {
+        cache_dir: Some(dir.clone()),
+        ..RunOptions::default()
+    };
+    let fast_opts = RunOptions {
+        fast_elastic_factor: factor,
+        ..opts.clone()
+    };
+    let mut rows = Vec::new();
+    for &seed in seeds {
+        let sample = SampleSpec::cube(0.160, resolution, seed);
+        cache::packed_sample(&sample, Some(&dir))?;
+        let c0 = process_cpu_s().unwrap_or(f64::NAN);
+        let constant = run_test(&params, &sample, test, &opts)?;
+        let c1 = process_cpu_s().unwrap_or(f64::NAN);
+        let fast = run_test(&params, &sample, test, &fast_opts)?;
+        let c2 = process_cpu_s().unwrap_or(f64::NAN);
+        let half_opts = crate::virtual_lab::run::half_rate(&fast_opts, &sample);
+        let half = run_test(&params, &sample, test, &half_opts)?;
+        rows.push(ScheduleRow {
+            test: test.name().to_string(),
+            seed,
+            constant_steps: constant.steps,
+            constant_peak_mpa: constant.peak_stress_pa * 1e-6,
+            constant_cpu_s: c1 - c0,
+            fast_steps: fast.steps,
+            fast_peak_mpa: fast.peak_stress_pa * 1e-6,
+            fast_cpu_s: c2 - c1,
+            half_steps: half.steps,
+            half_peak_mpa: half.peak_stress_pa * 1e-6,
+        });
+    }
+    std::fs::remove_dir_all(&dir).ok();
+    Ok(rows)
+}
+
+/// The schedule check's verdict on the 3-seed means: (steps saved as constant/fast,
+/// peak change of the schedule against the constant rate, peak change at half the
+/// schedule's rate), the changes relative.
+pub fn schedule_verdict(rows: &[ScheduleRow]) -> Option<(f64, f64, f64)> {
+    let mean = |f: &dyn Fn(&ScheduleRow) -> f64| {
+        crate::stats::mean_std(&rows.iter().map(f).collect::<Vec<_>>()).map(|m| m.0)
+    };
+    let c = mean(&|r| r.constant_peak_mpa)?;
+    let f = mean(&|r| r.fast_peak_mpa)?;
+    let h = mean(&|r| r.half_peak_mpa)?;
+    let steps = mean(&|r| r.constant_steps as f64)? / mean(&|r| r.fast_steps as f64)?;
+    Some((steps, (f - c) / c, (h - f) / f))
+}
+
+/// The lines `--fast-elastic` prints.
+pub fn schedule_lines(rows: &[ScheduleRow], factor: f64) -> Vec<String> {
+    let mut out: Vec<String> = rows
+        .iter()
+        .map(|r| {
+            format!(
+                "schedule: {} seed={} constant steps={} peak={:.3} MPa cpu_s={:.1}; ×{factor} steps={} peak={:.3} MPa cpu_s={:.1}; ×{factor} at half rate steps={} peak={:.3} MPa",
+                r.test, r.seed, r.constant_steps, r.constant_peak_mpa, r.constant_cpu_s, r.fast_steps,
+                r.fast_peak_mpa, r.fast_cpu_s, r.half_steps, r.half_peak_mpa
+            )
+        })
+        .collect();
+    if let Some((steps, d_fast, d_half)) = schedule_verdict(rows) {
+        out.push(format!(
+            "schedule ×{factor} {} on the {}-seed mean: {steps:.2}× fewer steps, peak {:+.2} % against the constant rate, {:+.2} % at half its rate (quasi-static check: {})",
+            rows.first().map_or("", |r| r.test.as_str()),
+            rows.len(),
+            100.0 * d_fast,
+            100.0 * d_half,
+            if d_half.abs() < 0.02 { "passed, < 2 %" } else { "FAILED, ≥ 2 %" }
+        ));
+    }
+    out
+}
+
+/// Run YADE's bonded UCS script on one core (`yade -n -x -j1 SCRIPT 10000 0.1`); its
+/// YADE_UCS line and the command.
+pub fn run_yade_ucs(yade: &Path, script: &Path) -> Result<(YadeUcs, String)> {
+    if !script.is_file() {
+        anyhow::bail!("YADE UCS script {} not found", script.display());
+    }
+    let args = ["-n", "-x", "-j1"]
+        .map(String::from)
+        .into_iter()
+        .chain([script.display().to_string(), "10000".into(), "0.1".into()])
+        .collect::<Vec<_>>();
+    let command = format!("yade {}", args.join(" "));
+    let out = std::process::Command::new(yade)
+        .args(&args)
+        .output()
+        .with_context(|| format!("running {command}"))?;
+    let text = String::from_utf8_lossy(&out.stdout);
+    match parse_yade_ucs(&text) {
+        Some(y) => Ok((y, command)),
+        None => anyhow::bail!(
+            "{command} printed no YADE_UCS line (exit {}); stderr tail: {}",
+            out.status,
+            String::from_utf8_lossy(&out.stderr)
+                .lines()
+                .rev()
+                .take(5)
+                .collect::<Vec<_>>()
+                .join(" | ")
+        ),
+    }
+}
+
 /// Projections to the paper's resolution from the measured lines.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Projection {
@@ -198,7 +336,12 @@ pub struct PerfReport<'a> {
     pub tt: &'a TtsLine,
     pub projection: Option<Projection>,
     pub yade: Option<(YadeUcs, String)>,
-    pub bytes_per_ball: Option<f64>,
+    /// rockfit's UCS test on a sample of YADE's ball count.
+    pub same_size: Option<&'a TtsLine>,
+    /// The loading-rate schedule checks (one list of seeds per test) and the factor.
+    pub schedule: Option<(&'a [Vec<ScheduleRow>], f64)>,
+    /// Bytes per ball and the ball count of the world measured.
+    pub bytes_per_ball: Option<(f64, usize)>,
 }
 
 fn h(s: f64) -> String {
@@ -261,13 +404,98 @@ pub fn render(r: &PerfReport) -> String {
             h(p.campaign_cpu_s),
             h(0.5 * p.campaign_cpu_s)
         );
+        let tt_check = r.schedule.and_then(|(c, f)| {
+            c.iter()
+                .find(|rows| rows.iter().any(|x| x.test == r.tt.test))
+                .map(|rows| (rows, f))
+        });
+        if let Some((rows, factor)) = tt_check {
+            let cpu = |g: &dyn Fn(&ScheduleRow) -> f64| rows.iter().map(g).sum::<f64>();
+            let gain = cpu(&|x| x.constant_cpu_s) / cpu(&|x| x.fast_cpu_s);
+            if gain.is_finite() && gain > 0.0 {
+                let with = p.genesis_cpu_s + CAMPAIGN_STATES as f64 * p.tt_test_cpu_s / gain;
+                let _ = writeln!(
+                    s,
+                    "With the loading-rate schedule ×{factor} (below; its true-triaxial tests \
+                     took {gain:.2}× less CPU time at L/Dmin {}, assumed to carry over): \
+                     **{} CPU**, at best {} on 2 cores. Genesis is then {:.0} % of it.\n",
+                    r.tt.resolution,
+                    h(with),
+                    h(0.5 * with),
+                    100.0 * p.genesis_cpu_s / with
+                );
+            }
+        }
+    }
+    if let Some((checks, factor)) = r.schedule {
+        s += "## Steps per test: the loading-rate schedule\n\n";
+        let _ = writeln!(
+            s,
+            "At L/Dmin {}, {} seeds per test: the constant default rate against the schedule \
+             `--fast-elastic {factor}` (platens {factor}× faster while the sample is elastic, \
+             the set rate from the first sign of damage), and the schedule at half its rate \
+             (both stages halved: the quasi-static check). CPU time of each run.\n",
+            r.tt.resolution,
+            SCHEDULE_SEEDS.len()
+        );
+        s += "| test | seed | constant: steps | peak, MPa | CPU | schedule: steps | peak, MPa | CPU | at half rate: steps | peak, MPa |\n";
+        s += "|---|---|---|---|---|---|---|---|---|---|\n";
+        for row in checks.iter().flatten() {
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {:.3} | {} | {} | {:.3} | {} | {} | {:.3} |",
+                row.test,
+                row.seed,
+                row.constant_steps,
+                row.constant_peak_mpa,
+                h(row.constant_cpu_s),
+                row.fast_steps,
+                row.fast_peak_mpa,
+                h(row.fast_cpu_s),
+                row.half_steps,
+                row.half_peak_mpa
+            );
+        }
+        s += "\n";
+        let mut all_hold = true;
+        for rows in checks.iter() {
+            let Some((steps, d_fast, d_half)) = schedule_verdict(rows) else {
+                continue;
+            };
+            let holds = d_half.abs() < 0.02 && d_fast.abs() < 0.02;
+            all_hold &= holds;
+            let _ = writeln!(
+                s,
+                "- {}: on the {}-seed mean the schedule takes {steps:.2}× fewer steps; its peak \
+                 differs by {:+.2} % from the constant rate's and moves {:+.2} % at half its \
+                 rate: {}.",
+                rows.first().map_or("", |r| r.test.as_str()),
+                rows.len(),
+                100.0 * d_fast,
+                100.0 * d_half,
+                if holds {
+                    "both within 2 %"
+                } else {
+                    "not within 2 %"
+                }
+            );
+        }
+        s += if all_hold {
+            "\nThe schedule holds for both tests here, but stays off by default: turning it \
+             on moves every committed curve, so it waits for the next regeneration of the \
+             reports. Until then, `simulate --fast-elastic` takes it per test.\n\n"
+        } else {
+            "\nThe schedule stays off by default.\n\n"
+        };
     }
     s += "## YADE's bonded UCS test\n\n";
     if let Some((y, how)) = &r.yade {
-        let similar = r.ucs.iter().min_by(|a, b| {
-            (a.balls as f64 - y.bodies as f64)
-                .abs()
-                .total_cmp(&(b.balls as f64 - y.bodies as f64).abs())
+        let similar = r.same_size.or_else(|| {
+            r.ucs.iter().min_by(|a, b| {
+                (a.balls as f64 - y.bodies as f64)
+                    .abs()
+                    .total_cmp(&(b.balls as f64 - y.bodies as f64).abs())
+            })
         });
         let _ = writeln!(
             s,
@@ -282,29 +510,38 @@ pub fn render(r: &PerfReport) -> String {
         if let Some(l) = similar {
             let _ = writeln!(
                 s,
-                "\nrockfit on the most similar sample above (L/Dmin {}, {} balls, Table 4, \
-                     {} threads): {} steps, test {} CPU ({} with genesis), peak {:.2} MPa: YADE's \
-                     one-core loading time / rockfit's test CPU time = **{:.1}×** ({:.1}× with \
-                     rockfit's genesis).\n",
+                "\nrockfit on {} (L/Dmin {}, {} balls, Table 4, its own genesis; {} threads, \
+                     at its own quasi-static default rate): {} steps, test {} CPU ({} with \
+                     genesis), test wall {}, peak {:.2} MPa: YADE's one-core loading time / \
+                     rockfit's test CPU time = **{:.1}×** ({:.1}× with rockfit's genesis; \
+                     {:.1}× in wall time). The packings are not the same spheres: each code \
+                     packs its own cube of this size.\n",
+                if r.same_size.is_some() {
+                    "a sample of YADE's ball count"
+                } else {
+                    "the most similar sample above"
+                },
                 l.resolution,
                 l.balls,
                 l.threads,
                 l.steps,
                 h(l.test_cpu_s),
                 h(l.total_cpu_s()),
+                h(l.test_wall_s),
                 l.peak_mpa,
                 y.wall_s / l.test_cpu_s,
-                y.wall_s / l.total_cpu_s()
+                y.wall_s / l.total_cpu_s(),
+                y.wall_s / l.test_wall_s
             );
         }
     }
     s += "## Memory\n\n";
     match r.bytes_per_ball {
-        Some(b) => {
+        Some((b, n)) => {
             let _ = writeln!(
                 s,
                 "{b:.0} bytes per ball including bonds, pairs, outputs and adjacency \
-                 (`World::memory_bytes` of a 100,000-ball bonded world; goal ≤ 2048)."
+                 (`World::memory_bytes` of a {n}-ball bonded world; goal ≤ 2048)."
             );
         }
         None => s += "Not measured (`--memory-balls 0`).\n",
@@ -355,6 +592,33 @@ mod tests {
         assert!((p.tt_test_cpu_s - 3.0 * p.ucs_test_cpu_s).abs() < 1e-9);
         let g = 2.0 * (p.balls / 1000.0).powf(1.5);
         assert!((p.campaign_cpu_s - (g + 29.0 * p.tt_test_cpu_s)).abs() < 1e-6 * g);
+    }
+
+    #[test]
+    fn schedule_verdict_is_on_the_seed_means() {
+        let row = |c: f64, f: f64, h: f64, cs: u64, fs: u64| ScheduleRow {
+            test: "ucs".into(),
+            seed: 1,
+            constant_steps: cs,
+            constant_peak_mpa: c,
+            constant_cpu_s: 1.0,
+            fast_steps: fs,
+            fast_peak_mpa: f,
+            fast_cpu_s: 1.0,
+            half_steps: 2 * fs,
+            half_peak_mpa: h,
+        };
+        // Means: constant 10, schedule 10.5, half 10.29; steps 300 / 100.
+        let rows = [
+            row(9.0, 10.0, 10.3, 200, 50),
+            row(11.0, 11.0, 10.28, 400, 150),
+        ];
+        let (steps, d_fast, d_half) = schedule_verdict(&rows).unwrap();
+        assert!((steps - 3.0).abs() < 1e-12);
+        assert!((d_fast - 0.05).abs() < 1e-12);
+        assert!((d_half - (10.29 - 10.5) / 10.5).abs() < 1e-12);
+        let lines = schedule_lines(&rows, 4.0);
+        assert!(lines.last().unwrap().contains("quasi-static check: FAILED"));
     }
 
     #[test]

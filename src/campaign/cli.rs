@@ -73,6 +73,11 @@ pub struct Args {
     /// not hours; a normal test takes about 2,000 × L/Dmin steps.
     #[arg(long, allow_hyphen_values = true)]
     pub max_steps: Option<u64>,
+    /// Loading-rate schedule of every test: platens this many times faster while the
+    /// sample is elastic, the set rate from the first sign of damage (1 = constant rate;
+    /// reports/performance checks it). Part of each record's key.
+    #[arg(long, allow_hyphen_values = true, default_value_t = 1.0)]
+    pub fast_elastic: f64,
     #[command(flatten)]
     pub cluster: super::slurm::ClusterArgs,
 }
@@ -136,6 +141,9 @@ pub fn validate_args(a: &Args) -> Result<()> {
     if let Some(m) = a.max_steps {
         crate::io::check_count("--max-steps", m as usize)?;
     }
+    if !(a.fast_elastic.is_finite() && (1.0..=16.0).contains(&a.fast_elastic)) {
+        bail!("--fast-elastic must be in [1, 16], got {}", a.fast_elastic);
+    }
     if a.study.is_some() {
         for (set, name) in [
             (a.seeds.is_some(), "--seeds"),
@@ -198,6 +206,7 @@ fn run_inner(args: &Args, threads: usize) -> Result<()> {
             max_steps: args
                 .max_steps
                 .unwrap_or((20_000.0 * res_for_cap).round() as u64),
+            fast_elastic_factor: args.fast_elastic,
             ..Default::default()
         },
         max_computed: None,

@@ -887,6 +887,18 @@ mod tests {
             key.contains(r#"{"kind":"true_triaxial","sigma2_pa":2256000.0,"sigma3_pa":1128000.0}"#),
             "{key}"
         );
+        // The loading-rate schedule is part of the key: its records never stand in for
+        // constant-rate ones, and key_diff names it.
+        let fast = RunOptions {
+            fast_elastic_factor: 4.0,
+            ..RunOptions::default()
+        };
+        let fast_key = job_key(&jobs[4], &fast);
+        assert_ne!(fast_key, key);
+        assert_eq!(
+            crate::campaign::runner::key_diff(&key, &fast_key),
+            vec!["run options.fast_elastic_factor: 1.0 → 4.0".to_string()]
+        );
         assert!(matches!(
             jobs[6].sample.shape,
             crate::virtual_lab::SampleShape::Disc { .. }

@@ -81,13 +81,7 @@ pub fn run_with_rate_check(
     opts: &RunOptions,
 ) -> Result<(TestResult, TestResult, RateCheck)> {
     let full = run_test(params, sample, test, opts)?;
-    let mut half_opts = opts.clone();
-    let rate = opts.strain_per_step_for(sample);
-    half_opts.strain_per_step = Some(0.5 * rate);
-    half_opts.record_every = Some(2 * opts.record_every_for(rate));
-    // Frames of the reference run only (the same names would overwrite them).
-    half_opts.vtk_dir = None;
-    let half = run_test(params, sample, test, &half_opts)?;
+    let half = run_test(params, sample, test, &half_rate(opts, sample))?;
     let rel = (half.peak_stress_pa - full.peak_stress_pa) / full.peak_stress_pa;
     let check = RateCheck {
         peak_pa: full.peak_stress_pa,
@@ -96,6 +90,19 @@ pub fn run_with_rate_check(
         passed_2_percent: rel.abs() < 0.02,
     };
     Ok((full, half, check))
+}
+
+/// The options of the quasi-static check: every stage of the loading at half the rate,
+/// curve points at the same strain spacing, no VTK frames (the same names would overwrite
+/// the reference run's).
+pub fn half_rate(opts: &RunOptions, sample: &SampleSpec) -> RunOptions {
+    let rate = opts.strain_per_step_for(sample);
+    RunOptions {
+        strain_per_step: Some(0.5 * rate),
+        record_every: Some(2 * opts.record_every_for(rate)),
+        vtk_dir: None,
+        ..opts.clone()
+    }
 }
 
 /// Raw output of a driver.
@@ -589,7 +596,10 @@ fn compression(
 /// The fast stage of the rate schedule ends when the chord modulus over the last
 /// `FAST_WINDOW` curve points falls below `FAST_TANGENT_DROP` of the largest seen (the
 /// curve bends: damage has begun), or when more than `FAST_CRACK_FRACTION` of the bonds
-/// have broken, whichever comes first.
+/// have broken, whichever comes first. Windows that start within the first `FAST_WINDOW`
+/// points do not count: the platens start at full speed, and the inertial overshoot of
+/// the first points (0.11 MPa after 50 steps where the quasi-static line has 0.07 at
+/// L/Dmin 12, ×4) made the largest chord, so the stage ended before it began.
 pub const FAST_WINDOW: usize = 5;
 pub const FAST_TANGENT_DROP: f64 = 0.9;
 pub const FAST_CRACK_FRACTION: f64 = 0.02;
@@ -601,13 +611,13 @@ fn leave_fast(curve: &[CurvePoint], bonds0: usize) -> bool {
     if (last.cracks_tension + last.cracks_shear) as f64 > FAST_CRACK_FRACTION * bonds0 as f64 {
         return true;
     }
-    if curve.len() <= FAST_WINDOW {
+    if curve.len() <= 2 * FAST_WINDOW {
         return false;
     }
     let chord = |a: &CurvePoint, b: &CurvePoint| {
         (b.axial_stress_pa - a.axial_stress_pa) / (b.axial_strain - a.axial_strain)
     };
-    let emax = curve
+    let emax = curve[FAST_WINDOW..]
         .windows(FAST_WINDOW + 1)
         .map(|w| chord(&w[0], &w[FAST_WINDOW]))
         .filter(|e| e.is_finite())
@@ -791,10 +801,17 @@ mod tests {
         }
         assert!(!leave_fast(&mild, 1000));
         // 21 of 1000 bonds broken on a straight curve.
-        let mut cracked = linear;
+        let mut cracked = linear.clone();
         cracked.last_mut().unwrap().cracks_tension = 21;
         assert!(leave_fast(&cracked, 1000));
         cracked.last_mut().unwrap().cracks_tension = 20;
         assert!(!leave_fast(&cracked, 1000));
+        // An overshoot at the start (the platens' first steps) is not the modulus to fall from.
+        // (The ×4 curve at L/Dmin 12: the chord from the overshoot is 88 % of the first.)
+        let mut start = linear.clone();
+        start[1].axial_stress_pa *= 1.6;
+        for n in [7, 12, start.len()] {
+            assert!(!leave_fast(&start[..n], 1000), "{n} points");
+        }
     }
 }
