@@ -75,18 +75,23 @@ fn command_line_prints_lines_and_json() {
         "--memory-balls",
         "500",
     ];
-    let out = std::process::Command::new(exe)
-        .args(common)
-        .arg("--cache")
-        .arg(&dir)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let text = String::from_utf8(out.stdout).unwrap();
+    // Runs the bench with the common arguments and `extra`; its standard output.
+    let run = |extra: &[&str]| -> String {
+        let out = std::process::Command::new(exe)
+            .args(common)
+            .args(extra)
+            .arg("--cache")
+            .arg(&dir)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let text = run(&[]);
     assert!(
         text.lines().any(|l| l.starts_with("threads=1 balls=")),
         "{text}"
@@ -105,19 +110,7 @@ fn command_line_prints_lines_and_json() {
         "{text}"
     );
     // Alternated rounds: each round's lines, then the medians over the rounds.
-    let out = std::process::Command::new(exe)
-        .args(common)
-        .args(["--rounds", "2"])
-        .arg("--cache")
-        .arg(&dir)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let text = String::from_utf8(out.stdout).unwrap();
+    let text = run(&["--rounds", "2"]);
     assert!(
         text.contains("round 1 of 2:") && text.contains("round 2 of 2:"),
         "{text}"
@@ -128,19 +121,7 @@ fn command_line_prints_lines_and_json() {
             && text.contains("over 2 alternated rounds: speed-up on 2 threads median"),
         "{text}"
     );
-    let out = std::process::Command::new(exe)
-        .args(common)
-        .args(["--json", "--threads", "1"])
-        .arg("--cache")
-        .arg(&dir)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&run(&["--json", "--threads", "1"])).unwrap();
     assert_eq!(v["lines"].as_array().unwrap().len(), 1);
     assert!(v["lines"][0]["particle_steps_per_s"].as_f64().unwrap() > 0.0);
     assert!(v["sample_source"].as_str().unwrap().starts_with("loaded"));

@@ -478,6 +478,35 @@ impl YadeRun {
     }
 }
 
+/// Run YADE with `args` (`command` names it in errors) and return its standard output; an
+/// error with its exit status and the tail of its standard error when no line of the output
+/// starts with `marker`.
+pub fn run_yade_script(
+    yade: &Path,
+    args: &[String],
+    command: &str,
+    marker: &str,
+) -> Result<String> {
+    let out = std::process::Command::new(yade)
+        .args(args)
+        .output()
+        .with_context(|| format!("running {command}"))?;
+    let text = String::from_utf8_lossy(&out.stdout).into_owned();
+    if !text.lines().any(|l| l.starts_with(marker)) {
+        bail!(
+            "{command} printed no {marker} line (exit {}); stderr tail: {}",
+            out.status,
+            String::from_utf8_lossy(&out.stderr)
+                .lines()
+                .rev()
+                .take(5)
+                .collect::<Vec<_>>()
+                .join(" | ")
+        );
+    }
+    Ok(text)
+}
+
 /// The YADE executable on PATH, if any.
 pub fn find_yade() -> Option<PathBuf> {
     let path = std::env::var_os("PATH")?;
@@ -521,22 +550,9 @@ pub fn run_yade(
         steps.to_string(),
     ];
     let command = format!("{} {}", yade.display(), args.join(" "));
-    let out = std::process::Command::new(yade)
-        .args(&args)
-        .output()
-        .with_context(|| format!("running {command}"))?;
-    let text = String::from_utf8_lossy(&out.stdout);
+    let text = run_yade_script(yade, &args, &command, "YADE_RESULT")?;
     let Some((bodies, interactions, steps, wall_s)) = parse_yade_result(&text) else {
-        bail!(
-            "{command} printed no YADE_RESULT line (exit {}); stderr tail: {}",
-            out.status,
-            String::from_utf8_lossy(&out.stderr)
-                .lines()
-                .rev()
-                .take(5)
-                .collect::<Vec<_>>()
-                .join(" | ")
-        );
+        bail!("{command}: its YADE_RESULT line lacks bodies, interactions, steps or wall_s");
     };
     let wall_s = wall_s.max(1e-9);
     Ok(YadeRun {
@@ -583,6 +599,30 @@ mod tests {
             }],
             yade_note: None,
         }
+    }
+
+    #[test]
+    fn a_yade_run_without_its_marker_line_is_an_error_with_its_stderr() {
+        let sh = Path::new("/bin/sh");
+        if !sh.exists() {
+            eprintln!("skipped: no /bin/sh");
+            return;
+        }
+        let args = |script: &str| vec!["-c".to_string(), script.to_string()];
+        let ok = run_yade_script(
+            sh,
+            &args("echo x; echo 'YADE_UCS bodies=1'"),
+            "sh",
+            "YADE_UCS",
+        );
+        assert!(ok.unwrap().contains("YADE_UCS bodies=1"));
+        let err = run_yade_script(sh, &args("echo x; echo oops >&2; exit 3"), "sh", "YADE_UCS")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("printed no YADE_UCS line") && err.contains("oops"),
+            "{err}"
+        );
     }
 
     #[test]

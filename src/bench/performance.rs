@@ -236,23 +236,12 @@ pub fn run_yade_ucs(yade: &Path, script: &Path) -> Result<(YadeUcs, String)> {
         .chain([script.display().to_string(), "10000".into(), "0.1".into()])
         .collect::<Vec<_>>();
     let command = format!("yade {}", args.join(" "));
-    let out = std::process::Command::new(yade)
-        .args(&args)
-        .output()
-        .with_context(|| format!("running {command}"))?;
-    let text = String::from_utf8_lossy(&out.stdout);
+    let text = crate::bench::run_yade_script(yade, &args, &command, "YADE_UCS")?;
     match parse_yade_ucs(&text) {
         Some(y) => Ok((y, command)),
-        None => anyhow::bail!(
-            "{command} printed no YADE_UCS line (exit {}); stderr tail: {}",
-            out.status,
-            String::from_utf8_lossy(&out.stderr)
-                .lines()
-                .rev()
-                .take(5)
-                .collect::<Vec<_>>()
-                .join(" | ")
-        ),
+        None => {
+            anyhow::bail!("{command}: its YADE_UCS line lacks bodies, steps, wall_s or peak_mpa")
+        }
     }
 }
 
