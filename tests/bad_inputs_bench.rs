@@ -21,6 +21,13 @@ fn bench_refuses_bad_inputs() {
         o("threads_negative", "bench --threads -1", "--threads", 2),
         o("steps_zero", "bench --steps 0", "--steps", 1),
         o("balls_few", "bench --balls 5", "--balls", 1),
+        o("rounds_zero", "bench --rounds 0", "--rounds", 1),
+        o(
+            "fast_elastic_half",
+            "bench --fast-elastic 0.5",
+            "--fast-elastic",
+            1,
+        ),
         o(
             "platen_speed",
             "bench --platen-speed -1",

@@ -158,6 +158,13 @@ pub fn run(args: Args) -> Result<()> {
             );
         }
     }
+    crate::io::check_count("--rounds", args.rounds)?;
+    if !(args.fast_elastic.is_finite() && (1.0..=16.0).contains(&args.fast_elastic)) {
+        bail!(
+            "--fast-elastic must be in [1, 16] (1 = skip), got {}",
+            args.fast_elastic
+        );
+    }
     if args.balls < 20 {
         bail!("--balls must be at least 20, got {}", args.balls);
     }
@@ -211,7 +218,6 @@ pub fn run(args: Args) -> Result<()> {
             }
         }
     }
-    crate::io::check_count("--rounds", args.rounds)?;
     // What is printed is also kept for the performance report.
     let mut said: Vec<String> = Vec::new();
     macro_rules! say {
@@ -241,10 +247,11 @@ pub fn run(args: Args) -> Result<()> {
     }
     let bench::BenchRound {
         lines,
-        identical,
         yade_runs,
         mut yade_note,
+        ..
     } = rounds.last().cloned().expect("at least one round");
+    let identical = rounds.iter().all(|r| r.identical);
     if args.yade && yade_exe.is_none() {
         yade_note = Some("yade not found on PATH: not measured".to_string());
     }
@@ -313,11 +320,7 @@ pub fn run(args: Args) -> Result<()> {
         }
         say!(
             "bit-identical final state across thread counts: {}",
-            if identical && rounds.iter().all(|r| r.identical) {
-                "yes"
-            } else {
-                "NO"
-            }
+            if identical { "yes" } else { "NO" }
         );
         if rounds.len() > 1 {
             for l in bench::round_summary(&rounds) {
