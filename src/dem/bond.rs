@@ -13,7 +13,10 @@ use super::laws::{LawKind, LawState};
 use super::Vec3;
 
 /// One record between balls `i < j` (current indices). Forces and moments act on ball j;
-/// ball i gets the opposite.
+/// ball i gets the opposite. `repr(C)`: the vector bond kernel stores `fn_n` … `mb_nm` as
+/// one run of eight f64 (soa_kernel.rs checks the offsets); the small fields come first so
+/// the record stays 168 bytes.
+#[repr(C)]
 #[derive(Clone, Debug, PartialEq)]
 pub struct Bond {
     pub i: u32,
@@ -22,6 +25,8 @@ pub struct Bond {
     /// The record's law is live. Bonds clear it when they break (the pair goes on as an
     /// ordinary contact); flat joints and gapped contacts keep it for the life of the pair.
     pub intact: bool,
+    /// Set in the step it broke, cleared when the crack is logged.
+    pub(crate) just_broke: Option<CrackMode>,
     /// Bond radius R̄ (parallel bond, flat-joint interface: λ̄·min(R1,R2); contact bond,
     /// gapped contact: min(R1,R2)), m.
     pub radius_m: f64,
@@ -40,8 +45,6 @@ pub struct Bond {
     pub shear_strength_pa: f64,
     /// History of the frictional contact of the same pair.
     pub contact: ContactState,
-    /// Set in the step it broke, cleared when the crack is logged.
-    pub(crate) just_broke: Option<CrackMode>,
     /// Law-owned state (flat-joint elements); None for the other laws.
     pub state: Option<Box<LawState>>,
 }

@@ -192,7 +192,7 @@ pub(crate) fn bond_block(
             // SAFETY: the CPU has AVX2 (checked just above).
             return unsafe { bond_block_avx2(laws, balls, bonds, out, dt, lanes) };
         }
-        bond_block_any(laws, balls, bonds, out, dt, lanes)
+        bond_block_any::<false>(laws, balls, bonds, out, dt, lanes)
     })
 }
 
@@ -212,7 +212,7 @@ unsafe fn bond_block_avx512(
     dt: f64,
     lanes: &mut Lanes,
 ) -> bool {
-    bond_block_any(laws, balls, bonds, out, dt, lanes)
+    bond_block_any::<true>(laws, balls, bonds, out, dt, lanes)
 }
 
 /// `bond_block` compiled for AVX2. The same IEEE operations in wider registers (Rust never
@@ -228,11 +228,12 @@ unsafe fn bond_block_avx2(
     dt: f64,
     lanes: &mut Lanes,
 ) -> bool {
-    bond_block_any(laws, balls, bonds, out, dt, lanes)
+    bond_block_any::<false>(laws, balls, bonds, out, dt, lanes)
 }
 
+/// `WIDE`: compiled for AVX-512F (the vector kernel may use its transposed stores).
 #[inline(always)]
-fn bond_block_any(
+fn bond_block_any<const WIDE: bool>(
     laws: &Laws,
     balls: &Balls,
     bonds: &mut [Bond],
@@ -244,7 +245,7 @@ fn bond_block_any(
     let mut idx = [0u8; BLOCK];
     for (bs, os) in bonds.chunks_mut(BLOCK).zip(out.chunks_mut(BLOCK)) {
         if eligible(laws, bs) {
-            broke |= soa_bond_block(laws, balls, bs, os, dt, lanes);
+            broke |= soa_bond_block::<WIDE>(laws, balls, bs, os, dt, lanes);
             continue;
         }
         // A block that mixes parallel bonds with live records of laws without a vector

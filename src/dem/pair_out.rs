@@ -8,7 +8,8 @@ use super::Vec3;
 
 /// What one interaction exerts in a step: force on ball j (ball i gets −f2) and the
 /// torques on ball i (`t[0]`) and ball j (`t[1]`), indexed by side so the gather needs no
-/// branch.
+/// branch. `repr(C)`: the vector bond kernel stores the first eight components as one run.
+#[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct PairOut {
     pub f2: Vec3,

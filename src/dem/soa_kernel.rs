@@ -6,6 +6,7 @@
 use super::balls::Balls;
 use super::bond::Bond;
 use super::crack::CrackMode;
+use super::laws::linear_contact::ContactState;
 use super::laws::Laws;
 use super::pair_out::{PairOut, BLOCK};
 use super::Vec3;
@@ -70,7 +71,9 @@ const T2Y: usize = 37;
 const T2Z: usize = 38;
 /// Failure flag: 0 intact, 1 tension, 2 shear.
 const MODE: usize = 39;
-const NF: usize = 40;
+/// Sink of the record fields that `load_transposed` reads past or between the inputs.
+const JUNK: usize = 40;
+const NF: usize = 41;
 
 /// Rotate (x, y, z) into the current tangent plane as `to_tangent_plane` does.
 #[inline(always)]
@@ -93,7 +96,7 @@ fn tangent(n: [f64; 3], v: [f64; 3], spin: f64) -> [f64; 3] {
 /// Bond and contact laws over a block of at most `BLOCK` intact parallel bonds; writes the
 /// outputs, updates the bonds, returns true if one broke.
 #[inline(always)]
-pub(crate) fn soa_bond_block(
+pub(crate) fn soa_bond_block<const WIDE: bool>(
     laws: &Laws,
     balls: &Balls,
     bonds: &mut [Bond],
@@ -103,7 +106,7 @@ pub(crate) fn soa_bond_block(
 ) -> bool {
     debug_assert!(bonds.len() <= BLOCK && out.len() == bonds.len());
     let n = bonds.len();
-    soa_lanes(laws, balls, bonds, out, n, |k| k, dt, s)
+    soa_lanes::<WIDE>(laws, balls, bonds, out, n, |k| k, dt, s)
 }
 
 /// The same for the intact parallel bonds `idx` of a block that also holds records of laws
@@ -119,7 +122,7 @@ pub(crate) fn soa_bond_subset(
     s: &mut Lanes,
 ) -> bool {
     debug_assert!(idx.len() <= BLOCK && out.len() == bonds.len());
-    soa_lanes(
+    soa_lanes::<false>(
         laws,
         balls,
         bonds,
@@ -131,10 +134,171 @@ pub(crate) fn soa_bond_subset(
     )
 }
 
-/// Lane k holds bond `at(k)`, for k < n.
+/// Lanes that `store_transposed` moves into a bond record: `fn_n`, `fs_n`, `mt_nm`, `mb_nm`.
+const BOND_FORCES: [usize; 8] = [FN, FSX, FSY, FSZ, MT, MBX, MBY, MBZ];
+/// Lanes of the first eight components of a `PairOut` (`f2`, `t[0]`, `t[1].x`, `t[1].y`).
+const OUT_FIRST8: [usize; 8] = [F2X, F2Y, F2Z, T1X, T1Y, T1Z, T2X, T2Y];
+
+/// Lanes that `load_transposed` fills from the eight f64 of a record that start at
+/// `radius_m` (`radius_m`, `d0_m`, `fn_n`, `fs_n`, `mt_nm`, `mb_nm.x`) and at `mb_nm.y`
+/// (`mb_nm.y`, `mb_nm.z`, the strengths, `contact.fs`, `contact.mr.x`); inputs the laws do
+/// not read go to JUNK.
+const BOND_IN_LO: [usize; 8] = [RB, D0, JUNK, FSX, FSY, FSZ, MT, MBX];
+const BOND_IN_HI: [usize; 8] = [MBY, MBZ, SIG, TAU, CFX, CFY, CFZ, JUNK];
+
+// The transposed loads and stores move runs of eight f64 from `radius_m`, `mb_nm.y`, `fn_n`
+// and `f2.x`: the fields must be contiguous and in this order.
+const _: () = {
+    use std::mem::offset_of;
+    let f = offset_of!(Bond, fn_n);
+    assert!(offset_of!(Bond, radius_m) == f - 16 && offset_of!(Bond, d0_m) == f - 8);
+    assert!(offset_of!(Bond, fs_n) == f + 8 && offset_of!(Bond, mt_nm) == f + 32);
+    assert!(offset_of!(Bond, mb_nm) == f + 40 && std::mem::size_of::<Vec3>() == 24);
+    assert!(offset_of!(Bond, tensile_strength_pa) == f + 64);
+    assert!(offset_of!(Bond, shear_strength_pa) == f + 72);
+    assert!(offset_of!(Bond, contact) == f + 80 && offset_of!(ContactState, fs) == 0);
+    assert!(offset_of!(ContactState, mr) == 24);
+    assert!(offset_of!(PairOut, f2) == 0 && offset_of!(PairOut, t) == 24);
+    // repr(C) kept the record at its size before the layout was fixed (memory per ball).
+    assert!(std::mem::size_of::<Bond>() <= 168);
+};
+
+/// The next block's record `k` brought towards the cache while this block is gathered:
+/// the records are read in order, but the hardware prefetcher follows their 168-byte
+/// stride too late (measured: a fifth of the bond pass waited on the first touch).
+#[inline(always)]
+fn prefetch_next_block(bonds: &[Bond], k: usize) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+        let p = bonds.as_ptr().wrapping_add(BLOCK + k) as *const i8;
+        let last = std::mem::size_of::<Bond>() - 1;
+        // SAFETY: a prefetch never faults, whatever the address (past the end is harmless).
+        unsafe {
+            _mm_prefetch::<_MM_HINT_T0>(p);
+            _mm_prefetch::<_MM_HINT_T0>(p.wrapping_add(64));
+            _mm_prefetch::<_MM_HINT_T0>(p.wrapping_add(128));
+            _mm_prefetch::<_MM_HINT_T0>(p.wrapping_add(last));
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = (bonds, k);
+}
+
+/// The 8×8 matrix of rows `r` transposed in registers: unpack pairs, permute quads, shuffle
+/// halves. Moves bits, computes nothing.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+#[inline]
+fn transpose8(r: [std::arch::x86_64::__m512d; 8]) -> [std::arch::x86_64::__m512d; 8] {
+    use std::arch::x86_64::*;
+    // t0 = r0[0] r1[0] r0[2] r1[2] r0[4] r1[4] r0[6] r1[6]; t1 the odd lanes; and so on.
+    let t0 = _mm512_unpacklo_pd(r[0], r[1]);
+    let t1 = _mm512_unpackhi_pd(r[0], r[1]);
+    let t2 = _mm512_unpacklo_pd(r[2], r[3]);
+    let t3 = _mm512_unpackhi_pd(r[2], r[3]);
+    let t4 = _mm512_unpacklo_pd(r[4], r[5]);
+    let t5 = _mm512_unpackhi_pd(r[4], r[5]);
+    let t6 = _mm512_unpacklo_pd(r[6], r[7]);
+    let t7 = _mm512_unpackhi_pd(r[6], r[7]);
+    // Lanes 0 and 4 (`lo`), 2 and 6 (`hi`) of four rows; from t1, t3 lanes 1 and 5, 3 and 7.
+    let lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
+    let hi = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+    let s = [
+        _mm512_permutex2var_pd(t0, lo, t2),
+        _mm512_permutex2var_pd(t1, lo, t3),
+        _mm512_permutex2var_pd(t0, hi, t2),
+        _mm512_permutex2var_pd(t1, hi, t3),
+    ];
+    let u = [
+        _mm512_permutex2var_pd(t4, lo, t6),
+        _mm512_permutex2var_pd(t5, lo, t7),
+        _mm512_permutex2var_pd(t4, hi, t6),
+        _mm512_permutex2var_pd(t5, hi, t7),
+    ];
+    [
+        _mm512_shuffle_f64x2::<0x44>(s[0], u[0]),
+        _mm512_shuffle_f64x2::<0x44>(s[1], u[1]),
+        _mm512_shuffle_f64x2::<0x44>(s[2], u[2]),
+        _mm512_shuffle_f64x2::<0x44>(s[3], u[3]),
+        _mm512_shuffle_f64x2::<0xEE>(s[0], u[0]),
+        _mm512_shuffle_f64x2::<0xEE>(s[1], u[1]),
+        _mm512_shuffle_f64x2::<0xEE>(s[2], u[2]),
+        _mm512_shuffle_f64x2::<0xEE>(s[3], u[3]),
+    ]
+}
+
+/// Lanes `k0..k0 + 8` of the eight `rows`, transposed: the record `q` strides after `dst`
+/// receives lane k0 + q of rows[0], rows[1], …, rows[7] as eight contiguous f64.
+///
+/// # Safety
+/// The CPU has AVX-512F; `k0 + 8 <= BLOCK`; `dst + q·stride_bytes` is valid for eight f64
+/// writes for q < 8.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+#[inline]
+unsafe fn store_transposed(
+    a: &[[f64; BLOCK]; NF],
+    rows: [usize; 8],
+    k0: usize,
+    dst: *mut f64,
+    stride_bytes: usize,
+) {
+    use std::arch::x86_64::*;
+    let row = |r: usize| _mm512_loadu_pd(a[rows[r]][k0..k0 + 8].as_ptr());
+    let t = transpose8([
+        row(0),
+        row(1),
+        row(2),
+        row(3),
+        row(4),
+        row(5),
+        row(6),
+        row(7),
+    ]);
+    for (q, v) in t.into_iter().enumerate() {
+        _mm512_storeu_pd(dst.byte_add(q * stride_bytes), v);
+    }
+}
+
+/// The inverse: lane k0 + q of rows[0], …, rows[7] receives the eight contiguous f64 of the
+/// record `q` strides after `src`.
+///
+/// # Safety
+/// The CPU has AVX-512F; `k0 + 8 <= BLOCK`; `src + q·stride_bytes` is valid for eight f64
+/// reads for q < 8.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+#[inline]
+unsafe fn load_transposed(
+    a: &mut [[f64; BLOCK]; NF],
+    rows: [usize; 8],
+    k0: usize,
+    src: *const f64,
+    stride_bytes: usize,
+) {
+    use std::arch::x86_64::*;
+    let rec = |q: usize| _mm512_loadu_pd(src.byte_add(q * stride_bytes));
+    let t = transpose8([
+        rec(0),
+        rec(1),
+        rec(2),
+        rec(3),
+        rec(4),
+        rec(5),
+        rec(6),
+        rec(7),
+    ]);
+    for (c, v) in t.into_iter().enumerate() {
+        _mm512_storeu_pd(a[rows[c]][k0..k0 + 8].as_mut_ptr(), v);
+    }
+}
+
+/// Lane k holds bond `at(k)`, for k < n. `WIDE`: the caller is compiled for AVX-512F and
+/// `at` is the identity, so the results may leave the lanes through `store_transposed`.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn soa_lanes(
+fn soa_lanes<const WIDE: bool>(
     laws: &Laws,
     balls: &Balls,
     bonds: &mut [Bond],
@@ -159,7 +323,20 @@ fn soa_lanes(
     );
     // Gather: the balls' state and the bond's, copied in; the kinematics are computed in
     // the vector loop below.
+    let wide = if WIDE { n - n % 8 } else { 0 };
+    #[cfg(target_arch = "x86_64")]
+    for k0 in (0..wide).step_by(8) {
+        let r = &bonds[k0];
+        // SAFETY: WIDE is only set by callers compiled for AVX-512F; each source is eight
+        // contiguous f64 of one of the records k0..k0 + 8 (repr(C), offsets checked above).
+        unsafe {
+            let s = std::mem::size_of::<Bond>();
+            load_transposed(a, BOND_IN_LO, k0, std::ptr::addr_of!(r.radius_m), s);
+            load_transposed(a, BOND_IN_HI, k0, std::ptr::addr_of!(r.mb_nm.y), s);
+        }
+    }
     for k in 0..n {
+        prefetch_next_block(bonds, k);
         let b = &bonds[at(k)];
         let (i, j) = (b.i as usize, b.j as usize);
         assert!(i < nb && j < nb, "bond ({i}, {j}) past the {nb} balls");
@@ -180,6 +357,9 @@ fn soa_lanes(
         a[W2Z][k] = w2.z;
         a[R1][k] = radius[i];
         a[R2][k] = radius[j];
+        if k < wide {
+            continue;
+        }
         a[D0][k] = b.d0_m;
         a[RB][k] = b.radius_m;
         a[SIG][k] = b.tensile_strength_pa;
@@ -342,15 +522,38 @@ fn soa_lanes(
         a[T2Y][k] = c[1] * -l2 + m[1];
         a[T2Z][k] = c[2] * -l2 + m[2];
     }
-    // Scatter back.
+    // Scatter back. Eight lanes at a time, the bond's eight contiguous forces and moments and
+    // the output's first eight components leave through a register transpose where the CPU
+    // has AVX-512F; the compiler's own version of this loop used gathers, which cost more
+    // than the laws (the same values land in the same places either way).
+    #[cfg(target_arch = "x86_64")]
+    for k0 in (0..wide).step_by(8) {
+        let (bs, os) = (&mut bonds[k0..k0 + 8], &mut out[k0..k0 + 8]);
+        // SAFETY: WIDE is only set by callers compiled for AVX-512F; each destination is
+        // eight contiguous f64 of one of these eight records (the repr(C) layouts of Bond
+        // and PairOut, checked at compile time).
+        unsafe {
+            let b0 = std::ptr::addr_of_mut!(bs[0].fn_n);
+            store_transposed(a, BOND_FORCES, k0, b0, std::mem::size_of::<Bond>());
+            let o0 = std::ptr::addr_of_mut!(os[0].f2.x);
+            store_transposed(a, OUT_FIRST8, k0, o0, std::mem::size_of::<PairOut>());
+        }
+    }
     let mut broke = false;
     for k in 0..n {
         let m = at(k);
         let (b, o) = (&mut bonds[m], &mut out[m]);
-        b.fn_n = a[FN][k];
-        b.fs_n = Vec3::new(a[FSX][k], a[FSY][k], a[FSZ][k]);
-        b.mt_nm = a[MT][k];
-        b.mb_nm = Vec3::new(a[MBX][k], a[MBY][k], a[MBZ][k]);
+        if k >= wide {
+            b.fn_n = a[FN][k];
+            b.fs_n = Vec3::new(a[FSX][k], a[FSY][k], a[FSZ][k]);
+            b.mt_nm = a[MT][k];
+            b.mb_nm = Vec3::new(a[MBX][k], a[MBY][k], a[MBZ][k]);
+            o.f2 = Vec3::new(a[F2X][k], a[F2Y][k], a[F2Z][k]);
+            o.t[0] = Vec3::new(a[T1X][k], a[T1Y][k], a[T1Z][k]);
+            o.t[1].x = a[T2X][k];
+            o.t[1].y = a[T2Y][k];
+        }
+        o.t[1].z = a[T2Z][k];
         b.contact.fs = Vec3::new(a[CFX][k], a[CFY][k], a[CFZ][k]);
         // Rolling moment cleared once apart, as a bit mask: touching and apart bonds are
         // interleaved, and a branch here mispredicts often. Same bits as the branch
@@ -370,11 +573,6 @@ fn soa_lanes(
             });
             broke = true;
         }
-        o.f2 = Vec3::new(a[F2X][k], a[F2Y][k], a[F2Z][k]);
-        o.t = [
-            Vec3::new(a[T1X][k], a[T1Y][k], a[T1Z][k]),
-            Vec3::new(a[T2X][k], a[T2Y][k], a[T2Z][k]),
-        ];
     }
     broke
 }
@@ -388,6 +586,37 @@ mod tests {
     use crate::params::MicroParams;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
+
+    /// The register transpose against its definition, on every row order the kernel uses
+    /// and on records of both strides.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn store_transposed_is_a_transpose() {
+        if !std::arch::is_x86_feature_detected!("avx512f") {
+            eprintln!("skipped: this CPU has no AVX-512F");
+            return;
+        }
+        let mut a = Lanes::new();
+        for (f, row) in a.0.iter_mut().enumerate() {
+            for (k, v) in row.iter_mut().enumerate() {
+                *v = (f * 1000 + k) as f64;
+            }
+        }
+        for rows in [BOND_FORCES, OUT_FIRST8] {
+            for k0 in [0, 8, BLOCK - 8] {
+                // Records of 11 f64 (a stride that is no power of two), eight written each.
+                let mut dst = vec![-1.0f64; 8 * 11];
+                // SAFETY: AVX-512F checked above; record q spans dst[11q..11q + 8].
+                unsafe { store_transposed(&a.0, rows, k0, dst.as_mut_ptr(), 11 * 8) };
+                for q in 0..8 {
+                    for (c, &f) in rows.iter().enumerate() {
+                        assert_eq!(dst[11 * q + c], a.0[f][k0 + q], "record {q}, column {c}");
+                    }
+                    assert!(dst[11 * q + 8..11 * q + 11].iter().all(|&v| v == -1.0));
+                }
+            }
+        }
+    }
 
     fn close(a: f64, b: f64) -> bool {
         (a - b).abs() <= 1e-12 * (a.abs() + b.abs()) + 1e-300
@@ -463,8 +692,21 @@ mod tests {
         let mut lanes = Lanes::new();
         for (bs, os) in a.chunks_mut(BLOCK).zip(oa.chunks_mut(BLOCK)) {
             assert!(eligible(&laws, bs));
-            soa_bond_block(&laws, &balls, bs, os, dt, &mut lanes);
+            soa_bond_block::<false>(&laws, &balls, bs, os, dt, &mut lanes);
         }
+        // The dispatching entry (on an AVX-512F CPU: the transposed stores, for full groups
+        // of eight and the scalar tail of the last block) gives the same bits.
+        let mut w = bonds.clone();
+        let mut ow = vec![PairOut::default(); n];
+        crate::dem::interaction::bond_block(&laws, &balls, &mut w, &mut ow, dt);
+        assert_eq!(format!("{w:?}"), format!("{a:?}"), "bits of the records");
+        let bits = |o: &[PairOut]| {
+            o.iter()
+                .flat_map(|o| [o.f2, o.t[0], o.t[1]])
+                .flat_map(|v| [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()])
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(bits(&ow), bits(&oa));
         for (bd, o) in b.iter_mut().zip(ob.iter_mut()) {
             let g = geom(&balls, bd.i as usize, bd.j as usize, dt);
             bond_law(&laws, bd, &g, dt, o);

@@ -8,7 +8,9 @@ use crate::dem::geometry::{to_tangent_plane, PairGeom};
 use crate::dem::Vec3;
 use crate::params::MicroParams;
 
-/// History of one contact: shear force and rolling moment on ball 2.
+/// History of one contact: shear force and rolling moment on ball 2. `repr(C)`: the vector
+/// bond kernel reads a bond record's fields as runs of f64 (soa_kernel.rs checks offsets).
+#[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ContactState {
     pub fs: Vec3,
