@@ -8,6 +8,7 @@ use anyhow::{bail, Result};
 
 use crate::bench::performance as perf;
 use crate::bench::{self as bench, BenchReport, BenchSpec};
+use crate::virtual_lab::RunOptions;
 
 /// Arguments of `rockfit bench`.
 #[derive(clap::Args, Debug)]
@@ -159,12 +160,7 @@ pub fn run(args: Args) -> Result<()> {
         }
     }
     crate::io::check_count("--rounds", args.rounds)?;
-    if !(args.fast_elastic.is_finite() && (1.0..=16.0).contains(&args.fast_elastic)) {
-        bail!(
-            "--fast-elastic must be in [1, 16] (1 = skip), got {}",
-            args.fast_elastic
-        );
-    }
+    RunOptions::check_fast_elastic_flag(args.fast_elastic)?;
     if args.balls < 20 {
         bail!("--balls must be at least 20, got {}", args.balls);
     }

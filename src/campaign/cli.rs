@@ -141,9 +141,7 @@ pub fn validate_args(a: &Args) -> Result<()> {
     if let Some(m) = a.max_steps {
         crate::io::check_count("--max-steps", m as usize)?;
     }
-    if !(a.fast_elastic.is_finite() && (1.0..=16.0).contains(&a.fast_elastic)) {
-        bail!("--fast-elastic must be in [1, 16], got {}", a.fast_elastic);
-    }
+    RunOptions::check_fast_elastic_flag(a.fast_elastic)?;
     if a.study.is_some() {
         for (set, name) in [
             (a.seeds.is_some(), "--seeds"),

@@ -558,6 +558,17 @@ impl RunOptions {
         Ok(())
     }
 
+    /// A `--fast-elastic` value of a command line, checked as `validate` checks the option
+    /// (the one range), the message naming the flag.
+    pub fn check_fast_elastic_flag(factor: f64) -> anyhow::Result<()> {
+        RunOptions {
+            fast_elastic_factor: factor,
+            ..RunOptions::default()
+        }
+        .validate()
+        .map_err(|e| anyhow::anyhow!("--fast-elastic (1 = constant rate): {e}"))
+    }
+
     /// The loading rate used for a sample: the explicit one or the auto rate.
     pub fn strain_per_step_for(&self, sample: &SampleSpec) -> f64 {
         self.strain_per_step
