@@ -21,6 +21,8 @@ pub mod settings;
 pub mod snapshot;
 pub mod soa_kernel;
 pub mod timestep;
+#[cfg(target_arch = "x86_64")]
+pub(crate) mod transpose;
 pub mod vtk;
 pub mod wall;
 pub mod world;
