@@ -219,13 +219,17 @@ fn soa_lanes<const WIDE: bool>(
     let wide = if WIDE { n - n % 8 } else { 0 };
     #[cfg(target_arch = "x86_64")]
     for k0 in (0..wide).step_by(8) {
-        let r = &bonds[k0];
+        // The pointers come from the slice of the eight records, so they may reach all of
+        // them; the field offsets are added to it.
+        let r = bonds[k0..k0 + 8].as_ptr() as *const u8;
+        let lo = std::mem::offset_of!(Bond, radius_m);
+        let hi = std::mem::offset_of!(Bond, mb_nm) + 8;
         // SAFETY: WIDE is only set by callers compiled for AVX-512F; each source is eight
         // contiguous f64 of one of the records k0..k0 + 8 (repr(C), offsets checked above).
         unsafe {
             let s = std::mem::size_of::<Bond>();
-            load_transposed(a, BOND_IN_LO, k0, std::ptr::addr_of!(r.radius_m), s);
-            load_transposed(a, BOND_IN_HI, k0, std::ptr::addr_of!(r.mb_nm.y), s);
+            load_transposed(a, BOND_IN_LO, k0, r.add(lo) as *const f64, s);
+            load_transposed(a, BOND_IN_HI, k0, r.add(hi) as *const f64, s);
         }
     }
     for k in 0..n {
@@ -421,15 +425,16 @@ fn soa_lanes<const WIDE: bool>(
     // than the laws (the same values land in the same places either way).
     #[cfg(target_arch = "x86_64")]
     for k0 in (0..wide).step_by(8) {
-        let (bs, os) = (&mut bonds[k0..k0 + 8], &mut out[k0..k0 + 8]);
+        let bs = bonds[k0..k0 + 8].as_mut_ptr() as *mut u8;
+        let os = out[k0..k0 + 8].as_mut_ptr() as *mut f64;
         // SAFETY: WIDE is only set by callers compiled for AVX-512F; each destination is
-        // eight contiguous f64 of one of these eight records (the repr(C) layouts of Bond
-        // and PairOut, checked at compile time).
+        // eight contiguous f64 of one of these eight records, reached from the slice of all
+        // eight (the repr(C) layouts of Bond and PairOut, checked at compile time; f2.x is
+        // PairOut's first field).
         unsafe {
-            let b0 = std::ptr::addr_of_mut!(bs[0].fn_n);
+            let b0 = bs.add(std::mem::offset_of!(Bond, fn_n)) as *mut f64;
             store_transposed(a, BOND_FORCES, k0, b0, std::mem::size_of::<Bond>());
-            let o0 = std::ptr::addr_of_mut!(os[0].f2.x);
-            store_transposed(a, OUT_FIRST8, k0, o0, std::mem::size_of::<PairOut>());
+            store_transposed(a, OUT_FIRST8, k0, os, std::mem::size_of::<PairOut>());
         }
     }
     let mut broke = false;
