@@ -50,6 +50,10 @@ pub struct GenesisRow {
     pub phases: Vec<(&'static str, u64, f64)>,
     /// Wall time of bonding (candidate search and bond records), s; included in `wall_s`.
     pub bond_s: f64,
+    /// Core statistics of the packing, and floaters grown / removed (its fidelity).
+    pub core: crate::virtual_lab::genesis::CoreStats,
+    pub floaters_grown: usize,
+    pub floaters_removed: usize,
 }
 
 /// CPU time of the whole process (all threads), s: utime + stime of `/proc/self/stat`.
@@ -94,6 +98,9 @@ pub fn time_genesis(balls: usize, seed: u64, opts: &GenesisOptions) -> Result<Ge
         bytes_per_ball: world.memory_bytes() as f64 / n.max(1) as f64,
         phases: prof.phases,
         bond_s,
+        core: packed.core,
+        floaters_grown: packed.floaters_grown,
+        floaters_removed: packed.floaters_removed,
     })
 }
 
@@ -149,6 +156,27 @@ pub fn table(rows: &[GenesisRow], schedule: GenesisSchedule, threads: usize) -> 
     }
     if let Some(e) = fitted_exponent(rows) {
         s += &format!("fitted exponent (wall s ∝ balls^e): e = {e:.2}\n");
+    }
+    s += "packing (core: centres more than 2 Dmin inside every face):\n";
+    s += &format!(
+        "{:>8} {:>10} {:>14} {:>13} {:>14} {:>16}\n",
+        "balls",
+        "core balls",
+        "core porosity",
+        "contacts/ball",
+        "floaters grown",
+        "floaters removed"
+    );
+    for r in rows {
+        s += &format!(
+            "{:>8} {:>10} {:>14.4} {:>13.3} {:>14} {:>16}\n",
+            r.balls,
+            r.core.balls,
+            r.core.porosity,
+            r.core.coordination,
+            r.floaters_grown,
+            r.floaters_removed
+        );
     }
     s += "phases (steps, wall s):\n";
     for r in rows {
@@ -207,6 +235,9 @@ mod tests {
             bytes_per_ball: 1.0,
             phases: vec![],
             bond_s: 0.0,
+            core: Default::default(),
+            floaters_grown: 0,
+            floaters_removed: 0,
         }
     }
 
