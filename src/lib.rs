@@ -16,6 +16,7 @@ pub mod interrupt;
 pub mod io;
 pub mod lock;
 pub mod measured;
+pub mod paper;
 pub mod params;
 pub mod progress;
 pub mod stability;

@@ -13,6 +13,7 @@ use super::identify::{identify_all, Identification, MAX_REL_HALF_WIDTH};
 use super::measure::Measured;
 use super::observer::History;
 use crate::measured::{LabData, MacroProps, Stat};
+use crate::paper;
 use crate::params::MicroParams;
 
 /// How the calibration was run.
@@ -115,37 +116,49 @@ pub fn table_md(lab: &LabData, mac: &MacroProps, cal: &Calibration, run: &RunInf
         Option<Stat>,
         fn(&ModelProps) -> Option<Measured>,
         usize,
-        &str,
+        (f64, usize),
     )> = vec![
         (
             "UCS (MPa)",
             mac.ucs_mpa.clone(),
             |m| Some(m.ucs_mpa),
             2,
-            "5.63",
+            (paper::MODEL_UCS_MPA, 2),
         ),
         (
             "T, Brazilian (MPa)",
             mac.tensile_mpa.clone(),
             |m| m.tensile_mpa,
             2,
-            "1.35",
+            (paper::MODEL_TENSILE_MPA, 2),
         ),
-        ("c (MPa)", c_lab, |m| m.cohesion_mpa, 2, "2.0"),
-        ("φ (°)", phi_lab, |m| m.friction_angle_deg, 1, "22"),
+        (
+            "c (MPa)",
+            c_lab,
+            |m| m.cohesion_mpa,
+            2,
+            (paper::MODEL_COHESION_MPA, 1),
+        ),
+        (
+            "φ (°)",
+            phi_lab,
+            |m| m.friction_angle_deg,
+            1,
+            (paper::MODEL_FRICTION_ANGLE_DEG, 0),
+        ),
         (
             "E (GPa)",
             mac.youngs_modulus_gpa.clone(),
             |m| Some(m.youngs_modulus_gpa),
             3,
-            "1.03",
+            (paper::MODEL_E_GPA, 2),
         ),
         (
             "ν",
             mac.poisson_ratio.clone(),
             |m| Some(m.poisson_ratio),
             3,
-            "0.22",
+            (paper::MODEL_POISSON, 2),
         ),
     ];
     let mut s = crate::io::report_header(&run.command, run.wall_time_s);
@@ -176,7 +189,7 @@ pub fn table_md(lab: &LabData, mac: &MacroProps, cal: &Calibration, run: &RunInf
     );
     s += "Model values are the mean over seeds ± the seed-to-seed standard deviation; lab values ± their sample standard deviation (c, φ: ± the regression's standard error). ✓: within the model's seed std or 5 % of the lab value, whichever is larger.\n\n";
     s += "| Property | Lab | Model, σ̄c = τ̄c (paper-style) | Error | Model, polished (σ̄c ≠ τ̄c) | Error | Paper's PFC model |\n|---|---|---|---|---|---|---|\n";
-    for (name, l, get, d, paper) in rows {
+    for (name, l, get, d, (paper, paper_d)) in rows {
         let lv = l.as_ref().map(|x| x.mean);
         let [a, ae] = model_cells(lv, get(&cal.model).as_ref(), d);
         let [b, be] = match pol {
@@ -184,7 +197,7 @@ pub fn table_md(lab: &LabData, mac: &MacroProps, cal: &Calibration, run: &RunInf
             None => ["—".into(), "".into()],
         };
         s += &format!(
-            "| {name} | {} | {a} | {ae} | {b} | {be} | {paper} |\n",
+            "| {name} | {} | {a} | {ae} | {b} | {be} | {paper:.paper_d$} |\n",
             lab_cell(l.as_ref(), d)
         );
     }

@@ -14,6 +14,7 @@ use super::runner::Stats;
 use super::schedule::State;
 use crate::criteria::{format_params, CriterionKind, FitMode, FitSet, StressTable};
 use crate::io::{write_atomic, write_json};
+use crate::paper::{MODEL_BALLS as PAPER_BALLS, MODEL_UCS_MPA as PAPER_MODEL_UCS_MPA};
 use crate::stability::StabilityReport;
 use crate::virtual_lab::stereonet::{project, write_stereonet_svg};
 
@@ -66,12 +67,6 @@ pub const PAPER_LIMITED_MPA: [(CriterionKind, f64, f64); 3] = [
 ];
 /// The largest strength gain from σ2 the paper saw, %.
 pub const PAPER_MAX_SIGMA2_GAIN_PCT: f64 = 25.0;
-/// The paper's model: UCS (MPa), resolution L/Dmin and ball count.
-pub const PAPER_MODEL_UCS_MPA: f64 = 5.63;
-/// The paper's PFC3D model's Young's modulus (GPa) and Poisson's ratio with Table 4.
-pub const PAPER_MODEL_E_GPA: f64 = 1.03;
-pub const PAPER_MODEL_POISSON: f64 = 0.22;
-pub const PAPER_BALLS: usize = 103_663;
 
 /// What the run took and under which load.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]

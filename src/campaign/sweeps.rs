@@ -731,7 +731,10 @@ fn inverse_fit(l: &[f64], y: &[f64], at: f64) -> Option<(f64, f64, f64)> {
 /// A resolution study's extrapolation to the paper's L/Dmin, per compression test, with
 /// the paper's PFC3D values beside it when the base is Table 4 unchanged.
 fn extrapolation_md(spec: &StudySpec, r: &StudyResult) -> String {
-    use super::report::{PAPER_MODEL_E_GPA, PAPER_MODEL_POISSON, PAPER_MODEL_UCS_MPA};
+    use crate::paper::{
+        MODEL_E_GPA as PAPER_MODEL_E_GPA, MODEL_POISSON as PAPER_MODEL_POISSON,
+        MODEL_UCS_MPA as PAPER_MODEL_UCS_MPA,
+    };
     use crate::virtual_lab::spec::PAPER_RESOLUTION;
     let mut s = String::new();
     for t in spec.tests.iter().filter(|t| !t.needs_disc()) {
