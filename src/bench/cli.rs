@@ -90,6 +90,11 @@ pub struct Args {
     /// 29-state campaign.
     #[arg(long, value_delimiter = ',')]
     pub time_to_solution: Vec<f64>,
+    /// With --time-to-solution: also run the timed true-triaxial test at this L/Dmin (59.3 is
+    /// the paper's: hours on 2 cores) and check the projection against it (balls, genesis
+    /// and test CPU time).
+    #[arg(long)]
+    pub measured_true_triaxial: Option<f64>,
     /// Output of YADE's bonded UCS test (`yade -n -x -j1 ../shared/peers/yade_bonded_ucs.py
     /// 10000 0.1 > FILE`), compared with rockfit's test on the most similar sample.
     #[arg(long)]
@@ -142,6 +147,14 @@ pub fn run(args: Args) -> Result<()> {
             bail!("--time-to-solution: L/Dmin values must be ascending, in [5, 200], got {r}");
         }
         last = r;
+    }
+    if let Some(r) = args.measured_true_triaxial {
+        if args.time_to_solution.len() < 2 {
+            bail!("--measured-true-triaxial needs --time-to-solution with two L/Dmin at least (the projection fits the two largest)");
+        }
+        if !(r.is_finite() && r > last && r <= 200.0) {
+            bail!("--measured-true-triaxial: L/Dmin must be above the largest of --time-to-solution ({last}) and at most 200, got {r}");
+        }
     }
     if args.report.is_some() && args.time_to_solution.is_empty() {
         bail!("--report needs --time-to-solution");
@@ -442,6 +455,24 @@ fn time_to_solution(
     let tt = perf::time_test(&tt_spec, r0, args.seed, &scratch)?;
     println!("{}", tt.text());
     let projection = perf::project(&ucs, &tt);
+    let measured = match args.measured_true_triaxial {
+        Some(res) => {
+            eprintln!(
+                "time to solution: true triaxial at L/Dmin {res} (the projection's check) ..."
+            );
+            let m = perf::time_test(&tt_spec, res, args.seed, &scratch)?;
+            println!("{}", m.text());
+            let p = perf::project_to(&ucs, &tt, res);
+            if let Some(p) = &p {
+                println!(
+                    "projection check at L/Dmin {res}: {}",
+                    perf::check_text(&m, p)
+                );
+            }
+            Some((m, p))
+        }
+        None => None,
+    };
     if let Some(p) = &projection {
         println!(
             "projected at L/Dmin {}: {:.0} balls, CPU time: genesis {:.0} s, UCS test {:.0} s, true-triaxial test {:.0} s, {}-state campaign {:.1} h CPU, at best {:.1} h on 2 cores (goal <= 6 h)",
@@ -522,6 +553,7 @@ fn time_to_solution(
             same_size: same_size.as_ref(),
             schedule: schedule.as_deref().map(|r| (r, args.fast_elastic)),
             bytes_per_ball: memory.map(|m| (m.state_bytes as f64 / m.balls as f64, m.balls)),
+            measured: measured.as_ref().map(|(m, p)| (m, p.clone())),
         });
         perf::write(dir, &text)?;
         println!("wrote {}", dir.join("README.md").display());

@@ -248,6 +248,8 @@ pub fn run_yade_ucs(yade: &Path, script: &Path) -> Result<(YadeUcs, String)> {
 /// Projections to the paper's resolution from the measured lines.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Projection {
+    /// The L/Dmin projected to.
+    pub resolution: f64,
     /// Genesis CPU time grows as balls^p; p fitted to the two largest UCS samples.
     pub genesis_exponent: f64,
     pub balls: f64,
@@ -261,13 +263,19 @@ pub struct Projection {
     pub campaign_cpu_s: f64,
 }
 
-/// Project from the UCS lines (sorted by resolution) and a true-triaxial line.
+/// Project from the UCS lines (sorted by resolution) and a true-triaxial line to the paper's
+/// resolution.
 pub fn project(ucs: &[TtsLine], tt: &TtsLine) -> Option<Projection> {
+    project_to(ucs, tt, PAPER_RESOLUTION)
+}
+
+/// The same projection to L/Dmin `resolution` (to check it against a measured test there).
+pub fn project_to(ucs: &[TtsLine], tt: &TtsLine, resolution: f64) -> Option<Projection> {
     let top = ucs.last()?;
     let prev = ucs.get(ucs.len().checked_sub(2)?)?;
     let p =
         (top.genesis_cpu_s / prev.genesis_cpu_s).ln() / (top.balls as f64 / prev.balls as f64).ln();
-    let s = PAPER_RESOLUTION / top.resolution;
+    let s = resolution / top.resolution;
     let balls = top.balls as f64 * s.powi(3);
     let genesis = top.genesis_cpu_s * (balls / top.balls as f64).powf(p);
     let ucs_test = top.test_cpu_s * s.powi(4);
@@ -275,6 +283,7 @@ pub fn project(ucs: &[TtsLine], tt: &TtsLine) -> Option<Projection> {
     let same_res = ucs.iter().find(|l| l.resolution == tt.resolution)?;
     let tt_test = ucs_test * tt.test_cpu_s / same_res.test_cpu_s;
     Some(Projection {
+        resolution,
         genesis_exponent: p,
         balls,
         genesis_cpu_s: genesis,
@@ -331,6 +340,25 @@ pub struct PerfReport<'a> {
     pub schedule: Option<(&'a [Vec<ScheduleRow>], f64)>,
     /// Bytes per ball and the ball count of the world measured.
     pub bytes_per_ball: Option<(f64, usize)>,
+    /// A true-triaxial test measured at a high resolution, with the projection to it.
+    pub measured: Option<(&'a TtsLine, Option<Projection>)>,
+}
+
+/// How a measured test compares with its projection: balls, genesis and test CPU time.
+pub fn check_text(m: &TtsLine, p: &Projection) -> String {
+    format!(
+        "{} balls (projected {:.0}, {:.2}×); genesis {} CPU (projected {}, {:.2}×); test {} CPU \
+         (projected {}, {:.2}×)",
+        m.balls,
+        p.balls,
+        m.balls as f64 / p.balls,
+        h(m.genesis_cpu_s),
+        h(p.genesis_cpu_s),
+        m.genesis_cpu_s / p.genesis_cpu_s,
+        h(m.test_cpu_s),
+        h(p.tt_test_cpu_s),
+        m.test_cpu_s / p.tt_test_cpu_s
+    )
 }
 
 fn h(s: f64) -> String {
@@ -352,7 +380,8 @@ pub fn render(r: &PerfReport) -> String {
     s += "```\n\n## Whole tests\n\n";
     s += "| test | L/Dmin | balls | bonds | steps | genesis wall / CPU | test wall / CPU | total wall | peak, MPa |\n";
     s += "|---|---|---|---|---|---|---|---|---|\n";
-    for l in r.ucs.iter().chain(std::iter::once(r.tt)) {
+    let measured = r.measured.as_ref().map(|(m, _)| *m);
+    for l in r.ucs.iter().chain(std::iter::once(r.tt)).chain(measured) {
         let _ = writeln!(
             s,
             "| {} | {} | {} | {} | {} | {} / {} | {} / {} | {} | {:.2} |",
@@ -383,15 +412,24 @@ pub fn render(r: &PerfReport) -> String {
              {} after genesis (ball-steps ∝ (L/Dmin)⁴ at the measured rate of the largest \
              sample). The {CAMPAIGN_STATES}-state true-triaxial campaign with one seed: one \
              genesis + {CAMPAIGN_STATES} tests = **{} CPU**, at best {} on 2 cores of its own \
-             (goal ≤ 6 h). Projected, not measured: no paper-resolution test was run for this \
-             report.\n",
+             (goal ≤ 6 h). {}\n",
             p.balls,
             h(p.genesis_cpu_s),
             p.genesis_exponent,
             h(p.ucs_test_cpu_s),
             h(p.tt_test_cpu_s),
             h(p.campaign_cpu_s),
-            h(0.5 * p.campaign_cpu_s)
+            h(0.5 * p.campaign_cpu_s),
+            match &r.measured {
+                Some((m, Some(mp))) => format!(
+                    "Checked by the true-triaxial test measured at L/Dmin {} (the last line of \
+                     the table above): {}.",
+                    m.resolution,
+                    check_text(m, mp)
+                ),
+                _ => "Projected, not measured: no paper-resolution test was run for this report."
+                    .to_string(),
+            }
         );
         let tt_check = r.schedule.and_then(|(c, f)| {
             c.iter()
@@ -581,6 +619,47 @@ mod tests {
         assert!((p.tt_test_cpu_s - 3.0 * p.ucs_test_cpu_s).abs() < 1e-9);
         let g = 2.0 * (p.balls / 1000.0).powf(1.5);
         assert!((p.campaign_cpu_s - (g + 29.0 * p.tt_test_cpu_s)).abs() < 1e-6 * g);
+    }
+
+    /// A test measured where the projection points: the report checks it line by line, and
+    /// says so instead of "projected, not measured".
+    #[test]
+    fn measured_test_checks_the_projection() {
+        let a = line(15.0, 1000, 2.0, 1.0);
+        let b = line(30.0, 8000, 2.0 * 8f64.powf(1.5), 16.0);
+        let mut tt = line(15.0, 1000, 2.0, 3.0);
+        tt.test = "true_triaxial".into();
+        let ucs = [a, b];
+        let p = project_to(&ucs, &tt, 60.0).unwrap();
+        assert!((p.balls - 64_000.0).abs() < 1e-6 && p.resolution == 60.0);
+        assert!((p.tt_test_cpu_s - 3.0 * 16.0 * 16.0).abs() < 1e-9);
+        // Measured: as many balls, genesis 2× and test 1.5× the projection.
+        let mut m = line(60.0, 64_000, 2.0 * p.genesis_cpu_s, 1.5 * p.tt_test_cpu_s);
+        m.test = "true_triaxial".into();
+        let text = check_text(&m, &p);
+        assert!(text.contains("1.00×") && text.contains("2.00×") && text.contains("1.50×"));
+        let report = |measured| {
+            render(&PerfReport {
+                command: "cmd".into(),
+                wall_s: 1.0,
+                bench_lines: &[],
+                ucs: &ucs,
+                tt: &tt,
+                projection: project(&ucs, &tt),
+                yade: None,
+                same_size: None,
+                schedule: None,
+                bytes_per_ball: None,
+                measured,
+            })
+        };
+        let with = report(Some((&m, Some(p.clone()))));
+        assert!(with.contains("| true_triaxial | 60 | 64000 |"), "{with}");
+        assert!(with.contains("Checked by the true-triaxial test measured at L/Dmin 60"));
+        assert!(!with.contains("Projected, not measured"));
+        let without = report(None);
+        assert!(without.contains("Projected, not measured"));
+        assert!(!without.contains("| true_triaxial | 60 |"));
     }
 
     #[test]
