@@ -604,14 +604,21 @@ mod tests {
         }
     }
 
-    /// Power laws recovered: genesis ∝ balls^1.5, test ∝ L/Dmin⁴, the campaign from both.
-    #[test]
-    fn projection_recovers_power_laws() {
+    /// UCS lines at L/Dmin 15 and 30 whose genesis grows as balls^1.5 and test as L/Dmin⁴,
+    /// and a true-triaxial line at 15 taking 3× the UCS test's CPU time.
+    fn power_law_lines() -> ([TtsLine; 2], TtsLine) {
         let a = line(15.0, 1000, 2.0, 1.0);
         let b = line(30.0, 8000, 2.0 * 8f64.powf(1.5), 16.0);
         let mut tt = line(15.0, 1000, 2.0, 3.0);
         tt.test = "true_triaxial".into();
-        let p = project(&[a, b], &tt).unwrap();
+        ([a, b], tt)
+    }
+
+    /// Power laws recovered: genesis ∝ balls^1.5, test ∝ L/Dmin⁴, the campaign from both.
+    #[test]
+    fn projection_recovers_power_laws() {
+        let (ucs, tt) = power_law_lines();
+        let p = project(&ucs, &tt).unwrap();
         assert!((p.genesis_exponent - 1.5).abs() < 1e-12);
         let s = PAPER_RESOLUTION / 30.0;
         assert!((p.balls - 8000.0 * s.powi(3)).abs() < 1e-6);
@@ -625,11 +632,7 @@ mod tests {
     /// says so instead of "projected, not measured".
     #[test]
     fn measured_test_checks_the_projection() {
-        let a = line(15.0, 1000, 2.0, 1.0);
-        let b = line(30.0, 8000, 2.0 * 8f64.powf(1.5), 16.0);
-        let mut tt = line(15.0, 1000, 2.0, 3.0);
-        tt.test = "true_triaxial".into();
-        let ucs = [a, b];
+        let (ucs, tt) = power_law_lines();
         let p = project_to(&ucs, &tt, 60.0).unwrap();
         assert!((p.balls - 64_000.0).abs() < 1e-6 && p.resolution == 60.0);
         assert!((p.tt_test_cpu_s - 3.0 * 16.0 * 16.0).abs() < 1e-9);
