@@ -53,18 +53,30 @@ fn geometry_hash(s: &PackedSample) -> u64 {
 }
 
 /// Bonds installed with Table 4 (bonding gap included) right after bonding: count and
-/// the sorted (i, j) pairs with their bond radius and reference distance.
+/// the pairs of ball ids (genesis order; the specimen renumbers its balls) sorted, with
+/// their bond radius.
 fn bonds_hash(s: &PackedSample) -> (usize, u64) {
     let opts = RunOptions {
         cache_dir: None,
         ..RunOptions::default()
     };
     let sp = prepare(&MicroParams::paper_table4(), s, &opts).unwrap();
+    let id = &sp.world.balls().id;
+    let mut bonds: Vec<(u32, u32, f64)> = sp
+        .world
+        .bonds()
+        .iter()
+        .map(|b| {
+            let (i, j) = (id[b.i as usize], id[b.j as usize]);
+            (i.min(j), i.max(j), b.radius_m)
+        })
+        .collect();
+    bonds.sort_by_key(|b| (b.0, b.1));
     let mut h = Fnv::new();
-    for b in sp.world.bonds() {
-        h.u64(b.i as u64);
-        h.u64(b.j as u64);
-        h.f64(b.radius_m);
+    for (i, j, r) in bonds {
+        h.u64(i as u64);
+        h.u64(j as u64);
+        h.f64(r);
     }
     (sp.bonds, h.0)
 }

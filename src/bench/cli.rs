@@ -107,10 +107,10 @@ pub struct Args {
     /// YADE's bonded UCS script.
     #[arg(long, default_value = "../shared/peers/yade_bonded_ucs.py")]
     pub yade_ucs_script: PathBuf,
-    /// With --time-to-solution: also time the loading-rate schedule (`simulate
-    /// --fast-elastic F`) on a UCS and the timed true-triaxial test at the first L/Dmin, 3
-    /// seeds each: steps and peaks at the constant rate, with the schedule, and with the
-    /// schedule at half the rate. 1 = skip.
+    /// With --time-to-solution: also check the loading-rate schedule (`simulate
+    /// --fast-elastic F`; the default is 4) on a UCS, a triaxial (σ3 2.256 MPa) and the timed
+    /// true-triaxial test at the first L/Dmin, 3 seeds each: steps and peaks at the constant
+    /// rate, with the schedule, and with the schedule at half the rate. 1 = skip.
     #[arg(long, default_value_t = 1.0)]
     pub fast_elastic: f64,
     /// Write the bench and time-to-solution figures as DIR/README.md (with
@@ -475,8 +475,8 @@ fn time_to_solution(
     };
     if let Some(p) = &projection {
         println!(
-            "projected at L/Dmin {}: {:.0} balls, CPU time: genesis {:.0} s, UCS test {:.0} s, true-triaxial test {:.0} s, {}-state campaign {:.1} h CPU, at best {:.1} h on 2 cores (goal <= 6 h)",
-            perf::PAPER_RESOLUTION,
+            "projected at L/Dmin {:.1}: {:.0} balls, CPU time: genesis {:.0} s, UCS test {:.0} s, true-triaxial test {:.0} s, {}-state campaign {:.1} h CPU, at best {:.1} h on 2 cores (goal <= 6 h)",
+            crate::virtual_lab::spec::PAPER_RESOLUTION,
             p.balls,
             p.genesis_cpu_s,
             p.ucs_test_cpu_s,
@@ -492,7 +492,9 @@ fn time_to_solution(
             args.fast_elastic
         );
         let mut checks = Vec::new();
-        for test in [&TestSpec::Ucs, &tt_spec] {
+        // Every compression test the schedule is the default of.
+        let triaxial = TestSpec::triaxial_mpa(perf::TT_SIGMA3_MPA);
+        for test in [&TestSpec::Ucs, &triaxial, &tt_spec] {
             let rows =
                 perf::schedule_check(test, r0, args.fast_elastic, &perf::SCHEDULE_SEEDS, &scratch)?;
             for l in perf::schedule_lines(&rows, args.fast_elastic) {
@@ -508,8 +510,9 @@ fn time_to_solution(
         match bench::find_yade() {
             Some(exe) => {
                 eprintln!("time to solution: YADE's bonded UCS test ...");
-                let (y, command) = perf::run_yade_ucs(&exe, &args.yade_ucs_script)?;
-                Some((y, format!("measured in this run: `{command}`")))
+                // The report names the command; here it says where the figure comes from.
+                let (y, _command) = perf::run_yade_ucs(&exe, &args.yade_ucs_script)?;
+                Some((y, "measured in this run".to_string()))
             }
             None => {
                 println!("yade not found on PATH: YADE's UCS test not measured");

@@ -124,11 +124,10 @@ pub fn build_sample(spec: &BenchSpec, samples_dir: Option<&Path>) -> Result<Worl
         cache_dir: samples_dir.map(Path::to_path_buf),
         ..Default::default()
     };
+    // The specimen comes Morton-ordered (specimen::prepare), as every virtual test's does.
     let specimen = crate::virtual_lab::specimen::prepare(&bench_params(spec), &packed, &opts)
         .context("bonding and relaxing the bench sample")?;
-    let mut world = specimen.world;
-    world.reorder_spatially();
-    Ok(world)
+    Ok(specimen.world)
 }
 
 /// The bench sample for `spec`: from `cache_root/bench` when it holds one, else built

@@ -10,10 +10,9 @@ use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
 
 use crate::params::MicroParams;
+use crate::virtual_lab::spec::{DEFAULT_FAST_ELASTIC, PAPER_RESOLUTION};
 use crate::virtual_lab::{cache, run_test, RunOptions, SampleSpec, TestSpec};
 
-/// The paper's resolution L/Dmin.
-pub const PAPER_RESOLUTION: f64 = 59.3;
 /// True-triaxial states of the paper's campaign.
 pub const CAMPAIGN_STATES: usize = 29;
 /// The state timed for the campaign projection: a mid-range one of
@@ -130,9 +129,13 @@ pub struct ScheduleRow {
     pub constant_steps: u64,
     pub constant_peak_mpa: f64,
     pub constant_cpu_s: f64,
+    /// Young's modulus (tangent at 50 % of the peak), GPa: the schedule reads it in its
+    /// fast stage, so it is checked beside the peak.
+    pub constant_e_gpa: f64,
     pub fast_steps: u64,
     pub fast_peak_mpa: f64,
     pub fast_cpu_s: f64,
+    pub fast_e_gpa: f64,
     pub half_steps: u64,
     pub half_peak_mpa: f64,
 }
@@ -151,6 +154,7 @@ pub fn schedule_check(
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
     let opts = RunOptions {
         cache_dir: Some(dir.clone()),
+        fast_elastic_factor: 1.0,
         ..RunOptions::default()
     };
     let fast_opts = RunOptions {
@@ -174,9 +178,11 @@ pub fn schedule_check(
             constant_steps: constant.steps,
             constant_peak_mpa: constant.peak_stress_pa * 1e-6,
             constant_cpu_s: c1 - c0,
+            constant_e_gpa: constant.young_modulus_pa * 1e-9,
             fast_steps: fast.steps,
             fast_peak_mpa: fast.peak_stress_pa * 1e-6,
             fast_cpu_s: c2 - c1,
+            fast_e_gpa: fast.young_modulus_pa * 1e-9,
             half_steps: half.steps,
             half_peak_mpa: half.peak_stress_pa * 1e-6,
         });
@@ -199,6 +205,15 @@ pub fn schedule_verdict(rows: &[ScheduleRow]) -> Option<(f64, f64, f64)> {
     Some((steps, (f - c) / c, (h - f) / f))
 }
 
+/// The schedule's change of E against the constant rate on the seed mean, relative.
+pub fn schedule_e_change(rows: &[ScheduleRow]) -> Option<f64> {
+    let mean = |f: &dyn Fn(&ScheduleRow) -> f64| {
+        crate::stats::mean_std(&rows.iter().map(f).collect::<Vec<_>>()).map(|m| m.0)
+    };
+    let c = mean(&|r| r.constant_e_gpa)?;
+    Some((mean(&|r| r.fast_e_gpa)? - c) / c)
+}
+
 /// The lines `--fast-elastic` prints.
 pub fn schedule_lines(rows: &[ScheduleRow], factor: f64) -> Vec<String> {
     let mut out: Vec<String> = rows
@@ -213,12 +228,13 @@ pub fn schedule_lines(rows: &[ScheduleRow], factor: f64) -> Vec<String> {
         .collect();
     if let Some((steps, d_fast, d_half)) = schedule_verdict(rows) {
         out.push(format!(
-            "schedule ×{factor} {} on the {}-seed mean: {steps:.2}× fewer steps, peak {:+.2} % against the constant rate, {:+.2} % at half its rate (quasi-static check: {})",
+            "schedule ×{factor} {} on the {}-seed mean: {steps:.2}× fewer steps, peak {:+.2} % against the constant rate, {:+.2} % at half its rate (quasi-static check: {}); E {:+.2} % against the constant rate",
             rows.first().map_or("", |r| r.test.as_str()),
             rows.len(),
             100.0 * d_fast,
             100.0 * d_half,
-            if d_half.abs() < 0.02 { "passed, < 2 %" } else { "FAILED, ≥ 2 %" }
+            if d_half.abs() < 0.02 { "passed, < 2 %" } else { "FAILED, ≥ 2 %" },
+            100.0 * schedule_e_change(rows).unwrap_or(f64::NAN)
         ));
     }
     out
@@ -368,8 +384,8 @@ fn h(s: f64) -> String {
 pub fn render(r: &PerfReport) -> String {
     let mut s = crate::io::report_header(&r.command, r.wall_s);
     s += "# Performance: time to solution\n\n";
-    s += "Whole virtual tests on Table 4's 160 mm cube at the default loading rate, run to the \
-          post-peak stop; genesis (packing) timed apart from the test (bonding, relaxation, \
+    s += "Whole virtual tests on Table 4's 160 mm cube at the default loading rate and \
+          schedule, run to the post-peak stop; genesis (packing) timed apart from the test (bonding, relaxation, \
           confinement, loading). Wall time on a shared 2-core machine includes waiting for a \
           core; CPU time is the process's, summed over its threads.\n\n";
     s += "## Engine bench (`rockfit bench`)\n\n```\n";
@@ -407,7 +423,7 @@ pub fn render(r: &PerfReport) -> String {
         let _ = writeln!(
             s,
             "CPU time (wall time on a shared machine measures the other users). At L/Dmin \
-             {PAPER_RESOLUTION}: about {:.0} balls; genesis {} (CPU time ∝ balls^{:.2}, fitted \
+             {PAPER_RESOLUTION:.1}: about {:.0} balls; genesis {} (CPU time ∝ balls^{:.2}, fitted \
              to the two largest UCS samples above); one UCS test {} and one true-triaxial test \
              {} after genesis (ball-steps ∝ (L/Dmin)⁴ at the measured rate of the largest \
              sample). The {CAMPAIGN_STATES}-state true-triaxial campaign with one seed: one \
@@ -439,17 +455,17 @@ pub fn render(r: &PerfReport) -> String {
         if let Some((rows, factor)) = tt_check {
             let cpu = |g: &dyn Fn(&ScheduleRow) -> f64| rows.iter().map(g).sum::<f64>();
             let gain = cpu(&|x| x.constant_cpu_s) / cpu(&|x| x.fast_cpu_s);
-            if gain.is_finite() && gain > 0.0 {
-                let with = p.genesis_cpu_s + CAMPAIGN_STATES as f64 * p.tt_test_cpu_s / gain;
+            if gain.is_finite() && gain > 0.0 && factor == DEFAULT_FAST_ELASTIC {
+                // The tests above ran with the default schedule: undo it for the constant rate.
+                let without = p.genesis_cpu_s + CAMPAIGN_STATES as f64 * p.tt_test_cpu_s * gain;
                 let _ = writeln!(
                     s,
-                    "With the loading-rate schedule ×{factor} (below; its true-triaxial tests \
-                     took {gain:.2}× less CPU time at L/Dmin {}, assumed to carry over): \
-                     **{} CPU**, at best {} on 2 cores. Genesis is then {:.0} % of it.\n",
+                    "At the constant rate (`--fast-elastic 1`; below, the true-triaxial tests \
+                     took {gain:.2}× more CPU time at L/Dmin {} than with the default schedule \
+                     ×{factor}, assumed to carry over): **{} CPU**, at best {} on 2 cores.\n",
                     r.tt.resolution,
-                    h(with),
-                    h(0.5 * with),
-                    100.0 * p.genesis_cpu_s / with
+                    h(without),
+                    h(0.5 * without),
                 );
             }
         }
@@ -458,26 +474,28 @@ pub fn render(r: &PerfReport) -> String {
         s += "## Steps per test: the loading-rate schedule\n\n";
         let _ = writeln!(
             s,
-            "At L/Dmin {}, {} seeds per test: the constant default rate against the schedule \
-             `--fast-elastic {factor}` (platens {factor}× faster while the sample is elastic, \
+            "At L/Dmin {}, {} seeds per test: the constant rate (`--fast-elastic 1`) against \
+             the schedule `--fast-elastic {factor}` (platens {factor}× faster while the sample is elastic, \
              the set rate from the first sign of damage), and the schedule at half its rate \
              (both stages halved: the quasi-static check). CPU time of each run.\n",
             r.tt.resolution,
             SCHEDULE_SEEDS.len()
         );
-        s += "| test | seed | constant: steps | peak, MPa | CPU | schedule: steps | peak, MPa | CPU | at half rate: steps | peak, MPa |\n";
-        s += "|---|---|---|---|---|---|---|---|---|---|\n";
+        s += "| test | seed | constant: steps | peak, MPa | E, GPa | CPU | schedule: steps | peak, MPa | E, GPa | CPU | at half rate: steps | peak, MPa |\n";
+        s += "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
         for row in checks.iter().flatten() {
             let _ = writeln!(
                 s,
-                "| {} | {} | {} | {:.3} | {} | {} | {:.3} | {} | {} | {:.3} |",
+                "| {} | {} | {} | {:.3} | {:.3} | {} | {} | {:.3} | {:.3} | {} | {} | {:.3} |",
                 row.test,
                 row.seed,
                 row.constant_steps,
                 row.constant_peak_mpa,
+                row.constant_e_gpa,
                 h(row.constant_cpu_s),
                 row.fast_steps,
                 row.fast_peak_mpa,
+                row.fast_e_gpa,
                 h(row.fast_cpu_s),
                 row.half_steps,
                 row.half_peak_mpa
@@ -489,30 +507,43 @@ pub fn render(r: &PerfReport) -> String {
             let Some((steps, d_fast, d_half)) = schedule_verdict(rows) else {
                 continue;
             };
-            let holds = d_half.abs() < 0.02 && d_fast.abs() < 0.02;
+            let d_e = schedule_e_change(rows).unwrap_or(f64::NAN);
+            let holds = d_half.abs() < 0.02 && d_fast.abs() < 0.02 && d_e.abs() < 0.02;
             all_hold &= holds;
             let _ = writeln!(
                 s,
                 "- {}: on the {}-seed mean the schedule takes {steps:.2}× fewer steps; its peak \
-                 differs by {:+.2} % from the constant rate's and moves {:+.2} % at half its \
-                 rate: {}.",
+                 differs by {:+.2} % and its E by {:+.2} % from the constant rate's, and its \
+                 peak moves {:+.2} % at half its rate: {}.",
                 rows.first().map_or("", |r| r.test.as_str()),
                 rows.len(),
                 100.0 * d_fast,
+                100.0 * d_e,
                 100.0 * d_half,
                 if holds {
-                    "both within 2 %"
+                    "all within 2 %"
                 } else {
-                    "not within 2 %"
+                    "not all within 2 %"
                 }
             );
         }
-        s += if all_hold {
-            "\nThe schedule holds for both tests here, but stays off by default: turning it \
-             on moves every committed curve, so it waits for the next regeneration of the \
-             reports. Until then, `simulate --fast-elastic` takes it per test.\n\n"
-        } else {
-            "\nThe schedule stays off by default.\n\n"
+        let default = factor == DEFAULT_FAST_ELASTIC;
+        s += &match (all_hold, default) {
+            (true, true) => {
+                "\nThe schedule holds for every compression test here: it is the default of \
+                 `simulate`, `campaign` and `calibrate` (the Brazilian test keeps its constant \
+                 rate; `--fast-elastic 1` restores the constant rate for the others).\n\n"
+                    .to_string()
+            }
+            (false, true) => {
+                "\n**The default schedule fails its check here**: run with `--fast-elastic 1` \
+                 until it is mended.\n\n"
+                    .to_string()
+            }
+            (_, false) => format!(
+                "\nThis is a check of ×{factor}; the default schedule is ×{DEFAULT_FAST_ELASTIC} \
+                 (`--fast-elastic {DEFAULT_FAST_ELASTIC}` checks it).\n\n"
+            ),
         };
     }
     s += "## YADE's bonded UCS test\n\n";
@@ -673,9 +704,11 @@ mod tests {
             constant_steps: cs,
             constant_peak_mpa: c,
             constant_cpu_s: 1.0,
+            constant_e_gpa: 1.0,
             fast_steps: fs,
             fast_peak_mpa: f,
             fast_cpu_s: 1.0,
+            fast_e_gpa: 1.0 + 0.01 * f64::from(cs == 200),
             half_steps: 2 * fs,
             half_peak_mpa: h,
         };
@@ -688,6 +721,7 @@ mod tests {
         assert!((steps - 3.0).abs() < 1e-12);
         assert!((d_fast - 0.05).abs() < 1e-12);
         assert!((d_half - (10.29 - 10.5) / 10.5).abs() < 1e-12);
+        assert!((schedule_e_change(&rows).unwrap() - 0.005).abs() < 1e-12);
         let lines = schedule_lines(&rows, 4.0);
         assert!(lines.last().unwrap().contains("quasi-static check: FAILED"));
     }

@@ -61,6 +61,9 @@ impl VirtualLab for DemLab {
         let spec = match *test {
             VirtualTest::Elastic => {
                 opts.max_axial_strain = self.elastic_strain;
+                // Unbreakable bonds never end the schedule's fast stage, so E and ν would be
+                // read at its rate: the elastic test keeps the quasi-static one.
+                opts.fast_elastic_factor = 1.0;
                 TestSpec::Ucs
             }
             VirtualTest::Test(t) => t,
@@ -103,7 +106,7 @@ impl VirtualLab for DemLab {
     fn fingerprint(&self) -> String {
         let o = &self.options;
         format!(
-            "dem-lab v2: genesis v{}, cube {} m, disc {} m, L/Dmin {}, disc D/Dmin {}, rr 1.66, elastic strain {}, rate {}, density scale {}, stop {}, max strain {}, chi {}",
+            "dem-lab v3: genesis v{}, cube {} m, disc {} m, L/Dmin {}, disc D/Dmin {}, rr 1.66, elastic strain {}, rate {}, fast elastic {}, density scale {}, stop {}, max strain {}, chi {}",
             crate::virtual_lab::genesis::GENESIS_VERSION,
             self.cube_side_m,
             self.disc_diameter_m,
@@ -111,6 +114,7 @@ impl VirtualLab for DemLab {
             self.disc_resolution,
             self.elastic_strain,
             o.strain_per_step.map_or("auto".to_string(), |r| r.to_string()),
+            o.fast_elastic_factor,
             o.density_scale,
             o.stop_fraction,
             o.max_axial_strain,

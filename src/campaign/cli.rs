@@ -73,10 +73,10 @@ pub struct Args {
     /// not hours; a normal test takes about 2,000 × L/Dmin steps.
     #[arg(long, allow_hyphen_values = true)]
     pub max_steps: Option<u64>,
-    /// Loading-rate schedule of every test: platens this many times faster while the
-    /// sample is elastic, the set rate from the first sign of damage (1 = constant rate;
-    /// reports/performance checks it). Part of each record's key.
-    #[arg(long, allow_hyphen_values = true, default_value_t = 1.0)]
+    /// Loading-rate schedule of every compression test: platens this many times faster
+    /// while the sample is elastic, the set rate from the first sign of damage (1 =
+    /// constant rate; reports/performance checks the default). Part of each record's key.
+    #[arg(long, allow_hyphen_values = true, default_value_t = crate::virtual_lab::spec::DEFAULT_FAST_ELASTIC)]
     pub fast_elastic: f64,
     #[command(flatten)]
     pub cluster: super::slurm::ClusterArgs,

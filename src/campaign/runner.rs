@@ -16,7 +16,9 @@ use crate::virtual_lab::curve::analyse;
 use crate::virtual_lab::{run_test, CrackCounts, RunOptions, SampleSpec, StopReason, TestSpec};
 
 /// Bumped when the meaning of a stored record changes; older records are recomputed.
-pub const RECORD_VERSION: u32 = 1;
+/// 2: specimens renumber their balls along a Morton curve after bonding (the same sample,
+/// sums in another order).
+pub const RECORD_VERSION: u32 = 2;
 
 /// One virtual test to run.
 #[derive(Clone, Debug)]

@@ -890,17 +890,17 @@ mod tests {
             key.contains(r#"{"kind":"true_triaxial","sigma2_pa":2256000.0,"sigma3_pa":1128000.0}"#),
             "{key}"
         );
-        // The loading-rate schedule is part of the key: its records never stand in for
-        // constant-rate ones, and key_diff names it.
-        let fast = RunOptions {
-            fast_elastic_factor: 4.0,
+        // The loading-rate schedule is part of the key: constant-rate records never stand
+        // in for the default schedule's, and key_diff names it.
+        let constant = RunOptions {
+            fast_elastic_factor: 1.0,
             ..RunOptions::default()
         };
-        let fast_key = job_key(&jobs[4], &fast);
-        assert_ne!(fast_key, key);
+        let constant_key = job_key(&jobs[4], &constant);
+        assert_ne!(constant_key, key);
         assert_eq!(
-            crate::campaign::runner::key_diff(&key, &fast_key),
-            vec!["run options.fast_elastic_factor: 1.0 → 4.0".to_string()]
+            crate::campaign::runner::key_diff(&key, &constant_key),
+            vec!["run options.fast_elastic_factor: 4.0 → 1.0".to_string()]
         );
         assert!(matches!(
             jobs[6].sample.shape,

@@ -58,10 +58,11 @@ pub struct Args {
     /// Post-peak stop fraction.
     #[arg(long, allow_hyphen_values = true)]
     pub stop_fraction: Option<f64>,
-    /// Loading-rate schedule: platens this many times faster while the sample is elastic,
-    /// the set rate from the first sign of damage on (1 = constant rate). `--rate-check`
-    /// halves both stages.
-    #[arg(long, allow_hyphen_values = true, default_value_t = 1.0)]
+    /// Loading-rate schedule of compression tests: platens this many times faster while the
+    /// sample is elastic, the set rate from the first sign of damage on (1 = constant rate;
+    /// the Brazilian test always runs at its constant rate). `--rate-check` halves both
+    /// stages.
+    #[arg(long, allow_hyphen_values = true, default_value_t = crate::virtual_lab::spec::DEFAULT_FAST_ELASTIC)]
     pub fast_elastic: f64,
     /// Also run at half the loading rate and report the change of the peak (quasi-static check).
     #[arg(long = "rate-check", alias = "check-rate")]

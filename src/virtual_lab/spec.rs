@@ -495,11 +495,18 @@ pub struct RunOptions {
     pub vtk_dir: Option<PathBuf>,
     /// Axial strain between VTK frames.
     pub vtk_every_strain: f64,
-    /// Loading-rate schedule: the platens move this many times faster while the sample is
-    /// still elastic and go back to `strain_per_step` for the rest of the test at the first
-    /// sign of damage (run.rs `leave_fast`). 1 = off (constant rate).
+    /// Loading-rate schedule of the compression tests (UCS, triaxial, true-triaxial; the
+    /// Brazilian test keeps its constant rate): the platens move this many times faster
+    /// while the sample is still elastic and go back to `strain_per_step` for the rest of
+    /// the test at the first sign of damage (run.rs `leave_fast`). 1 = constant rate.
     pub fast_elastic_factor: f64,
 }
+
+/// The default loading-rate schedule factor (RunOptions::fast_elastic_factor). On because
+/// `rockfit bench --time-to-solution 15,30 --fast-elastic 4` checks it on 3 seeds of each
+/// compression test: the peak moves < 2 % against the constant rate and at half the
+/// schedule's rate (reports/performance).
+pub const DEFAULT_FAST_ELASTIC: f64 = 4.0;
 
 impl Default for RunOptions {
     fn default() -> Self {
@@ -516,7 +523,7 @@ impl Default for RunOptions {
             progress: false,
             vtk_dir: None,
             vtk_every_strain: 1e-3,
-            fast_elastic_factor: 1.0,
+            fast_elastic_factor: DEFAULT_FAST_ELASTIC,
         }
     }
 }

@@ -75,6 +75,9 @@ pub fn prepare(params: &MicroParams, packed: &PackedSample, opts: &RunOptions) -
     install_gapped_contacts(&mut world, params, packed.spec.seed);
     let bonds = world.bond_contacts(packed.spec.seed ^ 0xB0_4D5);
     let core_bond_coordination = core_bond_coordination(&world, packed);
+    // Genesis leaves the balls in random order; along a Morton curve a bond's two balls sit
+    // near each other in memory (1.15–1.24× faster at L/Dmin 30, docs/dem.md).
+    world.reorder_spatially();
     // Release: move every wall clear of the sample, relax to equilibrium, then bring each
     // wall back to touch the relaxed sample.
     let gap = 0.5 * packed.spec.rmin_m();
