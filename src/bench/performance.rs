@@ -132,10 +132,13 @@ pub struct ScheduleRow {
     /// Young's modulus (tangent at 50 % of the peak), GPa: the schedule reads it in its
     /// fast stage, so it is checked beside the peak.
     pub constant_e_gpa: f64,
+    /// Poisson's ratio (tangent at 50 % of the peak), read like E.
+    pub constant_nu: f64,
     pub fast_steps: u64,
     pub fast_peak_mpa: f64,
     pub fast_cpu_s: f64,
     pub fast_e_gpa: f64,
+    pub fast_nu: f64,
     pub half_steps: u64,
     pub half_peak_mpa: f64,
 }
@@ -179,10 +182,12 @@ pub fn schedule_check(
             constant_peak_mpa: constant.peak_stress_pa * 1e-6,
             constant_cpu_s: c1 - c0,
             constant_e_gpa: constant.young_modulus_pa * 1e-9,
+            constant_nu: constant.poisson_ratio,
             fast_steps: fast.steps,
             fast_peak_mpa: fast.peak_stress_pa * 1e-6,
             fast_cpu_s: c2 - c1,
             fast_e_gpa: fast.young_modulus_pa * 1e-9,
+            fast_nu: fast.poisson_ratio,
             half_steps: half.steps,
             half_peak_mpa: half.peak_stress_pa * 1e-6,
         });
@@ -205,13 +210,15 @@ pub fn schedule_verdict(rows: &[ScheduleRow]) -> Option<(f64, f64, f64)> {
     Some((steps, (f - c) / c, (h - f) / f))
 }
 
-/// The schedule's change of E against the constant rate on the seed mean, relative.
-pub fn schedule_e_change(rows: &[ScheduleRow]) -> Option<f64> {
+/// The schedule's change of E against the constant rate on the seed mean, relative, and
+/// of ν, absolute.
+pub fn schedule_elastic_change(rows: &[ScheduleRow]) -> Option<(f64, f64)> {
     let mean = |f: &dyn Fn(&ScheduleRow) -> f64| {
         crate::stats::mean_std(&rows.iter().map(f).collect::<Vec<_>>()).map(|m| m.0)
     };
     let c = mean(&|r| r.constant_e_gpa)?;
-    Some((mean(&|r| r.fast_e_gpa)? - c) / c)
+    let d_nu = mean(&|r| r.fast_nu)? - mean(&|r| r.constant_nu)?;
+    Some(((mean(&|r| r.fast_e_gpa)? - c) / c, d_nu))
 }
 
 /// The lines `--fast-elastic` prints.
@@ -234,7 +241,7 @@ pub fn schedule_lines(rows: &[ScheduleRow], factor: f64) -> Vec<String> {
             100.0 * d_fast,
             100.0 * d_half,
             if d_half.abs() < 0.02 { "passed, < 2 %" } else { "FAILED, ≥ 2 %" },
-            100.0 * schedule_e_change(rows).unwrap_or(f64::NAN)
+            100.0 * schedule_elastic_change(rows).map_or(f64::NAN, |d| d.0)
         ));
     }
     out
@@ -481,21 +488,23 @@ pub fn render(r: &PerfReport) -> String {
             r.tt.resolution,
             SCHEDULE_SEEDS.len()
         );
-        s += "| test | seed | constant: steps | peak, MPa | E, GPa | CPU | schedule: steps | peak, MPa | E, GPa | CPU | at half rate: steps | peak, MPa |\n";
-        s += "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        s += "| test | seed | constant: steps | peak, MPa | E, GPa | ν | CPU | schedule: steps | peak, MPa | E, GPa | ν | CPU | at half rate: steps | peak, MPa |\n";
+        s += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
         for row in checks.iter().flatten() {
             let _ = writeln!(
                 s,
-                "| {} | {} | {} | {:.3} | {:.3} | {} | {} | {:.3} | {:.3} | {} | {} | {:.3} |",
+                "| {} | {} | {} | {:.3} | {:.3} | {:.3} | {} | {} | {:.3} | {:.3} | {:.3} | {} | {} | {:.3} |",
                 row.test,
                 row.seed,
                 row.constant_steps,
                 row.constant_peak_mpa,
                 row.constant_e_gpa,
+                row.constant_nu,
                 h(row.constant_cpu_s),
                 row.fast_steps,
                 row.fast_peak_mpa,
                 row.fast_e_gpa,
+                row.fast_nu,
                 h(row.fast_cpu_s),
                 row.half_steps,
                 row.half_peak_mpa
@@ -507,14 +516,14 @@ pub fn render(r: &PerfReport) -> String {
             let Some((steps, d_fast, d_half)) = schedule_verdict(rows) else {
                 continue;
             };
-            let d_e = schedule_e_change(rows).unwrap_or(f64::NAN);
+            let (d_e, d_nu) = schedule_elastic_change(rows).unwrap_or((f64::NAN, f64::NAN));
             let holds = d_half.abs() < 0.02 && d_fast.abs() < 0.02 && d_e.abs() < 0.02;
             all_hold &= holds;
             let _ = writeln!(
                 s,
                 "- {}: on the {}-seed mean the schedule takes {steps:.2}× fewer steps; its peak \
-                 differs by {:+.2} % and its E by {:+.2} % from the constant rate's, and its \
-                 peak moves {:+.2} % at half its rate: {}.",
+                 differs by {:+.2} % and its E by {:+.2} % from the constant rate's (ν by \
+                 {d_nu:+.3}), and its peak moves {:+.2} % at half its rate: {}.",
                 rows.first().map_or("", |r| r.test.as_str()),
                 rows.len(),
                 100.0 * d_fast,
@@ -705,10 +714,12 @@ mod tests {
             constant_peak_mpa: c,
             constant_cpu_s: 1.0,
             constant_e_gpa: 1.0,
+            constant_nu: 0.25,
             fast_steps: fs,
             fast_peak_mpa: f,
             fast_cpu_s: 1.0,
             fast_e_gpa: 1.0 + 0.01 * f64::from(cs == 200),
+            fast_nu: 0.26,
             half_steps: 2 * fs,
             half_peak_mpa: h,
         };
@@ -721,7 +732,8 @@ mod tests {
         assert!((steps - 3.0).abs() < 1e-12);
         assert!((d_fast - 0.05).abs() < 1e-12);
         assert!((d_half - (10.29 - 10.5) / 10.5).abs() < 1e-12);
-        assert!((schedule_e_change(&rows).unwrap() - 0.005).abs() < 1e-12);
+        let (d_e, d_nu) = schedule_elastic_change(&rows).unwrap();
+        assert!((d_e - 0.005).abs() < 1e-12 && (d_nu - 0.01).abs() < 1e-12);
         let lines = schedule_lines(&rows, 4.0);
         assert!(lines.last().unwrap().contains("quasi-static check: FAILED"));
     }
