@@ -17,6 +17,9 @@ pub struct SimSettings {
     pub check_every: u64,
     /// Use this time step instead of the automatic one (tests, convergence studies).
     pub fixed_dt_s: Option<f64>,
+    /// Leave the shear springs of frictionless, rolling-free unbonded contacts out of the
+    /// automatic time step: they carry no force (frictionless genesis: a 1.5× longer step).
+    pub shear_free_dt: bool,
 }
 
 impl Default for SimSettings {
@@ -27,6 +30,7 @@ impl Default for SimSettings {
             verlet_skin_m: None,
             check_every: 100,
             fixed_dt_s: None,
+            shear_free_dt: false,
         }
     }
 }

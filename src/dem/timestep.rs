@@ -10,12 +10,16 @@ use super::wall::WallState;
 
 /// Largest stable central-difference step for the current interactions (before the safety
 /// factor). Candidate pairs count as if touching, so the step holds until the next rebuild.
+/// `shear_free`: unbonded contacts that are frictionless and without rolling resistance
+/// carry no shear force (the Coulomb limit is zero), so their shear springs are left out
+/// of the bound; without it they count as the general law needs.
 pub fn critical_dt(
     balls: &Balls,
     pairs: &[Pair],
     bonds: &[Bond],
     laws: &Laws,
     walls: &[WallState],
+    shear_free: bool,
 ) -> f64 {
     let n = balls.len();
     if n == 0 {
@@ -33,11 +37,14 @@ pub fn critical_dt(
         lam[i] += l;
         lam[j] += l;
     };
+    let idle_shear = shear_free && laws.contact.frictionless();
+    let pair_stiffness = |r: f64| {
+        let (kn, ks) = laws.contact.stiffness(r);
+        (kn, if idle_shear { 0.0 } else { ks })
+    };
     for p in pairs {
         let (i, j) = (p.i as usize, p.j as usize);
-        let (kn, ks) = laws
-            .contact
-            .stiffness(0.5 * (balls.radius[i] + balls.radius[j]));
+        let (kn, ks) = pair_stiffness(0.5 * (balls.radius[i] + balls.radius[j]));
         add(i, j, kn, ks, 0.0, 0.0);
     }
     for b in bonds {
@@ -58,7 +65,7 @@ pub fn critical_dt(
     // A ball without neighbours yet still needs a step that resolves its first contact.
     let mut max_lam = 0.0f64;
     for b in 0..n {
-        let (kn, ks) = laws.contact.stiffness(balls.radius[b]);
+        let (kn, ks) = pair_stiffness(balls.radius[b]);
         let single = 2.0 * (kn * 2.0 * minv(b) + ks * 2.0 * tinv(b));
         max_lam = max_lam.max(lam[b].max(single));
     }

@@ -421,6 +421,7 @@ impl World {
                         &self.bonds,
                         &laws,
                         &self.wall_state,
+                        self.settings.shear_free_dt,
                     );
                 if full || self.dt <= 0.0 {
                     c

@@ -142,6 +142,15 @@ pub fn genesis_params() -> MicroParams {
     p
 }
 
+/// Run settings of a genesis: the Fast schedule takes the longer time step that its
+/// frictionless contacts allow (`SimSettings::shear_free_dt`).
+fn genesis_settings(opts: &GenesisOptions) -> SimSettings {
+    SimSettings {
+        shear_free_dt: opts.schedule == GenesisSchedule::Fast,
+        ..SimSettings::default()
+    }
+}
+
 /// Mean ball volume for radii uniform in [rmin, ratio·rmin].
 pub fn mean_ball_volume(rmin: f64, ratio: f64) -> f64 {
     let rmax = ratio * rmin;
@@ -165,8 +174,10 @@ pub enum GenesisSchedule {
     Standard,
     /// Balls renumbered along a Morton curve before the first step (memory locality: the
     /// placement order is spatially random, so every pair and gather touches a random
-    /// cache line) and floater rounds of up to 1,000 steps. The same procedure otherwise;
-    /// a different packing of (to be confirmed) the same statistics, not bit-identical.
+    /// cache line), the time step of frictionless contacts (`SimSettings::shear_free_dt`,
+    /// 1.55× longer) and floater rounds of up to 1,000 steps. The same procedure otherwise;
+    /// a different packing of the same statistics on 3 seeds (docs/virtual_lab.md), not
+    /// bit-identical.
     Fast,
 }
 
@@ -332,7 +343,7 @@ fn pack_disc(
     })?;
 
     let params = genesis_params();
-    let mut world = World::new(params.clone(), SimSettings::default());
+    let mut world = World::new(params.clone(), genesis_settings(opts));
     for (p, r) in placed.iter().zip(&radii) {
         world.add_ball(Vec3::new(p[0], p[1], p[2]), r * f0);
     }
@@ -586,7 +597,7 @@ fn pack_box(
     let placed = place_without_overlap(&radii, f0, size, &mut rng)?;
 
     let params = genesis_params();
-    let mut world = World::new(params.clone(), SimSettings::default());
+    let mut world = World::new(params.clone(), genesis_settings(opts));
     for (p, r) in placed.iter().zip(&radii) {
         world.add_ball(Vec3::new(p[0], p[1], p[2]), r * f0);
     }
