@@ -20,8 +20,11 @@ use rockfit::measured::Curve;
 use rockfit::params::MicroParams;
 use rockfit::virtual_lab::TestSpec;
 
-const RESOLUTION: f64 = 6.0;
-const SEEDS: [u64; 2] = [1, 2];
+/// ≈ 240 balls. On ≈ 100 (L/Dmin 6, 2 seeds) the elastic test's ν barely moved with kr once
+/// it ran to its strain limit (kr ±59 %); its earlier pass stood on seed 1's elastic test
+/// stopping at the platens' start-up ringing (E 0.14 GPa after 300 steps).
+const RESOLUTION: f64 = 8.0;
+const SEEDS: [u64; 3] = [1, 2, 3];
 const CONFINEMENTS_MPA: [f64; 3] = [0.5, 1.0, 1.5];
 /// Relative match band of every stage (the driver's `rel_tol`).
 const REL_TOL: f64 = 0.01;
@@ -195,16 +198,19 @@ fn reported_intervals_hold_the_truth_and_flag_mu_where_phi_is_flat() {
 #[test]
 fn recovers_known_micro_parameters() {
     let mut lab = DemLab::new(0.16, 0.05, RESOLUTION, Some("cache/samples".into()));
-    // At the constant rate: the sensitivities below are forward differences of 2-seed
-    // means on ≈ 100 balls, and the default schedule's peak shifts (≤ 2 %, within the
-    // seed scatter; reports/performance) are of their size (measured with it: kr ±41.6 %).
+    // At the constant rate: the sensitivities below are forward differences of 3-seed
+    // means on ≈ 240 balls, and the default schedule's peak shifts (≤ 2 %, within the
+    // seed scatter; reports/performance) are of their size (measured with it: σ̄c found
+    // 5.86 MPa against 6.0, outside the calibration's reported ±0.07).
     lab.options.fast_elastic_factor = 1.0;
-    // The truth sits where the lab data identify it. On these ≈ 100-ball samples φ
+    // The truth sits where the lab data identify it. On ≈ 100-ball samples φ
     // rises steeply with μ below μ ≈ 0.3 and is nearly flat above (measured, L/Dmin 6,
     // seeds 1–2: μ 0.10 → 14.3°, 0.20 → 16.8°, 0.25 → 19.4°, 0.35 → 21.3°, 0.70 → 23.0°,
     // 1.2 → 26.3°). On the plateau φ cannot fix μ, and because contact slip makes ν
     // depend on μ (∂ν/∂μ ≈ −0.15), a μ miss turns into a kr miss: at μ = 0.35 the
-    // sequence wandered between μ = 0.25 and 0.50 and kr between 1.57 and 2.15.
+    // sequence wandered between μ = 0.25 and 0.50 and kr between 1.57 and 2.15. ν also
+    // flattens in kr above ≈ 2 (measured at L/Dmin 8, seeds 1–3, Ec 2 GPa, σ̄c 6 MPa:
+    // kr 1.5 and 1.8 recovered, kr ±5–6 %; kr 2.2 and 2.5 not identified, ±24 % and ±19 %).
     let truth = Vector4::new(2.0, 1.8, 6.0, 0.22);
     let store = Store::open(None).unwrap();
     let eval = Evaluator::new(&lab, &store, SEEDS.to_vec());
@@ -238,11 +244,8 @@ fn recovers_known_micro_parameters() {
     let names = ["Ec (GPa)", "kr", "σ̄c (MPa)", "μ"];
     // identifiability: the tolerances carried from 1 % bands must be meaningful,
     // or the test would pass whatever the driver returned
-    // (genesis v4 with its bonding gap, measured: kr ±10.5 %, σ̄c ±6.6 %, μ ±32.6 %; with the
-    // Morton-ordered specimens, whose sums differ in rounding only: kr ±12.0 %, σ̄c ±7.5 %,
-    // μ ±37.6 %;
-    // the caps were 10, 6 and 15 % on genesis v3; re-choosing the truth for v4 is left open)
-    let caps = [0.06, 0.14, 0.09, 0.42];
+    // (measured at L/Dmin 8, seeds 1–3: Ec ±3.5 %, kr ±5.1 %, σ̄c ±2.9 %, μ ±13.0 %)
+    let caps = [0.06, 0.10, 0.06, 0.20];
     for j in 0..4 {
         eprintln!(
             "{}: tolerance ±{:.4} ({:.1} %)",

@@ -184,3 +184,35 @@ fn brazilian_strength_is_well_below_ucs_with_tensile_cracks() {
     let c = bz.cracks_total;
     assert!(c.tension > c.shear, "mostly tensile: {c:?}");
 }
+
+/// A sample with 60 % of its contacts gapped carries almost nothing until the gaps close;
+/// the platens' start-up ringing made a 0.03–0.04 MPa "peak" there, and the stop rule ended
+/// the test at it, with no bond broken (reports/extensions, seeds 2 and 3 at L/Dmin 10,
+/// 126 steps under the loading-rate schedule). A drop counts only after damage now: the
+/// test reaches the sample's real peak, with cracks.
+#[test]
+fn a_mostly_gapped_sample_is_not_stopped_by_start_up_ringing() {
+    let p = MicroParams {
+        gapped_contact_fraction: 0.6,
+        gapped_contact_max_ratio: 0.002,
+        ..MicroParams::paper_table4()
+    };
+    let r = run_test(
+        &p,
+        &SampleSpec::cube(0.16, 10.0, 2),
+        &TestSpec::Ucs,
+        &opts(),
+    )
+    .unwrap();
+    let cracks = r.cracks_total.tension + r.cracks_total.shear;
+    assert!(
+        cracks > 0,
+        "stopped with no bond broken: {:?}",
+        r.stop_reason
+    );
+    assert!(
+        r.peak_stress_pa > 0.3e6,
+        "peak {:.3} MPa: the start-up ringing, not the sample",
+        mpa(r.peak_stress_pa)
+    );
+}

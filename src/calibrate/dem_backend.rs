@@ -106,7 +106,7 @@ impl VirtualLab for DemLab {
     fn fingerprint(&self) -> String {
         let o = &self.options;
         format!(
-            "dem-lab v3: genesis v{}, cube {} m, disc {} m, L/Dmin {}, disc D/Dmin {}, rr 1.66, elastic strain {}, rate {}, fast elastic {}, density scale {}, stop {}, max strain {}, chi {}",
+            "dem-lab v4: genesis v{}, cube {} m, disc {} m, L/Dmin {}, disc D/Dmin {}, rr 1.66, elastic strain {}, rate {}, fast elastic {}, density scale {}, stop {}, max strain {}, chi {}",
             crate::virtual_lab::genesis::GENESIS_VERSION,
             self.cube_side_m,
             self.disc_diameter_m,

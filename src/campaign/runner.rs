@@ -17,8 +17,8 @@ use crate::virtual_lab::{run_test, CrackCounts, RunOptions, SampleSpec, StopReas
 
 /// Bumped when the meaning of a stored record changes; older records are recomputed.
 /// 2: specimens renumber their balls along a Morton curve after bonding (the same sample,
-/// sums in another order).
-pub const RECORD_VERSION: u32 = 2;
+/// sums in another order). 3: a post-peak drop stops a test only once a bond has broken.
+pub const RECORD_VERSION: u32 = 3;
 
 /// One virtual test to run.
 #[derive(Clone, Debug)]

@@ -55,7 +55,8 @@ pub struct Args {
     /// Stop at this axial strain.
     #[arg(long, allow_hyphen_values = true)]
     pub max_strain: Option<f64>,
-    /// Post-peak stop fraction.
+    /// Post-peak stop fraction: stop once the stress falls below this fraction of the peak,
+    /// after the peak and after a bond has broken.
     #[arg(long, allow_hyphen_values = true)]
     pub stop_fraction: Option<f64>,
     /// Loading-rate schedule of compression tests: platens this many times faster while the

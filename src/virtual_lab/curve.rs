@@ -47,8 +47,14 @@ impl StopRule {
         self.persist_ratio = ratio;
         self
     }
-    /// Feed a point (strain from the start of loading, stress); the first point is the base.
-    pub fn feed(&mut self, strain: f64, stress: f64) -> StopVerdict {
+    /// Feed a point (strain from the start of loading, stress, bonds broken so far); the
+    /// first point is the base. A drop counts only once a bond has broken: before that it
+    /// is the platens' start-up ringing, not failure. Under the loading-rate schedule ×4 the
+    /// 1e-4 `min_strain` comes after 126–189 steps, and samples with most contacts gapped
+    /// (stress near zero until the gaps close) were stopped there at a 0.04 MPa "peak"
+    /// with no crack (reports/extensions, 2026-12-17: 6 of 315 tests, some at the constant
+    /// rate before).
+    pub fn feed(&mut self, strain: f64, stress: f64, bonds_broken: usize) -> StopVerdict {
         let base = *self.base.get_or_insert(stress);
         let q = stress - base;
         if q > self.peak {
@@ -60,6 +66,7 @@ impl StopRule {
         }
         let persisted = strain >= self.peak_strain * (1.0 + self.persist_ratio);
         if strain >= self.min_strain
+            && bonds_broken > 0
             && persisted
             && self.peak > 0.0
             && q < self.fraction * self.peak
@@ -138,23 +145,30 @@ mod tests {
     #[test]
     fn stop_rule_waits_for_the_drop_and_the_strain_limit() {
         let mut rule = StopRule::new(0.8, 0.01, 1e-4);
-        assert_eq!(rule.feed(0.0, 2.0e6), StopVerdict::Continue);
-        assert_eq!(rule.feed(0.001, 4.0e6), StopVerdict::Continue);
+        assert_eq!(rule.feed(0.0, 2.0e6, 1), StopVerdict::Continue);
+        assert_eq!(rule.feed(0.001, 4.0e6, 1), StopVerdict::Continue);
         // Increment 1.9e6 ≥ 0.8 × 2e6 goes on; 1.5e6 stops.
-        assert_eq!(rule.feed(0.002, 3.9e6), StopVerdict::Continue);
-        assert_eq!(rule.feed(0.003, 3.5e6), StopVerdict::PostPeakDrop);
+        assert_eq!(rule.feed(0.002, 3.9e6, 1), StopVerdict::Continue);
+        assert_eq!(rule.feed(0.003, 3.5e6, 1), StopVerdict::PostPeakDrop);
         let mut rule = StopRule::new(0.8, 0.01, 1e-4);
-        rule.feed(0.0, 0.0);
-        assert_eq!(rule.feed(0.011, 1.0), StopVerdict::StrainLimit);
+        rule.feed(0.0, 0.0, 1);
+        assert_eq!(rule.feed(0.011, 1.0, 1), StopVerdict::StrainLimit);
         // With persistence 0.5 a drop right after the peak (at 0.002) is ignored until the
         // strain passes 1.5 × 0.002; a reload to a higher peak moves that point on.
         let mut rule = StopRule::new(0.8, 0.1, 1e-4).with_persistence(0.5);
-        rule.feed(0.0, 0.0);
-        assert_eq!(rule.feed(0.002, 1.0), StopVerdict::Continue);
-        assert_eq!(rule.feed(0.0025, 0.5), StopVerdict::Continue);
-        assert_eq!(rule.feed(0.004, 2.0), StopVerdict::Continue);
-        assert_eq!(rule.feed(0.005, 1.0), StopVerdict::Continue);
-        assert_eq!(rule.feed(0.006, 1.0), StopVerdict::PostPeakDrop);
+        rule.feed(0.0, 0.0, 1);
+        assert_eq!(rule.feed(0.002, 1.0, 1), StopVerdict::Continue);
+        assert_eq!(rule.feed(0.0025, 0.5, 1), StopVerdict::Continue);
+        assert_eq!(rule.feed(0.004, 2.0, 1), StopVerdict::Continue);
+        assert_eq!(rule.feed(0.005, 1.0, 1), StopVerdict::Continue);
+        assert_eq!(rule.feed(0.006, 1.0, 1), StopVerdict::PostPeakDrop);
+        // A drop with no bond broken (start-up ringing in the toe of a gapped sample) goes
+        // on; the first broken bond lets the same drop count.
+        let mut rule = StopRule::new(0.8, 0.1, 1e-4);
+        rule.feed(0.0, 0.0, 0);
+        assert_eq!(rule.feed(1e-4, 4.0e4, 0), StopVerdict::Continue);
+        assert_eq!(rule.feed(2e-4, 1.0e4, 0), StopVerdict::Continue);
+        assert_eq!(rule.feed(3e-4, 1.0e4, 1), StopVerdict::PostPeakDrop);
     }
 
     #[test]

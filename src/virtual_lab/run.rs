@@ -554,7 +554,7 @@ fn compression(
         curve.push(p);
         pb.set(ez);
         vtk.maybe(world, ez, false)?;
-        match rule.feed(ez, p.axial_stress_pa) {
+        match rule.feed(ez, p.axial_stress_pa, counts.tension + counts.shear) {
             StopVerdict::PostPeakDrop => {
                 stop = StopReason::PostPeakDrop;
                 break;
@@ -711,7 +711,7 @@ fn brazilian(
         curve.push(p);
         pb.set(e);
         vtk.maybe(world, e, false)?;
-        match rule.feed(e, sigma_t) {
+        match rule.feed(e, sigma_t, counts.tension + counts.shear) {
             StopVerdict::PostPeakDrop => {
                 stop = StopReason::PostPeakDrop;
                 break;
