@@ -32,12 +32,12 @@ fn cache() -> PathBuf {
     d
 }
 
-fn lab() -> DemLab {
-    DemLab::new(0.16, 0.05, RES, Some(cache()))
+fn lab(res: f64) -> DemLab {
+    DemLab::new(0.16, 0.05, res, Some(cache()))
 }
 
-fn run_all(p: &MicroParams, jobs: &[(VirtualTest, u64)]) -> Vec<Outcome> {
-    let l = lab();
+fn run_all(p: &MicroParams, jobs: &[(VirtualTest, u64)], res: f64) -> Vec<Outcome> {
+    let l = lab(res);
     jobs.par_iter()
         .map(|(t, s)| l.run(p, t, *s).unwrap())
         .collect()
@@ -85,7 +85,7 @@ fn toe_curve(e_gpa: f64, peak_mpa: f64) -> Vec<(f64, f64)> {
 }
 
 /// Write a lab file of `truth` (the engine at LAB_SEEDS) into `dir`; returns its path.
-fn make_lab(dir: &Path, name: &str, truth: &MicroParams, spec: &Spec) -> PathBuf {
+fn make_lab(dir: &Path, name: &str, truth: &MicroParams, spec: &Spec, res: f64) -> PathBuf {
     let confinements = [1.0, 2.0];
     let mut jobs: Vec<(VirtualTest, u64)> =
         LAB_SEEDS.iter().map(|&s| (VirtualTest::ucs(), s)).collect();
@@ -103,7 +103,7 @@ fn make_lab(dir: &Path, name: &str, truth: &MicroParams, spec: &Spec) -> PathBuf
             LAB_SEEDS[i % 3] + 10 * (i / 3) as u64,
         ));
     }
-    let out = run_all(truth, &jobs);
+    let out = run_all(truth, &jobs, res);
     let mut csv = String::from(
         "test_type,id,sigma3_mpa,sigma2_mpa,sigma1_mpa,diameter_mm,thickness_mm,load_kn,value,curve_file\n",
     );
@@ -184,15 +184,17 @@ struct Case {
     /// None: a clean control (must give `none`).
     expect: Option<&'static str>,
     extend_iters: u64,
-    /// Diagnosis seeds (the toe case takes 3: the model's toe at L/Dmin 6 scatters by ±0.25).
+    /// Diagnosis seeds (the toe case takes 3).
     seeds: usize,
+    /// Sample resolution L/Dmin of the lab data and the diagnosis.
+    res: f64,
     /// Counted in the hit rate but not asserted (see the `tensile` case).
     strict: bool,
 }
 
 fn diagnose(c: &Case) -> (Vec<String>, rockfit::diagnose::report::Diagnosis) {
     let dir = tmp(c.name);
-    let labf = make_lab(&dir, c.name, &c.truth, &c.spec);
+    let labf = make_lab(&dir, c.name, &c.truth, &c.spec, c.res);
     let cal = dir.join("base");
     std::fs::create_dir_all(&cal).unwrap();
     std::fs::write(
@@ -203,7 +205,7 @@ fn diagnose(c: &Case) -> (Vec<String>, rockfit::diagnose::report::Diagnosis) {
     let args = Args {
         lab: labf,
         calibration: Some(cal),
-        resolution: Some(RES),
+        resolution: Some(c.res),
         seeds: Some(c.seeds),
         seed: 101,
         out: Some(dir.join("out")),
@@ -258,6 +260,7 @@ fn hidden_effects_are_named_and_clean_controls_come_back_none() {
             expect: None,
             extend_iters: 0,
             seeds: 2,
+            res: RES,
             strict: true,
         },
         Case {
@@ -272,6 +275,7 @@ fn hidden_effects_are_named_and_clean_controls_come_back_none() {
             expect: None,
             extend_iters: 0,
             seeds: 2,
+            res: RES,
             strict: true,
         },
         Case {
@@ -286,6 +290,11 @@ fn hidden_effects_are_named_and_clean_controls_come_back_none() {
             expect: Some("crack_closure"),
             extend_iters: 1,
             seeds: 3,
+            // At L/Dmin 6 (≈ 100 balls) the model's own toe is 0.48 ± 0.24 over seeds
+            // 101–103, so the lab's 0.22 is within noise (z +1.1); its earlier pass stood on
+            // one model seed stopped at the platens' ringing (UCS 2.64 ± 1.36 MPa). At 10
+            // the base toe is 0.90 ± 0.04 (reports/extensions).
+            res: 10.0,
             strict: true,
         },
         // Measured, not asserted: at kr = 2.5 and L/Dmin 6 tripling σ̄c raised UCS (+35 %) and
@@ -304,6 +313,7 @@ fn hidden_effects_are_named_and_clean_controls_come_back_none() {
             expect: Some("strength_ratio"),
             extend_iters: 0,
             seeds: 2,
+            res: RES,
             strict: false,
         },
         Case {
@@ -314,6 +324,7 @@ fn hidden_effects_are_named_and_clean_controls_come_back_none() {
             expect: Some("interlocking"),
             extend_iters: 0,
             seeds: 2,
+            res: RES,
             strict: true,
         },
         Case {
@@ -328,6 +339,7 @@ fn hidden_effects_are_named_and_clean_controls_come_back_none() {
             expect: Some("intermediate_stress"),
             extend_iters: 0,
             seeds: 2,
+            res: RES,
             strict: true,
         },
         Case {
@@ -338,6 +350,7 @@ fn hidden_effects_are_named_and_clean_controls_come_back_none() {
             expect: Some("elastic_ratio"),
             extend_iters: 0,
             seeds: 2,
+            res: RES,
             strict: true,
         },
     ];
