@@ -9,10 +9,12 @@ use rockfit::params::MicroParams;
 const R: f64 = 1.0e-3;
 
 fn pressed_pair(friction: f64, shear_free_dt: bool) -> World {
-    let mut p = MicroParams::default();
-    p.local_damping = 0.0;
-    p.friction = friction;
-    p.rolling_resistance = 0.0;
+    let p = MicroParams {
+        local_damping: 0.0,
+        friction,
+        rolling_resistance: 0.0,
+        ..Default::default()
+    };
     let settings = SimSettings {
         dt_safety: 1.0,
         shear_free_dt,
