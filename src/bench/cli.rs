@@ -462,14 +462,24 @@ fn time_to_solution(
             );
             let m = perf::time_test(&tt_spec, res, args.seed, &scratch)?;
             println!("{}", m.text());
+            // The same sample (in memory: no second genesis), so the UCS line's genesis is 0.
+            eprintln!("time to solution: UCS at L/Dmin {res} on the same sample ...");
+            let u = perf::time_test(&TestSpec::Ucs, res, args.seed, &scratch)?;
+            println!("{}", u.text());
             let p = perf::project_to(&ucs, &tt, res);
             if let Some(p) = &p {
                 println!(
-                    "projection check at L/Dmin {res}: {}",
-                    perf::check_text(&m, p)
+                    "projection check at L/Dmin {res}: {}; {}",
+                    perf::check_text(&m, p),
+                    perf::ucs_check_text(&u, p)
                 );
             }
-            Some((m, p))
+            println!(
+                "campaign from the measured test at L/Dmin {res}: {:.1} h CPU, at best {:.1} h on 2 cores (goal <= 6 h)",
+                perf::measured_campaign_cpu_s(&m) / 3600.0,
+                0.5 * perf::measured_campaign_cpu_s(&m) / 3600.0
+            );
+            Some((m, u, p))
         }
         None => None,
     };
@@ -556,7 +566,8 @@ fn time_to_solution(
             same_size: same_size.as_ref(),
             schedule: schedule.as_deref().map(|r| (r, args.fast_elastic)),
             bytes_per_ball: memory.map(|m| (m.state_bytes as f64 / m.balls as f64, m.balls)),
-            measured: measured.as_ref().map(|(m, p)| (m, p.clone())),
+            measured: measured.as_ref().map(|(m, _, p)| (m, p.clone())),
+            measured_ucs: measured.as_ref().map(|(_, u, _)| u),
         });
         perf::write(dir, &text)?;
         println!("wrote {}", dir.join("README.md").display());

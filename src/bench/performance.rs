@@ -365,6 +365,26 @@ pub struct PerfReport<'a> {
     pub bytes_per_ball: Option<(f64, usize)>,
     /// A true-triaxial test measured at a high resolution, with the projection to it.
     pub measured: Option<(&'a TtsLine, Option<Projection>)>,
+    /// A UCS test on the same sample as `measured` (its genesis already done).
+    pub measured_ucs: Option<&'a TtsLine>,
+}
+
+/// The campaign from measured figures: one genesis + `CAMPAIGN_STATES` true-triaxial tests
+/// of the measured test's CPU time.
+pub fn measured_campaign_cpu_s(m: &TtsLine) -> f64 {
+    m.genesis_cpu_s + CAMPAIGN_STATES as f64 * m.test_cpu_s
+}
+
+/// A measured UCS test against the projection's.
+pub fn ucs_check_text(u: &TtsLine, p: &Projection) -> String {
+    format!(
+        "UCS test {} CPU (projected {}, {:.2}×), {} steps, peak {:.2} MPa",
+        h(u.test_cpu_s),
+        h(p.ucs_test_cpu_s),
+        u.test_cpu_s / p.ucs_test_cpu_s,
+        u.steps,
+        u.peak_mpa
+    )
 }
 
 /// How a measured test compares with its projection: balls, genesis and test CPU time.
@@ -404,7 +424,13 @@ pub fn render(r: &PerfReport) -> String {
     s += "| test | L/Dmin | balls | bonds | steps | genesis wall / CPU | test wall / CPU | total wall | peak, MPa |\n";
     s += "|---|---|---|---|---|---|---|---|---|\n";
     let measured = r.measured.as_ref().map(|(m, _)| *m);
-    for l in r.ucs.iter().chain(std::iter::once(r.tt)).chain(measured) {
+    for l in r
+        .ucs
+        .iter()
+        .chain(std::iter::once(r.tt))
+        .chain(measured)
+        .chain(r.measured_ucs)
+    {
         let _ = writeln!(
             s,
             "| {} | {} | {} | {} | {} | {} / {} | {} / {} | {} | {:.2} |",
@@ -444,12 +470,28 @@ pub fn render(r: &PerfReport) -> String {
             h(p.campaign_cpu_s),
             h(0.5 * p.campaign_cpu_s),
             match &r.measured {
-                Some((m, Some(mp))) => format!(
-                    "Checked by the true-triaxial test measured at L/Dmin {} (the last line of \
-                     the table above): {}.",
-                    m.resolution,
-                    check_text(m, mp)
-                ),
+                Some((m, Some(mp))) => {
+                    let mut t = format!(
+                        "Checked by the true-triaxial test measured at L/Dmin {} (in the table \
+                         above): {}.",
+                        m.resolution,
+                        check_text(m, mp)
+                    );
+                    if let Some(u) = r.measured_ucs {
+                        let _ = write!(t, " On the same sample, the {}.", ucs_check_text(u, mp));
+                    }
+                    let c = measured_campaign_cpu_s(m);
+                    let _ = write!(
+                        t,
+                        " From the measured test, the campaign at L/Dmin {}: one genesis + \
+                         {CAMPAIGN_STATES} such tests = **{} CPU**, at best {} on 2 cores of \
+                         its own (goal ≤ 6 h).",
+                        m.resolution,
+                        h(c),
+                        h(0.5 * c)
+                    );
+                    t
+                }
                 _ => "Projected, not measured: no paper-resolution test was run for this report."
                     .to_string(),
             }
@@ -681,7 +723,10 @@ mod tests {
         m.test = "true_triaxial".into();
         let text = check_text(&m, &p);
         assert!(text.contains("1.00×") && text.contains("2.00×") && text.contains("1.50×"));
-        let report = |measured| {
+        // Its UCS test on the same sample: no genesis of its own, 1.25× the projection.
+        let mut u = line(60.0, 64_000, 0.0, 1.25 * p.ucs_test_cpu_s);
+        u.test = "ucs".into();
+        let report = |measured, measured_ucs| {
             render(&PerfReport {
                 command: "cmd".into(),
                 wall_s: 1.0,
@@ -694,13 +739,23 @@ mod tests {
                 schedule: None,
                 bytes_per_ball: None,
                 measured,
+                measured_ucs,
             })
         };
-        let with = report(Some((&m, Some(p.clone()))));
+        let with = report(Some((&m, Some(p.clone()))), Some(&u));
         assert!(with.contains("| true_triaxial | 60 | 64000 |"), "{with}");
+        assert!(with.contains("| ucs | 60 | 64000 |"), "{with}");
         assert!(with.contains("Checked by the true-triaxial test measured at L/Dmin 60"));
+        assert!(with.contains("On the same sample, the UCS test"), "{with}");
+        assert!(ucs_check_text(&u, &p).contains("1.25×"));
+        let c = m.genesis_cpu_s + 29.0 * m.test_cpu_s;
+        assert!((measured_campaign_cpu_s(&m) - c).abs() < 1e-9 * c);
+        assert!(
+            with.contains(&format!("such tests = **{} CPU**", h(c))),
+            "{with}"
+        );
         assert!(!with.contains("Projected, not measured"));
-        let without = report(None);
+        let without = report(None, None);
         assert!(without.contains("Projected, not measured"));
         assert!(!without.contains("| true_triaxial | 60 |"));
     }

@@ -13,8 +13,10 @@ use super::World;
 /// First bytes of every snapshot file.
 pub const MAGIC: [u8; 8] = *b"RFSNAP\r\n";
 /// Bumped whenever the header or the meaning of the payload changes incompatibly
-/// (2: `MicroParams` gained the gapped-contact and flat-joint fields; 3: and `provenance`).
-pub const FORMAT_VERSION: u32 = 3;
+/// (2: `MicroParams` gained the gapped-contact and flat-joint fields; 3: and `provenance`;
+/// 4: `SimSettings` gained `shear_free_dt`). `tests::world_encoding_is_pinned` fails when
+/// the encoding of a world changes, so that the bump is not forgotten.
+pub const FORMAT_VERSION: u32 = 4;
 /// Payload kind of a whole DEM world.
 pub const KIND_WORLD: &str = "rockfit::dem::World";
 
@@ -110,6 +112,26 @@ pub fn load(path: &Path) -> Result<World> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The payload length of a fixed small world (two bonded balls, Table 4, default
+    /// settings). A field added to or removed from anything a world holds changes it: then
+    /// bump FORMAT_VERSION and pin the new length here. (cf1efb0 added a bool to
+    /// `SimSettings` without the bump, and old bench snapshots decoded shifted by a byte.)
+    #[test]
+    fn world_encoding_is_pinned() {
+        let mut p = crate::params::MicroParams::paper_table4();
+        p.bond_gap_ratio = 1e-9;
+        let mut w = World::new(p, crate::dem::SimSettings::default());
+        w.add_ball(crate::dem::Vec3::zeros(), 1e-3);
+        w.add_ball(crate::dem::Vec3::new(2e-3, 0.0, 0.0), 1e-3);
+        assert_eq!(w.bond_contacts(42), 1);
+        let bytes = to_bytes(KIND_WORLD, &w).unwrap();
+        assert_eq!(
+            (FORMAT_VERSION, bytes.len() - HEADER_LEN),
+            (4, 1065),
+            "the world's encoding changed: bump FORMAT_VERSION and pin the new length"
+        );
+    }
 
     #[test]
     fn header_errors_are_specific() {
