@@ -68,6 +68,7 @@ fn campaign_refuses_bad_inputs() {
         opt("grid_one", "campaign --params table4 --schedule s.json --out out --grid 1", "--grid", 1),
         opt("max_steps_zero", "campaign --params table4 --schedule s.json --out out --max-steps 0", "--max-steps", 1),
         opt("fast_elastic_slow", "campaign --params table4 --schedule s.json --out out --fast-elastic 0.5", "--fast-elastic", 1),
+        opt("mid_rate_slow", "campaign --params table4 --schedule s.json --out out --mid-rate 0.5", "--mid-rate", 1),
         opt("paper_and_resolution", "campaign --params table4 --schedule s.json --out out --resolution 8 --paper-resolution", "--paper-resolution", 2),
         opt("no_out", "campaign --params table4 --schedule s.json", "--out", 2),
         opt("params_missing", "campaign --params nope.json --schedule s.json --out out", "nope.json", 1),

@@ -225,6 +225,12 @@ fn simulate_refuses_bad_inputs() {
             1,
         ),
         o(
+            "mid_rate_slow",
+            "simulate ucs --mid-rate 0.5 --out out",
+            "--mid-rate",
+            1,
+        ),
+        o(
             "seed_overflow",
             "simulate ucs --seed 18446744073709551615 --seeds 2 --out out",
             "--seed",

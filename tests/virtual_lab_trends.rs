@@ -216,3 +216,57 @@ fn a_mostly_gapped_sample_is_not_stopped_by_start_up_ringing() {
         mpa(r.peak_stress_pa)
     );
 }
+
+/// The schedule's middle stage (`mid_rate_factor`, off by default) saves steps between the
+/// end of the fast stage and the approach to the peak, and keeps the curve points at the
+/// strain spacing of the set rate (the readings of E, ν and the peak see the same grid).
+/// Release only (.ci/run skips it in debug).
+#[test]
+fn the_middle_stage_saves_steps_and_keeps_the_strain_grid() {
+    let p = MicroParams::paper_table4();
+    // At L/Dmin 9 the curve bends too soon for the stage to matter (2 % fewer steps).
+    let sample = SampleSpec::cube(0.16, 12.0, 1);
+    let test = TestSpec::true_triaxial_mpa(5.64, 2.256);
+    let runs: Vec<TestResult> = [1.0, 4.0]
+        .par_iter()
+        .map(|&mid| {
+            let o = RunOptions {
+                mid_rate_factor: mid,
+                ..opts()
+            };
+            run_test(&p, &sample, &test, &o).unwrap()
+        })
+        .collect();
+    let (two, three) = (&runs[0], &runs[1]);
+    // Steps to the peak: after it the stop depends on the failure path (at this coarse
+    // resolution a different path can add more post-peak steps than the stage saved).
+    let to_peak = |r: &TestResult| {
+        r.curve
+            .iter()
+            .max_by(|a, b| a.axial_stress_pa.total_cmp(&b.axial_stress_pa))
+            .unwrap()
+            .step
+    };
+    eprintln!(
+        "steps to the peak {} -> {}, in all {} -> {}, peak {:.3} -> {:.3} MPa",
+        to_peak(two),
+        to_peak(three),
+        two.steps,
+        three.steps,
+        mpa(two.peak_stress_pa),
+        mpa(three.peak_stress_pa)
+    );
+    assert!(
+        (to_peak(three) as f64) < 0.9 * to_peak(two) as f64,
+        "{} steps to the peak with the middle stage, {} without",
+        to_peak(three),
+        to_peak(two)
+    );
+    let spacing = |r: &TestResult| {
+        let c = &r.curve;
+        let n = c.len().min(40);
+        (c[n - 1].axial_strain - c[1].axial_strain) / (n - 2) as f64
+    };
+    let (a, b) = (spacing(two), spacing(three));
+    assert!((a - b).abs() < 0.02 * a, "strain per point {a:e} vs {b:e}");
+}

@@ -119,7 +119,11 @@ impl VirtualLab for DemLab {
             o.stop_fraction,
             o.max_axial_strain,
             o.servo_chi
-        )
+        ) + &if o.mid_rate_factor != 1.0 {
+            format!(", mid rate {}", o.mid_rate_factor)
+        } else {
+            String::new()
+        }
     }
 
     fn resolution(&self) -> f64 {

@@ -78,6 +78,10 @@ pub struct Args {
     /// constant rate; reports/performance checks the default). Part of each record's key.
     #[arg(long, allow_hyphen_values = true, default_value_t = crate::virtual_lab::spec::DEFAULT_FAST_ELASTIC)]
     pub fast_elastic: f64,
+    /// Middle stage of the schedule (experiment, 1 = off; `simulate --mid-rate`). Part of
+    /// each record's key when on.
+    #[arg(long, allow_hyphen_values = true, default_value_t = 1.0)]
+    pub mid_rate: f64,
     #[command(flatten)]
     pub cluster: super::slurm::ClusterArgs,
 }
@@ -142,6 +146,12 @@ pub fn validate_args(a: &Args) -> Result<()> {
         crate::io::check_count("--max-steps", m as usize)?;
     }
     RunOptions::check_fast_elastic_flag(a.fast_elastic)?;
+    if !(a.mid_rate.is_finite() && (1.0..=16.0).contains(&a.mid_rate)) {
+        bail!(
+            "--mid-rate (1 = off) must be in [1, 16], got {}",
+            a.mid_rate
+        );
+    }
     if a.study.is_some() {
         for (set, name) in [
             (a.seeds.is_some(), "--seeds"),
@@ -205,6 +215,7 @@ fn run_inner(args: &Args, threads: usize) -> Result<()> {
                 .max_steps
                 .unwrap_or((20_000.0 * res_for_cap).round() as u64),
             fast_elastic_factor: args.fast_elastic,
+            mid_rate_factor: args.mid_rate,
             ..Default::default()
         },
         max_computed: None,

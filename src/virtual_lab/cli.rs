@@ -65,6 +65,11 @@ pub struct Args {
     /// stages.
     #[arg(long, allow_hyphen_values = true, default_value_t = crate::virtual_lab::spec::DEFAULT_FAST_ELASTIC)]
     pub fast_elastic: f64,
+    /// Middle stage of the schedule (experiment, 1 = off): after the fast stage, platens this
+    /// many times faster than the set rate until the chord modulus falls to 70 % of its
+    /// largest, then the set rate. `--rate-check` halves it too.
+    #[arg(long, allow_hyphen_values = true, default_value_t = 1.0)]
+    pub mid_rate: f64,
     /// Also run at half the loading rate and report the change of the peak (quasi-static check).
     #[arg(long = "rate-check", alias = "check-rate")]
     pub check_rate: bool,
@@ -142,6 +147,7 @@ pub fn validate_args(a: &Args) -> Result<()> {
         ("--max-strain", a.max_strain, 1e-5, 0.5),
         ("--stop-fraction", a.stop_fraction, 0.0, 1.0),
         ("--vtk-every-strain", Some(a.vtk_every_strain), 1e-6, 0.5),
+        ("--mid-rate", Some(a.mid_rate), 1.0, 16.0),
     ];
     for (name, v, lo, hi) in ranges {
         if let Some(v) = v {
@@ -213,6 +219,7 @@ pub fn run(args: Args) -> Result<()> {
         opts.stop_fraction = v;
     }
     opts.fast_elastic_factor = args.fast_elastic;
+    opts.mid_rate_factor = args.mid_rate;
     opts.validate().map_err(anyhow::Error::msg)?;
     let pool = {
         let mut b = rayon::ThreadPoolBuilder::new();

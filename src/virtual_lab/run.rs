@@ -437,14 +437,32 @@ fn compression(
     let h0 = sep(world, w[4], w[5], 2);
     let speed = 0.5 * rate * h0 / dt;
     // Rate schedule: fast while elastic (curve points at the same strain spacing).
-    let mut fast = opts.fast_elastic_factor > 1.0;
-    let every_fast = ((record_every as f64 / opts.fast_elastic_factor).round() as u64).max(1);
-    let fast_speed = speed * record_every as f64 / every_fast as f64;
-    for &i in &w[4..6] {
-        world.walls_mut()[i].control = WallControl::Velocity {
-            speed_m_s: if fast { fast_speed } else { speed },
-        };
-    }
+    // Curve points keep their strain spacing in every stage: a stage k times faster
+    // records every record_every / k steps.
+    let stage_of = |factor: f64| {
+        let every = ((record_every as f64 / factor).round() as u64).max(1);
+        (every, speed * record_every as f64 / every as f64)
+    };
+    let (every_fast, fast_speed) = stage_of(opts.fast_elastic_factor);
+    let (every_mid, mid_speed) = stage_of(opts.mid_rate_factor);
+    let mut stage = if opts.fast_elastic_factor > 1.0 {
+        Stage::Fast
+    } else {
+        Stage::Set
+    };
+    let set_speed = |world: &mut World, v: f64| {
+        for &i in &w[4..6] {
+            world.walls_mut()[i].control = WallControl::Velocity { speed_m_s: v };
+        }
+    };
+    set_speed(
+        world,
+        if stage == Stage::Fast {
+            fast_speed
+        } else {
+            speed
+        },
+    );
     let bonds0 = world.num_bonds().max(1);
     let rmin = sp_rmin(world);
     let (faces, wx0, wy0, area0) = if confined {
@@ -569,14 +587,24 @@ fn compression(
             stop = StopReason::StepLimit;
             break;
         }
-        if fast && leave_fast(&curve, bonds0) {
-            fast = false;
-            for &i in &w[4..6] {
-                world.walls_mut()[i].control = WallControl::Velocity { speed_m_s: speed };
-            }
+        if stage == Stage::Fast && leave_fast(&curve, bonds0) {
+            stage = if opts.mid_rate_factor > 1.0 {
+                set_speed(world, mid_speed);
+                Stage::Mid
+            } else {
+                set_speed(world, speed);
+                Stage::Set
+            };
+        } else if stage == Stage::Mid && chord_below(&curve, MID_TANGENT_DROP) {
+            stage = Stage::Set;
+            set_speed(world, speed);
         }
         world.set_strain_tag(ez);
-        world.cycle(if fast { every_fast } else { record_every })?;
+        world.cycle(match stage {
+            Stage::Fast => every_fast,
+            Stage::Mid => every_mid,
+            Stage::Set => record_every,
+        })?;
     }
     pb.finish_and_clear();
     let last = curve.last().map_or(0.0, |p| p.axial_strain);
@@ -604,6 +632,19 @@ pub const FAST_WINDOW: usize = 5;
 pub const FAST_TANGENT_DROP: f64 = 0.9;
 pub const FAST_CRACK_FRACTION: f64 = 0.02;
 
+/// The middle stage (`RunOptions::mid_rate_factor`) ends when the chord modulus falls below
+/// this fraction of the largest: on the true-triaxial test at L/Dmin 15 that is at 90 % of
+/// the peak stress.
+pub const MID_TANGENT_DROP: f64 = 0.7;
+
+/// Stages of the loading-rate schedule, in the order run (never back).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Stage {
+    Fast,
+    Mid,
+    Set,
+}
+
 fn leave_fast(curve: &[CurvePoint], bonds0: usize) -> bool {
     let Some(last) = curve.last() else {
         return false;
@@ -611,6 +652,15 @@ fn leave_fast(curve: &[CurvePoint], bonds0: usize) -> bool {
     if (last.cracks_tension + last.cracks_shear) as f64 > FAST_CRACK_FRACTION * bonds0 as f64 {
         return true;
     }
+    chord_below(curve, FAST_TANGENT_DROP)
+}
+
+/// The chord modulus over the last `FAST_WINDOW` points is below `drop` × the largest seen
+/// (windows within the first `FAST_WINDOW` points left out, as in `leave_fast`).
+fn chord_below(curve: &[CurvePoint], drop: f64) -> bool {
+    let Some(last) = curve.last() else {
+        return false;
+    };
     if curve.len() <= 2 * FAST_WINDOW {
         return false;
     }
@@ -623,7 +673,7 @@ fn leave_fast(curve: &[CurvePoint], bonds0: usize) -> bool {
         .filter(|e| e.is_finite())
         .fold(0.0, f64::max);
     let now = chord(&curve[curve.len() - 1 - FAST_WINDOW], last);
-    emax > 0.0 && now < FAST_TANGENT_DROP * emax
+    emax > 0.0 && now < drop * emax
 }
 
 fn sp_rmin(world: &World) -> f64 {
@@ -813,5 +863,31 @@ mod tests {
         for n in [7, 12, start.len()] {
             assert!(!leave_fast(&start[..n], 1000), "{n} points");
         }
+    }
+
+    /// The middle stage lasts while the chord modulus stays above MID_TANGENT_DROP (70 %)
+    /// of its largest: through the first softening that ends the fast stage, not to the peak.
+    #[test]
+    fn middle_stage_ends_near_the_peak() {
+        let e = 1.6e9;
+        let bend = |frac: f64| {
+            let mut c: Vec<CurvePoint> = (0..30)
+                .map(|k| point(1e-5 * k as f64, e * 1e-5 * k as f64, 0))
+                .collect();
+            for _ in 0..5 {
+                let p = *c.last().unwrap();
+                c.push(point(
+                    p.axial_strain + 1e-5,
+                    p.axial_stress_pa + frac * e * 1e-5,
+                    0,
+                ));
+            }
+            c
+        };
+        assert!(leave_fast(&bend(0.85), 1000));
+        assert!(!chord_below(&bend(0.85), MID_TANGENT_DROP));
+        assert!(!chord_below(&bend(0.75), MID_TANGENT_DROP));
+        assert!(chord_below(&bend(0.65), MID_TANGENT_DROP));
+        assert!(chord_below(&bend(-0.1), MID_TANGENT_DROP));
     }
 }

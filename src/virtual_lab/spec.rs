@@ -500,6 +500,21 @@ pub struct RunOptions {
     /// while the sample is still elastic and go back to `strain_per_step` for the rest of
     /// the test at the first sign of damage (run.rs `leave_fast`). 1 = constant rate.
     pub fast_elastic_factor: f64,
+    /// Middle stage of the schedule (issue 15 experiment, off by default): once the fast
+    /// stage ends, the platens move this many times faster than `strain_per_step` until
+    /// the chord modulus falls below `MID_TANGENT_DROP` of the largest (the peak is near),
+    /// then at the set rate. 1 = off. Left out of the options' encoding while off, so the
+    /// campaign's record keys stay as they were.
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub mid_rate_factor: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+fn is_one(v: &f64) -> bool {
+    *v == 1.0
 }
 
 /// The default loading-rate schedule factor (RunOptions::fast_elastic_factor). On because
@@ -524,6 +539,7 @@ impl Default for RunOptions {
             vtk_dir: None,
             vtk_every_strain: 1e-3,
             fast_elastic_factor: DEFAULT_FAST_ELASTIC,
+            mid_rate_factor: 1.0,
         }
     }
 }
@@ -551,6 +567,7 @@ impl RunOptions {
             ),
             ("vtk_every_strain", self.vtk_every_strain, 1e-6, 0.5),
             ("fast_elastic_factor", self.fast_elastic_factor, 1.0, 16.0),
+            ("mid_rate_factor", self.mid_rate_factor, 1.0, 16.0),
         ];
         for (name, v, lo, hi) in checks {
             if !(v.is_finite() && v >= lo && v <= hi) {
@@ -592,6 +609,30 @@ impl RunOptions {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The middle stage is left out of the options' encoding while off, so the campaign's
+    /// record keys (serialized options) did not change with it; an old encoding reads back
+    /// with it off.
+    #[test]
+    fn mid_rate_off_leaves_the_encoding_as_it_was() {
+        let off = serde_json::to_string(&RunOptions::default()).unwrap();
+        assert!(!off.contains("mid_rate_factor"), "{off}");
+        let on = RunOptions {
+            mid_rate_factor: 2.0,
+            ..RunOptions::default()
+        };
+        let text = serde_json::to_string(&on).unwrap();
+        assert!(text.contains("\"mid_rate_factor\":2.0"), "{text}");
+        let back: RunOptions = serde_json::from_str(&off).unwrap();
+        assert_eq!(back, RunOptions::default());
+        let back: RunOptions = serde_json::from_str(&text).unwrap();
+        assert_eq!(back, on);
+        let bad = RunOptions {
+            mid_rate_factor: 0.5,
+            ..RunOptions::default()
+        };
+        assert!(bad.validate().unwrap_err().contains("mid_rate_factor"));
+    }
 
     fn all() -> Vec<TestSpec> {
         vec![
