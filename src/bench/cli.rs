@@ -474,10 +474,10 @@ fn time_to_solution(
                     perf::ucs_check_text(&u, p)
                 );
             }
+            let campaign_h = perf::measured_campaign_cpu_s(&m) / 3600.0;
             println!(
-                "campaign from the measured test at L/Dmin {res}: {:.1} h CPU, at best {:.1} h on 2 cores (goal <= 6 h)",
-                perf::measured_campaign_cpu_s(&m) / 3600.0,
-                0.5 * perf::measured_campaign_cpu_s(&m) / 3600.0
+                "campaign from the measured test at L/Dmin {res}: {campaign_h:.1} h CPU, at best {:.1} h on 2 cores (goal <= 6 h)",
+                0.5 * campaign_h
             );
             Some((m, u, p))
         }

@@ -146,12 +146,7 @@ pub fn validate_args(a: &Args) -> Result<()> {
         crate::io::check_count("--max-steps", m as usize)?;
     }
     RunOptions::check_fast_elastic_flag(a.fast_elastic)?;
-    if !(a.mid_rate.is_finite() && (1.0..=16.0).contains(&a.mid_rate)) {
-        bail!(
-            "--mid-rate (1 = off) must be in [1, 16], got {}",
-            a.mid_rate
-        );
-    }
+    RunOptions::check_mid_rate_flag(a.mid_rate)?;
     if a.study.is_some() {
         for (set, name) in [
             (a.seeds.is_some(), "--seeds"),

@@ -443,26 +443,29 @@ fn compression(
         let every = ((record_every as f64 / factor).round() as u64).max(1);
         (every, speed * record_every as f64 / every as f64)
     };
-    let (every_fast, fast_speed) = stage_of(opts.fast_elastic_factor);
-    let (every_mid, mid_speed) = stage_of(opts.mid_rate_factor);
+    let (fast, mid) = (
+        stage_of(opts.fast_elastic_factor),
+        stage_of(opts.mid_rate_factor),
+    );
+    // (steps per curve point, platen speed) of a stage.
+    let stage_run = |stage: Stage| match stage {
+        Stage::Fast => fast,
+        Stage::Mid => mid,
+        Stage::Set => (record_every, speed),
+    };
+    let set_stage = |world: &mut World, stage: Stage| {
+        for &i in &w[4..6] {
+            world.walls_mut()[i].control = WallControl::Velocity {
+                speed_m_s: stage_run(stage).1,
+            };
+        }
+    };
     let mut stage = if opts.fast_elastic_factor > 1.0 {
         Stage::Fast
     } else {
         Stage::Set
     };
-    let set_speed = |world: &mut World, v: f64| {
-        for &i in &w[4..6] {
-            world.walls_mut()[i].control = WallControl::Velocity { speed_m_s: v };
-        }
-    };
-    set_speed(
-        world,
-        if stage == Stage::Fast {
-            fast_speed
-        } else {
-            speed
-        },
-    );
+    set_stage(world, stage);
     let bonds0 = world.num_bonds().max(1);
     let rmin = sp_rmin(world);
     let (faces, wx0, wy0, area0) = if confined {
@@ -587,24 +590,23 @@ fn compression(
             stop = StopReason::StepLimit;
             break;
         }
-        if stage == Stage::Fast && leave_fast(&curve, bonds0) {
-            stage = if opts.mid_rate_factor > 1.0 {
-                set_speed(world, mid_speed);
-                Stage::Mid
-            } else {
-                set_speed(world, speed);
-                Stage::Set
-            };
-        } else if stage == Stage::Mid && chord_below(&curve, MID_TANGENT_DROP) {
-            stage = Stage::Set;
-            set_speed(world, speed);
+        let next = match stage {
+            Stage::Fast if leave_fast(&curve, bonds0) => {
+                if opts.mid_rate_factor > 1.0 {
+                    Stage::Mid
+                } else {
+                    Stage::Set
+                }
+            }
+            Stage::Mid if chord_below(&curve, MID_TANGENT_DROP) => Stage::Set,
+            s => s,
+        };
+        if next != stage {
+            stage = next;
+            set_stage(world, stage);
         }
         world.set_strain_tag(ez);
-        world.cycle(match stage {
-            Stage::Fast => every_fast,
-            Stage::Mid => every_mid,
-            Stage::Set => record_every,
-        })?;
+        world.cycle(stage_run(stage).0)?;
     }
     pb.finish_and_clear();
     let last = curve.last().map_or(0.0, |p| p.axial_strain);

@@ -505,12 +505,8 @@ pub struct RunOptions {
     /// the chord modulus falls below `MID_TANGENT_DROP` of the largest (the peak is near),
     /// then at the set rate. 1 = off. Left out of the options' encoding while off, so the
     /// campaign's record keys stay as they were.
-    #[serde(default = "one", skip_serializing_if = "is_one")]
+    #[serde(skip_serializing_if = "is_one")]
     pub mid_rate_factor: f64,
-}
-
-fn one() -> f64 {
-    1.0
 }
 
 fn is_one(v: &f64) -> bool {
@@ -591,6 +587,16 @@ impl RunOptions {
         }
         .validate()
         .map_err(|e| anyhow::anyhow!("--fast-elastic (1 = constant rate): {e}"))
+    }
+
+    /// A `--mid-rate` value of a command line, checked the same way.
+    pub fn check_mid_rate_flag(factor: f64) -> anyhow::Result<()> {
+        RunOptions {
+            mid_rate_factor: factor,
+            ..RunOptions::default()
+        }
+        .validate()
+        .map_err(|e| anyhow::anyhow!("--mid-rate (1 = off): {e}"))
     }
 
     /// The loading rate used for a sample: the explicit one or the auto rate.
