@@ -192,7 +192,7 @@ pub(crate) fn bond_block(
             // SAFETY: the CPU has AVX2 (checked just above).
             return unsafe { bond_block_avx2(laws, balls, bonds, out, dt, lanes) };
         }
-        bond_block_any::<false>(laws, balls, bonds, out, dt, lanes)
+        bond_block_any::<0>(laws, balls, bonds, out, dt, lanes)
     })
 }
 
@@ -212,7 +212,7 @@ unsafe fn bond_block_avx512(
     dt: f64,
     lanes: &mut Lanes,
 ) -> bool {
-    bond_block_any::<true>(laws, balls, bonds, out, dt, lanes)
+    bond_block_any::<8>(laws, balls, bonds, out, dt, lanes)
 }
 
 /// `bond_block` compiled for AVX2. The same IEEE operations in wider registers (Rust never
@@ -228,12 +228,13 @@ unsafe fn bond_block_avx2(
     dt: f64,
     lanes: &mut Lanes,
 ) -> bool {
-    bond_block_any::<false>(laws, balls, bonds, out, dt, lanes)
+    bond_block_any::<4>(laws, balls, bonds, out, dt, lanes)
 }
 
-/// `WIDE`: compiled for AVX-512F (the vector kernel may use its transposed stores).
+/// `GROUP`: lanes the vector kernel moves through register transposes at a time (8 where
+/// compiled for AVX-512F, 4 for AVX2, 0 for none).
 #[inline(always)]
-fn bond_block_any<const WIDE: bool>(
+fn bond_block_any<const GROUP: usize>(
     laws: &Laws,
     balls: &Balls,
     bonds: &mut [Bond],
@@ -245,7 +246,7 @@ fn bond_block_any<const WIDE: bool>(
     let mut idx = [0u8; BLOCK];
     for (bs, os) in bonds.chunks_mut(BLOCK).zip(out.chunks_mut(BLOCK)) {
         if eligible(laws, bs) {
-            broke |= soa_bond_block::<WIDE>(laws, balls, bs, os, dt, lanes);
+            broke |= soa_bond_block::<GROUP>(laws, balls, bs, os, dt, lanes);
             continue;
         }
         // A block that mixes parallel bonds with live records of laws without a vector

@@ -10,7 +10,7 @@ use super::laws::linear_contact::ContactState;
 use super::laws::Laws;
 use super::pair_out::{PairOut, BLOCK};
 #[cfg(target_arch = "x86_64")]
-use super::transpose::{load_transposed, store_transposed};
+use super::transpose::{load_transposed, load_transposed4, store_transposed, store_transposed4};
 use super::Vec3;
 
 /// Can `soa_bond_block` handle these bonds? (records whose law declares this kernel, i.e.
@@ -98,7 +98,7 @@ fn tangent(n: [f64; 3], v: [f64; 3], spin: f64) -> [f64; 3] {
 /// Bond and contact laws over a block of at most `BLOCK` intact parallel bonds; writes the
 /// outputs, updates the bonds, returns true if one broke.
 #[inline(always)]
-pub(crate) fn soa_bond_block<const WIDE: bool>(
+pub(crate) fn soa_bond_block<const GROUP: usize>(
     laws: &Laws,
     balls: &Balls,
     bonds: &mut [Bond],
@@ -108,7 +108,7 @@ pub(crate) fn soa_bond_block<const WIDE: bool>(
 ) -> bool {
     debug_assert!(bonds.len() <= BLOCK && out.len() == bonds.len());
     let n = bonds.len();
-    soa_lanes::<WIDE>(laws, balls, bonds, out, n, |k| k, dt, s)
+    soa_lanes::<GROUP>(laws, balls, bonds, out, n, |k| k, dt, s)
 }
 
 /// The same for the intact parallel bonds `idx` of a block that also holds records of laws
@@ -124,7 +124,7 @@ pub(crate) fn soa_bond_subset(
     s: &mut Lanes,
 ) -> bool {
     debug_assert!(idx.len() <= BLOCK && out.len() == bonds.len());
-    soa_lanes::<false>(
+    soa_lanes::<0>(
         laws,
         balls,
         bonds,
@@ -134,6 +134,12 @@ pub(crate) fn soa_bond_subset(
         dt,
         s,
     )
+}
+
+/// The first and the last four of eight lanes (the runs of the four-wide transposes).
+#[inline(always)]
+const fn halves(r: [usize; 8]) -> [[usize; 4]; 2] {
+    [[r[0], r[1], r[2], r[3]], [r[4], r[5], r[6], r[7]]]
 }
 
 /// Lanes that `store_transposed` moves into a bond record: `fn_n`, `fs_n`, `mt_nm`, `mb_nm`.
@@ -187,11 +193,12 @@ fn prefetch_next_block(bonds: &[Bond], k: usize) {
     let _ = (bonds, k);
 }
 
-/// Lane k holds bond `at(k)`, for k < n. `WIDE`: the caller is compiled for AVX-512F and
-/// `at` is the identity, so the results may leave the lanes through `store_transposed`.
+/// Lane k holds bond `at(k)`, for k < n. `GROUP` lanes at a time move through register
+/// transposes: 8 where the caller is compiled for AVX-512F, 4 for AVX2, 0 for none (scalar
+/// copies only); with GROUP > 0 `at` must be the identity.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn soa_lanes<const WIDE: bool>(
+fn soa_lanes<const GROUP: usize>(
     laws: &Laws,
     balls: &Balls,
     bonds: &mut [Bond],
@@ -216,20 +223,30 @@ fn soa_lanes<const WIDE: bool>(
     );
     // Gather: the balls' state and the bond's, copied in; the kinematics are computed in
     // the vector loop below.
-    let wide = if WIDE { n - n % 8 } else { 0 };
+    let wide = if GROUP > 0 { n - n % GROUP } else { 0 };
     #[cfg(target_arch = "x86_64")]
-    for k0 in (0..wide).step_by(8) {
-        // The pointers come from the slice of the eight records, so they may reach all of
+    for k0 in (0..wide).step_by(GROUP.max(1)) {
+        // The pointers come from the slice of the group's records, so they may reach all of
         // them; the field offsets are added to it.
-        let r = bonds[k0..k0 + 8].as_ptr() as *const u8;
+        let r = bonds[k0..k0 + GROUP].as_ptr() as *const u8;
         let lo = std::mem::offset_of!(Bond, radius_m);
         let hi = std::mem::offset_of!(Bond, mb_nm) + 8;
-        // SAFETY: WIDE is only set by callers compiled for AVX-512F; each source is eight
-        // contiguous f64 of one of the records k0..k0 + 8 (repr(C), offsets checked above).
+        let s = std::mem::size_of::<Bond>();
+        // SAFETY: GROUP 8 is only set by callers compiled for AVX-512F, 4 by those compiled
+        // for AVX2; each source is GROUP contiguous f64 of one of the records k0..k0 + GROUP
+        // (repr(C), offsets checked above; the four-wide runs split the eight-wide ones).
         unsafe {
-            let s = std::mem::size_of::<Bond>();
-            load_transposed(a, BOND_IN_LO, k0, r.add(lo) as *const f64, s);
-            load_transposed(a, BOND_IN_HI, k0, r.add(hi) as *const f64, s);
+            if GROUP == 8 {
+                load_transposed(a, BOND_IN_LO, k0, r.add(lo) as *const f64, s);
+                load_transposed(a, BOND_IN_HI, k0, r.add(hi) as *const f64, s);
+            } else {
+                for (q, rows) in halves(BOND_IN_LO).into_iter().enumerate() {
+                    load_transposed4(a, rows, k0, r.add(lo + 32 * q) as *const f64, s);
+                }
+                for (q, rows) in halves(BOND_IN_HI).into_iter().enumerate() {
+                    load_transposed4(a, rows, k0, r.add(hi + 32 * q) as *const f64, s);
+                }
+            }
         }
     }
     for k in 0..n {
@@ -419,22 +436,33 @@ fn soa_lanes<const WIDE: bool>(
         a[T2Y][k] = c[1] * -l2 + m[1];
         a[T2Z][k] = c[2] * -l2 + m[2];
     }
-    // Scatter back. Eight lanes at a time, the bond's eight contiguous forces and moments and
-    // the output's first eight components leave through a register transpose where the CPU
-    // has AVX-512F; the compiler's own version of this loop used gathers, which cost more
-    // than the laws (the same values land in the same places either way).
+    // Scatter back. GROUP lanes at a time, the bond's eight contiguous forces and moments
+    // and the output's first eight components leave through register transposes; the
+    // compiler's own version of this loop used gathers, which cost more than the laws, and
+    // the scalar copies were a sixth of the AVX2 bond pass (the same values land in the
+    // same places either way).
     #[cfg(target_arch = "x86_64")]
-    for k0 in (0..wide).step_by(8) {
-        let bs = bonds[k0..k0 + 8].as_mut_ptr() as *mut u8;
-        let os = out[k0..k0 + 8].as_mut_ptr() as *mut f64;
-        // SAFETY: WIDE is only set by callers compiled for AVX-512F; each destination is
-        // eight contiguous f64 of one of these eight records, reached from the slice of all
-        // eight (the repr(C) layouts of Bond and PairOut, checked at compile time; f2.x is
-        // PairOut's first field).
+    for k0 in (0..wide).step_by(GROUP.max(1)) {
+        let bs = bonds[k0..k0 + GROUP].as_mut_ptr() as *mut u8;
+        let os = out[k0..k0 + GROUP].as_mut_ptr() as *mut f64;
+        let (sb, so) = (std::mem::size_of::<Bond>(), std::mem::size_of::<PairOut>());
+        // SAFETY: GROUP 8 is only set by callers compiled for AVX-512F, 4 by those compiled
+        // for AVX2; each destination is GROUP contiguous f64 of one of these records,
+        // reached from the slice of all of them (the repr(C) layouts of Bond and PairOut,
+        // checked at compile time; f2.x is PairOut's first field).
         unsafe {
             let b0 = bs.add(std::mem::offset_of!(Bond, fn_n)) as *mut f64;
-            store_transposed(a, BOND_FORCES, k0, b0, std::mem::size_of::<Bond>());
-            store_transposed(a, OUT_FIRST8, k0, os, std::mem::size_of::<PairOut>());
+            if GROUP == 8 {
+                store_transposed(a, BOND_FORCES, k0, b0, sb);
+                store_transposed(a, OUT_FIRST8, k0, os, so);
+            } else {
+                for (q, rows) in halves(BOND_FORCES).into_iter().enumerate() {
+                    store_transposed4(a, rows, k0, b0.add(4 * q), sb);
+                }
+                for (q, rows) in halves(OUT_FIRST8).into_iter().enumerate() {
+                    store_transposed4(a, rows, k0, os.add(4 * q), so);
+                }
+            }
         }
     }
     let mut broke = false;
@@ -453,14 +481,15 @@ fn soa_lanes<const WIDE: bool>(
         }
         o.t[1].z = a[T2Z][k];
         b.contact.fs = Vec3::new(a[CFX][k], a[CFY][k], a[CFZ][k]);
-        // Rolling moment cleared once apart, as a bit mask: touching and apart bonds are
-        // interleaved, and a branch here mispredicts often. Same bits as the branch
-        // (all-zero bits are +0.0, as Vec3::zeros()).
-        let mask = ((a[OV][k] <= 0.0) as u64).wrapping_sub(1);
+        // Rolling moment cleared once apart. Without rolling resistance (this kernel's
+        // condition) it is all-zero bits already, so the branch on that is all but never
+        // taken; a branch on apart mispredicts (touching and apart bonds interleave), and the
+        // compiler turned a bit mask into a masked store, slow on AMD (measured: 8 % of the
+        // bond pass). Same bits either way (all-zero bits are +0.0, as Vec3::zeros()).
         let mr = &mut b.contact.mr;
-        mr.x = f64::from_bits(mr.x.to_bits() & mask);
-        mr.y = f64::from_bits(mr.y.to_bits() & mask);
-        mr.z = f64::from_bits(mr.z.to_bits() & mask);
+        if (mr.x.to_bits() | mr.y.to_bits() | mr.z.to_bits()) != 0 && a[OV][k] <= 0.0 {
+            *mr = Vec3::zeros();
+        }
         let mode = a[MODE][k];
         if mode != 0.0 {
             b.intact = false;
@@ -559,7 +588,7 @@ mod tests {
         let mut lanes = Lanes::new();
         for (bs, os) in a.chunks_mut(BLOCK).zip(oa.chunks_mut(BLOCK)) {
             assert!(eligible(&laws, bs));
-            soa_bond_block::<false>(&laws, &balls, bs, os, dt, &mut lanes);
+            soa_bond_block::<0>(&laws, &balls, bs, os, dt, &mut lanes);
         }
         // The dispatching entry (on an AVX-512F CPU: the transposed stores, for full groups
         // of eight and the scalar tail of the last block) gives the same bits.

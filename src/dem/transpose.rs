@@ -1,6 +1,6 @@
-//! 8×8 register transposes (AVX-512F) between structure-of-arrays lanes and records of
-//! eight contiguous f64: how the vector kernels move a block in and out without gathers.
-//! They move bits and compute nothing, so results are those of the scalar copies.
+//! Register transposes between structure-of-arrays lanes and records of contiguous f64:
+//! 8×8 (AVX-512F) and 4×4 (AVX2), how the vector kernels move a block in and out without
+//! gathers. They move bits and compute nothing, so results are those of the scalar copies.
 
 use super::pair_out::BLOCK;
 
@@ -110,9 +110,108 @@ pub(crate) unsafe fn load_transposed<const N: usize>(
     }
 }
 
+/// The 4×4 matrix of rows `r` transposed in registers: unpack pairs, swap halves.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn transpose4(r: [std::arch::x86_64::__m256d; 4]) -> [std::arch::x86_64::__m256d; 4] {
+    use std::arch::x86_64::*;
+    // t0 = r0[0] r1[0] r0[2] r1[2], t1 the odd lanes; t2, t3 the same of r2, r3.
+    let t0 = _mm256_unpacklo_pd(r[0], r[1]);
+    let t1 = _mm256_unpackhi_pd(r[0], r[1]);
+    let t2 = _mm256_unpacklo_pd(r[2], r[3]);
+    let t3 = _mm256_unpackhi_pd(r[2], r[3]);
+    [
+        _mm256_permute2f128_pd::<0x20>(t0, t2),
+        _mm256_permute2f128_pd::<0x20>(t1, t3),
+        _mm256_permute2f128_pd::<0x31>(t0, t2),
+        _mm256_permute2f128_pd::<0x31>(t1, t3),
+    ]
+}
+
+/// `store_transposed` four lanes wide: the record `q` strides after `dst` receives lane
+/// k0 + q of rows[0], …, rows[3] as four contiguous f64.
+///
+/// # Safety
+/// The CPU has AVX2; `k0 + 4 <= BLOCK`; `dst + q·stride_bytes` is valid for four f64 writes
+/// for q < 4.
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(crate) unsafe fn store_transposed4<const N: usize>(
+    a: &[[f64; BLOCK]; N],
+    rows: [usize; 4],
+    k0: usize,
+    dst: *mut f64,
+    stride_bytes: usize,
+) {
+    use std::arch::x86_64::*;
+    let row = |r: usize| _mm256_loadu_pd(a[rows[r]][k0..k0 + 4].as_ptr());
+    let t = transpose4([row(0), row(1), row(2), row(3)]);
+    for (q, v) in t.into_iter().enumerate() {
+        _mm256_storeu_pd(dst.byte_add(q * stride_bytes), v);
+    }
+}
+
+/// `load_transposed` four lanes wide: lane k0 + q of rows[0], …, rows[3] receives the four
+/// contiguous f64 of the record `q` strides after `src`.
+///
+/// # Safety
+/// The CPU has AVX2; `k0 + 4 <= BLOCK`; `src + q·stride_bytes` is valid for four f64 reads
+/// for q < 4.
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(crate) unsafe fn load_transposed4<const N: usize>(
+    a: &mut [[f64; BLOCK]; N],
+    rows: [usize; 4],
+    k0: usize,
+    src: *const f64,
+    stride_bytes: usize,
+) {
+    use std::arch::x86_64::*;
+    let rec = |q: usize| _mm256_loadu_pd(src.byte_add(q * stride_bytes));
+    let t = transpose4([rec(0), rec(1), rec(2), rec(3)]);
+    for (c, v) in t.into_iter().enumerate() {
+        _mm256_storeu_pd(a[rows[c]][k0..k0 + 4].as_mut_ptr(), v);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The four-wide transposes against their definition, as the eight-wide ones below.
+    #[test]
+    fn four_wide_transposes_move_records_and_back() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            eprintln!("skipped: this CPU has no AVX2");
+            return;
+        }
+        let mut a = [[0.0f64; BLOCK]; 6];
+        for (f, row) in a.iter_mut().enumerate() {
+            for (k, v) in row.iter_mut().enumerate() {
+                *v = (f * 1000 + k) as f64;
+            }
+        }
+        for rows in [[0, 1, 2, 3], [5, 3, 0, 4]] {
+            for k0 in [0, 4, BLOCK - 4] {
+                // Records of 7 f64 (a stride that is no power of two), four written each.
+                let mut dst = vec![-1.0f64; 4 * 7];
+                // SAFETY: AVX2 checked above; record q spans dst[7q..7q + 4].
+                unsafe { store_transposed4(&a, rows, k0, dst.as_mut_ptr(), 7 * 8) };
+                for q in 0..4 {
+                    for (c, &f) in rows.iter().enumerate() {
+                        assert_eq!(dst[7 * q + c], a[f][k0 + q], "record {q}, column {c}");
+                    }
+                    assert!(dst[7 * q + 4..7 * q + 7].iter().all(|&v| v == -1.0));
+                }
+                let mut back = [[0.0f64; BLOCK]; 6];
+                // SAFETY: as above, four reads per record.
+                unsafe { load_transposed4(&mut back, rows, k0, dst.as_ptr(), 7 * 8) };
+                for &f in &rows {
+                    assert_eq!(back[f][k0..k0 + 4], a[f][k0..k0 + 4], "row {f}");
+                }
+            }
+        }
+    }
 
     /// The register transposes against their definition: stores into records of a stride
     /// that is no power of two, and loads back.
