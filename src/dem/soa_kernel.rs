@@ -137,9 +137,56 @@ pub(crate) fn soa_bond_subset(
 }
 
 /// The first and the last four of eight lanes (the runs of the four-wide transposes).
+#[cfg(target_arch = "x86_64")]
 #[inline(always)]
 const fn halves(r: [usize; 8]) -> [[usize; 4]; 2] {
     [[r[0], r[1], r[2], r[3]], [r[4], r[5], r[6], r[7]]]
+}
+
+/// Lanes `rows` of the GROUP records from `k0` on receive each record's run of eight f64 at
+/// `src`: one 8×8 transpose (GROUP 8) or two 4×4 ones over its halves (GROUP 4).
+///
+/// # Safety
+/// GROUP 8 needs AVX-512F, 4 needs AVX2; `src + q·stride` is valid for eight f64 reads for
+/// q < GROUP.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+unsafe fn load_run<const GROUP: usize>(
+    a: &mut [[f64; BLOCK]; NF],
+    rows: [usize; 8],
+    k0: usize,
+    src: *const f64,
+    stride: usize,
+) {
+    if GROUP == 8 {
+        load_transposed(a, rows, k0, src, stride);
+    } else {
+        for (q, half) in halves(rows).into_iter().enumerate() {
+            load_transposed4(a, half, k0, src.add(4 * q), stride);
+        }
+    }
+}
+
+/// The inverse of `load_run`: each record's run of eight f64 at `dst` receives lanes `rows`.
+///
+/// # Safety
+/// As `load_run`, for writes.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+unsafe fn store_run<const GROUP: usize>(
+    a: &[[f64; BLOCK]; NF],
+    rows: [usize; 8],
+    k0: usize,
+    dst: *mut f64,
+    stride: usize,
+) {
+    if GROUP == 8 {
+        store_transposed(a, rows, k0, dst, stride);
+    } else {
+        for (q, half) in halves(rows).into_iter().enumerate() {
+            store_transposed4(a, half, k0, dst.add(4 * q), stride);
+        }
+    }
 }
 
 /// Lanes that `store_transposed` moves into a bond record: `fn_n`, `fs_n`, `mt_nm`, `mb_nm`.
@@ -233,20 +280,11 @@ fn soa_lanes<const GROUP: usize>(
         let hi = std::mem::offset_of!(Bond, mb_nm) + 8;
         let s = std::mem::size_of::<Bond>();
         // SAFETY: GROUP 8 is only set by callers compiled for AVX-512F, 4 by those compiled
-        // for AVX2; each source is GROUP contiguous f64 of one of the records k0..k0 + GROUP
-        // (repr(C), offsets checked above; the four-wide runs split the eight-wide ones).
+        // for AVX2; each source is eight contiguous f64 of one of the records k0..k0 + GROUP
+        // (repr(C), offsets checked above).
         unsafe {
-            if GROUP == 8 {
-                load_transposed(a, BOND_IN_LO, k0, r.add(lo) as *const f64, s);
-                load_transposed(a, BOND_IN_HI, k0, r.add(hi) as *const f64, s);
-            } else {
-                for (q, rows) in halves(BOND_IN_LO).into_iter().enumerate() {
-                    load_transposed4(a, rows, k0, r.add(lo + 32 * q) as *const f64, s);
-                }
-                for (q, rows) in halves(BOND_IN_HI).into_iter().enumerate() {
-                    load_transposed4(a, rows, k0, r.add(hi + 32 * q) as *const f64, s);
-                }
-            }
+            load_run::<GROUP>(a, BOND_IN_LO, k0, r.add(lo) as *const f64, s);
+            load_run::<GROUP>(a, BOND_IN_HI, k0, r.add(hi) as *const f64, s);
         }
     }
     for k in 0..n {
@@ -447,22 +485,13 @@ fn soa_lanes<const GROUP: usize>(
         let os = out[k0..k0 + GROUP].as_mut_ptr() as *mut f64;
         let (sb, so) = (std::mem::size_of::<Bond>(), std::mem::size_of::<PairOut>());
         // SAFETY: GROUP 8 is only set by callers compiled for AVX-512F, 4 by those compiled
-        // for AVX2; each destination is GROUP contiguous f64 of one of these records,
+        // for AVX2; each destination is eight contiguous f64 of one of these records,
         // reached from the slice of all of them (the repr(C) layouts of Bond and PairOut,
         // checked at compile time; f2.x is PairOut's first field).
         unsafe {
             let b0 = bs.add(std::mem::offset_of!(Bond, fn_n)) as *mut f64;
-            if GROUP == 8 {
-                store_transposed(a, BOND_FORCES, k0, b0, sb);
-                store_transposed(a, OUT_FIRST8, k0, os, so);
-            } else {
-                for (q, rows) in halves(BOND_FORCES).into_iter().enumerate() {
-                    store_transposed4(a, rows, k0, b0.add(4 * q), sb);
-                }
-                for (q, rows) in halves(OUT_FIRST8).into_iter().enumerate() {
-                    store_transposed4(a, rows, k0, os.add(4 * q), so);
-                }
-            }
+            store_run::<GROUP>(a, BOND_FORCES, k0, b0, sb);
+            store_run::<GROUP>(a, OUT_FIRST8, k0, os, so);
         }
     }
     let mut broke = false;
@@ -590,8 +619,9 @@ mod tests {
             assert!(eligible(&laws, bs));
             soa_bond_block::<0>(&laws, &balls, bs, os, dt, &mut lanes);
         }
-        // The dispatching entry (on an AVX-512F CPU: the transposed stores, for full groups
-        // of eight and the scalar tail of the last block) gives the same bits.
+        // The dispatching entry (on an AVX-512F or AVX2 CPU: the transposed loads and stores,
+        // for full groups of eight or four and the scalar tail of the last block) gives the
+        // same bits.
         let mut w = bonds.clone();
         let mut ow = vec![PairOut::default(); n];
         crate::dem::interaction::bond_block(&laws, &balls, &mut w, &mut ow, dt);
