@@ -55,6 +55,20 @@ pub struct GenesisRow {
     pub core: crate::virtual_lab::genesis::CoreStats,
     pub floaters_grown: usize,
     pub floaters_removed: usize,
+    /// FNV-1a over the bits of every centre and radius: equal digests, the same packing bit
+    /// for bit (across engine versions and thread counts).
+    pub digest: u64,
+}
+
+/// FNV-1a (64-bit) over the bit patterns of the packing's centres and radii, in ball order.
+pub fn packing_digest(pos: &[[f64; 3]], radius: &[f64]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for v in pos.iter().flatten().chain(radius) {
+        for b in v.to_bits().to_le_bytes() {
+            h = (h ^ b as u64).wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+    h
 }
 
 /// CPU time of the whole process (all threads), s: utime + stime of `/proc/self/stat`.
@@ -102,6 +116,7 @@ pub fn time_genesis(balls: usize, seed: u64, opts: &GenesisOptions) -> Result<Ge
         core: packed.core,
         floaters_grown: packed.floaters_grown,
         floaters_removed: packed.floaters_removed,
+        digest: packing_digest(&packed.pos, &packed.radius),
     })
 }
 
@@ -160,23 +175,25 @@ pub fn table(rows: &[GenesisRow], schedule: GenesisSchedule, threads: usize) -> 
     }
     s += "packing (core: centres more than 2 Dmin inside every face):\n";
     s += &format!(
-        "{:>8} {:>10} {:>14} {:>13} {:>14} {:>16}\n",
+        "{:>8} {:>10} {:>14} {:>13} {:>14} {:>16} {:>18}\n",
         "balls",
         "core balls",
         "core porosity",
         "contacts/ball",
         "floaters grown",
-        "floaters removed"
+        "floaters removed",
+        "packing digest"
     );
     for r in rows {
         s += &format!(
-            "{:>8} {:>10} {:>14.4} {:>13.3} {:>14} {:>16}\n",
+            "{:>8} {:>10} {:>14.4} {:>13.3} {:>14} {:>16} {:>18}\n",
             r.balls,
             r.core.balls,
             r.core.porosity,
             r.core.coordination,
             r.floaters_grown,
-            r.floaters_removed
+            r.floaters_removed,
+            format!("{:016x}", r.digest)
         );
     }
     s += "phases (steps, wall s):\n";
@@ -239,6 +256,7 @@ mod tests {
             core: Default::default(),
             floaters_grown: 0,
             floaters_removed: 0,
+            digest: 0,
         }
     }
 

@@ -26,12 +26,22 @@ fn damp(f: &Vec3, v: &Vec3, alpha: f64) -> Vec3 {
 /// Balls per parallel work item of the gather.
 const CHUNK: usize = 256;
 
+/// The last step's interaction outputs, as the integrator reads them.
+#[derive(Clone, Copy)]
+pub enum Forces<'a> {
+    /// Every interaction's force and torques (`World::out`).
+    Spinning(&'a [PairOut]),
+    /// Forces alone, of a world where nothing spins (`spin_free::SpinFreePairs`): torques
+    /// stay zero and angular velocities as they are.
+    SpinFree(&'a [[f64; 4]]),
+}
+
 /// Gather forces, damp, integrate; returns the largest squared displacement since
 /// `pos_at_build` (for the Verlet rebuild test).
 pub fn gather_and_integrate(
     balls: &mut Balls,
     adj: &Adjacency,
-    out: &[PairOut],
+    forces: Forces,
     fwall: &[Vec3],
     pos_at_build: &[Vec3],
     alpha: f64,
@@ -65,7 +75,15 @@ pub fn gather_and_integrate(
                 f,
                 t,
             };
-            integrate_slab(s, adj, out, fwall, pos_at_build, mass, inertia, alpha, dt)
+            let k = Kin {
+                fwall,
+                pos_at_build,
+                mass,
+                inertia,
+                alpha,
+                dt,
+            };
+            integrate_slab(s, adj, forces, &k)
         })
         .reduce(|| 0.0, f64::max)
 }
@@ -80,81 +98,205 @@ struct Slab<'a> {
     t: &'a mut [Vec3],
 }
 
-#[allow(clippy::too_many_arguments)]
-fn integrate_slab(
-    s: Slab,
-    adj: &Adjacency,
-    out: &[PairOut],
-    fwall: &[Vec3],
-    pos_at_build: &[Vec3],
-    mass: &[f64],
-    inertia: &[f64],
+/// What the integration reads besides the slab and the interaction outputs.
+struct Kin<'a> {
+    fwall: &'a [Vec3],
+    pos_at_build: &'a [Vec3],
+    mass: &'a [f64],
+    inertia: &'a [f64],
     alpha: f64,
     dt: f64,
-) -> f64 {
+}
+
+fn integrate_slab(s: Slab, adj: &Adjacency, forces: Forces, k: &Kin) -> f64 {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU has AVX2 (checked just above). Same IEEE operations, no fusing:
         // bit-identical to the baseline build.
-        return unsafe {
-            integrate_slab_avx2(s, adj, out, fwall, pos_at_build, mass, inertia, alpha, dt)
-        };
+        return unsafe { integrate_slab_avx2(s, adj, forces, k) };
     }
-    integrate_slab_any(s, adj, out, fwall, pos_at_build, mass, inertia, alpha, dt)
+    match forces {
+        Forces::Spinning(out) => integrate_slab_any(s, adj, k, true, |e, f0| gather(e, out, f0)),
+        Forces::SpinFree(f) => integrate_slab_any(s, adj, k, false, |e, f0| {
+            (gather_forces(e, f, f0), Vec3::zeros())
+        }),
+    }
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-#[allow(clippy::too_many_arguments)]
-unsafe fn integrate_slab_avx2(
-    s: Slab,
-    adj: &Adjacency,
-    out: &[PairOut],
-    fwall: &[Vec3],
-    pos_at_build: &[Vec3],
-    mass: &[f64],
-    inertia: &[f64],
-    alpha: f64,
-    dt: f64,
-) -> f64 {
-    integrate_slab_any(s, adj, out, fwall, pos_at_build, mass, inertia, alpha, dt)
+unsafe fn integrate_slab_avx2(s: Slab, adj: &Adjacency, forces: Forces, k: &Kin) -> f64 {
+    // SAFETY (both gathers): this function runs only on CPUs with AVX2, and the adjacency
+    // indexes the outputs it was built with.
+    match forces {
+        Forces::Spinning(out) => {
+            integrate_slab_any(s, adj, k, true, |e, f0| unsafe { gather_avx2(e, out, f0) })
+        }
+        Forces::SpinFree(f) => integrate_slab_any(s, adj, k, false, |e, f0| unsafe {
+            (gather_forces_avx2(e, f, f0), Vec3::zeros())
+        }),
+    }
+}
+
+/// A ball's force and torque: its wall force plus ±f2 and t[side] over its entries, in
+/// their order. Branch-free: the side bit picks the torque slot and the force sign (±1 is
+/// exact, so fs + (−1)·f2 equals fs − f2 bit for bit).
+#[inline(always)]
+fn gather(entries: &[u32], out: &[PairOut], f0: Vec3) -> (Vec3, Vec3) {
+    let (mut fs, mut ts) = (f0, Vec3::zeros());
+    for &e in entries {
+        let o = &out[(e >> 1) as usize];
+        let side = (e & 1) as usize;
+        fs += o.f2 * (2.0 * side as f64 - 1.0);
+        ts += o.t[side];
+    }
+    (fs, ts)
+}
+
+/// The force part of `gather` over spin-free forces.
+#[inline(always)]
+fn gather_forces(entries: &[u32], force: &[[f64; 4]], f0: Vec3) -> Vec3 {
+    let mut fs = f0;
+    for &e in entries {
+        let f = &force[(e >> 1) as usize];
+        fs += Vec3::new(f[0], f[1], f[2]) * (2.0 * (e & 1) as f64 - 1.0);
+    }
+    fs
+}
+
+/// `gather` with x, y, z in one AVX2 register (the fourth lane reads the next f64 of the
+/// record and is dropped): one load, multiply and add per entry where the scalar loop has
+/// three, the same operations lane by lane. A torque slot is read from the record's f64 3
+/// (side 0) or 5 (side 1) and shifted into place, so no read leaves the record.
+///
+/// # Safety
+/// The CPU has AVX2; every entry's interaction index is within `out`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn gather_avx2(entries: &[u32], out: &[PairOut], f0: Vec3) -> (Vec3, Vec3) {
+    use std::arch::x86_64::*;
+    const _: () = assert!(std::mem::size_of::<PairOut>() == 9 * 8);
+    let base = out.as_ptr() as *const f64;
+    let sign = [_mm256_set1_pd(-1.0), _mm256_set1_pd(1.0)];
+    // As 32-bit lanes: side 0 keeps f64 lanes 0, 1, 2; side 1 moves 1, 2, 3 down to them.
+    let shift = [
+        _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7),
+        _mm256_setr_epi32(2, 3, 4, 5, 6, 7, 0, 1),
+    ];
+    let mut f = _mm256_setr_pd(f0.x, f0.y, f0.z, 0.0);
+    let mut t = _mm256_setzero_pd();
+    for &e in entries {
+        debug_assert!(((e >> 1) as usize) < out.len());
+        let rec = base.add(9 * (e >> 1) as usize);
+        let side = (e & 1) as usize;
+        f = _mm256_add_pd(f, _mm256_mul_pd(_mm256_loadu_pd(rec), sign[side]));
+        let raw = _mm256_castpd_ps(_mm256_loadu_pd(rec.add(3 + 2 * side)));
+        t = _mm256_add_pd(
+            t,
+            _mm256_castps_pd(_mm256_permutevar8x32_ps(raw, shift[side])),
+        );
+    }
+    (lanes3(f), lanes3(t))
+}
+
+/// `gather_forces` four lanes wide.
+///
+/// # Safety
+/// The CPU has AVX2; every entry's interaction index is within `force`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn gather_forces_avx2(entries: &[u32], force: &[[f64; 4]], f0: Vec3) -> Vec3 {
+    use std::arch::x86_64::*;
+    let base = force.as_ptr() as *const f64;
+    let sign = [_mm256_set1_pd(-1.0), _mm256_set1_pd(1.0)];
+    let mut f = _mm256_setr_pd(f0.x, f0.y, f0.z, 0.0);
+    for &e in entries {
+        debug_assert!(((e >> 1) as usize) < force.len());
+        let rec = _mm256_loadu_pd(base.add(4 * (e >> 1) as usize));
+        f = _mm256_add_pd(f, _mm256_mul_pd(rec, sign[(e & 1) as usize]));
+    }
+    lanes3(f)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+fn lanes3(v: std::arch::x86_64::__m256d) -> Vec3 {
+    let mut a = [0.0f64; 4];
+    // SAFETY: `a` holds four f64.
+    unsafe { std::arch::x86_64::_mm256_storeu_pd(a.as_mut_ptr(), v) };
+    Vec3::new(a[0], a[1], a[2])
 }
 
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 fn integrate_slab_any(
     s: Slab,
     adj: &Adjacency,
-    out: &[PairOut],
-    fwall: &[Vec3],
-    pos_at_build: &[Vec3],
-    mass: &[f64],
-    inertia: &[f64],
-    alpha: f64,
-    dt: f64,
+    k: &Kin,
+    spin: bool,
+    gather: impl Fn(&[u32], Vec3) -> (Vec3, Vec3),
 ) -> f64 {
     let mut max_d2 = 0.0f64;
-    for k in 0..s.x.len() {
-        let b = s.b0 + k;
-        let mut fs = fwall[b];
-        let mut ts = Vec3::zeros();
-        // Branch-free: the side bit picks the torque slot and the force sign (±1 is exact,
-        // so fs + (−1)·f2 equals fs − f2 bit for bit).
-        for &e in adj.of(b) {
-            let o = &out[(e >> 1) as usize];
-            let side = (e & 1) as usize;
-            fs += o.f2 * (2.0 * side as f64 - 1.0);
-            ts += o.t[side];
+    for q in 0..s.x.len() {
+        let b = s.b0 + q;
+        let (fs, ts) = gather(adj.of(b), k.fwall[b]);
+        s.f[q] = fs;
+        s.t[q] = ts;
+        let v = &mut s.v[q];
+        *v += damp(&fs, v, k.alpha) * (k.dt / k.mass[b]);
+        if spin {
+            let w = &mut s.w[q];
+            *w += damp(&ts, w, k.alpha) * (k.dt / k.inertia[b]);
         }
-        s.f[k] = fs;
-        s.t[k] = ts;
-        let v = &mut s.v[k];
-        let w = &mut s.w[k];
-        *v += damp(&fs, v, alpha) * (dt / mass[b]);
-        *w += damp(&ts, w, alpha) * (dt / inertia[b]);
-        let x = &mut s.x[k];
-        *x += *v * dt;
-        max_d2 = max_d2.max((*x - pos_at_build[b]).norm_squared());
+        let x = &mut s.x[q];
+        *x += *v * k.dt;
+        max_d2 = max_d2.max((*x - k.pos_at_build[b]).norm_squared());
     }
     max_d2
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// The AVX2 gathers against the scalar ones, bit for bit, with and without torques, on
+    /// random records (the last record's torque slot of side 1 included: no read past it).
+    #[test]
+    fn vector_gather_matches_the_scalar_sums() {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            let mut rng = ChaCha8Rng::seed_from_u64(5);
+            let mut v = || {
+                Vec3::new(
+                    rng.gen_range(-1.0..1.0),
+                    rng.gen_range(-1e3..1e3),
+                    rng.gen_range(-1e-3..1e-3),
+                )
+            };
+            let out: Vec<PairOut> = (0..50)
+                .map(|_| PairOut {
+                    f2: v(),
+                    t: [v(), v()],
+                })
+                .collect();
+            let f0 = v();
+            let entries: Vec<u32> = (0..40u32)
+                .map(|k| ((k * 37) % 50) << 1 | (k % 3 == 0) as u32)
+                .chain([49 << 1 | 1, 49 << 1])
+                .collect();
+            // SAFETY: AVX2 checked above; every entry indexes `out`.
+            let (a, b) = unsafe { gather_avx2(&entries, &out, f0) };
+            let (c, d) = gather(&entries, &out, f0);
+            let lean: Vec<[f64; 4]> = out.iter().map(|o| [o.f2.x, o.f2.y, o.f2.z, 0.0]).collect();
+            let e = unsafe { gather_forces_avx2(&entries, &lean, f0) };
+            let g = gather_forces(&entries, &lean, f0);
+            let bits = |x: &Vec3| x.map(f64::to_bits);
+            assert_eq!((bits(&a), bits(&b)), (bits(&c), bits(&d)));
+            assert_eq!((bits(&e), bits(&g)), (bits(&c), bits(&c)));
+        }
+    }
 }

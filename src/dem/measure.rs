@@ -87,10 +87,10 @@ impl World {
             return 0.0;
         }
         let net = det_sum(b.len(), |k| b.force[k].norm()) / b.len() as f64;
-        let n_out = self.out.len();
-        let sum_c = det_sum(n_out, |k| self.out[k].f2.norm());
+        let n_out = self.bonds.len() + self.pairs.len();
+        let sum_c = det_sum(n_out, |k| self.force_on_j(k).norm());
         let cnt_c = det_sum(n_out, |k| {
-            if self.out[k].f2 != Vec3::zeros() {
+            if self.force_on_j(k) != Vec3::zeros() {
                 1.0
             } else {
                 0.0
@@ -172,7 +172,7 @@ impl World {
             if !(in_i || in_j) {
                 continue;
             }
-            let f2 = self.out[k].f2;
+            let f2 = self.force_on_j(k);
             if f2 == Vec3::zeros() {
                 continue;
             }

@@ -20,6 +20,7 @@ pub mod reduce;
 pub mod settings;
 pub mod snapshot;
 pub mod soa_kernel;
+pub(crate) mod spin_free;
 pub mod timestep;
 #[cfg(target_arch = "x86_64")]
 pub(crate) mod transpose;

@@ -51,49 +51,99 @@ pub fn candidate_pairs(pos: &[Vec3], radius: &[f64], margin: f64) -> Vec<(u32, u
         members[fill[c as usize] as usize] = b as u32;
         fill[c as usize] += 1;
     }
-    const BLOCK: usize = 256;
-    let blocks: Vec<Vec<(u32, u32)>> = (0..n.div_ceil(BLOCK))
+    // Centres and radii in cell order: a cell's members are read from one run of memory.
+    let sorted: Vec<[f64; 4]> = members
+        .iter()
+        .map(|&b| {
+            let x = &pos[b as usize];
+            [x.x, x.y, x.z, radius[b as usize]]
+        })
+        .collect();
+    // Each pair of cells is visited once: a cell against itself (later members only) and
+    // its 13 forward neighbours. The pair test is symmetric in its two balls bit for bit
+    // (a + b = b + a, and (a − b)² = (b − a)²), so either ball may come first.
+    const FORWARD: [[i64; 3]; 13] = [
+        [1, 0, 0],
+        [-1, 1, 0],
+        [0, 1, 0],
+        [1, 1, 0],
+        [-1, -1, 1],
+        [0, -1, 1],
+        [1, -1, 1],
+        [-1, 0, 1],
+        [0, 0, 1],
+        [1, 0, 1],
+        [-1, 1, 1],
+        [0, 1, 1],
+        [1, 1, 1],
+    ];
+    const CELLS_PER_TASK: usize = 64;
+    let found: Vec<Vec<(u32, u32)>> = (0..ncell.div_ceil(CELLS_PER_TASK))
         .into_par_iter()
-        .map(|blk| {
+        .map(|task| {
             let mut out = Vec::new();
-            let mut js: Vec<u32> = Vec::new();
-            for i in blk * BLOCK..((blk + 1) * BLOCK).min(n) {
-                let c = cell_of(&pos[i]);
-                js.clear();
-                for dz in -1i64..=1 {
-                    let z = c[2] as i64 + dz;
-                    if z < 0 || z >= dims[2] as i64 {
+            for c in task * CELLS_PER_TASK..((task + 1) * CELLS_PER_TASK).min(ncell) {
+                let (s0, s1) = (start[c] as usize, start[c + 1] as usize);
+                if s0 == s1 {
+                    continue;
+                }
+                let cx = [
+                    c % dims[0],
+                    (c / dims[0]) % dims[1],
+                    c / (dims[0] * dims[1]),
+                ];
+                let test = |a: usize, b: usize, out: &mut Vec<(u32, u32)>| {
+                    let (p, q) = (&sorted[a], &sorted[b]);
+                    let cut = p[3] + q[3] + margin;
+                    let d = [q[0] - p[0], q[1] - p[1], q[2] - p[2]];
+                    if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < cut * cut {
+                        let (i, j) = (members[a], members[b]);
+                        out.push((i.min(j), i.max(j)));
+                    }
+                };
+                for a in s0..s1 {
+                    for b in a + 1..s1 {
+                        test(a, b, &mut out);
+                    }
+                }
+                for off in FORWARD {
+                    let nb = [0, 1, 2].map(|k| cx[k] as i64 + off[k]);
+                    if (0..3).any(|k| nb[k] < 0 || nb[k] >= dims[k] as i64) {
                         continue;
                     }
-                    for dy in -1i64..=1 {
-                        let y = c[1] as i64 + dy;
-                        if y < 0 || y >= dims[1] as i64 {
-                            continue;
-                        }
-                        for dx in -1i64..=1 {
-                            let x = c[0] as i64 + dx;
-                            if x < 0 || x >= dims[0] as i64 {
-                                continue;
-                            }
-                            let cf = flat([x as usize, y as usize, z as usize]);
-                            for &j in &members[start[cf] as usize..start[cf + 1] as usize] {
-                                if (j as usize) > i {
-                                    let cut = radius[i] + radius[j as usize] + margin;
-                                    if (pos[j as usize] - pos[i]).norm_squared() < cut * cut {
-                                        js.push(j);
-                                    }
-                                }
-                            }
+                    let cf = flat(nb.map(|v| v as usize));
+                    let (t0, t1) = (start[cf] as usize, start[cf + 1] as usize);
+                    for a in s0..s1 {
+                        for b in t0..t1 {
+                            test(a, b, &mut out);
                         }
                     }
                 }
-                js.sort_unstable();
-                out.extend(js.iter().map(|&j| (i as u32, j)));
             }
             out
         })
         .collect();
-    blocks.concat()
+    // Counting sort by i, then each ball's few j in order: sorted by (i, j).
+    let mut first = vec![0u32; n + 1];
+    for &(i, _) in found.iter().flatten() {
+        first[i as usize + 1] += 1;
+    }
+    for b in 0..n {
+        first[b + 1] += first[b];
+    }
+    let mut next = first.clone();
+    let mut js = vec![0u32; first[n] as usize];
+    for &(i, j) in found.iter().flatten() {
+        js[next[i as usize] as usize] = j;
+        next[i as usize] += 1;
+    }
+    let mut pairs = Vec::with_capacity(js.len());
+    for i in 0..n {
+        let run = &mut js[first[i] as usize..first[i + 1] as usize];
+        run.sort_unstable();
+        pairs.extend(run.iter().map(|&j| (i as u32, j)));
+    }
+    pairs
 }
 
 /// Reference: the same pairs by testing every pair.

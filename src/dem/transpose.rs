@@ -113,7 +113,7 @@ pub(crate) unsafe fn load_transposed<const N: usize>(
 /// The 4×4 matrix of rows `r` transposed in registers: unpack pairs, swap halves.
 #[target_feature(enable = "avx2")]
 #[inline]
-fn transpose4(r: [std::arch::x86_64::__m256d; 4]) -> [std::arch::x86_64::__m256d; 4] {
+pub(crate) fn transpose4(r: [std::arch::x86_64::__m256d; 4]) -> [std::arch::x86_64::__m256d; 4] {
     use std::arch::x86_64::*;
     // t0 = r0[0] r1[0] r0[2] r1[2], t1 the odd lanes; t2, t3 the same of r2, r3.
     let t0 = _mm256_unpacklo_pd(r[0], r[1]);

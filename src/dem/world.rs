@@ -13,7 +13,7 @@ use super::balls::Balls;
 use super::bond::Bond;
 use super::crack::Crack;
 use super::error::DemError;
-use super::integrator::gather_and_integrate;
+use super::integrator::{gather_and_integrate, Forces};
 use super::interaction::{bond_block, geom, pair_block, ContactInfo, Pair};
 use super::laws::flat_joint::FlatJointState;
 use super::laws::linear_contact::{ContactState, LinearContact};
@@ -23,6 +23,7 @@ use super::morton::morton_order;
 use super::neighbour::candidate_pairs;
 use super::pair_out::{PairOut, BLOCK};
 use super::settings::SimSettings;
+use super::spin_free::{spin_free_block, SpinFreePairs};
 use super::timestep::critical_dt;
 use super::wall::{servo_speed, Wall, WallControl, WallState};
 use super::Vec3;
@@ -43,8 +44,11 @@ pub struct World {
     pub(crate) pairs: Vec<Pair>,
     /// Bonds (intact, or broken since the last rebuild), sorted by (i, j).
     pub(crate) bonds: Vec<Bond>,
-    /// Output slots: bonds first, then pairs.
+    /// Output slots: bonds first, then pairs (empty while the world steps spin-free).
     pub(crate) out: Vec<PairOut>,
+    /// The pairs and their forces as a spin-free step works on them (`World::spins`).
+    #[serde(skip)]
+    pub(crate) spin_free: SpinFreePairs,
     pub(crate) adj: Adjacency,
     pub(crate) fwall: Vec<Vec3>,
     pub(crate) pos_at_build: Vec<Vec3>,
@@ -87,6 +91,7 @@ impl World {
             pairs: Vec::new(),
             bonds: Vec::new(),
             out: Vec::new(),
+            spin_free: SpinFreePairs::default(),
             adj: Adjacency::default(),
             fwall: Vec::new(),
             pos_at_build: Vec::new(),
@@ -362,6 +367,7 @@ impl World {
         self.bonds.retain(|b| b.intact);
         self.bonds.sort_unstable_by_key(|b| (b.i, b.j));
         let mut pairs = Vec::with_capacity(cand.len());
+        let frictionless = Laws::from_params(&self.params).contact.frictionless();
         let (mut ib, mut ic) = (0usize, 0usize);
         for &(i, j) in &cand {
             let key = (i, j);
@@ -374,7 +380,11 @@ impl World {
             while ic < carried.len() && (carried[ic].i, carried[ic].j) < key {
                 ic += 1;
             }
-            let contact = if ic < carried.len() && (carried[ic].i, carried[ic].j) == key {
+            // A frictionless contact keeps no history (its kernels write zero each step;
+            // the spin-free pass relies on finding it zero).
+            let contact = if frictionless {
+                ContactState::default()
+            } else if ic < carried.len() && (carried[ic].i, carried[ic].j) == key {
                 carried[ic].contact
             } else {
                 ContactState::default()
@@ -383,8 +393,13 @@ impl World {
         }
         self.pairs = pairs;
         self.out.clear();
-        self.out
-            .resize(self.bonds.len() + self.pairs.len(), PairOut::default());
+        self.spin_free.clear();
+        if self.spins(&Laws::from_params(&self.params)) {
+            self.out
+                .resize(self.bonds.len() + self.pairs.len(), PairOut::default());
+        } else {
+            self.spin_free.view(&self.pairs);
+        }
         self.adj = Adjacency::build(
             n,
             self.bonds
@@ -448,7 +463,13 @@ impl World {
         let dt = self.dt;
         let laws = Laws::from_params(&self.params);
         let nb = self.bonds.len();
-        {
+        let spin = self.spins(&laws);
+        if spin {
+            if self.out.len() != nb + self.pairs.len() {
+                // Spin-free at the last rebuild (every slot is written below).
+                self.spin_free.clear();
+                self.out.resize(nb + self.pairs.len(), PairOut::default());
+            }
             let (out_b, out_p) = self.out.split_at_mut(nb);
             let balls = &self.balls;
             let broke = self
@@ -464,12 +485,25 @@ impl World {
             if broke {
                 self.log_cracks();
             }
+        } else {
+            // A restored world has no view yet (it is not serialized).
+            self.spin_free.view(&self.pairs);
+            let (sf, balls) = (&mut self.spin_free, &self.balls);
+            sf.ij
+                .par_chunks(8 * BLOCK)
+                .zip(sf.force.par_chunks_mut(8 * BLOCK))
+                .for_each(|(ij, f)| spin_free_block(&laws, balls, ij, f));
         }
         self.wall_forces();
+        let forces = if spin {
+            Forces::Spinning(&self.out)
+        } else {
+            Forces::SpinFree(&self.spin_free.force)
+        };
         let max_d2 = gather_and_integrate(
             &mut self.balls,
             &self.adj,
-            &self.out,
+            forces,
             &self.fwall,
             &self.pos_at_build,
             self.params.local_damping,
@@ -486,6 +520,23 @@ impl World {
             self.health_check()?;
         }
         Ok(())
+    }
+
+    /// Can anything turn a ball? Not without bonds (gapped contacts and flat joints are
+    /// bond records too) and with frictionless contacts free of rolling resistance: every
+    /// force then acts along a line of centres and walls push along their normals, so
+    /// the step leaves torques and angular velocities out (the genesis packing, ≈ 1.2×).
+    fn spins(&self, laws: &Laws) -> bool {
+        !(self.bonds.is_empty() && laws.contact.frictionless())
+    }
+
+    /// Force on ball j of interaction k (bonds first, then pairs) in the last step, N.
+    pub(crate) fn force_on_j(&self, k: usize) -> Vec3 {
+        if self.spin_free.live {
+            self.spin_free.force_on_j(k)
+        } else {
+            self.out.get(k).map(|o| o.f2).unwrap_or_default()
+        }
     }
 
     /// `n` time steps; stops at the first error.
@@ -812,7 +863,7 @@ impl World {
                     point: self.balls.pos[i as usize] + g.arm1(),
                     normal: g.n,
                     overlap_m: g.overlap,
-                    force_n: self.out.get(k).map(|o| o.f2).unwrap_or_default(),
+                    force_n: self.force_on_j(k),
                     bond: (k < nb).then_some(k),
                     bonded: rec.is_some_and(|b| laws.bonded(b)),
                 });
@@ -872,6 +923,8 @@ impl World {
             + self.pairs.capacity() * size_of::<Pair>()
             + self.bonds.capacity() * size_of::<Bond>()
             + self.out.capacity() * size_of::<PairOut>()
+            + self.spin_free.ij.capacity() * 8
+            + self.spin_free.force.capacity() * 32
             + (self.adj.start.capacity() + self.adj.entries.capacity()) * 4
             + (self.fwall.capacity() + self.pos_at_build.capacity()) * v3
             + self
