@@ -26,11 +26,17 @@ pub fn critical_dt(
         return f64::INFINITY;
     }
     let mut lam = vec![0.0f64; n];
-    // Inverse "masses" seen by a shear spring at the contact point: 1/m + R²/I per ball.
-    let tinv =
-        |b: usize| 1.0 / balls.mass[b] + balls.radius[b] * balls.radius[b] / balls.inertia[b];
-    let minv = |b: usize| 1.0 / balls.mass[b];
-    let iinv = |b: usize| 1.0 / balls.inertia[b];
+    // Per ball, once (the same values the per-spring terms would divide out again): 1/m,
+    // 1/I and the inverse "mass" seen by a shear spring at the contact point, 1/m + R²/I.
+    let inv: Vec<[f64; 3]> = (0..n)
+        .map(|b| {
+            let (m, r, i) = (balls.mass[b], balls.radius[b], balls.inertia[b]);
+            [1.0 / m, 1.0 / m + r * r / i, 1.0 / i]
+        })
+        .collect();
+    let minv = |b: usize| inv[b][0];
+    let tinv = |b: usize| inv[b][1];
+    let iinv = |b: usize| inv[b][2];
     let mut add = |i: usize, j: usize, kn: f64, ks: f64, kb: f64, kt: f64| {
         let l =
             kn * (minv(i) + minv(j)) + ks * (tinv(i) + tinv(j)) + (kb + kt) * (iinv(i) + iinv(j));

@@ -363,11 +363,16 @@ impl World {
                 contact: b.contact,
             });
         }
+        let frictionless = Laws::from_params(&self.params).contact.frictionless();
+        if frictionless {
+            // A frictionless contact keeps no history (its kernels write zero each step;
+            // the spin-free pass relies on finding it zero).
+            carried.clear();
+        }
         carried.sort_unstable_by_key(|p| (p.i, p.j));
         self.bonds.retain(|b| b.intact);
         self.bonds.sort_unstable_by_key(|b| (b.i, b.j));
         let mut pairs = Vec::with_capacity(cand.len());
-        let frictionless = Laws::from_params(&self.params).contact.frictionless();
         let (mut ib, mut ic) = (0usize, 0usize);
         for &(i, j) in &cand {
             let key = (i, j);
@@ -380,11 +385,7 @@ impl World {
             while ic < carried.len() && (carried[ic].i, carried[ic].j) < key {
                 ic += 1;
             }
-            // A frictionless contact keeps no history (its kernels write zero each step;
-            // the spin-free pass relies on finding it zero).
-            let contact = if frictionless {
-                ContactState::default()
-            } else if ic < carried.len() && (carried[ic].i, carried[ic].j) == key {
+            let contact = if ic < carried.len() && (carried[ic].i, carried[ic].j) == key {
                 carried[ic].contact
             } else {
                 ContactState::default()
