@@ -353,6 +353,7 @@ impl World {
             .verlet_skin_m
             .unwrap_or(0.25 * self.balls.mean_radius());
         let cand = candidate_pairs(&self.balls.pos, &self.balls.radius, self.skin_m);
+        let laws = Laws::from_params(&self.params);
 
         // Contact histories to carry: old pairs and broken bonds, sorted by (i, j).
         let mut carried: Vec<Pair> = std::mem::take(&mut self.pairs);
@@ -363,8 +364,7 @@ impl World {
                 contact: b.contact,
             });
         }
-        let frictionless = Laws::from_params(&self.params).contact.frictionless();
-        if frictionless {
+        if laws.contact.frictionless() {
             // A frictionless contact keeps no history (its kernels write zero each step;
             // the spin-free pass relies on finding it zero).
             carried.clear();
@@ -395,7 +395,7 @@ impl World {
         self.pairs = pairs;
         self.out.clear();
         self.spin_free.clear();
-        if self.spins(&Laws::from_params(&self.params)) {
+        if self.spins(&laws) {
             self.out
                 .resize(self.bonds.len() + self.pairs.len(), PairOut::default());
         } else {
@@ -429,7 +429,6 @@ impl World {
         let dt = match self.settings.fixed_dt_s {
             Some(dt) => dt,
             None => {
-                let laws = Laws::from_params(&self.params);
                 let c = self.settings.dt_safety
                     * critical_dt(
                         &self.balls,
