@@ -58,13 +58,15 @@ pub(crate) fn spin_free_block(laws: &Laws, balls: &Balls, ij: &[[u32; 2]], force
         // SAFETY: the CPU has AVX2 (checked just above).
         return unsafe { block_avx2(laws, balls, ij, force) };
     }
-    for (p, f) in ij.iter().zip(force.iter_mut()) {
-        *f = lanes(normal_force(laws, balls, p[0] as usize, p[1] as usize));
-    }
+    block_any(laws, balls, ij, force)
 }
 
-fn lanes(v: Vec3) -> [f64; 4] {
-    [v.x, v.y, v.z, 0.0]
+/// `spin_free_block` one pair at a time (and the vector pass's fallback).
+fn block_any(laws: &Laws, balls: &Balls, ij: &[[u32; 2]], force: &mut [[f64; 4]]) {
+    for (p, f) in ij.iter().zip(force.iter_mut()) {
+        let v = normal_force(laws, balls, p[0] as usize, p[1] as usize);
+        *f = [v.x, v.y, v.z, 0.0];
+    }
 }
 
 /// The frictionless contact force on ball j, as `interaction::frictionless_pair`.
@@ -102,18 +104,13 @@ unsafe fn block_avx2(laws: &Laws, balls: &Balls, ij: &[[u32; 2]], force: &mut [[
         _mm256_set1_pd(1.0),
         _mm256_setzero_pd(),
     );
-    let scalar = |q: &[[u32; 2]], f: &mut [[f64; 4]]| {
-        for (p, f) in q.iter().zip(f.iter_mut()) {
-            *f = lanes(normal_force(laws, balls, p[0] as usize, p[1] as usize));
-        }
-    };
     let groups = ij.len() / 4;
     for g in 0..groups {
         let q = &ij[4 * g..4 * g + 4];
         let f = &mut force[4 * g..4 * g + 4];
         // A four-f64 read of the last ball's centre would run past the array.
         if q.iter().any(|p| p[1] as usize + 1 >= n_balls) {
-            scalar(q, f);
+            block_any(laws, balls, q, f);
             continue;
         }
         let centre = |b: u32| _mm256_loadu_pd(centres.add(3 * b as usize));
@@ -130,7 +127,7 @@ unsafe fn block_avx2(laws: &Laws, balls: &Balls, ij: &[[u32; 2]], force: &mut [[
         let d = _mm256_sqrt_pd(d2);
         if _mm256_movemask_pd(_mm256_and_pd(touch, _mm256_cmp_pd::<_CMP_EQ_OQ>(d, zero))) != 0 {
             // Coincident centres: the scalar kernel's normal is x̂.
-            scalar(q, f);
+            block_any(laws, balls, q, f);
             continue;
         }
         let inv = _mm256_div_pd(one, d);
@@ -143,7 +140,7 @@ unsafe fn block_avx2(laws: &Laws, balls: &Balls, ij: &[[u32; 2]], force: &mut [[
             _mm256_storeu_pd(f.as_mut_ptr(), v);
         }
     }
-    scalar(&ij[4 * groups..], &mut force[4 * groups..]);
+    block_any(laws, balls, &ij[4 * groups..], &mut force[4 * groups..]);
 }
 
 #[cfg(test)]
