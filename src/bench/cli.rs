@@ -113,6 +113,10 @@ pub struct Args {
     /// rate, with the schedule, and with the schedule at half the rate. 1 = skip.
     #[arg(long, default_value_t = 1.0)]
     pub fast_elastic: f64,
+    /// With --fast-elastic: the schedule checked has this middle stage (`simulate
+    /// --mid-rate F`, the three-stage schedule; 1 = the two-stage one).
+    #[arg(long, default_value_t = 1.0)]
+    pub mid_rate: f64,
     /// Write the bench and time-to-solution figures as DIR/README.md (with
     /// --time-to-solution; reports/performance is the committed one).
     #[arg(long)]
@@ -174,6 +178,7 @@ pub fn run(args: Args) -> Result<()> {
     }
     crate::io::check_count("--rounds", args.rounds)?;
     RunOptions::check_fast_elastic_flag(args.fast_elastic)?;
+    RunOptions::check_mid_rate_flag(args.mid_rate)?;
     if args.balls < 20 {
         bail!("--balls must be at least 20, got {}", args.balls);
     }
@@ -496,18 +501,21 @@ fn time_to_solution(
             0.5 * p.campaign_cpu_s / 3600.0
         );
     }
+    let checked = perf::RateSchedule {
+        fast: args.fast_elastic,
+        mid: args.mid_rate,
+    };
     let schedule = if args.fast_elastic > 1.0 {
         eprintln!(
-            "time to solution: loading-rate schedule ×{} at L/Dmin {r0} ...",
-            args.fast_elastic
+            "time to solution: loading-rate schedule {} at L/Dmin {r0} ...",
+            checked.label()
         );
         let mut checks = Vec::new();
         // Every compression test the schedule is the default of.
         let triaxial = TestSpec::triaxial_mpa(perf::TT_SIGMA3_MPA);
         for test in [&TestSpec::Ucs, &triaxial, &tt_spec] {
-            let rows =
-                perf::schedule_check(test, r0, args.fast_elastic, &perf::SCHEDULE_SEEDS, &scratch)?;
-            for l in perf::schedule_lines(&rows, args.fast_elastic) {
+            let rows = perf::schedule_check(test, r0, checked, &perf::SCHEDULE_SEEDS, &scratch)?;
+            for l in perf::schedule_lines(&rows, checked) {
                 println!("{l}");
             }
             checks.push(rows);
@@ -564,7 +572,7 @@ fn time_to_solution(
             projection,
             yade,
             same_size: same_size.as_ref(),
-            schedule: schedule.as_deref().map(|r| (r, args.fast_elastic)),
+            schedule: schedule.as_deref().map(|r| (r, checked)),
             bytes_per_ball: memory.map(|m| (m.state_bytes as f64 / m.balls as f64, m.balls)),
             measured: measured.as_ref().map(|(m, _, p)| (m, p.clone())),
             measured_ucs: measured.as_ref().map(|(_, u, _)| u),

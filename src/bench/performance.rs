@@ -10,7 +10,7 @@ use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
 
 use crate::params::MicroParams;
-use crate::virtual_lab::spec::{DEFAULT_FAST_ELASTIC, PAPER_RESOLUTION};
+use crate::virtual_lab::spec::PAPER_RESOLUTION;
 use crate::virtual_lab::{cache, run_test, RunOptions, SampleSpec, TestSpec};
 
 /// True-triaxial states of the paper's campaign.
@@ -117,6 +117,44 @@ pub fn time_test(test: &TestSpec, resolution: f64, seed: u64, scratch: &Path) ->
     })
 }
 
+/// A loading-rate schedule checked by `schedule_check`: the fast stage's factor
+/// (RunOptions::fast_elastic_factor) and the middle stage's (RunOptions::mid_rate_factor;
+/// 1 = the two-stage schedule).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RateSchedule {
+    pub fast: f64,
+    pub mid: f64,
+}
+
+impl RateSchedule {
+    /// The schedule of `simulate`, `campaign` and `calibrate` without flags.
+    pub fn default_run() -> RateSchedule {
+        let o = RunOptions::default();
+        RateSchedule {
+            fast: o.fast_elastic_factor,
+            mid: o.mid_rate_factor,
+        }
+    }
+
+    /// "×4", or "×4, middle ×4" for the three-stage schedule.
+    pub fn label(&self) -> String {
+        if self.mid > 1.0 {
+            format!("×{}, middle ×{}", self.fast, self.mid)
+        } else {
+            format!("×{}", self.fast)
+        }
+    }
+
+    /// Its flags, as `rockfit simulate` takes them.
+    pub fn flags(&self) -> String {
+        if self.mid > 1.0 {
+            format!("--fast-elastic {} --mid-rate {}", self.fast, self.mid)
+        } else {
+            format!("--fast-elastic {}", self.fast)
+        }
+    }
+}
+
 /// Seeds of the loading-rate schedule check (the quasi-static check is on their mean).
 pub const SCHEDULE_SEEDS: [u64; 3] = [1, 2, 3];
 
@@ -143,12 +181,12 @@ pub struct ScheduleRow {
     pub half_peak_mpa: f64,
 }
 
-/// Time `test` on Table 4's 160 mm cube at `resolution` with and without the
-/// loading-rate schedule `factor` (RunOptions::fast_elastic_factor), one row per seed.
+/// Time `test` on Table 4's 160 mm cube at `resolution` at the constant rate and with the
+/// loading-rate schedule `schedule`, one row per seed.
 pub fn schedule_check(
     test: &TestSpec,
     resolution: f64,
-    factor: f64,
+    schedule: RateSchedule,
     seeds: &[u64],
     scratch: &Path,
 ) -> Result<Vec<ScheduleRow>> {
@@ -158,10 +196,12 @@ pub fn schedule_check(
     let opts = RunOptions {
         cache_dir: Some(dir.clone()),
         fast_elastic_factor: 1.0,
+        mid_rate_factor: 1.0,
         ..RunOptions::default()
     };
     let fast_opts = RunOptions {
-        fast_elastic_factor: factor,
+        fast_elastic_factor: schedule.fast,
+        mid_rate_factor: schedule.mid,
         ..opts.clone()
     };
     let mut rows = Vec::new();
@@ -222,12 +262,13 @@ pub fn schedule_elastic_change(rows: &[ScheduleRow]) -> Option<(f64, f64)> {
 }
 
 /// The lines `--fast-elastic` prints.
-pub fn schedule_lines(rows: &[ScheduleRow], factor: f64) -> Vec<String> {
+pub fn schedule_lines(rows: &[ScheduleRow], schedule: RateSchedule) -> Vec<String> {
+    let factor = schedule.label();
     let mut out: Vec<String> = rows
         .iter()
         .map(|r| {
             format!(
-                "schedule: {} seed={} constant steps={} peak={:.3} MPa cpu_s={:.1}; ×{factor} steps={} peak={:.3} MPa cpu_s={:.1}; ×{factor} at half rate steps={} peak={:.3} MPa",
+                "schedule: {} seed={} constant steps={} peak={:.3} MPa cpu_s={:.1}; {factor} steps={} peak={:.3} MPa cpu_s={:.1}; {factor} at half rate steps={} peak={:.3} MPa",
                 r.test, r.seed, r.constant_steps, r.constant_peak_mpa, r.constant_cpu_s, r.fast_steps,
                 r.fast_peak_mpa, r.fast_cpu_s, r.half_steps, r.half_peak_mpa
             )
@@ -235,7 +276,7 @@ pub fn schedule_lines(rows: &[ScheduleRow], factor: f64) -> Vec<String> {
         .collect();
     if let Some((steps, d_fast, d_half)) = schedule_verdict(rows) {
         out.push(format!(
-            "schedule ×{factor} {} on the {}-seed mean: {steps:.2}× fewer steps, peak {:+.2} % against the constant rate, {:+.2} % at half its rate (quasi-static check: {}); E {:+.2} % against the constant rate",
+            "schedule {factor} {} on the {}-seed mean: {steps:.2}× fewer steps, peak {:+.2} % against the constant rate, {:+.2} % at half its rate (quasi-static check: {}); E {:+.2} % against the constant rate",
             rows.first().map_or("", |r| r.test.as_str()),
             rows.len(),
             100.0 * d_fast,
@@ -359,8 +400,8 @@ pub struct PerfReport<'a> {
     pub yade: Option<(YadeUcs, String)>,
     /// rockfit's UCS test on a sample of YADE's ball count.
     pub same_size: Option<&'a TtsLine>,
-    /// The loading-rate schedule checks (one list of seeds per test) and the factor.
-    pub schedule: Option<(&'a [Vec<ScheduleRow>], f64)>,
+    /// The loading-rate schedule checks (one list of seeds per test) and the schedule.
+    pub schedule: Option<(&'a [Vec<ScheduleRow>], RateSchedule)>,
     /// Bytes per ball and the ball count of the world measured.
     pub bytes_per_ball: Option<(f64, usize)>,
     /// A true-triaxial test measured at a high resolution, with the projection to it.
@@ -501,34 +542,48 @@ pub fn render(r: &PerfReport) -> String {
                 .find(|rows| rows.iter().any(|x| x.test == r.tt.test))
                 .map(|rows| (rows, f))
         });
-        if let Some((rows, factor)) = tt_check {
+        if let Some((rows, schedule)) = tt_check {
             let cpu = |g: &dyn Fn(&ScheduleRow) -> f64| rows.iter().map(g).sum::<f64>();
             let gain = cpu(&|x| x.constant_cpu_s) / cpu(&|x| x.fast_cpu_s);
-            if gain.is_finite() && gain > 0.0 && factor == DEFAULT_FAST_ELASTIC {
+            if gain.is_finite() && gain > 0.0 && schedule == RateSchedule::default_run() {
                 // The tests above ran with the default schedule: undo it for the constant rate.
                 let without = p.genesis_cpu_s + CAMPAIGN_STATES as f64 * p.tt_test_cpu_s * gain;
                 let _ = writeln!(
                     s,
                     "At the constant rate (`--fast-elastic 1`; below, the true-triaxial tests \
                      took {gain:.2}× more CPU time at L/Dmin {} than with the default schedule \
-                     ×{factor}, assumed to carry over): **{} CPU**, at best {} on 2 cores.\n",
+                     {}, assumed to carry over): **{} CPU**, at best {} on 2 cores.\n",
                     r.tt.resolution,
+                    schedule.label(),
                     h(without),
                     h(0.5 * without),
                 );
             }
         }
     }
-    if let Some((checks, factor)) = r.schedule {
+    if let Some((checks, schedule)) = r.schedule {
+        let factor = schedule.fast;
         s += "## Steps per test: the loading-rate schedule\n\n";
+        let middle = if schedule.mid > 1.0 {
+            format!(
+                " The fast stage ends against the median chord; after it, in the tests with \
+                 σ3 > 0 whose curve bent, the platens move {}× the set rate until the chord is \
+                 down to {:.0} % of the fast stage's, near the peak.",
+                schedule.mid,
+                100.0 * crate::virtual_lab::run::MID_TANGENT_DROP
+            )
+        } else {
+            String::new()
+        };
         let _ = writeln!(
             s,
             "At L/Dmin {}, {} seeds per test: the constant rate (`--fast-elastic 1`) against \
-             the schedule `--fast-elastic {factor}` (platens {factor}× faster while the sample is elastic, \
+             the schedule `{}` (platens {factor}× faster while the sample is elastic, \
              the set rate from the first sign of damage), and the schedule at half its rate \
-             (both stages halved: the quasi-static check). CPU time of each run.\n",
+             (every stage halved: the quasi-static check).{middle} CPU time of each run.\n",
             r.tt.resolution,
-            SCHEDULE_SEEDS.len()
+            SCHEDULE_SEEDS.len(),
+            schedule.flags()
         );
         s += "| test | seed | constant: steps | peak, MPa | E, GPa | ν | CPU | schedule: steps | peak, MPa | E, GPa | ν | CPU | at half rate: steps | peak, MPa |\n";
         s += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
@@ -578,7 +633,7 @@ pub fn render(r: &PerfReport) -> String {
                 }
             );
         }
-        let default = factor == DEFAULT_FAST_ELASTIC;
+        let default = schedule == RateSchedule::default_run();
         s += &match (all_hold, default) {
             (true, true) => {
                 "\nThe schedule holds for every compression test here: it is the default of \
@@ -592,8 +647,10 @@ pub fn render(r: &PerfReport) -> String {
                     .to_string()
             }
             (_, false) => format!(
-                "\nThis is a check of ×{factor}; the default schedule is ×{DEFAULT_FAST_ELASTIC} \
-                 (`--fast-elastic {DEFAULT_FAST_ELASTIC}` checks it).\n\n"
+                "\nThis is a check of {}; the default schedule is {} (`{}` checks it).\n\n",
+                schedule.label(),
+                RateSchedule::default_run().label(),
+                RateSchedule::default_run().flags()
             ),
         };
     }
@@ -789,8 +846,25 @@ mod tests {
         assert!((d_half - (10.29 - 10.5) / 10.5).abs() < 1e-12);
         let (d_e, d_nu) = schedule_elastic_change(&rows).unwrap();
         assert!((d_e - 0.005).abs() < 1e-12 && (d_nu - 0.01).abs() < 1e-12);
-        let lines = schedule_lines(&rows, 4.0);
+        let two = RateSchedule {
+            fast: 4.0,
+            mid: 1.0,
+        };
+        let lines = schedule_lines(&rows, two);
         assert!(lines.last().unwrap().contains("quasi-static check: FAILED"));
+        assert!(
+            lines[0].contains("×4 steps=") && !lines[0].contains("middle"),
+            "{}",
+            lines[0]
+        );
+        // The three-stage schedule names its middle stage and the flags that run it.
+        let three = RateSchedule {
+            fast: 4.0,
+            mid: 2.0,
+        };
+        assert!(schedule_lines(&rows, three)[0].contains("×4, middle ×2 steps="));
+        assert_eq!(three.flags(), "--fast-elastic 4 --mid-rate 2");
+        assert_eq!(two.flags(), "--fast-elastic 4");
     }
 
     #[test]

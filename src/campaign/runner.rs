@@ -18,7 +18,9 @@ use crate::virtual_lab::{run_test, CrackCounts, RunOptions, SampleSpec, StopReas
 /// Bumped when the meaning of a stored record changes; older records are recomputed.
 /// 2: specimens renumber their balls along a Morton curve after bonding (the same sample,
 /// sums in another order). 3: a post-peak drop stops a test only once a bond has broken.
-pub const RECORD_VERSION: u32 = 3;
+/// 4: the three-stage schedule (`mid_rate_factor` > 1) ends the fast stage against the median
+/// chord and runs its middle stage only after a bend under σ3 > 0.
+pub const RECORD_VERSION: u32 = 4;
 
 /// One virtual test to run.
 #[derive(Clone, Debug)]

@@ -516,6 +516,15 @@ fn compression(
         test.name(),
     );
     let mut vtk = VtkFrames::new(opts, test);
+    let mut elastic_chord = 0.0;
+    // The three-stage schedule (an experiment until the reports are regenerated with it)
+    // reads the bend against the median chord; the two-stage default keeps the largest.
+    let three_stage = opts.mid_rate_factor > 1.0;
+    let reference = if three_stage {
+        Reference::Median
+    } else {
+        Reference::Largest
+    };
     let stop;
     loop {
         let h = sep(world, w[4], w[5], 2);
@@ -591,14 +600,23 @@ fn compression(
             break;
         }
         let next = match stage {
-            Stage::Fast if leave_fast(&curve, bonds0) => {
-                if opts.mid_rate_factor > 1.0 {
+            Stage::Fast => match fast_end(&curve, bonds0, reference) {
+                None => Stage::Fast,
+                // The curve bent under σ3 > 0: damage spreads over a long hardening, and
+                // the middle stage measures the chord against the fast stage's (elastic)
+                // median.
+                Some(FastEnd::Bent) if three_stage && s3 > 0.0 => {
+                    elastic_chord = median_chord(&curve);
                     Stage::Mid
-                } else {
-                    Stage::Set
                 }
-            }
-            Stage::Mid if chord_below(&curve, MID_TANGENT_DROP) => Stage::Set,
+                // Bonds breaking while the curve is still straight mean a brittle sample near
+                // its peak (at L/Dmin 9 a middle stage there ran into the peak at 4× the
+                // rate and read it 12 % low), and without σ3 the curve bends only just
+                // before the peak (UCS at L/Dmin 30: the middle stage ran to the peak,
+                // +3.3 % against the constant rate): straight to the set rate.
+                Some(_) => Stage::Set,
+            },
+            Stage::Mid if leave_mid(&curve, elastic_chord) => Stage::Set,
             s => s,
         };
         if next != stage {
@@ -624,19 +642,26 @@ fn compression(
 }
 
 /// The fast stage of the rate schedule ends when the chord modulus over the last
-/// `FAST_WINDOW` curve points falls below `FAST_TANGENT_DROP` of the largest seen (the
+/// `FAST_WINDOW` curve points falls below `FAST_TANGENT_DROP` of a reference chord (the
 /// curve bends: damage has begun), or when more than `FAST_CRACK_FRACTION` of the bonds
 /// have broken, whichever comes first. Windows that start within the first `FAST_WINDOW`
 /// points do not count: the platens start at full speed, and the inertial overshoot of
 /// the first points (0.11 MPa after 50 steps where the quasi-static line has 0.07 at
-/// L/Dmin 12, ×4) made the largest chord, so the stage ended before it began.
+/// L/Dmin 12, ×4) would end the stage before it began. The reference is the largest chord
+/// seen in the two-stage default and the median chord of the stage in the three-stage
+/// schedule (`RunOptions::mid_rate_factor` > 1): the platens' start rings for 15–26 points
+/// (one-point chords with a period of about 3), the largest 5-point chord is a ringing one,
+/// and its excess grows with the sample (2.611 against a settled 2.38 GPa at L/Dmin 59.3,
+/// where an ordinary chord 10 % below it ended the stage at 23 % of the peak stress;
+/// docs/virtual_lab.md).
 pub const FAST_WINDOW: usize = 5;
 pub const FAST_TANGENT_DROP: f64 = 0.9;
 pub const FAST_CRACK_FRACTION: f64 = 0.02;
 
-/// The middle stage (`RunOptions::mid_rate_factor`) ends when the chord modulus falls below
-/// this fraction of the largest: on the true-triaxial test at L/Dmin 15 that is at 90 % of
-/// the peak stress.
+/// The middle stage (`RunOptions::mid_rate_factor`) follows a fast stage that ended on the
+/// bend (not on broken bonds) of a test with σ3 > 0, and ends when the chord modulus falls
+/// below this fraction of the fast stage's median chord (the elastic modulus): on the
+/// true-triaxial test at L/Dmin 15 that is near 90 % of the peak stress.
 pub const MID_TANGENT_DROP: f64 = 0.7;
 
 /// Stages of the loading-rate schedule, in the order run (never back).
@@ -647,35 +672,98 @@ enum Stage {
     Set,
 }
 
-fn leave_fast(curve: &[CurvePoint], bonds0: usize) -> bool {
-    let Some(last) = curve.last() else {
-        return false;
-    };
-    if (last.cracks_tension + last.cracks_shear) as f64 > FAST_CRACK_FRACTION * bonds0 as f64 {
-        return true;
-    }
-    chord_below(curve, FAST_TANGENT_DROP)
+/// Why the fast stage ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum FastEnd {
+    /// The chord fell below `FAST_TANGENT_DROP` of the reference chord.
+    Bent,
+    /// More than `FAST_CRACK_FRACTION` of the bonds broke first.
+    Cracked,
 }
 
-/// The chord modulus over the last `FAST_WINDOW` points is below `drop` × the largest seen
-/// (windows within the first `FAST_WINDOW` points left out, as in `leave_fast`).
-fn chord_below(curve: &[CurvePoint], drop: f64) -> bool {
-    let Some(last) = curve.last() else {
-        return false;
-    };
-    if curve.len() <= 2 * FAST_WINDOW {
-        return false;
+/// What the chord that ends the fast stage is measured against.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Reference {
+    /// The largest 5-point chord seen (the two-stage default): a ringing window, whose
+    /// excess grows with the sample.
+    Largest,
+    /// The median of the stage's 5-point chords (the three-stage schedule).
+    Median,
+}
+
+fn fast_end(curve: &[CurvePoint], bonds0: usize, reference: Reference) -> Option<FastEnd> {
+    let last = curve.last()?;
+    let cracks = (last.cracks_tension + last.cracks_shear) as f64;
+    let cracked = cracks > FAST_CRACK_FRACTION * bonds0 as f64;
+    if reference == Reference::Largest && cracked {
+        return Some(FastEnd::Cracked);
     }
-    let chord = |a: &CurvePoint, b: &CurvePoint| {
-        (b.axial_stress_pa - a.axial_stress_pa) / (b.axial_strain - a.axial_strain)
-    };
-    let emax = curve[FAST_WINDOW..]
+    if curve.len() > 2 * FAST_WINDOW {
+        let e = match reference {
+            Reference::Largest => largest_chord(curve),
+            Reference::Median => median_chord(curve),
+        };
+        if e > 0.0 && last_chord(curve) < FAST_TANGENT_DROP * e {
+            return Some(FastEnd::Bent);
+        }
+    }
+    cracked.then_some(FastEnd::Cracked)
+}
+
+#[cfg(test)]
+fn leave_fast(curve: &[CurvePoint], bonds0: usize) -> bool {
+    fast_end(curve, bonds0, Reference::Median).is_some()
+}
+
+/// The middle stage ends: the last chord below `MID_TANGENT_DROP` × the fast stage's median.
+fn leave_mid(curve: &[CurvePoint], elastic_chord: f64) -> bool {
+    last_chord(curve) < MID_TANGENT_DROP * elastic_chord
+}
+
+/// Chord modulus (axial stress over axial strain) between two curve points, Pa.
+fn chord(a: &CurvePoint, b: &CurvePoint) -> f64 {
+    (b.axial_stress_pa - a.axial_stress_pa) / (b.axial_strain - a.axial_strain)
+}
+
+/// The chord modulus over the last `FAST_WINDOW` points (NaN while the curve is shorter).
+fn last_chord(curve: &[CurvePoint]) -> f64 {
+    match curve.len().checked_sub(FAST_WINDOW + 1) {
+        Some(a) => chord(&curve[a], &curve[curve.len() - 1]),
+        None => f64::NAN,
+    }
+}
+
+/// The largest `FAST_WINDOW`-point chord of windows that start at or after point
+/// `FAST_WINDOW` (0 when there are none).
+fn largest_chord(curve: &[CurvePoint]) -> f64 {
+    chords(curve).fold(0.0, f64::max)
+}
+
+/// The finite `FAST_WINDOW`-point chords of windows that start at or after point
+/// `FAST_WINDOW`.
+fn chords(curve: &[CurvePoint]) -> impl Iterator<Item = f64> + '_ {
+    curve
+        .get(FAST_WINDOW..)
+        .unwrap_or_default()
         .windows(FAST_WINDOW + 1)
         .map(|w| chord(&w[0], &w[FAST_WINDOW]))
         .filter(|e| e.is_finite())
-        .fold(0.0, f64::max);
-    let now = chord(&curve[curve.len() - 1 - FAST_WINDOW], last);
-    emax > 0.0 && now < drop * emax
+}
+
+/// Median of the `FAST_WINDOW`-point chords of windows that start at or after point
+/// `FAST_WINDOW` (0 when there are none).
+fn median_chord(curve: &[CurvePoint]) -> f64 {
+    let mut c: Vec<f64> = chords(curve).collect();
+    if c.is_empty() {
+        return 0.0;
+    }
+    c.sort_by(f64::total_cmp);
+    let m = c.len() / 2;
+    if c.len() % 2 == 1 {
+        c[m]
+    } else {
+        0.5 * (c[m - 1] + c[m])
+    }
 }
 
 fn sp_rmin(world: &World) -> f64 {
@@ -840,7 +928,9 @@ mod tests {
                 0,
             ));
         }
-        assert!(leave_fast(&soft, 1000));
+        for r in [Reference::Largest, Reference::Median] {
+            assert_eq!(fast_end(&soft, 1000, r), Some(FastEnd::Bent));
+        }
         // At 95 % it stays fast.
         let mut mild = linear.clone();
         for _ in 0..5 {
@@ -855,7 +945,10 @@ mod tests {
         // 21 of 1000 bonds broken on a straight curve.
         let mut cracked = linear.clone();
         cracked.last_mut().unwrap().cracks_tension = 21;
-        assert!(leave_fast(&cracked, 1000));
+        // Broken bonds on a straight curve end the stage without a middle one.
+        for r in [Reference::Largest, Reference::Median] {
+            assert_eq!(fast_end(&cracked, 1000, r), Some(FastEnd::Cracked));
+        }
         cracked.last_mut().unwrap().cracks_tension = 20;
         assert!(!leave_fast(&cracked, 1000));
         // An overshoot at the start (the platens' first steps) is not the modulus to fall from.
@@ -867,15 +960,56 @@ mod tests {
         }
     }
 
+    /// The platens' start rings: one-point chords up to +40 / −75 % with a period of 3
+    /// points, dying out over 25 points. A 5-point chord does not cancel that period: the
+    /// largest is then 8 % or more above the modulus (as at L/Dmin 59.3), and an ordinary
+    /// chord 7 % below the modulus must not end the stage; a 15 % drop must.
+    #[test]
+    fn the_start_ringing_does_not_end_the_fast_stage() {
+        let e = 2.4e9;
+        let h = 1e-5;
+        let ring = |tail: &[f64]| {
+            let mut c = vec![point(0.0, 0.0, 0)];
+            for k in 1..40 + tail.len() {
+                let a = if k < 25 {
+                    1.5 * [0.25, 0.25, -0.5][k % 3] * (1.0 - k as f64 / 25.0)
+                } else {
+                    0.0
+                };
+                let f = tail.get(k.wrapping_sub(40)).copied().unwrap_or(1.0 + a);
+                let p = *c.last().unwrap();
+                c.push(point(p.axial_strain + h, p.axial_stress_pa + f * e * h, 0));
+            }
+            c
+        };
+        let c = ring(&[]);
+        let largest = largest_chord(&c);
+        assert!(largest > 1.08 * e, "{largest}");
+        for n in 2 * FAST_WINDOW + 1..=c.len() {
+            assert!(!leave_fast(&c[..n], 1000), "{n} points");
+        }
+        assert!(!leave_fast(&ring(&[0.93; 5]), 1000));
+        assert!(leave_fast(&ring(&[0.85; 5]), 1000));
+        assert!((median_chord(&c) / e - 1.0).abs() < 0.01);
+        // The two-stage default's reference, the largest chord, ends the stage there.
+        let ordinary = ring(&[0.93; 5]);
+        assert_eq!(
+            fast_end(&ordinary, 1000, Reference::Largest),
+            Some(FastEnd::Bent)
+        );
+    }
+
     /// The middle stage lasts while the chord modulus stays above MID_TANGENT_DROP (70 %)
-    /// of its largest: through the first softening that ends the fast stage, not to the peak.
+    /// of the fast stage's: through the first softening that ends the fast stage, not to
+    /// the peak.
     #[test]
     fn middle_stage_ends_near_the_peak() {
         let e = 1.6e9;
+        let linear: Vec<CurvePoint> = (0..30)
+            .map(|k| point(1e-5 * k as f64, e * 1e-5 * k as f64, 0))
+            .collect();
         let bend = |frac: f64| {
-            let mut c: Vec<CurvePoint> = (0..30)
-                .map(|k| point(1e-5 * k as f64, e * 1e-5 * k as f64, 0))
-                .collect();
+            let mut c = linear.clone();
             for _ in 0..5 {
                 let p = *c.last().unwrap();
                 c.push(point(
@@ -886,10 +1020,12 @@ mod tests {
             }
             c
         };
+        let elastic = median_chord(&linear);
+        assert!((elastic / e - 1.0).abs() < 1e-9, "{elastic}");
         assert!(leave_fast(&bend(0.85), 1000));
-        assert!(!chord_below(&bend(0.85), MID_TANGENT_DROP));
-        assert!(!chord_below(&bend(0.75), MID_TANGENT_DROP));
-        assert!(chord_below(&bend(0.65), MID_TANGENT_DROP));
-        assert!(chord_below(&bend(-0.1), MID_TANGENT_DROP));
+        assert!(!leave_mid(&bend(0.85), elastic));
+        assert!(!leave_mid(&bend(0.75), elastic));
+        assert!(leave_mid(&bend(0.65), elastic));
+        assert!(leave_mid(&bend(-0.1), elastic));
     }
 }

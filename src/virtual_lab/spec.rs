@@ -500,11 +500,13 @@ pub struct RunOptions {
     /// while the sample is still elastic and go back to `strain_per_step` for the rest of
     /// the test at the first sign of damage (run.rs `leave_fast`). 1 = constant rate.
     pub fast_elastic_factor: f64,
-    /// Middle stage of the schedule (issue 15 experiment, off by default): once the fast
-    /// stage ends, the platens move this many times faster than `strain_per_step` until
-    /// the chord modulus falls below `MID_TANGENT_DROP` of the largest (the peak is near),
-    /// then at the set rate. 1 = off. Left out of the options' encoding while off, so the
-    /// campaign's record keys stay as they were.
+    /// The three-stage schedule (issue 15 experiment, off by default; the next default): the
+    /// fast stage ends against the median chord of the stage, not the largest, and when it
+    /// ended on the bend of a test with σ3 > 0, the platens move this many times faster
+    /// than `strain_per_step` until the chord modulus falls below `MID_TANGENT_DROP` of the
+    /// fast stage's median (the peak is near), then at the set rate (run.rs). 1 = off (the
+    /// two-stage schedule). Left out of the options' encoding while off, so the campaign's
+    /// record keys stay as they were.
     #[serde(skip_serializing_if = "is_one")]
     pub mid_rate_factor: f64,
 }
