@@ -263,12 +263,12 @@ pub fn schedule_elastic_change(rows: &[ScheduleRow]) -> Option<(f64, f64)> {
 
 /// The lines `--fast-elastic` prints.
 pub fn schedule_lines(rows: &[ScheduleRow], schedule: RateSchedule) -> Vec<String> {
-    let factor = schedule.label();
+    let label = schedule.label();
     let mut out: Vec<String> = rows
         .iter()
         .map(|r| {
             format!(
-                "schedule: {} seed={} constant steps={} peak={:.3} MPa cpu_s={:.1}; {factor} steps={} peak={:.3} MPa cpu_s={:.1}; {factor} at half rate steps={} peak={:.3} MPa",
+                "schedule: {} seed={} constant steps={} peak={:.3} MPa cpu_s={:.1}; {label} steps={} peak={:.3} MPa cpu_s={:.1}; {label} at half rate steps={} peak={:.3} MPa",
                 r.test, r.seed, r.constant_steps, r.constant_peak_mpa, r.constant_cpu_s, r.fast_steps,
                 r.fast_peak_mpa, r.fast_cpu_s, r.half_steps, r.half_peak_mpa
             )
@@ -276,7 +276,7 @@ pub fn schedule_lines(rows: &[ScheduleRow], schedule: RateSchedule) -> Vec<Strin
         .collect();
     if let Some((steps, d_fast, d_half)) = schedule_verdict(rows) {
         out.push(format!(
-            "schedule {factor} {} on the {}-seed mean: {steps:.2}× fewer steps, peak {:+.2} % against the constant rate, {:+.2} % at half its rate (quasi-static check: {}); E {:+.2} % against the constant rate",
+            "schedule {label} {} on the {}-seed mean: {steps:.2}× fewer steps, peak {:+.2} % against the constant rate, {:+.2} % at half its rate (quasi-static check: {}); E {:+.2} % against the constant rate",
             rows.first().map_or("", |r| r.test.as_str()),
             rows.len(),
             100.0 * d_fast,

@@ -498,7 +498,7 @@ pub struct RunOptions {
     /// Loading-rate schedule of the compression tests (UCS, triaxial, true-triaxial; the
     /// Brazilian test keeps its constant rate): the platens move this many times faster
     /// while the sample is still elastic and go back to `strain_per_step` for the rest of
-    /// the test at the first sign of damage (run.rs `leave_fast`). 1 = constant rate.
+    /// the test at the first sign of damage (run.rs `fast_end`). 1 = constant rate.
     pub fast_elastic_factor: f64,
     /// The three-stage schedule (issue 15 experiment, off by default; the next default): the
     /// fast stage ends against the median chord of the stage, not the largest, and when it
