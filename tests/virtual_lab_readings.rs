@@ -47,9 +47,14 @@ fn halving_the_default_rate_changes_the_ucs_peak_by_less_than_2_percent() {
         assert_eq!(check.peak_pa, full.peak_stress_pa);
         assert_eq!(check.peak_half_rate_pa, half.peak_stress_pa);
         assert_eq!(check.passed_2_percent, check.relative_change.abs() < 0.02);
-        // Half the rate really ran: about twice the steps to reach about the same strain.
+        // Half the rate really ran: the platens at half the speed on the same time step, and
+        // more steps (how many more depends on where each run's fast stage ended and on the
+        // failure path after the peak: 2.9× at seed 1).
+        assert_eq!(half.dt_s, full.dt_s);
+        let v = half.platen_speed_m_s / full.platen_speed_m_s;
+        assert!((v - 0.5).abs() < 1e-12, "speed ratio {v}");
         let r = half.steps as f64 / full.steps as f64;
-        assert!((1.5..2.6).contains(&r), "step ratio {r}");
+        assert!((1.5..3.5).contains(&r), "step ratio {r}");
         // One sample's peak also moves with any perturbation of its failure path (a few %
         // at this size), so a single seed gets a wider bound than the mean.
         assert!(check.relative_change.abs() < 0.04, "{check:?}");

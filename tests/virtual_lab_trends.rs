@@ -217,7 +217,7 @@ fn a_mostly_gapped_sample_is_not_stopped_by_start_up_ringing() {
     );
 }
 
-/// The schedule's middle stage (`mid_rate_factor`, off by default) saves steps between the
+/// The schedule's middle stage (`mid_rate_factor`, ×4 by default) saves steps between the
 /// end of the fast stage and the approach to the peak, and keeps the curve points at the
 /// strain spacing of the set rate (the readings of E, ν and the peak see the same grid).
 /// Release only (.ci/run skips it in debug).

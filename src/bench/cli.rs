@@ -114,8 +114,8 @@ pub struct Args {
     #[arg(long, default_value_t = 1.0)]
     pub fast_elastic: f64,
     /// With --fast-elastic: the schedule checked has this middle stage (`simulate
-    /// --mid-rate F`, the three-stage schedule; 1 = the two-stage one).
-    #[arg(long, default_value_t = 1.0)]
+    /// --mid-rate F`; the default is 4; 1 = the two-stage schedule).
+    #[arg(long, default_value_t = crate::virtual_lab::spec::DEFAULT_MID_RATE)]
     pub mid_rate: f64,
     /// Write the bench and time-to-solution figures as DIR/README.md (with
     /// --time-to-solution; reports/performance is the committed one).

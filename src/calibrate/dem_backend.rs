@@ -106,7 +106,7 @@ impl VirtualLab for DemLab {
     fn fingerprint(&self) -> String {
         let o = &self.options;
         format!(
-            "dem-lab v4: genesis v{}, cube {} m, disc {} m, L/Dmin {}, disc D/Dmin {}, rr 1.66, elastic strain {}, rate {}, fast elastic {}, density scale {}, stop {}, max strain {}, chi {}",
+            "dem-lab v5: genesis v{}, cube {} m, disc {} m, L/Dmin {}, disc D/Dmin {}, rr 1.66, elastic strain {}, rate {}, fast elastic {}, mid rate {}, density scale {}, stop {}, max strain {}, chi {}",
             crate::virtual_lab::genesis::GENESIS_VERSION,
             self.cube_side_m,
             self.disc_diameter_m,
@@ -115,15 +115,12 @@ impl VirtualLab for DemLab {
             self.elastic_strain,
             o.strain_per_step.map_or("auto".to_string(), |r| r.to_string()),
             o.fast_elastic_factor,
+            o.mid_rate_factor,
             o.density_scale,
             o.stop_fraction,
             o.max_axial_strain,
             o.servo_chi
-        ) + &if o.mid_rate_factor != 1.0 {
-            format!(", mid rate {}", o.mid_rate_factor)
-        } else {
-            String::new()
-        }
+        )
     }
 
     fn resolution(&self) -> f64 {

@@ -78,9 +78,9 @@ pub struct Args {
     /// constant rate; reports/performance checks the default). Part of each record's key.
     #[arg(long, allow_hyphen_values = true, default_value_t = crate::virtual_lab::spec::DEFAULT_FAST_ELASTIC)]
     pub fast_elastic: f64,
-    /// Middle stage of the schedule (experiment, 1 = off; `simulate --mid-rate`). Part of
-    /// each record's key when on.
-    #[arg(long, allow_hyphen_values = true, default_value_t = 1.0)]
+    /// Middle stage of the schedule (1 = off; `simulate --mid-rate`). Part of each record's
+    /// key.
+    #[arg(long, allow_hyphen_values = true, default_value_t = crate::virtual_lab::spec::DEFAULT_MID_RATE)]
     pub mid_rate: f64,
     #[command(flatten)]
     pub cluster: super::slurm::ClusterArgs,

@@ -19,8 +19,9 @@ use crate::virtual_lab::{run_test, CrackCounts, RunOptions, SampleSpec, StopReas
 /// 2: specimens renumber their balls along a Morton curve after bonding (the same sample,
 /// sums in another order). 3: a post-peak drop stops a test only once a bond has broken.
 /// 4: the three-stage schedule (`mid_rate_factor` > 1) ends the fast stage against the median
-/// chord and runs its middle stage only after a bend under σ3 > 0.
-pub const RECORD_VERSION: u32 = 4;
+/// chord and runs its middle stage only after a bend under σ3 > 0. 5: every schedule ends
+/// its fast stage against the median chord, and the middle stage ×4 is the default.
+pub const RECORD_VERSION: u32 = 5;
 
 /// One virtual test to run.
 #[derive(Clone, Debug)]

@@ -65,11 +65,11 @@ pub struct Args {
     /// stages.
     #[arg(long, allow_hyphen_values = true, default_value_t = crate::virtual_lab::spec::DEFAULT_FAST_ELASTIC)]
     pub fast_elastic: f64,
-    /// Three-stage schedule (experiment, 1 = off): the fast stage ends against the median
-    /// chord; after it, in tests with σ3 > 0 whose curve bent, platens this many times
-    /// faster than the set rate until the chord modulus falls to 70 % of the fast stage's,
-    /// then the set rate. `--rate-check` halves it too.
-    #[arg(long, allow_hyphen_values = true, default_value_t = 1.0)]
+    /// Middle stage of the schedule (1 = off, two stages): after a fast stage that ended on
+    /// the bend of a test with σ3 > 0, platens this many times faster than the set rate
+    /// until the chord modulus falls to 70 % of the fast stage's, then the set rate.
+    /// `--rate-check` halves it too.
+    #[arg(long, allow_hyphen_values = true, default_value_t = crate::virtual_lab::spec::DEFAULT_MID_RATE)]
     pub mid_rate: f64,
     /// Also run at half the loading rate and report the change of the peak (quasi-static check).
     #[arg(long = "rate-check", alias = "check-rate")]

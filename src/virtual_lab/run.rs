@@ -445,7 +445,7 @@ fn compression(
     };
     let (fast, mid) = (
         stage_of(opts.fast_elastic_factor),
-        stage_of(opts.mid_rate_factor),
+        stage_of(opts.mid_rate()),
     );
     // (steps per curve point, platen speed) of a stage.
     let stage_run = |stage: Stage| match stage {
@@ -517,14 +517,7 @@ fn compression(
     );
     let mut vtk = VtkFrames::new(opts, test);
     let mut elastic_chord = 0.0;
-    // The three-stage schedule (an experiment until the reports are regenerated with it)
-    // reads the bend against the median chord; the two-stage default keeps the largest.
-    let three_stage = opts.mid_rate_factor > 1.0;
-    let reference = if three_stage {
-        Reference::Median
-    } else {
-        Reference::Largest
-    };
+    let three_stage = opts.mid_rate() > 1.0;
     let stop;
     loop {
         let h = sep(world, w[4], w[5], 2);
@@ -600,7 +593,7 @@ fn compression(
             break;
         }
         let next = match stage {
-            Stage::Fast => match fast_end(&curve, bonds0, reference) {
+            Stage::Fast => match fast_end(&curve, bonds0) {
                 None => Stage::Fast,
                 // The curve bent under σ3 > 0: damage spreads over a long hardening, and
                 // the middle stage measures the chord against the fast stage's (elastic)
@@ -647,12 +640,11 @@ fn compression(
 /// have broken, whichever comes first. Windows that start within the first `FAST_WINDOW`
 /// points do not count: the platens start at full speed, and the inertial overshoot of
 /// the first points (0.11 MPa after 50 steps where the quasi-static line has 0.07 at
-/// L/Dmin 12, ×4) would end the stage before it began. The reference is the largest chord
-/// seen in the two-stage default and the median chord of the stage in the three-stage
-/// schedule (`RunOptions::mid_rate_factor` > 1): the platens' start rings for 15–26 points
-/// (one-point chords with a period of about 3), the largest 5-point chord is a ringing one,
-/// and its excess grows with the sample (2.611 against a settled 2.38 GPa at L/Dmin 59.3,
-/// where an ordinary chord 10 % below it ended the stage at 23 % of the peak stress;
+/// L/Dmin 12, ×4) would end the stage before it began. The reference is the median chord
+/// of the stage, not the largest: the platens' start rings for 15–26 points (one-point
+/// chords with a period of about 3), the largest 5-point chord is a ringing one, and its
+/// excess grows with the sample (2.611 against a settled 2.38 GPa at L/Dmin 59.3, where an
+/// ordinary chord 10 % below it ended the stage at 23 % of the peak stress;
 /// docs/virtual_lab.md).
 pub const FAST_WINDOW: usize = 5;
 pub const FAST_TANGENT_DROP: f64 = 0.9;
@@ -681,38 +673,21 @@ enum FastEnd {
     Cracked,
 }
 
-/// What the chord that ends the fast stage is measured against.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Reference {
-    /// The largest 5-point chord seen (the two-stage default): a ringing window, whose
-    /// excess grows with the sample.
-    Largest,
-    /// The median of the stage's 5-point chords (the three-stage schedule).
-    Median,
-}
-
-fn fast_end(curve: &[CurvePoint], bonds0: usize, reference: Reference) -> Option<FastEnd> {
+fn fast_end(curve: &[CurvePoint], bonds0: usize) -> Option<FastEnd> {
     let last = curve.last()?;
-    let cracks = (last.cracks_tension + last.cracks_shear) as f64;
-    let cracked = cracks > FAST_CRACK_FRACTION * bonds0 as f64;
-    if reference == Reference::Largest && cracked {
-        return Some(FastEnd::Cracked);
-    }
     if curve.len() > 2 * FAST_WINDOW {
-        let e = match reference {
-            Reference::Largest => largest_chord(curve),
-            Reference::Median => median_chord(curve),
-        };
+        let e = median_chord(curve);
         if e > 0.0 && last_chord(curve) < FAST_TANGENT_DROP * e {
             return Some(FastEnd::Bent);
         }
     }
-    cracked.then_some(FastEnd::Cracked)
+    let cracks = (last.cracks_tension + last.cracks_shear) as f64;
+    (cracks > FAST_CRACK_FRACTION * bonds0 as f64).then_some(FastEnd::Cracked)
 }
 
 #[cfg(test)]
 fn leave_fast(curve: &[CurvePoint], bonds0: usize) -> bool {
-    fast_end(curve, bonds0, Reference::Median).is_some()
+    fast_end(curve, bonds0).is_some()
 }
 
 /// The middle stage ends: the last chord below `MID_TANGENT_DROP` × the fast stage's median.
@@ -734,7 +709,8 @@ fn last_chord(curve: &[CurvePoint]) -> f64 {
 }
 
 /// The largest `FAST_WINDOW`-point chord of windows that start at or after point
-/// `FAST_WINDOW` (0 when there are none).
+/// `FAST_WINDOW` (0 when there are none): the reference that the start ringing fooled.
+#[cfg(test)]
 fn largest_chord(curve: &[CurvePoint]) -> f64 {
     chords(curve).fold(0.0, f64::max)
 }
@@ -928,9 +904,7 @@ mod tests {
                 0,
             ));
         }
-        for r in [Reference::Largest, Reference::Median] {
-            assert_eq!(fast_end(&soft, 1000, r), Some(FastEnd::Bent));
-        }
+        assert_eq!(fast_end(&soft, 1000), Some(FastEnd::Bent));
         // At 95 % it stays fast.
         let mut mild = linear.clone();
         for _ in 0..5 {
@@ -946,9 +920,7 @@ mod tests {
         let mut cracked = linear.clone();
         cracked.last_mut().unwrap().cracks_tension = 21;
         // Broken bonds on a straight curve end the stage without a middle one.
-        for r in [Reference::Largest, Reference::Median] {
-            assert_eq!(fast_end(&cracked, 1000, r), Some(FastEnd::Cracked));
-        }
+        assert_eq!(fast_end(&cracked, 1000), Some(FastEnd::Cracked));
         cracked.last_mut().unwrap().cracks_tension = 20;
         assert!(!leave_fast(&cracked, 1000));
         // An overshoot at the start (the platens' first steps) is not the modulus to fall from.
@@ -991,12 +963,9 @@ mod tests {
         assert!(!leave_fast(&ring(&[0.93; 5]), 1000));
         assert!(leave_fast(&ring(&[0.85; 5]), 1000));
         assert!((median_chord(&c) / e - 1.0).abs() < 0.01);
-        // The two-stage default's reference, the largest chord, ends the stage there.
+        // The largest chord as the reference would end the stage there.
         let ordinary = ring(&[0.93; 5]);
-        assert_eq!(
-            fast_end(&ordinary, 1000, Reference::Largest),
-            Some(FastEnd::Bent)
-        );
+        assert!(last_chord(&ordinary) < FAST_TANGENT_DROP * largest_chord(&ordinary));
     }
 
     /// The middle stage lasts while the chord modulus stays above MID_TANGENT_DROP (70 %)

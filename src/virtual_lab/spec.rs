@@ -500,19 +500,13 @@ pub struct RunOptions {
     /// while the sample is still elastic and go back to `strain_per_step` for the rest of
     /// the test at the first sign of damage (run.rs `fast_end`). 1 = constant rate.
     pub fast_elastic_factor: f64,
-    /// The three-stage schedule (issue 15 experiment, off by default; the next default): the
-    /// fast stage ends against the median chord of the stage, not the largest, and when it
-    /// ended on the bend of a test with σ3 > 0, the platens move this many times faster
-    /// than `strain_per_step` until the chord modulus falls below `MID_TANGENT_DROP` of the
-    /// fast stage's median (the peak is near), then at the set rate (run.rs). 1 = off (the
-    /// two-stage schedule). Left out of the options' encoding while off, so the campaign's
-    /// record keys stay as they were.
-    #[serde(skip_serializing_if = "is_one")]
+    /// The middle stage of the three-stage schedule: when the fast stage ended on the bend
+    /// of a test with σ3 > 0, the platens move this many times faster than
+    /// `strain_per_step` until the chord modulus falls below `MID_TANGENT_DROP` of the fast
+    /// stage's median (the peak is near), then at the set rate (run.rs). 1 = off (two
+    /// stages). Never faster than the fast stage (`mid_rate`): `fast_elastic_factor` 1 is
+    /// the constant rate.
     pub mid_rate_factor: f64,
-}
-
-fn is_one(v: &f64) -> bool {
-    *v == 1.0
 }
 
 /// The default loading-rate schedule factor (RunOptions::fast_elastic_factor). On because
@@ -520,6 +514,12 @@ fn is_one(v: &f64) -> bool {
 /// compression test: the peak moves < 2 % against the constant rate and at half the
 /// schedule's rate (reports/performance).
 pub const DEFAULT_FAST_ELASTIC: f64 = 4.0;
+
+/// The default middle-stage factor (RunOptions::mid_rate_factor). On because
+/// `rockfit bench --time-to-solution 15,30` checks it on 3 seeds of each compression test
+/// (reports/performance) and the true-triaxial test at L/Dmin 59.3 moves its peak −0.40 %
+/// at half the rate (README, Speed).
+pub const DEFAULT_MID_RATE: f64 = 4.0;
 
 impl Default for RunOptions {
     fn default() -> Self {
@@ -537,7 +537,7 @@ impl Default for RunOptions {
             vtk_dir: None,
             vtk_every_strain: 1e-3,
             fast_elastic_factor: DEFAULT_FAST_ELASTIC,
-            mid_rate_factor: 1.0,
+            mid_rate_factor: DEFAULT_MID_RATE,
         }
     }
 }
@@ -601,6 +601,11 @@ impl RunOptions {
         .map_err(|e| anyhow::anyhow!("--mid-rate (1 = off): {e}"))
     }
 
+    /// The middle stage's factor as run: at most the fast stage's.
+    pub fn mid_rate(&self) -> f64 {
+        self.mid_rate_factor.min(self.fast_elastic_factor)
+    }
+
     /// The loading rate used for a sample: the explicit one or the auto rate.
     pub fn strain_per_step_for(&self, sample: &SampleSpec) -> f64 {
         self.strain_per_step
@@ -618,23 +623,18 @@ impl RunOptions {
 mod tests {
     use super::*;
 
-    /// The middle stage is left out of the options' encoding while off, so the campaign's
-    /// record keys (serialized options) did not change with it; an old encoding reads back
-    /// with it off.
+    /// The middle stage's factor is part of the options' encoding (the campaign's record
+    /// keys), and a factor outside [1, 16] is refused, naming the field.
     #[test]
-    fn mid_rate_off_leaves_the_encoding_as_it_was() {
-        let off = serde_json::to_string(&RunOptions::default()).unwrap();
-        assert!(!off.contains("mid_rate_factor"), "{off}");
-        let on = RunOptions {
-            mid_rate_factor: 2.0,
+    fn mid_rate_is_encoded_and_checked() {
+        let text = serde_json::to_string(&RunOptions::default()).unwrap();
+        assert!(text.contains("\"mid_rate_factor\":4.0"), "{text}");
+        let off = RunOptions {
+            mid_rate_factor: 1.0,
             ..RunOptions::default()
         };
-        let text = serde_json::to_string(&on).unwrap();
-        assert!(text.contains("\"mid_rate_factor\":2.0"), "{text}");
-        let back: RunOptions = serde_json::from_str(&off).unwrap();
-        assert_eq!(back, RunOptions::default());
-        let back: RunOptions = serde_json::from_str(&text).unwrap();
-        assert_eq!(back, on);
+        let back: RunOptions = serde_json::from_str(&serde_json::to_string(&off).unwrap()).unwrap();
+        assert_eq!(back, off);
         let bad = RunOptions {
             mid_rate_factor: 0.5,
             ..RunOptions::default()
