@@ -501,10 +501,7 @@ fn time_to_solution(
             0.5 * p.campaign_cpu_s / 3600.0
         );
     }
-    let checked = perf::RateSchedule {
-        fast: args.fast_elastic,
-        mid: args.mid_rate,
-    };
+    let checked = perf::RateSchedule::of(args.fast_elastic, args.mid_rate);
     let schedule = if args.fast_elastic > 1.0 {
         eprintln!(
             "time to solution: loading-rate schedule {} at L/Dmin {r0} ...",

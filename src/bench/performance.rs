@@ -127,13 +127,25 @@ pub struct RateSchedule {
 }
 
 impl RateSchedule {
+    /// The schedule that `--fast-elastic fast --mid-rate mid` runs: the middle stage as run
+    /// (`RunOptions::mid_rate`, never faster than the fast stage), so labels name the rates
+    /// the platens really move at.
+    pub fn of(fast: f64, mid: f64) -> RateSchedule {
+        let o = RunOptions {
+            fast_elastic_factor: fast,
+            mid_rate_factor: mid,
+            ..RunOptions::default()
+        };
+        RateSchedule {
+            fast,
+            mid: o.mid_rate(),
+        }
+    }
+
     /// The schedule of `simulate`, `campaign` and `calibrate` without flags.
     pub fn default_run() -> RateSchedule {
         let o = RunOptions::default();
-        RateSchedule {
-            fast: o.fast_elastic_factor,
-            mid: o.mid_rate_factor,
-        }
+        RateSchedule::of(o.fast_elastic_factor, o.mid_rate_factor)
     }
 
     /// "×4", or "×4, middle ×4" for the three-stage schedule.
@@ -865,6 +877,15 @@ mod tests {
         assert!(schedule_lines(&rows, three)[0].contains("×4, middle ×2 steps="));
         assert_eq!(three.flags(), "--fast-elastic 4 --mid-rate 2");
         assert_eq!(two.flags(), "--fast-elastic 4");
+        // A middle stage asked faster than the fast one runs at the fast one's rate.
+        assert_eq!(
+            RateSchedule::of(2.0, 4.0),
+            RateSchedule {
+                fast: 2.0,
+                mid: 2.0
+            }
+        );
+        assert_eq!(RateSchedule::of(4.0, 4.0).label(), "×4, middle ×4");
     }
 
     #[test]
