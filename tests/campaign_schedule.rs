@@ -74,7 +74,15 @@ fn bad_schedules_are_rejected_clearly() {
     let e = err(r#"{"name":"x","levels":[{"sigma3":0,"sigma2_step":1}]}"#);
     assert!(e.contains("either `sigma2`"), "{e}");
     let e = err(r#"{"name":"x","levels":[{"sigma3":0,"sigma2":[0,0]}]}"#);
-    assert!(e.contains("appears twice"), "{e}");
+    assert!(
+        e.contains("levels[0] gives state σ3 = 0, σ2 = 0 again"),
+        "{e}"
+    );
+    let e = err(r#"{"name":"x","levels":[{"sigma3":0,"sigma2":[0,1]},{"sigma3":0,"sigma2":[1]}]}"#);
+    assert!(
+        e.contains("levels[1] gives state σ3 = 0, σ2 = 1 as levels[0] does"),
+        "{e}"
+    );
     let e = err(r#"{"name":"x","unit":"kpa","levels":[{"sigma3":0,"sigma2":[0]}]}"#);
     assert!(e.contains("unknown variant `kpa`"), "{e}");
     let e = err(r#"{"name":"x","levels":[]}"#);

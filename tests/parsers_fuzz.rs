@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use proptest::prelude::*;
-use proptest::test_runner::Config;
+use proptest::test_runner::{Config, RngSeed};
 
 use rockfit::campaign::Schedule;
 use rockfit::criteria::{ReadOptions, StressTable};
@@ -75,12 +75,20 @@ fn texts(base: &'static str) -> impl Strategy<Value = String> {
     prop_oneof![3 => mutated(base), 1 => any_text()]
 }
 
+/// A fixed seed keeps CI's verdict the same on every run. To explore further by hand, set
+/// `PROPTEST_RNG_SEED` (a number, or any other word for a random seed) and `PROPTEST_CASES`.
 fn config() -> Config {
-    Config {
-        cases: 300,
+    let mut c = Config {
         failure_persistence: None,
         ..Config::default()
+    };
+    if std::env::var_os("PROPTEST_CASES").is_none() {
+        c.cases = 300;
     }
+    if std::env::var_os("PROPTEST_RNG_SEED").is_none() {
+        c.rng_seed = RngSeed::Fixed(20261218);
+    }
+    c
 }
 
 proptest! {

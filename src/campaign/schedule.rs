@@ -170,13 +170,21 @@ impl Schedule {
             nonneg(format!("stereonets[{i}][0] (σ3)"), st[0])?;
             nonneg(format!("stereonets[{i}][1] (σ2 − σ3)"), st[1])?;
         }
-        let states = self.states(1.0);
-        for (i, a) in states.iter().enumerate() {
-            if states[..i].iter().any(|b| b == a) {
-                return Err(format!(
-                    "state σ3 = {}, σ2 = {} appears twice",
-                    a.sigma3_mpa, a.sigma2_mpa
-                ));
+        let mut seen: Vec<(usize, State)> = Vec::new();
+        for (i, l) in self.levels.iter().enumerate() {
+            for a in self.level_states(l, 1.0) {
+                if let Some((first, _)) = seen.iter().find(|(_, b)| *b == a) {
+                    let other = if *first == i {
+                        "again".to_string()
+                    } else {
+                        format!("as levels[{first}] does")
+                    };
+                    return Err(format!(
+                        "levels[{i}] gives state σ3 = {}, σ2 = {} {other}; each state is run once",
+                        a.sigma3_mpa, a.sigma2_mpa
+                    ));
+                }
+                seen.push((i, a));
             }
         }
         Ok(())
@@ -189,22 +197,25 @@ impl Schedule {
 
     /// The states in MPa, in schedule order; `ucs_mpa` scales fractions (ignored for MPa).
     pub fn states(&self, ucs_mpa: f64) -> Vec<State> {
+        self.levels
+            .iter()
+            .flat_map(|l| self.level_states(l, ucs_mpa))
+            .collect()
+    }
+
+    fn level_states(&self, l: &Level, ucs_mpa: f64) -> Vec<State> {
         let k = if self.needs_ucs() { ucs_mpa } else { 1.0 };
-        let mut out = Vec::new();
-        for l in &self.levels {
-            let s2: Vec<f64> = match (&l.sigma2, l.sigma2_step, l.sigma2_count) {
-                (Some(list), _, _) => list.clone(),
-                (None, Some(step), Some(n)) => (0..n).map(|j| l.sigma3 + j as f64 * step).collect(),
-                _ => Vec::new(),
-            };
-            for v in s2 {
-                out.push(State {
-                    sigma3_mpa: tidy(l.sigma3 * k),
-                    sigma2_mpa: tidy(v * k),
-                });
-            }
-        }
-        out
+        let s2: Vec<f64> = match (&l.sigma2, l.sigma2_step, l.sigma2_count) {
+            (Some(list), _, _) => list.clone(),
+            (None, Some(step), Some(n)) => (0..n).map(|j| l.sigma3 + j as f64 * step).collect(),
+            _ => Vec::new(),
+        };
+        s2.into_iter()
+            .map(|v| State {
+                sigma3_mpa: tidy(l.sigma3 * k),
+                sigma2_mpa: tidy(v * k),
+            })
+            .collect()
     }
 
     /// The stereonet states in MPa (σ3, σ2).
