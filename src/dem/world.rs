@@ -29,6 +29,9 @@ use super::wall::{servo_speed, Wall, WallControl, WallState};
 use super::Vec3;
 use crate::params::{BondKind, MicroParams};
 
+/// Bonds per parallel work item of the bond pass; the crack log is kept per chunk.
+const BOND_CHUNK: usize = 16 * BLOCK;
+
 /// One DEM simulation. Serialize it to snapshot a prepared sample; a restored world continues
 /// bit-identically.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -472,18 +475,18 @@ impl World {
             }
             let (out_b, out_p) = self.out.split_at_mut(nb);
             let balls = &self.balls;
-            let broke = self
-                .bonds
-                .par_chunks_mut(16 * BLOCK)
-                .zip(out_b.par_chunks_mut(16 * BLOCK))
+            let mut broke = Vec::new();
+            self.bonds
+                .par_chunks_mut(BOND_CHUNK)
+                .zip(out_b.par_chunks_mut(BOND_CHUNK))
                 .map(|(b, o)| bond_block(&laws, balls, b, o, dt))
-                .reduce(|| false, |a, b| a || b);
+                .collect_into_vec(&mut broke);
             self.pairs
                 .par_chunks_mut(8 * BLOCK)
                 .zip(out_p.par_chunks_mut(8 * BLOCK))
                 .for_each(|(p, o)| pair_block(&laws, balls, p, o, dt));
-            if broke {
-                self.log_cracks();
+            if broke.contains(&true) {
+                self.log_cracks(&broke);
             }
         } else {
             // A restored world has no view yet (it is not serialized).
@@ -547,9 +550,14 @@ impl World {
         Ok(())
     }
 
-    fn log_cracks(&mut self) {
+    /// Log the bonds that broke in this step, visiting only the chunks that say so: past
+    /// the peak a bond breaks in nearly every step, and a pass over every record streamed
+    /// the whole bond store from memory once more per step (≈ 15 % of a step at 345,000
+    /// bonds). Chunks and bonds in order, so the log is the same.
+    fn log_cracks(&mut self, broke: &[bool]) {
         let (balls, step, strain) = (&self.balls, self.steps, self.strain_tag);
-        for b in self.bonds.iter_mut() {
+        let chunks = self.bonds.chunks_mut(BOND_CHUNK).zip(broke);
+        for b in chunks.filter(|(_, &x)| x).flat_map(|(c, _)| c.iter_mut()) {
             if let Some(mode) = b.just_broke.take() {
                 let g = geom(balls, b.i as usize, b.j as usize, 0.0);
                 self.cracks.push(Crack {
