@@ -60,6 +60,24 @@ fn sample() -> World {
     w
 }
 
+/// Index in `before`'s bond list of each crack's pair.
+fn crack_bond_indices(before: &World, after: &World) -> Vec<usize> {
+    let (ids, bonds) = (&before.balls().id, before.bonds());
+    after
+        .cracks()
+        .iter()
+        .map(|c| {
+            bonds
+                .iter()
+                .position(|b| {
+                    let pair = [ids[b.i as usize], ids[b.j as usize]];
+                    pair == c.balls || pair == [c.balls[1], c.balls[0]]
+                })
+                .expect("a crack names a bonded pair")
+        })
+        .collect()
+}
+
 #[test]
 fn one_and_two_threads_are_bit_identical() {
     let w0 = sample();
@@ -67,6 +85,13 @@ fn one_and_two_threads_are_bit_identical() {
     let a = run(&w0, 1, 400);
     let b = run(&w0, 2, 400);
     assert!(!a.cracks().is_empty(), "the test should exercise breakage");
+    // Every bond that broke is logged once, in every chunk of the bond pass (> 3 here).
+    assert_eq!(a.cracks().len(), w0.num_bonds() - a.num_bonds());
+    let chunks: std::collections::BTreeSet<usize> = crack_bond_indices(&w0, &a)
+        .iter()
+        .map(|k| k / 1024)
+        .collect();
+    assert!(chunks.len() > 1, "breaks in one chunk only: {chunks:?}");
     assert_same(&a, &b);
     let c = run(&w0, 3, 400);
     assert_same(&a, &c);
