@@ -85,7 +85,8 @@ fn one_and_two_threads_are_bit_identical() {
     let a = run(&w0, 1, 400);
     let b = run(&w0, 2, 400);
     assert!(!a.cracks().is_empty(), "the test should exercise breakage");
-    // Every bond that broke is logged once, in every chunk of the bond pass (> 3 here).
+    // Every bond that broke is logged once, with breaks in more than one of the bond pass's
+    // chunks (1,024 bonds each, world.rs `BOND_CHUNK`; > 3 chunks here).
     assert_eq!(a.cracks().len(), w0.num_bonds() - a.num_bonds());
     let chunks: std::collections::BTreeSet<usize> = crack_bond_indices(&w0, &a)
         .iter()
