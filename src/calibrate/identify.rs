@@ -18,7 +18,8 @@ pub struct Identification {
     pub knob: Knob,
     /// The calibrated value (the knob's unit).
     pub value: f64,
-    /// ∂(property)/∂(knob) by the secant through the two probes nearest the value;
+    /// ∂(property)/∂(knob) by the secant through the nearest two probes whose property
+    /// values differ by more than the scatter allows (`sensitivity`);
     /// None when the stage left fewer than two probes at distinct values.
     pub sensitivity: Option<f64>,
     /// Standard error over seeds of the property at the value.
@@ -36,26 +37,47 @@ impl Identification {
     }
 }
 
-/// The secant slope through the two probes nearest `x` (distinct abscissae).
-fn sensitivity(stage: &StageReport) -> Option<f64> {
-    let mut probes: Vec<_> = stage.probes.iter().collect();
-    probes.sort_by(|a, b| {
-        (a.x - stage.value)
-            .abs()
-            .total_cmp(&(b.x - stage.value).abs())
-    });
-    let a = probes.first()?;
-    let b = probes.iter().find(|p| p.x != a.x)?;
-    Some((b.measured.value - a.measured.value) / (b.x - a.x))
+/// Secant slopes of one stage's probes: (through the pair nearest the stage's value whose
+/// property values differ by more than twice `noise`, the seed standard error there;
+/// through the widest pair). Probes closer than the noise give a slope of noise: the last
+/// φ(μ) stage of tests/calibrate_recovery.rs probed μ 0.2322 and 0.2346 and read 160°/unit
+/// where its first stage's bracket (μ 0.17–0.60) read 15–18°, so the interval came out
+/// 9× too narrow and missed the truth.
+fn sensitivity(stage: &StageReport, noise: f64) -> (Option<f64>, Option<f64>) {
+    let p = &stage.probes;
+    let mut best: Option<(f64, f64)> = None; // (distance from the value, slope)
+    let mut widest: Option<(f64, f64)> = None; // (span, slope)
+    for (k, a) in p.iter().enumerate() {
+        for b in &p[k + 1..] {
+            let dx = b.x - a.x;
+            if dx == 0.0 {
+                continue;
+            }
+            let dy = b.measured.value - a.measured.value;
+            let slope = dy / dx;
+            if dy.abs() > 2.0 * noise {
+                let d = (a.x - stage.value).abs().max((b.x - stage.value).abs());
+                if best.is_none_or(|(bd, _)| d < bd) {
+                    best = Some((d, slope));
+                }
+            }
+            if widest.is_none_or(|(w, _)| dx.abs() > w) {
+                widest = Some((dx.abs(), slope));
+            }
+        }
+    }
+    (best.map(|b| b.1), widest.map(|w| w.1))
 }
 
 /// One parameter's identification from the stages that moved it: the value and scatter
-/// of the last, the sensitivity of the last that probed at two values.
+/// of the last; the sensitivity of the last stage with a pair of probes apart by more than
+/// the noise, else of the last that probed at two values.
 pub fn identify(knob: Knob, stages: &[StageReport]) -> Option<Identification> {
     let mine: Vec<&StageReport> = stages.iter().filter(|s| s.knob == knob).collect();
     let last = mine.last()?;
-    let slope = mine.iter().rev().find_map(|s| sensitivity(s));
     let scatter = last.achieved.sem;
+    let slopes: Vec<_> = mine.iter().map(|s| sensitivity(s, scatter)).collect();
+    let slope = (slopes.iter().rev().find_map(|s| s.0)).or(slopes.iter().rev().find_map(|s| s.1));
     let half_width = match slope {
         Some(k) if k != 0.0 && k.is_finite() => scatter / k.abs(),
         _ => f64::INFINITY,
