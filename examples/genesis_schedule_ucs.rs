@@ -2,7 +2,7 @@
 //! genesis time and steps, porosity, coordination, floaters, and the Table-4 UCS, E and ν
 //! at a resolution over seeds (prints a table; nothing to assert).
 //!
-//!     cargo run --release --example genesis_schedule_ucs -- [L/Dmin, default 15] [seeds, default 3]
+//!     cargo run --release --example genesis_schedule_ucs -- [L/Dmin, default 15] [seeds, default 3] [standard|fast, default both]
 
 use rockfit::params::MicroParams;
 use rockfit::virtual_lab::cache::store;
@@ -13,6 +13,7 @@ fn main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let res: f64 = args.first().map_or(Ok(15.0), |a| a.parse())?;
     let seeds: u64 = args.get(1).map_or(Ok(3), |a| a.parse())?;
+    let only = args.get(2).map(|a| a.to_lowercase());
     let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/genesis_schedule");
     println!(
         "{:>9} {:>4} {:>6} {:>7} {:>7} {:>8} {:>7} {:>6} {:>6} {:>6} {:>8} {:>7} {:>6}",
@@ -32,6 +33,12 @@ fn main() -> anyhow::Result<()> {
     );
     for seed in 1..=seeds {
         for schedule in [GenesisSchedule::Standard, GenesisSchedule::Fast] {
+            if only
+                .as_ref()
+                .is_some_and(|o| *o != format!("{schedule:?}").to_lowercase())
+            {
+                continue;
+            }
             let spec = SampleSpec::cube(0.16, res, seed);
             let t = std::time::Instant::now();
             let (s, _) = pack_with(&spec, &GenesisOptions { schedule })?;

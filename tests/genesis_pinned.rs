@@ -1,11 +1,13 @@
 //! Genesis output pinned bit for bit: the packed geometry (balls, radii, positions, box,
 //! steps, floaters, core statistics) and the bonds installed on it for two seeds of a
-//! small cube and one disc, hashed on the code before the genesis speed-up (issue 15).
+//! small cube and one disc with the default (Standard) schedule, hashed on the code before
+//! the genesis speed-up (issue 15), and the same three with the Fast schedule (issue 15's
+//! experiment, pinned 2026-12-18 when its fixed step counts became simulated time).
 //! A speed-up of genesis must leave these hashes unchanged; a deliberate change of the
 //! procedure bumps GENESIS_VERSION and these hashes together.
 
 use rockfit::params::MicroParams;
-use rockfit::virtual_lab::genesis::{pack, PackedSample};
+use rockfit::virtual_lab::genesis::{pack_with, GenesisOptions, GenesisSchedule, PackedSample};
 use rockfit::virtual_lab::specimen::prepare;
 use rockfit::virtual_lab::{RunOptions, SampleSpec};
 
@@ -82,11 +84,20 @@ fn bonds_hash(s: &PackedSample) -> (usize, u64) {
 }
 
 fn check(spec: SampleSpec, want_geometry: u64, want_bonds: (usize, u64)) {
-    let s = pack(&spec).unwrap();
+    check_with(spec, GenesisSchedule::default(), want_geometry, want_bonds);
+}
+
+fn check_with(
+    spec: SampleSpec,
+    schedule: GenesisSchedule,
+    want_geometry: u64,
+    want_bonds: (usize, u64),
+) {
+    let s = pack_with(&spec, &GenesisOptions { schedule }).unwrap().0;
     let g = geometry_hash(&s);
     let b = bonds_hash(&s);
     println!(
-        "{spec:?}: {} balls, geometry {g:#018x}, bonds {} {:#018x}",
+        "{spec:?} ({schedule:?}): {} balls, geometry {g:#018x}, bonds {} {:#018x}",
         s.pos.len(),
         b.0,
         b.1
@@ -123,4 +134,27 @@ fn disc_seed_1_is_pinned() {
         0x8d9dd0f7462ea5e2,
         (1896, 0x115336cfc9e24cf2),
     );
+}
+
+#[test]
+fn the_fast_schedule_is_pinned() {
+    for (spec, geometry, bonds) in [
+        (
+            SampleSpec::cube(0.16, 10.0, 1),
+            0xb80ae9ba410c5fa6,
+            (1360, 0x9583a214991ff47b),
+        ),
+        (
+            SampleSpec::cube(0.16, 10.0, 2),
+            0xc45f9f3746d81d80,
+            (1341, 0x2e6d3eeafe32293a),
+        ),
+        (
+            SampleSpec::disc(0.05, 15.0, 1),
+            0xddebe65cead4ede8,
+            (1866, 0x37bc58a74e1a4481),
+        ),
+    ] {
+        check_with(spec, GenesisSchedule::Fast, geometry, bonds);
+    }
 }

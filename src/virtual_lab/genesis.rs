@@ -162,22 +162,26 @@ pub fn mean_ball_volume(rmin: f64, ratio: f64) -> f64 {
     4.0 / 3.0 * std::f64::consts::PI * mean_r3
 }
 
-/// How a genesis spends its steps. `Standard` is the procedure every cached sample and
-/// committed report was made with; `Fast` is an experiment of issue 15 (off by default,
-/// not part of the cache key: use it through `pack_with`, not through `cache`).
+/// How a genesis spends its steps. Both run the same procedure in simulated time (the
+/// fixed step counts and the servo's step travel scaled by `step_ratio`); they differ in
+/// the time step and the ball order, so their packings differ bit for bit.
+/// `Standard` is the procedure every cached sample and committed report was made with;
+/// `Fast` is an experiment of issue 15 (off by default, not part of the cache key: use it
+/// through `pack_with`, not through `cache`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum GenesisSchedule {
-    /// Wall servo to the isotropic stress; growth equilibrium to 1e-2; floater rounds of
-    /// up to 4,000 steps. Its steps grow with the resolution (wave crossings to the walls).
+    /// The time step of the general contact law, balls in placement order. Its steps grow
+    /// with the resolution (wave crossings to the walls).
     #[default]
     Standard,
     /// Balls renumbered along a Morton curve before the first step (memory locality: the
     /// placement order is spatially random, so every pair and gather touches a random
-    /// cache line), the time step of frictionless contacts (`SimSettings::shear_free_dt`,
-    /// 1.55× longer) and floater rounds of up to 1,000 steps. The same procedure otherwise;
-    /// a different packing of the same statistics on 3 seeds (docs/virtual_lab.md), not
-    /// bit-identical.
+    /// cache line) and the time step of frictionless contacts
+    /// (`SimSettings::shear_free_dt`, 1.55× longer at Table 4's kr). Its packings, UCS, E
+    /// and ν agree with `Standard`'s within the seed scatter at L/Dmin 15 (12 seeds) and 30
+    /// (3 seeds), and at 94,000 balls; not the default yet: on its ≈ 100-ball packings two
+    /// cases of tests/diagnose_hidden.rs miss (docs/virtual_lab.md).
     Fast,
 }
 
@@ -367,9 +371,10 @@ fn pack_disc(
         ids.push(w);
     }
     prof.mark("placement", &world, &mut since);
-    grow(&mut world, f0).context("genesis (disc): growing the balls")?;
+    grow(&mut world, f0, steps_for(opts, GROWTH_STAGE_STEPS))
+        .context("genesis (disc): growing the balls")?;
     prof.mark("growth", &world, &mut since);
-    equilibrate(&mut world, 1e-2, 20_000)
+    equilibrate(&mut world, 1e-2, steps_for(opts, GROWN_EQUILIBRIUM_STEPS))
         .context("genesis (disc): equilibrating the grown packing")?;
     prof.mark("equilibrium", &world, &mut since);
     let groups: [&[usize]; 3] = [
@@ -377,10 +382,20 @@ fn pack_disc(
         &ids[DISC_FACES..DISC_FACES + 1],
         &ids[DISC_FACES + 1..],
     ];
-    install_isotropic_stress(&mut world, &groups, thickness.min(diameter), &params)
-        .context("genesis (disc)")?;
+    install_isotropic_stress(
+        &mut world,
+        &groups,
+        thickness.min(diameter),
+        &params,
+        step_ratio(opts),
+    )
+    .context("genesis (disc)")?;
     prof.mark("isotropic stress", &world, &mut since);
-    let (grown, floaters) = treat_floaters(&mut world, rmin * ratio, floater_steps(opts))?;
+    let (grown, floaters) = treat_floaters(
+        &mut world,
+        rmin * ratio,
+        steps_for(opts, FLOATER_ROUND_STEPS),
+    )?;
     prof.mark("floaters", &world, &mut since);
     // Final mould: mean distance of the faces from the centre, y walls as they are.
     let r_final = (0..DISC_FACES)
@@ -401,16 +416,19 @@ fn pack_disc(
     })
 }
 
+/// Steps between the ten growth stages (Standard steps).
+const GROWTH_STAGE_STEPS: u64 = 150;
+
 /// Grow the balls from fraction `f0` of their radii to full size in ten stages, cycling
 /// in between so overlaps stay small.
-fn grow(world: &mut World, f0: f64) -> Result<()> {
+fn grow(world: &mut World, f0: f64, steps_per_stage: u64) -> Result<()> {
     let stages = 10;
     let mut f = f0;
     for s in 1..=stages {
         let target = f0 + (1.0 - f0) * s as f64 / stages as f64;
         world.scale_radii(target / f);
         f = target;
-        world.cycle(150)?;
+        world.cycle(steps_per_stage)?;
     }
     Ok(())
 }
@@ -421,22 +439,28 @@ fn install_isotropic_stress(
     groups: &[&[usize]],
     side_min: f64,
     params: &MicroParams,
+    step_ratio: f64,
 ) -> Result<()> {
     let sigma0 = ISOTROPIC_STRAIN * params.contact_modulus_pa;
-    let max_speed = 1e-4 * side_min / world.dt_s();
+    // Gain and speed cap in simulated time: a Standard step's travel times step_ratio.
+    let max_speed = 1e-4 * side_min * step_ratio / world.dt_s();
     let ids: Vec<usize> = groups.iter().flat_map(|g| g.iter().copied()).collect();
     for &w in &ids {
         world.walls_mut()[w].control = WallControl::Servo {
             target_stress_pa: sigma0,
-            chi: 0.5,
+            chi: 0.5 * step_ratio,
             max_speed_m_s: max_speed,
         };
     }
     let mut ok = false;
-    for _ in 0..400 {
+    // A guard, not a length of the procedure: the same step count on every schedule (on
+    // ≈ 100 balls the Fast schedule's servo once needed more than 40,000 / step_ratio).
+    let mut done = 0;
+    while done < ISOTROPIC_STEPS {
         world
             .cycle(100)
             .context("installing the isotropic stress")?;
+        done += 100;
         // Judged per group (total force over total area): a rim face carries only one or
         // two balls, so its own stress flickers even when the rim as a whole is on target.
         let err = groups
@@ -453,7 +477,7 @@ fn install_isotropic_stress(
         }
     }
     if !ok {
-        bail!("the servo walls did not reach the isotropic stress {sigma0:.0} Pa in 40,000 steps");
+        bail!("the servo walls did not reach the isotropic stress {sigma0:.0} Pa in {done} steps");
     }
     for &w in &ids {
         world.walls_mut()[w].control = WallControl::Fixed;
@@ -461,13 +485,33 @@ fn install_isotropic_stress(
     Ok(())
 }
 
-/// Most steps of one floater round's re-equilibration.
-fn floater_steps(opts: &GenesisOptions) -> u64 {
+/// Simulated time of one step of the schedule over that of a Standard step. The Fast
+/// schedule's step is √(1 + 3.5/kr) longer (`SimSettings::shear_free_dt`, checked in
+/// tests/dem_timestep.rs), so its fixed step counts (growth stages, the caps of the grown
+/// state's equilibrium and of the floater rounds) shrink and its servo walls' step travel
+/// grows by this factor: the same procedure in simulated time. Counted in steps instead,
+/// at L/Dmin 30 the packings came out denser by 0.7 % and less coordinated by 0.6 %
+/// (docs/virtual_lab.md).
+fn step_ratio(opts: &GenesisOptions) -> f64 {
     match opts.schedule {
-        GenesisSchedule::Standard => 4_000,
-        GenesisSchedule::Fast => 1_000,
+        GenesisSchedule::Standard => 1.0,
+        GenesisSchedule::Fast => (1.0 + 3.5 / genesis_params().contact_stiffness_ratio).sqrt(),
     }
 }
+
+/// Steps that run the simulated time of `standard_steps` Standard steps.
+fn steps_for(opts: &GenesisOptions, standard_steps: u64) -> u64 {
+    (standard_steps as f64 / step_ratio(opts)).round() as u64
+}
+
+/// Most steps of the equilibrium at the grown state (Standard steps).
+const GROWN_EQUILIBRIUM_STEPS: u64 = 20_000;
+
+/// Most steps of the servo walls' approach to the isotropic stress.
+const ISOTROPIC_STEPS: u64 = 40_000;
+
+/// Most steps of one floater round's re-equilibration (Standard steps).
+const FLOATER_ROUND_STEPS: u64 = 4_000;
 
 /// Floater treatment of Potyondy & Cundall (2004): a ball with fewer than MIN_COORDINATION
 /// contacts (walls included) is grown until it touches its MIN_COORDINATION-th nearest
@@ -503,7 +547,15 @@ fn treat_floaters(world: &mut World, r_max: f64, max_steps: u64) -> Result<(usiz
             break;
         }
         world.zero_velocities();
-        equilibrate(world, 1e-2, max_steps).context("genesis: re-equilibrating grown floaters")?;
+        let n = equilibrate(world, 1e-2, max_steps)
+            .context("genesis: re-equilibrating grown floaters")?;
+        if std::env::var_os("RF_DEBUG").is_some() {
+            eprintln!(
+                "floater round: {} floaters, {n} steps, ratio {:.3e}",
+                floaters.len(),
+                world.unbalanced_force_ratio()
+            );
+        }
     }
     let n_grown = grown.iter().filter(|g| **g).count();
     Ok((n_grown, remove_floaters(world)))
@@ -621,17 +673,24 @@ fn pack_box(
     }
 
     prof.mark("placement", &world, &mut since);
-    grow(&mut world, f0).context("genesis: growing the balls")?;
+    grow(&mut world, f0, steps_for(opts, GROWTH_STAGE_STEPS))
+        .context("genesis: growing the balls")?;
     prof.mark("growth", &world, &mut since);
-    equilibrate(&mut world, 1e-2, 20_000).context("genesis: equilibrating the grown packing")?;
+    equilibrate(&mut world, 1e-2, steps_for(opts, GROWN_EQUILIBRIUM_STEPS))
+        .context("genesis: equilibrating the grown packing")?;
     prof.mark("equilibrium", &world, &mut since);
     // Small isotropic stress by the six servo walls, each judged on its own.
     let side_min = size.iter().cloned().fold(f64::INFINITY, f64::min);
     let groups: Vec<&[usize]> = ids.iter().map(std::slice::from_ref).collect();
-    install_isotropic_stress(&mut world, &groups, side_min, &params).context("genesis")?;
+    install_isotropic_stress(&mut world, &groups, side_min, &params, step_ratio(opts))
+        .context("genesis")?;
     prof.mark("isotropic stress", &world, &mut since);
     // Floaters: fewer than MIN_COORDINATION contacts (walls included).
-    let (grown, floaters) = treat_floaters(&mut world, rmin * ratio, floater_steps(opts))?;
+    let (grown, floaters) = treat_floaters(
+        &mut world,
+        rmin * ratio,
+        steps_for(opts, FLOATER_ROUND_STEPS),
+    )?;
     prof.mark("floaters", &world, &mut since);
     let mut lo = [0.0; 3];
     let mut hi = [0.0; 3];
