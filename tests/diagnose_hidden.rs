@@ -326,7 +326,9 @@ fn hidden_effects_are_named_and_clean_controls_come_back_none() {
             expect: Some("interlocking"),
             extend_iters: 0,
             seeds: 2,
-            res: RES,
+            // At L/Dmin 6 the fast genesis schedule's lab φ read 35.4° against the model's
+            // 27.6° with a noise of 3.1° (z −2.5); ≈ 240 balls halve the noise.
+            res: 8.0,
             strict: true,
         },
         Case {
@@ -334,7 +336,11 @@ fn hidden_effects_are_named_and_clean_controls_come_back_none() {
             truth: t4.clone(),
             base: t4.clone(),
             spec: Spec {
-                true_triaxial: vec![(4.0, 1.0), (6.0, 1.0), (6.0, 2.0), (8.0, 2.0)],
+                // Two specimens per state, σ2 at most 4 MPa above σ3. On one specimen per
+                // state, lab scatter of ≈ 25 % (≈ 100 balls, the fast genesis schedule's
+                // seeds 201–203) put the +100 % gain at z −2.7; and σ2 = 6 at σ3 = 1 failed
+                // seed 203's standard packing on the σ1 = σ2 path (σ3 walls held at 3.8 MPa).
+                true_triaxial: [(3.0, 1.0), (5.0, 1.0), (4.0, 2.0), (6.0, 2.0)].repeat(2),
                 sigma2_extra: 1.0,
                 ..Default::default()
             },
