@@ -105,3 +105,73 @@ pub fn identify_all(stages: &[StageReport]) -> Vec<Identification> {
         .filter_map(|k| identify(k, stages))
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::calibrate::measure::Measured;
+    use crate::calibrate::problems::{Probe, Quantity};
+
+    fn m(value: f64, sem: f64) -> Measured {
+        Measured {
+            value,
+            std: sem * 3f64.sqrt(),
+            sem,
+        }
+    }
+
+    fn stage(probes: &[(f64, f64)], value: f64, sem: f64) -> StageReport {
+        StageReport {
+            stage: "5 φ".into(),
+            knob: Knob::friction(),
+            quantity: Quantity::FrictionAngle,
+            target: 27.0,
+            value,
+            achieved: m(27.0, sem),
+            matched: true,
+            probes: probes
+                .iter()
+                .map(|&(x, y)| Probe {
+                    x,
+                    measured: m(y, sem),
+                    residual: 0.0,
+                })
+                .collect(),
+            note: String::new(),
+        }
+    }
+
+    /// φ = 22.7 + 18 μ with a seed error of 1.1°: two probes 0.0024 apart whose values
+    /// differ by noise (0.39°) read a slope of 162; a pair spanning the bracket reads 17–18.
+    #[test]
+    fn the_secant_skips_probes_closer_than_the_noise() {
+        let phi = |mu: f64| 22.7 + 18.0 * mu;
+        let s = stage(
+            &[
+                (0.17, phi(0.17)),
+                (0.60, phi(0.60)),
+                (0.2322, 26.90),
+                (0.2346, 26.90 + 0.388),
+            ],
+            0.2346,
+            1.1,
+        );
+        let id = identify(Knob::friction(), &[s]).unwrap();
+        let k = id.sensitivity.unwrap();
+        assert!((k - 18.0).abs() < 1.5, "slope {k}");
+        assert!((id.half_width - 1.1 / k).abs() < 1e-12);
+        assert!(
+            !id.identified,
+            "±{} on μ 0.23 is wider than 10 %",
+            id.half_width
+        );
+        // An earlier stage's qualifying pair is preferred to the last stage's noisy one.
+        let early = stage(&[(0.17, phi(0.17)), (0.50, phi(0.50))], 0.21, 1.1);
+        let late = stage(&[(0.2322, 26.90), (0.2346, 27.29)], 0.2346, 1.1);
+        let id = identify(Knob::friction(), &[early, late.clone()]).unwrap();
+        assert!((id.sensitivity.unwrap() - 18.0).abs() < 1e-9);
+        // With no pair beyond the noise anywhere, the widest pair is used.
+        let id = identify(Knob::friction(), &[late]).unwrap();
+        assert!((id.sensitivity.unwrap() - 0.39 / 0.0024).abs() < 1e-6);
+    }
+}
