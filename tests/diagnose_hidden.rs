@@ -97,7 +97,10 @@ fn make_lab(dir: &Path, name: &str, truth: &MicroParams, spec: &Spec, res: f64) 
     // Each row its own specimen, as in a lab: on one seed every row shares that packing's
     // strength, and the σ2 gain carried its error whole.
     for (k, &(s2, s3)) in spec.true_triaxial.iter().enumerate() {
-        jobs.push((VirtualTest::true_triaxial_mpa(s2, s3), LAB_SEEDS[k % 3]));
+        jobs.push((
+            VirtualTest::true_triaxial_mpa(s2, s3),
+            LAB_SEEDS[k % LAB_SEEDS.len()],
+        ));
     }
     for i in 0..spec.brazilian {
         jobs.push((

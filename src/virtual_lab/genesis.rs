@@ -180,8 +180,8 @@ pub enum GenesisSchedule {
     /// cache line) and the time step of frictionless contacts
     /// (`SimSettings::shear_free_dt`, 1.55× longer at Table 4's kr). Its packings, UCS, E
     /// and ν agree with `Standard`'s within the seed scatter at L/Dmin 15 (12 seeds) and 30
-    /// (3 seeds), and at 94,000 balls; not the default yet: on its ≈ 100-ball packings two
-    /// cases of tests/diagnose_hidden.rs miss (docs/virtual_lab.md).
+    /// (3 seeds), and at 94,000 balls; not the default until every report is regenerated
+    /// on it (docs/virtual_lab.md).
     Fast,
 }
 
