@@ -1,5 +1,5 @@
 //! Issue 15, goal 3: the Fast genesis schedule against the Standard one on the same specs —
-//! genesis time and steps, porosity, coordination, floaters, and the Table-4 UCS, E and ν
+//! genesis time and steps, porosity, coordination, floaters, and the Table-4 UCS, E, ν and toe ratio
 //! at a resolution over seeds (prints a table; nothing to assert).
 //!
 //!     cargo run --release --example genesis_schedule_ucs -- [L/Dmin, default 15] [seeds, default 3] [standard|fast, default both]
@@ -16,7 +16,7 @@ fn main() -> anyhow::Result<()> {
     let only = args.get(2).map(|a| a.to_lowercase());
     let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/genesis_schedule");
     println!(
-        "{:>9} {:>4} {:>6} {:>7} {:>7} {:>8} {:>7} {:>6} {:>6} {:>6} {:>8} {:>7} {:>6}",
+        "{:>9} {:>4} {:>6} {:>7} {:>7} {:>8} {:>7} {:>6} {:>6} {:>6} {:>8} {:>7} {:>6} {:>5}",
         "schedule",
         "seed",
         "balls",
@@ -29,7 +29,8 @@ fn main() -> anyhow::Result<()> {
         "remov",
         "UCS MPa",
         "E GPa",
-        "nu"
+        "nu",
+        "toe"
     );
     for seed in 1..=seeds {
         for schedule in [GenesisSchedule::Standard, GenesisSchedule::Fast] {
@@ -52,8 +53,16 @@ fn main() -> anyhow::Result<()> {
             // The process cache is keyed by spec, not schedule: read the file just stored.
             rockfit::virtual_lab::cache::clear_memory_cache();
             let r = run_test(&MicroParams::paper_table4(), &spec, &TestSpec::Ucs, &opts)?;
+            // Initial tangent (0–10 % of the peak) over E50: 1 for a curve straight from the
+            // start, below it where the platens seat on a loose face.
+            let curve: Vec<[f64; 2]> = r
+                .curve
+                .iter()
+                .map(|p| [p.axial_strain, p.axial_stress_pa * 1e-6])
+                .collect();
+            let toe = rockfit::campaign::reach::toe_measure(&curve).map_or(f64::NAN, |t| t.0);
             println!(
-                "{:>9} {:>4} {:>6} {:>7.1} {:>7} {:>8.4} {:>7.4} {:>6.3} {:>6} {:>6} {:>8.2} {:>7.2} {:>6.3}",
+                "{:>9} {:>4} {:>6} {:>7.1} {:>7} {:>8.4} {:>7.4} {:>6.3} {:>6} {:>6} {:>8.2} {:>7.2} {:>6.3} {:>5.2}",
                 format!("{schedule:?}"),
                 seed,
                 s.pos.len(),
@@ -66,7 +75,8 @@ fn main() -> anyhow::Result<()> {
                 s.floaters_removed,
                 r.peak_stress_pa * 1e-6,
                 r.young_modulus_pa * 1e-9,
-                r.poisson_ratio
+                r.poisson_ratio,
+                toe
             );
         }
     }

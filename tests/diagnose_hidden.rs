@@ -154,10 +154,16 @@ fn make_lab(dir: &Path, name: &str, truth: &MicroParams, spec: &Spec, res: f64) 
                 if *t == VirtualTest::ucs() {
                     csv += &format!("ucs,{id},0,,{peak},,,,,{cf}\n");
                     csv += &format!(
-                        "property,youngs_modulus_gpa,,,,,,,{},\nproperty,poisson_ratio,,,,,,,{},\n",
-                        noisy(o.youngs_modulus_gpa.unwrap(), 0.03, kk + 7),
-                        o.poisson_ratio.unwrap() + 0.01 * (noisy(1.0, 1.0, kk + 9) - 1.0)
+                        "property,youngs_modulus_gpa,,,,,,,{},\n",
+                        noisy(o.youngs_modulus_gpa.unwrap(), 0.03, kk + 7)
                     );
+                    // A lab discards a ν outside the elastic range: on ≈ 100 balls a
+                    // specimen cracking before half its peak reads one (0.77 on seed 201
+                    // of the fast schedule with a settled isotropic stress).
+                    let nu = o.poisson_ratio.unwrap() + 0.01 * (noisy(1.0, 1.0, kk + 9) - 1.0);
+                    if (0.0..0.5).contains(&nu) {
+                        csv += &format!("property,poisson_ratio,,,,,,,{nu},\n");
+                    }
                 } else {
                     csv += &format!("triaxial,{id},{s3},,{peak},,,,,\n");
                 }

@@ -2,7 +2,8 @@
 //! steps, floaters, core statistics) and the bonds installed on it for two seeds of a
 //! small cube and one disc with the default (Standard) schedule, hashed on the code before
 //! the genesis speed-up (issue 15), and the same three with the Fast schedule (issue 15's
-//! experiment, pinned 2026-12-18 when its fixed step counts became simulated time).
+//! experiment; pinned 2026-12-18 when its fixed step counts became simulated time, and
+//! again 2026-12-21 when its isotropic stress began to settle).
 //! A speed-up of genesis must leave these hashes unchanged; a deliberate change of the
 //! procedure bumps GENESIS_VERSION and these hashes together.
 
@@ -141,18 +142,18 @@ fn the_fast_schedule_is_pinned() {
     for (spec, geometry, bonds) in [
         (
             SampleSpec::cube(0.16, 10.0, 1),
-            0xb80ae9ba410c5fa6,
-            (1360, 0x9583a214991ff47b),
+            0x9cbaece6ccb7e13a,
+            (1378, 0xacbbac4c711d5aaf),
         ),
         (
             SampleSpec::cube(0.16, 10.0, 2),
-            0xc45f9f3746d81d80,
-            (1341, 0x2e6d3eeafe32293a),
+            0x13dd1bc1a5173de4,
+            (1378, 0x98521d1fd1583343),
         ),
         (
             SampleSpec::disc(0.05, 15.0, 1),
-            0xddebe65cead4ede8,
-            (1866, 0x37bc58a74e1a4481),
+            0xa6b642bc5e19445b,
+            (1894, 0xe1b2b26add5ffff3),
         ),
     ] {
         check_with(spec, GenesisSchedule::Fast, geometry, bonds);

@@ -22,8 +22,8 @@ pub struct GenesisArgs {
     #[arg(long, value_delimiter = ',', default_value = "1000,10000,100000")]
     pub genesis_balls: Vec<usize>,
     /// Genesis schedule: standard (every cached sample and report) or fast (the issue-15
-    /// experiment: Morton-ordered balls and the frictionless contacts' longer time step,
-    /// the same procedure in simulated time; a different packing of the same statistics).
+    /// experiment: Morton-ordered balls, the frictionless contacts' longer time step and a
+    /// settled isotropic stress, the same procedure in simulated time).
     #[arg(long, default_value = "standard", value_parser = parse_schedule)]
     pub genesis_schedule: GenesisSchedule,
 }

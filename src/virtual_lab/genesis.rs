@@ -167,7 +167,7 @@ pub fn mean_ball_volume(rmin: f64, ratio: f64) -> f64 {
 /// the time step and the ball order, so their packings differ bit for bit.
 /// `Standard` is the procedure every cached sample and committed report was made with;
 /// `Fast` is an experiment of issue 15 (off by default, not part of the cache key: use it
-/// through `pack_with`, not through `cache`).
+/// through `pack_with`, not through `cache`). Only `Fast` settles its isotropic stress.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum GenesisSchedule {
@@ -180,8 +180,9 @@ pub enum GenesisSchedule {
     /// cache line) and the time step of frictionless contacts
     /// (`SimSettings::shear_free_dt`, 1.55× longer at Table 4's kr). Its packings, UCS, E
     /// and ν agree with `Standard`'s within the seed scatter at L/Dmin 15 (12 seeds) and 30
-    /// (3 seeds), and at 94,000 balls; not the default until every report is regenerated
-    /// on it (docs/virtual_lab.md).
+    /// (3 seeds), and at 94,000 balls; its isotropic stress settles (`SETTLE_GAIN`), which
+    /// at L/Dmin 10 removes the looser outliers of both schedules. Not the default until
+    /// every report is regenerated on it (docs/virtual_lab.md, genesis v5 candidate).
     Fast,
 }
 
@@ -382,14 +383,8 @@ fn pack_disc(
         &ids[DISC_FACES..DISC_FACES + 1],
         &ids[DISC_FACES + 1..],
     ];
-    install_isotropic_stress(
-        &mut world,
-        &groups,
-        thickness.min(diameter),
-        &params,
-        step_ratio(opts),
-    )
-    .context("genesis (disc)")?;
+    install_isotropic_stress(&mut world, &groups, thickness.min(diameter), &params, opts)
+        .context("genesis (disc)")?;
     prof.mark("isotropic stress", &world, &mut since);
     let (grown, floaters) = treat_floaters(
         &mut world,
@@ -433,57 +428,88 @@ fn grow(world: &mut World, f0: f64, steps_per_stage: u64) -> Result<()> {
     Ok(())
 }
 
-/// Servo every listed wall to the small isotropic genesis stress, then fix them.
+/// Servo every listed wall to the small isotropic genesis stress, then fix them. On the
+/// Fast schedule the servo then settles (`SETTLE_GAIN`): at the first match of the stress
+/// a small packing is often still a gas, its wall stress carried by rattling balls, and
+/// with the walls fixed it loses its contacts (docs/virtual_lab.md, genesis v5).
 fn install_isotropic_stress(
     world: &mut World,
     groups: &[&[usize]],
     side_min: f64,
     params: &MicroParams,
-    step_ratio: f64,
+    opts: &GenesisOptions,
 ) -> Result<()> {
     let sigma0 = ISOTROPIC_STRAIN * params.contact_modulus_pa;
+    let ratio = step_ratio(opts);
     // Gain and speed cap in simulated time: a Standard step's travel times step_ratio.
-    let max_speed = 1e-4 * side_min * step_ratio / world.dt_s();
+    let max_speed = 1e-4 * side_min * ratio / world.dt_s();
     let ids: Vec<usize> = groups.iter().flat_map(|g| g.iter().copied()).collect();
-    for &w in &ids {
-        world.walls_mut()[w].control = WallControl::Servo {
-            target_stress_pa: sigma0,
-            chi: 0.5 * step_ratio,
-            max_speed_m_s: max_speed,
-        };
-    }
-    let mut ok = false;
-    // A guard, not a length of the procedure: the same step count on every schedule (on
-    // ≈ 100 balls the Fast schedule's servo once needed more than 40,000 / step_ratio).
-    let mut done = 0;
-    while done < ISOTROPIC_STEPS {
-        world
-            .cycle(100)
-            .context("installing the isotropic stress")?;
-        done += 100;
-        // Judged per group (total force over total area): a rim face carries only one or
-        // two balls, so its own stress flickers even when the rim as a whole is on target.
-        let err = groups
-            .iter()
-            .map(|g| {
-                let f: f64 = g.iter().map(|&w| world.wall_force_n(w)).sum();
-                let a: f64 = g.iter().map(|&w| world.wall_area_m2(w)).sum();
-                (f / a - sigma0).abs() / sigma0
-            })
-            .fold(0.0, f64::max);
-        if err < 0.03 && world.unbalanced_force_ratio() < 5e-2 {
-            ok = true;
-            break;
+    let servo = |world: &mut World, gain: f64, ratio_tol: f64, hold: u32| {
+        for &w in &ids {
+            world.walls_mut()[w].control = WallControl::Servo {
+                target_stress_pa: sigma0,
+                chi: 0.5 * ratio * gain,
+                max_speed_m_s: max_speed * gain,
+            };
         }
-    }
+        // A guard, not a length of the procedure: the same step count on every schedule (on
+        // ≈ 100 balls the Fast schedule's servo once needed more than 40,000 / step_ratio).
+        let (mut done, mut held) = (0, 0);
+        while done < ISOTROPIC_STEPS {
+            world
+                .cycle(100)
+                .context("installing the isotropic stress")?;
+            done += 100;
+            // Judged per group (total force over total area): a rim face carries only one or
+            // two balls, so its own stress flickers even when the rim as a whole is on target.
+            let err = groups
+                .iter()
+                .map(|g| {
+                    let f: f64 = g.iter().map(|&w| world.wall_force_n(w)).sum();
+                    let a: f64 = g.iter().map(|&w| world.wall_area_m2(w)).sum();
+                    (f / a - sigma0).abs() / sigma0
+                })
+                .fold(0.0, f64::max);
+            if err < 0.03 && world.unbalanced_force_ratio() < ratio_tol {
+                held += 1;
+                if held >= hold {
+                    return Ok::<_, anyhow::Error>((true, done));
+                }
+            } else {
+                held = 0;
+            }
+        }
+        Ok((false, done))
+    };
+    let (ok, done) = servo(world, 1.0, 5e-2, 1)?;
     if !ok {
         bail!("the servo walls did not reach the isotropic stress {sigma0:.0} Pa in {done} steps");
+    }
+    if opts.schedule == GenesisSchedule::Fast {
+        // Not reaching it is accepted: the state at the guard is the most settled one.
+        let (settled, steps) = servo(world, SETTLE_GAIN, SETTLE_RATIO, SETTLE_CHECKS)?;
+        if std::env::var_os("RF_DEBUG").is_some() {
+            eprintln!(
+                "isotropic stress: {done} steps, then settled {settled} in {steps} steps; \
+                 ratio {:.3e}, kinetic energy {:.3e} J",
+                world.unbalanced_force_ratio(),
+                world.kinetic_energy_j()
+            );
+        }
     }
     for &w in &ids {
         world.walls_mut()[w].control = WallControl::Fixed;
     }
     Ok(())
 }
+
+/// The Fast schedule's settling of the isotropic stress: the servo's gain and speed cap
+/// times this, until the stress is within 3 % and the unbalanced force ratio below
+/// `SETTLE_RATIO` at `SETTLE_CHECKS` checks in a row (100 steps apart). At L/Dmin 10, 8
+/// seeds, gains 0.2 and 0.05 both stopped the loss of contacts; 0.2 settles in fewer steps.
+const SETTLE_GAIN: f64 = 0.2;
+const SETTLE_RATIO: f64 = 2e-2;
+const SETTLE_CHECKS: u32 = 3;
 
 /// Simulated time of one step of the schedule over that of a Standard step. The Fast
 /// schedule's step is √(1 + 3.5/kr) longer (`SimSettings::shear_free_dt`, checked in
@@ -682,8 +708,7 @@ fn pack_box(
     // Small isotropic stress by the six servo walls, each judged on its own.
     let side_min = size.iter().cloned().fold(f64::INFINITY, f64::min);
     let groups: Vec<&[usize]> = ids.iter().map(std::slice::from_ref).collect();
-    install_isotropic_stress(&mut world, &groups, side_min, &params, step_ratio(opts))
-        .context("genesis")?;
+    install_isotropic_stress(&mut world, &groups, side_min, &params, opts).context("genesis")?;
     prof.mark("isotropic stress", &world, &mut since);
     // Floaters: fewer than MIN_COORDINATION contacts (walls included).
     let (grown, floaters) = treat_floaters(
