@@ -1,5 +1,5 @@
 //! Issue 15, goal 3: the Fast genesis schedule against the Standard one on the same specs —
-//! genesis time and steps, porosity, coordination, floaters, and the Table-4 UCS, E, ν and toe ratio
+//! genesis time and steps, porosity, coordination, floaters, and the Table-4 UCS, E, ν, toe ratio and platen seating
 //! at a resolution over seeds (prints a table; nothing to assert).
 //!
 //!     cargo run --release --example genesis_schedule_ucs -- [L/Dmin, default 15] [seeds, default 3] [standard|fast, default both]
@@ -7,6 +7,7 @@
 use rockfit::params::MicroParams;
 use rockfit::virtual_lab::cache::store;
 use rockfit::virtual_lab::genesis::{pack_with, GenesisOptions, GenesisSchedule};
+use rockfit::virtual_lab::specimen::prepare;
 use rockfit::virtual_lab::{run_test, RunOptions, SampleSpec, TestSpec};
 
 fn main() -> anyhow::Result<()> {
@@ -16,7 +17,7 @@ fn main() -> anyhow::Result<()> {
     let only = args.get(2).map(|a| a.to_lowercase());
     let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/genesis_schedule");
     println!(
-        "{:>9} {:>4} {:>6} {:>7} {:>7} {:>8} {:>7} {:>6} {:>6} {:>6} {:>8} {:>7} {:>6} {:>5}",
+        "{:>9} {:>4} {:>6} {:>7} {:>7} {:>8} {:>7} {:>6} {:>6} {:>6} {:>8} {:>7} {:>6} {:>5} {:>5}",
         "schedule",
         "seed",
         "balls",
@@ -30,7 +31,8 @@ fn main() -> anyhow::Result<()> {
         "UCS MPa",
         "E GPa",
         "nu",
-        "toe"
+        "toe",
+        "seat"
     );
     for seed in 1..=seeds {
         for schedule in [GenesisSchedule::Standard, GenesisSchedule::Fast] {
@@ -61,8 +63,24 @@ fn main() -> anyhow::Result<()> {
                 .map(|p| [p.axial_strain, p.axial_stress_pa * 1e-6])
                 .collect();
             let toe = rockfit::campaign::reach::toe_measure(&curve).map_or(f64::NAN, |t| t.0);
+            // Seating: the fewer balls within 0.1 % of Rmin of the two z platens once the
+            // specimen is prepared (a face with relief meets its platen at a few balls).
+            let sp = prepare(&MicroParams::paper_table4(), &s, &opts)?;
+            let seat = [4, 5]
+                .map(|k| {
+                    let w = &sp.world.walls()[sp.walls[k]];
+                    let b = sp.world.balls();
+                    b.pos
+                        .iter()
+                        .zip(&b.radius)
+                        .filter(|(p, r)| w.distance(p) - **r < 1e-3 * spec.rmin_m())
+                        .count()
+                })
+                .into_iter()
+                .min()
+                .unwrap_or(0);
             println!(
-                "{:>9} {:>4} {:>6} {:>7.1} {:>7} {:>8.4} {:>7.4} {:>6.3} {:>6} {:>6} {:>8.2} {:>7.2} {:>6.3} {:>5.2}",
+                "{:>9} {:>4} {:>6} {:>7.1} {:>7} {:>8.4} {:>7.4} {:>6.3} {:>6} {:>6} {:>8.2} {:>7.2} {:>6.3} {:>5.2} {:>5}",
                 format!("{schedule:?}"),
                 seed,
                 s.pos.len(),
@@ -76,7 +94,8 @@ fn main() -> anyhow::Result<()> {
                 r.peak_stress_pa * 1e-6,
                 r.young_modulus_pa * 1e-9,
                 r.poisson_ratio,
-                toe
+                toe,
+                seat
             );
         }
     }

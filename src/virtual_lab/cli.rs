@@ -71,6 +71,10 @@ pub struct Args {
     /// `--rate-check` halves it too.
     #[arg(long, allow_hyphen_values = true, default_value_t = crate::virtual_lab::spec::DEFAULT_MID_RATE)]
     pub mid_rate: f64,
+    /// UCS only: seat the platens at this axial stress (MPa) before loading, as a lab does;
+    /// 0 = start at the outermost ball (a face with relief then reads as a toe).
+    #[arg(long, allow_hyphen_values = true, default_value_t = 0.0)]
+    pub seat_mpa: f64,
     /// Also run at half the loading rate and report the change of the peak (quasi-static check).
     #[arg(long = "rate-check", alias = "check-rate")]
     pub check_rate: bool,
@@ -149,6 +153,7 @@ pub fn validate_args(a: &Args) -> Result<()> {
         ("--stop-fraction", a.stop_fraction, 0.0, 1.0),
         ("--vtk-every-strain", Some(a.vtk_every_strain), 1e-6, 0.5),
         ("--mid-rate", Some(a.mid_rate), 1.0, 16.0),
+        ("--seat-mpa", Some(a.seat_mpa), 0.0, 100.0),
     ];
     for (name, v, lo, hi) in ranges {
         if let Some(v) = v {
@@ -221,6 +226,7 @@ pub fn run(args: Args) -> Result<()> {
     }
     opts.fast_elastic_factor = args.fast_elastic;
     opts.mid_rate_factor = args.mid_rate;
+    opts.seat_stress_pa = args.seat_mpa * 1e6;
     opts.validate().map_err(anyhow::Error::msg)?;
     let pool = {
         let mut b = rayon::ThreadPoolBuilder::new();

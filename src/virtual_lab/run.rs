@@ -429,6 +429,16 @@ fn compression(
         for &i in &w[0..4] {
             world.disable_wall(i);
         }
+        if opts.seat_stress_pa > 0.0 {
+            let seat = opts.seat_stress_pa;
+            servo(world, &w[4..6], seat, opts.servo_chi, vmax);
+            converge(
+                world,
+                &[(w[4], seat), (w[5], seat)],
+                budget / 4,
+                "seating the platens",
+            )?;
+        }
     }
 
     // Axial stage references.

@@ -507,6 +507,12 @@ pub struct RunOptions {
     /// stages). Never faster than the fast stage (`mid_rate`): `fast_elastic_factor` 1 is
     /// the constant rate.
     pub mid_rate_factor: f64,
+    /// UCS only: before loading, the two platens are servoed to this axial stress (Pa) and
+    /// the test starts from there, as a lab seats its platens under a small load. 0 = off:
+    /// the platens start touching the outermost ball, and a face with relief (0.1–1 % of
+    /// Rmin after the release in `specimen::prepare`) meets them at a few balls, which
+    /// reads as a toe (docs/virtual_lab.md, genesis v5 candidate).
+    pub seat_stress_pa: f64,
 }
 
 /// The default loading-rate schedule factor (RunOptions::fast_elastic_factor). On because
@@ -538,6 +544,7 @@ impl Default for RunOptions {
             vtk_every_strain: 1e-3,
             fast_elastic_factor: DEFAULT_FAST_ELASTIC,
             mid_rate_factor: DEFAULT_MID_RATE,
+            seat_stress_pa: 0.0,
         }
     }
 }
@@ -566,6 +573,7 @@ impl RunOptions {
             ("vtk_every_strain", self.vtk_every_strain, 1e-6, 0.5),
             ("fast_elastic_factor", self.fast_elastic_factor, 1.0, 16.0),
             ("mid_rate_factor", self.mid_rate_factor, 1.0, 16.0),
+            ("seat_stress_pa", self.seat_stress_pa, 0.0, 1e8),
         ];
         for (name, v, lo, hi) in checks {
             if !(v.is_finite() && v >= lo && v <= hi) {
