@@ -58,6 +58,9 @@ struct Spec {
     /// Replace the measured UCS curves by an analytic toe curve.
     toe: bool,
     brazilian: usize,
+    /// Lab triaxial specimens per confinement beyond the two of every case (seeds
+    /// LAB_SEEDS, then LAB_SEEDS + 10, …).
+    extra_triaxial: usize,
     /// True-triaxial rows (σ2, σ3) and the extra σ2 gain laid on the engine's peaks.
     true_triaxial: Vec<(f64, f64)>,
     sigma2_extra: f64,
@@ -90,7 +93,8 @@ fn make_lab(dir: &Path, name: &str, truth: &MicroParams, spec: &Spec, res: f64) 
     let mut jobs: Vec<(VirtualTest, u64)> =
         LAB_SEEDS.iter().map(|&s| (VirtualTest::ucs(), s)).collect();
     for &s3 in &confinements {
-        for &s in &LAB_SEEDS[..2] {
+        for i in 0..2 + spec.extra_triaxial {
+            let s = LAB_SEEDS[i % 3] + 10 * (i / 3) as u64;
             jobs.push((VirtualTest::triaxial_mpa(s3), s));
         }
     }
@@ -331,13 +335,19 @@ fn hidden_effects_are_named_and_clean_controls_come_back_none() {
             name: "flatjoint",
             truth: fj,
             base: t4.clone(),
-            spec: Spec::default(),
+            spec: Spec {
+                // Four lab specimens per confinement, at L/Dmin 10: with two at L/Dmin 8 the
+                // settled fast genesis schedule's lab φ (35.9° against the model's 24.8°)
+                // carried a bootstrap noise of 5.7° (z −1.9), with four 5.2° (z −2.6). Here φ
+                // reads z −7.6 on the standard packings and −5.9 on the settled fast ones with
+                // the platens seated (docs/virtual_lab.md, genesis v5 candidate).
+                extra_triaxial: 2,
+                ..Default::default()
+            },
             expect: Some("interlocking"),
             extend_iters: 0,
             seeds: 2,
-            // At L/Dmin 6 the fast genesis schedule's lab φ read 35.4° against the model's
-            // 27.6° with a noise of 3.1° (z −2.5); ≈ 240 balls halve the noise.
-            res: 8.0,
+            res: 10.0,
             strict: true,
         },
         Case {
