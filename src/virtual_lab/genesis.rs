@@ -431,7 +431,7 @@ fn grow(world: &mut World, f0: f64, steps_per_stage: u64) -> Result<()> {
 /// Servo every listed wall to the small isotropic genesis stress, then fix them. On the
 /// Fast schedule the servo then settles (`SETTLE_GAIN`): at the first match of the stress
 /// a small packing is often still a gas, its wall stress carried by rattling balls, and
-/// with the walls fixed it loses its contacts (docs/virtual_lab.md, genesis v5).
+/// with the walls fixed it loses its contacts (docs/virtual_lab.md, genesis v5 candidate).
 fn install_isotropic_stress(
     world: &mut World,
     groups: &[&[usize]],
@@ -486,7 +486,7 @@ fn install_isotropic_stress(
         bail!("the servo walls did not reach the isotropic stress {sigma0:.0} Pa in {done} steps");
     }
     if opts.schedule == GenesisSchedule::Fast {
-        // Not reaching it is accepted: the state at the guard is the most settled one.
+        // Not reaching it is accepted: a settling that runs into the guard goes on from there.
         let (settled, steps) = servo(world, SETTLE_GAIN, SETTLE_RATIO, SETTLE_CHECKS)?;
         if std::env::var_os("RF_DEBUG").is_some() {
             eprintln!(
