@@ -1,6 +1,6 @@
 //! Issue 15, goal 3: the Fast genesis schedule against the Standard one on the same specs —
-//! genesis time and steps, porosity, coordination, floaters, and the Table-4 UCS, E, ν, toe ratio and platen seating
-//! at a resolution over seeds (prints a table; nothing to assert).
+//! genesis time and steps, porosity, coordination, floaters, and the Table-4 UCS, E, ν, toe
+//! ratio and platen seating at a resolution over seeds (prints a table; nothing to assert).
 //!
 //!     cargo run --release --example genesis_schedule_ucs -- [L/Dmin, default 15] [seeds, default 3] [standard|fast, default both]
 

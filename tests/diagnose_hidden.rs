@@ -58,8 +58,7 @@ struct Spec {
     /// Replace the measured UCS curves by an analytic toe curve.
     toe: bool,
     brazilian: usize,
-    /// Lab triaxial specimens per confinement beyond the two of every case (seeds
-    /// LAB_SEEDS, then LAB_SEEDS + 10, …).
+    /// Lab triaxial specimens per confinement beyond the two of every case (`lab_seed`).
     extra_triaxial: usize,
     /// True-triaxial rows (σ2, σ3) and the extra σ2 gain laid on the engine's peaks.
     true_triaxial: Vec<(f64, f64)>,
@@ -87,6 +86,11 @@ fn toe_curve(e_gpa: f64, peak_mpa: f64) -> Vec<(f64, f64)> {
     v
 }
 
+/// The i-th lab specimen of a kind: LAB_SEEDS, then LAB_SEEDS + 10, …
+fn lab_seed(i: usize) -> u64 {
+    LAB_SEEDS[i % LAB_SEEDS.len()] + 10 * (i / LAB_SEEDS.len()) as u64
+}
+
 /// Write a lab file of `truth` (the engine at LAB_SEEDS) into `dir`; returns its path.
 fn make_lab(dir: &Path, name: &str, truth: &MicroParams, spec: &Spec, res: f64) -> PathBuf {
     let confinements = [1.0, 2.0];
@@ -94,8 +98,7 @@ fn make_lab(dir: &Path, name: &str, truth: &MicroParams, spec: &Spec, res: f64) 
         LAB_SEEDS.iter().map(|&s| (VirtualTest::ucs(), s)).collect();
     for &s3 in &confinements {
         for i in 0..2 + spec.extra_triaxial {
-            let s = LAB_SEEDS[i % 3] + 10 * (i / 3) as u64;
-            jobs.push((VirtualTest::triaxial_mpa(s3), s));
+            jobs.push((VirtualTest::triaxial_mpa(s3), lab_seed(i)));
         }
     }
     // Each row its own specimen, as in a lab: on one seed every row shares that packing's
@@ -107,10 +110,7 @@ fn make_lab(dir: &Path, name: &str, truth: &MicroParams, spec: &Spec, res: f64) 
         ));
     }
     for i in 0..spec.brazilian {
-        jobs.push((
-            VirtualTest::brazilian(),
-            LAB_SEEDS[i % 3] + 10 * (i / 3) as u64,
-        ));
+        jobs.push((VirtualTest::brazilian(), lab_seed(i)));
     }
     let out = run_all(truth, &jobs, res);
     let mut csv = String::from(
