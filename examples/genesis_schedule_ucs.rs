@@ -57,12 +57,8 @@ fn main() -> anyhow::Result<()> {
             let r = run_test(&MicroParams::paper_table4(), &spec, &TestSpec::Ucs, &opts)?;
             // Initial tangent (0–10 % of the peak) over E50: 1 for a curve straight from the
             // start, below it where the platens seat on a loose face.
-            let curve: Vec<[f64; 2]> = r
-                .curve
-                .iter()
-                .map(|p| [p.axial_strain, p.axial_stress_pa * 1e-6])
-                .collect();
-            let toe = rockfit::campaign::reach::toe_measure(&curve).map_or(f64::NAN, |t| t.0);
+            let toe =
+                rockfit::diagnose::compare::toe_ratio(&r.measured_curve()).unwrap_or(f64::NAN);
             // Seating: the fewer balls within 0.1 % of Rmin of the two z platens once the
             // specimen is prepared (a face with relief meets its platen at a few balls).
             let sp = prepare(&MicroParams::paper_table4(), &s, &opts)?;

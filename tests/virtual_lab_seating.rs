@@ -3,20 +3,9 @@
 //! below E50) that no bond or crack explains; seating the platens under a small stress
 //! first removes it and leaves the peak and E where they were.
 
-use rockfit::campaign::reach::toe_measure;
+use rockfit::diagnose::compare::toe_ratio;
 use rockfit::params::MicroParams;
 use rockfit::virtual_lab::{run_test, RunOptions, SampleSpec, TestSpec};
-
-fn toe_ratio(r: &rockfit::virtual_lab::TestResult) -> f64 {
-    let curve: Vec<[f64; 2]> = r
-        .curve
-        .iter()
-        .map(|p| [p.axial_strain, p.axial_stress_pa * 1e-6])
-        .collect();
-    toe_measure(&curve)
-        .expect("a curve long enough to measure")
-        .0
-}
 
 #[test]
 fn seating_the_platens_removes_the_seating_toe() {
@@ -34,7 +23,10 @@ fn seating_the_platens_removes_the_seating_toe() {
     };
     let r0 = run_test(&params, &spec, &TestSpec::Ucs, &base).unwrap();
     let r1 = run_test(&params, &spec, &TestSpec::Ucs, &seated).unwrap();
-    let (t0, t1) = (toe_ratio(&r0), toe_ratio(&r1));
+    let toe = |r: &rockfit::virtual_lab::TestResult| {
+        toe_ratio(&r.measured_curve()).expect("a curve long enough to measure")
+    };
+    let (t0, t1) = (toe(&r0), toe(&r1));
     eprintln!(
         "toe ratio {t0:.3} → {t1:.3}; peak {:.4} → {:.4} MPa; E {:.4} → {:.4} GPa",
         r0.peak_stress_pa * 1e-6,
@@ -46,7 +38,7 @@ fn seating_the_platens_removes_the_seating_toe() {
         t0 < 0.85,
         "this specimen should seat on a few balls (toe ratio {t0:.3})"
     );
-    // Measured 0.770 → 0.952; over seeds 1–10 of both schedules seated ratios lie in
+    // Measured 0.770 → 0.953; over seeds 1–10 of both schedules seated ratios lie in
     // 0.95–1.03 (docs/virtual_lab.md).
     assert!(
         t1 > 0.92,

@@ -7,7 +7,6 @@ use std::path::PathBuf;
 use anyhow::Result;
 
 use super::virtual_tests::{thin_curve, Outcome, VirtualLab, VirtualTest};
-use crate::measured::Curve;
 use crate::params::MicroParams;
 use crate::virtual_lab::{run_test, RunOptions, SampleSpec, TestSpec};
 
@@ -75,12 +74,7 @@ impl VirtualLab for DemLab {
         };
         let r = run_test(params, &sample, &spec, &opts)?;
         let brazilian = spec.needs_disc();
-        let curve = Curve {
-            axial_strain: r.curve.iter().map(|p| p.axial_strain).collect(),
-            axial_stress_mpa: r.curve.iter().map(|p| p.axial_stress_pa / 1e6).collect(),
-            lateral_strain: (!brazilian)
-                .then(|| r.curve.iter().map(|p| p.lateral_strain).collect()),
-        };
+        let curve = r.measured_curve();
         let peak_pa = if brazilian {
             r.tensile_strength_pa.unwrap_or(r.peak_stress_pa)
         } else {

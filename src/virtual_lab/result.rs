@@ -167,6 +167,19 @@ pub struct TestResult {
     pub vtk_files: Vec<std::path::PathBuf>,
 }
 
+impl TestResult {
+    /// The loading curve as a measured curve (axial strain, σ1 in MPa, and the lateral
+    /// strain except for the Brazilian test), as a lab file would hold it.
+    pub fn measured_curve(&self) -> crate::measured::Curve {
+        crate::measured::Curve {
+            axial_strain: self.curve.iter().map(|p| p.axial_strain).collect(),
+            axial_stress_mpa: self.curve.iter().map(|p| p.axial_stress_pa / 1e6).collect(),
+            lateral_strain: (!self.test.needs_disc())
+                .then(|| self.curve.iter().map(|p| p.lateral_strain).collect()),
+        }
+    }
+}
+
 /// What `young_modulus_pa` / `poisson_ratio` are.
 pub const MODULI_METHOD: &str = "tangent at 50 % of peak: least-squares slope over the pre-peak points between 40 % and 60 % of the peak stress increment (secant from the start of axial loading to 50 % also reported)";
 
