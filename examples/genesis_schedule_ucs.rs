@@ -1,8 +1,9 @@
 //! Issue 15, goal 3: the Fast genesis schedule against the Standard one on the same specs —
 //! genesis time and steps, porosity, coordination, floaters, and the Table-4 UCS, E, ν, toe
 //! ratio and platen seating at a resolution over seeds (prints a table; nothing to assert).
+//! The UCS tests seat their platens at the default stress unless told (0 = unseated).
 //!
-//!     cargo run --release --example genesis_schedule_ucs -- [L/Dmin, default 15] [seeds, default 3] [standard|fast, default both]
+//!     cargo run --release --example genesis_schedule_ucs -- [L/Dmin, default 15] [seeds, default 3] [standard|fast|both, default both] [seat MPa]
 
 use rockfit::params::MicroParams;
 use rockfit::virtual_lab::cache::store;
@@ -14,7 +15,14 @@ fn main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let res: f64 = args.first().map_or(Ok(15.0), |a| a.parse())?;
     let seeds: u64 = args.get(1).map_or(Ok(3), |a| a.parse())?;
-    let only = args.get(2).map(|a| a.to_lowercase());
+    let only = args
+        .get(2)
+        .map(|a| a.to_lowercase())
+        .filter(|a| a != "both");
+    let seat_pa = match args.get(3) {
+        Some(a) => a.parse::<f64>()? * 1e6,
+        None => RunOptions::default().seat_stress_pa,
+    };
     let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/genesis_schedule");
     println!(
         "{:>9} {:>4} {:>6} {:>7} {:>7} {:>8} {:>7} {:>6} {:>6} {:>6} {:>8} {:>7} {:>6} {:>5} {:>5}",
@@ -50,6 +58,7 @@ fn main() -> anyhow::Result<()> {
             store(&dir, &s)?;
             let opts = RunOptions {
                 cache_dir: Some(dir),
+                seat_stress_pa: seat_pa,
                 ..RunOptions::default()
             };
             // The process cache is keyed by spec, not schedule: read the file just stored.

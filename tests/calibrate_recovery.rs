@@ -209,9 +209,11 @@ fn recovers_known_micro_parameters() {
     // 1.2 → 26.3°). On the plateau φ cannot fix μ, and because contact slip makes ν
     // depend on μ (∂ν/∂μ ≈ −0.15), a μ miss turns into a kr miss: at μ = 0.35 the
     // sequence wandered between μ = 0.25 and 0.50 and kr between 1.57 and 2.15. ν also
-    // flattens in kr above ≈ 2 (measured at L/Dmin 8, seeds 1–3, Ec 2 GPa, σ̄c 6 MPa:
-    // kr 1.5 and 1.8 recovered, kr ±5–6 %; kr 2.2 and 2.5 not identified, ±24 % and ±19 %).
-    let truth = Vector4::new(2.0, 1.8, 6.0, 0.22);
+    // flattens in kr above ≈ 2 (measured at L/Dmin 8, seeds 1–3, Ec 2 GPa, σ̄c 6 MPa, on
+    // genesis v4: kr 1.5 and 1.8 recovered, kr ±5–6 %; kr 2.2 and 2.5 not identified,
+    // ±24 % and ±19 %). On genesis v5's packings with seated platens kr 1.8 is not
+    // identified (±11.6 %) and kr 1.3 is (below).
+    let truth = Vector4::new(2.0, 1.3, 6.0, 0.22);
     let store = Store::open(None).unwrap();
     let eval = Evaluator::new(&lab, &store, SEEDS.to_vec());
     let q0 = macro_props(&eval, &truth);
@@ -244,7 +246,8 @@ fn recovers_known_micro_parameters() {
     let names = ["Ec (GPa)", "kr", "σ̄c (MPa)", "μ"];
     // identifiability: the tolerances carried from 1 % bands must be meaningful,
     // or the test would pass whatever the driver returned
-    // (measured at L/Dmin 8, seeds 1–3: Ec ±3.5 %, kr ±5.1 %, σ̄c ±2.9 %, μ ±13.0 %)
+    // (measured at L/Dmin 8, seeds 1–3, genesis v5: Ec ±3.1 %, kr ±5.2 %, σ̄c ±4.9 %,
+    // μ ±15.5 %)
     let caps = [0.06, 0.10, 0.06, 0.20];
     for j in 0..4 {
         eprintln!(

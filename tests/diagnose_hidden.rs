@@ -340,7 +340,7 @@ fn hidden_effects_are_named_and_clean_controls_come_back_none() {
                 // settled fast genesis schedule's lab φ (35.9° against the model's 24.8°)
                 // carried a bootstrap noise of 5.7° (z −1.9), with four 5.2° (z −2.6). Here φ
                 // reads z −7.6 on the standard packings and −5.9 on the settled fast ones with
-                // the platens seated (docs/virtual_lab.md, genesis v5 candidate).
+                // the platens seated (docs/virtual_lab.md, genesis v5).
                 extra_triaxial: 2,
                 ..Default::default()
             },

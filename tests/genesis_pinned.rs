@@ -1,9 +1,9 @@
 //! Genesis output pinned bit for bit: the packed geometry (balls, radii, positions, box,
 //! steps, floaters, core statistics) and the bonds installed on it for two seeds of a
-//! small cube and one disc with the default (Standard) schedule, hashed on the code before
-//! the genesis speed-up (issue 15), and the same three with the Fast schedule (issue 15's
-//! experiment; pinned 2026-12-18 when its fixed step counts became simulated time, and
-//! again 2026-12-21 when its isotropic stress began to settle).
+//! small cube and one disc with the default (Fast) schedule, pinned 2026-12-21 when its
+//! isotropic stress began to settle and made the default of genesis v5 on 2026-12-22, and
+//! the same three with the Standard schedule (v4's default), hashed on the code before the
+//! genesis speed-up (issue 15).
 //! A speed-up of genesis must leave these hashes unchanged; a deliberate change of the
 //! procedure bumps GENESIS_VERSION and these hashes together.
 
@@ -114,8 +114,8 @@ fn check_with(
 fn cube_seed_1_is_pinned() {
     check(
         SampleSpec::cube(0.16, 10.0, 1),
-        0x8bafda0db8701afc,
-        (1404, 0x4f1794902375e835),
+        0x9cbaece6ccb7e13a,
+        (1378, 0xacbbac4c711d5aaf),
     );
 }
 
@@ -123,8 +123,8 @@ fn cube_seed_1_is_pinned() {
 fn cube_seed_2_is_pinned() {
     check(
         SampleSpec::cube(0.16, 10.0, 2),
-        0x92d1c52427077028,
-        (1315, 0x025bc6018d0be769),
+        0x13dd1bc1a5173de4,
+        (1378, 0x98521d1fd1583343),
     );
 }
 
@@ -132,30 +132,30 @@ fn cube_seed_2_is_pinned() {
 fn disc_seed_1_is_pinned() {
     check(
         SampleSpec::disc(0.05, 15.0, 1),
-        0x8d9dd0f7462ea5e2,
-        (1896, 0x115336cfc9e24cf2),
+        0xa6b642bc5e19445b,
+        (1894, 0xe1b2b26add5ffff3),
     );
 }
 
 #[test]
-fn the_fast_schedule_is_pinned() {
+fn the_standard_schedule_is_pinned() {
     for (spec, geometry, bonds) in [
         (
             SampleSpec::cube(0.16, 10.0, 1),
-            0x9cbaece6ccb7e13a,
-            (1378, 0xacbbac4c711d5aaf),
+            0x8bafda0db8701afc,
+            (1404, 0x4f1794902375e835),
         ),
         (
             SampleSpec::cube(0.16, 10.0, 2),
-            0x13dd1bc1a5173de4,
-            (1378, 0x98521d1fd1583343),
+            0x92d1c52427077028,
+            (1315, 0x025bc6018d0be769),
         ),
         (
             SampleSpec::disc(0.05, 15.0, 1),
-            0xa6b642bc5e19445b,
-            (1894, 0xe1b2b26add5ffff3),
+            0x8d9dd0f7462ea5e2,
+            (1896, 0x115336cfc9e24cf2),
         ),
     ] {
-        check_with(spec, GenesisSchedule::Fast, geometry, bonds);
+        check_with(spec, GenesisSchedule::Standard, geometry, bonds);
     }
 }

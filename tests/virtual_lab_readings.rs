@@ -49,10 +49,12 @@ fn halving_the_default_rate_changes_the_ucs_peak_by_less_than_2_percent() {
         assert_eq!(check.passed_2_percent, check.relative_change.abs() < 0.02);
         // Half the rate really ran: the platens at half the speed on the same time step, and
         // more steps (how many more depends on where each run's fast stage ended and on the
-        // failure path after the peak: 2.9× at seed 1).
+        // failure path after the peak: 2.9× at seed 1). The speed is set on the height the
+        // platens seated at, and the seating servo's speed cap follows the loading rate (as
+        // a confining servo's does), so the two heights differ by ≈ 1e-8.
         assert_eq!(half.dt_s, full.dt_s);
         let v = half.platen_speed_m_s / full.platen_speed_m_s;
-        assert!((v - 0.5).abs() < 1e-12, "speed ratio {v}");
+        assert!((v - 0.5).abs() < 1e-6, "speed ratio {v}");
         let r = half.steps as f64 / full.steps as f64;
         assert!((1.5..3.5).contains(&r), "step ratio {r}");
         // One sample's peak also moves with any perturbation of its failure path (a few %

@@ -9,18 +9,20 @@ use rockfit::virtual_lab::{run_test, RunOptions, SampleSpec, TestSpec};
 
 #[test]
 fn seating_the_platens_removes_the_seating_toe() {
-    // Standard genesis, L/Dmin 10, seed 7: one z platen touches 4 of its ≈ 50 face balls
-    // within 0.1 % of Rmin (examples/genesis_schedule_ucs.rs, "seat" column).
-    let spec = SampleSpec::cube(0.16, 10.0, 7);
+    // Default (Fast) genesis, L/Dmin 10, seed 1: one z platen touches 1 of its ≈ 50 face
+    // balls within 0.1 % of Rmin (examples/genesis_schedule_ucs.rs, "seat" column).
+    let spec = SampleSpec::cube(0.16, 10.0, 1);
     let params = MicroParams::paper_table4();
-    let base = RunOptions {
+    let seated = RunOptions {
         cache_dir: None,
         ..RunOptions::default()
     };
-    let seated = RunOptions {
-        seat_stress_pa: 5e4,
-        ..base.clone()
+    let base = RunOptions {
+        seat_stress_pa: 0.0,
+        ..seated.clone()
     };
+    let seat_pa = seated.seat_stress_pa;
+    assert!(seat_pa > 0.0, "UCS tests seat their platens by default");
     let r0 = run_test(&params, &spec, &TestSpec::Ucs, &base).unwrap();
     let r1 = run_test(&params, &spec, &TestSpec::Ucs, &seated).unwrap();
     let toe = |r: &rockfit::virtual_lab::TestResult| {
@@ -38,7 +40,7 @@ fn seating_the_platens_removes_the_seating_toe() {
         t0 < 0.85,
         "this specimen should seat on a few balls (toe ratio {t0:.3})"
     );
-    // Measured 0.770 → 0.953; over seeds 1–10 of both schedules seated ratios lie in
+    // Measured 0.693 → 0.975; over seeds 1–10 of both schedules seated ratios lie in
     // 0.95–1.03 (docs/virtual_lab.md).
     assert!(
         t1 > 0.92,
@@ -48,5 +50,5 @@ fn seating_the_platens_removes_the_seating_toe() {
     assert!((r1.young_modulus_pa / r0.young_modulus_pa - 1.0).abs() < 0.02);
     // The test starts from the seating stress, not from zero.
     let first = r1.curve.first().unwrap().axial_stress_pa;
-    assert!((first / 5e4 - 1.0).abs() < 0.1, "first point at {first} Pa");
+    assert!((first / seat_pa - 1.0).abs() < 0.1, "first point at {first} Pa");
 }

@@ -21,10 +21,10 @@ pub struct GenesisArgs {
     /// About this many balls per genesis (the 160 mm cube's L/Dmin is chosen to give them).
     #[arg(long, value_delimiter = ',', default_value = "1000,10000,100000")]
     pub genesis_balls: Vec<usize>,
-    /// Genesis schedule: standard (every cached sample and report) or fast (the issue-15
-    /// experiment: Morton-ordered balls, the frictionless contacts' longer time step and a
-    /// settled isotropic stress, the same procedure in simulated time).
-    #[arg(long, default_value = "standard", value_parser = parse_schedule)]
+    /// Genesis schedule: fast (the default of every cached sample and report since genesis
+    /// v5: Morton-ordered balls, the frictionless contacts' longer time step and a settled
+    /// isotropic stress) or standard (v4's, the same procedure in simulated time).
+    #[arg(long, default_value = "fast", value_parser = parse_schedule)]
     pub genesis_schedule: GenesisSchedule,
 }
 

@@ -100,7 +100,7 @@ impl VirtualLab for DemLab {
     fn fingerprint(&self) -> String {
         let o = &self.options;
         format!(
-            "dem-lab v5: genesis v{}, cube {} m, disc {} m, L/Dmin {}, disc D/Dmin {}, rr 1.66, elastic strain {}, rate {}, fast elastic {}, mid rate {}, density scale {}, stop {}, max strain {}, chi {}",
+            "dem-lab v6: genesis v{}, cube {} m, disc {} m, L/Dmin {}, disc D/Dmin {}, rr 1.66, elastic strain {}, rate {}, fast elastic {}, mid rate {}, seat {} MPa, density scale {}, stop {}, max strain {}, chi {}",
             crate::virtual_lab::genesis::GENESIS_VERSION,
             self.cube_side_m,
             self.disc_diameter_m,
@@ -110,6 +110,7 @@ impl VirtualLab for DemLab {
             o.strain_per_step.map_or("auto".to_string(), |r| r.to_string()),
             o.fast_elastic_factor,
             o.mid_rate_factor,
+            o.seat_stress_pa * 1e-6,
             o.density_scale,
             o.stop_fraction,
             o.max_axial_strain,

@@ -73,7 +73,7 @@ pub struct Args {
     pub mid_rate: f64,
     /// UCS only: seat the platens at this axial stress (MPa) before loading, as a lab does;
     /// 0 = start at the outermost ball (a face with relief then reads as a toe).
-    #[arg(long, allow_hyphen_values = true, default_value_t = 0.0)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = crate::virtual_lab::spec::DEFAULT_SEAT_STRESS_PA / 1e6)]
     pub seat_mpa: f64,
     /// Also run at half the loading rate and report the change of the peak (quasi-static check).
     #[arg(long = "rate-check", alias = "check-rate")]

@@ -18,7 +18,8 @@ use super::spec::{SampleShape, SampleSpec};
 
 /// Bumped whenever the genesis procedure changes, so stale cache files are ignored.
 /// 4: floaters grown into contact instead of deleted; core statistics recorded.
-pub const GENESIS_VERSION: u32 = 4;
+/// 5: the `Fast` schedule by default (Morton order, longer time step, settled stress).
+pub const GENESIS_VERSION: u32 = 5;
 /// Porosity the balls are grown to before the isotropic stress is installed.
 pub const GROWTH_POROSITY: f64 = 0.37;
 /// Isotropic stress installed at genesis, as a fraction of the genesis contact modulus
@@ -165,15 +166,14 @@ pub fn mean_ball_volume(rmin: f64, ratio: f64) -> f64 {
 /// How a genesis spends its steps. Both run the same procedure in simulated time (the
 /// fixed step counts and the servo's step travel scaled by `step_ratio`); they differ in
 /// the time step and the ball order, so their packings differ bit for bit.
-/// `Standard` is the procedure every cached sample and committed report was made with;
-/// `Fast` is an experiment of issue 15 (off by default, not part of the cache key: use it
-/// through `pack_with`, not through `cache`). Only `Fast` settles its isotropic stress.
+/// `Fast` is the default since genesis v5 (every cached sample and committed report);
+/// `Standard` is v4's procedure, kept to compare against (not part of the cache key: use
+/// it through `pack_with`, not through `cache`). Only `Fast` settles its isotropic stress.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum GenesisSchedule {
     /// The time step of the general contact law, balls in placement order. Its steps grow
-    /// with the resolution (wave crossings to the walls).
-    #[default]
+    /// with the resolution (wave crossings to the walls). Genesis v4's default.
     Standard,
     /// Balls renumbered along a Morton curve before the first step (memory locality: the
     /// placement order is spatially random, so every pair and gather touches a random
@@ -181,8 +181,9 @@ pub enum GenesisSchedule {
     /// (`SimSettings::shear_free_dt`, 1.55× longer at Table 4's kr). Its packings, UCS, E
     /// and ν agree with `Standard`'s within the seed scatter at L/Dmin 15 (12 seeds) and 30
     /// (3 seeds), and at 94,000 balls; its isotropic stress settles (`SETTLE_GAIN`), which
-    /// at L/Dmin 10 removes the looser outliers of both schedules. Not the default until
-    /// every report is regenerated on it (docs/virtual_lab.md, genesis v5 candidate).
+    /// at L/Dmin 10 removes the looser outliers of both schedules (docs/virtual_lab.md,
+    /// genesis v5). 32 % cheaper at L/Dmin 15, ∝ balls^1.13.
+    #[default]
     Fast,
 }
 
@@ -431,7 +432,7 @@ fn grow(world: &mut World, f0: f64, steps_per_stage: u64) -> Result<()> {
 /// Servo every listed wall to the small isotropic genesis stress, then fix them. On the
 /// Fast schedule the servo then settles (`SETTLE_GAIN`): at the first match of the stress
 /// a small packing is often still a gas, its wall stress carried by rattling balls, and
-/// with the walls fixed it loses its contacts (docs/virtual_lab.md, genesis v5 candidate).
+/// with the walls fixed it loses its contacts (docs/virtual_lab.md, genesis v5).
 fn install_isotropic_stress(
     world: &mut World,
     groups: &[&[usize]],

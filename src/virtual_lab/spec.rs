@@ -508,10 +508,10 @@ pub struct RunOptions {
     /// the constant rate.
     pub mid_rate_factor: f64,
     /// UCS only: before loading, the two platens are servoed to this axial stress (Pa) and
-    /// the test starts from there, as a lab seats its platens under a small load. 0 = off:
-    /// the platens start touching the outermost ball, and a face with relief (0.1–1 % of
-    /// Rmin after the release in `specimen::prepare`) meets them at a few balls, which
-    /// reads as a toe (docs/virtual_lab.md, genesis v5 candidate).
+    /// the test starts from there, as a lab seats its platens under a small load
+    /// (`DEFAULT_SEAT_STRESS_PA`). 0 = off: the platens start touching the outermost ball,
+    /// and a face with relief (0.1–1 % of Rmin after the release in `specimen::prepare`)
+    /// meets them at a few balls, which reads as a toe (docs/virtual_lab.md, genesis v5).
     pub seat_stress_pa: f64,
 }
 
@@ -520,6 +520,12 @@ pub struct RunOptions {
 /// compression test: the peak moves < 2 % against the constant rate and at half the
 /// schedule's rate (reports/performance).
 pub const DEFAULT_FAST_ELASTIC: f64 = 4.0;
+
+/// The default seating stress of a UCS test's platens (RunOptions::seat_stress_pa), 50 kPa
+/// (1 % of the paper's UCS, the isotropic stress of genesis). On because it takes the toe
+/// ratio from 0.77–0.95 to 0.95–1.03 on 10 seeds of both genesis schedules at L/Dmin 10
+/// while the peaks move ±0.03 MPa; 200 kPa overshoots (docs/virtual_lab.md, genesis v5).
+pub const DEFAULT_SEAT_STRESS_PA: f64 = 5e4;
 
 /// The default middle-stage factor (RunOptions::mid_rate_factor). On because
 /// `rockfit bench --time-to-solution 15,30` checks it on 3 seeds of each compression test
@@ -544,7 +550,7 @@ impl Default for RunOptions {
             vtk_every_strain: 1e-3,
             fast_elastic_factor: DEFAULT_FAST_ELASTIC,
             mid_rate_factor: DEFAULT_MID_RATE,
-            seat_stress_pa: 0.0,
+            seat_stress_pa: DEFAULT_SEAT_STRESS_PA,
         }
     }
 }
