@@ -50,5 +50,8 @@ fn seating_the_platens_removes_the_seating_toe() {
     assert!((r1.young_modulus_pa / r0.young_modulus_pa - 1.0).abs() < 0.02);
     // The test starts from the seating stress, not from zero.
     let first = r1.curve.first().unwrap().axial_stress_pa;
-    assert!((first / seat_pa - 1.0).abs() < 0.1, "first point at {first} Pa");
+    assert!(
+        (first / seat_pa - 1.0).abs() < 0.1,
+        "first point at {first} Pa"
+    );
 }
