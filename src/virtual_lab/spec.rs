@@ -523,8 +523,9 @@ pub const DEFAULT_FAST_ELASTIC: f64 = 4.0;
 
 /// The default seating stress of a UCS test's platens (RunOptions::seat_stress_pa), 50 kPa
 /// (1 % of the paper's UCS, the isotropic stress of genesis). On because it takes the toe
-/// ratio from 0.77–0.95 to 0.95–1.03 on 10 seeds of both genesis schedules at L/Dmin 10
-/// while the peaks move ±0.03 MPa; 200 kPa overshoots (docs/virtual_lab.md, genesis v5).
+/// ratio from 0.31–0.95 (seeds 1–10 of both genesis schedules, L/Dmin 10) to 0.95–1.03
+/// while the peaks move ±0.03 MPa; 200 kPa overshoots. It also closes the nearest gaps of
+/// gapped contacts, so their toe reads weaker (docs/virtual_lab.md, genesis v5).
 pub const DEFAULT_SEAT_STRESS_PA: f64 = 5e4;
 
 /// The default middle-stage factor (RunOptions::mid_rate_factor). On because
