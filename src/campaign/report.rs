@@ -563,9 +563,12 @@ fn intro_md(c: &Ctx) -> String {
             messages are in `campaign.json`):\n", res.failures.len(), n_tests);
         for f in &res.failures {
             let label = f.split(':').next().unwrap_or(f);
-            let why = if f.contains("raising σ1 = σ2") {
-                "the sample failed while σ1 = σ2 was being raised to σ2 (the servo walls could not settle): this state \
-                 lies beyond the model's strength on the σ1 = σ2 path, so the strength at this σ3 is below σ1 = σ2"
+            let why = if f.contains("the specimen failed under the confining stresses") {
+                "the specimen failed under the confining stresses, before the axial stage (it flowed out between \
+                 the σ3 walls or most of its bonds broke): this state lies beyond the model's strength on the \
+                 σ1 = σ2 path, so the strength at this σ3 is below σ1 = σ2"
+            } else if f.contains("raising σ1 = σ2") {
+                "the servo walls did not settle while σ1 = σ2 was raised to σ2, within the step budget"
             } else if f.contains("hydrostatic") {
                 "the hydrostatic stage to σ3 did not settle"
             } else {

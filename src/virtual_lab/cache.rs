@@ -96,8 +96,7 @@ pub const GENESIS_ANNOUNCE_S: f64 = 5.0;
 /// What a genesis will cost, estimated before it starts.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GenesisPlan {
-    /// Expected balls (sample volume × (1 − porosity 0.42) / mean ball volume; genesis
-    /// keeps porosities of 0.41–0.43 after removing floaters).
+    /// Expected balls (sample volume × (1 − `GENESIS_POROSITY`) / mean ball volume).
     pub balls: f64,
     /// Expected peak memory, bytes (about 2 kB per ball with its contacts and bonds, as
     /// `rockfit bench` measures: 183.6 MB for 100,000 balls).
@@ -106,11 +105,15 @@ pub struct GenesisPlan {
     pub seconds: f64,
 }
 
-/// Genesis wall time per (ball × resolution), s, divided by √threads: its steps grow with
-/// the resolution (wave crossings). Measured with 2 threads at load 14 on 2 cores: 1,493
-/// balls at L/Dmin 15 in 15 s, 7,009 at 25 in 110 s (both 9e-4); a quiet machine is
-/// several times faster, so the estimate takes 2e-4.
-pub const GENESIS_S_PER_BALL_RES: f64 = 2.0e-4;
+/// Genesis wall time per (ball × √resolution), s, divided by √threads. Genesis v5 (the fast
+/// schedule) with 2 threads on the 2 cores here, 2026-12-22: 12,912 balls at L/Dmin 30 in
+/// 20 s and 99,431 at 59.3 in 233 s (4.0e-4 and 4.3e-4); v4's n·resolution law with 2e-4
+/// announced 776 s for the latter.
+pub const GENESIS_S_PER_BALL_SQRT_RES: f64 = 4.0e-4;
+
+/// The porosity of the bounding box that the ball estimate assumes: genesis v5 packs 1,601
+/// balls at L/Dmin 15 and 99,431 at 59.3 (seed 1), 0.378 and 0.377 of the box empty.
+pub const GENESIS_POROSITY: f64 = 0.377;
 
 impl GenesisPlan {
     pub fn of(spec: &SampleSpec) -> GenesisPlan {
@@ -121,12 +124,13 @@ impl GenesisPlan {
                 thickness_m,
             } => 0.25 * std::f64::consts::PI * diameter_m * diameter_m * thickness_m,
         };
-        let balls = v * (1.0 - 0.42) / genesis::mean_ball_volume(spec.rmin_m(), spec.radius_ratio);
+        let balls = v * (1.0 - GENESIS_POROSITY)
+            / genesis::mean_ball_volume(spec.rmin_m(), spec.radius_ratio);
         let threads = rayon::current_num_threads().max(1) as f64;
         GenesisPlan {
             balls,
             bytes: 2.0e3 * balls,
-            seconds: GENESIS_S_PER_BALL_RES * balls * spec.resolution / threads.sqrt(),
+            seconds: GENESIS_S_PER_BALL_SQRT_RES * balls * spec.resolution.sqrt() / threads.sqrt(),
         }
     }
     pub fn describe(&self) -> String {
@@ -204,12 +208,12 @@ pub fn clear_memory_cache() {
 mod tests {
     use super::*;
 
-    /// The plan printed before a genesis: the 160 mm cube at L/Dmin 15 packed 1,493 balls
-    /// (seed 1, genesis of this commit); the estimate must be within 10 %.
+    /// The plan printed before a genesis: the 160 mm cube at L/Dmin 15 packs 1,601 balls
+    /// (seed 1, genesis v5); the estimate must be within 10 %.
     #[test]
     fn genesis_plan_estimates_the_ball_count() {
         let plan = GenesisPlan::of(&SampleSpec::cube(0.16, 15.0, 1));
-        assert!((plan.balls / 1493.0 - 1.0).abs() < 0.1, "{plan:?}");
+        assert!((plan.balls / 1601.0 - 1.0).abs() < 0.1, "{plan:?}");
         assert!(plan.bytes > 1e6 && plan.seconds > 0.0);
         assert!(plan.describe().contains("balls"));
     }

@@ -4,7 +4,7 @@
 
 use std::time::Instant;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{anyhow, bail, Context, Result};
 
 use crate::dem::{WallControl, World};
 use crate::params::MicroParams;
@@ -263,8 +263,47 @@ fn servo(world: &mut World, walls: &[usize], target_pa: f64, chi: f64, vmax: f64
 }
 
 /// Cycle until every listed servo wall is within 1 % of its target (and the sample is
-/// near equilibrium), checked every 50 steps.
+/// near equilibrium), checked every 50 steps. A specimen that fails under the confining
+/// stresses is told apart from a servo that cannot settle: at a state beyond its strength
+/// (σ1 = σ2 = 10.15 MPa over σ3 = 2.256 at L/Dmin 10, reports/true_triaxial) it flows out
+/// between the σ3 walls, which retreat at their speed cap to ±0.5 m in 500,000 steps.
 fn converge(world: &mut World, walls: &[(usize, f64)], max_steps: u64, what: &str) -> Result<u64> {
+    let start: Vec<f64> = walls.iter().map(|&(w, _)| wall_offset(world, w)).collect();
+    let size = (0..3)
+        .map(|k| {
+            let (lo, hi) = ball_extent(world, k);
+            hi - lo
+        })
+        .fold(f64::INFINITY, f64::min);
+    let (cracks0, bonds0) = (world.cracks().len(), world.num_bonds().max(1));
+    // The wall that has travelled farthest in this stage: (distance, m; wall).
+    let farthest = |world: &World| {
+        walls
+            .iter()
+            .zip(&start)
+            .map(|(&(w, _), &x0)| ((wall_offset(world, w) - x0).abs(), w))
+            .fold((0.0, 0), |a, b| if b.0 > a.0 { b } else { a })
+    };
+    let stresses = |world: &World| {
+        walls
+            .iter()
+            .map(|&(w, t)| format!("wall {w}: {:.0} Pa of {:.0} Pa", world.wall_stress_pa(w), t))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let failed = |world: &World, done: u64| {
+        let broke = world.cracks().len() - cracks0;
+        let (far, w) = farthest(world);
+        anyhow!(
+            "{what}: the specimen failed under the confining stresses after {done} steps \
+             ({broke} bonds broke in this stage, {:.0} % of {bonds0}; wall {w} moved {:.0} % of \
+             the specimen's smallest side; {}): these stresses lie beyond its strength, so the test \
+             has no axial peak (not a servo problem)",
+            100.0 * broke as f64 / bonds0 as f64,
+            100.0 * far / size,
+            stresses(world)
+        )
+    };
     let mut done = 0;
     while done < max_steps {
         world.cycle(50)?;
@@ -275,13 +314,27 @@ fn converge(world: &mut World, walls: &[(usize, f64)], max_steps: u64, what: &st
         if ok && world.unbalanced_force_ratio() < 2e-2 {
             return Ok(done);
         }
+        // Only a specimen that flows stops early: bonds break in one that settles, too.
+        if farthest(world).0 > FAILED_WALL_TRAVEL * size {
+            return Err(failed(world, done));
+        }
     }
-    let worst = walls
-        .iter()
-        .map(|&(w, t)| format!("wall {w}: {:.0} Pa of {:.0} Pa", world.wall_stress_pa(w), t))
-        .collect::<Vec<_>>()
-        .join(", ");
-    bail!("{what}: servo walls did not reach their targets in {max_steps} steps ({worst}); try a larger servo_chi or check the wall stiffness")
+    if (world.cracks().len() - cracks0) as f64 > FAILED_BOND_FRACTION * bonds0 as f64 {
+        return Err(failed(world, done));
+    }
+    bail!("{what}: servo walls did not reach their targets in {max_steps} steps ({}); try a larger servo_chi or check the wall stiffness", stresses(world))
+}
+
+/// A confining stage has failed the specimen when a servo wall has travelled this fraction
+/// of the specimen's smallest side (it flows out between the walls) ...
+pub const FAILED_WALL_TRAVEL: f64 = 0.2;
+/// ... or, once the stage has run out of steps, this fraction of its bonds broke in it.
+pub const FAILED_BOND_FRACTION: f64 = 0.1;
+
+/// A wall's position along its normal, m.
+fn wall_offset(world: &World, w: usize) -> f64 {
+    let wall = &world.walls()[w];
+    wall.point.dot(&wall.normal)
 }
 
 /// Ball ids near a face (surface within one Dmin of the extent), for face-particle strain.
@@ -422,7 +475,10 @@ fn compression(
             servo(world, &[w[2], w[3], w[4], w[5]], s2, opts.servo_chi, vmax);
             let mut targets: Vec<(usize, f64)> = vec![(w[0], s3), (w[1], s3)];
             targets.extend([w[2], w[3], w[4], w[5]].map(|i| (i, s2)));
-            converge(world, &targets, budget / 4, "raising σ1 = σ2 to σ2")?;
+            // Half the budget: with σ3 = 0 the x faces are free and a specimen near its
+            // biaxial strength settles slowly (σ2 = 4.512 MPa, L/Dmin 10, seed 3: 75,650
+            // steps, where a quarter of the campaign's budget, 75,000, failed it).
+            converge(world, &targets, budget / 2, "raising σ1 = σ2 to σ2")?;
         }
     } else {
         // Lateral faces free.
