@@ -5,6 +5,19 @@
 use rockfit::params::MicroParams;
 use rockfit::virtual_lab::{run_test, RunOptions, SampleSpec, TestSpec};
 
+/// Table 4 at L/Dmin 6, seed 1, packed afresh (no disk cache).
+fn specimen() -> (SampleSpec, MicroParams, RunOptions) {
+    let opts = RunOptions {
+        cache_dir: None,
+        ..RunOptions::default()
+    };
+    (
+        SampleSpec::cube(0.16, 6.0, 1),
+        MicroParams::paper_table4(),
+        opts,
+    )
+}
+
 fn true_triaxial(sigma3_mpa: f64, sigma2_mpa: f64) -> TestSpec {
     TestSpec::TrueTriaxial {
         sigma2_pa: sigma2_mpa * 1e6,
@@ -16,12 +29,10 @@ fn true_triaxial(sigma3_mpa: f64, sigma2_mpa: f64) -> TestSpec {
 fn a_specimen_beyond_its_strength_under_confinement_is_reported_as_failed() {
     // Table 4 at L/Dmin 6 has a UCS near 4 MPa (reports/studies/resolution): σ1 = σ2 = 20 MPa
     // over σ3 = 0.5 MPa is far beyond its strength on the σ1 = σ2 path.
-    let spec = SampleSpec::cube(0.16, 6.0, 1);
-    let params = MicroParams::paper_table4();
+    let (spec, params, opts) = specimen();
     let opts = RunOptions {
-        cache_dir: None,
         max_steps: 400_000,
-        ..RunOptions::default()
+        ..opts
     };
     let err = run_test(&params, &spec, &true_triaxial(0.5, 20.0), &opts)
         .expect_err("σ1 = σ2 = 20 MPa over σ3 = 0.5 MPa must fail the specimen");
@@ -46,12 +57,7 @@ fn a_specimen_beyond_its_strength_under_confinement_is_reported_as_failed() {
 #[test]
 fn a_state_within_its_strength_still_reaches_its_axial_peak() {
     // The same specimen at σ1 = σ2 = 2 MPa over σ3 = 0.5 MPa: a peak above σ2.
-    let spec = SampleSpec::cube(0.16, 6.0, 1);
-    let params = MicroParams::paper_table4();
-    let opts = RunOptions {
-        cache_dir: None,
-        ..RunOptions::default()
-    };
+    let (spec, params, opts) = specimen();
     let r = run_test(&params, &spec, &true_triaxial(0.5, 2.0), &opts).unwrap();
     assert!(r.peak_stress_pa > 2.0e6, "peak {} Pa", r.peak_stress_pa);
 }
