@@ -4,7 +4,7 @@
 
 use std::path::PathBuf;
 
-use anyhow::{bail, Result};
+use anyhow::{bail, Context as _, Result};
 
 use crate::bench::performance as perf;
 use crate::bench::{self as bench, BenchReport, BenchSpec};
@@ -90,9 +90,10 @@ pub struct Args {
     /// 29-state campaign.
     #[arg(long, value_delimiter = ',')]
     pub time_to_solution: Vec<f64>,
-    /// With --time-to-solution: also run the timed true-triaxial test at this L/Dmin (59.3 is
-    /// the paper's: hours on 2 cores) and check the projection against it (balls, genesis
-    /// and test CPU time).
+    /// With --time-to-solution: also run the timed true-triaxial state and a second one at
+    /// this L/Dmin side by side, as `rockfit campaign` runs its states (59.3 is the paper's:
+    /// half an hour on 2 cores), check the projection against the first (balls, genesis and
+    /// test CPU time) and estimate the campaign from the pair, then a UCS test on the sample.
     #[arg(long)]
     pub measured_true_triaxial: Option<f64>,
     /// Output of YADE's bonded UCS test (`yade -n -x -j1 ../shared/peers/yade_bonded_ucs.py
@@ -117,6 +118,10 @@ pub struct Args {
     /// --mid-rate F`; the default is 4; 1 = the two-stage schedule).
     #[arg(long, default_value_t = crate::virtual_lab::spec::DEFAULT_MID_RATE)]
     pub mid_rate: f64,
+    /// With --time-to-solution: the campaign run whole at the first L/Dmin (one seed) for
+    /// its mix of states (MPa states only).
+    #[arg(long, default_value = "experiments/paper_true_triaxial.json")]
+    pub campaign_schedule: PathBuf,
     /// Write the bench and time-to-solution figures as DIR/README.md (with
     /// --time-to-solution; reports/performance is the committed one).
     #[arg(long)]
@@ -451,40 +456,91 @@ fn time_to_solution(
         println!("{}", l.text());
         ucs.push(l);
     }
-    let tt_spec = TestSpec::TrueTriaxial {
-        sigma2_pa: perf::TT_SIGMA2_MPA * 1e6,
-        sigma3_pa: perf::TT_SIGMA3_MPA * 1e6,
-    };
+    let tt_spec = TestSpec::true_triaxial_mpa(perf::TT_SIGMA2_MPA, perf::TT_SIGMA3_MPA);
     let r0 = args.time_to_solution[0];
     eprintln!("time to solution: true triaxial at L/Dmin {r0} ...");
     let tt = perf::time_test(&tt_spec, r0, args.seed, &scratch)?;
     println!("{}", tt.text());
-    let projection = perf::project(&ucs, &tt);
+    // The whole campaign at the first L/Dmin, the campaign's way: which states take how many
+    // steps (the projection's mix, the measured slice's scale).
+    let campaign_schedule = crate::campaign::Schedule::read(&args.campaign_schedule)?;
+    if campaign_schedule.needs_ucs() {
+        bail!(
+            "{}: the bench's campaign needs a schedule in MPa (its states are not scaled by a UCS)",
+            args.campaign_schedule.display()
+        );
+    }
+    let specs: Vec<TestSpec> = campaign_schedule
+        .states(f64::NAN)
+        .iter()
+        .map(|st| TestSpec::true_triaxial_mpa(st.sigma2_mpa, st.sigma3_mpa))
+        .collect();
+    eprintln!(
+        "time to solution: the {} states of {} at L/Dmin {r0}, as `rockfit campaign` runs them ...",
+        specs.len(),
+        args.campaign_schedule.display()
+    );
+    let mix = perf::time_campaign_slice(&specs, r0, args.seed, &scratch)?;
+    let state_mix = mix.mix_factor(&tt_spec).with_context(|| {
+        format!(
+            "{} has no state σ3 = {} MPa, σ2 = {} MPa (the timed one)",
+            args.campaign_schedule.display(),
+            perf::TT_SIGMA3_MPA,
+            perf::TT_SIGMA2_MPA
+        )
+    })?;
+    println!(
+        "campaign at L/Dmin {r0}: {} states side by side on {} threads in {:.1} s wall, {:.1} s CPU; {} steps in all, the mean test {state_mix:.3}x the timed state's",
+        mix.tests.len(),
+        mix.threads,
+        mix.wall_s,
+        mix.cpu_s,
+        mix.total_steps()
+    );
+    let projection = perf::project(&ucs, &tt, state_mix);
     let measured = match args.measured_true_triaxial {
         Some(res) => {
+            let tt2 = TestSpec::true_triaxial_mpa(perf::SLICE_SIGMA2_MPA, perf::SLICE_SIGMA3_MPA);
             eprintln!(
-                "time to solution: true triaxial at L/Dmin {res} (the projection's check) ..."
+                "time to solution: two true-triaxial tests at L/Dmin {res} side by side, as `rockfit campaign` runs them (the projection's check) ..."
             );
-            let m = perf::time_test(&tt_spec, res, args.seed, &scratch)?;
-            println!("{}", m.text());
+            let m = perf::time_campaign_slice(&[tt_spec, tt2], res, args.seed, &scratch)?;
+            for l in &m.tests {
+                println!("{} (campaign slice)", l.text());
+            }
             // The same sample (in memory: no second genesis), so the UCS line's genesis is 0.
             eprintln!("time to solution: UCS at L/Dmin {res} on the same sample ...");
             let u = perf::time_test(&TestSpec::Ucs, res, args.seed, &scratch)?;
             println!("{}", u.text());
-            let p = perf::project_to(&ucs, &tt, res);
+            let p = perf::project_to(&ucs, &tt, res, state_mix);
             if let Some(p) = &p {
+                if let Some(l) = m.tests.first() {
+                    println!(
+                        "projection check at L/Dmin {res}: {}",
+                        perf::check_text(l, p)
+                    );
+                }
                 println!(
-                    "projection check at L/Dmin {res}: {}; {}",
-                    perf::check_text(&m, p),
+                    "projection check at L/Dmin {res}: {}",
                     perf::ucs_check_text(&u, p)
                 );
             }
-            let campaign_h = perf::measured_campaign_cpu_s(&m) / 3600.0;
-            println!(
-                "campaign from the measured test at L/Dmin {res}: {campaign_h:.1} h CPU, at best {:.1} h on 2 cores (goal <= 6 h)",
-                0.5 * campaign_h
-            );
-            Some((m, u, p))
+            let e = perf::estimate_campaign(&m, &mix);
+            if let Some(e) = &e {
+                println!(
+                    "campaign slice at L/Dmin {res}: {} tests side by side on {} threads in {:.0} s wall, {:.0} s CPU, {:.3}x their steps at L/Dmin {r0}; the campaign {:.1} h CPU, {:.1} h wall on {} cores of its own (goal <= 6 h; {:.1} h CPU as 29 copies of the timed state)",
+                    m.tests.len(),
+                    m.threads,
+                    m.wall_s,
+                    m.cpu_s,
+                    e.step_scale,
+                    e.cpu_s / 3600.0,
+                    e.wall_s / 3600.0,
+                    m.threads,
+                    e.copies_cpu_s / 3600.0
+                );
+            }
+            Some((m, u, p, e))
         }
         None => None,
     };
@@ -571,8 +627,11 @@ fn time_to_solution(
             same_size: same_size.as_ref(),
             schedule: schedule.as_deref().map(|r| (r, checked)),
             bytes_per_ball: memory.map(|m| (m.state_bytes as f64 / m.balls as f64, m.balls)),
-            measured: measured.as_ref().map(|(m, _, p)| (m, p.clone())),
-            measured_ucs: measured.as_ref().map(|(_, u, _)| u),
+            measured: measured
+                .as_ref()
+                .map(|(m, _, p, e)| (m, p.clone(), e.clone())),
+            measured_ucs: measured.as_ref().map(|(_, u, _, _)| u),
+            mix: &mix,
         });
         perf::write(dir, &text)?;
         println!("wrote {}", dir.join("README.md").display());

@@ -117,6 +117,156 @@ pub fn time_test(test: &TestSpec, resolution: f64, seed: u64, scratch: &Path) ->
     })
 }
 
+/// The second state of the campaign slice (beside TT_SIGMA3_MPA, TT_SIGMA2_MPA): the two
+/// mean σ1 about 10.5 MPa at L/Dmin 10, near the 29 states' 10.0 (reports/true_triaxial).
+pub const SLICE_SIGMA3_MPA: f64 = 1.128;
+pub const SLICE_SIGMA2_MPA: f64 = 4.512;
+
+/// Tests run side by side as `rockfit campaign` runs them, on one packing.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct CampaignSlice {
+    /// One line per test: its own wall time (from its start), and the slice's CPU time
+    /// shared evenly (threads steal each other's work, so CPU time is not per test); the
+    /// genesis on the first line only.
+    pub tests: Vec<TtsLine>,
+    /// The tests, in the order of `tests`.
+    pub specs: Vec<TestSpec>,
+    /// From the first test's start to the last one's end.
+    pub wall_s: f64,
+    pub cpu_s: f64,
+    pub threads: usize,
+}
+
+impl CampaignSlice {
+    /// Loading and preparation steps of every test.
+    pub fn total_steps(&self) -> u64 {
+        self.tests
+            .iter()
+            .map(|l| l.steps + l.preparation_steps)
+            .sum()
+    }
+
+    /// Steps (loading and preparation) of the test of `spec`, if the slice ran it.
+    pub fn steps_of(&self, spec: &TestSpec) -> Option<u64> {
+        self.specs
+            .iter()
+            .position(|t| t == spec)
+            .map(|k| self.tests[k].steps + self.tests[k].preparation_steps)
+    }
+
+    /// The mean test's steps over the steps of the test of `spec` (how much cheaper the
+    /// campaign's mix of states is than that one state, step for step).
+    pub fn mix_factor(&self, spec: &TestSpec) -> Option<f64> {
+        let n = self.tests.len() as f64;
+        Some(self.total_steps() as f64 / n / self.steps_of(spec)? as f64)
+    }
+}
+
+/// The whole campaign at the slice's resolution, from the slice (CPU time per step, the
+/// campaign's way) and the campaign measured whole at a low resolution (which states take
+/// how many steps): the mix's steps scaled by the slice's steps over the same states' steps
+/// in the mix.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct CampaignEstimate {
+    /// Σ slice steps / Σ the same states' steps in the mix.
+    pub step_scale: f64,
+    pub steps: f64,
+    /// Genesis + the tests.
+    pub cpu_s: f64,
+    /// Genesis wall + the tests' CPU time over the slice's CPU per wall second.
+    pub wall_s: f64,
+    /// Genesis + 29 copies of the first slice test at the slice's CPU time per step (this
+    /// report's estimate before the mix was measured).
+    pub copies_cpu_s: f64,
+}
+
+pub fn estimate_campaign(slice: &CampaignSlice, mix: &CampaignSlice) -> Option<CampaignEstimate> {
+    let mut in_mix = 0u64;
+    for t in &slice.specs {
+        in_mix += mix.steps_of(t)?;
+    }
+    let first = slice.tests.first()?;
+    let step_scale = slice.total_steps() as f64 / in_mix as f64;
+    let steps = step_scale * mix.total_steps() as f64;
+    let cpu_per_step = slice.cpu_s / slice.total_steps() as f64;
+    let tests_cpu_s = cpu_per_step * steps;
+    Some(CampaignEstimate {
+        step_scale,
+        steps,
+        cpu_s: first.genesis_cpu_s + tests_cpu_s,
+        wall_s: first.genesis_wall_s + tests_cpu_s * slice.wall_s / slice.cpu_s,
+        copies_cpu_s: first.genesis_cpu_s
+            + CAMPAIGN_STATES as f64
+                * cpu_per_step
+                * (first.steps + first.preparation_steps) as f64,
+    })
+}
+
+/// Time `tests` on one fresh 160 mm cube of Table 4 at `resolution` as `rockfit campaign`
+/// runs them: the genesis once, then rayon across the tests on the current pool (one test
+/// per thread while there are as many tests as threads).
+pub fn time_campaign_slice(
+    tests: &[TestSpec],
+    resolution: f64,
+    seed: u64,
+    scratch: &Path,
+) -> Result<CampaignSlice> {
+    use rayon::prelude::*;
+    let params = MicroParams::paper_table4();
+    let sample = SampleSpec::cube(0.160, resolution, seed);
+    let dir = scratch.join(format!("slice_{resolution}_{seed}"));
+    std::fs::remove_dir_all(&dir).ok();
+    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+    let c0 = process_cpu_s().unwrap_or(f64::NAN);
+    let t0 = Instant::now();
+    cache::packed_sample(&sample, Some(&dir))?;
+    let genesis_wall_s = t0.elapsed().as_secs_f64();
+    let c1 = process_cpu_s().unwrap_or(f64::NAN);
+    let opts = RunOptions {
+        cache_dir: Some(dir.clone()),
+        ..RunOptions::default()
+    };
+    let t1 = Instant::now();
+    let runs: Vec<Result<(crate::virtual_lab::TestResult, f64)>> = tests
+        .par_iter()
+        .map(|t| {
+            let t2 = Instant::now();
+            let r = run_test(&params, &sample, t, &opts)?;
+            Ok((r, t2.elapsed().as_secs_f64()))
+        })
+        .collect();
+    let wall_s = t1.elapsed().as_secs_f64();
+    let cpu_s = process_cpu_s().unwrap_or(f64::NAN) - c1;
+    std::fs::remove_dir_all(&dir).ok();
+    let threads = rayon::current_num_threads();
+    let mut lines = Vec::new();
+    for (k, (t, run)) in tests.iter().zip(runs).enumerate() {
+        let (r, test_wall_s) = run?;
+        let first = k == 0;
+        lines.push(TtsLine {
+            test: t.name().to_string(),
+            resolution,
+            balls: r.sample_info.balls,
+            bonds: r.sample_info.bonds,
+            steps: r.steps,
+            preparation_steps: r.preparation_steps,
+            genesis_wall_s: if first { genesis_wall_s } else { 0.0 },
+            genesis_cpu_s: if first { c1 - c0 } else { 0.0 },
+            test_wall_s,
+            test_cpu_s: cpu_s / tests.len() as f64,
+            peak_mpa: r.peak_stress_pa * 1e-6,
+            threads,
+        });
+    }
+    Ok(CampaignSlice {
+        tests: lines,
+        specs: tests.to_vec(),
+        wall_s,
+        cpu_s,
+        threads,
+    })
+}
+
 /// A loading-rate schedule checked by `schedule_check`: the fast stage's factor
 /// (RunOptions::fast_elastic_factor) and the middle stage's (RunOptions::mid_rate_factor;
 /// 1 = the two-stage schedule).
@@ -333,7 +483,10 @@ pub struct Projection {
     /// Ball-steps grow as L/Dmin⁴ (balls ∝ L/Dmin³, steps ∝ L/Dmin at the default rate).
     pub ucs_test_cpu_s: f64,
     pub tt_test_cpu_s: f64,
-    /// One genesis (the campaign's states share the packed sample) + 29 true-triaxial tests.
+    /// The campaign's mean test over the timed true-triaxial test, step for step.
+    pub state_mix: f64,
+    /// One genesis (the campaign's states share the packed sample) + 29 true-triaxial tests
+    /// of `state_mix` × the timed one's CPU time.
     /// CPU time, not wall: on a shared machine the wall time says more about the other
     /// users than about rockfit; on 2 cores of its own the wall time is at least half this.
     pub campaign_cpu_s: f64,
@@ -341,12 +494,19 @@ pub struct Projection {
 
 /// Project from the UCS lines (sorted by resolution) and a true-triaxial line to the paper's
 /// resolution.
-pub fn project(ucs: &[TtsLine], tt: &TtsLine) -> Option<Projection> {
-    project_to(ucs, tt, PAPER_RESOLUTION)
+pub fn project(ucs: &[TtsLine], tt: &TtsLine, state_mix: f64) -> Option<Projection> {
+    project_to(ucs, tt, PAPER_RESOLUTION, state_mix)
 }
 
 /// The same projection to L/Dmin `resolution` (to check it against a measured test there).
-pub fn project_to(ucs: &[TtsLine], tt: &TtsLine, resolution: f64) -> Option<Projection> {
+/// `state_mix`: the campaign's mean test over `tt`, step for step ([`CampaignSlice::mix_factor`];
+/// 1 = 29 copies of `tt`).
+pub fn project_to(
+    ucs: &[TtsLine],
+    tt: &TtsLine,
+    resolution: f64,
+    state_mix: f64,
+) -> Option<Projection> {
     let top = ucs.last()?;
     let prev = ucs.get(ucs.len().checked_sub(2)?)?;
     let p =
@@ -365,7 +525,8 @@ pub fn project_to(ucs: &[TtsLine], tt: &TtsLine, resolution: f64) -> Option<Proj
         genesis_cpu_s: genesis,
         ucs_test_cpu_s: ucs_test,
         tt_test_cpu_s: tt_test,
-        campaign_cpu_s: genesis + CAMPAIGN_STATES as f64 * tt_test,
+        state_mix,
+        campaign_cpu_s: genesis + CAMPAIGN_STATES as f64 * state_mix * tt_test,
     })
 }
 
@@ -416,16 +577,17 @@ pub struct PerfReport<'a> {
     pub schedule: Option<(&'a [Vec<ScheduleRow>], RateSchedule)>,
     /// Bytes per ball and the ball count of the world measured.
     pub bytes_per_ball: Option<(f64, usize)>,
-    /// A true-triaxial test measured at a high resolution, with the projection to it.
-    pub measured: Option<(&'a TtsLine, Option<Projection>)>,
+    /// True-triaxial tests measured at a high resolution side by side (the campaign's way),
+    /// with the projection to it.
+    pub measured: Option<(
+        &'a CampaignSlice,
+        Option<Projection>,
+        Option<CampaignEstimate>,
+    )>,
     /// A UCS test on the same sample as `measured` (its genesis already done).
     pub measured_ucs: Option<&'a TtsLine>,
-}
-
-/// The campaign from measured figures: one genesis + `CAMPAIGN_STATES` true-triaxial tests
-/// of the measured test's CPU time.
-pub fn measured_campaign_cpu_s(m: &TtsLine) -> f64 {
-    m.genesis_cpu_s + CAMPAIGN_STATES as f64 * m.test_cpu_s
+    /// The whole campaign at the first resolution (one seed), the campaign's way.
+    pub mix: &'a CampaignSlice,
 }
 
 /// A measured UCS test against the projection's.
@@ -476,7 +638,7 @@ pub fn render(r: &PerfReport) -> String {
     s += "```\n\n## Whole tests\n\n";
     s += "| test | L/Dmin | balls | bonds | steps | genesis wall / CPU | test wall / CPU | total wall | peak, MPa |\n";
     s += "|---|---|---|---|---|---|---|---|---|\n";
-    let measured = r.measured.as_ref().map(|(m, _)| *m);
+    let measured = r.measured.iter().flat_map(|(m, _, _)| m.tests.iter());
     for l in r
         .ucs
         .iter()
@@ -502,7 +664,36 @@ pub fn render(r: &PerfReport) -> String {
     }
     let _ = writeln!(
         s,
-        "\nThe true-triaxial line is σ3 = {TT_SIGMA3_MPA} MPa, σ2 = {TT_SIGMA2_MPA} MPa.\n"
+        "\nThe first true-triaxial line is σ3 = {TT_SIGMA3_MPA} MPa, σ2 = {TT_SIGMA2_MPA} MPa.{}\n",
+        match &r.measured {
+            Some((m, _, _)) => format!(
+                " The {} at L/Dmin {} are that state and σ3 = {SLICE_SIGMA3_MPA} MPa, σ2 = \
+                 {SLICE_SIGMA2_MPA} MPa run side by side on one packing, as `rockfit campaign` \
+                 runs its states (rayon across the tests, one per thread): each test's wall \
+                 time is its own, its CPU time the pair's {} shared evenly ({} wall for the \
+                 pair).",
+                m.tests.len(),
+                m.tests.first().map_or(0.0, |l| l.resolution),
+                h(m.cpu_s),
+                h(m.wall_s)
+            ),
+            None => String::new(),
+        }
+    );
+    let mix_steps: Vec<u64> = r.mix.tests.iter().map(|l| l.steps).collect();
+    let state_mix = r.mix.mix_factor(&r.tt_spec()).unwrap_or(f64::NAN);
+    let _ = writeln!(
+        s,
+        "The whole campaign at L/Dmin {} (`rockfit campaign`'s way: the {} states side by side \
+         on {} threads, one seed, one packing): {} wall, {} CPU for the tests; from {} to {} \
+         loading steps per test, the mean test {state_mix:.3}× the timed state's steps.\n",
+        r.tt.resolution,
+        r.mix.tests.len(),
+        r.mix.threads,
+        h(r.mix.wall_s),
+        h(r.mix.cpu_s),
+        mix_steps.iter().min().copied().unwrap_or(0),
+        mix_steps.iter().max().copied().unwrap_or(0),
     );
     if let Some(p) = &r.projection {
         s += "## Projected to the paper's resolution\n\n";
@@ -513,36 +704,56 @@ pub fn render(r: &PerfReport) -> String {
              to the two largest UCS samples above); one UCS test {} and one true-triaxial test \
              {} after genesis (ball-steps ∝ (L/Dmin)⁴ at the measured rate of the largest \
              sample). The {CAMPAIGN_STATES}-state true-triaxial campaign with one seed: one \
-             genesis + {CAMPAIGN_STATES} tests = **{} CPU**, at best {} on 2 cores of its own \
-             (goal ≤ 6 h). {}\n",
+             genesis + {CAMPAIGN_STATES} tests of {:.3}× the timed one (the campaign's mix of \
+             states above) = **{} CPU**, at best {} on 2 cores of its own (goal ≤ 6 h). {}\n",
             p.balls,
             h(p.genesis_cpu_s),
             p.genesis_exponent,
             h(p.ucs_test_cpu_s),
             h(p.tt_test_cpu_s),
+            p.state_mix,
             h(p.campaign_cpu_s),
             h(0.5 * p.campaign_cpu_s),
             match &r.measured {
-                Some((m, Some(mp))) => {
-                    let mut t = format!(
-                        "Checked by the true-triaxial test measured at L/Dmin {} (in the table \
-                         above): {}.",
-                        m.resolution,
-                        check_text(m, mp)
-                    );
+                Some((m, Some(mp), e)) => {
+                    let mut t = match m.tests.first() {
+                        Some(l) => format!(
+                            "Checked by the first true-triaxial test measured at L/Dmin {} (in \
+                             the table above; the projection is from tests that each had {} \
+                             threads, where a campaign runs one test per thread): {}.",
+                            mp.resolution,
+                            r.tt.threads,
+                            check_text(l, mp)
+                        ),
+                        None => String::new(),
+                    };
                     if let Some(u) = r.measured_ucs {
                         let _ = write!(t, " On the same sample, the {}.", ucs_check_text(u, mp));
                     }
-                    let c = measured_campaign_cpu_s(m);
-                    let _ = write!(
-                        t,
-                        " From the measured test, the campaign at L/Dmin {}: one genesis + \
-                         {CAMPAIGN_STATES} such tests = **{} CPU**, at best {} on 2 cores of \
-                         its own (goal ≤ 6 h).",
-                        m.resolution,
-                        h(c),
-                        h(0.5 * c)
-                    );
+                    if let Some(e) = e {
+                        let _ = write!(
+                            t,
+                            " From the measured tests, the campaign at L/Dmin {}: the two took \
+                             {:.3}× their steps at L/Dmin {}; the {} states' steps there scaled \
+                             so ({:.0} steps) at the pair's CPU time per step, with the genesis: \
+                             **{} CPU**, at best {} on {} cores of its own; in wall time, at the \
+                             pair's CPU per wall second: **{}** (goal ≤ 6 h). As {CAMPAIGN_STATES} \
+                             copies of the timed state, as this report estimated before the \
+                             mix was measured: {} CPU, {} on {} cores.",
+                            mp.resolution,
+                            e.step_scale,
+                            r.tt.resolution,
+                            r.mix.tests.len(),
+                            e.steps,
+                            h(e.cpu_s),
+                            h(e.cpu_s / m.threads as f64),
+                            m.threads,
+                            h(e.wall_s),
+                            h(e.copies_cpu_s),
+                            h(e.copies_cpu_s / m.threads as f64),
+                            m.threads
+                        );
+                    }
                     t
                 }
                 _ => "Projected, not measured: no paper-resolution test was run for this report."
@@ -727,6 +938,13 @@ pub fn render(r: &PerfReport) -> String {
     s
 }
 
+impl PerfReport<'_> {
+    /// The timed true-triaxial state.
+    fn tt_spec(&self) -> TestSpec {
+        TestSpec::true_triaxial_mpa(TT_SIGMA2_MPA, TT_SIGMA3_MPA)
+    }
+}
+
 /// Write the report atomically.
 pub fn write(dir: &Path, text: &str) -> Result<()> {
     let path = dir.join("README.md");
@@ -769,7 +987,7 @@ mod tests {
     #[test]
     fn projection_recovers_power_laws() {
         let (ucs, tt) = power_law_lines();
-        let p = project(&ucs, &tt).unwrap();
+        let p = project(&ucs, &tt, 1.0).unwrap();
         assert!((p.genesis_exponent - 1.5).abs() < 1e-12);
         let s = PAPER_RESOLUTION / 30.0;
         assert!((p.balls - 8000.0 * s.powi(3)).abs() < 1e-6);
@@ -777,6 +995,9 @@ mod tests {
         assert!((p.tt_test_cpu_s - 3.0 * p.ucs_test_cpu_s).abs() < 1e-9);
         let g = 2.0 * (p.balls / 1000.0).powf(1.5);
         assert!((p.campaign_cpu_s - (g + 29.0 * p.tt_test_cpu_s)).abs() < 1e-6 * g);
+        // A mix of states 0.8× the timed one, step for step: 0.8× the tests' time.
+        let q = project(&ucs, &tt, 0.8).unwrap();
+        assert!((q.campaign_cpu_s - (g + 0.8 * 29.0 * p.tt_test_cpu_s)).abs() < 1e-6 * g);
     }
 
     /// A test measured where the projection points: the report checks it line by line, and
@@ -784,7 +1005,7 @@ mod tests {
     #[test]
     fn measured_test_checks_the_projection() {
         let (ucs, tt) = power_law_lines();
-        let p = project_to(&ucs, &tt, 60.0).unwrap();
+        let p = project_to(&ucs, &tt, 60.0, 1.0).unwrap();
         assert!((p.balls - 64_000.0).abs() < 1e-6 && p.resolution == 60.0);
         assert!((p.tt_test_cpu_s - 3.0 * 16.0 * 16.0).abs() < 1e-9);
         // Measured: as many balls, genesis 2× and test 1.5× the projection.
@@ -795,6 +1016,27 @@ mod tests {
         // Its UCS test on the same sample: no genesis of its own, 1.25× the projection.
         let mut u = line(60.0, 64_000, 0.0, 1.25 * p.ucs_test_cpu_s);
         u.test = "ucs".into();
+        // The campaign at a low resolution: the timed state a, the slice's second b, two more.
+        let a = TestSpec::true_triaxial_mpa(TT_SIGMA2_MPA, TT_SIGMA3_MPA);
+        let b = TestSpec::true_triaxial_mpa(SLICE_SIGMA2_MPA, SLICE_SIGMA3_MPA);
+        let specs = [a, b, TestSpec::Ucs, TestSpec::triaxial_mpa(1.0)];
+        let with_steps = |l: &TtsLine, steps: u64, prep: u64| TtsLine {
+            steps,
+            preparation_steps: prep,
+            ..l.clone()
+        };
+        let mix = CampaignSlice {
+            tests: [100, 50, 80, 30]
+                .iter()
+                .map(|&n| with_steps(&tt, n, 10))
+                .collect(),
+            specs: specs.to_vec(),
+            wall_s: 1.0,
+            cpu_s: 2.0,
+            threads: 2,
+        };
+        assert!((mix.mix_factor(&a).unwrap() - 300.0 / 4.0 / 110.0).abs() < 1e-12);
+        assert_eq!(mix.steps_of(&TestSpec::Brazilian), None);
         let report = |measured, measured_ucs| {
             render(&PerfReport {
                 command: "cmd".into(),
@@ -802,27 +1044,54 @@ mod tests {
                 bench_lines: &[],
                 ucs: &ucs,
                 tt: &tt,
-                projection: project(&ucs, &tt),
+                projection: project(&ucs, &tt, 1.0),
                 yade: None,
                 same_size: None,
                 schedule: None,
                 bytes_per_ball: None,
                 measured,
                 measured_ucs,
+                mix: &mix,
             })
         };
-        let with = report(Some((&m, Some(p.clone()))), Some(&u));
+        // The slice at the high resolution: a and b at twice their steps, 1 s CPU per step,
+        // both cores busy.
+        let mut m2 = with_steps(&m, 100, 20);
+        m2.genesis_cpu_s = 0.0;
+        m2.genesis_wall_s = 0.0;
+        let slice = CampaignSlice {
+            tests: vec![with_steps(&m, 200, 20), m2],
+            specs: vec![a, b],
+            wall_s: 170.0,
+            cpu_s: 340.0,
+            threads: 2,
+        };
+        let e = estimate_campaign(&slice, &mix).unwrap();
+        assert!((e.step_scale - 2.0).abs() < 1e-12 && (e.steps - 600.0).abs() < 1e-9);
+        let c = m.genesis_cpu_s + 600.0;
+        assert!((e.cpu_s - c).abs() < 1e-9 * c);
+        let w = m.genesis_wall_s + 300.0;
+        assert!((e.wall_s - w).abs() < 1e-9 * w);
+        assert!((e.copies_cpu_s - (m.genesis_cpu_s + 29.0 * 220.0)).abs() < 1e-9 * c);
+        // A state the mix did not run: no estimate.
+        let mut other = slice.clone();
+        other.specs[1] = TestSpec::Brazilian;
+        assert!(estimate_campaign(&other, &mix).is_none());
+        let with = report(Some((&slice, Some(p.clone()), Some(e))), Some(&u));
         assert!(with.contains("| true_triaxial | 60 | 64000 |"), "{with}");
         assert!(with.contains("| ucs | 60 | 64000 |"), "{with}");
-        assert!(with.contains("Checked by the true-triaxial test measured at L/Dmin 60"));
+        assert!(with.contains("Checked by the first true-triaxial test measured at L/Dmin 60"));
         assert!(with.contains("On the same sample, the UCS test"), "{with}");
-        assert!(ucs_check_text(&u, &p).contains("1.25×"));
-        let c = m.genesis_cpu_s + 29.0 * m.test_cpu_s;
-        assert!((measured_campaign_cpu_s(&m) - c).abs() < 1e-9 * c);
         assert!(
-            with.contains(&format!("such tests = **{} CPU**", h(c))),
+            with.contains("the mean test 0.682× the timed state's steps"),
             "{with}"
         );
+        assert!(ucs_check_text(&u, &p).contains("1.25×"));
+        assert!(
+            with.contains(&format!("with the genesis: **{} CPU**", h(c))),
+            "{with}"
+        );
+        assert!(with.contains(&format!("CPU per wall second: **{}**", h(w))));
         assert!(!with.contains("Projected, not measured"));
         let without = report(None, None);
         assert!(without.contains("Projected, not measured"));
