@@ -770,12 +770,14 @@ pub fn render(r: &PerfReport) -> String {
             let gain = cpu(&|x| x.constant_cpu_s) / cpu(&|x| x.fast_cpu_s);
             if gain.is_finite() && gain > 0.0 && schedule == RateSchedule::default_run() {
                 // The tests above ran with the default schedule: undo it for the constant rate.
+                // The mix was measured with the schedule only, so the timed state stands for all.
                 let without = p.genesis_cpu_s + CAMPAIGN_STATES as f64 * p.tt_test_cpu_s * gain;
                 let _ = writeln!(
                     s,
                     "At the constant rate (`--fast-elastic 1`; below, the true-triaxial tests \
                      took {gain:.2}× more CPU time at L/Dmin {} than with the default schedule \
-                     {}, assumed to carry over): **{} CPU**, at best {} on 2 cores.\n",
+                     {}, assumed to carry over), one genesis + {CAMPAIGN_STATES} copies of the \
+                     timed state's projected test: **{} CPU**, at best {} on 2 cores.\n",
                     r.tt.resolution,
                     schedule.label(),
                     h(without),
