@@ -1,7 +1,8 @@
 //! The campaign slice of `rockfit bench --measured-true-triaxial`: tests run side by side as
-//! `rockfit campaign` runs them give what each gives alone, and the slice's sums add up.
+//! `rockfit campaign` runs them give what each gives alone, and the slice's sums and the
+//! campaign estimated from it add up.
 
-use rockfit::bench::performance::{time_campaign_slice, time_test};
+use rockfit::bench::performance::{estimate_campaign, time_campaign_slice, time_test};
 use rockfit::virtual_lab::TestSpec;
 
 #[test]
@@ -34,7 +35,16 @@ fn tests_side_by_side_match_each_alone() {
         assert_eq!(l.steps, alone.steps, "{}", l.test);
         assert_eq!(l.peak_mpa.to_bits(), alone.peak_mpa.to_bits(), "{}", l.test);
     }
+    // Steps per spec, and the mix of the two against the first.
+    let n = |l: &rockfit::bench::performance::TtsLine| l.steps + l.preparation_steps;
+    assert_eq!(slice.steps_of(&a), Some(n(&slice.tests[0])));
+    assert_eq!(slice.total_steps(), n(&slice.tests[0]) + n(&slice.tests[1]));
+    let mix = slice.mix_factor(&a).unwrap();
+    assert!((mix - slice.total_steps() as f64 / 2.0 / n(&slice.tests[0]) as f64).abs() < 1e-12);
+    // Estimated from itself (the slice as its own mix), the campaign is the slice.
+    let e = estimate_campaign(&slice, &slice).unwrap();
+    assert!((e.step_scale - 1.0).abs() < 1e-12);
     let g = slice.tests[0].genesis_cpu_s;
-    assert!((slice.campaign_cpu_s() - (g + 29.0 * slice.cpu_s / 2.0)).abs() < 1e-9);
+    assert!((e.cpu_s - (g + slice.cpu_s)).abs() < 1e-9 * e.cpu_s);
     std::fs::remove_dir_all(&scratch).ok();
 }

@@ -81,40 +81,8 @@ impl TtsLine {
 /// Run one test on a 160 mm cube of Table 4 at `resolution` with a fresh packing (genesis
 /// timed apart from the test), on the current rayon pool.
 pub fn time_test(test: &TestSpec, resolution: f64, seed: u64, scratch: &Path) -> Result<TtsLine> {
-    let params = MicroParams::paper_table4();
-    let sample = SampleSpec::cube(0.160, resolution, seed);
-    // A folder of its own, emptied: the genesis is timed, never loaded from a cache.
-    let dir = scratch.join(format!("tts_{}_{resolution}_{seed}", test.name()));
-    std::fs::remove_dir_all(&dir).ok();
-    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
-    let c0 = process_cpu_s().unwrap_or(f64::NAN);
-    let t0 = Instant::now();
-    cache::packed_sample(&sample, Some(&dir))?;
-    let genesis_wall_s = t0.elapsed().as_secs_f64();
-    let c1 = process_cpu_s().unwrap_or(f64::NAN);
-    let opts = RunOptions {
-        cache_dir: Some(dir.clone()),
-        ..RunOptions::default()
-    };
-    let t1 = Instant::now();
-    let r = run_test(&params, &sample, test, &opts)?;
-    let test_wall_s = t1.elapsed().as_secs_f64();
-    let c2 = process_cpu_s().unwrap_or(f64::NAN);
-    std::fs::remove_dir_all(&dir).ok();
-    Ok(TtsLine {
-        test: test.name().to_string(),
-        resolution,
-        balls: r.sample_info.balls,
-        bonds: r.sample_info.bonds,
-        steps: r.steps,
-        preparation_steps: r.preparation_steps,
-        genesis_wall_s,
-        genesis_cpu_s: c1 - c0,
-        test_wall_s,
-        test_cpu_s: c2 - c1,
-        peak_mpa: r.peak_stress_pa * 1e-6,
-        threads: rayon::current_num_threads(),
-    })
+    let mut one = time_campaign_slice(std::slice::from_ref(test), resolution, seed, scratch)?;
+    Ok(one.tests.remove(0))
 }
 
 /// The second state of the campaign slice (beside TT_SIGMA3_MPA, TT_SIGMA2_MPA): the two
@@ -214,6 +182,7 @@ pub fn time_campaign_slice(
     use rayon::prelude::*;
     let params = MicroParams::paper_table4();
     let sample = SampleSpec::cube(0.160, resolution, seed);
+    // A folder of its own, emptied: the genesis is timed, never loaded from a cache.
     let dir = scratch.join(format!("slice_{resolution}_{seed}"));
     std::fs::remove_dir_all(&dir).ok();
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
