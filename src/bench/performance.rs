@@ -210,7 +210,9 @@ pub fn time_campaign_slice(
     let threads = rayon::current_num_threads();
     let mut lines = Vec::new();
     for (k, (t, run)) in tests.iter().zip(runs).enumerate() {
-        let (r, test_wall_s) = run?;
+        // A state beyond the sample's strength fails its test; the bench needs every one.
+        let (r, test_wall_s) =
+            run.with_context(|| format!("{} at L/Dmin {resolution}, seed {seed}", t.caption()))?;
         let first = k == 0;
         lines.push(TtsLine {
             test: t.name().to_string(),
