@@ -148,6 +148,8 @@ pub struct CampaignEstimate {
     pub copies_cpu_s: f64,
 }
 
+/// The campaign from `slice` (measured high) and `mix` (the whole campaign, measured low); None
+/// when the mix lacks a state of the slice.
 pub fn estimate_campaign(slice: &CampaignSlice, mix: &CampaignSlice) -> Option<CampaignEstimate> {
     let mut in_mix = 0u64;
     for t in &slice.specs {
