@@ -18,11 +18,9 @@ fn specimen() -> (SampleSpec, MicroParams, RunOptions) {
     )
 }
 
+/// (σ3, σ2) in MPa, in the order the assertions read them.
 fn true_triaxial(sigma3_mpa: f64, sigma2_mpa: f64) -> TestSpec {
-    TestSpec::TrueTriaxial {
-        sigma2_pa: sigma2_mpa * 1e6,
-        sigma3_pa: sigma3_mpa * 1e6,
-    }
+    TestSpec::true_triaxial_mpa(sigma2_mpa, sigma3_mpa)
 }
 
 #[test]

@@ -456,7 +456,7 @@ fn time_to_solution(
         println!("{}", l.text());
         ucs.push(l);
     }
-    let tt_spec = TestSpec::true_triaxial_mpa(perf::TT_SIGMA2_MPA, perf::TT_SIGMA3_MPA);
+    let tt_spec = perf::timed_state();
     let r0 = args.time_to_solution[0];
     eprintln!("time to solution: true triaxial at L/Dmin {r0} ...");
     let tt = perf::time_test(&tt_spec, r0, args.seed, &scratch)?;
@@ -500,11 +500,15 @@ fn time_to_solution(
     let projection = perf::project(&ucs, &tt, state_mix);
     let measured = match args.measured_true_triaxial {
         Some(res) => {
-            let tt2 = TestSpec::true_triaxial_mpa(perf::SLICE_SIGMA2_MPA, perf::SLICE_SIGMA3_MPA);
             eprintln!(
                 "time to solution: two true-triaxial tests at L/Dmin {res} side by side, as `rockfit campaign` runs them (the projection's check) ..."
             );
-            let m = perf::time_campaign_slice(&[tt_spec, tt2], res, args.seed, &scratch)?;
+            let m = perf::time_campaign_slice(
+                &[tt_spec, perf::slice_state()],
+                res,
+                args.seed,
+                &scratch,
+            )?;
             for l in &m.tests {
                 println!("{} (campaign slice)", l.text());
             }

@@ -58,6 +58,10 @@ impl TtsLine {
     pub fn total_cpu_s(&self) -> f64 {
         self.genesis_cpu_s + self.test_cpu_s
     }
+    /// Loading and preparation steps.
+    pub fn all_steps(&self) -> u64 {
+        self.steps + self.preparation_steps
+    }
     /// The line `rockfit bench --time-to-solution` prints.
     pub fn text(&self) -> String {
         format!(
@@ -90,6 +94,16 @@ pub fn time_test(test: &TestSpec, resolution: f64, seed: u64, scratch: &Path) ->
 pub const SLICE_SIGMA3_MPA: f64 = 1.128;
 pub const SLICE_SIGMA2_MPA: f64 = 4.512;
 
+/// The timed true-triaxial state (TT_SIGMA3_MPA, TT_SIGMA2_MPA).
+pub fn timed_state() -> TestSpec {
+    TestSpec::true_triaxial_mpa(TT_SIGMA2_MPA, TT_SIGMA3_MPA)
+}
+
+/// The second state of the campaign slice (SLICE_SIGMA3_MPA, SLICE_SIGMA2_MPA).
+pub fn slice_state() -> TestSpec {
+    TestSpec::true_triaxial_mpa(SLICE_SIGMA2_MPA, SLICE_SIGMA3_MPA)
+}
+
 /// Tests run side by side as `rockfit campaign` runs them, on one packing.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct CampaignSlice {
@@ -108,10 +122,7 @@ pub struct CampaignSlice {
 impl CampaignSlice {
     /// Loading and preparation steps of every test.
     pub fn total_steps(&self) -> u64 {
-        self.tests
-            .iter()
-            .map(|l| l.steps + l.preparation_steps)
-            .sum()
+        self.tests.iter().map(TtsLine::all_steps).sum()
     }
 
     /// Steps (loading and preparation) of the test of `spec`, if the slice ran it.
@@ -119,7 +130,7 @@ impl CampaignSlice {
         self.specs
             .iter()
             .position(|t| t == spec)
-            .map(|k| self.tests[k].steps + self.tests[k].preparation_steps)
+            .map(|k| self.tests[k].all_steps())
     }
 
     /// The mean test's steps over the steps of the test of `spec` (how much cheaper the
@@ -166,9 +177,7 @@ pub fn estimate_campaign(slice: &CampaignSlice, mix: &CampaignSlice) -> Option<C
         cpu_s: first.genesis_cpu_s + tests_cpu_s,
         wall_s: first.genesis_wall_s + tests_cpu_s * slice.wall_s / slice.cpu_s,
         copies_cpu_s: first.genesis_cpu_s
-            + CAMPAIGN_STATES as f64
-                * cpu_per_step
-                * (first.steps + first.preparation_steps) as f64,
+            + CAMPAIGN_STATES as f64 * cpu_per_step * first.all_steps() as f64,
     })
 }
 
@@ -654,7 +663,7 @@ pub fn render(r: &PerfReport) -> String {
         }
     );
     let mix_steps: Vec<u64> = r.mix.tests.iter().map(|l| l.steps).collect();
-    let state_mix = r.mix.mix_factor(&r.tt_spec()).unwrap_or(f64::NAN);
+    let state_mix = r.mix.mix_factor(&timed_state()).unwrap_or(f64::NAN);
     let _ = writeln!(
         s,
         "The whole campaign at L/Dmin {} (`rockfit campaign`'s way: the {} states side by side \
@@ -913,13 +922,6 @@ pub fn render(r: &PerfReport) -> String {
     s
 }
 
-impl PerfReport<'_> {
-    /// The timed true-triaxial state.
-    fn tt_spec(&self) -> TestSpec {
-        TestSpec::true_triaxial_mpa(TT_SIGMA2_MPA, TT_SIGMA3_MPA)
-    }
-}
-
 /// Write the report atomically.
 pub fn write(dir: &Path, text: &str) -> Result<()> {
     let path = dir.join("README.md");
@@ -992,8 +994,7 @@ mod tests {
         let mut u = line(60.0, 64_000, 0.0, 1.25 * p.ucs_test_cpu_s);
         u.test = "ucs".into();
         // The campaign at a low resolution: the timed state a, the slice's second b, two more.
-        let a = TestSpec::true_triaxial_mpa(TT_SIGMA2_MPA, TT_SIGMA3_MPA);
-        let b = TestSpec::true_triaxial_mpa(SLICE_SIGMA2_MPA, SLICE_SIGMA3_MPA);
+        let (a, b) = (timed_state(), slice_state());
         let specs = [a, b, TestSpec::Ucs, TestSpec::triaxial_mpa(1.0)];
         let with_steps = |l: &TtsLine, steps: u64, prep: u64| TtsLine {
             steps,
