@@ -560,7 +560,8 @@ mod tests {
         let laws = Laws::from_params(&p);
         let mut rng = ChaCha8Rng::seed_from_u64(7);
         let mut balls = Balls::default();
-        let n = 2 * BLOCK + 10;
+        // Whole blocks and a partial one (the scalar tail), as many bonds as with 64-bond blocks.
+        let n = 8 * BLOCK + 10;
         let mut bonds = Vec::new();
         for k in 0..n {
             let r1 = 1e-3 * rng.gen_range(0.8..1.2);

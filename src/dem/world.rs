@@ -21,7 +21,7 @@ use super::laws::Laws;
 use super::laws::{LawKind, LawState};
 use super::morton::morton_order;
 use super::neighbour::candidate_pairs;
-use super::pair_out::{PairOut, BLOCK};
+use super::pair_out::PairOut;
 use super::settings::SimSettings;
 use super::spin_free::{spin_free_block, SpinFreePairs};
 use super::timestep::critical_dt;
@@ -31,7 +31,10 @@ use crate::params::{BondKind, MicroParams};
 
 /// Bonds per parallel work item of the bond pass, which reports per chunk whether a bond
 /// broke there (the crack log visits only those chunks).
-const BOND_CHUNK: usize = 16 * BLOCK;
+const BOND_CHUNK: usize = 1024;
+
+/// Pairs per parallel work item of the contact passes.
+const PAIR_CHUNK: usize = 512;
 
 /// One DEM simulation. Serialize it to snapshot a prepared sample; a restored world continues
 /// bit-identically.
@@ -483,8 +486,8 @@ impl World {
                 .map(|(b, o)| bond_block(&laws, balls, b, o, dt))
                 .collect_into_vec(&mut broke);
             self.pairs
-                .par_chunks_mut(8 * BLOCK)
-                .zip(out_p.par_chunks_mut(8 * BLOCK))
+                .par_chunks_mut(PAIR_CHUNK)
+                .zip(out_p.par_chunks_mut(PAIR_CHUNK))
                 .for_each(|(p, o)| pair_block(&laws, balls, p, o, dt));
             if broke.contains(&true) {
                 self.log_cracks(&broke);
@@ -494,8 +497,8 @@ impl World {
             self.spin_free.view(&self.pairs);
             let (sf, balls) = (&mut self.spin_free, &self.balls);
             sf.ij
-                .par_chunks(8 * BLOCK)
-                .zip(sf.force.par_chunks_mut(8 * BLOCK))
+                .par_chunks(PAIR_CHUNK)
+                .zip(sf.force.par_chunks_mut(PAIR_CHUNK))
                 .for_each(|(ij, f)| spin_free_block(&laws, balls, ij, f));
         }
         self.wall_forces();
