@@ -7,6 +7,7 @@ use rayon::prelude::*;
 use super::adjacency::Adjacency;
 use super::balls::Balls;
 use super::pair_out::PairOut;
+use super::spin_free::LIST;
 use super::Vec3;
 
 /// f − α·|f|·sign(v) per component, sign(0) = 0. The sign is built from comparisons, not
@@ -32,8 +33,13 @@ pub enum Forces<'a> {
     /// Every interaction's force and torques (`World::out`).
     Spinning(&'a [PairOut]),
     /// Forces alone, of a world where nothing spins (`spin_free::SpinFreePairs`): torques
-    /// stay zero and angular velocities as they are.
-    SpinFree(&'a [[f64; 4]]),
+    /// and angular velocities stay as they are (`World` zeroes the torques when it starts
+    /// to step spin-free; one store stream less per ball).
+    SpinFree {
+        force: &'a [[f64; 4]],
+        /// `spin_free::SpinFreePairs::lists`: each ball's entries padded to `LIST` slots.
+        lists: &'a [u32],
+    },
 }
 
 /// Gather forces, damp, integrate; returns the largest squared displacement since
@@ -116,9 +122,9 @@ fn integrate_slab(s: Slab, adj: &Adjacency, forces: Forces, k: &Kin) -> f64 {
         return unsafe { integrate_slab_avx2(s, adj, forces, k) };
     }
     match forces {
-        Forces::Spinning(out) => integrate_slab_any(s, adj, k, true, |e, f0| gather(e, out, f0)),
-        Forces::SpinFree(f) => integrate_slab_any(s, adj, k, false, |e, f0| {
-            (gather_forces(e, f, f0), Vec3::zeros())
+        Forces::Spinning(out) => integrate_slab_any(s, k, true, |b, f0| gather(adj.of(b), out, f0)),
+        Forces::SpinFree { force, .. } => integrate_slab_any(s, k, false, |b, f0| {
+            (gather_forces(adj.of(b), force, f0), Vec3::zeros())
         }),
     }
 }
@@ -129,11 +135,18 @@ unsafe fn integrate_slab_avx2(s: Slab, adj: &Adjacency, forces: Forces, k: &Kin)
     // SAFETY (both gathers): this function runs only on CPUs with AVX2, and the adjacency
     // indexes the outputs it was built with.
     match forces {
-        Forces::Spinning(out) => {
-            integrate_slab_any(s, adj, k, true, |e, f0| unsafe { gather_avx2(e, out, f0) })
-        }
-        Forces::SpinFree(f) => integrate_slab_any(s, adj, k, false, |e, f0| unsafe {
-            (gather_forces_avx2(e, f, f0), Vec3::zeros())
+        Forces::Spinning(out) => integrate_slab_any(s, k, true, |b, f0| unsafe {
+            gather_avx2(adj.of(b), out, f0)
+        }),
+        Forces::SpinFree { force, lists } => integrate_slab_any(s, k, false, |b, f0| {
+            let e = adj.of(b);
+            let f = if e.len() <= LIST {
+                let padded: &[u32; LIST] = lists[LIST * b..LIST * (b + 1)].try_into().unwrap();
+                unsafe { gather_padded_avx2(padded, force, f0) }
+            } else {
+                unsafe { gather_forces_avx2(e, force, f0) }
+            };
+            (f, Vec3::zeros())
         }),
     }
 }
@@ -220,6 +233,26 @@ unsafe fn gather_forces_avx2(entries: &[u32], force: &[[f64; 4]], f0: Vec3) -> V
     lanes3(f)
 }
 
+/// `gather_forces_avx2` over a padded list of exactly LIST entries (a fixed trip count).
+///
+/// # Safety
+/// The CPU has AVX2; every entry's interaction index is within `force`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn gather_padded_avx2(entries: &[u32; LIST], force: &[[f64; 4]], f0: Vec3) -> Vec3 {
+    use std::arch::x86_64::*;
+    let base = force.as_ptr() as *const f64;
+    let sign = [_mm256_set1_pd(-1.0), _mm256_set1_pd(1.0)];
+    let mut f = _mm256_setr_pd(f0.x, f0.y, f0.z, 0.0);
+    for &e in entries {
+        debug_assert!(((e >> 1) as usize) < force.len());
+        let rec = _mm256_loadu_pd(base.add(4 * (e >> 1) as usize));
+        f = _mm256_add_pd(f, _mm256_mul_pd(rec, sign[(e & 1) as usize]));
+    }
+    lanes3(f)
+}
+
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 #[inline]
@@ -233,20 +266,19 @@ fn lanes3(v: std::arch::x86_64::__m256d) -> Vec3 {
 #[inline(always)]
 fn integrate_slab_any(
     s: Slab,
-    adj: &Adjacency,
     k: &Kin,
     spin: bool,
-    gather: impl Fn(&[u32], Vec3) -> (Vec3, Vec3),
+    gather: impl Fn(usize, Vec3) -> (Vec3, Vec3),
 ) -> f64 {
     let mut max_d2 = 0.0f64;
     for q in 0..s.x.len() {
         let b = s.b0 + q;
-        let (fs, ts) = gather(adj.of(b), k.fwall[b]);
+        let (fs, ts) = gather(b, k.fwall[b]);
         s.f[q] = fs;
-        s.t[q] = ts;
         let v = &mut s.v[q];
         *v += damp(&fs, v, k.alpha) * (k.dt / k.mass[b]);
         if spin {
+            s.t[q] = ts;
             let w = &mut s.w[q];
             *w += damp(&ts, w, k.alpha) * (k.dt / k.inertia[b]);
         }
@@ -297,6 +329,15 @@ mod tests {
             let bits = |x: &Vec3| x.map(f64::to_bits);
             assert_eq!((bits(&a), bits(&b)), (bits(&c), bits(&d)));
             assert_eq!((bits(&e), bits(&g)), (bits(&c), bits(&c)));
+            // The padded list (spin-free worlds): the first LIST − 3 entries, then the
+            // padding entries of a zero record after the last one, against the plain sum.
+            let mut zeroed = lean.clone();
+            zeroed.push([0.0; 4]);
+            let few = &entries[..LIST - 3];
+            let mut padded = [(lean.len() as u32) << 1 | 1; LIST];
+            padded[..few.len()].copy_from_slice(few);
+            let h = unsafe { gather_padded_avx2(&padded, &zeroed, f0) };
+            assert_eq!(bits(&h), bits(&gather_forces(few, &lean, f0)));
         }
     }
 }

@@ -5,7 +5,7 @@
 use super::geometry::PairGeom;
 use super::interaction::geom;
 use super::laws::Laws;
-use super::reduce::det_sum;
+use super::reduce::{det_norm_sum_count, det_sum};
 use super::world::World;
 use super::{Matrix3, Vec3};
 
@@ -88,14 +88,7 @@ impl World {
         }
         let net = det_sum(b.len(), |k| b.force[k].norm()) / b.len() as f64;
         let n_out = self.bonds.len() + self.pairs.len();
-        let sum_c = det_sum(n_out, |k| self.force_on_j(k).norm());
-        let cnt_c = det_sum(n_out, |k| {
-            if self.force_on_j(k) != Vec3::zeros() {
-                1.0
-            } else {
-                0.0
-            }
-        });
+        let (sum_c, cnt_c) = det_norm_sum_count(n_out, |k| self.force_on_j(k));
         let wall_sum: f64 = self.wall_state.iter().map(|w| w.force_n).sum();
         let wall_cnt: usize = self.wall_state.iter().map(|w| w.contacts).sum();
         let count = cnt_c + wall_cnt as f64;

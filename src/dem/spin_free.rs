@@ -5,6 +5,7 @@
 //! of the pairs (their balls and last forces, 40 bytes a pair where the general records
 //! and output slots take 128): the pass is bound by memory traffic at 10⁵ balls.
 
+use super::adjacency::Adjacency;
 use super::balls::Balls;
 use super::interaction::Pair;
 use super::laws::linear_contact::LinearContact;
@@ -17,29 +18,53 @@ use super::Vec3;
 pub struct SpinFreePairs {
     /// (i, j) of each pair, in pair order.
     pub ij: Vec<[u32; 2]>,
-    /// Force on ball j in the last step, N (x, y, z and an unused zero).
+    /// Force on ball j in the last step, N (x, y, z and an unused zero), one per pair and
+    /// then a zero record that the pass never writes (`lists`' padding points at it).
     pub force: Vec<[f64; 4]>,
+    /// Each ball's adjacency entries padded to LIST slots with entries of the zero record
+    /// (balls with more than LIST entries keep their plain list): the gather then runs the
+    /// same number of additions for every ball and its loop ends where the branch predictor
+    /// expects. A sum that starts from the wall force is never −0, so adding ±0 leaves it as
+    /// it is, bit for bit.
+    pub lists: Vec<u32>,
     /// The world steps spin-free: these forces are its last ones (its `out` is empty).
     pub live: bool,
 }
 
 impl SpinFreePairs {
     /// Views `pairs`, forces zero, if they are not viewed already.
-    pub fn view(&mut self, pairs: &[Pair]) {
+    pub fn view(&mut self, pairs: &[Pair], adj: &Adjacency) {
         if self.live && self.ij.len() == pairs.len() {
             return;
         }
         self.ij.clear();
         self.ij.extend(pairs.iter().map(|p| [p.i, p.j]));
         self.force.clear();
-        self.force.resize(pairs.len(), [0.0; 4]);
+        self.force.resize(pairs.len() + 1, [0.0; 4]);
+        let zero = (pairs.len() as u32) << 1 | 1;
+        let n = adj.start.len().saturating_sub(1);
+        self.lists.clear();
+        self.lists.resize(n * LIST, zero);
+        for b in 0..n {
+            let e = adj.of(b);
+            if e.len() <= LIST {
+                self.lists[LIST * b..LIST * b + e.len()].copy_from_slice(e);
+            }
+        }
         self.live = true;
+    }
+
+    /// The pairs' forces (without the zero record).
+    pub fn pair_forces_mut(&mut self) -> (&[[u32; 2]], &mut [[f64; 4]]) {
+        let n = self.ij.len();
+        (&self.ij, &mut self.force[..n])
     }
 
     /// Drop the view (the world spins again).
     pub fn clear(&mut self) {
         self.ij.clear();
         self.force.clear();
+        self.lists.clear();
         self.live = false;
     }
 
@@ -49,6 +74,9 @@ impl SpinFreePairs {
             .map_or(Vec3::zeros(), |f| Vec3::new(f[0], f[1], f[2]))
     }
 }
+
+/// Slots of a padded list (`SpinFreePairs::lists`): most genesis balls have fewer entries.
+pub const LIST: usize = 12;
 
 /// Normal forces of a run of pairs (ball indices `ij`) into `force`. The contact states
 /// stay zero: `World::rebuild` clears them in a frictionless world.
@@ -199,8 +227,10 @@ mod tests {
         assert!(far > 20 && touching > 20, "{far} far, {touching} touching");
         assert!(pairs.len() % 4 != 0, "a tail of fewer than four");
         let mut view = SpinFreePairs::default();
-        view.view(&pairs);
-        spin_free_block(&laws, &balls, &view.ij, &mut view.force);
+        let adj = Adjacency::build(n, pairs.iter().map(|p| (p.i, p.j)));
+        view.view(&pairs, &adj);
+        let (ij, force) = view.pair_forces_mut();
+        spin_free_block(&laws, &balls, ij, force);
         for (k, q) in pairs.iter().enumerate() {
             let mut q2 = *q;
             let want = pair_kernel(&laws, &balls, &mut q2, 1e-7).f2;

@@ -379,7 +379,15 @@ impl World {
         carried.sort_unstable_by_key(|p| (p.i, p.j));
         self.bonds.retain(|b| b.intact);
         self.bonds.sort_unstable_by_key(|b| (b.i, b.j));
-        let mut pairs = Vec::with_capacity(cand.len());
+        // Nothing to carry (a frictionless world): the old pairs' allocation takes the new
+        // ones, which spares a fresh one of 56 bytes a pair and its page faults per rebuild.
+        let mut pairs = if carried.is_empty() {
+            let mut v = std::mem::take(&mut carried);
+            v.reserve(cand.len());
+            v
+        } else {
+            Vec::with_capacity(cand.len())
+        };
         let (mut ib, mut ic) = (0usize, 0usize);
         for &(i, j) in &cand {
             let key = (i, j);
@@ -400,14 +408,6 @@ impl World {
             pairs.push(Pair { i, j, contact });
         }
         self.pairs = pairs;
-        self.out.clear();
-        self.spin_free.clear();
-        if self.spins(&laws) {
-            self.out
-                .resize(self.bonds.len() + self.pairs.len(), PairOut::default());
-        } else {
-            self.spin_free.view(&self.pairs);
-        }
         self.adj = Adjacency::build(
             n,
             self.bonds
@@ -415,6 +415,14 @@ impl World {
                 .map(|b| (b.i, b.j))
                 .chain(self.pairs.iter().map(|p| (p.i, p.j))),
         );
+        self.out.clear();
+        self.spin_free.clear();
+        if self.spins(&laws) {
+            self.out
+                .resize(self.bonds.len() + self.pairs.len(), PairOut::default());
+        } else {
+            self.view_spin_free();
+        }
         self.fwall.clear();
         self.fwall.resize(n, Vec3::zeros());
         for w in 0..self.walls.len() {
@@ -425,11 +433,17 @@ impl World {
             st.point_at_build = wall.point;
             st.candidates.clear();
             if st.enabled {
-                for b in 0..n {
-                    if wall.distance(&self.balls.pos[b]) < self.balls.radius[b] + self.skin_m {
-                        st.candidates.push(b as u32);
-                    }
-                }
+                let (balls, skin) = (&self.balls, self.skin_m);
+                st.candidates
+                    .par_extend(
+                        (0..n as u32)
+                            .into_par_iter()
+                            .with_min_len(4096)
+                            .filter(|&b| {
+                                let b = b as usize;
+                                wall.distance(&balls.pos[b]) < balls.radius[b] + skin
+                            }),
+                    );
             }
         }
         self.pos_at_build.clone_from(&self.balls.pos);
@@ -471,41 +485,62 @@ impl World {
         let laws = Laws::from_params(&self.params);
         let nb = self.bonds.len();
         let spin = self.spins(&laws);
-        if spin {
-            if self.out.len() != nb + self.pairs.len() {
-                // Spin-free at the last rebuild (every slot is written below).
-                self.spin_free.clear();
-                self.out.resize(nb + self.pairs.len(), PairOut::default());
-            }
-            let (out_b, out_p) = self.out.split_at_mut(nb);
-            let balls = &self.balls;
-            let mut broke = Vec::new();
-            self.bonds
-                .par_chunks_mut(BOND_CHUNK)
-                .zip(out_b.par_chunks_mut(BOND_CHUNK))
-                .map(|(b, o)| bond_block(&laws, balls, b, o, dt))
-                .collect_into_vec(&mut broke);
-            self.pairs
-                .par_chunks_mut(PAIR_CHUNK)
-                .zip(out_p.par_chunks_mut(PAIR_CHUNK))
-                .for_each(|(p, o)| pair_block(&laws, balls, p, o, dt));
-            if broke.contains(&true) {
-                self.log_cracks(&broke);
-            }
-        } else {
-            // A restored world has no view yet (it is not serialized).
-            self.spin_free.view(&self.pairs);
-            let (sf, balls) = (&mut self.spin_free, &self.balls);
-            sf.ij
-                .par_chunks(PAIR_CHUNK)
-                .zip(sf.force.par_chunks_mut(PAIR_CHUNK))
-                .for_each(|(ij, f)| spin_free_block(&laws, balls, ij, f));
+        if spin && self.out.len() != nb + self.pairs.len() {
+            // Spin-free at the last rebuild (every slot is written below).
+            self.spin_free.clear();
+            self.out.resize(nb + self.pairs.len(), PairOut::default());
         }
-        self.wall_forces();
+        if !spin {
+            // A restored world has no view yet (it is not serialized).
+            self.view_spin_free();
+        }
+        // The wall forces (serial, a few thousand balls) run beside the contact pass: they
+        // read only positions and write only their own arrays.
+        let Self {
+            balls,
+            bonds,
+            pairs,
+            out,
+            spin_free,
+            walls,
+            wall_state,
+            fwall,
+            ..
+        } = self;
+        let balls = &*balls;
+        let mut broke = Vec::new();
+        rayon::join(
+            || wall_forces(walls, wall_state, balls, fwall),
+            || {
+                if spin {
+                    let (out_b, out_p) = out.split_at_mut(nb);
+                    bonds
+                        .par_chunks_mut(BOND_CHUNK)
+                        .zip(out_b.par_chunks_mut(BOND_CHUNK))
+                        .map(|(b, o)| bond_block(&laws, balls, b, o, dt))
+                        .collect_into_vec(&mut broke);
+                    pairs
+                        .par_chunks_mut(PAIR_CHUNK)
+                        .zip(out_p.par_chunks_mut(PAIR_CHUNK))
+                        .for_each(|(p, o)| pair_block(&laws, balls, p, o, dt));
+                } else {
+                    let (ij, force) = spin_free.pair_forces_mut();
+                    ij.par_chunks(PAIR_CHUNK)
+                        .zip(force.par_chunks_mut(PAIR_CHUNK))
+                        .for_each(|(ij, f)| spin_free_block(&laws, balls, ij, f));
+                }
+            },
+        );
+        if broke.contains(&true) {
+            self.log_cracks(&broke);
+        }
         let forces = if spin {
             Forces::Spinning(&self.out)
         } else {
-            Forces::SpinFree(&self.spin_free.force)
+            Forces::SpinFree {
+                force: &self.spin_free.force,
+                lists: &self.spin_free.lists,
+            }
         };
         let max_d2 = gather_and_integrate(
             &mut self.balls,
@@ -527,6 +562,15 @@ impl World {
             self.health_check()?;
         }
         Ok(())
+    }
+
+    /// Step spin-free from now on: the pairs' compact view, and torques zero once (the
+    /// spin-free gather leaves them as they are).
+    fn view_spin_free(&mut self) {
+        if !self.spin_free.live {
+            self.balls.torque.fill(Vec3::zeros());
+        }
+        self.spin_free.view(&self.pairs, &self.adj);
     }
 
     /// Can anything turn a ball? Not without bonds (gapped contacts and flat joints are
@@ -574,31 +618,6 @@ impl World {
                     balls: [balls.id[b.i as usize], balls.id[b.j as usize]],
                 });
             }
-        }
-    }
-
-    /// Wall contact forces (sequential, fixed order; walls touch few balls).
-    fn wall_forces(&mut self) {
-        for st in &self.wall_state {
-            for &b in &st.candidates {
-                self.fwall[b as usize] = Vec3::zeros();
-            }
-        }
-        for (wall, st) in self.walls.iter().zip(self.wall_state.iter_mut()) {
-            let mut force = 0.0;
-            let mut count = 0;
-            for &b in &st.candidates {
-                let b = b as usize;
-                let ov = self.balls.radius[b] - wall.distance(&self.balls.pos[b]);
-                if ov > 0.0 {
-                    let f = st.k_n_per_m * ov;
-                    self.fwall[b] += wall.normal * f;
-                    force += f;
-                    count += 1;
-                }
-            }
-            st.force_n = force;
-            st.contacts = count;
         }
     }
 
@@ -937,6 +956,7 @@ impl World {
             + self.out.capacity() * size_of::<PairOut>()
             + self.spin_free.ij.capacity() * 8
             + self.spin_free.force.capacity() * 32
+            + self.spin_free.lists.capacity() * 4
             + (self.adj.start.capacity() + self.adj.entries.capacity()) * 4
             + (self.fwall.capacity() + self.pos_at_build.capacity()) * v3
             + self
@@ -945,5 +965,31 @@ impl World {
                 .map(|w| w.candidates.capacity() * 4)
                 .sum::<usize>()
             + self.cracks.capacity() * size_of::<Crack>()
+    }
+}
+
+/// Wall contact forces into `fwall` and each wall's total (sequential, fixed order; walls
+/// touch few balls).
+fn wall_forces(walls: &[Wall], wall_state: &mut [WallState], balls: &Balls, fwall: &mut [Vec3]) {
+    for st in wall_state.iter() {
+        for &b in &st.candidates {
+            fwall[b as usize] = Vec3::zeros();
+        }
+    }
+    for (wall, st) in walls.iter().zip(wall_state.iter_mut()) {
+        let mut force = 0.0;
+        let mut count = 0;
+        for &b in &st.candidates {
+            let b = b as usize;
+            let ov = balls.radius[b] - wall.distance(&balls.pos[b]);
+            if ov > 0.0 {
+                let f = st.k_n_per_m * ov;
+                fwall[b] += wall.normal * f;
+                force += f;
+                count += 1;
+            }
+        }
+        st.force_n = force;
+        st.contacts = count;
     }
 }
