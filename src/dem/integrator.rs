@@ -141,8 +141,10 @@ unsafe fn integrate_slab_avx2(s: Slab, adj: &Adjacency, forces: Forces, k: &Kin)
         Forces::SpinFree { force, lists } => integrate_slab_any(s, k, false, |b, f0| {
             let e = adj.of(b);
             let f = if e.len() <= LIST {
+                // The padded list, a fixed-size array: once inlined, a loop of constant
+                // length (unrolled; as a plain slice the genesis ran about 2 % slower).
                 let padded: &[u32; LIST] = lists[LIST * b..LIST * (b + 1)].try_into().unwrap();
-                unsafe { gather_padded_avx2(padded, force, f0) }
+                unsafe { gather_forces_avx2(padded, force, f0) }
             } else {
                 unsafe { gather_forces_avx2(e, force, f0) }
             };
@@ -221,26 +223,6 @@ unsafe fn gather_avx2(entries: &[u32], out: &[PairOut], f0: Vec3) -> (Vec3, Vec3
 #[target_feature(enable = "avx2")]
 #[inline]
 unsafe fn gather_forces_avx2(entries: &[u32], force: &[[f64; 4]], f0: Vec3) -> Vec3 {
-    use std::arch::x86_64::*;
-    let base = force.as_ptr() as *const f64;
-    let sign = [_mm256_set1_pd(-1.0), _mm256_set1_pd(1.0)];
-    let mut f = _mm256_setr_pd(f0.x, f0.y, f0.z, 0.0);
-    for &e in entries {
-        debug_assert!(((e >> 1) as usize) < force.len());
-        let rec = _mm256_loadu_pd(base.add(4 * (e >> 1) as usize));
-        f = _mm256_add_pd(f, _mm256_mul_pd(rec, sign[(e & 1) as usize]));
-    }
-    lanes3(f)
-}
-
-/// `gather_forces_avx2` over a padded list of exactly LIST entries (a fixed trip count).
-///
-/// # Safety
-/// The CPU has AVX2; every entry's interaction index is within `force`.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-#[inline]
-unsafe fn gather_padded_avx2(entries: &[u32; LIST], force: &[[f64; 4]], f0: Vec3) -> Vec3 {
     use std::arch::x86_64::*;
     let base = force.as_ptr() as *const f64;
     let sign = [_mm256_set1_pd(-1.0), _mm256_set1_pd(1.0)];
@@ -336,7 +318,7 @@ mod tests {
             let few = &entries[..LIST - 3];
             let mut padded = [(lean.len() as u32) << 1 | 1; LIST];
             padded[..few.len()].copy_from_slice(few);
-            let h = unsafe { gather_padded_avx2(&padded, &zeroed, f0) };
+            let h = unsafe { gather_forces_avx2(&padded, &zeroed, f0) };
             assert_eq!(bits(&h), bits(&gather_forces(few, &lean, f0)));
         }
     }
