@@ -7,7 +7,7 @@ use rayon::prelude::*;
 use super::adjacency::Adjacency;
 use super::balls::Balls;
 use super::pair_out::PairOut;
-use super::spin_free::LIST;
+use super::spin_free::{I_SLOTS, J_SLOTS, LIST, NOT_SPLIT};
 use super::Vec3;
 
 /// f − α·|f|·sign(v) per component, sign(0) = 0. The sign is built from comparisons, not
@@ -37,7 +37,7 @@ pub enum Forces<'a> {
     /// to step spin-free; one store stream less per ball).
     SpinFree {
         force: &'a [[f64; 4]],
-        /// `spin_free::SpinFreePairs::lists`: each ball's entries padded to `LIST` slots.
+        /// `spin_free::SpinFreePairs::lists`: each ball's records' offsets, split by side.
         lists: &'a [u32],
     },
 }
@@ -132,21 +132,19 @@ fn integrate_slab(s: Slab, adj: &Adjacency, forces: Forces, k: &Kin) -> f64 {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 unsafe fn integrate_slab_avx2(s: Slab, adj: &Adjacency, forces: Forces, k: &Kin) -> f64 {
-    // SAFETY (both gathers): this function runs only on CPUs with AVX2, and the adjacency
-    // indexes the outputs it was built with.
+    // SAFETY (all gathers): this function runs only on CPUs with AVX2, and the adjacency
+    // and the split lists index the outputs they were built with.
     match forces {
         Forces::Spinning(out) => integrate_slab_any(s, k, true, |b, f0| unsafe {
             gather_avx2(adj.of(b), out, f0)
         }),
         Forces::SpinFree { force, lists } => integrate_slab_any(s, k, false, |b, f0| {
-            let e = adj.of(b);
-            let f = if e.len() <= LIST {
-                // The padded list, a fixed-size array: once inlined, a loop of constant
-                // length (unrolled; as a plain slice the genesis ran about 2 % slower).
-                let padded: &[u32; LIST] = lists[LIST * b..LIST * (b + 1)].try_into().unwrap();
-                unsafe { gather_forces_avx2(padded, force, f0) }
+            // A fixed-size array: once inlined, straight-line code (no loop end per ball).
+            let split: &[u32; LIST] = lists[LIST * b..LIST * (b + 1)].try_into().unwrap();
+            let f = if split[0] != NOT_SPLIT {
+                unsafe { gather_split_avx2(split, force, f0) }
             } else {
-                unsafe { gather_forces_avx2(e, force, f0) }
+                unsafe { gather_forces_avx2(adj.of(b), force, f0) }
             };
             (f, Vec3::zeros())
         }),
@@ -235,6 +233,32 @@ unsafe fn gather_forces_avx2(entries: &[u32], force: &[[f64; 4]], f0: Vec3) -> V
     lanes3(f)
 }
 
+/// `gather_forces` over a split list (`spin_free::SpinFreePairs::lists`): the j part's
+/// records added, then the i part's subtracted (f − r is f + (−1)·r bit for bit), one load
+/// and one addition per slot.
+///
+/// # Safety
+/// The CPU has AVX2; every slot is the byte offset of a record within `force`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn gather_split_avx2(split: &[u32; LIST], force: &[[f64; 4]], f0: Vec3) -> Vec3 {
+    use std::arch::x86_64::*;
+    let base = force.as_ptr() as *const u8;
+    let rec = |slot: u32| {
+        debug_assert!((slot as usize) < std::mem::size_of_val(force));
+        _mm256_loadu_pd(base.add(slot as usize) as *const f64)
+    };
+    let mut f = _mm256_setr_pd(f0.x, f0.y, f0.z, 0.0);
+    for &slot in &split[..J_SLOTS] {
+        f = _mm256_add_pd(f, rec(slot));
+    }
+    for &slot in &split[J_SLOTS..J_SLOTS + I_SLOTS] {
+        f = _mm256_sub_pd(f, rec(slot));
+    }
+    lanes3(f)
+}
+
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 #[inline]
@@ -274,6 +298,7 @@ fn integrate_slab_any(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dem::spin_free::split;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
@@ -311,15 +336,33 @@ mod tests {
             let bits = |x: &Vec3| x.map(f64::to_bits);
             assert_eq!((bits(&a), bits(&b)), (bits(&c), bits(&d)));
             assert_eq!((bits(&e), bits(&g)), (bits(&c), bits(&c)));
-            // The padded list (spin-free worlds): the first LIST − 3 entries, then the
-            // padding entries of a zero record after the last one, against the plain sum.
+            // Split lists (spin-free worlds), built as `SpinFreePairs::view` builds them: a
+            // ball's j entries then its i entries, each part short of full, against the
+            // plain sum over the same entries with their side bits.
             let mut zeroed = lean.clone();
             zeroed.push([0.0; 4]);
-            let few = &entries[..LIST - 3];
-            let mut padded = [(lean.len() as u32) << 1 | 1; LIST];
-            padded[..few.len()].copy_from_slice(few);
-            let h = unsafe { gather_forces_avx2(&padded, &zeroed, f0) };
-            assert_eq!(bits(&h), bits(&gather_forces(few, &lean, f0)));
+            let record = std::mem::size_of::<[f64; 4]>() as u32;
+            for (nj, ni) in [(3, 7), (J_SLOTS, I_SLOTS), (0, 2), (5, 0)] {
+                let ball: Vec<u32> = (0..nj as u32)
+                    .map(|k| (7 * k % 50) << 1 | 1)
+                    .chain((0..ni as u32).map(|k| (11 * k + 3) % 50 << 1))
+                    .collect();
+                let mut list = [lean.len() as u32 * record; LIST];
+                split(&ball, record, &mut list);
+                assert_ne!(list[0], NOT_SPLIT);
+                let h = unsafe { gather_split_avx2(&list, &zeroed, f0) };
+                assert_eq!(
+                    bits(&h),
+                    bits(&gather_forces(&ball, &lean, f0)),
+                    "{nj} + {ni}"
+                );
+            }
+            // Too many on one side, or an i entry before a j entry: the plain list.
+            for ball in [vec![1; J_SLOTS + 1], vec![0; I_SLOTS + 1], vec![2, 3]] {
+                let mut list = [0; LIST];
+                split(&ball, record, &mut list);
+                assert_eq!(list[0], NOT_SPLIT, "{ball:?}");
+            }
         }
     }
 }

@@ -123,27 +123,36 @@ fn pairs_by_cells(pos: &[Vec3], radius: &[f64], margin: f64, vector: bool) -> Ve
             out
         })
         .collect();
-    // Counting sort by i, then each ball's few j in order: sorted by (i, j).
-    let mut first = vec![0u32; n + 1];
-    for &(i, _) in found.iter().flatten() {
-        first[i as usize + 1] += 1;
+    // Two stable counting sorts, by j and then by i: sorted by (i, j) without comparing.
+    let m = found.iter().map(Vec::len).sum();
+    let by_j = counting_sort(found.iter().flatten().copied(), m, n, |p| p.1);
+    counting_sort(by_j.iter().copied(), m, n, |p| p.0)
+}
+
+/// The `m` pairs of `items` ordered by `key` (a ball index below `n`), stable.
+fn counting_sort<I>(
+    items: I,
+    m: usize,
+    n: usize,
+    key: impl Fn(&(u32, u32)) -> u32,
+) -> Vec<(u32, u32)>
+where
+    I: Iterator<Item = (u32, u32)> + Clone,
+{
+    let mut next = vec![0u32; n + 1];
+    for p in items.clone() {
+        next[key(&p) as usize + 1] += 1;
     }
     for b in 0..n {
-        first[b + 1] += first[b];
+        next[b + 1] += next[b];
     }
-    let mut next = first.clone();
-    let mut js = vec![0u32; first[n] as usize];
-    for &(i, j) in found.iter().flatten() {
-        js[next[i as usize] as usize] = j;
-        next[i as usize] += 1;
+    let mut out = vec![(0, 0); m];
+    for p in items {
+        let slot = &mut next[key(&p) as usize];
+        out[*slot as usize] = p;
+        *slot += 1;
     }
-    let mut pairs = Vec::with_capacity(js.len());
-    for i in 0..n {
-        let run = &mut js[first[i] as usize..first[i + 1] as usize];
-        run.sort_unstable();
-        pairs.extend(run.iter().map(|&j| (i as u32, j)));
-    }
-    pairs
+    out
 }
 
 /// Entries past the end of the cell-ordered arrays (a four-wide read's overhang).

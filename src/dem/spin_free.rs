@@ -21,11 +21,15 @@ pub struct SpinFreePairs {
     /// Force on ball j in the last step, N (x, y, z and an unused zero), one per pair and
     /// then a zero record that the pass never writes (`lists`' padding points at it).
     pub force: Vec<[f64; 4]>,
-    /// Each ball's adjacency entries padded to LIST slots with entries of the zero record
-    /// (balls with more than LIST entries keep their plain list): the gather then runs the
-    /// same number of additions for every ball and its loop ends where the branch predictor
-    /// expects. A sum that starts from the wall force is never −0, so adding ±0 leaves it as
-    /// it is, bit for bit.
+    /// Each ball's entries as byte offsets of their records in `force`, LIST slots a ball:
+    /// the pairs where the ball is j (force added) in the first J_SLOTS, those where it is i
+    /// (subtracted) in the rest, each part padded with the zero record at the end of
+    /// `force`. A ball's entries are in pair order, and pairs are sorted by (i, j), so all
+    /// its j entries come first: the padded sum takes them in the same order, and adding
+    /// or subtracting +0 leaves a sum that starts from the wall force as it is, bit for bit
+    /// (it is never −0). The gather then needs no side bits and no loop end per ball. A
+    /// ball with more entries on either side than its part holds gets NOT_SPLIT in its
+    /// first slot and keeps its plain adjacency list.
     pub lists: Vec<u32>,
     /// The world steps spin-free: these forces are its last ones (its `out` is empty).
     pub live: bool,
@@ -41,15 +45,18 @@ impl SpinFreePairs {
         self.ij.extend(pairs.iter().map(|p| [p.i, p.j]));
         self.force.clear();
         self.force.resize(pairs.len() + 1, [0.0; 4]);
-        let zero = (pairs.len() as u32) << 1 | 1;
         let n = adj.start.len().saturating_sub(1);
         self.lists.clear();
-        self.lists.resize(n * LIST, zero);
-        for b in 0..n {
-            let e = adj.of(b);
-            if e.len() <= LIST {
-                self.lists[LIST * b..LIST * b + e.len()].copy_from_slice(e);
+        // Byte offsets must fit a u32 (below 134 million pairs); past that, plain lists.
+        let record = std::mem::size_of::<[f64; 4]>();
+        match u32::try_from(pairs.len() * record) {
+            Ok(zero) if zero < NOT_SPLIT => {
+                self.lists.resize(n * LIST, zero);
+                for (b, list) in self.lists.chunks_exact_mut(LIST).enumerate() {
+                    split(adj.of(b), record as u32, list);
+                }
             }
+            _ => self.lists.resize(n * LIST, NOT_SPLIT),
         }
         self.live = true;
     }
@@ -75,8 +82,31 @@ impl SpinFreePairs {
     }
 }
 
-/// Slots of a padded list (`SpinFreePairs::lists`): most genesis balls have fewer entries.
-pub const LIST: usize = 12;
+/// Slots of a ball's split list (`SpinFreePairs::lists`) for the pairs where it is j; the
+/// next I_SLOTS for those where it is i. At 10 + 10 about 98 % of a genesis' balls fit.
+pub const J_SLOTS: usize = 10;
+pub const I_SLOTS: usize = 10;
+pub const LIST: usize = J_SLOTS + I_SLOTS;
+/// First slot of a ball that keeps its plain adjacency list.
+pub const NOT_SPLIT: u32 = u32::MAX;
+
+/// Fill `list` (LIST slots, preset to the zero record's offset) from a ball's adjacency
+/// entries, or mark it NOT_SPLIT where they do not fit or are not all j before all i.
+pub(crate) fn split(entries: &[u32], record: u32, list: &mut [u32]) {
+    let nj = entries.iter().take_while(|&&e| e & 1 == 1).count();
+    let (js, is) = entries.split_at(nj);
+    if js.len() > J_SLOTS || is.len() > I_SLOTS || is.iter().any(|&e| e & 1 == 1) {
+        list[0] = NOT_SPLIT;
+        return;
+    }
+    let offset = |e: &u32| (e >> 1) * record;
+    for (slot, e) in list[..J_SLOTS].iter_mut().zip(js) {
+        *slot = offset(e);
+    }
+    for (slot, e) in list[J_SLOTS..].iter_mut().zip(is) {
+        *slot = offset(e);
+    }
+}
 
 /// Normal forces of a run of pairs (ball indices `ij`) into `force`. The contact states
 /// stay zero: `World::rebuild` clears them in a frictionless world.
@@ -137,14 +167,18 @@ unsafe fn block_avx2(laws: &Laws, balls: &Balls, ij: &[[u32; 2]], force: &mut [[
         let q = &ij[4 * g..4 * g + 4];
         let f = &mut force[4 * g..4 * g + 4];
         // A four-f64 read of the last ball's centre would run past the array.
-        if q.iter().any(|p| p[1] as usize + 1 >= n_balls) {
+        let top = q.iter().fold(0, |m, p| m.max(p[0]).max(p[1]));
+        if top as usize + 1 >= n_balls {
             block_any(laws, balls, q, f);
             continue;
         }
         let centre = |b: u32| _mm256_loadu_pd(centres.add(3 * b as usize));
         let [x, y, z, _] =
             transpose4([0, 1, 2, 3].map(|l| _mm256_sub_pd(centre(q[l][1]), centre(q[l][0]))));
-        let rsum = |l: usize| r[q[l][0] as usize] + r[q[l][1] as usize];
+        // SAFETY: every index is below n_balls − 1 (`top`, above), so within `r`.
+        let rsum = |l: usize| unsafe {
+            r.get_unchecked(q[l][0] as usize) + r.get_unchecked(q[l][1] as usize)
+        };
         let rs = _mm256_set_pd(rsum(3), rsum(2), rsum(1), rsum(0));
         // (x² + y²) + z², as Vector3::norm_squared.
         let d2 = _mm256_add_pd(

@@ -2,6 +2,9 @@
 //! shear, bending, twist, wall) its eigenfrequency bound λ = k·Σ(inverse effective masses)
 //! is added to both balls; Δt_crit = 2/√(max per-ball sum), exact for a single spring.
 
+use rayon::prelude::*;
+
+use super::adjacency::Adjacency;
 use super::balls::Balls;
 use super::bond::Bond;
 use super::interaction::Pair;
@@ -17,6 +20,7 @@ pub fn critical_dt(
     balls: &Balls,
     pairs: &[Pair],
     bonds: &[Bond],
+    adj: &Adjacency,
     laws: &Laws,
     walls: &[WallState],
     shear_free: bool,
@@ -25,55 +29,69 @@ pub fn critical_dt(
     if n == 0 {
         return f64::INFINITY;
     }
-    let mut lam = vec![0.0f64; n];
-    // Per ball, once (the same values the per-spring terms would divide out again): 1/m,
-    // 1/I and the inverse "mass" seen by a shear spring at the contact point, 1/m + R²/I.
-    let inv: Vec<[f64; 3]> = (0..n)
-        .map(|b| {
-            let (m, r, i) = (balls.mass[b], balls.radius[b], balls.inertia[b]);
-            [1.0 / m, 1.0 / m + r * r / i, 1.0 / i]
-        })
-        .collect();
-    let minv = |b: usize| inv[b][0];
-    let tinv = |b: usize| inv[b][1];
-    let iinv = |b: usize| inv[b][2];
-    let mut add = |i: usize, j: usize, kn: f64, ks: f64, kb: f64, kt: f64| {
-        let l =
-            kn * (minv(i) + minv(j)) + ks * (tinv(i) + tinv(j)) + (kb + kt) * (iinv(i) + iinv(j));
-        lam[i] += l;
-        lam[j] += l;
+    // Per ball: 1/m, the inverse "mass" seen by a shear spring at the contact point
+    // (1/m + R²/I) and 1/I.
+    let inv = |b: usize| {
+        let (m, r, i) = (balls.mass[b], balls.radius[b], balls.inertia[b]);
+        [1.0 / m, 1.0 / m + r * r / i, 1.0 / i]
+    };
+    let spring = |i: u32, j: u32, kn: f64, ks: f64, kb: f64, kt: f64| {
+        let (a, b) = (inv(i as usize), inv(j as usize));
+        kn * (a[0] + b[0]) + ks * (a[1] + b[1]) + (kb + kt) * (a[2] + b[2])
     };
     let idle_shear = shear_free && laws.contact.frictionless();
     let pair_stiffness = |r: f64| {
         let (kn, ks) = laws.contact.stiffness(r);
         (kn, if idle_shear { 0.0 } else { ks })
     };
-    for p in pairs {
-        let (i, j) = (p.i as usize, p.j as usize);
-        let (kn, ks) = pair_stiffness(0.5 * (balls.radius[i] + balls.radius[j]));
-        add(i, j, kn, ks, 0.0, 0.0);
-    }
-    for b in bonds {
-        let (i, j) = (b.i as usize, b.j as usize);
-        let (r1, r2) = (balls.radius[i], balls.radius[j]);
-        let (kn, ks) = laws.contact.stiffness(0.5 * (r1 + r2));
-        add(i, j, kn, ks, 0.0, 0.0);
-        if b.intact {
-            let [bn, bs, bb, bt] = laws.stiffness(b, r1, r2);
-            add(i, j, bn, bs, bb, bt);
-        }
-    }
+    // Each ball sums its springs from its adjacency list, in the order of a serial pass
+    // over the pairs and then the bonds (entries are in interaction order, bonds first),
+    // so the sums do not depend on the thread count.
+    let nb = bonds.len();
+    let mut lam: Vec<f64> = (0..n)
+        .into_par_iter()
+        .with_min_len(1024)
+        .map(|b| {
+            let entries = adj.of(b);
+            let mut sum = 0.0;
+            for k in entries.iter().map(|&e| (e >> 1) as usize) {
+                if k >= nb {
+                    let p = &pairs[k - nb];
+                    let r = 0.5 * (balls.radius[p.i as usize] + balls.radius[p.j as usize]);
+                    let (kn, ks) = pair_stiffness(r);
+                    sum += spring(p.i, p.j, kn, ks, 0.0, 0.0);
+                }
+            }
+            for k in entries.iter().map(|&e| (e >> 1) as usize) {
+                if k < nb {
+                    let bond = &bonds[k];
+                    let (r1, r2) = (balls.radius[bond.i as usize], balls.radius[bond.j as usize]);
+                    let (kn, ks) = laws.contact.stiffness(0.5 * (r1 + r2));
+                    sum += spring(bond.i, bond.j, kn, ks, 0.0, 0.0);
+                    if bond.intact {
+                        let [bn, bs, bb, bt] = laws.stiffness(bond, r1, r2);
+                        sum += spring(bond.i, bond.j, bn, bs, bb, bt);
+                    }
+                }
+            }
+            sum
+        })
+        .collect();
     for w in walls.iter().filter(|w| w.enabled) {
         for &b in &w.candidates {
-            lam[b as usize] += w.k_n_per_m * minv(b as usize);
+            lam[b as usize] += w.k_n_per_m * inv(b as usize)[0];
         }
     }
     // A ball without neighbours yet still needs a step that resolves its first contact.
-    let mut max_lam = 0.0f64;
-    for b in 0..n {
-        let (kn, ks) = pair_stiffness(balls.radius[b]);
-        let single = 2.0 * (kn * 2.0 * minv(b) + ks * 2.0 * tinv(b));
-        max_lam = max_lam.max(lam[b].max(single));
-    }
+    let max_lam = lam
+        .par_iter()
+        .enumerate()
+        .with_min_len(1024)
+        .map(|(b, &l)| {
+            let (kn, ks) = pair_stiffness(balls.radius[b]);
+            let m = inv(b);
+            l.max(2.0 * (kn * 2.0 * m[0] + ks * 2.0 * m[1]))
+        })
+        .reduce(|| 0.0, f64::max);
     2.0 / max_lam.sqrt()
 }

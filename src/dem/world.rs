@@ -288,10 +288,45 @@ impl World {
     }
 
     fn wall_k(&self, wall: usize) -> f64 {
+        self.wall_k_at(wall, self.balls.mean_radius())
+    }
+
+    /// `wall_k` given the balls' mean radius (a rebuild computes it once for every wall).
+    fn wall_k_at(&self, wall: usize, mean_radius_m: f64) -> f64 {
         self.walls[wall].stiffness_n_per_m.unwrap_or_else(|| {
             let laws = Laws::from_params(&self.params);
-            self.params.wall_stiffness_factor * laws.contact.stiffness(self.balls.mean_radius()).0
+            self.params.wall_stiffness_factor * laws.contact.stiffness(mean_radius_m).0
         })
+    }
+
+    /// Every enabled wall's candidates (balls within radius + skin of its plane), in ball
+    /// order, from one parallel pass over the balls for all walls.
+    fn find_wall_candidates(&mut self) {
+        const BALLS_PER_TASK: usize = 2048;
+        let enabled: Vec<usize> = (0..self.walls.len())
+            .filter(|&w| self.wall_state[w].enabled)
+            .collect();
+        let (balls, walls, skin) = (&self.balls, &self.walls, self.skin_m);
+        let n = balls.len();
+        let found: Vec<Vec<Vec<u32>>> = (0..n.div_ceil(BALLS_PER_TASK))
+            .into_par_iter()
+            .map(|task| {
+                let mut near = vec![Vec::new(); enabled.len()];
+                for b in task * BALLS_PER_TASK..((task + 1) * BALLS_PER_TASK).min(n) {
+                    let (x, reach) = (&balls.pos[b], balls.radius[b] + skin);
+                    for (list, &w) in near.iter_mut().zip(&enabled) {
+                        if walls[w].distance(x) < reach {
+                            list.push(b as u32);
+                        }
+                    }
+                }
+                near
+            })
+            .collect();
+        for (slot, &w) in enabled.iter().enumerate() {
+            let list = &mut self.wall_state[w].candidates;
+            list.extend(found.iter().flat_map(|near| near[slot].iter().copied()));
+        }
     }
 
     pub fn time_s(&self) -> f64 {
@@ -355,10 +390,8 @@ impl World {
                 });
             }
         }
-        self.skin_m = self
-            .settings
-            .verlet_skin_m
-            .unwrap_or(0.25 * self.balls.mean_radius());
+        let mean_r = self.balls.mean_radius();
+        self.skin_m = self.settings.verlet_skin_m.unwrap_or(0.25 * mean_r);
         let cand = candidate_pairs(&self.balls.pos, &self.balls.radius, self.skin_m);
         let laws = Laws::from_params(&self.params);
 
@@ -426,26 +459,13 @@ impl World {
         self.fwall.clear();
         self.fwall.resize(n, Vec3::zeros());
         for w in 0..self.walls.len() {
-            let k = self.wall_k(w);
-            let wall = &self.walls[w];
+            let k = self.wall_k_at(w, mean_r);
             let st = &mut self.wall_state[w];
             st.k_n_per_m = k;
-            st.point_at_build = wall.point;
+            st.point_at_build = self.walls[w].point;
             st.candidates.clear();
-            if st.enabled {
-                let (balls, skin) = (&self.balls, self.skin_m);
-                st.candidates
-                    .par_extend(
-                        (0..n as u32)
-                            .into_par_iter()
-                            .with_min_len(4096)
-                            .filter(|&b| {
-                                let b = b as usize;
-                                wall.distance(&balls.pos[b]) < balls.radius[b] + skin
-                            }),
-                    );
-            }
         }
+        self.find_wall_candidates();
         self.pos_at_build.clone_from(&self.balls.pos);
         let dt = match self.settings.fixed_dt_s {
             Some(dt) => dt,
@@ -455,6 +475,7 @@ impl World {
                         &self.balls,
                         &self.pairs,
                         &self.bonds,
+                        &self.adj,
                         &laws,
                         &self.wall_state,
                         self.settings.shear_free_dt,
