@@ -29,12 +29,17 @@ pub fn critical_dt(
     if n == 0 {
         return f64::INFINITY;
     }
-    // Per ball: 1/m, the inverse "mass" seen by a shear spring at the contact point
-    // (1/m + R²/I) and 1/I.
-    let inv = |b: usize| {
-        let (m, r, i) = (balls.mass[b], balls.radius[b], balls.inertia[b]);
-        [1.0 / m, 1.0 / m + r * r / i, 1.0 / i]
-    };
+    // Per ball, once (each spring reads them from both its balls' sums): 1/m, the inverse
+    // "mass" seen by a shear spring at the contact point (1/m + R²/I) and 1/I.
+    let inverse: Vec<[f64; 3]> = (0..n)
+        .into_par_iter()
+        .with_min_len(1024)
+        .map(|b| {
+            let (m, r, i) = (balls.mass[b], balls.radius[b], balls.inertia[b]);
+            [1.0 / m, 1.0 / m + r * r / i, 1.0 / i]
+        })
+        .collect();
+    let inv = |b: usize| inverse[b];
     let spring = |i: u32, j: u32, kn: f64, ks: f64, kb: f64, kt: f64| {
         let (a, b) = (inv(i as usize), inv(j as usize));
         kn * (a[0] + b[0]) + ks * (a[1] + b[1]) + (kb + kt) * (a[2] + b[2])
