@@ -146,7 +146,7 @@ pub fn run(args: Args) -> Result<()> {
     if args.threads.contains(&0) {
         bail!("--threads: a thread count must be at least 1");
     }
-    if args.genesis.genesis {
+    if args.genesis.genesis && args.time_to_solution.is_empty() {
         return crate::bench::genesis::run(&args.genesis, &args.threads, args.seed);
     }
     crate::io::check_count("--steps", args.steps as usize)?;
@@ -374,7 +374,19 @@ pub fn run(args: Args) -> Result<()> {
         None
     };
     if !args.time_to_solution.is_empty() {
-        time_to_solution(&args, &said, t_start, memory.as_ref())?;
+        // With --genesis: the genesis table too, timed after the engine bench (alone on
+        // the machine, like every timing here) and kept for the report.
+        let genesis = if args.genesis.genesis {
+            eprintln!("time to solution: the genesis table ...");
+            let (rows, threads) =
+                crate::bench::genesis::measure(&args.genesis, &args.threads, args.seed)?;
+            let text = crate::bench::genesis::text(&rows, args.genesis.genesis_schedule, threads);
+            print!("{text}");
+            Some(text)
+        } else {
+            None
+        };
+        time_to_solution(&args, &said, t_start, memory.as_ref(), genesis.as_deref())?;
     }
     if args.json {
         let report = BenchReport {
@@ -446,6 +458,7 @@ fn time_to_solution(
     said: &[String],
     t_start: std::time::Instant,
     memory: Option<&bench::MemoryFigure>,
+    genesis: Option<&str>,
 ) -> Result<()> {
     use crate::virtual_lab::TestSpec;
     let scratch = args.cache.join("time_to_solution");
@@ -636,6 +649,7 @@ fn time_to_solution(
                 .map(|(m, _, p, e)| (m, p.clone(), e.clone())),
             measured_ucs: measured.as_ref().map(|(_, u, _, _)| u),
             mix: &mix,
+            genesis,
         });
         perf::write(dir, &text)?;
         println!("wrote {}", dir.join("README.md").display());

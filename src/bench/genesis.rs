@@ -15,7 +15,8 @@ use crate::virtual_lab::SampleSpec;
 #[derive(clap::Args, Debug, Clone)]
 pub struct GenesisArgs {
     /// Time the sample genesis instead of the loading steps: one genesis per ball count
-    /// of `--genesis-balls`, on a pool of the largest `--threads`, never cached.
+    /// of `--genesis-balls`, on a pool of the largest `--threads`, never cached. With
+    /// --time-to-solution: after the engine bench, and written into the --report.
     #[arg(long)]
     pub genesis: bool,
     /// About this many balls per genesis (the 160 mm cube's L/Dmin is chosen to give them).
@@ -209,8 +210,55 @@ pub fn table(rows: &[GenesisRow], schedule: GenesisSchedule, threads: usize) -> 
     s
 }
 
-/// Run the genesis bench and print its table.
-pub fn run(args: &GenesisArgs, threads: &[usize], seed: u64) -> Result<()> {
+/// The genesis goals of the speed issue: (balls, wall s at most).
+pub const GOALS: [(usize, f64); 2] = [(12_100, 15.0), (95_000, 180.0)];
+
+/// The genesis goals, computed from the table's rows: the row nearest each goal's ball
+/// count (within 10 %) against its wall time, and the fitted exponent against n log n's
+/// over the same span.
+pub fn goal_lines(rows: &[GenesisRow]) -> Vec<String> {
+    let mut out = Vec::new();
+    for (goal_balls, goal_s) in GOALS {
+        let near = rows
+            .iter()
+            .filter(|r| (r.balls as f64 / goal_balls as f64 - 1.0).abs() <= 0.1)
+            .min_by_key(|r| r.balls.abs_diff(goal_balls));
+        if let Some(r) = near {
+            out.push(format!(
+                "goal: {goal_balls} balls in <= {}: {} balls in {} wall ({} CPU), {}",
+                crate::io::duration_text(goal_s),
+                r.balls,
+                crate::io::duration_text(r.wall_s),
+                crate::io::duration_text(r.cpu_s),
+                if r.wall_s <= goal_s { "met" } else { "NOT met" }
+            ));
+        }
+    }
+    let (lo, hi) = match (
+        rows.iter().map(|r| r.balls).min(),
+        rows.iter().map(|r| r.balls).max(),
+    ) {
+        (Some(a), Some(b)) if a > 1 && b > a => (a as f64, b as f64),
+        _ => return out,
+    };
+    if let Some(e) = fitted_exponent(rows) {
+        // n log n, as a power law over the table's span.
+        let nlogn = ((hi * hi.ln()) / (lo * lo.ln())).ln() / (hi / lo).ln();
+        out.push(format!(
+            "goal: cost no faster than n log n: wall s ∝ balls^{e:.2} over {lo:.0}-{hi:.0} balls, n log n's exponent over that span {nlogn:.2}: {}",
+            if e <= nlogn { "met" } else { "NOT met" }
+        ));
+    }
+    out
+}
+
+/// Time one genesis per ball count of `args` on a pool of the largest of `threads`; the
+/// rows and the pool's thread count.
+pub fn measure(
+    args: &GenesisArgs,
+    threads: &[usize],
+    seed: u64,
+) -> Result<(Vec<GenesisRow>, usize)> {
     if args.genesis_balls.is_empty() {
         bail!("--genesis-balls needs at least one ball count");
     }
@@ -234,7 +282,23 @@ pub fn run(args: &GenesisArgs, threads: &[usize], seed: u64) -> Result<()> {
         );
         rows.push(row);
     }
-    print!("{}", table(&rows, args.genesis_schedule, threads));
+    Ok((rows, threads))
+}
+
+/// The table and the goal lines, as `rockfit bench --genesis` prints them.
+pub fn text(rows: &[GenesisRow], schedule: GenesisSchedule, threads: usize) -> String {
+    let mut s = table(rows, schedule, threads);
+    for l in goal_lines(rows) {
+        s += &l;
+        s += "\n";
+    }
+    s
+}
+
+/// Run the genesis bench and print its table.
+pub fn run(args: &GenesisArgs, threads: &[usize], seed: u64) -> Result<()> {
+    let (rows, threads) = measure(args, threads, seed)?;
+    print!("{}", text(&rows, args.genesis_schedule, threads));
     Ok(())
 }
 
@@ -270,6 +334,37 @@ mod tests {
         assert!((e - 1.3).abs() < 1e-9, "{e}");
         assert!(table(&rows, GenesisSchedule::Standard, 1).contains("e = 1.30"));
         assert!(fitted_exponent(&rows[..1]).is_none());
+        // 1e5 balls stand for the 95,000 goal (within 10 %), 1e4 for none; 1.3 grows faster
+        // than n log n (1.11 over 1e3-1e5).
+        let goals = goal_lines(&rows);
+        assert_eq!(goals.len(), 2, "{goals:?}");
+        assert!(goals[0].contains(": 100000 balls in"), "{goals:?}");
+        assert!(goals[1].contains("balls^1.30 over 1000-100000 balls, n log n's exponent over that span 1.11: NOT met"), "{goals:?}");
+    }
+
+    #[test]
+    fn goal_lines_judge_the_rows_nearest_the_goals() {
+        // Linear cost, 1.1 s per 1,000 balls: 12,017 balls in 13.2 s, 94,000 in 103 s.
+        let rows: Vec<GenesisRow> = [998, 12_017, 94_000]
+            .iter()
+            .map(|&n| row(n, 1.1e-3 * n as f64))
+            .collect();
+        let goals = goal_lines(&rows);
+        assert_eq!(goals.len(), 3, "{goals:?}");
+        assert!(goals[0].starts_with("goal: 12100 balls in <= 15 s: 12017 balls in 13 s wall"));
+        assert!(goals[0].ends_with(", met"), "{goals:?}");
+        assert!(
+            goals[1].starts_with("goal: 95000 balls in <= 3 min 0 s: 94000 balls in 1 min 43 s")
+        );
+        assert!(
+            goals[2].contains("balls^1.00") && goals[2].ends_with(": met"),
+            "{goals:?}"
+        );
+        // Slower than the goal: not met; no row within 10 % of a goal: no line for it.
+        let slow = [row(12_500, 16.0), row(50_000, 70.0)];
+        let goals = goal_lines(&slow);
+        assert!(goals[0].ends_with("NOT met"), "{goals:?}");
+        assert!(!goals.iter().any(|l| l.contains("95000")), "{goals:?}");
     }
 
     #[test]

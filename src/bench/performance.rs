@@ -570,6 +570,8 @@ pub struct PerfReport<'a> {
     pub measured_ucs: Option<&'a TtsLine>,
     /// The whole campaign at the first resolution (one seed), the campaign's way.
     pub mix: &'a CampaignSlice,
+    /// `rockfit bench --genesis`'s table and goal lines (`bench::genesis::text`).
+    pub genesis: Option<&'a str>,
 }
 
 /// A measured UCS test against the projection's.
@@ -617,7 +619,16 @@ pub fn render(r: &PerfReport) -> String {
         s += l;
         s += "\n";
     }
-    s += "```\n\n## Whole tests\n\n";
+    s += "```\n\n";
+    if let Some(g) = r.genesis {
+        s += "## Genesis (`rockfit bench --genesis`)\n\n";
+        s += "The packing alone, as every sample is made (placement, growth, equilibrium, \
+              isotropic stress, floaters), then bonded with Table 4; one genesis per ball \
+              count, never cached.\n\n```\n";
+        s += g;
+        s += "```\n\n";
+    }
+    s += "## Whole tests\n\n";
     s += "| test | L/Dmin | balls | bonds | steps | genesis wall / CPU | test wall / CPU | total wall | peak, MPa |\n";
     s += "|---|---|---|---|---|---|---|---|---|\n";
     let measured = r.measured.iter().flat_map(|(m, _, _)| m.tests.iter());
@@ -1028,6 +1039,9 @@ mod tests {
                 measured,
                 measured_ucs,
                 mix: &mix,
+                genesis: Some(
+                    "goal: 12100 balls in <= 15 s: 12017 balls in 13 s wall (25 s CPU), met\n",
+                ),
             })
         };
         // The slice at the high resolution: a and b at twice their steps, 1 s CPU per step,
@@ -1058,6 +1072,11 @@ mod tests {
         assert!(with.contains("| ucs | 60 | 64000 |"), "{with}");
         assert!(with.contains("Checked by the first true-triaxial test measured at L/Dmin 60"));
         assert!(with.contains("On the same sample, the UCS test"), "{with}");
+        assert!(
+            with.contains("## Genesis (`rockfit bench --genesis`)")
+                && with.contains("```\ngoal: 12100 balls in <= 15 s: 12017 balls in 13 s wall (25 s CPU), met\n```"),
+            "{with}"
+        );
         assert!(
             with.contains("the mean test 0.682× the timed state's steps"),
             "{with}"
