@@ -41,6 +41,19 @@ fn bench_refuses_bad_inputs() {
             1,
         ),
         o(
+            "genesis_balls_few",
+            "bench --genesis --genesis-balls 50",
+            "--genesis-balls",
+            1,
+        ),
+        // Refused before the engine bench, not after it (the genesis table runs later).
+        o(
+            "genesis_balls_few_with_time_to_solution",
+            "bench --genesis --genesis-balls 1000,50 --time-to-solution 15",
+            "--genesis-balls",
+            1,
+        ),
+        o(
             "yade_rate",
             "bench --yade-particle-steps-per-s -1",
             "--yade-particle-steps-per-s",

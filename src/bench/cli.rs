@@ -146,6 +146,9 @@ pub fn run(args: Args) -> Result<()> {
     if args.threads.contains(&0) {
         bail!("--threads: a thread count must be at least 1");
     }
+    if args.genesis.genesis {
+        args.genesis.validate()?;
+    }
     if args.genesis.genesis && args.time_to_solution.is_empty() {
         return crate::bench::genesis::run(&args.genesis, &args.threads, args.seed);
     }

@@ -29,6 +29,19 @@ pub struct GenesisArgs {
     pub genesis_schedule: GenesisSchedule,
 }
 
+impl GenesisArgs {
+    /// Refuse an empty or too small `--genesis-balls` (checked before any timing starts).
+    pub fn validate(&self) -> Result<()> {
+        if self.genesis_balls.is_empty() {
+            bail!("--genesis-balls needs at least one ball count");
+        }
+        if let Some(&b) = self.genesis_balls.iter().find(|&&b| b < 100) {
+            bail!("--genesis-balls: a ball count must be at least 100, got {b}");
+        }
+        Ok(())
+    }
+}
+
 fn parse_schedule(s: &str) -> Result<GenesisSchedule, String> {
     match s {
         "standard" => Ok(GenesisSchedule::Standard),
@@ -259,12 +272,7 @@ pub fn measure(
     threads: &[usize],
     seed: u64,
 ) -> Result<(Vec<GenesisRow>, usize)> {
-    if args.genesis_balls.is_empty() {
-        bail!("--genesis-balls needs at least one ball count");
-    }
-    if let Some(&b) = args.genesis_balls.iter().find(|&&b| b < 100) {
-        bail!("--genesis-balls: a ball count must be at least 100, got {b}");
-    }
+    args.validate()?;
     let threads = threads.iter().copied().max().unwrap_or(1);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
