@@ -1,10 +1,12 @@
-//! Hidden-effect tests of `rockfit diagnose` (issue 11, item 5): "measured" lab files made
+//! Hidden-effect tests of `rockfit diagnose` (issues 11 and 38): "measured" lab files made
 //! in a temp folder from the DEM engine with an extension switched on at values the
 //! diagnosis is not told (or an analytic toe curve / σ2 gain laid on engine data), plus
-//! lab-like noise; the diagnosis, given the base parameters, must flag the effect and name
-//! the right cause id, and clean controls (base model at other seeds, or other parameter
-//! values given as the base) must come back `none`. Prints the hit and false-alarm rates.
-//! CI-sized: L/Dmin 6 cubes, discs at the minimum D/Dmin, 2 diagnosis seeds.
+//! lab-like noise. The repair cases start from a base the diagnosis calibrates itself (the
+//! parallel-bond family bent to fit, as a user's calibration is) and must end with the
+//! hidden extension, or a candidate at least as good on the lab rows, accepted beyond two
+//! standard errors; the clean controls try every applicable candidate and must accept none.
+//! The naming-only cases (toe, σ2) are told their base and must name the cause. Prints the
+//! hit and false-alarm rates. CI-sized: L/Dmin 6–10, 2–3 diagnosis seeds.
 
 use std::path::{Path, PathBuf};
 
@@ -12,6 +14,7 @@ use rayon::prelude::*;
 use rockfit::calibrate::dem_backend::DemLab;
 use rockfit::calibrate::{Outcome, VirtualLab, VirtualTest};
 use rockfit::diagnose::cli::{run_diagnosis, Args};
+use rockfit::diagnose::select::Select;
 use rockfit::params::{BondKind, MicroParams};
 use rockfit::virtual_lab::spec::TestSpec;
 
@@ -192,39 +195,51 @@ fn make_lab(dir: &Path, name: &str, truth: &MicroParams, spec: &Spec, res: f64) 
 
 struct Case {
     name: &'static str,
-    /// The data's hidden truth and what the diagnosis is told is the base model.
+    /// The data's hidden truth.
     truth: MicroParams,
-    base: MicroParams,
+    /// The base the diagnosis is told; None: it calibrates one itself (OUT/base).
+    base: Option<MicroParams>,
     spec: Spec,
-    /// None: a clean control (must give `none`).
+    /// The cause it must name; None: a clean control (must name `none` and accept nothing).
     expect: Option<&'static str>,
-    extend_iters: u64,
-    /// Diagnosis seeds (the toe case takes 3).
+    /// The candidate(s) the hidden effect is (empty: naming only). The repair holds when one
+    /// of them was tried and a candidate at least as good on the lab rows was accepted.
+    repair: &'static [&'static str],
+    select: Select,
+    /// `--candidates`: the FJ polish on Brazilian discs (D/Dmin 15, ≈ 15 s a test beside
+    /// other work) would take most of the test's time, so cases with discs leave it out.
+    candidates: Option<&'static [&'static str]>,
+    /// Diagnosis seeds scoring the comparison and the candidates (4 for the repairs: on 2, a
+    /// steep envelope's rolling resistance gained 14.4 ± 9.2, the model means' own scatter).
     seeds: usize,
     /// Sample resolution L/Dmin of the lab data and the diagnosis.
     res: f64,
-    /// Counted in the hit rate but not asserted (see the `tensile` case).
-    strict: bool,
 }
 
 fn diagnose(c: &Case) -> (Vec<String>, rockfit::diagnose::report::Diagnosis) {
     let dir = tmp(c.name);
     let labf = make_lab(&dir, c.name, &c.truth, &c.spec, c.res);
-    let cal = dir.join("base");
-    std::fs::create_dir_all(&cal).unwrap();
-    std::fs::write(
-        cal.join("params.json"),
-        serde_json::to_string(&c.base).unwrap(),
-    )
-    .unwrap();
+    let calibration = c.base.as_ref().map(|b| {
+        let cal = dir.join("base");
+        std::fs::create_dir_all(&cal).unwrap();
+        std::fs::write(cal.join("params.json"), serde_json::to_string(b).unwrap()).unwrap();
+        cal
+    });
     let args = Args {
         lab: labf,
-        calibration: Some(cal),
+        calibration,
         resolution: Some(c.res),
         seeds: Some(c.seeds),
+        // the base's and the candidates' calibrations on 2 seeds; the scoring on `seeds`
+        calibration_seeds: Some(2),
         seed: 101,
         out: Some(dir.join("out")),
-        extend_iters: c.extend_iters,
+        select: c.select,
+        candidates: c
+            .candidates
+            .map(|v| v.iter().map(|s| s.to_string()).collect()),
+        max_iters: 10,
+        polish_iters: 2,
         threads: None,
         sample_cache: cache(),
         max_runs: None,
@@ -250,7 +265,7 @@ fn table4_kr(kr: f64) -> MicroParams {
 }
 
 #[test]
-fn hidden_effects_are_named_and_clean_controls_come_back_none() {
+fn hidden_effects_are_repaired_and_clean_controls_accept_nothing() {
     let t4 = MicroParams::paper_table4();
     let mut other = t4.clone();
     other.contact_modulus_pa = 2.0e9;
@@ -263,127 +278,146 @@ fn hidden_effects_are_named_and_clean_controls_come_back_none() {
     fj.bond_kind = BondKind::FlatJoint;
     fj.fj_slit_fraction = 0.2;
     fj.fj_friction_angle_deg = 30.0;
+    // the steep envelope of reports/extensions (φ ≈ 51° at L/Dmin 10)
+    let mut steep = t4.clone();
+    steep.rolling_resistance = 0.5;
+    steep.friction = 1.0;
+    rockfit::calibrate::problems::set_strengths(&mut steep, 2.5, 7.5);
     let cases = vec![
         Case {
             name: "control_base",
             truth: t4.clone(),
-            base: t4.clone(),
+            base: None,
             spec: Spec {
                 curves: true,
                 ..Default::default()
             },
             expect: None,
-            extend_iters: 0,
-            seeds: 2,
+            repair: &[],
+            select: Select::All,
+            candidates: None,
+            seeds: 4,
             res: RES,
-            strict: true,
         },
         Case {
             name: "control_other",
             truth: other.clone(),
-            base: other.clone(),
+            base: None,
             spec: Spec {
                 brazilian: 3,
                 true_triaxial: vec![(4.0, 1.0)],
                 ..Default::default()
             },
             expect: None,
-            extend_iters: 0,
-            seeds: 2,
+            repair: &[],
+            select: Select::All,
+            candidates: Some(&["strength_ratio", "rolling_resistance"]),
+            seeds: 4,
             res: RES,
-            strict: true,
         },
         Case {
             name: "toe",
             truth: t4.clone(),
-            base: t4.clone(),
+            base: Some(t4.clone()),
             spec: Spec {
                 curves: true,
                 toe: true,
                 ..Default::default()
             },
             expect: Some("crack_closure"),
-            extend_iters: 1,
+            // naming only: no crack-closure family keeps the strength yet (issue 38, item 5)
+            repair: &[],
+            select: Select::None,
+            candidates: None,
             seeds: 3,
             // At L/Dmin 6 (≈ 100 balls) the model's own toe is 0.48 ± 0.24 over seeds
-            // 101–103, so the lab's 0.22 is within noise (z +1.1); its earlier pass stood on
-            // one model seed stopped at the platens' ringing (UCS 2.64 ± 1.36 MPa). At 10
-            // the base toe is 0.90 ± 0.04 (reports/extensions).
+            // 101–103, so the lab's 0.22 is within noise (z +1.1). At 10 the base toe is
+            // 0.90 ± 0.04 (reports/extensions).
             res: 10.0,
-            strict: true,
         },
-        // Measured, not asserted: at kr = 2.5 and L/Dmin 6 tripling σ̄c raised UCS (+35 %) and
-        // T (+40 %) together, so UCS/T, the strength_ratio signature, did not move (4.1 vs
-        // 4.4–5.7 on the model's seeds, whose discs at D/Dmin 15 scatter by ±30 %); the
-        // diagnosis flagged UCS and named no catalogued cause. A hidden ratio that moves
-        // UCS/T beyond the discs' scatter is still to be found (reported in the README).
         Case {
             name: "tensile",
             truth: strong_t,
-            base: t4.clone(),
+            base: None,
             spec: Spec {
-                brazilian: 3,
+                brazilian: 5,
                 ..Default::default()
             },
             expect: Some("strength_ratio"),
-            extend_iters: 0,
-            seeds: 2,
+            repair: &["strength_ratio", "flat_joint"],
+            select: Select::Auto,
+            candidates: Some(&["strength_ratio"]),
+            seeds: 4,
             res: RES,
-            strict: false,
         },
         Case {
-            name: "flatjoint",
-            truth: fj,
-            base: t4.clone(),
+            name: "steep",
+            truth: steep,
+            base: None,
             spec: Spec {
-                // Four lab specimens per confinement, at L/Dmin 10: with two at L/Dmin 8 the
-                // settled fast genesis schedule's lab φ (35.9° against the model's 24.8°)
-                // carried a bootstrap noise of 5.7° (z −1.9), with four 5.2° (z −2.6). Here φ
-                // reads z −7.6 on the standard packings and −5.9 on the settled fast ones with
-                // the platens seated (docs/virtual_lab.md, genesis v5).
                 extra_triaxial: 2,
                 ..Default::default()
             },
             expect: Some("interlocking"),
-            extend_iters: 0,
-            seeds: 2,
+            repair: &["rolling_resistance", "flat_joint"],
+            select: Select::Auto,
+            candidates: None,
+            seeds: 4,
             res: 10.0,
-            strict: true,
+        },
+        Case {
+            name: "flatjoint",
+            truth: fj,
+            base: None,
+            spec: Spec {
+                // Four lab specimens per confinement, at L/Dmin 10: with two at L/Dmin 8 the
+                // lab φ carried a bootstrap noise of 5.7° (z −1.9), with four 5.2° (z −2.6).
+                extra_triaxial: 2,
+                ..Default::default()
+            },
+            expect: Some("interlocking"),
+            repair: &["flat_joint"],
+            select: Select::Auto,
+            candidates: None,
+            seeds: 4,
+            res: 10.0,
         },
         Case {
             name: "sigma2",
             truth: t4.clone(),
-            base: t4.clone(),
+            base: Some(t4.clone()),
             spec: Spec {
-                // Two specimens per state, σ2 at most 4 MPa above σ3. On one specimen per
-                // state, lab scatter of ≈ 25 % (≈ 100 balls, the fast genesis schedule's
-                // seeds 201–203) put the +100 % gain at z −2.7; and σ2 = 6 at σ3 = 1 failed
-                // seed 203's standard packing on the σ1 = σ2 path (σ3 walls held at 3.8 MPa).
+                // Two specimens per state, σ2 at most 4 MPa above σ3 (one per state: lab
+                // scatter ≈ 25 % at ≈ 100 balls put the +100 % gain at z −2.7).
                 true_triaxial: [(3.0, 1.0), (5.0, 1.0), (4.0, 2.0), (6.0, 2.0)].repeat(2),
                 sigma2_extra: 1.0,
                 ..Default::default()
             },
             expect: Some("intermediate_stress"),
-            extend_iters: 0,
+            // naming only: the gain laid on the data is no model's
+            repair: &[],
+            select: Select::None,
+            candidates: None,
             seeds: 2,
             res: RES,
-            strict: true,
         },
         Case {
             name: "kr",
             truth: table4_kr(0.4),
-            base: table4_kr(1.0),
+            base: None,
             spec: Spec::default(),
             expect: Some("elastic_ratio"),
-            extend_iters: 0,
-            seeds: 2,
+            repair: &["flat_joint"],
+            select: Select::Auto,
+            candidates: None,
+            seeds: 4,
             res: RES,
-            strict: true,
         },
     ];
     let results: Vec<(Vec<String>, rockfit::diagnose::report::Diagnosis)> =
         cases.par_iter().map(diagnose).collect();
-    let (mut hits, mut hidden, mut alarms, mut controls) = (0, 0, 0, 0);
+    let (mut named, mut to_name, mut repaired, mut to_repair, mut alarms, mut controls) =
+        (0, 0, 0, 0, 0, 0);
     let mut failures = Vec::new();
     for (c, (ids, d)) in cases.iter().zip(&results) {
         let flagged: Vec<String> = d
@@ -393,47 +427,70 @@ fn hidden_effects_are_named_and_clean_controls_come_back_none() {
             .map(|o| format!("{} z={:+.1}", o.id, o.score))
             .collect();
         eprintln!("{}: causes {:?}; flagged {:?}", c.name, ids, flagged);
+        for r in &d.candidates {
+            eprintln!(
+                "{}:   #{} {} ({}): Σz² {:.1} → {:.1}, net {:+.1} ± {:.1}{}",
+                c.name,
+                r.rank,
+                r.candidate.id,
+                r.reasons.join("; "),
+                r.score.base_sum,
+                r.score.candidate_sum,
+                r.score.net,
+                r.score.uncertainty,
+                if r.accepted { ", accepted" } else { "" }
+            );
+        }
+        let accepted = d.accepted().map(|r| r.candidate.id.as_str());
         match c.expect {
             Some(id) => {
-                hidden += 1;
+                to_name += 1;
                 if ids.iter().any(|x| x == id) {
-                    hits += 1;
-                } else if c.strict {
-                    failures.push(format!("{}: expected {id}, got {ids:?}", c.name));
+                    named += 1;
                 } else {
-                    eprintln!(
-                        "{}: missed (not asserted): expected {id}, got {ids:?}",
-                        c.name
-                    );
+                    failures.push(format!("{}: expected cause {id}, got {ids:?}", c.name));
+                }
+                if !c.repair.is_empty() {
+                    // the hidden extension, or one at least as good on the lab rows: the
+                    // accepted model ranks first, so the hidden one must have been tried
+                    to_repair += 1;
+                    let tried = d
+                        .candidates
+                        .iter()
+                        .any(|r| c.repair.contains(&r.candidate.id.as_str()));
+                    match accepted {
+                        Some(_) if tried => repaired += 1,
+                        other => failures.push(format!(
+                            "{}: expected {:?} (or one at least as good) accepted, got {other:?} (tried: {tried})",
+                            c.name, c.repair
+                        )),
+                    }
                 }
             }
             None => {
                 controls += 1;
-                if *ids != ["none"] {
+                if *ids != ["none"] || accepted.is_some() {
                     alarms += 1;
-                    failures.push(format!("{}: clean control gave {ids:?}", c.name));
+                    failures.push(format!(
+                        "{}: clean control gave causes {ids:?}, accepted {accepted:?}",
+                        c.name
+                    ));
+                }
+                if d.candidates.is_empty() {
+                    failures.push(format!("{}: --select all tried no candidate", c.name));
                 }
             }
         }
+        // an accepted model is beyond noise and its observations were re-simulated
+        if let Some(r) = d.accepted() {
+            assert!(r.score.beyond_noise(), "{}: {:?}", c.name, r.score);
+            assert_eq!(r.observations.len(), d.observations.len(), "{}", c.name);
+        }
     }
-    // the toe case ran the extend step: it reports a gain with its held-out split
-    let toe = &results[2].1;
-    let e = toe
-        .extensions
-        .iter()
-        .find(|e| e.extension.cause == "crack_closure");
-    assert!(e.is_some(), "the toe case ran no extension");
-    let e = e.unwrap();
-    eprintln!(
-        "toe case: {} at {:.3}: fit Σz² {:.1} → {:.1}; gain {:?}; {}",
-        e.extension.name, e.knob_value, e.fit_before, e.fit_after, e.gain, e.note
+    let line = format!(
+        "diagnose hidden-effect tests: causes named {named}/{to_name}, repairs accepted {repaired}/{to_repair}, false-alarm rate {alarms}/{controls}"
     );
-    assert!(e.gain.is_some(), "no held-out gain measured: {}", e.note);
-    println!(
-        "diagnose hidden-effect tests: hit rate {hits}/{hidden}, false-alarm rate {alarms}/{controls}"
-    );
-    eprintln!(
-        "diagnose hidden-effect tests: hit rate {hits}/{hidden}, false-alarm rate {alarms}/{controls}"
-    );
+    println!("{line}");
+    eprintln!("{line}");
     assert!(failures.is_empty(), "{failures:#?}");
 }

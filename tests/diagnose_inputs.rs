@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use std::process::Command;
 
 use rockfit::diagnose::cli::{run_diagnosis, Args};
+use rockfit::diagnose::select::Select;
 use rockfit::diagnose::LabView;
 use rockfit::measured::parse_lab;
 
@@ -131,9 +132,13 @@ fn a_killed_diagnosis_resumes_with_nothing_recomputed() {
         calibration: Some(cal),
         resolution: Some(5.0),
         seeds: Some(2),
+        calibration_seeds: None,
         seed: 101,
         out: Some(d.join("out")),
-        extend_iters: 0,
+        select: Select::None,
+        candidates: None,
+        max_iters: 10,
+        polish_iters: 2,
         threads: Some(1),
         sample_cache: d.join("cache"),
         max_runs: Some(1),
@@ -164,7 +169,16 @@ fn a_killed_diagnosis_resumes_with_nothing_recomputed() {
     let j: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(d.join("out/diagnosis.json")).unwrap())
             .unwrap();
-    for k in ["rock", "base_params", "observations", "causes", "verdict"] {
+    for k in [
+        "rock",
+        "base_params",
+        "observations",
+        "causes",
+        "verdict",
+        "accepted_model",
+        "observations_after",
+        "candidates",
+    ] {
         assert!(j.get(k).is_some(), "diagnosis.json lacks {k}");
     }
     let o = &j["observations"][0];

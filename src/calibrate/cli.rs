@@ -58,6 +58,11 @@ pub struct Args {
     /// Starting micro-parameters (JSON MicroParams; default the paper's Table 4).
     #[arg(long)]
     pub start: Option<PathBuf>,
+    /// Model family to calibrate, with the same stages [default: the start's bond kind,
+    /// parallel_bond for Table 4]. flat_joint: Potyondy's flat joints; rolling_resistance:
+    /// parallel bonds whose stage 5 fits φ with μr, μ held at the start's.
+    #[arg(long, value_enum)]
+    pub model: Option<super::family::Model>,
     /// Axial strain per DEM step (loading rate) of the virtual tests.
     #[arg(long, allow_hyphen_values = true)]
     pub strain_per_step: Option<f64>,
@@ -113,6 +118,14 @@ fn previous_run(out: &std::path::Path, cal: &super::driver::Calibration) -> Opti
 
 /// Run `rockfit calibrate`.
 pub fn run(args: Args) -> Result<()> {
+    run_calibration(&args, true).map(|_| ())
+}
+
+/// Calibrate into the output folder (report written, checkpointed, resumable); returns the
+/// calibration and the run that computed it (its wall time). `print`: the table on stdout,
+/// as the command does.
+pub fn run_calibration(args: &Args, print: bool) -> Result<(super::driver::Calibration, RunInfo)> {
+    let args = args.clone();
     let t0 = Instant::now();
     validate_args(&args)?;
     let lab = read_lab_file(&args.lab)?;
@@ -140,6 +153,10 @@ pub fn run(args: Args) -> Result<()> {
         Some(p) => MicroParams::read_file(p).context("--start")?,
         None => MicroParams::paper_table4(),
     };
+    let model = args
+        .model
+        .unwrap_or_else(|| super::family::Model::of(&start));
+    let start = model.start(&start);
     let cube_m = lab.sample_size_mm.unwrap_or(160.0) / 1000.0;
     let disc_m = if lab.brazilian.is_empty() {
         0.05
@@ -183,6 +200,7 @@ pub fn run(args: Args) -> Result<()> {
         max_iters: args.max_iters,
         polish_iters: args.polish_iters,
         friction_all_confinements: args.friction_all_confinements,
+        model,
         ..DriverConfig::default()
     };
     let pool = {
@@ -235,7 +253,9 @@ pub fn run(args: Args) -> Result<()> {
         "calibrate: this run computed {} tests, took {} from the checkpoint an earlier run left and served {} repeats, in {:.1} s",
         this.tests_computed, this.tests_reused, this.tests_repeated, this.wall_time_s
     );
-    println!("{}", super::report::table_md(&lab, &mac, &cal, &run));
-    println!("wrote {}", out.display());
-    Ok(())
+    if print {
+        println!("{}", super::report::table_md(&lab, &mac, &cal, &run));
+        println!("wrote {}", out.display());
+    }
+    Ok((cal, run))
 }

@@ -12,7 +12,9 @@ use serde::{Deserialize, Serialize};
 use std::sync::Mutex;
 
 use super::evaluate::{Evaluator, TestStats};
+use super::family::Model;
 use super::knob::{set_strengths, Knob};
+use super::limits::{limits, Limit};
 use super::measure::{self, Measured};
 use super::observer::StageBar;
 use super::plan::{Plan, Simplex, Stage, Start, FRICTION_RELAXATION_SLOPE};
@@ -88,6 +90,9 @@ pub struct DriverConfig {
     pub ratio_range: (f64, f64),
     pub strength_range_mpa: (f64, f64),
     pub friction_range: (f64, f64),
+    /// The model family (its start switches are applied by the caller; its plan changes here).
+    #[serde(default)]
+    pub model: Model,
 }
 
 impl Default for DriverConfig {
@@ -109,6 +114,7 @@ impl Default for DriverConfig {
             ratio_range: (1.0, 10.0),
             strength_range_mpa: (0.01, 1000.0),
             friction_range: (0.05, 3.0),
+            model: Model::ParallelBond,
         }
     }
 }
@@ -155,6 +161,15 @@ pub struct Calibration {
     /// How the sequence (1)–(5) ended (empty when E and ν held after a full pass).
     #[serde(default)]
     pub sequence_note: String,
+    /// The model family calibrated (`--model`).
+    #[serde(default)]
+    pub family: Model,
+    /// Where the paper-style result ran into the family's limits (limits.rs).
+    #[serde(default)]
+    pub limits: Vec<Limit>,
+    /// The same for the polished result.
+    #[serde(default)]
+    pub polished_limits: Vec<Limit>,
 }
 
 /// The tests that give the full macro picture at one parameter set.
@@ -329,7 +344,11 @@ impl argmin::core::CostFunction for SimplexRef<'_, '_> {
 
 /// Run the Yang et al. sequence and the polish (`Plan::yang`).
 pub fn calibrate(eval: &Evaluator, targets: &Targets, cfg: &DriverConfig) -> Result<Calibration> {
-    run_plan(eval, targets, &Plan::yang(targets, cfg), &cfg.start)
+    let mut plan = Plan::yang(targets, cfg);
+    cfg.model.adapt(&mut plan);
+    let mut cal = run_plan(eval, targets, &plan, &cfg.start)?;
+    cal.family = cfg.model;
+    Ok(cal)
 }
 
 /// Runs a plan's stages on an evaluator.
@@ -516,6 +535,7 @@ pub fn run_plan(
         run.solve(&mut p, s, &s.name, x0)?;
     }
 
+    let seq_limits = limits(plan, &p, &run.stages);
     // (6) the full picture at the paper-style result, Brazilian included
     eval.set_stage("6 check");
     let model = model_props(eval.evaluate(&p, &plan.check_tests)?)?;
@@ -552,6 +572,11 @@ pub fn run_plan(
     if run.stages.is_empty() {
         bail!("no stage ran");
     }
+    let polished_limits = match &polished {
+        // bounds only: the polish's misses show in the report's table row by row
+        Some((q, _)) => limits(plan, q, &[]),
+        None => Vec::new(),
+    };
     Ok(Calibration {
         targets: targets.clone(),
         params: p,
@@ -560,6 +585,9 @@ pub fn run_plan(
         polished,
         polish_note,
         sequence_note,
+        family: Model::of(start),
+        limits: seq_limits,
+        polished_limits,
     })
 }
 
@@ -734,6 +762,52 @@ mod tests {
             miss(&cal.model)
         );
         assert_ne!(pp.bond_tensile_mean_pa, pp.bond_shear_mean_pa);
+    }
+
+    /// A ν below what kr ≥ 1 gives: kr ends on its floor, the ν stage misses, and the
+    /// calibration records both as limits of the family.
+    #[test]
+    fn a_target_beyond_the_family_ends_on_a_bound_and_is_recorded_as_a_limit() {
+        let lab = ClosedForm;
+        let store = Store::open(None).unwrap();
+        let eval = Evaluator::new(&lab, &store, vec![1, 2, 3]);
+        // ν = 0.3 (kr − 1)/(kr + 1.5) is 0 at kr = 1: a lab ν of −0.05 needs kr ≈ 0.6
+        let targets = Targets {
+            youngs_modulus_gpa: 2.0,
+            poisson_ratio: -0.05,
+            ucs_mpa: 4.0,
+            friction_angle_deg: None,
+            tensile_mpa: None,
+            confinements_mpa: vec![],
+        };
+        let cal = calibrate(&eval, &targets, &DriverConfig::default()).unwrap();
+        assert!(
+            (cal.params.contact_stiffness_ratio - 1.0).abs() < 1e-9,
+            "{:?}",
+            cal.params
+        );
+        let kr = cal
+            .limits
+            .iter()
+            .find(|l| l.on_lower_bound("stiffness_ratio"))
+            .unwrap_or_else(|| panic!("{:#?}", cal.limits));
+        assert_eq!(kr.bound, 1.0);
+        assert!(kr.meaning.contains("flat-joint"), "{}", kr.meaning);
+        assert!(
+            cal.limits
+                .iter()
+                .any(|l| l.kind == "target missed" && l.label == "ν"),
+            "{:#?}",
+            cal.limits
+        );
+        assert_eq!(cal.family, Model::ParallelBond);
+        // a reachable calibration records none
+        let fine = Targets {
+            poisson_ratio: 0.1,
+            ..targets
+        };
+        let cal = calibrate(&eval, &fine, &DriverConfig::default()).unwrap();
+        assert!(cal.limits.is_empty(), "{:#?}", cal.limits);
     }
 
     #[test]

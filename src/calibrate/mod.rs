@@ -6,8 +6,10 @@ pub mod cli;
 pub mod dem_backend;
 pub mod driver;
 pub mod evaluate;
+pub mod family;
 pub mod identify;
 pub mod knob;
+pub mod limits;
 pub mod measure;
 pub mod observer;
 pub mod plan;
@@ -19,5 +21,7 @@ pub mod virtual_tests;
 
 pub use driver::{calibrate, Calibration, DriverConfig, ModelProps, Targets};
 pub use evaluate::{Evaluator, SeedStats, TestStats};
+pub use family::Model;
+pub use limits::Limit;
 pub use store::Store;
 pub use virtual_tests::{Outcome, VirtualLab, VirtualTest};

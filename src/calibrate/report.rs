@@ -187,6 +187,12 @@ pub fn table_md(lab: &LabData, mac: &MacroProps, cal: &Calibration, run: &RunInf
         },
         run.wall_time_s, run.threads
     );
+    s += &format!(
+        "Model family: **{}** (`--model {}`).\n\n",
+        cal.family.words(),
+        cal.family.id()
+    );
+    s += &limits_md(cal);
     s += "Model values are the mean over seeds ± the seed-to-seed standard deviation; lab values ± their sample standard deviation (c, φ: ± the regression's standard error). ✓: within the model's seed std or 5 % of the lab value, whichever is larger.\n\n";
     s += "| Property | Lab | Model, σ̄c = τ̄c (paper-style) | Error | Model, polished (σ̄c ≠ τ̄c) | Error | Paper's PFC model |\n|---|---|---|---|---|---|---|\n";
     for (name, l, get, d, (paper, paper_d)) in rows {
@@ -217,6 +223,9 @@ pub fn table_md(lab: &LabData, mac: &MacroProps, cal: &Calibration, run: &RunInf
     s += &prow("Ec = Ēc (GPa)", |p| p.contact_modulus_pa / 1e9, 3);
     s += &prow("kr = k̄r", |p| p.contact_stiffness_ratio, 3);
     s += &prow("μ", |p| p.friction, 3);
+    if cal.params.rolling_resistance > 0.0 || pp.is_some_and(|p| p.rolling_resistance > 0.0) {
+        s += &prow("μr (rolling resistance)", |p| p.rolling_resistance, 3);
+    }
     s += &prow("σ̄c mean (MPa)", |p| p.bond_tensile_mean_pa / 1e6, 3);
     s += &prow("τ̄c mean (MPa)", |p| p.bond_shear_mean_pa / 1e6, 3);
     s += &prow(
@@ -260,6 +269,26 @@ pub fn table_md(lab: &LabData, mac: &MacroProps, cal: &Calibration, run: &RunInf
     }
     s += "\nFiles: `params.json` (paper-style, loadable by `rockfit simulate --params` and `rockfit campaign`), `params_polished.json`, `summary.json`, `history.csv`/`history.json` (every evaluation), `checkpoint.json` (every virtual test; re-running resumes from it), `sigma1_sigma3.svg`, `stress_strain.svg`.\n";
     s
+}
+
+/// The family's limits the calibration ran into, before the table they explain.
+fn limits_md(cal: &Calibration) -> String {
+    if cal.limits.is_empty() && cal.polished_limits.is_empty() {
+        return "Limits: no fitted parameter ended on its search bound and every stage of the sequence matched.\n\n".into();
+    }
+    let mut s = String::from("**Limits of the family reached:**\n\n");
+    for (which, ls) in [
+        ("paper-style", &cal.limits),
+        ("polished", &cal.polished_limits),
+    ] {
+        for l in ls.iter() {
+            s += &format!(
+                "- {which}: {} = {:.4}, {} ({:.4}). {}.\n",
+                l.label, l.value, l.kind, l.bound, l.meaning
+            );
+        }
+    }
+    s + "\n"
 }
 
 /// How well the lab data pin each parameter: interval and flag per knob.

@@ -37,27 +37,27 @@ pub const CATALOGUE: [CatalogueEntry; 5] = [
     CatalogueEntry {
         id: "crack_closure",
         signature: "a measured curve's initial tangent (0–10 % of peak) is well below its E50 while the model's is not: the lab toe ratio is flagged low",
-        extension: "gapped contacts (gapped_contact_fraction: contacts that carry nothing until an initial gap closes)",
+        extension: "no candidate yet: gapped contacts give the toe only at 8–23 % of the base UCS (reports/extensions), so the model selection has no crack-closure family to calibrate",
     },
     CatalogueEntry {
         id: "strength_ratio",
         signature: "T or UCS/T flagged while the lab UCS/T is within what bonded spheres reach (≤ 8)",
-        extension: "σ̄c ≠ τ̄c (the bond tensile / shear strength ratio freed)",
+        extension: "σ̄c ≠ τ̄c (the base family's polish) and flat joints (another base family)",
     },
     CatalogueEntry {
         id: "interlocking",
         signature: "the envelope is steeper than the model's (φ or the highest-confinement peak flagged high), or UCS/T flagged above what bonded spheres reach (> 8)",
-        extension: "rolling resistance (rolling_resistance μr)",
+        extension: "rolling resistance (μr fits φ, μ held) and flat joints",
     },
     CatalogueEntry {
         id: "intermediate_stress",
         signature: "the σ2 effect of the true-triaxial rows (σ1 over the conventional envelope at the same σ3) flagged against the model's",
-        extension: "flat joints (bond_kind flat_joint, friction angle φ̄b of the bonded elements)",
+        extension: "flat joints (another base family)",
     },
     CatalogueEntry {
         id: "elastic_ratio",
         signature: "ν flagged with kr already at its physical bound (lab ν below the model's at kr ≤ 1), or the calibration reached ν only with kr < 1",
-        extension: "flat joints (bond_kind flat_joint: bending-resistant interfaces lower ν at physical kr), kr refitted",
+        extension: "flat joints (bending-resistant interfaces lower ν at physical kr; kr refitted by stage 2)",
     },
 ];
 

@@ -10,8 +10,8 @@ use anyhow::{bail, Context, Result};
 
 use super::causes::name_causes;
 use super::compare::{observe, LabView};
-use super::extend::extend;
 use super::report::{verdict, write_all, Diagnosis, RunInfo};
+use super::select::{self, nominate, refit, score, CandidateResult, RefitSetup, Select};
 use crate::calibrate::dem_backend::DemLab;
 use crate::calibrate::{Evaluator, Store, VirtualLab};
 use crate::measured::read_lab_file;
@@ -34,6 +34,10 @@ pub struct Args {
     /// Sample seeds per evaluation [default: as many as the calibration used, else 3].
     #[arg(long, allow_hyphen_values = true)]
     pub seeds: Option<usize>,
+    /// Sample seeds of each calibration the diagnosis runs (the base when there is none, and
+    /// every candidate) [default: as many as the base calibration used, else --seeds].
+    #[arg(long, allow_hyphen_values = true)]
+    pub calibration_seeds: Option<usize>,
     /// First sample seed (other seeds than the calibration's: the comparison is not scored
     /// on the samples the parameters were fitted to).
     #[arg(long, allow_hyphen_values = true, default_value_t = 101)]
@@ -41,9 +45,21 @@ pub struct Args {
     /// Output folder [default: reports/diagnosis/<rock>].
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Brent iterations refitting each named cause's extension; 0: name causes only.
-    #[arg(long, allow_hyphen_values = true, default_value_t = 4)]
-    pub extend_iters: u64,
+    /// Which candidate models to calibrate in full and score: auto (those the named causes
+    /// and the base calibration's limits nominate), all (every one that can apply, flagged or
+    /// not), none (name the causes only).
+    #[arg(long, value_enum, default_value_t = Select::Auto)]
+    pub select: Select,
+    /// Only these candidates (comma-separated ids: strength_ratio, flat_joint,
+    /// rolling_resistance) [default: every one the selection nominates].
+    #[arg(long, value_delimiter = ',')]
+    pub candidates: Option<Vec<String>>,
+    /// Solver iterations per 1-D stage of each candidate's calibration.
+    #[arg(long, allow_hyphen_values = true, default_value_t = 10)]
+    pub max_iters: u64,
+    /// Nelder–Mead iterations of each candidate's polish.
+    #[arg(long, allow_hyphen_values = true, default_value_t = 2)]
+    pub polish_iters: u64,
     /// Threads, at least 1 (default: all cores).
     #[arg(long, allow_hyphen_values = true)]
     pub threads: Option<usize>,
@@ -64,11 +80,33 @@ fn validate(a: &Args) -> Result<()> {
     if let Some(n) = a.seeds {
         crate::io::check_count("--seeds", n)?;
     }
+    if let Some(n) = a.calibration_seeds {
+        crate::io::check_count("--calibration-seeds", n)?;
+    }
     if let Some(t) = a.threads {
         crate::io::check_count("--threads", t)?;
     }
-    if a.extend_iters > 50 {
-        bail!("--extend-iters must be at most 50, got {}", a.extend_iters);
+    if let Some(c) = &a.candidates {
+        let known: Vec<String> = select::catalogue(crate::calibrate::Model::ParallelBond)
+            .into_iter()
+            .map(|c| c.id)
+            .collect();
+        for id in c {
+            if !known.contains(id) {
+                bail!(
+                    "--candidates: no candidate `{id}` (the catalogue: {})",
+                    known.join(", ")
+                );
+            }
+        }
+    }
+    crate::io::check_count("--max-iters", a.max_iters as usize)?;
+    if a.max_iters > 100 || a.polish_iters > 100 {
+        bail!(
+            "--max-iters and --polish-iters must be at most 100, got {} and {}",
+            a.max_iters,
+            a.polish_iters
+        );
     }
     Ok(())
 }
@@ -101,13 +139,14 @@ fn base_params(a: &Args, rock: &str, out: &std::path::Path) -> Result<(MicroPara
         resolution: a
             .resolution
             .unwrap_or(crate::calibrate::cli::DEFAULT_RESOLUTION),
-        seeds: a.seeds.unwrap_or(3),
+        seeds: a.calibration_seeds.or(a.seeds).unwrap_or(3),
         seed: 1,
         tolerance: 0.02,
-        max_iters: 10,
-        polish_iters: 2,
+        max_iters: a.max_iters,
+        polish_iters: a.polish_iters,
         friction_all_confinements: false,
         start: None,
+        model: None,
         strain_per_step: None,
         threads: a.threads,
         fresh: false,
@@ -184,27 +223,105 @@ pub fn run_diagnosis(a: &Args) -> Result<Diagnosis> {
             let obs = observe(&view, &base_stats);
             phases.push(("compare".to_string(), t.elapsed().as_secs_f64()));
             let causes = name_causes(&obs, &base);
-            let mut exts = Vec::new();
-            if a.extend_iters > 0 {
-                for c in &causes {
-                    let t = Instant::now();
-                    exts.push(extend(&eval, &view, &base, &obs, &c.id, a.extend_iters)?);
-                    phases.push((format!("extend {}", c.id), t.elapsed().as_secs_f64()));
+            let base_dir = base_file.parent().map(|d| d.to_path_buf());
+            // the calibration's own record of its limits, and what the parameters show where
+            // it has none (a params file alone, or a summary older than the record)
+            let mut limits = base_dir
+                .as_deref()
+                .and_then(select::read_summary)
+                .map_or(Vec::new(), |(cal, _)| cal.limits);
+            for l in select::limits_of_params(&base) {
+                if !limits.iter().any(|m| m.knob == l.knob && m.kind == l.kind) {
+                    limits.push(l);
                 }
             }
-            let shown = exts.iter().find(|e| e.accepted).or(exts.first());
-            let ext_stats = match shown {
-                Some(e) => Some(eval.evaluate(&e.full_params, &view.tests)?),
-                None => None,
+            let (mut noms, mut skipped) = nominate(&causes, &limits, &base, &view, a.select);
+            if let Some(only) = &a.candidates {
+                noms.retain(|n| {
+                    let keep = only.contains(&n.candidate.id);
+                    if !keep {
+                        skipped.push(format!(
+                            "{} ({}): not tried: not among --candidates",
+                            n.candidate.id,
+                            n.reasons.join("; ")
+                        ));
+                    }
+                    keep
+                });
+            }
+            let setup = RefitSetup {
+                lab: a.lab.clone(),
+                dir: out.join("candidates"),
+                resolution,
+                seeds: a
+                    .calibration_seeds
+                    .or(prov.map(|p| p.seeds.len().max(1)))
+                    .unwrap_or(n_seeds),
+                first_seed: prov.and_then(|p| p.seeds.first().copied()).unwrap_or(1),
+                max_iters: a.max_iters,
+                polish_iters: a.polish_iters,
+                threads: a.threads,
+                sample_cache: a.sample_cache.clone(),
+                max_runs: a.max_runs,
+                base_dir,
             };
-            let verdict = verdict(&obs, &causes, &exts);
+            // the candidates' calibrations side by side on the cores (each its own folder,
+            // checkpoint and lock), then each scored on the diagnosis's seeds
+            let t = Instant::now();
+            use rayon::prelude::*;
+            let refits: Vec<Result<select::Refit>> = noms
+                .par_iter()
+                .map(|n| refit(&n.candidate, &setup))
+                .collect();
+            if !noms.is_empty() {
+                phases.push((
+                    "calibrate candidates".to_string(),
+                    t.elapsed().as_secs_f64(),
+                ));
+            }
+            let k_base = select::fitted_parameters(&base);
+            let mut results = Vec::new();
+            let mut cand_stats = Vec::new();
+            for (n, r) in noms.iter().zip(refits) {
+                let r = r?;
+                let t = Instant::now();
+                eval.set_stage(&format!("score {}", n.candidate.id));
+                let stats = eval.evaluate(&r.params, &view.tests)?;
+                let after = observe(&view, &stats);
+                let sc = score(&obs, &after, k_base, select::fitted_parameters(&r.params));
+                phases.push((
+                    format!("score {}", n.candidate.id),
+                    t.elapsed().as_secs_f64(),
+                ));
+                results.push(CandidateResult {
+                    candidate: n.candidate.clone(),
+                    reasons: n.reasons.clone(),
+                    refit: r,
+                    score: sc,
+                    rank: 0,
+                    accepted: false,
+                    observations: after,
+                });
+                cand_stats.push((n.candidate.id.clone(), stats));
+            }
+            select::rank(&mut results);
+            let shown = results.first().map(|r| r.candidate.id.clone());
+            let ext_stats = shown.and_then(|id| {
+                cand_stats
+                    .into_iter()
+                    .find(|(c, _)| *c == id)
+                    .map(|(_, s)| s)
+            });
+            let verdict = verdict(&obs, &causes, &results);
             Ok((
                 Diagnosis {
                     rock: lab.name.clone(),
                     base_params: base.clone(),
                     observations: obs,
                     causes,
-                    extensions: exts,
+                    base_limits: limits,
+                    candidates: results,
+                    not_tried: skipped,
                     unchecked: view.unchecked.clone(),
                     assumptions: view.assumptions.clone(),
                     verdict,
@@ -222,7 +339,7 @@ pub fn run_diagnosis(a: &Args) -> Result<Diagnosis> {
         resolution: dem.resolution(),
         disc_resolution: dem.disc_resolution,
         seeds,
-        extend_iters: a.extend_iters,
+        select: a.select,
         tests_computed: eval.computed.load(Ordering::SeqCst),
         tests_reused: eval.reused.load(Ordering::SeqCst),
         wall_time_s: t0.elapsed().as_secs_f64(),

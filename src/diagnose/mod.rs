@@ -1,13 +1,13 @@
 //! `rockfit diagnose`: re-simulate every measured observation with the calibrated model,
-//! flag what is beyond noise, name the cause from a catalogue of signatures, switch on the
-//! extension that answers it, refit and score the gain on held-out observations.
+//! flag what is beyond noise, name the cause from a catalogue of signatures, then repair:
+//! calibrate every candidate model that can answer it in full and accept the best beyond noise.
 
 pub mod causes;
 pub mod cli;
 pub mod compare;
-pub mod extend;
 pub mod noise;
 pub mod report;
+pub mod select;
 
 pub use causes::{name_causes, NamedCause, CAUSE_IDS};
 pub use compare::{observe, tests_for, LabView, Observation};

@@ -10,8 +10,9 @@ use serde_json::{json, Value};
 
 use super::causes::{unexplained, NamedCause, CATALOGUE};
 use super::compare::{LabView, Observation};
-use super::extend::ExtensionResult;
 use super::noise::Z_THRESHOLD;
+use super::select::{CandidateResult, ACCEPT_STANDARD_ERRORS};
+use crate::calibrate::Limit;
 use crate::calibrate::{TestStats, VirtualTest};
 use crate::campaign::plot::{chart_svg, Series};
 use crate::measured::CompressionKind;
@@ -26,7 +27,7 @@ pub struct RunInfo {
     pub resolution: f64,
     pub disc_resolution: f64,
     pub seeds: Vec<u64>,
-    pub extend_iters: u64,
+    pub select: super::select::Select,
     pub tests_computed: usize,
     pub tests_reused: usize,
     pub wall_time_s: f64,
@@ -42,7 +43,12 @@ pub struct Diagnosis {
     pub base_params: MicroParams,
     pub observations: Vec<Observation>,
     pub causes: Vec<NamedCause>,
-    pub extensions: Vec<ExtensionResult>,
+    /// Where the base calibration ran into its family's limits (evidence for candidates).
+    pub base_limits: Vec<Limit>,
+    /// Every candidate tried, ranked (best first).
+    pub candidates: Vec<CandidateResult>,
+    /// Candidates nominated but not tried, and why.
+    pub not_tried: Vec<String>,
     pub unchecked: Vec<String>,
     pub assumptions: Vec<String>,
     pub verdict: String,
@@ -51,6 +57,16 @@ pub struct Diagnosis {
 }
 
 impl Diagnosis {
+    /// The accepted candidate, if any.
+    pub fn accepted(&self) -> Option<&CandidateResult> {
+        self.candidates.iter().find(|c| c.accepted)
+    }
+    /// The best candidate answering cause `id`.
+    pub fn best_for(&self, id: &str) -> Option<&CandidateResult> {
+        self.candidates
+            .iter()
+            .find(|c| c.candidate.answers.iter().any(|a| a == id))
+    }
     /// The cause ids named (["none"] when nothing is beyond noise).
     pub fn cause_ids(&self) -> Vec<String> {
         if self.causes.is_empty() {
@@ -61,37 +77,52 @@ impl Diagnosis {
     }
 }
 
-/// The one-line verdict.
-pub fn verdict(obs: &[Observation], causes: &[NamedCause], ext: &[ExtensionResult]) -> String {
+/// The one-line verdict: what is wrong, what repaired it, what is left.
+pub fn verdict(obs: &[Observation], causes: &[NamedCause], cands: &[CandidateResult]) -> String {
     let nf = obs.iter().filter(|o| o.flagged).count();
-    if causes.is_empty() {
-        return if nf == 0 {
+    let named = if causes.is_empty() {
+        if nf == 0 {
             format!(
                 "none: all {} observations are within noise (|z| ≤ {Z_THRESHOLD})",
                 obs.len()
             )
         } else {
             format!("none of the catalogued causes; {nf} observation(s) beyond noise without a catalogued signature")
-        };
-    }
-    let parts: Vec<String> = causes
-        .iter()
-        .map(|c| {
-            let e = ext.iter().find(|e| e.extension.cause == c.id);
-            match e {
-                Some(e) if e.accepted => {
-                    format!("{} (fixed by {}: accepted)", c.id, e.extension.name)
-                }
-                Some(e) => format!("{} ({} tried, rejected)", c.id, e.extension.name),
-                None => format!("{} (extension not run)", c.id),
-            }
-        })
-        .collect();
-    format!(
-        "{nf} of {} observations beyond noise; causes: {}",
-        obs.len(),
-        parts.join("; ")
-    )
+        }
+    } else {
+        format!(
+            "{nf} of {} observations beyond noise; causes: {}",
+            obs.len(),
+            causes
+                .iter()
+                .map(|c| c.id.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    };
+    let repair = match cands.iter().find(|c| c.accepted) {
+        Some(c) => {
+            let left = c.observations.iter().filter(|o| o.flagged).count();
+            format!(
+                "; accepted {} (Σz² over the lab rows {:.1} → {:.1}, penalised gain {:.1} ± {:.1}); with it {left} of {} beyond noise",
+                c.candidate.name,
+                c.score.base_sum,
+                c.score.candidate_sum,
+                c.score.net,
+                c.score.uncertainty,
+                c.observations.len()
+            )
+        }
+        None if cands.is_empty() => String::new(),
+        None => format!(
+            "; no candidate accepted ({} tried; best {}: penalised gain {:.1} ± {:.1})",
+            cands.len(),
+            cands[0].candidate.name,
+            cands[0].score.net,
+            cands[0].score.uncertainty
+        ),
+    };
+    named + &repair
 }
 
 /// diagnosis.json, exactly the schema.
@@ -104,6 +135,20 @@ pub fn schema_json(d: &Diagnosis) -> Value {
                    "noise": o.noise, "score": o.score, "flagged": o.flagged})
         })
         .collect();
+    let obs_json = |v: &[Observation]| -> Vec<Value> {
+        v.iter()
+            .map(|o| {
+                json!({"id": o.id, "kind": o.kind, "measured": o.measured, "simulated": o.simulated,
+                       "noise": o.noise, "score": o.score, "flagged": o.flagged})
+            })
+            .collect()
+    };
+    let gain = |c: &CandidateResult| {
+        json!({"metric": c.score.metric, "before": c.score.base_sum, "after": c.score.candidate_sum,
+               "gain": c.score.gain, "penalty": c.score.penalty, "net": c.score.net,
+               "uncertainty": c.score.uncertainty, "lower_bound": c.score.lower_bound,
+               "held_out": c.score.rows})
+    };
     let causes: Vec<Value> = if d.causes.is_empty() {
         vec![
             json!({"id": "none", "evidence": [], "extension": null, "gain": null, "accepted": false}),
@@ -112,25 +157,37 @@ pub fn schema_json(d: &Diagnosis) -> Value {
         d.causes
             .iter()
             .map(|c| {
-                let e = d.extensions.iter().find(|e| e.extension.cause == c.id);
+                let e = d.best_for(&c.id);
                 json!({
                     "id": c.id,
                     "evidence": c.evidence,
-                    "extension": e.map(|e| json!({"params": e.params})),
-                    "gain": e.and_then(|e| e.gain.as_ref()).map(|g| json!({
-                        "metric": g.metric, "before": g.before, "after": g.after,
-                        "uncertainty": g.uncertainty, "held_out": g.held_out})),
+                    "extension": e.map(|e| json!({"name": e.candidate.name, "params": e.refit.params})),
+                    "gain": e.map(gain),
                     "accepted": e.map_or(false, |e| e.accepted),
                 })
             })
             .collect()
     };
+    let candidates: Vec<Value> = d
+        .candidates
+        .iter()
+        .map(|c| {
+            json!({"id": c.candidate.id, "name": c.candidate.name, "model": c.candidate.model,
+                   "polished": c.refit.used_polished, "reasons": c.reasons, "rank": c.rank,
+                   "gain": gain(c), "accepted": c.accepted,
+                   "calibration": c.refit.folder, "wall_time_s": c.refit.wall_time_s})
+        })
+        .collect();
+    let acc = d.accepted();
     json!({
         "rock": d.rock,
         "base_params": d.base_params,
         "observations": obs,
         "causes": causes,
         "verdict": d.verdict,
+        "accepted_model": acc.map(|c| json!({"id": c.candidate.id, "name": c.candidate.name, "params": c.refit.params})),
+        "observations_after": acc.map(|c| obs_json(&c.observations)),
+        "candidates": candidates,
     })
 }
 
@@ -158,12 +215,9 @@ fn find<'a>(s: &'a [TestStats], t: &VirtualTest) -> Option<&'a TestStats> {
     s.iter().find(|x| &x.test == t)
 }
 
-/// The extension whose model the plots show: the first accepted, else the first tried.
-fn shown(d: &Diagnosis) -> Option<&ExtensionResult> {
-    d.extensions
-        .iter()
-        .find(|e| e.accepted)
-        .or(d.extensions.first())
+/// The candidate the plots show: the accepted one, else the best ranked.
+fn shown(d: &Diagnosis) -> Option<&CandidateResult> {
+    d.accepted().or(d.candidates.first())
 }
 
 fn write_plots(
@@ -173,7 +227,7 @@ fn write_plots(
     ext_stats: Option<&[TestStats]>,
 ) -> Result<Vec<String>> {
     let mut files = Vec::new();
-    let ext_name = shown(d).map(|e| e.extension.name.clone());
+    let ext_name = shown(d).map(|e| e.candidate.name.clone());
     // curves
     let mut series = Vec::new();
     for c in view.curves.iter().take(3) {
@@ -326,7 +380,7 @@ fn write_plots(
     }];
     if let Some(e) = shown(d) {
         res.push(Series {
-            label: format!("z with {}", e.extension.name),
+            label: format!("z with {}", e.candidate.name),
             points: zs(&e.observations),
             line: false,
             light: false,
@@ -353,6 +407,108 @@ fn write_plots(
     crate::io::write_atomic(&dir.join("residuals.svg"), svg.as_bytes())?;
     files.push("residuals.svg".into());
     Ok(files)
+}
+
+/// The model selection: the candidates ranked with their gains, the accepted model's
+/// parameters and every observation before and after.
+fn repair_md(d: &Diagnosis) -> String {
+    let mut s = String::from("## Repair: model selection\n\n");
+    if d.candidates.is_empty() && d.not_tried.is_empty() {
+        s += "No candidate was nominated (nothing flagged and no limit of the base calibration), or selection was switched off (`--select none`).\n\n";
+        return s;
+    }
+    s += &format!(
+        "Each candidate is calibrated in full by `rockfit calibrate`'s own stages (the Yang sequence with the candidate's family and knobs, then the polish; its report in its folder), re-simulated on the diagnosis's seeds, and scored on every lab row: gain = Σz² of the base − Σz² of the candidate (z with the noise both share), less {} per fitted parameter beyond the base's (AIC). Accepted: the best candidate when its penalised gain stays positive at {ACCEPT_STANDARD_ERRORS} standard errors (its one-sided 2.3 % quantile over {} draws of both models' means within their seed error, rows of one virtual test drawn together). Means, UCS/T, c, φ and the σ2 effect are read from these rows and are not summed again.\n\n",
+        super::select::AIC_PENALTY_PER_PARAMETER,
+        super::select::SCORE_DRAWS
+    );
+    if !d.candidates.is_empty() {
+        s += "| rank | candidate | why tried | result used | Σz² base → candidate (rows) | gain | penalty | net ± s.d. | lower bound | verdict | calibration | time |\n|---:|---|---|---|---|---:|---:|---:|---:|---|---|---:|\n";
+        for c in &d.candidates {
+            s += &format!(
+                "| {} | {} | {} | {} | {:.1} → {:.1} ({}) | {:.1} | {:.1} | {:.1} ± {:.1} | {:.1} | {} | `{}` | {} |\n",
+                c.rank,
+                c.candidate.name,
+                c.reasons.join("; "),
+                if c.refit.used_polished { "polished (σ̄c ≠ τ̄c)" } else { "paper-style" },
+                c.score.base_sum,
+                c.score.candidate_sum,
+                c.score.rows.len(),
+                c.score.gain,
+                c.score.penalty,
+                c.score.net,
+                c.score.uncertainty,
+                c.score.lower_bound,
+                if c.accepted {
+                    "**accepted**"
+                } else if c.score.beyond_noise() {
+                    "beyond noise, not the best"
+                } else {
+                    "not beyond noise"
+                },
+                c.refit.folder,
+                if c.refit.wall_time_s > 0.0 {
+                    crate::io::duration_text(c.refit.wall_time_s)
+                } else {
+                    "the base's polish".to_string()
+                }
+            );
+        }
+        s += "\n";
+    }
+    for n in &d.not_tried {
+        s += &format!("- {n}\n");
+    }
+    if !d.not_tried.is_empty() {
+        s += "\n";
+    }
+    for c in &d.candidates {
+        for l in &c.refit.limits {
+            s += &format!(
+                "- {}: {} = {:.4}, {} ({:.4}). {}.\n",
+                c.candidate.name, l.label, l.value, l.kind, l.bound, l.meaning
+            );
+        }
+        for m in &c.refit.missed {
+            s += &format!("- {}: {m}\n", c.candidate.name);
+        }
+    }
+    let Some(c) = d.accepted().or(d.candidates.first()) else {
+        return s;
+    };
+    let p = &c.refit.params;
+    s += &format!(
+        "\n### {}: {}\n\nEc = {:.3} GPa, kr = {:.3}, σ̄c = {:.3} MPa, τ̄c = {:.3} MPa, μ = {:.3}{}{} (`{}`).\n\n",
+        if c.accepted { "Accepted model" } else { "Best candidate (not accepted)" },
+        c.candidate.name,
+        p.contact_modulus_pa / 1e9,
+        p.contact_stiffness_ratio,
+        p.bond_tensile_mean_pa / 1e6,
+        p.bond_shear_mean_pa / 1e6,
+        p.friction,
+        if p.rolling_resistance > 0.0 { format!(", μr = {:.3}", p.rolling_resistance) } else { String::new() },
+        match p.bond_kind {
+            crate::params::BondKind::FlatJoint => ", flat joints",
+            _ => "",
+        },
+        c.refit.folder
+    );
+    s += "| observation | lab | base model | z | candidate | z | beyond noise after |\n|---|---:|---:|---:|---:|---:|:---:|\n";
+    for b in &d.observations {
+        if let Some(a) = c.observations.iter().find(|o| o.id == b.id) {
+            s += &format!(
+                "| `{}` | {} | {} | {:+.2} | {} | {:+.2} | {} |\n",
+                b.id,
+                f(b.measured),
+                f(b.simulated),
+                b.score,
+                f(a.simulated),
+                a.score,
+                if a.flagged { "**yes**" } else { "no" }
+            );
+        }
+    }
+    s + "\n"
 }
 
 /// README.md in words.
@@ -419,7 +575,7 @@ pub fn readme(view: &LabView, d: &Diagnosis, run: &RunInfo, plots: &[String]) ->
         s += &format!("### `{}`\n\n{}.\n\n", c.id, c.why);
         if let Some(k) = cat {
             s += &format!(
-                "Signature: {}. Extension: {}.\n\n",
+                "Signature: {}. Answered by: {}.\n\n",
                 k.signature, k.extension
             );
         }
@@ -431,27 +587,18 @@ pub fn readme(view: &LabView, d: &Diagnosis, run: &RunInfo, plots: &[String]) ->
                 .collect::<Vec<_>>()
                 .join(", ")
         );
-        match d.extensions.iter().find(|e| e.extension.cause == c.id) {
-            None => s += "The extension was not run (`--extend-iters 0`).\n\n",
-            Some(e) => {
-                s += &format!(
-                    "**{}** switched on, {} refitted to {:.4} ({} probes; E and UCS kept by rescaling Ec and the bond strengths). Split: {}. The fit set (Σz² {:.1} → {:.1}) is scored apart from the held-out set, so an extra parameter earns its place only by what it predicts.\n\n",
-                    e.extension.name, e.extension.knob, e.knob_value, e.probes.len(), e.split, e.fit_before, e.fit_after
-                );
-                if let Some(g) = &e.gain {
-                    s += &format!(
-                        "| held-out measure | base | extended | gain | ± (seeds) |\n|---|---:|---:|---:|---:|\n| {} ({} observations) | {:.2} | {:.2} | {:.2} | {:.2} |\n\n",
-                        g.metric, g.held_out.len(), g.before, g.after, g.before - g.after, g.uncertainty
-                    );
-                }
-                s += &format!(
-                    "**{}** — {}.\n\n",
-                    if e.accepted { "Accepted" } else { "Rejected" },
-                    e.note
-                );
-            }
-        }
     }
+    if !d.base_limits.is_empty() {
+        s += "### Limits of the base calibration\n\n";
+        for l in &d.base_limits {
+            s += &format!(
+                "- {} = {:.4}: {} ({:.4}). {}.\n",
+                l.label, l.value, l.kind, l.bound, l.meaning
+            );
+        }
+        s += "\n";
+    }
+    s += &repair_md(d);
     s += "## What is still wrong\n\n";
     let un = unexplained(&d.observations, &d.causes);
     if un.is_empty() {
@@ -469,11 +616,11 @@ pub fn readme(view: &LabView, d: &Diagnosis, run: &RunInfo, plots: &[String]) ->
             );
         }
     }
-    for e in d.extensions.iter().filter(|e| e.accepted) {
-        let left: Vec<&Observation> = e.observations.iter().filter(|o| o.flagged).collect();
+    if let Some(c) = d.accepted() {
+        let left: Vec<&Observation> = c.observations.iter().filter(|o| o.flagged).collect();
         s += &format!(
-            "\nWith {} on, {} observation(s) remain beyond noise{}\n",
-            e.extension.name,
+            "\nWith {} accepted, {} observation(s) remain beyond noise{}\n",
+            c.candidate.name,
             left.len(),
             if left.is_empty() {
                 ".".to_string()
@@ -481,7 +628,7 @@ pub fn readme(view: &LabView, d: &Diagnosis, run: &RunInfo, plots: &[String]) ->
                 format!(
                     ": {}.",
                     left.iter()
-                        .map(|o| format!("`{}`", o.id))
+                        .map(|o| format!("`{}` (z {:+.1})", o.id, o.score))
                         .collect::<Vec<_>>()
                         .join(", ")
                 )
