@@ -84,3 +84,50 @@ fn bad_options_are_refused() {
     let (ok, err, _) = calibrate("tol", &body, &["--tolerance", "0.9"]);
     assert!(!ok && err.contains("--tolerance"), "{err}");
 }
+
+/// `--model rolling_resistance` runs the same stages with μr fitting φ (μ held at Table 4's
+/// 0.6), and the report and summary name the family.
+#[test]
+fn a_model_family_is_calibrated_by_the_same_stages_and_named_in_the_report() {
+    let d = dir("model");
+    let lab = d.join("rock.csv");
+    std::fs::write(
+        &lab,
+        format!(
+            "{HEADER}ucs,U1,0,5.0,\nucs,U2,0,5.4,\ntriaxial,T1,1,9.5,\ntriaxial,T2,2,13.0,\nproperty,youngs_modulus_gpa,,,1.2\nproperty,poisson_ratio,,,0.25\n"
+        ),
+    )
+    .unwrap();
+    let out = d.join("out");
+    let o = Command::new(env!("CARGO_BIN_EXE_rockfit"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(["--quiet", "calibrate", "--lab", lab.to_str().unwrap(), "--out"])
+        .arg(&out)
+        .args(["--resolution", "5", "--seeds", "1", "--max-iters", "2"])
+        .args(["--model", "rolling_resistance", "--sample-cache"])
+        .arg(d.join("cache"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    let table = std::fs::read_to_string(out.join("table.md")).unwrap();
+    assert!(
+        table.contains("Model family: **parallel bonds with rolling resistance"),
+        "{table}"
+    );
+    assert!(table.contains("5 μr for φ"), "{table}");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(v["calibration"]["family"], "rolling_resistance");
+    let p: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("params.json")).unwrap()).unwrap();
+    assert_eq!(p["friction"], 0.6, "μ is held: {p}");
+    assert!(p["rolling_resistance"].as_f64().unwrap() > 0.0, "{p}");
+    let o = Command::new(env!("CARGO_BIN_EXE_rockfit"))
+        .args(["calibrate", "--lab", lab.to_str().unwrap(), "--model", "granite"])
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--model"));
+    std::fs::remove_dir_all(&d).ok();
+}

@@ -85,6 +85,23 @@ fn bad_options_and_a_calibration_folder_without_params_fail_clearly_and_write_no
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("--resolution"));
     assert!(!out.exists());
+    for (flag, value, says) in [
+        ("--candidates", "flat_joint,bogus", "no candidate `bogus`"),
+        ("--max-iters", "0", "--max-iters"),
+        ("--calibration-seeds", "0", "--calibration-seeds"),
+        ("--select", "some", "--select"),
+    ] {
+        let o = bin()
+            .args(["--quiet", "diagnose", "--lab", "lab_data/gaa.csv", flag, value])
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(!o.status.success(), "{flag} {value}");
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert!(e.contains(says), "{flag} {value}: {e}");
+        assert!(!out.exists(), "{flag} {value} wrote {}", out.display());
+    }
     let o = bin()
         .args([
             "--quiet",
