@@ -101,7 +101,13 @@ fn a_model_family_is_calibrated_by_the_same_stages_and_named_in_the_report() {
     let out = d.join("out");
     let o = Command::new(env!("CARGO_BIN_EXE_rockfit"))
         .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(["--quiet", "calibrate", "--lab", lab.to_str().unwrap(), "--out"])
+        .args([
+            "--quiet",
+            "calibrate",
+            "--lab",
+            lab.to_str().unwrap(),
+            "--out",
+        ])
         .arg(&out)
         .args(["--resolution", "5", "--seeds", "1", "--max-iters", "2"])
         .args(["--model", "rolling_resistance", "--sample-cache"])
@@ -124,7 +130,13 @@ fn a_model_family_is_calibrated_by_the_same_stages_and_named_in_the_report() {
     assert_eq!(p["friction"], 0.6, "μ is held: {p}");
     assert!(p["rolling_resistance"].as_f64().unwrap() > 0.0, "{p}");
     let o = Command::new(env!("CARGO_BIN_EXE_rockfit"))
-        .args(["calibrate", "--lab", lab.to_str().unwrap(), "--model", "granite"])
+        .args([
+            "calibrate",
+            "--lab",
+            lab.to_str().unwrap(),
+            "--model",
+            "granite",
+        ])
         .output()
         .unwrap();
     assert!(!o.status.success());

@@ -92,7 +92,14 @@ fn bad_options_and_a_calibration_folder_without_params_fail_clearly_and_write_no
         ("--select", "some", "--select"),
     ] {
         let o = bin()
-            .args(["--quiet", "diagnose", "--lab", "lab_data/gaa.csv", flag, value])
+            .args([
+                "--quiet",
+                "diagnose",
+                "--lab",
+                "lab_data/gaa.csv",
+                flag,
+                value,
+            ])
             .arg("--out")
             .arg(&out)
             .output()
