@@ -223,13 +223,14 @@ pub fn run_diagnosis(a: &Args) -> Result<Diagnosis> {
             let obs = observe(&view, &base_stats);
             phases.push(("compare".to_string(), t.elapsed().as_secs_f64()));
             let causes = name_causes(&obs, &base);
-            let base_dir = base_file.parent().map(|d| d.to_path_buf());
+            let base_summary = base_file.parent().and_then(|d| {
+                select::read_summary(d).map(|(cal, res)| (d.to_path_buf(), cal, res))
+            });
             // the calibration's own record of its limits, and what the parameters show where
             // it has none (a params file alone, or a summary older than the record)
-            let mut limits = base_dir
-                .as_deref()
-                .and_then(select::read_summary)
-                .map_or(Vec::new(), |(cal, _)| cal.limits);
+            let mut limits = base_summary
+                .as_ref()
+                .map_or(Vec::new(), |(_, cal, _)| cal.limits.clone());
             for l in select::limits_of_params(&base) {
                 if !limits.iter().any(|m| m.knob == l.knob && m.kind == l.kind) {
                     limits.push(l);
@@ -263,7 +264,7 @@ pub fn run_diagnosis(a: &Args) -> Result<Diagnosis> {
                 threads: a.threads,
                 sample_cache: a.sample_cache.clone(),
                 max_runs: a.max_runs,
-                base_dir,
+                base: base_summary,
             };
             // the candidates' calibrations side by side on the cores (each its own folder,
             // checkpoint and lock), then each scored on the diagnosis's seeds

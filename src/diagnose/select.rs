@@ -214,9 +214,10 @@ pub struct RefitSetup {
     pub threads: Option<usize>,
     pub sample_cache: PathBuf,
     pub max_runs: Option<usize>,
-    /// The base calibration's folder, when it has a summary: its polish is the base family's
-    /// full refit with σ̄c ≠ τ̄c, taken as it is.
-    pub base_dir: Option<PathBuf>,
+    /// The base calibration's folder, its calibration and resolution (`read_summary`), when
+    /// it has a summary: its polish is the base family's full refit with σ̄c ≠ τ̄c, taken as
+    /// it is.
+    pub base: Option<(PathBuf, Calibration, f64)>,
 }
 
 /// One candidate's full recalibration.
@@ -250,23 +251,21 @@ fn pick(cand: &Candidate, cal: &Calibration) -> (MicroParams, bool, Vec<Limit>) 
 
 /// Calibrate `cand` in full (or take the base calibration's polish for the base family).
 pub fn refit(cand: &Candidate, setup: &RefitSetup) -> Result<Refit> {
-    if let Some(bd) = &setup.base_dir {
-        if let Some((cal, res)) = read_summary(bd) {
-            let same = cal.family == cand.model
-                && (res - setup.resolution).abs() < 1e-9
-                && cand.polished
-                && cal.polished.is_some();
-            if same {
-                let (params, used_polished, limits) = pick(cand, &cal);
-                return Ok(Refit {
-                    params,
-                    folder: bd.display().to_string(),
-                    used_polished,
-                    limits,
-                    missed: Vec::new(),
-                    wall_time_s: 0.0,
-                });
-            }
+    if let Some((bd, cal, res)) = &setup.base {
+        let same = cal.family == cand.model
+            && (res - setup.resolution).abs() < 1e-9
+            && cand.polished
+            && cal.polished.is_some();
+        if same {
+            let (params, used_polished, limits) = pick(cand, cal);
+            return Ok(Refit {
+                params,
+                folder: bd.display().to_string(),
+                used_polished,
+                limits,
+                missed: Vec::new(),
+                wall_time_s: 0.0,
+            });
         }
     }
     let out = setup.dir.join(&cand.id);
