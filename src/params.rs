@@ -107,6 +107,11 @@ pub struct MicroParams {
     /// degrees (c̄ = bond_shear_mean_pa, σ̄c = bond_tensile_mean_pa).
     #[serde(default)]
     pub fj_friction_angle_deg: f64,
+    /// Closing bonds (parallel bonds only): every bond's frictional contact starts open by a
+    /// closure gap uniform in [0, this·R̃] that compression must close before the contact
+    /// acts (dem/laws/closing_bond.rs; a crack-closure toe that keeps the bonds). 0 = off.
+    #[serde(default)]
+    pub closure_gap_ratio: f64,
 }
 
 fn default_fj_radial_elements() -> u32 {
@@ -154,6 +159,7 @@ impl MicroParams {
             fj_slit_fraction: 0.0,
             fj_gap_max_ratio: 0.0,
             fj_friction_angle_deg: 0.0,
+            closure_gap_ratio: 0.0,
         }
     }
 

@@ -159,6 +159,7 @@ fn reported_intervals_hold_the_truth_and_flag_mu_where_phi_is_flat() {
             friction_angle_deg: Some((2.0 * q.sqrt().atan()).to_degrees() - 90.0),
             tensile_mpa: None,
             confinements_mpa: CONFINEMENTS_MPA.to_vec(),
+            toe_ratio: None,
         };
         let store = Store::open(None).unwrap();
         let eval = Evaluator::new(&ClosedForm, &store, vec![1, 2, 3]);
@@ -224,6 +225,7 @@ fn recovers_known_micro_parameters() {
         friction_angle_deg: Some(q0[3]),
         tensile_mpa: None,
         confinements_mpa: CONFINEMENTS_MPA.to_vec(),
+        toe_ratio: None,
     };
     eprintln!("targets from the engine: {targets:?}");
 

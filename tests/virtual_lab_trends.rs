@@ -270,3 +270,47 @@ fn the_middle_stage_saves_steps_and_keeps_the_strain_grid() {
     let (a, b) = (spacing(two), spacing(three));
     assert!((a - b).abs() < 0.02 * a, "strain per point {a:e} vs {b:e}");
 }
+
+/// Closing bonds (issue 38): the same sample with every bond's compression opened by a
+/// closure gap starts soft — initial tangent well below E50, where the parallel bond's is
+/// about E50 — and keeps most of its strength, since every bond is still there.
+#[test]
+fn closing_bonds_give_a_toe_and_keep_the_strength() {
+    let base = MicroParams::paper_table4();
+    let closing = MicroParams {
+        closure_gap_ratio: 0.008,
+        ..base.clone()
+    };
+    // L/Dmin 10: at 8 the parallel bond's own toe read 0.34 on seed 1 (reports/extensions:
+    // 0.99 ± 0.02 at 10, closing bonds at this gap 0.29 ± 0.01). Release only (.ci/run).
+    let sample = SampleSpec::cube(0.16, 10.0, 1);
+    let runs: Vec<TestResult> = [&base, &closing]
+        .par_iter()
+        .map(|p| run_test(p, &sample, &TestSpec::Ucs, &opts()).unwrap())
+        .collect();
+    let toe = |r: &TestResult| {
+        rockfit::measured::curve::toe_ratio(&r.measured_curve()).expect("a curve to its peak")
+    };
+    let (b, c) = (&runs[0], &runs[1]);
+    eprintln!(
+        "toe {:.2} -> {:.2}, UCS {:.2} -> {:.2} MPa, bonds {} -> {}",
+        toe(b),
+        toe(c),
+        mpa(b.peak_stress_pa),
+        mpa(c.peak_stress_pa),
+        b.sample_info.bonds,
+        c.sample_info.bonds
+    );
+    assert!(toe(b) > 0.8, "the parallel bond's own toe {:.2}", toe(b));
+    assert!(toe(c) < 0.5, "closing bonds' toe {:.2}", toe(c));
+    assert!(
+        c.peak_stress_pa > 0.75 * b.peak_stress_pa,
+        "UCS {:.2} of the base's {:.2} MPa",
+        mpa(c.peak_stress_pa),
+        mpa(b.peak_stress_pa)
+    );
+    assert_eq!(
+        c.sample_info.bonds, b.sample_info.bonds,
+        "the bonded network stays whole"
+    );
+}

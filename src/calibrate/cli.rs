@@ -60,7 +60,8 @@ pub struct Args {
     pub start: Option<PathBuf>,
     /// Model family to calibrate, with the same stages [default: the start's bond kind,
     /// parallel_bond for Table 4]. flat_joint: Potyondy's flat joints; rolling_resistance:
-    /// parallel bonds whose stage 5 fits φ with μr, μ held at the start's.
+    /// parallel bonds whose stage 5 fits φ with μr, μ held at the start's; crack_closure:
+    /// closing bonds whose closure gap fits the lab UCS curves' toe (needs the curves).
     #[arg(long, value_enum)]
     pub model: Option<super::family::Model>,
     /// Axial strain per DEM step (loading rate) of the virtual tests.
@@ -112,7 +113,10 @@ pub fn validate_args(a: &Args) -> Result<()> {
 /// that computed nothing keeps it (and the timings of the run that computed it).
 fn previous_run(out: &std::path::Path, cal: &super::driver::Calibration) -> Option<RunInfo> {
     let v: serde_json::Value = crate::io::read_json(&out.join("summary.json")).ok()?;
-    let same = v.get("calibration")? == &serde_json::to_value(cal).ok()?;
+    // read back first: fields added since it was written take their defaults
+    let stored: super::driver::Calibration =
+        serde_json::from_value(v.get("calibration")?.clone()).ok()?;
+    let same = serde_json::to_value(&stored).ok()? == serde_json::to_value(cal).ok()?;
     same.then(|| serde_json::from_value(v.get("run")?.clone()).ok())?
 }
 
@@ -157,6 +161,14 @@ pub fn run_calibration(args: &Args, print: bool) -> Result<(super::driver::Calib
         .model
         .unwrap_or_else(|| super::family::Model::of(&start));
     let start = model.start(&start);
+    let mut targets = targets;
+    if model.fits_toe() {
+        let toes: Vec<f64> = lab
+            .ucs_tests()
+            .filter_map(|t| t.curve.as_ref().and_then(crate::measured::curve::toe_ratio))
+            .collect();
+        targets.toe_ratio = crate::stats::mean_std(&toes).map(|m| m.0);
+    }
     let cube_m = lab.sample_size_mm.unwrap_or(160.0) / 1000.0;
     let disc_m = if lab.brazilian.is_empty() {
         0.05

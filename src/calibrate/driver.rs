@@ -35,6 +35,10 @@ pub struct Targets {
     pub tensile_mpa: Option<f64>,
     /// Confinements of the virtual triaxial tests, MPa (the lab's).
     pub confinements_mpa: Vec<f64>,
+    /// Mean crack-closure toe ratio of the lab's UCS curves, for the families that fit it
+    /// (`Model::CrackClosure`); None otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub toe_ratio: Option<f64>,
 }
 
 impl Targets {
@@ -57,6 +61,7 @@ impl Targets {
             friction_angle_deg: m.mohr_coulomb.as_ref().map(|f| f.friction_angle_deg),
             tensile_mpa: m.tensile_mpa.as_ref().map(|s| s.mean),
             confinements_mpa: m.triaxial_peaks_mpa.iter().map(|(s3, _)| *s3).collect(),
+            toe_ratio: None,
         })
     }
 }
@@ -215,12 +220,14 @@ pub fn model_props(stats: Vec<TestStats>) -> Result<ModelProps> {
     })
 }
 
-/// Solve residual(x) = 0 for a quantity increasing in x: proportional
-/// steps until the root is bracketed, then argmin's Brent root finder.
+/// Solve residual(x) = 0 for a quantity increasing in x (decreasing: `increasing` false,
+/// the toe ratio in the closure gap): proportional steps until the root is bracketed, then
+/// argmin's Brent root finder.
 fn solve_1d(
     problem: &MatchProblem,
     x0: f64,
     range: (f64, f64),
+    increasing: bool,
     max_iters: u64,
     stage: &str,
 ) -> Result<StageReport> {
@@ -246,15 +253,27 @@ fn solve_1d(
                     let slope = (last.measured.value - pv.measured.value) / (last.x - pv.x);
                     last.x + (target.value - last.measured.value) / slope
                 }
-                _ if ratio.is_finite() && ratio > 0.0 => last.x * ratio,
-                _ => last.x * if last.residual < 0.0 { 2.0 } else { 0.5 },
+                _ if ratio.is_finite() && ratio > 0.0 && increasing => last.x * ratio,
+                _ if ratio.is_finite() && ratio > 0.0 => last.x / ratio,
+                _ => {
+                    last.x
+                        * if (last.residual < 0.0) == increasing {
+                            2.0
+                        } else {
+                            0.5
+                        }
+                }
             };
             if prev.is_some() && last.x > 0.0 {
                 // a secant through two noisy probes can shoot far past the root (GAA stage 5:
                 // μ 0.53 → 0.10 for a root at 0.30, one wasted 12-test probe): at most ×/÷ 2.5
                 x = x.clamp(last.x / 2.5, last.x * 2.5);
             }
-            let dir = if last.residual < 0.0 { 1.0 } else { -1.0 };
+            let dir = if (last.residual < 0.0) == increasing {
+                1.0
+            } else {
+                -1.0
+            };
             if !x.is_finite() || (x - last.x) * dir <= 0.0 {
                 x = last.x * if dir > 0.0 { 1.5 } else { 1.0 / 1.5 }; // non-monotone noise: step on
             }
@@ -345,7 +364,7 @@ impl argmin::core::CostFunction for SimplexRef<'_, '_> {
 /// Run the Yang et al. sequence and the polish (`Plan::yang`).
 pub fn calibrate(eval: &Evaluator, targets: &Targets, cfg: &DriverConfig) -> Result<Calibration> {
     let mut plan = Plan::yang(targets, cfg);
-    cfg.model.adapt(&mut plan);
+    cfg.model.adapt(&mut plan, targets, cfg)?;
     let mut cal = run_plan(eval, targets, &plan, &cfg.start)?;
     cal.family = cfg.model;
     Ok(cal)
@@ -383,7 +402,7 @@ impl Runner<'_> {
             target: s.target,
             probes: Mutex::new(Vec::new()),
         };
-        let r = solve_1d(&pr, x0, s.range, self.plan.max_iters, name)?;
+        let r = solve_1d(&pr, x0, s.range, s.increasing, self.plan.max_iters, name)?;
         s.knob.apply(p, r.value);
         self.stages.push(r);
         Ok(())
@@ -482,6 +501,12 @@ pub fn run_plan(
             let s = &plan.strength;
             let x0 = run.start(&p, s, pass == 1 && sub == 1);
             run.solve(&mut p, s, &format!("{} (pass {pass}.{sub})", s.name), x0)?;
+            if sub == 1 {
+                for e in &plan.pass_extra {
+                    let x0 = e.knob.get(&p);
+                    run.solve(&mut p, e, &format!("{} (pass {pass})", e.name), x0)?;
+                }
+            }
             let Some(f) = &plan.friction else {
                 break;
             };
@@ -719,6 +744,7 @@ mod tests {
             friction_angle_deg: Some(phi),
             tensile_mpa: Some(0.3 * truth.2 * 1.3),
             confinements_mpa: vec![0.5, 1.0, 1.5],
+            toe_ratio: None,
         };
         let cfg = DriverConfig {
             rel_tol: 0.005,
@@ -779,6 +805,7 @@ mod tests {
             friction_angle_deg: None,
             tensile_mpa: None,
             confinements_mpa: vec![],
+            toe_ratio: None,
         };
         let cal = calibrate(&eval, &targets, &DriverConfig::default()).unwrap();
         assert!(
@@ -825,6 +852,7 @@ mod tests {
             friction_angle_deg: Some((2.0 * q.sqrt().atan()).to_degrees() - 90.0),
             tensile_mpa: Some(0.3 * s * (1.0 + rr)),
             confinements_mpa: vec![0.5, 1.0, 1.5],
+            toe_ratio: None,
         };
         let cfg = DriverConfig {
             rel_tol: 0.005,
@@ -848,6 +876,7 @@ mod tests {
             range: (0.0, 2.0),
             strong_bonds: false,
             start: Start::Current,
+            increasing: true,
         })
         .unwrap();
         let mut start = cfg.start.clone();

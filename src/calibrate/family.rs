@@ -4,14 +4,24 @@
 
 use serde::{Deserialize, Serialize};
 
+use anyhow::{bail, Result};
+
+use super::driver::{DriverConfig, Targets};
 use super::knob::Knob;
-use super::plan::Plan;
+use super::plan::{Plan, Stage, Start};
+use super::problems::{Quantity, Target};
+use super::virtual_tests::VirtualTest;
 use crate::params::{BondKind, MicroParams};
 
 /// Rolling resistance a `rolling_resistance` calibration starts from when the start has none.
 pub const ROLLING_RESISTANCE_START: f64 = 0.2;
 /// Search range of μr where it stands in for μ (reports/extensions reaches φ 51° at 0.5).
 pub const ROLLING_RESISTANCE_RANGE: (f64, f64) = (0.0, 1.0);
+/// Closure gap (over R̃) a `crack_closure` calibration starts from when the start has none.
+pub const CLOSURE_GAP_START: f64 = 0.004;
+/// Search range of the closure gap: 0 is the parallel bond; at 0.02 R̃ the gaps of a GAA-like
+/// sample close only near its peak.
+pub const CLOSURE_GAP_RANGE: (f64, f64) = (0.0, 0.02);
 
 /// A family of the bonded-particle model.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
@@ -27,6 +37,9 @@ pub enum Model {
     /// Parallel bonds with rolling resistance μr fitting φ in stage 5, μ held at the start's:
     /// interlocking for steep envelopes, μ kept physical.
     RollingResistance,
+    /// Parallel bonds whose contacts start open by a closure gap fitted to the lab curves'
+    /// toe (after stage 4 in every pass): a crack-closure toe with the bonds whole.
+    CrackClosure,
 }
 
 impl Model {
@@ -35,6 +48,7 @@ impl Model {
             Model::ParallelBond => "parallel_bond",
             Model::FlatJoint => "flat_joint",
             Model::RollingResistance => "rolling_resistance",
+            Model::CrackClosure => "crack_closure",
         }
     }
 
@@ -45,23 +59,40 @@ impl Model {
             Model::RollingResistance => {
                 "parallel bonds with rolling resistance (μr fits φ, μ held)"
             }
+            Model::CrackClosure => "parallel bonds with closure gaps (the gap fits the toe)",
         }
     }
 
-    /// The family a start file already is (`bond_kind`); rolling resistance only by name.
+    /// The family a start file already is (`bond_kind`, closure gaps); rolling resistance
+    /// only by name.
     pub fn of(p: &MicroParams) -> Model {
         match p.bond_kind {
             BondKind::FlatJoint => Model::FlatJoint,
+            BondKind::Parallel if p.closure_gap_ratio > 0.0 => Model::CrackClosure,
             _ => Model::ParallelBond,
         }
+    }
+
+    /// Does the family fit the lab curves' toe (`Targets::toe_ratio` needed)?
+    pub fn fits_toe(self) -> bool {
+        self == Model::CrackClosure
     }
 
     /// `start` switched to this family (its other fields kept).
     pub fn start(self, start: &MicroParams) -> MicroParams {
         let mut p = start.clone();
+        if self != Model::CrackClosure {
+            p.closure_gap_ratio = 0.0;
+        }
         match self {
             Model::ParallelBond => p.bond_kind = BondKind::Parallel,
             Model::FlatJoint => p.bond_kind = BondKind::FlatJoint,
+            Model::CrackClosure => {
+                p.bond_kind = BondKind::Parallel;
+                if p.closure_gap_ratio <= 0.0 {
+                    p.closure_gap_ratio = CLOSURE_GAP_START;
+                }
+            }
             Model::RollingResistance => {
                 p.bond_kind = BondKind::Parallel;
                 if p.rolling_resistance <= 0.0 {
@@ -73,10 +104,37 @@ impl Model {
     }
 
     /// The plan changed for this family: rolling resistance takes μ's place in stage 5 and
-    /// in the polish.
-    pub fn adapt(self, plan: &mut Plan) {
+    /// in the polish; the closure gap fits the toe after stage 4 in every pass.
+    pub fn adapt(self, plan: &mut Plan, t: &Targets, cfg: &DriverConfig) -> Result<()> {
+        if self == Model::CrackClosure {
+            let Some(toe) = t.toe_ratio else {
+                bail!("the crack_closure family fits the toe of the lab's UCS curves, and the lab file has none (curve_file or curve_point rows on UCS tests)");
+            };
+            // E and ν as the lab reads them, at 50 % of the UCS peak: the elastic test's
+            // 0.3 % strain on unbreakable bonds ends before wide gaps have closed, and an Ec
+            // matched there came out 15 % stiff at the peak's half (hidden toe case, z +4.5)
+            for s in plan.elastic.iter_mut() {
+                s.tests = vec![VirtualTest::ucs()];
+                s.strong_bonds = false;
+            }
+            plan.pass_extra.push(Stage {
+                name: "4b gap for the toe".into(),
+                knob: Knob::field("closure_gap_ratio").expect("closure_gap_ratio is a field"),
+                target: Target {
+                    quantity: Quantity::ToeRatio,
+                    value: toe,
+                    rel_tol: cfg.rel_tol,
+                    within_noise: cfg.within_noise,
+                },
+                tests: vec![VirtualTest::ucs()],
+                range: CLOSURE_GAP_RANGE,
+                strong_bonds: false,
+                start: Start::Current,
+                increasing: false,
+            });
+        }
         if self != Model::RollingResistance {
-            return;
+            return Ok(());
         }
         let rr = Knob::field("rolling_resistance").expect("rolling_resistance is a field");
         if let Some(f) = plan.friction.as_mut() {
@@ -93,12 +151,13 @@ impl Model {
                 }
             }
         }
+        Ok(())
     }
 
-    /// Parameters the plan fits: Ec, kr, the strength and the φ knob; the polish frees
-    /// σ̄c ≠ τ̄c, one more.
+    /// Parameters the plan fits: Ec, kr, the strength and the φ knob (and the closure gap);
+    /// the polish frees σ̄c ≠ τ̄c, one more.
     pub fn fitted_parameters(self, polished: bool) -> usize {
-        4 + usize::from(polished)
+        4 + usize::from(self == Model::CrackClosure) + usize::from(polished)
     }
 }
 
@@ -116,9 +175,11 @@ mod tests {
             friction_angle_deg: Some(40.0),
             tensile_mpa: Some(1.0),
             confinements_mpa: vec![1.0, 2.0],
+            toe_ratio: None,
         };
-        let mut plan = Plan::yang(&t, &DriverConfig::default());
-        Model::RollingResistance.adapt(&mut plan);
+        let cfg = DriverConfig::default();
+        let mut plan = Plan::yang(&t, &cfg);
+        Model::RollingResistance.adapt(&mut plan, &t, &cfg).unwrap();
         let rr = Knob::field("rolling_resistance").unwrap();
         assert_eq!(plan.friction.as_ref().unwrap().knob, rr);
         let s = &plan.polish.as_ref().unwrap().simplex;
@@ -128,8 +189,43 @@ mod tests {
         assert_eq!(p.friction, 0.6);
         let fj = Model::FlatJoint.start(&MicroParams::paper_table4());
         assert_eq!(Model::of(&fj), Model::FlatJoint);
-        let mut other = Plan::yang(&t, &DriverConfig::default());
-        Model::FlatJoint.adapt(&mut other);
+        let mut other = Plan::yang(&t, &cfg);
+        Model::FlatJoint.adapt(&mut other, &t, &cfg).unwrap();
         assert_eq!(other.friction.unwrap().knob, Knob::friction());
+    }
+
+    #[test]
+    fn crack_closure_fits_the_gap_to_the_toe_in_every_pass_and_needs_curves() {
+        let mut t = Targets {
+            youngs_modulus_gpa: 1.0,
+            poisson_ratio: 0.2,
+            ucs_mpa: 5.0,
+            friction_angle_deg: Some(40.0),
+            tensile_mpa: None,
+            confinements_mpa: vec![1.0],
+            toe_ratio: None,
+        };
+        let cfg = DriverConfig::default();
+        let mut plan = Plan::yang(&t, &cfg);
+        let e = Model::CrackClosure.adapt(&mut plan, &t, &cfg).unwrap_err();
+        assert!(e.to_string().contains("curve"), "{e}");
+        t.toe_ratio = Some(0.4);
+        Model::CrackClosure.adapt(&mut plan, &t, &cfg).unwrap();
+        let s = &plan.pass_extra[0];
+        assert_eq!(s.knob, Knob::field("closure_gap_ratio").unwrap());
+        assert_eq!(
+            (s.target.quantity, s.target.value),
+            (Quantity::ToeRatio, 0.4)
+        );
+        assert!(!s.increasing);
+        assert!(plan
+            .elastic
+            .iter()
+            .all(|e| e.tests == [VirtualTest::ucs()] && !e.strong_bonds));
+        let p = Model::CrackClosure.start(&MicroParams::paper_table4());
+        assert_eq!(p.closure_gap_ratio, CLOSURE_GAP_START);
+        assert_eq!(Model::of(&p), Model::CrackClosure);
+        assert_eq!(Model::ParallelBond.start(&p).closure_gap_ratio, 0.0);
+        assert_eq!(Model::CrackClosure.fitted_parameters(true), 6);
     }
 }

@@ -32,11 +32,17 @@ impl Limit {
     }
 }
 
+/// A fitted value within this fraction of a search bound counts as on it (GAA's base: kr
+/// 1.000 on 1; μ 2.95 on 3).
+pub const ON_BOUND_FRACTION: f64 = 0.02;
+
 fn meaning(knob: &str, lower: bool) -> String {
     match (knob, lower) {
         ("stiffness_ratio", true) => "ν is reached only with shear springs as stiff as normal ones (kr = k̄r at 1): a lower ν lies beyond this family's elastic range, and the other parameters may have bent to make up for it (at kr = 1 Brazilian discs break in shear, so T stays low whatever σ̄c is); `rockfit diagnose` tries the flat-joint family".into(),
         ("friction", false) => "φ is reached only with μ at its bound: the envelope is steeper than sliding friction gives; interlocking (rolling resistance, `--model rolling_resistance`) or grain shape is the physical route".into(),
         ("rolling_resistance", false) => "φ is reached only with μr at its bound: steeper than rolling resistance gives".into(),
+        ("closure_gap_ratio", false) => "the toe is reached only with the widest closure gaps searched: the lab's toe is deeper than closing bonds give at this resolution".into(),
+        ("closure_gap_ratio", true) => "the toe needs no closure gap: the lab's curves start as stiff as the parallel bond's".into(),
         (_, true) => "the fitted value sits on its search range's lower end: the target may lie below what this family reaches".into(),
         (_, false) => "the fitted value sits on its search range's upper end: the target may lie beyond what this family reaches".into(),
     }
@@ -48,6 +54,7 @@ pub fn limits(plan: &Plan, p: &MicroParams, reports: &[StageReport]) -> Vec<Limi
     let mut stages: Vec<&Stage> = plan.elastic.iter().collect();
     stages.push(&plan.strength);
     stages.extend(plan.friction.iter());
+    stages.extend(plan.pass_extra.iter());
     stages.extend(plan.extra.iter());
     let mut seen: Vec<&str> = Vec::new();
     for s in stages {
@@ -57,8 +64,7 @@ pub fn limits(plan: &Plan, p: &MicroParams, reports: &[StageReport]) -> Vec<Limi
         seen.push(&s.knob.id);
         let v = s.knob.get(p);
         let (lo, hi) = s.range;
-        // within 2 % of a bound counts as on it (GAA's base: kr 1.000 on 1; μ 2.95 on 3)
-        let near = |b: f64| (v - b).abs() <= 0.02 * b.abs().max(1e-9);
+        let near = |b: f64| (v - b).abs() <= ON_BOUND_FRACTION * b.abs().max(1e-9);
         let side = if near(lo) {
             Some(true)
         } else if near(hi) {

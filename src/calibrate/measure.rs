@@ -71,6 +71,21 @@ pub fn tensile(stats: &[TestStats]) -> Result<Measured> {
     ))
 }
 
+/// Crack-closure toe ratio of the UCS test's curves (`measured::curve::toe_ratio`, as the
+/// lab's are read), over the seeds whose curve reaches its peak.
+pub fn toe_ratio(stats: &[TestStats]) -> Result<Measured> {
+    let s = find(stats, |t| *t == VirtualTest::ucs())?;
+    let v: Vec<f64> = s
+        .outcomes
+        .iter()
+        .filter_map(|o| crate::measured::curve::toe_ratio(&o.curve))
+        .collect();
+    if v.is_empty() {
+        return Err(anyhow!("no UCS curve long enough to read a toe ratio"));
+    }
+    Ok(Measured::from_values(&v))
+}
+
 /// Friction angle (deg) and cohesion (MPa) of the Mohr–Coulomb regression of
 /// σ1 on σ3 over the UCS and triaxial tests in `stats`.
 pub fn mohr_coulomb(stats: &[TestStats]) -> Result<(Measured, Measured)> {

@@ -38,6 +38,8 @@ pub struct Stage {
     /// Evaluate with bonds too strong to break (the elastic stages).
     pub strong_bonds: bool,
     pub start: Start,
+    /// The target rises with the knob (false: falls, as the toe ratio with the gap).
+    pub increasing: bool,
 }
 
 /// A joint Nelder–Mead stage over several knobs.
@@ -76,6 +78,9 @@ pub struct Plan {
     pub friction: Option<Stage>,
     /// Passes of (1)–(5), repeated while the elastic matches drift.
     pub max_passes: usize,
+    /// Stages solved in every pass right after (4): a family's parameter that moves E and
+    /// UCS (the closure gap for the toe), so that the passes re-match them after it.
+    pub pass_extra: Vec<Stage>,
     /// Stages appended after (1)–(5), run once on the paper-style result (an extension's
     /// parameters, say); they change the paper-style result.
     pub extra: Vec<Stage>,
@@ -106,6 +111,7 @@ fn stage(name: &str, knob: Knob, t: Target, tests: Vec<VirtualTest>, range: (f64
         range,
         strong_bonds: false,
         start: Start::Current,
+        increasing: true,
     }
 }
 
@@ -175,6 +181,7 @@ impl Plan {
             },
             friction,
             max_passes: cfg.max_passes,
+            pass_extra: Vec::new(),
             extra: Vec::new(),
             check_tests: full_tests(t),
             polish,

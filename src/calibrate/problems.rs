@@ -24,6 +24,8 @@ pub enum Quantity {
     Ucs,
     FrictionAngle,
     Tensile,
+    /// Crack-closure toe of the UCS curves: initial tangent (0–10 % of peak) / E50.
+    ToeRatio,
 }
 
 impl Quantity {
@@ -34,6 +36,7 @@ impl Quantity {
             Quantity::Ucs => "UCS (MPa)",
             Quantity::FrictionAngle => "φ (°)",
             Quantity::Tensile => "T (MPa)",
+            Quantity::ToeRatio => "toe ratio",
         }
     }
     /// Read the quantity off an evaluation's statistics.
@@ -44,6 +47,7 @@ impl Quantity {
             Quantity::Ucs => measure::ucs(stats),
             Quantity::FrictionAngle => Ok(measure::mohr_coulomb(stats)?.0),
             Quantity::Tensile => measure::tensile(stats),
+            Quantity::ToeRatio => measure::toe_ratio(stats),
         }
     }
 }

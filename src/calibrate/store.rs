@@ -31,8 +31,11 @@ pub struct Store {
 
 /// The key of one test: exact JSON of everything that determines its outcome
 /// (f64 are written round-trip exact, fields in a fixed order).
+/// Extensions added after checkpoints existed are left out while off (the last fields of
+/// MicroParams, at 0), so adding one keeps every earlier checkpoint's keys.
 pub fn key(params: &MicroParams, test: &VirtualTest, seed: u64, fingerprint: &str) -> String {
-    serde_json::to_string(&(params, test, seed, fingerprint)).expect("params serialize")
+    let text = serde_json::to_string(&(params, test, seed, fingerprint)).expect("params serialize");
+    text.replacen(",\"closure_gap_ratio\":0.0}", "}", 1)
 }
 
 impl Store {
@@ -103,6 +106,22 @@ impl Store {
 mod tests {
     use super::*;
     use crate::measured::Curve;
+
+    /// An extension field added after checkpoints existed is left out of the key while off
+    /// (so every earlier key still matches), and in it once on.
+    #[test]
+    fn closure_gap_is_out_of_the_key_while_off() {
+        let mut p = MicroParams::paper_table4();
+        let k = key(&p, &VirtualTest::ucs(), 1, "fp");
+        assert!(
+            !k.contains("closure_gap_ratio") && k.contains("fj_friction_angle_deg"),
+            "{k}"
+        );
+        let full = serde_json::to_string(&(&p, &VirtualTest::ucs(), 1u64, "fp")).unwrap();
+        assert_eq!(k, full.replace(",\"closure_gap_ratio\":0.0", ""));
+        p.closure_gap_ratio = 0.004;
+        assert!(key(&p, &VirtualTest::ucs(), 1, "fp").contains("\"closure_gap_ratio\":0.004"));
+    }
 
     /// Stored outcomes feed later probes (proportional steps, the polish simplex), whose
     /// checkpoint keys then depend on every bit of the reloaded f64: a value parsed one

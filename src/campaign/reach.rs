@@ -118,40 +118,7 @@ impl ReachSetting {
     }
 }
 
-/// The crack-closure toe of a loading curve (axial strain, σ1 MPa): the initial tangent
-/// modulus (least squares over σ ≤ 10 % of the peak) over E50 (least squares over 40–60 % of
-/// the peak), and the closure stress: the first stress at which the tangent over a window of
-/// 10 % of the peak reaches 90 % of E50 (0 if it does from the start). Pre-peak branch only;
-/// None when a range holds fewer than 3 points.
-pub fn toe_measure(curve: &[[f64; 2]]) -> Option<(f64, f64)> {
-    let ipk = (0..curve.len()).max_by(|&a, &b| curve[a][1].total_cmp(&curve[b][1]))?;
-    let pre = &curve[..=ipk];
-    let peak = pre[ipk][1];
-    let slope = |lo: f64, hi: f64| -> Option<f64> {
-        let pts: Vec<&[f64; 2]> = pre
-            .iter()
-            .filter(|p| p[1] >= lo * peak && p[1] <= hi * peak)
-            .collect();
-        if pts.len() < 3 {
-            return None;
-        }
-        let (x, y): (Vec<f64>, Vec<f64>) = pts.iter().map(|p| (p[0], p[1])).unzip();
-        crate::stats::slope(&x, &y)
-    };
-    let e50 = slope(0.4, 0.6)?;
-    let e0 = slope(0.0, 0.1)?;
-    let mut closure = f64::NAN;
-    for k in 0..9 {
-        let lo = 0.05 * k as f64;
-        if let Some(e) = slope(lo, lo + 0.1) {
-            if e >= 0.9 * e50 {
-                closure = lo * peak;
-                break;
-            }
-        }
-    }
-    Some((e0 / e50, closure))
-}
+pub use crate::measured::curve::toe_measure;
 
 /// One (setting, resolution) over its seeds.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -369,6 +336,23 @@ fn findings(rows: &[ReachRow]) -> Vec<String> {
             name(r)
         ),
         (true, None) => "No toe ratio could be measured.".into(),
+    });
+    // issue 38: a toe that keeps the strength
+    let kept: Vec<String> = rows
+        .iter()
+        .filter(|r| {
+            r.toe_ratio.mean <= 0.5
+                && base_at(r.resolution).map_or(false, |b| r.ucs_mpa.mean >= 0.7 * b.ucs_mpa.mean)
+        })
+        .map(priced)
+        .collect();
+    out.push(if kept.is_empty() {
+        "No setting gives a toe ratio ≤ 0.5 with at least 70 % of the base's UCS.".into()
+    } else {
+        format!(
+            "Toe ratio ≤ 0.5 with at least 70 % of the base's UCS: {}.",
+            kept.join(", ")
+        )
     });
     let both: Vec<String> = rows
         .iter()

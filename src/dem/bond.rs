@@ -178,6 +178,7 @@ impl Bond {
         if let Some(st) = self.state.as_deref_mut() {
             match st {
                 LawState::FlatJoint(fj) => fj.flip(),
+                LawState::Closure(_) => {}
             }
         }
     }

@@ -15,6 +15,7 @@ use super::crack::Crack;
 use super::error::DemError;
 use super::integrator::{gather_and_integrate, Forces};
 use super::interaction::{bond_block, geom, pair_block, ContactInfo, Pair};
+use super::laws::closing_bond::ClosureState;
 use super::laws::flat_joint::FlatJointState;
 use super::laws::linear_contact::{ContactState, LinearContact};
 use super::laws::Laws;
@@ -700,6 +701,9 @@ impl World {
         let rmax = self.balls.max_radius();
         let cand = candidate_pairs(&self.balls.pos, &self.balls.radius, p.bond_gap_ratio * rmax);
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        // Closure gaps from their own stream: the strengths stay those of the same sample
+        // without them, so a toe can be compared with the bonds unchanged.
+        let mut gaps = ChaCha8Rng::seed_from_u64(seed ^ 0xC105_E6A9);
         let mut new = Vec::new();
         for (i, j) in cand {
             let (iu, ju) = (i as usize, j as usize);
@@ -730,8 +734,19 @@ impl World {
                 BondKind::Parallel | BondKind::FlatJoint => p.bond_radius_multiplier * r1.min(r2),
                 BondKind::Contact => r1.min(r2),
             };
-            let kind = LawKind::of_bond(p.bond_kind);
+            let mut kind = LawKind::of_bond(p.bond_kind);
+            if kind == LawKind::Parallel && p.closure_gap_ratio > 0.0 {
+                kind = LawKind::ClosingBond;
+            }
             let mut b = Bond::new(i, j, kind, radius, d, sigma, tau, contact);
+            if kind == LawKind::ClosingBond {
+                let gap = gaps.gen::<f64>() * p.closure_gap_ratio * 0.5 * (r1 + r2);
+                b.state = Some(Box::new(LawState::Closure(ClosureState {
+                    gap_m: gap,
+                    closure_m: d.min(r1 + r2) - gap,
+                    cemented: true,
+                })));
+            }
             if kind == LawKind::FlatJoint {
                 let n = (self.balls.pos[ju] - self.balls.pos[iu]) / d;
                 let st = FlatJointState::new(&n, &p, r1.min(r2), &mut rng);

@@ -37,7 +37,7 @@ pub const CATALOGUE: [CatalogueEntry; 5] = [
     CatalogueEntry {
         id: "crack_closure",
         signature: "a measured curve's initial tangent (0–10 % of peak) is well below its E50 while the model's is not: the lab toe ratio is flagged low",
-        extension: "no candidate yet: gapped contacts give the toe only at 8–23 % of the base UCS (reports/extensions), so the model selection has no crack-closure family to calibrate",
+        extension: "closing bonds (`crack_closure`): parallel bonds across microcracks whose compression starts past a closure gap, fitted to the toe with the bonds whole",
     },
     CatalogueEntry {
         id: "strength_ratio",

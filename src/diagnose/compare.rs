@@ -203,19 +203,7 @@ impl LabView {
     }
 }
 
-/// The crack-closure toe ratio of a curve measured from its first point (initial tangent
-/// over 0–10 % of the peak increment / tangent over 40–60 %), by the reach study's
-/// `toe_measure`; None where a range has too few points.
-pub fn toe_ratio(c: &Curve) -> Option<f64> {
-    let (e0, s0) = (*c.axial_strain.first()?, *c.axial_stress_mpa.first()?);
-    let pts: Vec<[f64; 2]> = c
-        .axial_strain
-        .iter()
-        .zip(&c.axial_stress_mpa)
-        .map(|(e, s)| [e - e0, s - s0])
-        .collect();
-    crate::campaign::reach::toe_measure(&pts).map(|t| t.0)
-}
+pub use crate::measured::curve::toe_ratio;
 
 /// Axial strain at peak and tangent E at 50 % (GPa) of a curve, by the one curve reader.
 pub fn peak_strain_and_modulus(c: &Curve) -> Option<(f64, f64)> {

@@ -11,8 +11,9 @@ use serde::{Deserialize, Serialize};
 
 use super::causes::{NamedCause, KR_PHYSICAL_MIN};
 use super::compare::{LabView, Observation};
+use crate::calibrate::limits::ON_BOUND_FRACTION;
 use crate::calibrate::{Calibration, DriverConfig, Limit, Model};
-use crate::params::MicroParams;
+use crate::params::{BondKind, MicroParams};
 
 /// Observation kinds the likelihood sums: each lab measurement once. Means, UCS/T, c, φ and
 /// the σ2 effect are functions of these rows; counting them too would count a row twice.
@@ -79,6 +80,12 @@ pub fn catalogue(base: Model) -> Vec<Candidate> {
             Model::RollingResistance,
             &["interlocking"],
         ),
+        c(
+            "crack_closure",
+            "closing bonds (the closure gap fits the toe)".into(),
+            Model::CrackClosure,
+            &["crack_closure"],
+        ),
     ]
 }
 
@@ -106,7 +113,7 @@ pub enum Select {
 pub fn limits_of_params(p: &MicroParams) -> Vec<Limit> {
     let mut v = Vec::new();
     let mu_max = DriverConfig::default().friction_range.1;
-    if p.contact_stiffness_ratio <= KR_PHYSICAL_MIN * 1.02 {
+    if p.contact_stiffness_ratio <= KR_PHYSICAL_MIN * (1.0 + ON_BOUND_FRACTION) {
         v.push(Limit {
             knob: "stiffness_ratio".into(),
             label: "kr = k̄r".into(),
@@ -116,7 +123,7 @@ pub fn limits_of_params(p: &MicroParams) -> Vec<Limit> {
             meaning: "kr on its physical floor".into(),
         });
     }
-    if p.friction >= 0.98 * mu_max {
+    if p.friction >= (1.0 - ON_BOUND_FRACTION) * mu_max {
         v.push(Limit {
             knob: "friction".into(),
             label: "μ".into(),
@@ -177,6 +184,14 @@ pub fn nominate(
             Some("the base is a flat-joint model already")
         } else if cand.model == Model::RollingResistance && base.rolling_resistance > 0.0 {
             Some("the base has rolling resistance already")
+        } else if cand.model == Model::CrackClosure && family == Model::CrackClosure {
+            Some("the base has closing bonds already")
+        } else if cand.model == Model::CrackClosure && base.bond_kind != BondKind::Parallel {
+            Some("closing bonds are parallel bonds, and the base is not")
+        } else if cand.model == Model::CrackClosure
+            && !view.lab.ucs_tests().any(|t| t.curve.is_some())
+        {
+            Some("no UCS curves: the closure gap fits their toe")
         } else if cand.polished && cand.model == family && view.lab.brazilian.is_empty() {
             Some("no Brazilian rows: the polish that frees σ̄c ≠ τ̄c fits T")
         } else if cand.model == Model::RollingResistance
@@ -249,29 +264,21 @@ fn pick(cand: &Candidate, cal: &Calibration) -> (MicroParams, bool, Vec<Limit>) 
     }
 }
 
-/// Calibrate `cand` in full (or take the base calibration's polish for the base family).
-pub fn refit(cand: &Candidate, setup: &RefitSetup) -> Result<Refit> {
-    if let Some((bd, cal, res)) = &setup.base {
+/// The `rockfit calibrate` arguments of `cand`'s full refit; None where the base
+/// calibration's polish is the candidate, taken as it is.
+pub fn calibrate_args(cand: &Candidate, setup: &RefitSetup) -> Option<crate::calibrate::cli::Args> {
+    if let Some((_, cal, res)) = &setup.base {
         let same = cal.family == cand.model
             && (res - setup.resolution).abs() < 1e-9
             && cand.polished
             && cal.polished.is_some();
         if same {
-            let (params, used_polished, limits) = pick(cand, cal);
-            return Ok(Refit {
-                params,
-                folder: bd.display().to_string(),
-                used_polished,
-                limits,
-                missed: Vec::new(),
-                wall_time_s: 0.0,
-            });
+            return None;
         }
     }
-    let out = setup.dir.join(&cand.id);
-    let args = crate::calibrate::cli::Args {
+    Some(crate::calibrate::cli::Args {
         lab: setup.lab.clone(),
-        out: Some(out.clone()),
+        out: Some(setup.dir.join(&cand.id)),
         resolution: setup.resolution,
         seeds: setup.seeds,
         seed: setup.first_seed,
@@ -286,7 +293,60 @@ pub fn refit(cand: &Candidate, setup: &RefitSetup) -> Result<Refit> {
         fresh: false,
         sample_cache: setup.sample_cache.clone(),
         max_runs: setup.max_runs,
+    })
+}
+
+/// `a` as the command line after `rockfit calibrate` (threads and the hidden test limit
+/// left out): what a Slurm task runs, and the same calibration as `refit`'s, key for key.
+pub fn calibrate_argv(a: &crate::calibrate::cli::Args) -> Vec<String> {
+    let mut v: Vec<String> = vec!["--lab".into(), a.lab.display().to_string()];
+    if let Some(o) = &a.out {
+        v.extend(["--out".into(), o.display().to_string()]);
+    }
+    for (k, x) in [
+        ("--resolution", a.resolution.to_string()),
+        ("--seeds", a.seeds.to_string()),
+        ("--seed", a.seed.to_string()),
+        ("--tolerance", a.tolerance.to_string()),
+        ("--max-iters", a.max_iters.to_string()),
+        ("--polish-iters", a.polish_iters.to_string()),
+        ("--sample-cache", a.sample_cache.display().to_string()),
+    ] {
+        v.extend([k.to_string(), x]);
+    }
+    if let Some(m) = a.model {
+        v.extend(["--model".into(), m.id().into()]);
+    }
+    if let Some(s) = &a.start {
+        v.extend(["--start".into(), s.display().to_string()]);
+    }
+    if let Some(r) = a.strain_per_step {
+        v.extend(["--strain-per-step".into(), r.to_string()]);
+    }
+    if a.friction_all_confinements {
+        v.push("--friction-all-confinements".into());
+    }
+    if a.fresh {
+        v.push("--fresh".into());
+    }
+    v
+}
+
+/// Calibrate `cand` in full (or take the base calibration's polish for the base family).
+pub fn refit(cand: &Candidate, setup: &RefitSetup) -> Result<Refit> {
+    let Some(args) = calibrate_args(cand, setup) else {
+        let (bd, cal, _) = setup.base.as_ref().expect("a reused polish has a base");
+        let (params, used_polished, limits) = pick(cand, cal);
+        return Ok(Refit {
+            params,
+            folder: bd.display().to_string(),
+            used_polished,
+            limits,
+            missed: Vec::new(),
+            wall_time_s: 0.0,
+        });
     };
+    let out = args.out.clone().expect("a candidate's folder");
     let (cal, run) = crate::calibrate::cli::run_calibration(&args, false)
         .with_context(|| format!("calibrating candidate {}", cand.id))?;
     let (params, used_polished, limits) = pick(cand, &cal);
@@ -503,6 +563,37 @@ mod tests {
             flagged: false,
             rows: vec![id.into()],
             sigma3_mpa: None,
+        }
+    }
+
+    /// The Slurm task runs the very calibration `refit` runs: its command line parses back
+    /// into the same arguments (threads and the test limit aside).
+    #[test]
+    fn a_candidates_command_line_is_its_refit() {
+        #[derive(clap::Parser)]
+        struct Cmd {
+            #[command(flatten)]
+            a: crate::calibrate::cli::Args,
+        }
+        let setup = RefitSetup {
+            lab: "lab data/x.csv".into(),
+            dir: "out/candidates".into(),
+            resolution: 10.0,
+            seeds: 2,
+            first_seed: 101,
+            max_iters: 7,
+            polish_iters: 3,
+            threads: None,
+            sample_cache: "cache/samples".into(),
+            max_runs: None,
+            base: None,
+        };
+        for cand in catalogue(Model::ParallelBond) {
+            let a = calibrate_args(&cand, &setup).unwrap();
+            let mut argv = vec!["calibrate".to_string()];
+            argv.extend(calibrate_argv(&a));
+            let back = <Cmd as clap::Parser>::try_parse_from(&argv).unwrap().a;
+            assert_eq!(format!("{back:?}"), format!("{a:?}"), "{}", cand.id);
         }
     }
 

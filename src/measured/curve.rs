@@ -105,6 +105,55 @@ pub fn modulus_at_half_peak(c: &Curve) -> Option<(f64, Option<f64>)> {
     ))
 }
 
+/// The crack-closure toe of a loading curve (axial strain, σ1 MPa): the initial tangent
+/// modulus (least squares over σ ≤ 10 % of the peak) over E50 (least squares over 40–60 % of
+/// the peak), and the closure stress: the first stress at which the tangent over a window of
+/// 10 % of the peak reaches 90 % of E50 (0 if it does from the start). Pre-peak branch only;
+/// None when a range holds fewer than 3 points.
+pub fn toe_measure(curve: &[[f64; 2]]) -> Option<(f64, f64)> {
+    let ipk = (0..curve.len()).max_by(|&a, &b| curve[a][1].total_cmp(&curve[b][1]))?;
+    let pre = &curve[..=ipk];
+    let peak = pre[ipk][1];
+    let slope = |lo: f64, hi: f64| -> Option<f64> {
+        let pts: Vec<&[f64; 2]> = pre
+            .iter()
+            .filter(|p| p[1] >= lo * peak && p[1] <= hi * peak)
+            .collect();
+        if pts.len() < 3 {
+            return None;
+        }
+        let (x, y): (Vec<f64>, Vec<f64>) = pts.iter().map(|p| (p[0], p[1])).unzip();
+        crate::stats::slope(&x, &y)
+    };
+    let e50 = slope(0.4, 0.6)?;
+    let e0 = slope(0.0, 0.1)?;
+    let mut closure = f64::NAN;
+    for k in 0..9 {
+        let lo = 0.05 * k as f64;
+        if let Some(e) = slope(lo, lo + 0.1) {
+            if e >= 0.9 * e50 {
+                closure = lo * peak;
+                break;
+            }
+        }
+    }
+    Some((e0 / e50, closure))
+}
+
+/// The crack-closure toe ratio of a curve measured from its first point (initial tangent
+/// over 0–10 % of the peak increment / tangent over 40–60 %), by [`toe_measure`]; None
+/// where a range has too few points. Lab and simulated curves alike.
+pub fn toe_ratio(c: &Curve) -> Option<f64> {
+    let (e0, s0) = (*c.axial_strain.first()?, *c.axial_stress_mpa.first()?);
+    let pts: Vec<[f64; 2]> = c
+        .axial_strain
+        .iter()
+        .zip(&c.axial_stress_mpa)
+        .map(|(e, s)| [e - e0, s - s0])
+        .collect();
+    toe_measure(&pts).map(|t| t.0)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

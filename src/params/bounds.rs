@@ -35,6 +35,7 @@ pub const BOUNDS: &[(&str, f64, f64, &str)] = &[
     ("fj_slit_fraction", 0.0, 1.0, ""),
     ("fj_gap_max_ratio", 0.0, 0.1, ""),
     ("fj_friction_angle_deg", 0.0, 89.9, "°"),
+    ("closure_gap_ratio", 0.0, 0.1, ""),
 ];
 
 /// Refuse any numeric field outside its [`BOUNDS`] row; the message names the field, its

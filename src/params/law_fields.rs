@@ -7,7 +7,25 @@ use super::MicroParams;
 /// Every law-specific field's range.
 pub fn validate(p: &MicroParams) -> Result<(), String> {
     validate_flat_joint(p)?;
-    validate_gapped_contact(p)
+    validate_gapped_contact(p)?;
+    validate_closing_bond(p)
+}
+
+/// `closure_gap_ratio` ≥ 0, and only on parallel bonds (the law it opens the contact of).
+pub fn validate_closing_bond(p: &MicroParams) -> Result<(), String> {
+    if !(p.closure_gap_ratio.is_finite() && p.closure_gap_ratio >= 0.0) {
+        return Err(format!(
+            "closure_gap_ratio must be a non-negative number, got {}",
+            p.closure_gap_ratio
+        ));
+    }
+    if p.closure_gap_ratio > 0.0 && p.bond_kind != super::BondKind::Parallel {
+        return Err(format!(
+            "closure_gap_ratio {} needs bond_kind \"parallel\" (closing bonds are parallel bonds), got {:?}",
+            p.closure_gap_ratio, p.bond_kind
+        ));
+    }
+    Ok(())
 }
 
 /// Element counts 1..=16 each; fractions in [0, 1] with gapped + slit ≤ 1; gap ratio ≥ 0;

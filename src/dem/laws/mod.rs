@@ -7,6 +7,7 @@
 //! on the record's state). A new law is its file, a `LawKind` variant, a field in `Laws` and
 //! one line in `with_law!`; the kernels, time step, energy and export follow.
 
+pub mod closing_bond;
 pub mod contact_bond;
 pub mod flat_joint;
 pub mod gapped_contact;
@@ -20,6 +21,7 @@ use super::crack::CrackMode;
 use super::geometry::PairGeom;
 use super::Vec3;
 use crate::params::{BondKind, MicroParams};
+use closing_bond::{ClosingBondLaw, ClosureState};
 use contact_bond::ContactBondLaw;
 use flat_joint::{FlatJointLaw, FlatJointState};
 use gapped_contact::GappedContactLaw;
@@ -34,6 +36,8 @@ pub enum LawKind {
     Contact,
     FlatJoint,
     Gapped,
+    /// A parallel bond whose contact starts open by a closure gap (closing_bond.rs).
+    ClosingBond,
 }
 
 impl LawKind {
@@ -49,7 +53,7 @@ impl LawKind {
     /// Does a record of this law carry a `LawState` after the shared fields (snapshot
     /// encoding)?
     pub(crate) fn has_state(self) -> bool {
-        matches!(self, LawKind::FlatJoint)
+        matches!(self, LawKind::FlatJoint | LawKind::ClosingBond)
     }
 }
 
@@ -57,6 +61,7 @@ impl LawKind {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum LawState {
     FlatJoint(FlatJointState),
+    Closure(ClosureState),
 }
 
 /// A law that lives on a pair record. Forces and moments act on ball j (ball i gets the
@@ -96,6 +101,7 @@ pub struct Laws {
     pub contact_bond: ContactBondLaw,
     pub flat_joint: FlatJointLaw,
     pub gapped: GappedContactLaw,
+    pub closing: ClosingBondLaw,
 }
 
 /// The registration: run `$body` with `$law` bound to the law of `$kind`.
@@ -118,6 +124,10 @@ macro_rules! with_law {
                 let $law = &$laws.gapped;
                 $body
             }
+            LawKind::ClosingBond => {
+                let $law = &$laws.closing;
+                $body
+            }
         }
     };
 }
@@ -131,6 +141,10 @@ impl Laws {
             contact_bond: ContactBondLaw { contact: linear },
             flat_joint: FlatJointLaw::from_params(p),
             gapped: GappedContactLaw { contact: linear },
+            closing: ClosingBondLaw {
+                bond: ParallelBondLaw::from_params(p),
+                contact: linear,
+            },
         }
     }
 

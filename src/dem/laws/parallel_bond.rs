@@ -37,6 +37,19 @@ impl ParallelBondLaw {
     /// if it broke this step (then its forces are already zero).
     #[inline(always)]
     pub fn advance(&self, b: &mut Bond, g: &PairGeom, dt: f64) -> (Vec3, Vec3, Option<CrackMode>) {
+        self.advance_open(b, g, dt, 0.0)
+    }
+
+    /// `advance` for a bond whose compression starts only past `open_m` of shortening (a
+    /// closing bond's gap, closing_bond.rs); tension, shear and moments as in `advance`.
+    #[inline(always)]
+    pub fn advance_open(
+        &self,
+        b: &mut Bond,
+        g: &PairGeom,
+        dt: f64,
+        open_m: f64,
+    ) -> (Vec3, Vec3, Option<CrackMode>) {
         let kn = self.modulus_pa / (g.r1 + g.r2);
         let ks = kn * self.inv_stiffness_ratio;
         let r2 = b.radius_m * b.radius_m;
@@ -45,7 +58,11 @@ impl ParallelBondLaw {
         let j = 2.0 * i;
         let n = &g.n;
         // Normal force from the total stretch: exact and drift-free.
-        b.fn_n = kn * a * (b.d0_m - g.d);
+        let mut stretch = b.d0_m - g.d;
+        if open_m > 0.0 && stretch > 0.0 {
+            stretch = (stretch - open_m).max(0.0);
+        }
+        b.fn_n = kn * a * stretch;
         b.fs_n = to_tangent_plane(&b.fs_n, n, g.spin) - g.vs * (ks * a * dt);
         let dtn = n.dot(&g.dtheta);
         b.mt_nm -= ks * j * dtn;
