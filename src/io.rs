@@ -64,9 +64,46 @@ pub fn read_json<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T> {
     serde_json::from_str(&text).with_context(|| format!("parsing {}", path.display()))
 }
 
+/// Is `new` what `old` (a report written by an earlier version) says, up to fields added
+/// since at their off defaults (0, false, null, empty)? A rerun that computed nothing then
+/// keeps the report and the timings of the run that computed it.
+pub fn same_up_to_new_defaults(old: &serde_json::Value, new: &serde_json::Value) -> bool {
+    use serde_json::Value;
+    let off = |v: &Value| match v {
+        Value::Null => true,
+        Value::Bool(b) => !b,
+        Value::Number(n) => n.as_f64() == Some(0.0),
+        Value::String(s) => s.is_empty(),
+        Value::Array(a) => a.is_empty(),
+        Value::Object(o) => o.is_empty(),
+    };
+    match (old, new) {
+        (Value::Object(a), Value::Object(b)) => {
+            a.iter()
+                .all(|(k, v)| b.get(k).is_some_and(|w| same_up_to_new_defaults(v, w)))
+                && b.iter().all(|(k, w)| a.contains_key(k) || off(w))
+        }
+        (Value::Array(a), Value::Array(b)) => {
+            a.len() == b.len() && a.iter().zip(b).all(|(v, w)| same_up_to_new_defaults(v, w))
+        }
+        _ => old == new,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_field_added_at_its_default_keeps_a_report_the_same() {
+        let old = serde_json::json!({"p": {"a": 1.0}, "v": [ {"b": 2} ]});
+        let new = serde_json::json!({"p": {"a": 1.0, "gap": 0.0}, "v": [ {"b": 2, "c": false} ]});
+        assert!(same_up_to_new_defaults(&old, &new));
+        let on = serde_json::json!({"p": {"a": 1.0, "gap": 0.004}, "v": [ {"b": 2} ]});
+        assert!(!same_up_to_new_defaults(&old, &on));
+        let moved = serde_json::json!({"p": {"a": 1.5}, "v": [ {"b": 2} ]});
+        assert!(!same_up_to_new_defaults(&old, &moved));
+    }
 
     #[test]
     fn atomic_write_replaces_and_leaves_no_temp() {

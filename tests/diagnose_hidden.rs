@@ -5,7 +5,8 @@
 //! parallel-bond family bent to fit, as a user's calibration is) and must end with the
 //! hidden extension, or a candidate at least as good on the lab rows, accepted beyond two
 //! standard errors; the clean controls try every applicable candidate and must accept none.
-//! The naming-only cases (toe, σ2) are told their base and must name the cause. Prints the
+//! The naming-only cases (an analytic toe, σ2) are told their base and must name the cause;
+//! the engine-made toe is told its base and must be repaired. Prints the
 //! hit and false-alarm rates. CI-sized: L/Dmin 6–10, 2–3 diagnosis seeds.
 
 use std::path::{Path, PathBuf};
@@ -214,6 +215,8 @@ struct Case {
     seeds: usize,
     /// Sample resolution L/Dmin of the lab data and the diagnosis.
     res: f64,
+    /// A hidden parameter the accepted model must recover: (field, value, relative error).
+    recover: Option<(&'static str, f64, f64)>,
 }
 
 fn diagnose(c: &Case) -> (Vec<String>, rockfit::diagnose::report::Diagnosis) {
@@ -243,6 +246,7 @@ fn diagnose(c: &Case) -> (Vec<String>, rockfit::diagnose::report::Diagnosis) {
         threads: None,
         sample_cache: cache(),
         max_runs: None,
+        slurm: Default::default(),
     };
     let d = run_diagnosis(&args).unwrap();
     for f in [
@@ -283,6 +287,10 @@ fn hidden_effects_are_repaired_and_clean_controls_accept_nothing() {
     steep.rolling_resistance = 0.5;
     steep.friction = 1.0;
     rockfit::calibrate::problems::set_strengths(&mut steep, 2.5, 7.5);
+    // a toe from closing bonds (toe ratio 0.29 against the base's 0.99 at L/Dmin 10, UCS
+    // 92 % of the base's: reports/extensions)
+    let mut closing = t4.clone();
+    closing.closure_gap_ratio = 0.008;
     let cases = vec![
         Case {
             name: "control_base",
@@ -298,6 +306,7 @@ fn hidden_effects_are_repaired_and_clean_controls_accept_nothing() {
             candidates: None,
             seeds: 4,
             res: RES,
+            recover: None,
         },
         Case {
             name: "control_other",
@@ -314,9 +323,10 @@ fn hidden_effects_are_repaired_and_clean_controls_accept_nothing() {
             candidates: Some(&["strength_ratio", "rolling_resistance"]),
             seeds: 4,
             res: RES,
+            recover: None,
         },
         Case {
-            name: "toe",
+            name: "toe_analytic",
             truth: t4.clone(),
             base: Some(t4.clone()),
             spec: Spec {
@@ -325,15 +335,33 @@ fn hidden_effects_are_repaired_and_clean_controls_accept_nothing() {
                 ..Default::default()
             },
             expect: Some("crack_closure"),
-            // naming only: no crack-closure family keeps the strength yet (issue 38, item 5)
+            // naming only: the toe curve is no model's (the engine-made toe below is repaired)
             repair: &[],
             select: Select::None,
             candidates: None,
             seeds: 3,
             // At L/Dmin 6 (≈ 100 balls) the model's own toe is 0.48 ± 0.24 over seeds
             // 101–103, so the lab's 0.22 is within noise (z +1.1). At 10 the base toe is
-            // 0.90 ± 0.04 (reports/extensions).
+            // 0.99 ± 0.02 (reports/extensions).
             res: 10.0,
+            recover: None,
+        },
+        Case {
+            name: "toe",
+            truth: closing,
+            base: Some(t4.clone()),
+            spec: Spec {
+                curves: true,
+                ..Default::default()
+            },
+            expect: Some("crack_closure"),
+            repair: &["crack_closure"],
+            select: Select::Auto,
+            candidates: Some(&["crack_closure"]),
+            seeds: 3,
+            res: 10.0,
+            // recovered 0.0081 (2026-12-24)
+            recover: Some(("closure_gap_ratio", 0.008, 0.25)),
         },
         Case {
             name: "tensile",
@@ -349,6 +377,7 @@ fn hidden_effects_are_repaired_and_clean_controls_accept_nothing() {
             candidates: Some(&["strength_ratio"]),
             seeds: 4,
             res: RES,
+            recover: None,
         },
         Case {
             name: "steep",
@@ -364,6 +393,7 @@ fn hidden_effects_are_repaired_and_clean_controls_accept_nothing() {
             candidates: None,
             seeds: 4,
             res: 10.0,
+            recover: None,
         },
         Case {
             name: "flatjoint",
@@ -381,6 +411,7 @@ fn hidden_effects_are_repaired_and_clean_controls_accept_nothing() {
             candidates: None,
             seeds: 4,
             res: 10.0,
+            recover: None,
         },
         Case {
             name: "sigma2",
@@ -400,6 +431,7 @@ fn hidden_effects_are_repaired_and_clean_controls_accept_nothing() {
             candidates: None,
             seeds: 2,
             res: RES,
+            recover: None,
         },
         Case {
             name: "kr",
@@ -412,8 +444,20 @@ fn hidden_effects_are_repaired_and_clean_controls_accept_nothing() {
             candidates: None,
             seeds: 4,
             res: RES,
+            recover: None,
         },
     ];
+    // ROCKFIT_HIDDEN_CASES=toe,kr runs those cases alone (a developer's check; CI runs all)
+    let cases: Vec<Case> = match std::env::var("ROCKFIT_HIDDEN_CASES") {
+        Ok(only) => {
+            let only: Vec<&str> = only.split(',').map(str::trim).collect();
+            cases
+                .into_iter()
+                .filter(|c| only.contains(&c.name))
+                .collect()
+        }
+        Err(_) => cases,
+    };
     let results: Vec<(Vec<String>, rockfit::diagnose::report::Diagnosis)> =
         cases.par_iter().map(diagnose).collect();
     let (mut named, mut to_name, mut repaired, mut to_repair, mut alarms, mut controls) =
@@ -485,6 +529,23 @@ fn hidden_effects_are_repaired_and_clean_controls_accept_nothing() {
         if let Some(r) = d.accepted() {
             assert!(r.score.beyond_noise(), "{}: {:?}", c.name, r.score);
             assert_eq!(r.observations.len(), d.observations.len(), "{}", c.name);
+        }
+        if let Some((field, want, rel)) = c.recover {
+            let got = d.accepted().and_then(|r| {
+                serde_json::to_value(&r.refit.params)
+                    .ok()?
+                    .get(field)?
+                    .as_f64()
+            });
+            eprintln!("{}: {field} recovered {got:?} (hidden {want})", c.name);
+            match got {
+                Some(v) if (v / want - 1.0).abs() <= rel => {}
+                other => failures.push(format!(
+                    "{}: {field} {other:?}, hidden {want} (± {:.0} %)",
+                    c.name,
+                    100.0 * rel
+                )),
+            }
         }
     }
     let line = format!(

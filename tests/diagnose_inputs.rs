@@ -166,6 +166,7 @@ fn a_killed_diagnosis_resumes_with_nothing_recomputed() {
         threads: Some(1),
         sample_cache: d.join("cache"),
         max_runs: Some(1),
+        slurm: Default::default(),
     };
     let e = run_diagnosis(&a).unwrap_err();
     assert!(rockfit::interrupt::Interrupted::is(&e), "{e:#}");

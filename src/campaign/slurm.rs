@@ -326,8 +326,22 @@ fn collect_check(t: &TaskList, st: &[Status], out: &Path) -> Result<()> {
     Ok(())
 }
 
+/// The `#SBATCH` lines every script of a run shares: partition, account, time and memory
+/// where given, then the CPUs per task and the working folder.
+pub(crate) fn sbatch_head(opts: [&Option<String>; 4], cpus: usize, cwd: &Path) -> String {
+    let mut head = String::new();
+    for (opt, v) in ["partition", "account", "time", "mem"].iter().zip(opts) {
+        if let Some(v) = v {
+            let _ = writeln!(head, "#SBATCH --{opt}={v}");
+        }
+    }
+    let _ = writeln!(head, "#SBATCH --cpus-per-task={cpus}");
+    let _ = writeln!(head, "#SBATCH --chdir={}", cwd.display());
+    head
+}
+
 /// Quote one word for a POSIX shell.
-fn sh(s: &str) -> String {
+pub(crate) fn sh(s: &str) -> String {
     let plain = !s.is_empty()
         && s.chars()
             .all(|c| c.is_ascii_alphanumeric() || "_./=:,+-@%".contains(c));
@@ -420,19 +434,16 @@ fn emit(c: &ClusterArgs, t: &TaskList, out: &Path, dir: &Path) -> Result<()> {
         }),
     )?;
     let throttle = c.slurm_throttle.unwrap_or(n);
-    let mut head = String::new();
-    for (opt, v) in [
-        ("partition", &c.slurm_partition),
-        ("account", &c.slurm_account),
-        ("time", &c.slurm_time),
-        ("mem", &c.slurm_mem),
-    ] {
-        if let Some(v) = v {
-            let _ = writeln!(head, "#SBATCH --{opt}={v}");
-        }
-    }
-    let _ = writeln!(head, "#SBATCH --cpus-per-task={}", c.slurm_cpus);
-    let _ = writeln!(head, "#SBATCH --chdir={}", cwd.display());
+    let head = sbatch_head(
+        [
+            &c.slurm_partition,
+            &c.slurm_account,
+            &c.slurm_time,
+            &c.slurm_mem,
+        ],
+        c.slurm_cpus,
+        &cwd,
+    );
     let run = format!(
         "ROCKFIT=\"${{ROCKFIT:-{}}}\"\nexec \"$ROCKFIT\" campaign {argline} --threads \"${{SLURM_CPUS_PER_TASK:-1}}\"",
         exe.display()

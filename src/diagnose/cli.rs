@@ -51,7 +51,7 @@ pub struct Args {
     #[arg(long, value_enum, default_value_t = Select::Auto)]
     pub select: Select,
     /// Only these candidates (comma-separated ids: strength_ratio, flat_joint,
-    /// rolling_resistance) [default: every one the selection nominates].
+    /// rolling_resistance, crack_closure) [default: every one the selection nominates].
     #[arg(long, value_delimiter = ',')]
     pub candidates: Option<Vec<String>>,
     /// Solver iterations per 1-D stage of each candidate's calibration.
@@ -69,6 +69,8 @@ pub struct Args {
     /// Stop with an error after this many newly computed tests (to exercise resuming).
     #[arg(long, allow_hyphen_values = true, hide = true)]
     pub max_runs: Option<usize>,
+    #[command(flatten)]
+    pub slurm: super::slurm::SlurmArgs,
 }
 
 fn validate(a: &Args) -> Result<()> {
@@ -213,6 +215,7 @@ pub fn run_diagnosis(a: &Args) -> Result<Diagnosis> {
     };
     let threads = pool.current_num_threads();
     let mut phases = Vec::new();
+    let mut emitted = false;
     let d = pool.install(
         || -> Result<(Diagnosis, Option<Vec<crate::calibrate::TestStats>>)> {
             let t = Instant::now();
@@ -266,6 +269,25 @@ pub fn run_diagnosis(a: &Args) -> Result<Diagnosis> {
                 max_runs: a.max_runs,
                 base: base_summary,
             };
+            if let Some(dir) = &a.slurm.emit_slurm {
+                let jobs: Vec<(String, Vec<String>)> = noms
+                    .iter()
+                    .filter_map(|n| {
+                        select::calibrate_args(&n.candidate, &setup)
+                            .map(|c| (n.candidate.id.clone(), select::calibrate_argv(&c)))
+                    })
+                    .collect();
+                super::slurm::emit(&a.slurm, dir, &out, &jobs)?;
+                eprintln!(
+                    "wrote {} candidate calibration(s) ({}) as a Slurm job array into {}: submit with {}/submit.sh; the diagnosis job after them writes the report",
+                    jobs.len(),
+                    jobs.iter().map(|j| j.0.as_str()).collect::<Vec<_>>().join(", "),
+                    dir.display(),
+                    dir.display()
+                );
+                emitted = true;
+                noms.clear();
+            }
             // the candidates' calibrations side by side on the cores (each its own folder,
             // checkpoint and lock), then each scored on the diagnosis's seeds
             let t = Instant::now();
@@ -333,6 +355,10 @@ pub fn run_diagnosis(a: &Args) -> Result<Diagnosis> {
         },
     )?;
     let (diag, ext_stats) = d;
+    if emitted {
+        // the report comes from the diagnosis job, once the candidates are calibrated
+        return Ok(diag);
+    }
     let run = RunInfo {
         command: crate::io::regenerate_command(),
         lab_file: a.lab.display().to_string(),
@@ -350,7 +376,9 @@ pub fn run_diagnosis(a: &Args) -> Result<Diagnosis> {
     // a rerun that computed nothing and reached the same diagnosis keeps the report (and
     // the timings of the run that computed it)
     let prev: Option<serde_json::Value> = crate::io::read_json(&out.join("diagnosis.json")).ok();
-    let same = prev.as_ref() == Some(&super::report::schema_json(&diag));
+    let same = prev
+        .as_ref()
+        .is_some_and(|p| crate::io::same_up_to_new_defaults(p, &super::report::schema_json(&diag)));
     if run.tests_computed == 0 && same {
         eprintln!(
             "results unchanged: all tests came from {}; the report is kept ({:.1} s)",

@@ -8,6 +8,7 @@ pub mod compare;
 pub mod noise;
 pub mod report;
 pub mod select;
+pub mod slurm;
 
 pub use causes::{name_causes, NamedCause, CAUSE_IDS};
 pub use compare::{observe, tests_for, LabView, Observation};

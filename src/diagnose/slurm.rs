@@ -1,0 +1,132 @@
+//! The diagnosis on a cluster: the nominated candidates' full calibrations as a Slurm job
+//! array (one `rockfit calibrate` per task, into the folder and checkpoint the local refit
+//! uses), then the diagnosis again as a job after them, resuming from those checkpoints.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use anyhow::{bail, Context, Result};
+
+use crate::campaign::slurm::{sbatch_head, sh};
+
+/// Cluster options of `rockfit diagnose` (flattened into its arguments).
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct SlurmArgs {
+    /// Write the candidates' calibrations as a Slurm job array into DIR (candidates.sbatch,
+    /// diagnose.sbatch, submit.sh) instead of running them here, after the comparison; the
+    /// diagnosis job then scores them from their checkpoints. No report is written now.
+    #[arg(long, value_name = "DIR")]
+    pub emit_slurm: Option<PathBuf>,
+    /// Slurm partition (default: the cluster's default partition).
+    #[arg(long, requires = "emit_slurm")]
+    pub slurm_partition: Option<String>,
+    /// Slurm account to charge.
+    #[arg(long, requires = "emit_slurm")]
+    pub slurm_account: Option<String>,
+    /// Time limit of one candidate's calibration, e.g. `04:00:00`.
+    #[arg(long, requires = "emit_slurm")]
+    pub slurm_time: Option<String>,
+    /// Memory of one task, e.g. `4G`.
+    #[arg(long, requires = "emit_slurm")]
+    pub slurm_mem: Option<String>,
+    /// CPUs (threads) of one task.
+    #[arg(long, default_value_t = 1, requires = "emit_slurm")]
+    pub slurm_cpus: usize,
+}
+
+/// `rockfit diagnose`'s own arguments as given, less the cluster ones and `--threads` (the
+/// job's own CPUs): what the diagnosis job reruns.
+fn diagnose_args() -> Vec<String> {
+    let raw: Vec<String> = std::env::args()
+        .skip(1)
+        .skip_while(|a| a != "diagnose")
+        .skip(1)
+        .collect();
+    let mut out = Vec::new();
+    let mut it = raw.into_iter();
+    while let Some(a) = it.next() {
+        let ours = a.starts_with("--emit-slurm")
+            || a.starts_with("--slurm-")
+            || a == "--threads"
+            || a.starts_with("--threads=");
+        if ours {
+            if !a.contains('=') {
+                it.next();
+            }
+            continue;
+        }
+        out.push(a);
+    }
+    out
+}
+
+/// Write the job array of `jobs` ((candidate id, `rockfit calibrate` arguments)) into `dir`.
+pub fn emit(c: &SlurmArgs, dir: &Path, out: &Path, jobs: &[(String, Vec<String>)]) -> Result<()> {
+    if jobs.is_empty() {
+        bail!("no candidate needs a calibration: run the diagnosis without --emit-slurm");
+    }
+    if c.slurm_cpus == 0 {
+        bail!("--slurm-cpus must be at least 1");
+    }
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let cwd = std::env::current_dir().context("current folder")?;
+    let exe = std::env::current_exe().context("path of the rockfit executable")?;
+    let logs = std::path::absolute(out)?.join("logs");
+    let head = sbatch_head(
+        [
+            &c.slurm_partition,
+            &c.slurm_account,
+            &c.slurm_time,
+            &c.slurm_mem,
+        ],
+        c.slurm_cpus,
+        &cwd,
+    );
+    let gen = format!(
+        "# Written by `rockfit diagnose ... --emit-slurm {}`; regenerate rather than edit.",
+        dir.display()
+    );
+    let rockfit = format!("ROCKFIT=\"${{ROCKFIT:-{}}}\"", exe.display());
+    let threads = "--threads \"${SLURM_CPUS_PER_TASK:-1}\"";
+    let mut cases = String::new();
+    for (i, (id, argv)) in jobs.iter().enumerate() {
+        let line = argv.iter().map(|a| sh(a)).collect::<Vec<_>>().join(" ");
+        let _ = writeln!(
+            cases,
+            "    {i}) exec \"$ROCKFIT\" calibrate {line} {threads} ;;  # {id}"
+        );
+    }
+    let candidates = format!(
+        "#!/bin/bash\n{gen}\n# One candidate's full calibration per array task, into the folder the diagnosis reads.\n#SBATCH --job-name=rockfit-candidates\n#SBATCH --array=0-{last}\n#SBATCH --output={logs}/candidate-%a.%A.log\n{head}set -eu\n{rockfit}\ncase \"$SLURM_ARRAY_TASK_ID\" in\n{cases}    *) echo \"no candidate task $SLURM_ARRAY_TASK_ID\" >&2; exit 2 ;;\nesac\n",
+        last = jobs.len() - 1,
+        logs = logs.display()
+    );
+    let dargs = diagnose_args()
+        .iter()
+        .map(|a| sh(a))
+        .collect::<Vec<_>>()
+        .join(" ");
+    let diagnose = format!(
+        "#!/bin/bash\n{gen}\n# The diagnosis again: the comparison and the candidates' calibrations come from their checkpoints.\n#SBATCH --job-name=rockfit-diagnose\n#SBATCH --output={logs}/diagnose.%j.log\n{head}set -eu\n{rockfit}\nexec \"$ROCKFIT\" diagnose {dargs} {threads}\n",
+        logs = logs.display()
+    );
+    let submit = format!(
+        "#!/usr/bin/env bash\n{gen}\n# Submit the {n} candidate calibration(s), then the diagnosis after them.\nset -euo pipefail\nhere=\"$(cd \"$(dirname \"$0\")\" && pwd)\"\nmkdir -p {logs}\njob=\"$(sbatch --parsable \"$here/candidates.sbatch\")\"\necho \"candidates: job ${{job%%;*}}\"\nafter=\"$(sbatch --parsable --dependency=afterok:${{job%%;*}} \"$here/diagnose.sbatch\")\"\necho \"diagnosis: job ${{after%%;*}}\"\n",
+        n = jobs.len(),
+        logs = logs.display()
+    );
+    for (name, text) in [
+        ("candidates.sbatch", candidates),
+        ("diagnose.sbatch", diagnose),
+        ("submit.sh", submit),
+    ] {
+        let p = dir.join(name);
+        crate::io::write_atomic(&p, text.as_bytes())?;
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            std::fs::set_permissions(&p, std::fs::Permissions::from_mode(0o755))?;
+        }
+    }
+    Ok(())
+}
