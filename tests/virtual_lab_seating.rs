@@ -3,7 +3,7 @@
 //! below E50) that no bond or crack explains; seating the platens under a small stress
 //! first removes it and leaves the peak and E where they were.
 
-use rockfit::diagnose::compare::toe_ratio;
+use rockfit::measured::curve::toe_ratio;
 use rockfit::params::MicroParams;
 use rockfit::virtual_lab::{run_test, RunOptions, SampleSpec, TestSpec};
 

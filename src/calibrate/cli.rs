@@ -113,10 +113,8 @@ pub fn validate_args(a: &Args) -> Result<()> {
 /// that computed nothing keeps it (and the timings of the run that computed it).
 fn previous_run(out: &std::path::Path, cal: &super::driver::Calibration) -> Option<RunInfo> {
     let v: serde_json::Value = crate::io::read_json(&out.join("summary.json")).ok()?;
-    // read back first: fields added since it was written take their defaults
-    let stored: super::driver::Calibration =
-        serde_json::from_value(v.get("calibration")?.clone()).ok()?;
-    let same = serde_json::to_value(&stored).ok()? == serde_json::to_value(cal).ok()?;
+    let same =
+        crate::io::same_up_to_new_defaults(v.get("calibration")?, &serde_json::to_value(cal).ok()?);
     same.then(|| serde_json::from_value(v.get("run")?.clone()).ok())?
 }
 

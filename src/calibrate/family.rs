@@ -37,8 +37,8 @@ pub enum Model {
     /// Parallel bonds with rolling resistance μr fitting φ in stage 5, μ held at the start's:
     /// interlocking for steep envelopes, μ kept physical.
     RollingResistance,
-    /// Parallel bonds whose contacts start open by a closure gap fitted to the lab curves'
-    /// toe (after stage 4 in every pass): a crack-closure toe with the bonds whole.
+    /// Closing bonds: parallel bonds whose compression starts past a closure gap fitted to
+    /// the lab curves' toe (after stage 4 in every pass): a crack-closure toe, bonds whole.
     CrackClosure,
 }
 

@@ -15,6 +15,7 @@ use super::plot::{chart_svg, Series};
 use super::runner::{run_jobs_soft, Job, RunCounts, RunnerOptions, Stats, TestRecord};
 use crate::criteria::{fit_all, CriterionKind, FitMode, FitOptions, StressTable};
 use crate::io::{write_atomic, write_json};
+use crate::measured::curve::toe_measure;
 use crate::params::MicroParams;
 use crate::virtual_lab::{SampleSpec, TestSpec};
 
@@ -117,8 +118,6 @@ impl ReachSetting {
         serde_json::from_value(obj).with_context(|| format!("setting {:?}", self.name))
     }
 }
-
-pub use crate::measured::curve::toe_measure;
 
 /// One (setting, resolution) over its seeds.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -620,32 +619,6 @@ pub fn run_and_report(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// A curve with a toe: σ = E·(ε − ε_c·(1 − e^{−ε/ε_c})) stiffens from 0 to E; its initial
-    /// tangent over 0–10 % of the peak is far below E50, and a linear curve has ratio 1.
-    #[test]
-    fn toe_measure_finds_the_toe_and_not_on_a_line() {
-        let e = 1000.0;
-        let line: Vec<[f64; 2]> = (0..=200)
-            .map(|k| [k as f64 * 1e-5, e * k as f64 * 1e-5])
-            .collect();
-        let (ratio, closure) = toe_measure(&line).unwrap();
-        assert!((ratio - 1.0).abs() < 1e-9 && closure == 0.0);
-        let ec = 1e-3;
-        let toe: Vec<[f64; 2]> = (0..=400)
-            .map(|k| {
-                let x = k as f64 * 1e-5;
-                [x, e * (x - ec * (1.0 - (-x / ec).exp()))]
-            })
-            .collect();
-        let (ratio, closure) = toe_measure(&toe).unwrap();
-        assert!(ratio < 0.5, "toe ratio {ratio}");
-        let peak = toe.last().unwrap()[1];
-        assert!(
-            closure > 0.05 * peak && closure < 0.6 * peak,
-            "closure {closure} of {peak}"
-        );
-    }
 
     #[test]
     fn spec_rejects_unknown_fields_and_bad_settings() {

@@ -33,13 +33,25 @@ pub struct ClusterArgs {
     /// Print the tasks without a valid stored record as a Slurm array list (e.g. `3,7-9`).
     #[arg(long)]
     pub list_missing: bool,
+    #[command(flatten)]
+    pub resources: SlurmResources,
+    /// At most this many array tasks at once (`--array=0-(N-1)%M`; default: all).
+    #[arg(long, requires = "emit_slurm")]
+    pub slurm_throttle: Option<usize>,
+}
+
+/// What each job of the emitted scripts asks of the cluster (flattened into the cluster
+/// options of `campaign` and `diagnose`; every one needs `--emit-slurm`).
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct SlurmResources {
     /// Slurm partition (default: the cluster's default partition).
     #[arg(long, requires = "emit_slurm")]
     pub slurm_partition: Option<String>,
     /// Slurm account to charge (default: the user's default account).
     #[arg(long, requires = "emit_slurm")]
     pub slurm_account: Option<String>,
-    /// Time limit of one task, e.g. `02:00:00` (default: the partition's).
+    /// Time limit of one task (a test, or a candidate's calibration), e.g. `02:00:00`
+    /// (default: the partition's).
     #[arg(long, requires = "emit_slurm")]
     pub slurm_time: Option<String>,
     /// Memory of one task, e.g. `4G` (default: the partition's).
@@ -48,9 +60,27 @@ pub struct ClusterArgs {
     /// CPUs (threads) of one task.
     #[arg(long, default_value_t = 1, requires = "emit_slurm")]
     pub slurm_cpus: usize,
-    /// At most this many array tasks at once (`--array=0-(N-1)%M`; default: all).
-    #[arg(long, requires = "emit_slurm")]
-    pub slurm_throttle: Option<usize>,
+}
+
+impl SlurmResources {
+    /// The `#SBATCH` lines every script of a run shares: partition, account, time and memory
+    /// where given, then the CPUs per task and the working folder `cwd`.
+    pub(crate) fn head(&self, cwd: &Path) -> String {
+        let mut head = String::new();
+        for (opt, v) in [
+            ("partition", &self.slurm_partition),
+            ("account", &self.slurm_account),
+            ("time", &self.slurm_time),
+            ("mem", &self.slurm_mem),
+        ] {
+            if let Some(v) = v {
+                let _ = writeln!(head, "#SBATCH --{opt}={v}");
+            }
+        }
+        let _ = writeln!(head, "#SBATCH --cpus-per-task={}", self.slurm_cpus);
+        let _ = writeln!(head, "#SBATCH --chdir={}", cwd.display());
+        head
+    }
 }
 
 impl ClusterArgs {
@@ -326,20 +356,6 @@ fn collect_check(t: &TaskList, st: &[Status], out: &Path) -> Result<()> {
     Ok(())
 }
 
-/// The `#SBATCH` lines every script of a run shares: partition, account, time and memory
-/// where given, then the CPUs per task and the working folder.
-pub(crate) fn sbatch_head(opts: [&Option<String>; 4], cpus: usize, cwd: &Path) -> String {
-    let mut head = String::new();
-    for (opt, v) in ["partition", "account", "time", "mem"].iter().zip(opts) {
-        if let Some(v) = v {
-            let _ = writeln!(head, "#SBATCH --{opt}={v}");
-        }
-    }
-    let _ = writeln!(head, "#SBATCH --cpus-per-task={cpus}");
-    let _ = writeln!(head, "#SBATCH --chdir={}", cwd.display());
-    head
-}
-
 /// Quote one word for a POSIX shell.
 pub(crate) fn sh(s: &str) -> String {
     let plain = !s.is_empty()
@@ -352,28 +368,46 @@ pub(crate) fn sh(s: &str) -> String {
     }
 }
 
-/// The user's campaign arguments without the cluster options and `--threads` (tasks get
-/// theirs from Slurm); `--params` made explicit, so that a calibration finishing later does
-/// not change the inputs of tasks still queued.
-fn task_args(raw: &[String]) -> Vec<String> {
-    const DROP_WITH_VALUE: [&str; 3] = ["--emit-slurm", "--threads", "--task"];
-    const DROP_FLAG: [&str; 2] = ["--collect", "--list-missing"];
+/// The arguments of `rockfit <subcommand>` as given: those after the subcommand (global
+/// flags such as --quiet may stand before it).
+pub(crate) fn own_args(subcommand: &str) -> Vec<String> {
+    std::env::args()
+        .skip(1)
+        .skip_while(|a| a != subcommand)
+        .skip(1)
+        .collect()
+}
+
+/// `raw` less the options `valued` (with their value, `--x v` or `--x=v`), every
+/// `--slurm-*` option (valued) and the flags `flags`: what a job of the emitted scripts reruns.
+pub(crate) fn without_options(raw: &[String], valued: &[&str], flags: &[&str]) -> Vec<String> {
     let mut out = Vec::new();
     let mut it = raw.iter();
     while let Some(a) = it.next() {
         let name = a.split('=').next().unwrap_or(a);
-        let valued = DROP_WITH_VALUE.contains(&name) || name.starts_with("--slurm-");
-        if valued {
+        if valued.contains(&name) || name.starts_with("--slurm-") {
             if !a.contains('=') {
                 it.next();
             }
             continue;
         }
-        if DROP_FLAG.contains(&name) {
+        if flags.contains(&name) {
             continue;
         }
         out.push(a.clone());
     }
+    out
+}
+
+/// The user's campaign arguments without the cluster options and `--threads` (tasks get
+/// theirs from Slurm); `--params` made explicit, so that a calibration finishing later does
+/// not change the inputs of tasks still queued.
+fn task_args(raw: &[String]) -> Vec<String> {
+    let mut out = without_options(
+        raw,
+        &["--emit-slurm", "--threads", "--task"],
+        &["--collect", "--list-missing"],
+    );
     if !out
         .iter()
         .any(|a| a == "--params" || a.starts_with("--params="))
@@ -393,21 +427,14 @@ fn emit(c: &ClusterArgs, t: &TaskList, out: &Path, dir: &Path) -> Result<()> {
     if n == 0 {
         bail!("{}: no tasks", t.name);
     }
-    if c.slurm_cpus == 0 || c.slurm_throttle == Some(0) {
+    if c.resources.slurm_cpus == 0 || c.slurm_throttle == Some(0) {
         bail!("--slurm-cpus and --slurm-throttle must be at least 1");
     }
     let cwd = std::env::current_dir().context("current folder")?;
     let exe = std::env::current_exe().context("path of the rockfit executable")?;
     let out_abs = std::path::absolute(out)?;
     let logs = out_abs.join("logs");
-    // The campaign's own arguments: those after the subcommand (global flags such as
-    // --quiet may stand before it).
-    let raw: Vec<String> = std::env::args()
-        .skip(1)
-        .skip_while(|a| a != "campaign")
-        .skip(1)
-        .collect();
-    let args = task_args(&raw);
+    let args = task_args(&own_args("campaign"));
     let argline = args.iter().map(|a| sh(a)).collect::<Vec<_>>().join(" ");
     let store = std::path::absolute(t.store())?;
     let tasks: Vec<serde_json::Value> = (0..n)
@@ -434,16 +461,7 @@ fn emit(c: &ClusterArgs, t: &TaskList, out: &Path, dir: &Path) -> Result<()> {
         }),
     )?;
     let throttle = c.slurm_throttle.unwrap_or(n);
-    let head = sbatch_head(
-        [
-            &c.slurm_partition,
-            &c.slurm_account,
-            &c.slurm_time,
-            &c.slurm_mem,
-        ],
-        c.slurm_cpus,
-        &cwd,
-    );
+    let head = c.resources.head(&cwd);
     let run = format!(
         "ROCKFIT=\"${{ROCKFIT:-{}}}\"\nexec \"$ROCKFIT\" campaign {argline} --threads \"${{SLURM_CPUS_PER_TASK:-1}}\"",
         exe.display()

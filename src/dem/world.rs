@@ -734,16 +734,11 @@ impl World {
                 BondKind::Parallel | BondKind::FlatJoint => p.bond_radius_multiplier * r1.min(r2),
                 BondKind::Contact => r1.min(r2),
             };
-            let mut kind = LawKind::of_bond(p.bond_kind);
-            if kind == LawKind::Parallel && p.closure_gap_ratio > 0.0 {
-                kind = LawKind::ClosingBond;
-            }
+            let kind = LawKind::of_params(&p);
             let mut b = Bond::new(i, j, kind, radius, d, sigma, tau, contact);
             if kind == LawKind::ClosingBond {
-                let gap = gaps.gen::<f64>() * p.closure_gap_ratio * 0.5 * (r1 + r2);
                 b.state = Some(Box::new(LawState::Closure(ClosureState {
-                    gap_m: gap,
-                    closure_m: d.min(r1 + r2) - gap,
+                    gap_m: gaps.gen::<f64>() * p.closure_gap_ratio * 0.5 * (r1 + r2),
                     cemented: true,
                 })));
             }

@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use super::noise::{self, Scatter};
 use crate::calibrate::{TestStats, VirtualTest};
+use crate::measured::curve::toe_ratio;
 use crate::measured::{fit_mohr_coulomb, CompressionKind, Curve, LabData, MacroProps};
 
 /// One measured quantity against the model.
@@ -202,8 +203,6 @@ impl LabView {
         }
     }
 }
-
-pub use crate::measured::curve::toe_ratio;
 
 /// Axial strain at peak and tangent E at 50 % (GPa) of a curve, by the one curve reader.
 pub fn peak_strain_and_modulus(c: &Curve) -> Option<(f64, f64)> {

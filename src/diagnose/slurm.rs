@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 
-use crate::campaign::slurm::{sbatch_head, sh};
+use crate::campaign::slurm::{own_args, sh, without_options, SlurmResources};
 
 /// Cluster options of `rockfit diagnose` (flattened into its arguments).
 #[derive(clap::Args, Debug, Clone, Default)]
@@ -17,47 +17,8 @@ pub struct SlurmArgs {
     /// diagnosis job then scores them from their checkpoints. No report is written now.
     #[arg(long, value_name = "DIR")]
     pub emit_slurm: Option<PathBuf>,
-    /// Slurm partition (default: the cluster's default partition).
-    #[arg(long, requires = "emit_slurm")]
-    pub slurm_partition: Option<String>,
-    /// Slurm account to charge.
-    #[arg(long, requires = "emit_slurm")]
-    pub slurm_account: Option<String>,
-    /// Time limit of one candidate's calibration, e.g. `04:00:00`.
-    #[arg(long, requires = "emit_slurm")]
-    pub slurm_time: Option<String>,
-    /// Memory of one task, e.g. `4G`.
-    #[arg(long, requires = "emit_slurm")]
-    pub slurm_mem: Option<String>,
-    /// CPUs (threads) of one task.
-    #[arg(long, default_value_t = 1, requires = "emit_slurm")]
-    pub slurm_cpus: usize,
-}
-
-/// `rockfit diagnose`'s own arguments as given, less the cluster ones and `--threads` (the
-/// job's own CPUs): what the diagnosis job reruns.
-fn diagnose_args() -> Vec<String> {
-    let raw: Vec<String> = std::env::args()
-        .skip(1)
-        .skip_while(|a| a != "diagnose")
-        .skip(1)
-        .collect();
-    let mut out = Vec::new();
-    let mut it = raw.into_iter();
-    while let Some(a) = it.next() {
-        let ours = a.starts_with("--emit-slurm")
-            || a.starts_with("--slurm-")
-            || a == "--threads"
-            || a.starts_with("--threads=");
-        if ours {
-            if !a.contains('=') {
-                it.next();
-            }
-            continue;
-        }
-        out.push(a);
-    }
-    out
+    #[command(flatten)]
+    pub resources: SlurmResources,
 }
 
 /// Write the job array of `jobs` ((candidate id, `rockfit calibrate` arguments)) into `dir`.
@@ -65,23 +26,14 @@ pub fn emit(c: &SlurmArgs, dir: &Path, out: &Path, jobs: &[(String, Vec<String>)
     if jobs.is_empty() {
         bail!("no candidate needs a calibration: run the diagnosis without --emit-slurm");
     }
-    if c.slurm_cpus == 0 {
+    if c.resources.slurm_cpus == 0 {
         bail!("--slurm-cpus must be at least 1");
     }
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let cwd = std::env::current_dir().context("current folder")?;
     let exe = std::env::current_exe().context("path of the rockfit executable")?;
     let logs = std::path::absolute(out)?.join("logs");
-    let head = sbatch_head(
-        [
-            &c.slurm_partition,
-            &c.slurm_account,
-            &c.slurm_time,
-            &c.slurm_mem,
-        ],
-        c.slurm_cpus,
-        &cwd,
-    );
+    let head = c.resources.head(&cwd);
     let gen = format!(
         "# Written by `rockfit diagnose ... --emit-slurm {}`; regenerate rather than edit.",
         dir.display()
@@ -101,7 +53,9 @@ pub fn emit(c: &SlurmArgs, dir: &Path, out: &Path, jobs: &[(String, Vec<String>)
         last = jobs.len() - 1,
         logs = logs.display()
     );
-    let dargs = diagnose_args()
+    // the diagnosis job reruns this one's arguments less the cluster ones and `--threads`
+    // (the job's own CPUs)
+    let dargs = without_options(&own_args("diagnose"), &["--emit-slurm", "--threads"], &[])
         .iter()
         .map(|a| sh(a))
         .collect::<Vec<_>>()

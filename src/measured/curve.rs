@@ -158,6 +158,32 @@ pub fn toe_ratio(c: &Curve) -> Option<f64> {
 mod tests {
     use super::*;
 
+    /// A curve with a toe: σ = E·(ε − ε_c·(1 − e^{−ε/ε_c})) stiffens from 0 to E; its initial
+    /// tangent over 0–10 % of the peak is far below E50, and a linear curve has ratio 1.
+    #[test]
+    fn toe_measure_finds_the_toe_and_not_on_a_line() {
+        let e = 1000.0;
+        let line: Vec<[f64; 2]> = (0..=200)
+            .map(|k| [k as f64 * 1e-5, e * k as f64 * 1e-5])
+            .collect();
+        let (ratio, closure) = toe_measure(&line).unwrap();
+        assert!((ratio - 1.0).abs() < 1e-9 && closure == 0.0);
+        let ec = 1e-3;
+        let toe: Vec<[f64; 2]> = (0..=400)
+            .map(|k| {
+                let x = k as f64 * 1e-5;
+                [x, e * (x - ec * (1.0 - (-x / ec).exp()))]
+            })
+            .collect();
+        let (ratio, closure) = toe_measure(&toe).unwrap();
+        assert!(ratio < 0.5, "toe ratio {ratio}");
+        let peak = toe.last().unwrap()[1];
+        assert!(
+            closure > 0.05 * peak && closure < 0.6 * peak,
+            "closure {closure} of {peak}"
+        );
+    }
+
     #[test]
     fn linear_curve_gives_its_modulus_and_ratio() {
         // σ = 1000 MPa·ε up to ε = 0.005, then softening; lateral = −0.25 ε

@@ -15,13 +15,11 @@ use crate::dem::crack::CrackMode;
 use crate::dem::geometry::PairGeom;
 use crate::dem::Vec3;
 
-/// A closing bond's own state: where its contact closes and whether the cement holds.
+/// A closing bond's own state: its crack's aperture and whether the cement holds.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ClosureState {
     /// The crack's aperture g, m.
     pub gap_m: f64,
-    /// Centre distance below which the contact acts, m.
-    pub closure_m: f64,
     pub cemented: bool,
 }
 
@@ -42,11 +40,17 @@ fn state(b: &Bond) -> &ClosureState {
     }
 }
 
+/// Centre distance d_c = min(d0, R1 + R2) − g below which the contact acts, m.
+#[inline(always)]
+fn closure_m(b: &Bond, g: &PairGeom) -> f64 {
+    b.d0_m.min(g.r1 + g.r2) - state(b).gap_m
+}
+
 /// The pair's geometry as the contact sees it: overlap d_c − d.
 #[inline(always)]
-fn closed(st: &ClosureState, g: &PairGeom) -> PairGeom {
+fn closed(b: &Bond, g: &PairGeom) -> PairGeom {
     let mut c = *g;
-    c.overlap = st.closure_m - g.d;
+    c.overlap = closure_m(b, g) - g.d;
     c
 }
 
@@ -63,7 +67,7 @@ impl RecordLaw for ClosingBondLaw {
                 }
             }
         }
-        let c = closed(state(b), g);
+        let c = closed(b, g);
         let (fc, mc) = self.contact.force(&c, &mut b.contact, dt);
         f += fc;
         m += mc;
@@ -71,13 +75,12 @@ impl RecordLaw for ClosingBondLaw {
     }
 
     fn energy(&self, b: &Bond, g: &PairGeom) -> f64 {
-        let st = state(b);
-        let bond = if st.cemented {
+        let bond = if state(b).cemented {
             self.bond.energy(b, g)
         } else {
             0.0
         };
-        bond + self.contact.energy(&closed(st, g), &b.contact)
+        bond + self.contact.energy(&closed(b, g), &b.contact)
     }
 
     /// The bond's springs while cemented (the contact's are counted for every record).
@@ -90,8 +93,7 @@ impl RecordLaw for ClosingBondLaw {
     }
 
     fn acts(&self, b: &Bond, g: &PairGeom) -> bool {
-        let st = state(b);
-        st.cemented || g.d < st.closure_m
+        state(b).cemented || g.d < closure_m(b, g)
     }
 
     fn bonded(&self, b: &Bond) -> bool {
@@ -131,7 +133,6 @@ mod tests {
         );
         b.state = Some(Box::new(LawState::Closure(ClosureState {
             gap_m: gap,
-            closure_m: 2.0 * r - gap,
             cemented: true,
         })));
         b

@@ -36,14 +36,16 @@ pub enum LawKind {
     Contact,
     FlatJoint,
     Gapped,
-    /// A parallel bond whose contact starts open by a closure gap (closing_bond.rs).
+    /// A parallel bond across a crack whose compression starts past a gap (closing_bond.rs).
     ClosingBond,
 }
 
 impl LawKind {
-    /// The record law that genesis installs for a `bond_kind`.
-    pub fn of_bond(kind: BondKind) -> LawKind {
-        match kind {
+    /// The record law that genesis installs for these parameters: the `bond_kind`'s, a
+    /// parallel bond with a closure gap as a closing bond.
+    pub fn of_params(p: &MicroParams) -> LawKind {
+        match p.bond_kind {
+            BondKind::Parallel if p.closure_gap_ratio > 0.0 => LawKind::ClosingBond,
             BondKind::Parallel => LawKind::Parallel,
             BondKind::Contact => LawKind::Contact,
             BondKind::FlatJoint => LawKind::FlatJoint,
