@@ -66,8 +66,7 @@ fn main() -> anyhow::Result<()> {
             let r = run_test(&MicroParams::paper_table4(), &spec, &TestSpec::Ucs, &opts)?;
             // Initial tangent (0–10 % of the peak) over E50: 1 for a curve straight from the
             // start, below it where the platens seat on a loose face.
-            let toe =
-                rockfit::measured::curve::toe_ratio(&r.measured_curve()).unwrap_or(f64::NAN);
+            let toe = rockfit::measured::curve::toe_ratio(&r.measured_curve()).unwrap_or(f64::NAN);
             // Seating: the fewer balls within 0.1 % of Rmin of the two z platens once the
             // specimen is prepared (a face with relief meets its platen at a few balls).
             let sp = prepare(&MicroParams::paper_table4(), &s, &opts)?;

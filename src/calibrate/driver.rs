@@ -463,14 +463,20 @@ impl Runner<'_> {
 
     fn start(&self, p: &MicroParams, s: &Stage, first: bool) -> f64 {
         match s.start {
-            Start::TargetTimes(f)
-                if first && s.knob.get(p) >= 0.1 * self.plan.elastic_strength_mpa =>
-            {
+            Start::TargetTimes(f) if first && !usable(s.knob.get(p), s.target.value * f) => {
                 s.target.value * f
             }
             _ => s.knob.get(p),
         }
     }
+}
+
+/// Whether a start's strength is a usable first guess beside the target's: within a factor
+/// of 10 of it. The elastic stages' "very high" strength is not one, nor the paper's 4.25 MPa
+/// for a granite (target guess 151 MPa): at Ec = 59 GPa those bonds break under the genesis
+/// prestress on release, and the test has no sample (lab_data/ldb_granite.csv).
+fn usable(start: f64, guess: f64) -> bool {
+    (0.1 * guess..=10.0 * guess).contains(&start)
 }
 
 /// Run a plan from `start`.

@@ -21,8 +21,9 @@ pub const FRICTION_RELAXATION_SLOPE: (f64, f64) = (-3.0, 0.5);
 pub enum Start {
     /// The knob's current value.
     Current,
-    /// factor × target on the first pass when the knob still holds the elastic stages'
-    /// "very high" strength (≥ 10 % of it), else the current value.
+    /// factor × target on the first pass when the knob holds no usable guess (more than a
+    /// factor of 10 from it: the elastic stages' "very high" strength, or a start made for
+    /// another rock), else the current value.
     TargetTimes(f64),
 }
 

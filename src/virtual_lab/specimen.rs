@@ -3,12 +3,13 @@
 //! cube), bond every contact, release the walls and relax. This is the cheap
 //! per-trial part of sample preparation.
 
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
 
 use crate::dem::{SimSettings, Vec3, Wall, World};
 use crate::params::MicroParams;
 
-use super::genesis::{equilibrate, PackedSample};
+use super::genesis::{equilibrate, PackedSample, ISOTROPIC_STRAIN};
+use super::run::FAILED_BOND_FRACTION;
 use super::spec::{RunOptions, SampleShape};
 
 /// A bonded, relaxed specimen ready for loading.
@@ -89,7 +90,9 @@ pub fn prepare(params: &MicroParams, packed: &PackedSample, opts: &RunOptions) -
         let w = &mut world.walls_mut()[walls[k]];
         w.point[axis] += if k % 2 == 0 { -gap } else { gap };
     }
+    let intact = world.num_bonds();
     let steps = equilibrate(&mut world, 1e-3, 3_000).context("relaxing the bonded sample")?;
+    check_release(&world, params, intact)?;
     world.zero_velocities();
     reposition_walls(&mut world, &walls);
     Ok(Specimen {
@@ -100,6 +103,35 @@ pub fn prepare(params: &MicroParams, packed: &PackedSample, opts: &RunOptions) -
         core_bond_coordination,
     })
 }
+
+/// The packing carries its genesis prestress (`ISOTROPIC_STRAIN` of the installed contact
+/// modulus) when it is bonded; on release the bonds take it in tension. Bonds weak against
+/// their stiffness break there, and a sample that lost more than `FAILED_BOND_FRACTION` of
+/// its bonds is a heap, not a rock: say which parameters made it, before any test runs on
+/// it (a granite's stiffness with the paper's 4.25 MPa kept 61 of 1,378 bonds and its
+/// platens never seated). The model scales with σ̄c/Ec, so this is a ratio no rock has.
+fn check_release(world: &World, params: &MicroParams, intact: usize) -> Result<()> {
+    let broke = intact.saturating_sub(world.num_bonds());
+    if intact == 0 || (broke as f64) <= FAILED_BOND_FRACTION * intact as f64 {
+        return Ok(());
+    }
+    let prestress_mpa = ISOTROPIC_STRAIN * params.contact_modulus_pa / 1e6;
+    bail!(
+        "the bonded sample fell apart on release: {broke} of {intact} bonds broke under the \
+         prestress the packing carries at its stiffness ({ISOTROPIC_STRAIN:e} × Ec {:.3} GPa = \
+         {prestress_mpa:.3} MPa) with bond strengths σ̄c {:.3} MPa, τ̄c {:.3} MPa; σ̄c/Ec = \
+         {:.1e}, below any rock's (UCS/E ≥ 1/{MAX_MODULUS_RATIO:.0}): raise the bond strengths \
+         or lower Ec",
+        params.contact_modulus_pa / 1e9,
+        params.bond_tensile_mean_pa / 1e6,
+        params.bond_shear_mean_pa / 1e6,
+        params.bond_tensile_mean_pa / params.contact_modulus_pa,
+    )
+}
+
+/// The stiffest rocks' E / UCS (Deere & Miller's modulus ratio runs to about 1,000; a
+/// message's yardstick only).
+pub const MAX_MODULUS_RATIO: f64 = 2000.0;
 
 /// Gapped contacts (model extension, off by default): before bonding, give a fraction of the
 /// contacts an initial normal gap so that they stay unbonded (dem/laws/gapped_contact.rs).
