@@ -112,6 +112,14 @@ pub struct MicroParams {
     /// acts (dem/laws/closing_bond.rs; a crack-closure toe that keeps the bonds). 0 = off.
     #[serde(default)]
     pub closure_gap_ratio: f64,
+    /// Grains (dem/grains.rs): mean balls per grain, the sample cut into the Voronoi cells of
+    /// random seeds; 0 = off.
+    #[serde(default)]
+    pub grain_ball_count: f64,
+    /// Grains: a bond between two balls of one grain has this many times the strengths
+    /// drawn for it (≥ 1 when grains are on).
+    #[serde(default)]
+    pub grain_strength_factor: f64,
 }
 
 fn default_fj_radial_elements() -> u32 {
@@ -160,6 +168,8 @@ impl MicroParams {
             fj_gap_max_ratio: 0.0,
             fj_friction_angle_deg: 0.0,
             closure_gap_ratio: 0.0,
+            grain_ball_count: 0.0,
+            grain_strength_factor: 0.0,
         }
     }
 
@@ -195,6 +205,17 @@ impl MicroParams {
             .and_then(|_| law_fields::validate(&p))
             .map_err(|e| anyhow::anyhow!("params file {file}: {e}"))?;
         Ok(p)
+    }
+
+    /// `text` (JSON holding one MicroParams object) without the grain fields while they are
+    /// off: checkpoint keys written before they existed keep matching (calibrate/store.rs,
+    /// campaign/runner.rs). They are the last fields, so the object ends there.
+    pub fn key_without_off_grains(text: String) -> String {
+        text.replacen(
+            ",\"grain_ball_count\":0.0,\"grain_strength_factor\":0.0}",
+            "}",
+            1,
+        )
     }
 
     /// A short stable hash of every field (FNV-1a 64 over the exact JSON), 16 hex digits:

@@ -461,10 +461,22 @@ impl Runner<'_> {
         self.hold(p, &stages, name)
     }
 
-    fn start(&self, p: &MicroParams, s: &Stage, first: bool) -> f64 {
+    /// The stage's first value. A jump to the target's guess scales both bond strengths by
+    /// the same factor first, so a family whose knob is one of them (interlocking: τ̄c) keeps
+    /// its σ̄c/τ̄c instead of probing a granite's τ̄c beside the start's σ̄c.
+    fn start(&self, p: &mut MicroParams, s: &Stage, first: bool) -> f64 {
         match s.start {
             Start::TargetTimes(f) if first && !usable(s.knob.get(p), s.target.value * f) => {
-                s.target.value * f
+                let guess = s.target.value * f;
+                let k = guess / s.knob.get(p);
+                if k.is_finite() && k > 0.0 {
+                    set_strengths(
+                        p,
+                        k * p.bond_tensile_mean_pa * 1e-6,
+                        k * p.bond_shear_mean_pa * 1e-6,
+                    );
+                }
+                guess
             }
             _ => s.knob.get(p),
         }
@@ -505,7 +517,7 @@ pub fn run_plan(
         // (4) bond strength for UCS, (5) friction for φ, (4) again if (5) moved UCS off
         for sub in 1..=2 {
             let s = &plan.strength;
-            let x0 = run.start(&p, s, pass == 1 && sub == 1);
+            let x0 = run.start(&mut p, s, pass == 1 && sub == 1);
             run.solve(&mut p, s, &format!("{} (pass {pass}.{sub})", s.name), x0)?;
             if sub == 1 {
                 for e in &plan.pass_extra {
@@ -678,6 +690,7 @@ mod tests {
     //! DEM-backed recovery test is tests/calibrate_recovery.rs): smooth monotone
     //! laws with seed noise, so the sequence must find the known parameters.
     use super::*;
+    use crate::calibrate::plan::PAPER_STRENGTH_TO_UCS;
     use crate::calibrate::problems::Target;
     use crate::calibrate::store::Store;
     use crate::calibrate::virtual_tests::{Outcome, VirtualLab};
@@ -794,6 +807,58 @@ mod tests {
             miss(&cal.model)
         );
         assert_ne!(pp.bond_tensile_mean_pa, pp.bond_shear_mean_pa);
+    }
+
+    /// A rock 35× stronger than the start (a granite from Table 4): stage 4 starts from
+    /// 0.755 × UCS, not from the start's 4.25 MPa (which a DEM granite cannot even bond), and
+    /// the sequence still finds the parameters; a start near the target keeps its strength.
+    #[test]
+    fn a_strength_start_far_from_the_rock_starts_from_the_target_guess() {
+        let lab = ClosedForm;
+        let store = Store::open(None).unwrap();
+        let eval = Evaluator::new(&lab, &store, vec![1, 2, 3]);
+        let (ec, kr, sc, mu): (f64, f64, f64, f64) = (60.0, 3.0, 150.0, 0.5);
+        let ucs = 0.6 * sc + 0.5 * sc * mu.sqrt();
+        let q: f64 = 1.5 + 1.2 * mu;
+        let targets = Targets {
+            youngs_modulus_gpa: 0.9 * ec / (0.8 + 0.1 * kr),
+            poisson_ratio: 0.3 * (kr - 1.0) / (kr + 1.5),
+            ucs_mpa: ucs,
+            friction_angle_deg: Some((2.0 * q.sqrt().atan()).to_degrees() - 90.0),
+            tensile_mpa: None,
+            confinements_mpa: vec![5.0, 10.0],
+            toe_ratio: None,
+        };
+        let cfg = DriverConfig {
+            rel_tol: 0.005,
+            ..DriverConfig::default()
+        };
+        let first_strength = |cal: &Calibration| {
+            let s = cal
+                .stages
+                .iter()
+                .find(|s| s.stage.starts_with("4 UCS"))
+                .unwrap();
+            s.probes[0].x
+        };
+        let cal = calibrate(&eval, &targets, &cfg).unwrap();
+        assert_eq!(first_strength(&cal), PAPER_STRENGTH_TO_UCS * ucs);
+        let p = &cal.params;
+        assert!(
+            (p.bond_tensile_mean_pa / 1e6 / sc - 1.0).abs() < 0.05,
+            "{p:?}"
+        );
+        assert!(
+            (p.contact_modulus_pa / 1e9 / ec - 1.0).abs() < 0.03,
+            "{p:?}"
+        );
+        // Table 4's 4.25 MPa beside a 5.6 MPa rock (guess 4.2): kept.
+        let near = Targets {
+            ucs_mpa: 5.6,
+            ..targets
+        };
+        let cal = calibrate(&eval, &near, &cfg).unwrap();
+        assert_eq!(first_strength(&cal), 4.25);
     }
 
     /// A ν below what kr ≥ 1 gives: kr ends on its floor, the ν stage misses, and the

@@ -22,6 +22,12 @@ pub const CLOSURE_GAP_START: f64 = 0.004;
 /// Search range of the closure gap: 0 is the parallel bond; at 0.02 R̃ the gaps of a GAA-like
 /// sample close only near its peak.
 pub const CLOSURE_GAP_RANGE: (f64, f64) = (0.0, 0.02);
+/// Bonding range of an `interlocking` calibration (`bond_gap_ratio`, over R̃) when the start
+/// has a contact-sized one: in reports/hard_rock contact bonds over 0.5 R̃ with τ̄c = 10σ̄c
+/// give φ 56.6° with μ 0.6 at L/Dmin 10 (UCS/T 7.4: no route there reaches a granite's 21).
+pub const INTERLOCKING_RANGE: f64 = 0.5;
+/// τ̄c / σ̄c an `interlocking` calibration starts from (stage 4 fits τ̄c, stage 4b σ̄c).
+pub const INTERLOCKING_STRENGTH_RATIO: f64 = 10.0;
 
 /// A family of the bonded-particle model.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
@@ -40,6 +46,10 @@ pub enum Model {
     /// Closing bonds: parallel bonds whose compression starts past a closure gap fitted to
     /// the lab curves' toe (after stage 4 in every pass): a crack-closure toe, bonds whole.
     CrackClosure,
+    /// Contact bonds over a wide bonding range (Scholtès & Donzé 2013): neighbours within the
+    /// range are bonded too, which raises the coordination and the interlocking; τ̄c fits
+    /// UCS and σ̄c the Brazilian T in every pass: a steep envelope with μ physical.
+    Interlocking,
 }
 
 impl Model {
@@ -49,6 +59,7 @@ impl Model {
             Model::FlatJoint => "flat_joint",
             Model::RollingResistance => "rolling_resistance",
             Model::CrackClosure => "crack_closure",
+            Model::Interlocking => "interlocking",
         }
     }
 
@@ -60,6 +71,9 @@ impl Model {
                 "parallel bonds with rolling resistance (μr fits φ, μ held)"
             }
             Model::CrackClosure => "parallel bonds with closure gaps (the gap fits the toe)",
+            Model::Interlocking => {
+                "contact bonds over a wide bonding range (τ̄c fits UCS, σ̄c fits T)"
+            }
         }
     }
 
@@ -68,6 +82,7 @@ impl Model {
     pub fn of(p: &MicroParams) -> Model {
         match p.bond_kind {
             BondKind::FlatJoint => Model::FlatJoint,
+            BondKind::Contact => Model::Interlocking,
             BondKind::Parallel if p.closure_gap_ratio > 0.0 => Model::CrackClosure,
             _ => Model::ParallelBond,
         }
@@ -97,6 +112,17 @@ impl Model {
                 p.bond_kind = BondKind::Parallel;
                 if p.rolling_resistance <= 0.0 {
                     p.rolling_resistance = ROLLING_RESISTANCE_START;
+                }
+            }
+            Model::Interlocking => {
+                if p.bond_kind != BondKind::Contact {
+                    // From another family: its strengths tied, σ̄c set below τ̄c.
+                    p.bond_kind = BondKind::Contact;
+                    p.bond_tensile_mean_pa = p.bond_shear_mean_pa / INTERLOCKING_STRENGTH_RATIO;
+                    p.bond_tensile_std_pa = p.bond_shear_std_pa / INTERLOCKING_STRENGTH_RATIO;
+                }
+                if p.bond_gap_ratio < INTERLOCKING_RANGE {
+                    p.bond_gap_ratio = INTERLOCKING_RANGE;
                 }
             }
         }
@@ -133,6 +159,31 @@ impl Model {
                 increasing: false,
             });
         }
+        if self == Model::Interlocking {
+            let Some(tensile) = t.tensile_mpa else {
+                bail!("the interlocking family fits σ̄c to the Brazilian T, and the lab file has no Brazilian tests");
+            };
+            // UCS from τ̄c alone: at τ̄c ≫ σ̄c the disc's T follows σ̄c only
+            // (reports/hard_rock: 0.167 MPa at τ̄c = 2, 5 and 10 σ̄c), the UCS both
+            plan.strength.name = "4 τ̄c for UCS".into();
+            plan.strength.knob = Knob::shear_strength();
+            plan.pass_extra.push(Stage {
+                name: "4b σ̄c for T".into(),
+                knob: Knob::tensile_strength(),
+                target: Target {
+                    quantity: Quantity::Tensile,
+                    value: tensile,
+                    rel_tol: cfg.rel_tol,
+                    within_noise: cfg.within_noise,
+                },
+                tests: vec![VirtualTest::brazilian()],
+                range: cfg.strength_range_mpa,
+                strong_bonds: false,
+                start: Start::Current,
+                increasing: true,
+            });
+            return Ok(());
+        }
         if self != Model::RollingResistance {
             return Ok(());
         }
@@ -157,6 +208,9 @@ impl Model {
     /// Parameters the plan fits: Ec, kr, the strength and the φ knob (and the closure gap);
     /// the polish frees σ̄c ≠ τ̄c, one more.
     pub fn fitted_parameters(self, polished: bool) -> usize {
+        if self == Model::Interlocking {
+            return 5; // σ̄c ≠ τ̄c from the start
+        }
         4 + usize::from(self == Model::CrackClosure) + usize::from(polished)
     }
 }
@@ -227,5 +281,45 @@ mod tests {
         assert_eq!(Model::of(&p), Model::CrackClosure);
         assert_eq!(Model::ParallelBond.start(&p).closure_gap_ratio, 0.0);
         assert_eq!(Model::CrackClosure.fitted_parameters(true), 6);
+    }
+
+    #[test]
+    fn interlocking_fits_tau_for_ucs_and_sigma_for_t_on_contact_bonds_over_a_wide_range() {
+        let mut t = Targets {
+            youngs_modulus_gpa: 69.0,
+            poisson_ratio: 0.26,
+            ucs_mpa: 200.0,
+            friction_angle_deg: Some(56.0),
+            tensile_mpa: None,
+            confinements_mpa: vec![2.0, 5.0],
+            toe_ratio: None,
+        };
+        let cfg = DriverConfig::default();
+        let mut plan = Plan::yang(&t, &cfg);
+        let e = Model::Interlocking.adapt(&mut plan, &t, &cfg).unwrap_err();
+        assert!(e.to_string().contains("Brazilian"), "{e}");
+        t.tensile_mpa = Some(9.3);
+        Model::Interlocking.adapt(&mut plan, &t, &cfg).unwrap();
+        assert_eq!(plan.strength.knob, Knob::shear_strength());
+        let s = &plan.pass_extra[0];
+        assert_eq!(s.knob, Knob::tensile_strength());
+        assert_eq!(
+            (s.target.quantity, s.target.value),
+            (Quantity::Tensile, 9.3)
+        );
+        assert_eq!(s.tests, [VirtualTest::brazilian()]);
+        let p = Model::Interlocking.start(&MicroParams::paper_table4());
+        assert_eq!(p.bond_kind, BondKind::Contact);
+        assert_eq!(p.bond_gap_ratio, INTERLOCKING_RANGE);
+        assert_eq!(p.bond_shear_mean_pa, 4.25e6);
+        assert_eq!(p.bond_tensile_mean_pa, 4.25e6 / INTERLOCKING_STRENGTH_RATIO);
+        assert_eq!(Model::of(&p), Model::Interlocking);
+        // A start of the family keeps its own strengths and a wider range.
+        let mut own = p.clone();
+        own.bond_gap_ratio = 1.0;
+        own.bond_tensile_mean_pa = 2e6;
+        let q = Model::Interlocking.start(&own);
+        assert_eq!((q.bond_gap_ratio, q.bond_tensile_mean_pa), (1.0, 2e6));
+        assert_eq!(Model::Interlocking.fitted_parameters(true), 5);
     }
 }

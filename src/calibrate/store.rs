@@ -34,8 +34,14 @@ pub struct Store {
 /// Extensions added after checkpoints existed are left out while off (the last fields of
 /// MicroParams, at 0), so adding one keeps every earlier checkpoint's keys.
 pub fn key(params: &MicroParams, test: &VirtualTest, seed: u64, fingerprint: &str) -> String {
-    let text = serde_json::to_string(&(params, test, seed, fingerprint)).expect("params serialize");
-    text.replacen(",\"closure_gap_ratio\":0.0}", "}", 1)
+    // Results above the genesis modulus changed with the prestress relief: their keys change.
+    let fingerprint = format!(
+        "{fingerprint}{}",
+        crate::virtual_lab::specimen::relief_key_marker(params)
+    );
+    let text =
+        serde_json::to_string(&(params, test, seed, &fingerprint)).expect("params serialize");
+    MicroParams::key_without_off_grains(text).replacen(",\"closure_gap_ratio\":0.0}", "}", 1)
 }
 
 impl Store {
@@ -110,17 +116,30 @@ mod tests {
     /// An extension field added after checkpoints existed is left out of the key while off
     /// (so every earlier key still matches), and in it once on.
     #[test]
-    fn closure_gap_is_out_of_the_key_while_off() {
+    fn extensions_are_out_of_the_key_while_off() {
         let mut p = MicroParams::paper_table4();
         let k = key(&p, &VirtualTest::ucs(), 1, "fp");
         assert!(
-            !k.contains("closure_gap_ratio") && k.contains("fj_friction_angle_deg"),
+            !k.contains("closure_gap_ratio")
+                && !k.contains("grain_")
+                && k.contains("fj_friction_angle_deg"),
             "{k}"
         );
         let full = serde_json::to_string(&(&p, &VirtualTest::ucs(), 1u64, "fp")).unwrap();
-        assert_eq!(k, full.replace(",\"closure_gap_ratio\":0.0", ""));
+        let old = full.replace(
+            ",\"closure_gap_ratio\":0.0,\"grain_ball_count\":0.0,\"grain_strength_factor\":0.0",
+            "",
+        );
+        assert_eq!(k, old);
         p.closure_gap_ratio = 0.004;
         assert!(key(&p, &VirtualTest::ucs(), 1, "fp").contains("\"closure_gap_ratio\":0.004"));
+        p.grain_ball_count = 6.0;
+        p.grain_strength_factor = 10.0;
+        let k = key(&p, &VirtualTest::ucs(), 1, "fp");
+        assert!(
+            k.contains("\"grain_ball_count\":6.0,\"grain_strength_factor\":10.0}"),
+            "{k}"
+        );
     }
 
     /// Stored outcomes feed later probes (proportional steps, the polish simplex), whose

@@ -123,13 +123,13 @@ pub struct RunnerOptions {
 }
 
 /// The checkpoint key of a job under given run options (cache folder, progress and VTK output
-/// excluded: they do not change the outcome).
+/// excluded: they do not change the outcome; the grain fields while off, as before they were).
 pub fn job_key(job: &Job, run: &RunOptions) -> String {
     let mut o = run.clone();
     o.cache_dir = None;
     o.progress = false;
     o.vtk_dir = None;
-    serde_json::to_string(&(
+    let text = serde_json::to_string(&(
         RECORD_VERSION,
         // A new genesis packs other samples from the same spec.
         crate::virtual_lab::genesis::GENESIS_VERSION,
@@ -140,7 +140,10 @@ pub fn job_key(job: &Job, run: &RunOptions) -> String {
         job.keep_cracks,
         job.keep_curve,
     ))
-    .expect("job serializes")
+    .expect("job serializes");
+    // Results above the genesis modulus changed with the prestress relief: their keys change.
+    crate::params::MicroParams::key_without_off_grains(text)
+        + crate::virtual_lab::specimen::relief_key_marker(&job.params)
 }
 
 /// Path of a job's record in the checkpoint folder.

@@ -8,6 +8,7 @@ pub mod bond;
 pub mod crack;
 pub mod error;
 pub mod geometry;
+pub mod grains;
 pub mod health;
 pub mod integrator;
 pub mod interaction;

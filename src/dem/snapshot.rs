@@ -16,7 +16,7 @@ pub const MAGIC: [u8; 8] = *b"RFSNAP\r\n";
 /// (2: `MicroParams` gained the gapped-contact and flat-joint fields; 3: and `provenance`;
 /// 4: `SimSettings` gained `shear_free_dt`). `tests::world_encoding_is_pinned` fails when
 /// the encoding of a world changes, so that the bump is not forgotten.
-pub const FORMAT_VERSION: u32 = 5;
+pub const FORMAT_VERSION: u32 = 6;
 /// Payload kind of a whole DEM world.
 pub const KIND_WORLD: &str = "rockfit::dem::World";
 
@@ -117,7 +117,7 @@ mod tests {
     /// settings). A field added to or removed from anything a world holds changes it: then
     /// bump FORMAT_VERSION and pin the new length here. (cf1efb0 added a bool to
     /// `SimSettings` without the bump, and old bench snapshots decoded shifted by a byte;
-    /// version 5: MicroParams::closure_gap_ratio.)
+    /// version 5: MicroParams::closure_gap_ratio; 6: grain_ball_count, grain_strength_factor.)
     #[test]
     fn world_encoding_is_pinned() {
         let mut p = crate::params::MicroParams::paper_table4();
@@ -129,7 +129,7 @@ mod tests {
         let bytes = to_bytes(KIND_WORLD, &w).unwrap();
         assert_eq!(
             (FORMAT_VERSION, bytes.len() - HEADER_LEN),
-            (5, 1073),
+            (6, 1089),
             "the world's encoding changed: bump FORMAT_VERSION and pin the new length"
         );
     }

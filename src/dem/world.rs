@@ -704,6 +704,9 @@ impl World {
         // Closure gaps from their own stream: the strengths stay those of the same sample
         // without them, so a toe can be compared with the bonds unchanged.
         let mut gaps = ChaCha8Rng::seed_from_u64(seed ^ 0xC105_E6A9);
+        let grain = (p.grain_ball_count > 0.0).then(|| {
+            super::grains::grain_ids(&self.balls.pos, p.grain_ball_count, seed ^ 0x6EA1_5EED)
+        });
         let mut new = Vec::new();
         for (i, j) in cand {
             let (iu, ju) = (i as usize, j as usize);
@@ -730,6 +733,15 @@ impl World {
             };
             let sigma = truncated_normal(&mut rng, p.bond_tensile_mean_pa, p.bond_tensile_std_pa);
             let tau = truncated_normal(&mut rng, p.bond_shear_mean_pa, p.bond_shear_std_pa);
+            // Within a grain: the same draws, scaled, so the bonds between grains stay those
+            // of the sample without grains.
+            let (sigma, tau) = match &grain {
+                Some(g) if g[iu] == g[ju] => (
+                    sigma * p.grain_strength_factor,
+                    tau * p.grain_strength_factor,
+                ),
+                _ => (sigma, tau),
+            };
             let radius = match p.bond_kind {
                 BondKind::Parallel | BondKind::FlatJoint => p.bond_radius_multiplier * r1.min(r2),
                 BondKind::Contact => r1.min(r2),

@@ -36,6 +36,8 @@ pub const BOUNDS: &[(&str, f64, f64, &str)] = &[
     ("fj_gap_max_ratio", 0.0, 0.1, ""),
     ("fj_friction_angle_deg", 0.0, 89.9, "°"),
     ("closure_gap_ratio", 0.0, 0.1, ""),
+    ("grain_ball_count", 0.0, 1e4, ""),
+    ("grain_strength_factor", 0.0, 1e6, ""),
 ];
 
 /// Refuse any numeric field outside its [`BOUNDS`] row; the message names the field, its

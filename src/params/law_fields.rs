@@ -8,7 +8,31 @@ use super::MicroParams;
 pub fn validate(p: &MicroParams) -> Result<(), String> {
     validate_flat_joint(p)?;
     validate_gapped_contact(p)?;
-    validate_closing_bond(p)
+    validate_closing_bond(p)?;
+    validate_grains(p)
+}
+
+/// Grains: a mean of at least 2 balls per grain (one ball is no grain) and an intra-grain
+/// strength factor ≥ 1 when on; both 0 when off.
+pub fn validate_grains(p: &MicroParams) -> Result<(), String> {
+    let (n, f) = (p.grain_ball_count, p.grain_strength_factor);
+    if !(n.is_finite() && f.is_finite() && n >= 0.0 && f >= 0.0) {
+        return Err(format!(
+            "grain_ball_count and grain_strength_factor must be non-negative numbers, got {n} and {f}"
+        ));
+    }
+    if n > 0.0 && (n < 2.0 || f < 1.0) {
+        return Err(format!(
+            "grains need grain_ball_count ≥ 2 (mean balls per grain) and grain_strength_factor ≥ 1 \
+             (intra-grain bonds this many times stronger), got {n} and {f}"
+        ));
+    }
+    if n == 0.0 && f != 0.0 {
+        return Err(format!(
+            "grain_strength_factor {f} needs grain_ball_count > 0 (grains are off)"
+        ));
+    }
+    Ok(())
 }
 
 /// `closure_gap_ratio` ≥ 0, and only on parallel bonds (the law it opens the contact of).

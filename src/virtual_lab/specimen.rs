@@ -5,10 +5,11 @@
 
 use anyhow::{bail, Context, Result};
 
+use crate::dem::neighbour::candidate_pairs;
 use crate::dem::{SimSettings, Vec3, Wall, World};
 use crate::params::MicroParams;
 
-use super::genesis::{equilibrate, PackedSample, ISOTROPIC_STRAIN};
+use super::genesis::{equilibrate, genesis_params, PackedSample, ISOTROPIC_STRAIN};
 use super::run::FAILED_BOND_FRACTION;
 use super::spec::{RunOptions, SampleShape};
 
@@ -44,8 +45,15 @@ pub fn prepare(params: &MicroParams, packed: &PackedSample, opts: &RunOptions) -
         ..SimSettings::default()
     };
     let mut world = World::new(params.clone(), settings);
-    for (p, &r) in packed.pos.iter().zip(&packed.radius) {
-        world.add_ball(Vec3::new(p[0], p[1], p[2]), r);
+    let relief = prestress_relief(packed, params);
+    let centre = Vec3::from(packed.centre);
+    // No relief leaves the packing's coordinates as they are, bit for bit.
+    let at = |p: [f64; 3]| match relief {
+        0.0 => Vec3::from(p),
+        _ => centre + (Vec3::from(p) - centre) * (1.0 + relief),
+    };
+    for (&p, &r) in packed.pos.iter().zip(&packed.radius) {
+        world.add_ball(at(p), r);
     }
     let cube = matches!(packed.spec.shape, SampleShape::Cube { .. });
     let mut walls = [usize::MAX; 6];
@@ -62,10 +70,10 @@ pub fn prepare(params: &MicroParams, packed: &PackedSample, opts: &RunOptions) -
         let mut point = Vec3::zeros();
         let mut normal = Vec3::zeros();
         if k % 2 == 0 {
-            point[axis] = if cube { packed.box_lo[axis] } else { zlo };
+            point[axis] = if cube { at(packed.box_lo)[axis] } else { zlo };
             normal[axis] = 1.0;
         } else {
-            point[axis] = if cube { packed.box_hi[axis] } else { zhi };
+            point[axis] = if cube { at(packed.box_hi)[axis] } else { zhi };
             normal[axis] = -1.0;
         }
         walls[k] = world.add_wall(Wall::new(point, normal));
@@ -104,34 +112,95 @@ pub fn prepare(params: &MicroParams, packed: &PackedSample, opts: &RunOptions) -
     })
 }
 
-/// The packing carries its genesis prestress (`ISOTROPIC_STRAIN` of the installed contact
-/// modulus) when it is bonded; on release the bonds take it in tension. Bonds weak against
-/// their stiffness break there, and a sample that lost more than `FAILED_BOND_FRACTION` of
-/// its bonds is a heap, not a rock: say which parameters made it, before any test runs on
-/// it (a granite's stiffness with the paper's 4.25 MPa kept 61 of 1,378 bonds and its
-/// platens never seated). The model scales with σ̄c/Ec, so this is a ratio no rock has.
+/// The strain by which the packing is expanded before bonding so that it carries no more
+/// than its genesis prestress (≈ 50 kPa) at a contact modulus above the genesis one. The
+/// packing's overlaps were made at 1.25 GPa; at a granite's 59 GPa they would lock in 47×
+/// the stress, 2.4 MPa, which on release loads the bonds in tension (PFC installs a small
+/// isotropic stress at the model's own stiffness; Potyondy & Cundall 2004 used 0.1 MPa for
+/// Lac du Bonnet granite). The strain c solves Σ R̃ (u − c·d)⁺ = Σ R̃ u / s over the
+/// contacts (overlap u, centre distance d, kn ∝ R̃, s = Ec / Ec,genesis): the total contact
+/// force stays the genesis one. 0 for s ≤ 1, so softer models keep the packing as it is.
+fn prestress_relief(packed: &PackedSample, params: &MicroParams) -> f64 {
+    let s = params.contact_modulus_pa / genesis_params().contact_modulus_pa;
+    if s <= 1.0 {
+        return 0.0;
+    }
+    let pos: Vec<Vec3> = packed.pos.iter().map(|&p| Vec3::from(p)).collect();
+    let contacts: Vec<(f64, f64, f64)> = candidate_pairs(&pos, &packed.radius, 0.0)
+        .into_iter()
+        .filter_map(|(i, j)| {
+            let (ri, rj) = (packed.radius[i as usize], packed.radius[j as usize]);
+            let d = (pos[j as usize] - pos[i as usize]).norm();
+            let u = ri + rj - d;
+            (u > 0.0).then_some((u, d, 0.5 * (ri + rj)))
+        })
+        .collect();
+    let force = |c: f64| -> f64 {
+        contacts
+            .iter()
+            .map(|&(u, d, rt)| rt * (u - c * d).max(0.0))
+            .sum()
+    };
+    let target = force(0.0) / s;
+    let (mut lo, mut hi) = (
+        0.0,
+        contacts.iter().map(|&(u, d, _)| u / d).fold(0.0, f64::max),
+    );
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if force(mid) > target {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// The packing carries its prestress (`ISOTROPIC_STRAIN` of the contact modulus, at most the
+/// genesis stress: `prestress_relief`) when it is bonded; on release the bonds take it in
+/// tension. Bonds within a few times that stress break there, and a sample that lost more
+/// than `FAILED_BOND_FRACTION` of its bonds is a heap, not a rock: say which parameters made
+/// it, before any test runs on it (Table 4's stiffness with σ̄c = τ̄c = 0.05 MPa keeps 7 of
+/// 1,367 bonds; before the relief a granite's 59 GPa with the paper's 4.25 MPa kept 61, and
+/// its platens never seated).
 fn check_release(world: &World, params: &MicroParams, intact: usize) -> Result<()> {
     let broke = intact.saturating_sub(world.num_bonds());
     if intact == 0 || (broke as f64) <= FAILED_BOND_FRACTION * intact as f64 {
         return Ok(());
     }
-    let prestress_mpa = ISOTROPIC_STRAIN * params.contact_modulus_pa / 1e6;
+    let prestress_mpa = prestress_pa(params) / 1e6;
     bail!(
         "the bonded sample fell apart on release: {broke} of {intact} bonds broke under the \
-         prestress the packing carries at its stiffness ({ISOTROPIC_STRAIN:e} × Ec {:.3} GPa = \
-         {prestress_mpa:.3} MPa) with bond strengths σ̄c {:.3} MPa, τ̄c {:.3} MPa; σ̄c/Ec = \
-         {:.1e}, below any rock's (UCS/E ≥ 1/{MAX_MODULUS_RATIO:.0}): raise the bond strengths \
-         or lower Ec",
+         {prestress_mpa:.3} MPa prestress the packing carries at Ec {:.3} GPa, with bond \
+         strengths σ̄c {:.3} MPa, τ̄c {:.3} MPa ({:.0}× the prestress): raise the bond \
+         strengths (a rock's bonds are hundreds of times stronger)",
         params.contact_modulus_pa / 1e9,
         params.bond_tensile_mean_pa / 1e6,
         params.bond_shear_mean_pa / 1e6,
-        params.bond_tensile_mean_pa / params.contact_modulus_pa,
+        params.bond_tensile_mean_pa.min(params.bond_shear_mean_pa) / prestress_pa(params),
     )
 }
 
-/// The stiffest rocks' E / UCS (Deere & Miller's modulus ratio runs to about 1,000; a
-/// message's yardstick only).
-pub const MAX_MODULUS_RATIO: f64 = 2000.0;
+/// What checkpoint keys add for a model the prestress relief applies to (a contact modulus
+/// above the genesis one): its results changed with the relief, so keys written before it
+/// must not match, while every other key still does.
+pub fn relief_key_marker(params: &MicroParams) -> &'static str {
+    if params.contact_modulus_pa > genesis_params().contact_modulus_pa {
+        ", prestress capped at genesis"
+    } else {
+        ""
+    }
+}
+
+/// The isotropic stress the bonded packing carries: the genesis strain at the installed
+/// contact modulus, capped at the genesis stress (`prestress_relief`).
+pub fn prestress_pa(params: &MicroParams) -> f64 {
+    ISOTROPIC_STRAIN
+        * params
+            .contact_modulus_pa
+            .min(genesis_params().contact_modulus_pa)
+}
 
 /// Gapped contacts (model extension, off by default): before bonding, give a fraction of the
 /// contacts an initial normal gap so that they stay unbonded (dem/laws/gapped_contact.rs).
