@@ -142,12 +142,13 @@ fn every_test_runs_and_peaks_from_weak_to_hard_rock() {
 #[test]
 fn bonds_too_weak_for_the_prestress_are_named_before_the_test() {
     // Table 4's stiffness with 0.05 MPa bonds: the packing's 50 kPa prestress breaks them on
-    // release (7 of 1,367 kept). Without this check a sample like it once failed in the
-    // seating servo after 500,000 steps with "try a larger servo_chi".
+    // release (7 of 1,367 kept at L/Dmin 10, seed 2; L/Dmin 6 here, quick in debug). Without
+    // this check a sample like it once failed in the seating servo after 500,000 steps with
+    // "try a larger servo_chi".
     let p = rock(1.25e9, 0.05e6);
     let e = run_test(
         &p,
-        &SampleSpec::cube(0.061, 10.0, 2),
+        &SampleSpec::cube(0.061, 6.0, 2),
         &TestSpec::Ucs,
         &opts(),
     )
@@ -165,11 +166,12 @@ fn bonds_too_weak_for_the_prestress_are_named_before_the_test() {
 fn a_stiff_rock_carries_the_genesis_prestress_not_47_times_it() {
     // A granite's Ec with the paper's 4.25 MPa bonds: with the packing's overlaps made at
     // 1.25 GPa its contacts would lock in 2.4 MPa and break 1,306 of 1,367 bonds on release.
-    // Expanded to the genesis stress first, the sample keeps its bonds and its test runs.
+    // Expanded to the genesis stress first, the sample keeps its bonds and its test runs
+    // (UCS 3.37 MPa at L/Dmin 10; L/Dmin 6 here, quick in debug).
     let p = rock(59.4e9, 4.25e6);
     let r = run_test(
         &p,
-        &SampleSpec::cube(0.061, 10.0, 2),
+        &SampleSpec::cube(0.061, 6.0, 2),
         &TestSpec::Ucs,
         &opts(),
     )
