@@ -360,7 +360,7 @@ fn hidden_effects_are_repaired_and_clean_controls_accept_nothing() {
             candidates: Some(&["crack_closure"]),
             seeds: 3,
             res: 10.0,
-            // recovered 0.0081 (2026-12-24)
+            // recovered 0.0081 (2026-12-24), 0.0077 after the prestress relief
             recover: Some(("closure_gap_ratio", 0.008, 0.25)),
         },
         Case {
