@@ -485,8 +485,8 @@ impl Runner<'_> {
 
 /// Whether a start's strength is a usable first guess beside the target's: within a factor
 /// of 10 of it. The elastic stages' "very high" strength is not one, nor the paper's 4.25 MPa
-/// for a granite (target guess 151 MPa): at Ec = 59 GPa those bonds break under the genesis
-/// prestress on release, and the test has no sample (lab_data/ldb_granite.csv).
+/// for a granite (target guess 151 MPa, lab_data/ldb_granite.csv): a probe there is wasted,
+/// and before the prestress relief (virtual_lab/specimen.rs) its sample fell apart.
 fn usable(start: f64, guess: f64) -> bool {
     (0.1 * guess..=10.0 * guess).contains(&start)
 }
@@ -810,7 +810,7 @@ mod tests {
     }
 
     /// A rock 35× stronger than the start (a granite from Table 4): stage 4 starts from
-    /// 0.755 × UCS, not from the start's 4.25 MPa (which a DEM granite cannot even bond), and
+    /// 0.755 × UCS, not from the start's 4.25 MPa, and
     /// the sequence still finds the parameters; a start near the target keeps its strength.
     #[test]
     fn a_strength_start_far_from_the_rock_starts_from_the_target_guess() {

@@ -52,7 +52,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn every_ball_lies_in_the_cell_of_its_nearest_seed_and_grains_have_the_asked_size() {
+    fn grains_are_deterministic_and_hold_the_asked_number_of_balls() {
         let mut rng = ChaCha8Rng::seed_from_u64(7);
         let pos: Vec<Vec3> = (0..3000)
             .map(|_| Vec3::new(rng.gen(), rng.gen(), rng.gen()))
@@ -70,8 +70,7 @@ mod tests {
         assert!(used > 450, "{used} of 500 grains hold a ball");
         let mean = 3000.0 / used as f64;
         assert!((mean - 6.0).abs() < 0.7, "mean grain {mean} balls");
-        // Cells are convex: a ball between two balls of one grain, on their segment's
-        // midpoint, would be nearer that grain's seed than either end is to any other.
+        // Fewer balls than one grain asks for: a single grain.
         assert_eq!(grain_ids(&pos, 1e9, 3), vec![0; 3000], "one grain");
     }
 }
