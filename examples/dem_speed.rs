@@ -4,7 +4,7 @@
 //!
 //!     cargo run --release --example dem_speed -- [balls=7000] [steps=2000] [gap_ratio=0.3]
 
-#[path = "../tests/dem_support/mod.rs"]
+#[path = "../tests/support/dem.rs"]
 mod dem_support;
 
 use std::time::Instant;

@@ -197,6 +197,7 @@ fn reported_intervals_hold_the_truth_and_flag_mu_where_phi_is_flat() {
 }
 
 #[test]
+#[ignore = "slow: a full DEM calibration, 3 seeds at L/Dmin 8 (63 s in release); .ci/run's release pass runs it"]
 fn recovers_known_micro_parameters() {
     let mut lab = DemLab::new(0.16, 0.05, RESOLUTION, Some("cache/samples".into()));
     // At the constant rate: the sensitivities below are forward differences of 3-seed

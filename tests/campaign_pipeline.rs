@@ -2,7 +2,11 @@
 //! strengths file read by `rockfit stability` as is, and checkpoint resume: an interrupted
 //! campaign recomputes only the missing tests and gives the same strengths.
 
-use std::path::{Path, PathBuf};
+mod support;
+
+use support::tmp;
+
+use std::path::Path;
 
 use rockfit::campaign::runner::RunnerOptions;
 use rockfit::campaign::{
@@ -12,12 +16,6 @@ use rockfit::criteria::{CriterionKind, FitMode, FitOptions};
 use rockfit::params::MicroParams;
 use rockfit::stability::StudyOptions;
 use rockfit::virtual_lab::RunOptions;
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("rockfit-campaign-{name}-{}", std::process::id()));
-    std::fs::remove_dir_all(&d).ok();
-    d
-}
 
 fn opts(dir: &Path, seeds: u64) -> CampaignOptions {
     CampaignOptions {

@@ -6,6 +6,8 @@
 //! alone by `submit.sh --missing`. Without Slurm that test fails in CI and skips
 //! (loudly) elsewhere.
 
+mod support;
+
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -19,10 +21,9 @@ const SCHEDULE: &str = r#"{"name":"tiny6","seeds":2,"resolution":8,"levels":[
     {"sigma3":0,"sigma2":[0,0.5]},{"sigma3":0.6,"sigma2":[0.6,1.2]},{"sigma3":1.2,"sigma2":[1.2,1.8]}],
     "stereonets":[[0,0]]}"#;
 
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("rockfit-slurm-{name}-{}", std::process::id()));
-    std::fs::remove_dir_all(&d).ok();
-    std::fs::create_dir_all(&d).unwrap();
+/// A scratch folder holding the tiny schedule.
+fn scratch(name: &str) -> PathBuf {
+    let d = support::tmp(&format!("slurm-{name}"));
     std::fs::write(d.join("tiny6.json"), SCHEDULE).unwrap();
     d
 }
@@ -69,7 +70,7 @@ fn files(dir: &Path) -> BTreeMap<String, Vec<u8>> {
 
 #[test]
 fn tasks_without_slurm_are_safe_on_a_shared_store() {
-    let dir = tmp("tasks");
+    let dir = scratch("tasks");
     let runs = dir.join("o/runs");
     // A re-queued duplicate: two processes compute task 0 at once; one valid record remains.
     let a = Command::new(BIN)
@@ -247,7 +248,7 @@ fn tasks_without_slurm_are_safe_on_a_shared_store() {
 
 #[test]
 fn study_tasks_and_collect_equal_the_local_study() {
-    let dir = tmp("study");
+    let dir = scratch("study");
     std::fs::write(
         dir.join("fric.json"),
         r#"{"name":"fric","vary":"friction","values":[0.3,0.6],"seeds":1,"resolution":8,
@@ -400,18 +401,16 @@ fn wait(job: &str, conf: &Path, logs: &Path) -> String {
 fn tiny_campaign_through_slurm_equals_the_local_run() {
     let slurm = match slurm() {
         Ok(s) => s,
-        Err(why) if std::env::var("CI").is_ok_and(|v| v == "true") => {
-            panic!("CI=true and no Slurm: {why}")
-        }
         Err(why) => {
-            eprintln!(
-                "\n*** SKIPPED tiny_campaign_through_slurm_equals_the_local_run: {why} ***\n"
+            support::skip(
+                "tiny_campaign_through_slurm_equals_the_local_run",
+                &format!("no Slurm: {why}"),
             );
             return;
         }
     };
     let conf = slurm.conf.clone();
-    let dir = tmp("array");
+    let dir = scratch("array");
     // The same campaign run locally (its own sample cache).
     ok(&campaign(&dir, "local", &["--threads", "2"]));
     // Emit, submit, and cancel the last task while it waits behind the throttle.

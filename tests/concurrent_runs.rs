@@ -3,15 +3,12 @@
 //! stored. Checked for calibrations (checkpoint entries = tests computed, once) and for
 //! campaigns (one record per test, computed once, same strengths).
 
-use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Output, Stdio};
+mod support;
 
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("rockfit-concurrent-{name}-{}", std::process::id()));
-    std::fs::remove_dir_all(&d).ok();
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+use support::tmp;
+
+use std::path::Path;
+use std::process::{Child, Command, Output, Stdio};
 
 fn spawn(args: &[&str], cwd: &Path) -> Child {
     Command::new(env!("CARGO_BIN_EXE_rockfit"))

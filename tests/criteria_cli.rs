@@ -1,15 +1,11 @@
 //! `rockfit fit` and `rockfit stability` end to end: report files appear; a bad file
 //! stops the run with a message naming the line, a non-zero exit and no output.
 
-use std::path::PathBuf;
-use std::process::Command;
+mod support;
 
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("rockfit-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+use support::tmp;
+
+use std::process::Command;
 
 fn rockfit() -> Command {
     Command::new(env!("CARGO_BIN_EXE_rockfit"))

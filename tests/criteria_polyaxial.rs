@@ -1,25 +1,12 @@
 //! The published polyaxial data sets: all six load, fit in both modes, and show
 //! Colmenares & Zoback's (2002) ordering of the criteria.
 
-use std::path::PathBuf;
+mod support;
 
 use rockfit::criteria::{
     colmenares_zoback_finding, fit_all, CriterionKind as K, FitMode, FitOptions, FitSet,
     ReadOptions, Sigma2Comparison, Sigma2Verdict, StressTable,
 };
-
-fn data_dir() -> Option<PathBuf> {
-    let d = PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../shared/data/polyaxial"
-    ));
-    if d.is_dir() {
-        Some(d)
-    } else {
-        eprintln!("skipped: ../shared/data not found");
-        None
-    }
-}
 
 const ROCKS: [&str; 6] = [
     "ktb_amphibolite",
@@ -39,7 +26,9 @@ fn fit(dir: &std::path::Path, rock: &str) -> (StressTable, FitSet) {
 
 #[test]
 fn colmenares_zoback_ordering() {
-    let Some(dir) = data_dir() else { return };
+    let Some(dir) = support::shared_data("colmenares_zoback_ordering", "polyaxial") else {
+        return;
+    };
     for rock in ROCKS {
         let (t, f) = fit(&dir, rock);
         assert!(f.failures.is_empty(), "{rock}: {:?}", f.failures);

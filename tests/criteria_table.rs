@@ -2,7 +2,7 @@
 //! are refused with errors naming file, line and column, and σ2 slightly below σ3 is
 //! clamped with a warning or refused, as asked.
 
-use std::path::PathBuf;
+mod support;
 
 use rockfit::criteria::{ReadOptions, Sigma2BelowSigma3, StressTable};
 
@@ -104,14 +104,9 @@ fn sigma2_slightly_below_sigma3_clamps_or_refuses() {
 
 #[test]
 fn all_published_polyaxial_sets_load() {
-    let dir = PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../shared/data/polyaxial"
-    ));
-    if !dir.is_dir() {
-        eprintln!("skipped: ../shared/data not found");
+    let Some(dir) = support::shared_data("all_published_polyaxial_sets_load", "polyaxial") else {
         return;
-    }
+    };
     let expect = [
         ("ktb_amphibolite", 42, 0),
         ("dunham_dolomite", 52, 6),

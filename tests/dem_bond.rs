@@ -3,6 +3,10 @@
 //! in the right mode, with the crack logged; afterwards an ordinary frictional contact.
 //! Also the contact bond: stiffness kn, tensile break at σ̄c·π·min(R)².
 
+mod support;
+
+use support::hold;
+
 use std::f64::consts::PI;
 
 use rockfit::dem::{CrackMode, SimSettings, Vec3, World};
@@ -24,16 +28,6 @@ fn bonded_pair(mut p: MicroParams) -> World {
     assert_eq!(w.bond_contacts(42), 1);
     assert_eq!(w.num_bonds(), 1);
     w
-}
-
-fn hold(w: &mut World, x2: Vec3, v2: Vec3, w2: Vec3) {
-    let b = w.balls_mut();
-    b.pos[0] = Vec3::zeros();
-    b.pos[1] = x2;
-    b.vel[0] = Vec3::zeros();
-    b.vel[1] = v2;
-    b.angvel[0] = Vec3::zeros();
-    b.angvel[1] = w2;
 }
 
 struct Props {

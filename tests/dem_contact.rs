@@ -1,6 +1,10 @@
 //! Two balls pressed together: Fn = kn·U with kn = 4·Ec·R̃; tangential loading grows the
 //! shear force by ks·Vs·Δt per step until it reaches μ·Fn and stays there.
 
+mod support;
+
+use support::hold;
+
 use rockfit::dem::{SimSettings, Vec3, World};
 use rockfit::params::MicroParams;
 
@@ -13,17 +17,6 @@ fn pair_world(params: MicroParams, r1: f64, r2: f64, overlap: f64) -> World {
     w.add_ball(Vec3::zeros(), r1);
     w.add_ball(Vec3::new(r1 + r2 - overlap, 0.0, 0.0), r2);
     w
-}
-
-/// Put both balls back where they were and give them the given velocities (kinematic control).
-fn hold(w: &mut World, x2: Vec3, v1: Vec3, v2: Vec3, w2: Vec3) {
-    let b = w.balls_mut();
-    b.pos[0] = Vec3::zeros();
-    b.pos[1] = x2;
-    b.vel[0] = v1;
-    b.vel[1] = v2;
-    b.angvel[0] = Vec3::zeros();
-    b.angvel[1] = w2;
 }
 
 #[test]
@@ -67,13 +60,7 @@ fn shear_grows_incrementally_then_slips_at_mu_fn() {
     let limit = p.friction * fn_;
     let slip_step = (limit / (ks * v * dt)).ceil() as usize;
     for k in 1..=slip_step + 50 {
-        hold(
-            &mut w,
-            x2,
-            Vec3::zeros(),
-            Vec3::new(0.0, v, 0.0),
-            Vec3::zeros(),
-        );
+        hold(&mut w, x2, Vec3::new(0.0, v, 0.0), Vec3::zeros());
         w.step().unwrap();
         let f = w.balls().force[1];
         let expect = (ks * v * dt * k as f64).min(limit);
@@ -85,13 +72,7 @@ fn shear_grows_incrementally_then_slips_at_mu_fn() {
         assert!((f.x - fn_).abs() < 1e-9 * fn_);
     }
     // Reverse the sliding: the force unloads elastically from +limit.
-    hold(
-        &mut w,
-        x2,
-        Vec3::zeros(),
-        Vec3::new(0.0, -v, 0.0),
-        Vec3::zeros(),
-    );
+    hold(&mut w, x2, Vec3::new(0.0, -v, 0.0), Vec3::zeros());
     w.step().unwrap();
     let f = w.balls().force[1];
     assert!((-f.y - (limit - ks * v * dt)).abs() < 1e-9 * limit);
@@ -114,7 +95,6 @@ fn rolling_resistance_caps_moment_at_mu_r_r_fn() {
         hold(
             &mut w,
             x2,
-            Vec3::zeros(),
             Vec3::new(0.0, om * arm, 0.0),
             Vec3::new(0.0, 0.0, om),
         );

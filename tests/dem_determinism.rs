@@ -1,7 +1,7 @@
 //! Same seed → bit-identical state after N steps on 1 and 2 threads, including bond breakage
 //! and the crack log; a world restored from a snapshot continues bit-identically.
 
-mod dem_support;
+mod support;
 
 use rockfit::dem::{SimSettings, World};
 use rockfit::params::MicroParams;
@@ -55,7 +55,7 @@ fn sample() -> World {
     p.bond_shear_mean_pa = 2e5;
     p.bond_tensile_std_pa = 5e4;
     p.bond_shear_std_pa = 5e4;
-    let (mut w, _) = dem_support::bonded_lattice(12, 7, p, SimSettings::default(), 0.05);
+    let (mut w, _) = support::dem::bonded_lattice(12, 7, p, SimSettings::default(), 0.05);
     w.reorder_spatially();
     w
 }

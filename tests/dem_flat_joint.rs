@@ -4,7 +4,9 @@
 //! slit) interface is a frictional contact that still resists rotation; an undamped cluster
 //! keeps its energy; 1 and 2 threads give the same bits.
 
-mod dem_support;
+mod support;
+
+use support::hold;
 
 use std::f64::consts::PI;
 
@@ -38,16 +40,6 @@ fn joined_pair(mut p: MicroParams) -> World {
     w.add_ball(Vec3::new(2.0 * R, 0.0, 0.0), R);
     assert_eq!(w.bond_contacts(42), 1);
     w
-}
-
-fn hold(w: &mut World, x2: Vec3, v2: Vec3, w2: Vec3) {
-    let b = w.balls_mut();
-    b.pos[0] = Vec3::zeros();
-    b.pos[1] = x2;
-    b.vel[0] = Vec3::zeros();
-    b.vel[1] = v2;
-    b.angvel[0] = Vec3::zeros();
-    b.angvel[1] = w2;
 }
 
 fn fj(w: &World) -> &FlatJointState {
@@ -405,7 +397,7 @@ fn flat_joint_sample_is_bit_identical_on_one_and_two_threads() {
     p.fj_slit_fraction = 0.1;
     p.fj_gap_max_ratio = 0.01;
     p.fj_friction_angle_deg = 20.0;
-    let (mut w0, _) = dem_support::bonded_lattice(9, 5, p, SimSettings::default(), 0.05);
+    let (mut w0, _) = support::dem::bonded_lattice(9, 5, p, SimSettings::default(), 0.05);
     w0.reorder_spatially();
     let run = |threads: usize| {
         let pool = rayon::ThreadPoolBuilder::new()

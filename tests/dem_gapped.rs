@@ -3,6 +3,10 @@
 //! gap sizes follow the parameters; an undamped bounce keeps its energy; a sample with
 //! gapped contacts is bit-identical on 1 and 2 threads.
 
+mod support;
+
+use support::hold;
+
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rockfit::dem::{LawKind, SimSettings, Vec3, WallControl, World};
@@ -32,23 +36,18 @@ fn gapped_pair(max_ratio: f64) -> (World, f64) {
     (w, gap)
 }
 
-fn hold(w: &mut World, x2: Vec3, v2: Vec3) {
-    let b = w.balls_mut();
-    b.pos[0] = Vec3::zeros();
-    b.pos[1] = x2;
-    b.vel[0] = Vec3::zeros();
-    b.vel[1] = v2;
-    b.angvel[0] = Vec3::zeros();
-    b.angvel[1] = Vec3::zeros();
-}
-
 #[test]
 fn no_force_until_the_gap_closes_then_kn_times_overlap_minus_gap() {
     let (mut w, gap) = gapped_pair(0.01);
     let kn = 4.0 * w.params().contact_modulus_pa * R;
     for frac in [0.0, 0.3, 0.9, 0.999, 1.001, 1.5, 3.0] {
         let u = frac * gap;
-        hold(&mut w, Vec3::new(2.0 * R - u, 0.0, 0.0), Vec3::zeros());
+        hold(
+            &mut w,
+            Vec3::new(2.0 * R - u, 0.0, 0.0),
+            Vec3::zeros(),
+            Vec3::zeros(),
+        );
         w.step().unwrap();
         let f = w.balls().force[1].x;
         let expect = kn * (u - gap).max(0.0);
@@ -60,7 +59,12 @@ fn no_force_until_the_gap_closes_then_kn_times_overlap_minus_gap() {
         assert_eq!(w.num_contacts(), usize::from(frac > 1.0), "U = {frac}·g");
     }
     // Apart: nothing, and no tension.
-    hold(&mut w, Vec3::new(2.0 * R + 1e-7, 0.0, 0.0), Vec3::zeros());
+    hold(
+        &mut w,
+        Vec3::new(2.0 * R + 1e-7, 0.0, 0.0),
+        Vec3::zeros(),
+        Vec3::zeros(),
+    );
     w.step().unwrap();
     assert_eq!(w.balls().force[1], Vec3::zeros());
 }
@@ -77,7 +81,7 @@ fn closed_gapped_contact_slips_at_mu_fn() {
     let fn_ = kn * (u - gap);
     let stick = (mu * fn_ / (ks * v * DT)) as u64;
     for k in 1..=2 * stick {
-        hold(&mut w, x2, Vec3::new(0.0, v, 0.0));
+        hold(&mut w, x2, Vec3::new(0.0, v, 0.0), Vec3::zeros());
         w.step().unwrap();
         let fs = -w.balls().force[1].y;
         let expect = (ks * v * DT * k as f64).min(mu * fn_);
@@ -171,7 +175,7 @@ fn gapped_sample_is_bit_identical_on_one_and_two_threads() {
     p.bond_tensile_std_pa = 5e4;
     p.bond_shear_std_pa = 5e4;
     p.bond_gap_ratio = 0.1;
-    // A jittered lattice as dem_support::bonded_lattice, gapped before bonding.
+    // A jittered lattice as support::dem::bonded_lattice, gapped before bonding.
     let mut w0 = World::new(p, SimSettings::default());
     let mut rng = ChaCha8Rng::seed_from_u64(5);
     let m = 9;

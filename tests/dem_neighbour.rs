@@ -1,7 +1,7 @@
 //! The cell-grid Verlet search finds exactly the pairs a brute-force search finds, and a
 //! running world always holds every touching pair in its interaction lists.
 
-mod dem_support;
+mod support;
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -57,7 +57,7 @@ fn grid_survives_an_outlier_far_away() {
 
 #[test]
 fn world_lists_hold_every_touching_pair() {
-    let (mut w, _) = dem_support::packed_cube(300, 0.02, 1e5, 5, MicroParams::default());
+    let (mut w, _) = support::dem::packed_cube(300, 0.02, 1e5, 5, MicroParams::default());
     w.bond_contacts(1);
     for _ in 0..5 {
         w.cycle(200).unwrap();

@@ -1,14 +1,14 @@
 //! A servo-held wall reaches its target stress on a packed sample and holds it; the wall
 //! stress agrees with a measurement sphere in the middle of the sample.
 
-mod dem_support;
+mod support;
 
 use rockfit::dem::{Vec3, WallControl};
 use rockfit::params::MicroParams;
 
 #[test]
 fn servo_walls_reach_and_hold_target_stress() {
-    let (mut w, ids) = dem_support::packed_cube(400, 0.02, 1e5, 3, MicroParams::default());
+    let (mut w, ids) = support::dem::packed_cube(400, 0.02, 1e5, 3, MicroParams::default());
     let target = 3e5;
     for &i in &ids {
         if let WallControl::Servo { max_speed_m_s, .. } = w.walls()[i].control {

@@ -3,7 +3,7 @@
 //! balls must move exactly as they do through the general kernels, which a vanishing
 //! rolling resistance selects: the same bits at every check, through growth and rebuilds.
 
-mod dem_support;
+mod support;
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -14,7 +14,7 @@ use rockfit::params::MicroParams;
 fn spin_free_steps_move_balls_as_the_general_path() {
     let mut p = MicroParams::default();
     p.friction = 0.0;
-    let (mut free, _) = dem_support::packed_cube(400, 0.02, 1e5, 3, p.clone());
+    let (mut free, _) = support::dem::packed_cube(400, 0.02, 1e5, 3, p.clone());
     let mut rng = ChaCha8Rng::seed_from_u64(8);
     let mut spinning = free.clone();
     let mut q = p.clone();

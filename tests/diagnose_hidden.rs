@@ -9,6 +9,10 @@
 //! the engine-made toe is told its base and must be repaired. Prints the
 //! hit and false-alarm rates. CI-sized: L/Dmin 6–10, 2–3 diagnosis seeds.
 
+mod support;
+
+use support::tmp;
+
 use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
@@ -22,13 +26,6 @@ use rockfit::virtual_lab::spec::TestSpec;
 const RES: f64 = 6.0;
 /// Seeds of the "lab specimens": other than the diagnosis's (101, 102).
 const LAB_SEEDS: [u64; 3] = [201, 202, 203];
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("rockfit_diag_{}_{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 fn cache() -> PathBuf {
     let d = std::env::temp_dir().join(format!("rockfit_diag_{}_cache", std::process::id()));
@@ -269,6 +266,7 @@ fn table4_kr(kr: f64) -> MicroParams {
 }
 
 #[test]
+#[ignore = "slow: nine DEM diagnoses and their calibrations (1,492 s in release); .ci/run's release pass runs it"]
 fn hidden_effects_are_repaired_and_clean_controls_accept_nothing() {
     let t4 = MicroParams::paper_table4();
     let mut other = t4.clone();

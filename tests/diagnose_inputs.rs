@@ -2,20 +2,16 @@
 //! said, with the reason, never a crash or a silent pass; a killed run resumes with
 //! nothing recomputed. CI-sized: UCS-only labs at L/Dmin 5.
 
-use std::path::PathBuf;
+mod support;
+
+use support::tmp;
+
 use std::process::Command;
 
 use rockfit::diagnose::cli::{run_diagnosis, Args};
 use rockfit::diagnose::select::Select;
 use rockfit::diagnose::LabView;
 use rockfit::measured::parse_lab;
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("rockfit_diagin_{}_{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 const HEADER: &str = "test_type,id,sigma3_mpa,sigma2_mpa,sigma1_mpa,diameter_mm,thickness_mm,load_kn,value,curve_file\n";
 

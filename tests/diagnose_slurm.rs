@@ -4,15 +4,12 @@
 //! diagnosis reads, and the diagnosis job then scores it from its checkpoint, recomputing
 //! none of the calibration's tests.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod support;
 
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("rockfit_dslurm_{}_{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+use support::tmp;
+
+use std::path::Path;
+use std::process::Command;
 
 /// σ = E ε²/(2 ε_t) up to ε_t, then linear at E to the peak: a crack-closure toe.
 fn toe_curve(dir: &Path, id: &str, peak_mpa: f64) -> String {

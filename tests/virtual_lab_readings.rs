@@ -3,18 +3,14 @@
 //! sphere stresses, the true-triaxial stress path, VTK frames, and `rockfit simulate`
 //! end to end (files written; bad parameters named with file and field, non-zero exit).
 
-use std::path::PathBuf;
+mod support;
+
+use support::tmp;
+
 use std::process::Command;
 
 use rockfit::params::MicroParams;
 use rockfit::virtual_lab::{run_test, run_with_rate_check, RunOptions, SampleSpec, TestSpec};
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("rockfit-virtual-lab-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 fn opts() -> RunOptions {
     RunOptions {

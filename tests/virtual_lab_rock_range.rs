@@ -66,6 +66,7 @@ fn strength_pa(r: &TestResult) -> f64 {
 }
 
 #[test]
+#[ignore = "slow: four tests on each of six rocks (18 s in release); .ci/run's release pass runs it"]
 fn every_test_runs_and_peaks_from_weak_to_hard_rock() {
     // Strength / σ̄c of each test at each grid point.
     let mut rows: Vec<(f64, f64, Vec<f64>)> = Vec::new();

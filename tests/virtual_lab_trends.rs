@@ -29,6 +29,7 @@ fn mpa(v: f64) -> f64 {
 }
 
 #[test]
+#[ignore = "slow: a UCS and three triaxial tests × 2 seeds at L/Dmin 9; .ci/run's release pass runs it"]
 fn confinement_raises_strength_and_shear_cracking() {
     let seeds = [1u64, 2];
     let sigma3 = [0.0, 0.53e6, 1.11e6, 1.64e6];
@@ -107,6 +108,7 @@ fn confinement_raises_strength_and_shear_cracking() {
 }
 
 #[test]
+#[ignore = "slow: three true-triaxial tests × 2 seeds at L/Dmin 9; .ci/run's release pass runs it"]
 fn sigma2_raises_true_triaxial_strength_at_fixed_sigma3() {
     let s3 = 0.53e6;
     let sigma2 = [0.53e6, 1.6e6, 2.7e6];
@@ -152,6 +154,7 @@ fn sigma2_raises_true_triaxial_strength_at_fixed_sigma3() {
 }
 
 #[test]
+#[ignore = "slow: a Brazilian test at D/Dmin 14.4 and a UCS test at L/Dmin 9; .ci/run's release pass runs it"]
 fn brazilian_strength_is_well_below_ucs_with_tensile_cracks() {
     let specs = [
         (SampleSpec::disc(0.16, RES * 1.6, 1), TestSpec::Brazilian),
@@ -220,8 +223,8 @@ fn a_mostly_gapped_sample_is_not_stopped_by_start_up_ringing() {
 /// The schedule's middle stage (`mid_rate_factor`, ×4 by default) saves steps between the
 /// end of the fast stage and the approach to the peak, and keeps the curve points at the
 /// strain spacing of the set rate (the readings of E, ν and the peak see the same grid).
-/// Release only (.ci/run skips it in debug).
 #[test]
+#[ignore = "slow: a true-triaxial test at L/Dmin 12 with and without the middle stage; .ci/run's release pass runs it"]
 fn the_middle_stage_saves_steps_and_keeps_the_strain_grid() {
     let p = MicroParams::paper_table4();
     // At L/Dmin 9 the curve bends too soon for the stage to matter (2 % fewer steps).
@@ -275,6 +278,7 @@ fn the_middle_stage_saves_steps_and_keeps_the_strain_grid() {
 /// closure gap starts soft — initial tangent well below E50, where the parallel bond's is
 /// about E50 — and keeps most of its strength, since every bond is still there.
 #[test]
+#[ignore = "slow: UCS tests with and without closing bonds at L/Dmin 10; .ci/run's release pass runs it"]
 fn closing_bonds_give_a_toe_and_keep_the_strength() {
     let base = MicroParams::paper_table4();
     let closing = MicroParams {
@@ -282,7 +286,7 @@ fn closing_bonds_give_a_toe_and_keep_the_strength() {
         ..base.clone()
     };
     // L/Dmin 10: at 8 the parallel bond's own toe read 0.34 on seed 1 (reports/extensions:
-    // 0.99 ± 0.02 at 10, closing bonds at this gap 0.29 ± 0.01). Release only (.ci/run).
+    // 0.99 ± 0.02 at 10, closing bonds at this gap 0.29 ± 0.01)..
     let sample = SampleSpec::cube(0.16, 10.0, 1);
     let runs: Vec<TestResult> = [&base, &closing]
         .par_iter()

@@ -178,12 +178,25 @@ pub(crate) unsafe fn load_transposed4<const N: usize>(
 mod tests {
     use super::*;
 
+    /// A CPU without `feature` leaves the test nothing to check. Under CI=true that fails
+    /// unless the run declared the host without it (`.ci/run` sets `declared`=1 from
+    /// /proc/cpuinfo, and says so); elsewhere the test says that it skipped.
+    fn cpu_lacks(feature: &str, declared: &str) {
+        let ci = std::env::var("CI").is_ok_and(|v| v == "true");
+        let excused = std::env::var(declared).is_ok_and(|v| v == "1");
+        assert!(
+            !ci || excused,
+            "CI=true and this CPU has no {feature}: its transposes are untested \
+             (set {declared}=1 to declare a host without it)"
+        );
+        eprintln!("\n*** SKIPPED: this CPU has no {feature} ***\n");
+    }
+
     /// The four-wide transposes against their definition, as the eight-wide ones below.
     #[test]
     fn four_wide_transposes_move_records_and_back() {
         if !std::arch::is_x86_feature_detected!("avx2") {
-            eprintln!("skipped: this CPU has no AVX2");
-            return;
+            return cpu_lacks("AVX2", "ROCKFIT_CI_NO_AVX2");
         }
         let mut a = [[0.0f64; BLOCK]; 6];
         for (f, row) in a.iter_mut().enumerate() {
@@ -218,8 +231,7 @@ mod tests {
     #[test]
     fn transposes_move_records_and_back() {
         if !std::arch::is_x86_feature_detected!("avx512f") {
-            eprintln!("skipped: this CPU has no AVX-512F");
-            return;
+            return cpu_lacks("AVX-512F", "ROCKFIT_CI_NO_AVX512F");
         }
         let mut a = [[0.0f64; BLOCK]; 12];
         for (f, row) in a.iter_mut().enumerate() {
