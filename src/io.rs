@@ -165,9 +165,21 @@ pub fn f64_or_nan<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Erro
     Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 
+static COMMAND_ARGS: std::sync::Mutex<Option<Vec<String>>> = std::sync::Mutex::new(None);
+
+/// The arguments reports record as their command in place of the process's own (an
+/// embedding, the Python package, that runs a command's code; None: the process's).
+pub fn set_command_args(args: Option<Vec<String>>) {
+    *COMMAND_ARGS.lock().unwrap() = args;
+}
+
 /// The command that regenerates a report, as the README writes it: this run's arguments
 /// after `cargo run --release --`, whatever binary path it was started by.
 pub fn regenerate_command() -> String {
-    let args: Vec<String> = std::env::args().skip(1).collect();
+    let args: Vec<String> = COMMAND_ARGS
+        .lock()
+        .unwrap()
+        .clone()
+        .unwrap_or_else(|| std::env::args().skip(1).collect());
     format!("cargo run --release -- {}", args.join(" "))
 }

@@ -1,6 +1,7 @@
 //! Progress of long work on stderr: a bar on a terminal, and where stderr is not a
 //! terminal (redirected, CI) a plain line at a modest interval (what, done / planned,
-//! elapsed, eta); nothing at all under `--quiet`.
+//! elapsed, eta); nothing at all under `--quiet`; to a hook instead where an embedding
+//! (the Python package) set one.
 
 use indicatif::{
     HumanDuration, ProgressBar, ProgressDrawTarget, ProgressState, ProgressStyle, TermLike,
@@ -11,6 +12,77 @@ use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 static QUIET: AtomicBool = AtomicBool::new(false);
+
+/// A receiver of progress in place of stderr: (what, done, planned; 0 planned for work of
+/// unknown length), called at most a few times a second per bar.
+pub type Hook = std::sync::Arc<dyn Fn(&str, u64, u64) + Send + Sync>;
+
+static HOOK: Mutex<Option<Hook>> = Mutex::new(None);
+
+/// Send all progress to `hook` (None: back to stderr) for the whole process.
+pub fn set_hook(hook: Option<Hook>) {
+    *HOOK.lock().unwrap() = hook;
+}
+
+fn hook() -> Option<Hook> {
+    HOOK.lock().unwrap().clone()
+}
+
+/// Field separator of the hook's template (a control character no message holds).
+const SEP: char = '\u{1f}';
+
+/// Seconds between a bar's hook calls (its last step always goes through).
+const HOOK_INTERVAL_S: f64 = 0.25;
+
+/// A "terminal" that parses the hook template's line and hands its fields to the hook.
+struct HookLines(Hook, Mutex<Option<Instant>>);
+
+impl std::fmt::Debug for HookLines {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("HookLines")
+    }
+}
+
+impl TermLike for HookLines {
+    fn width(&self) -> u16 {
+        160
+    }
+    fn move_cursor_up(&self, _: usize) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn move_cursor_down(&self, _: usize) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn move_cursor_right(&self, _: usize) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn move_cursor_left(&self, _: usize) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn write_line(&self, s: &str) -> std::io::Result<()> {
+        self.write_str(s)
+    }
+    fn write_str(&self, s: &str) -> std::io::Result<()> {
+        let f: Vec<&str> = s.trim().split(SEP).collect();
+        if let [what, done, planned] = f[..] {
+            let n = |v: &str| v.trim().parse::<u64>().unwrap_or(0);
+            let (done, planned) = (n(done), n(planned));
+            let mut last = self.1.lock().unwrap();
+            let due = last.is_none_or(|t| t.elapsed().as_secs_f64() >= HOOK_INTERVAL_S);
+            if due || (planned > 0 && done >= planned) {
+                (self.0)(what.trim(), done, planned);
+                *last = Some(Instant::now());
+            }
+        }
+        Ok(())
+    }
+    fn clear_line(&self) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn flush(&self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
 
 /// Seconds between plain progress lines (env `ROCKFIT_PROGRESS_INTERVAL_S` overrides).
 pub const LINE_INTERVAL_S: f64 = 20.0;
@@ -107,6 +179,17 @@ pub fn bar(len: u64, msg: &str) -> ProgressBar {
     if !enabled() {
         return ProgressBar::hidden();
     }
+    if let Some(h) = hook() {
+        let pb = ProgressBar::with_draw_target(
+            Some(len),
+            ProgressDrawTarget::term_like_with_hz(Box::new(HookLines(h, Mutex::new(None))), 4),
+        );
+        pb.set_style(
+            ProgressStyle::with_template(&format!("{{msg}}{SEP}{{pos}}{SEP}{{len}}")).unwrap(),
+        );
+        pb.set_message(msg.to_string());
+        return pb;
+    }
     if live() {
         let pb = ProgressBar::new(len);
         pb.set_style(
@@ -143,7 +226,7 @@ pub fn bar(len: u64, msg: &str) -> ProgressBar {
 /// its own so a long silent step still shows it is alive.
 pub fn spinner(msg: &str) -> ProgressBar {
     let pb = bar(0, msg);
-    if pb.is_hidden() {
+    if pb.is_hidden() || hook().is_some() {
         return pb;
     }
     pb.set_length(0);

@@ -32,4 +32,6 @@ pub enum DemError {
     InvalidParams(String),
     #[error("invalid setup: {0}")]
     Setup(String),
+    #[error("stopped on request at step {step}")]
+    Stopped { step: u64 },
 }

@@ -614,6 +614,9 @@ impl World {
 
     /// `n` time steps; stops at the first error.
     pub fn cycle(&mut self, n: u64) -> Result<(), DemError> {
+        if crate::interrupt::stop_requested() {
+            return Err(DemError::Stopped { step: self.steps });
+        }
         for _ in 0..n {
             self.step()?;
         }

@@ -13,7 +13,7 @@ use super::{run_test, run_with_rate_check, TestResult};
 use crate::params::MicroParams;
 
 /// Arguments of `rockfit simulate`.
-#[derive(clap::Args, Debug)]
+#[derive(clap::Args, Debug, Clone)]
 #[command(allow_negative_numbers = true)]
 pub struct Args {
     /// Which test (its stresses come from --sigma3-mpa / --sigma2-mpa).
@@ -176,96 +176,151 @@ fn load_params(path: Option<&std::path::Path>) -> Result<MicroParams> {
     }
 }
 
+/// A checked `simulate` run, ready for any seed: the parameters (provenance dropped), the
+/// resolution, the test, the run options and the thread pool of its arguments.
+pub struct Simulation {
+    pub args: Args,
+    pub params: MicroParams,
+    pub resolution: f64,
+    pub test: TestSpec,
+    pub opts: RunOptions,
+    pool: rayon::ThreadPool,
+}
+
+impl Simulation {
+    /// Check the arguments and read the parameters; nothing is written.
+    pub fn new(args: Args) -> Result<Simulation> {
+        validate_args(&args)?;
+        let mut params = load_params(args.params.as_deref())?;
+        let source = args
+            .params
+            .as_ref()
+            .map_or("Table 4".to_string(), |p| p.display().to_string());
+        let brazilian = args.test.needs_disc();
+        let (resolution, warnings) = crate::params::provenance::resolve_resolution(
+            crate::virtual_lab::genesis::GENESIS_VERSION,
+            args.resolution,
+            params.provenance.as_ref(),
+            |p| {
+                if brazilian {
+                    p.disc_resolution
+                } else {
+                    p.resolution
+                }
+            },
+            DEFAULT_RESOLUTION,
+            &source,
+        );
+        for w in warnings {
+            eprintln!("{w}");
+        }
+        // The provenance describes the file, not the run (and stays out of the summary's
+        // params and their hash).
+        params.provenance = None;
+        let test = args
+            .test
+            .at_mpa(args.sigma2_mpa, args.sigma3_mpa.unwrap_or(0.0));
+        let mut opts = RunOptions {
+            progress: true,
+            ..RunOptions::default()
+        };
+        opts.cache_dir = (!args.no_cache).then(|| args.cache.clone());
+        opts.strain_per_step = args.strain_per_step;
+        if let Some(v) = args.density_scale {
+            opts.density_scale = v;
+        }
+        if let Some(v) = args.max_strain {
+            opts.max_axial_strain = v;
+        }
+        if let Some(v) = args.stop_fraction {
+            opts.stop_fraction = v;
+        }
+        opts.fast_elastic_factor = args.fast_elastic;
+        opts.mid_rate_factor = args.mid_rate;
+        opts.seat_stress_pa = args.seat_mpa * 1e6;
+        opts.validate().map_err(anyhow::Error::msg)?;
+        let pool = {
+            let mut b = rayon::ThreadPoolBuilder::new();
+            if let Some(n) = args.threads {
+                b = b.num_threads(n);
+            }
+            b.build().context("building the thread pool")?
+        };
+        Ok(Simulation {
+            args,
+            params,
+            resolution,
+            test,
+            opts,
+            pool,
+        })
+    }
+
+    /// The sample of one seed.
+    pub fn sample(&self, seed: u64) -> SampleSpec {
+        let a = &self.args;
+        if a.test.needs_disc() {
+            SampleSpec {
+                radius_ratio: a.radius_ratio,
+                ..SampleSpec::disc(a.size_mm.unwrap_or(50.0) * 1e-3, self.resolution, seed)
+            }
+        } else {
+            SampleSpec {
+                radius_ratio: a.radius_ratio,
+                ..SampleSpec::cube(a.size_mm.unwrap_or(160.0) * 1e-3, self.resolution, seed)
+            }
+        }
+    }
+
+    /// The file stem of one seed's outputs; the params hash keeps runs of different
+    /// parameter sets in one folder apart.
+    pub fn stem(&self, seed: u64) -> String {
+        format!(
+            "{}_res{}_seed{}_p{}",
+            self.test.name(),
+            self.resolution,
+            seed,
+            &self.params.hash_hex()[..8]
+        )
+    }
+
+    /// The run options of one seed (its VTK folder).
+    pub fn options(&self, seed: u64) -> Result<RunOptions> {
+        let mut opts = self.opts.clone();
+        opts.vtk_every_strain = self.args.vtk_every_strain;
+        opts.vtk_dir = self
+            .args
+            .vtk
+            .then(|| self.args.out.join(format!("{}_vtk", self.stem(seed))));
+        opts.validate().map_err(anyhow::Error::msg)?;
+        Ok(opts)
+    }
+
+    /// Run the test on one seed's sample in the pool (no rate check, nothing written but
+    /// the sample cache and VTK frames the arguments ask for).
+    pub fn run(&self, seed: u64) -> Result<TestResult> {
+        let opts = self.options(seed)?;
+        let sample = self.sample(seed);
+        self.pool
+            .install(|| run_test(&self.params, &sample, &self.test, &opts))
+    }
+}
+
 /// Run `rockfit simulate`.
 pub fn run(args: Args) -> Result<()> {
-    validate_args(&args)?;
-    let mut params = load_params(args.params.as_deref())?;
-    let source = args
-        .params
-        .as_ref()
-        .map_or("Table 4".to_string(), |p| p.display().to_string());
-    let brazilian = args.test.needs_disc();
-    let (resolution, warnings) = crate::params::provenance::resolve_resolution(
-        crate::virtual_lab::genesis::GENESIS_VERSION,
-        args.resolution,
-        params.provenance.as_ref(),
-        |p| {
-            if brazilian {
-                p.disc_resolution
-            } else {
-                p.resolution
-            }
-        },
-        DEFAULT_RESOLUTION,
-        &source,
-    );
-    for w in warnings {
-        eprintln!("{w}");
-    }
-    // The provenance describes the file, not the run (and stays out of the summary's params
-    // and their hash).
-    params.provenance = None;
-    let params_hash = params.hash_hex();
-    let test = args
-        .test
-        .at_mpa(args.sigma2_mpa, args.sigma3_mpa.unwrap_or(0.0));
-    let mut opts = RunOptions {
-        progress: true,
-        ..RunOptions::default()
-    };
-    opts.cache_dir = (!args.no_cache).then(|| args.cache.clone());
-    opts.strain_per_step = args.strain_per_step;
-    if let Some(v) = args.density_scale {
-        opts.density_scale = v;
-    }
-    if let Some(v) = args.max_strain {
-        opts.max_axial_strain = v;
-    }
-    if let Some(v) = args.stop_fraction {
-        opts.stop_fraction = v;
-    }
-    opts.fast_elastic_factor = args.fast_elastic;
-    opts.mid_rate_factor = args.mid_rate;
-    opts.seat_stress_pa = args.seat_mpa * 1e6;
-    opts.validate().map_err(anyhow::Error::msg)?;
-    let pool = {
-        let mut b = rayon::ThreadPoolBuilder::new();
-        if let Some(n) = args.threads {
-            b = b.num_threads(n);
-        }
-        b.build().context("building the thread pool")?
-    };
+    let sim = Simulation::new(args)?;
+    let (args, params) = (&sim.args, &sim.params);
     let mut peaks = vec![];
     let mut half_peaks = vec![];
     for k in 0..args.seeds {
         let seed = args.seed + k;
-        let sample = if brazilian {
-            SampleSpec {
-                radius_ratio: args.radius_ratio,
-                ..SampleSpec::disc(args.size_mm.unwrap_or(50.0) * 1e-3, resolution, seed)
-            }
-        } else {
-            SampleSpec {
-                radius_ratio: args.radius_ratio,
-                ..SampleSpec::cube(args.size_mm.unwrap_or(160.0) * 1e-3, resolution, seed)
-            }
-        };
-        // The params hash keeps runs of different parameter sets in one folder apart.
-        let stem = format!(
-            "{}_res{}_seed{}_p{}",
-            test.name(),
-            resolution,
-            seed,
-            &params_hash[..8]
-        );
-        let mut opts = opts.clone();
-        opts.vtk_every_strain = args.vtk_every_strain;
-        opts.vtk_dir = args.vtk.then(|| args.out.join(format!("{stem}_vtk")));
-        opts.validate().map_err(anyhow::Error::msg)?;
+        let stem = sim.stem(seed);
         let r = if args.check_rate {
-            let (full, half, check) =
-                pool.install(|| run_with_rate_check(&params, &sample, &test, &opts))?;
-            write_outputs(&args.out, &format!("{stem}_halfrate"), &half, &params)?;
+            let (opts, sample) = (sim.options(seed)?, sim.sample(seed));
+            let (full, half, check) = sim
+                .pool
+                .install(|| run_with_rate_check(params, &sample, &sim.test, &opts))?;
+            write_outputs(&args.out, &format!("{stem}_halfrate"), &half, params)?;
             crate::io::write_json(&args.out.join(format!("{stem}_ratecheck.json")), &check)?;
             println!(
                 "quasi-static check: peak {:.4} MPa at the rate, {:.4} MPa at half: change {:+.2} % ({})",
@@ -277,9 +332,9 @@ pub fn run(args: Args) -> Result<()> {
             half_peaks.push(check.peak_half_rate_pa);
             full
         } else {
-            pool.install(|| run_test(&params, &sample, &test, &opts))?
+            sim.run(seed)?
         };
-        let files = write_outputs(&args.out, &stem, &r, &params)?;
+        let files = write_outputs(&args.out, &stem, &r, params)?;
         print_summary(&r);
         println!(
             "  wrote {}",

@@ -59,6 +59,22 @@ pub fn curve_csv(curve: &[CurvePoint]) -> Result<String> {
     Ok(String::from_utf8(w.into_inner()?)?)
 }
 
+/// The summary JSON: the whole result without the long arrays, plus the micro-parameters
+/// and their hash.
+pub fn summary_json(
+    result: &TestResult,
+    params: &crate::params::MicroParams,
+) -> Result<serde_json::Value> {
+    let mut summary = serde_json::to_value(result)?;
+    if let Some(obj) = summary.as_object_mut() {
+        obj.remove("curve");
+        obj.remove("cracks");
+        obj.insert("params_hash".into(), params.hash_hex().into());
+        obj.insert("micro_params".into(), serde_json::to_value(params)?);
+    }
+    Ok(summary)
+}
+
 /// Write `<stem>_curve.csv`, `<stem>_summary.json` (the whole result without the
 /// long arrays, plus the micro-parameters and their hash), `<stem>_cracks.csv`,
 /// `<stem>_curve.svg` and `<stem>_stereonet.svg`. Returns the written paths.
@@ -73,15 +89,8 @@ pub fn write_outputs(
     crate::io::write_atomic(&p, curve_csv(&result.curve)?.as_bytes())?;
     written.push(p);
 
-    let mut summary = serde_json::to_value(result)?;
-    if let Some(obj) = summary.as_object_mut() {
-        obj.remove("curve");
-        obj.remove("cracks");
-        obj.insert("params_hash".into(), params.hash_hex().into());
-        obj.insert("micro_params".into(), serde_json::to_value(params)?);
-    }
     let p = dir.join(format!("{stem}_summary.json"));
-    crate::io::write_json(&p, &summary)?;
+    crate::io::write_json(&p, &summary_json(result, params)?)?;
     written.push(p);
 
     let mut w = csv::Writer::from_writer(Vec::new());
