@@ -2,7 +2,8 @@
 //! k̄n·A, shear k̄s·A, bending k̄n·ΣAᵉ(cᵉ·ŷ)², twist k̄s·ΣAᵉ|cᵉ|²; under bending the rim
 //! elements break first, each when its own tensile stress reaches σ̄c; a fully broken (or
 //! slit) interface is a frictional contact that still resists rotation; an undamped cluster
-//! keeps its energy; 1 and 2 threads give the same bits.
+//! keeps its energy; 1 and 2 threads give the same bits; an interface installed across a gap
+//! starts unloaded, and a slit one there carries compression only.
 
 mod support;
 
@@ -418,4 +419,51 @@ fn flat_joint_sample_is_bit_identical_on_one_and_two_threads() {
     let bytes = bincode::serialize(&a).unwrap();
     let back: World = bincode::deserialize(&bytes).unwrap();
     assert_eq!(back.bonds(), a.bonds());
+}
+
+/// Potyondy (2012): a pair within the installation gap gets an interface whose notional
+/// surfaces touch at the installed distance: it starts unloaded, pulls at −k̄n·A·δ while
+/// bonded, and a slit interface there carries compression k̄n·A·δ only.
+#[test]
+fn an_interface_installed_across_a_gap_starts_unloaded_and_slits_carry_compression_only() {
+    let gap = 0.2 * R;
+    let at = |slit: f64| {
+        let mut p = fj_params(1, 4);
+        p.local_damping = 0.0;
+        p.bond_gap_ratio = 0.3;
+        p.fj_slit_fraction = slit;
+        let settings = SimSettings {
+            fixed_dt_s: Some(DT),
+            ..Default::default()
+        };
+        let mut w = World::new(p, settings);
+        w.add_ball(Vec3::zeros(), R);
+        w.add_ball(Vec3::new(2.0 * R + gap, 0.0, 0.0), R);
+        assert_eq!(w.bond_contacts(42), 1, "a pair {gap} m apart within 0.3 R̃");
+        w
+    };
+    let x2 = Vec3::new(2.0 * R + gap, 0.0, 0.0);
+    for (slit, pulls) in [(0.0, true), (1.0, false)] {
+        let mut w = at(slit);
+        let s = sums(&w);
+        hold(&mut w, x2, Vec3::zeros(), Vec3::zeros());
+        w.step().unwrap();
+        assert_eq!(
+            w.balls().force[1].norm(),
+            0.0,
+            "slit {slit}: loaded at install"
+        );
+        let delta = 5e-8;
+        hold(&mut w, x2 + Vec3::x() * delta, Vec3::zeros(), Vec3::zeros());
+        w.step().unwrap();
+        let pull = if pulls { -s.kn * s.a * delta } else { 0.0 };
+        assert!(
+            (w.balls().force[1].x - pull).abs() <= 1e-9 * s.kn * s.a * delta,
+            "slit {slit}: pulled {} vs {pull}",
+            w.balls().force[1].x
+        );
+        hold(&mut w, x2 - Vec3::x() * delta, Vec3::zeros(), Vec3::zeros());
+        w.step().unwrap();
+        near(w.balls().force[1].x, s.kn * s.a * delta, "pushed");
+    }
 }

@@ -28,6 +28,14 @@ pub const CLOSURE_GAP_RANGE: (f64, f64) = (0.0, 0.02);
 pub const INTERLOCKING_RANGE: f64 = 0.5;
 /// τ̄c / σ̄c an `interlocking` calibration starts from (stage 4 fits τ̄c, stage 4b σ̄c).
 pub const INTERLOCKING_STRENGTH_RATIO: f64 = 10.0;
+/// Slit fraction of a `slit_flat_joint` calibration when the start has none: in
+/// reports/hard_rock flat joints with 50 % slits over a 0.3 R̃ installation gap and c̄ = 10σ̄c
+/// give the highest UCS/T of the routes with φ ≥ 45°.
+pub const SLIT_FRACTION: f64 = 0.5;
+/// Installation gap (`bond_gap_ratio`, over R̃) of a `slit_flat_joint` calibration.
+pub const SLIT_INSTALLATION_GAP: f64 = 0.3;
+/// c̄ / σ̄c a `slit_flat_joint` calibration starts from (stage 4 fits c̄, stage 4b σ̄c).
+pub const SLIT_STRENGTH_RATIO: f64 = 10.0;
 
 /// A family of the bonded-particle model.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
@@ -50,6 +58,11 @@ pub enum Model {
     /// range are bonded too, which raises the coordination and the interlocking; τ̄c fits
     /// UCS and σ̄c the Brazilian T in every pass: a steep envelope with μ physical.
     Interlocking,
+    /// Flat joints with slits (unbonded, closed elements) over an installation gap, as
+    /// Potyondy (2012) built them for Lac du Bonnet granite: the slits carry friction and no
+    /// tension, the gap raises the coordination; c̄ fits UCS and σ̄c the Brazilian T in every
+    /// pass (hard rock's UCS/T and steep envelope).
+    SlitFlatJoint,
 }
 
 impl Model {
@@ -60,6 +73,7 @@ impl Model {
             Model::RollingResistance => "rolling_resistance",
             Model::CrackClosure => "crack_closure",
             Model::Interlocking => "interlocking",
+            Model::SlitFlatJoint => "slit_flat_joint",
         }
     }
 
@@ -74,13 +88,17 @@ impl Model {
             Model::Interlocking => {
                 "contact bonds over a wide bonding range (τ̄c fits UCS, σ̄c fits T)"
             }
+            Model::SlitFlatJoint => {
+                "flat joints with slits over an installation gap (c̄ fits UCS, σ̄c fits T)"
+            }
         }
     }
 
-    /// The family a start file already is (`bond_kind`, closure gaps); rolling resistance
-    /// only by name.
+    /// The family a start file already is (`bond_kind`, slits, closure gaps); rolling
+    /// resistance only by name.
     pub fn of(p: &MicroParams) -> Model {
         match p.bond_kind {
+            BondKind::FlatJoint if p.fj_slit_fraction > 0.0 => Model::SlitFlatJoint,
             BondKind::FlatJoint => Model::FlatJoint,
             BondKind::Contact => Model::Interlocking,
             BondKind::Parallel if p.closure_gap_ratio > 0.0 => Model::CrackClosure,
@@ -98,6 +116,9 @@ impl Model {
         let mut p = start.clone();
         if self != Model::CrackClosure {
             p.closure_gap_ratio = 0.0;
+        }
+        if self != Model::SlitFlatJoint {
+            p.fj_slit_fraction = 0.0;
         }
         match self {
             Model::ParallelBond => p.bond_kind = BondKind::Parallel,
@@ -123,6 +144,16 @@ impl Model {
                 }
                 if p.bond_gap_ratio < INTERLOCKING_RANGE {
                     p.bond_gap_ratio = INTERLOCKING_RANGE;
+                }
+            }
+            Model::SlitFlatJoint => {
+                if Model::of(start) != Model::SlitFlatJoint {
+                    // From another family: its strengths tied, σ̄c set below c̄.
+                    p.bond_kind = BondKind::FlatJoint;
+                    p.fj_slit_fraction = SLIT_FRACTION;
+                    p.bond_gap_ratio = p.bond_gap_ratio.max(SLIT_INSTALLATION_GAP);
+                    p.bond_tensile_mean_pa = p.bond_shear_mean_pa / SLIT_STRENGTH_RATIO;
+                    p.bond_tensile_std_pa = p.bond_shear_std_pa / SLIT_STRENGTH_RATIO;
                 }
             }
         }
@@ -159,9 +190,9 @@ impl Model {
                 increasing: false,
             });
         }
-        if self == Model::Interlocking {
+        if matches!(self, Model::Interlocking | Model::SlitFlatJoint) {
             let Some(tensile) = t.tensile_mpa else {
-                bail!("the interlocking family fits σ̄c to the Brazilian T, and the lab file has no Brazilian tests");
+                bail!("the {} family fits σ̄c to the Brazilian T, and the lab file has no Brazilian tests", self.id());
             };
             // UCS from τ̄c alone: at τ̄c ≫ σ̄c the disc's T follows σ̄c only
             // (reports/hard_rock: 0.167 MPa at τ̄c = 2, 5 and 10 σ̄c), the UCS both
@@ -208,7 +239,7 @@ impl Model {
     /// Parameters the plan fits: Ec, kr, the strength and the φ knob (and the closure gap);
     /// the polish frees σ̄c ≠ τ̄c, one more.
     pub fn fitted_parameters(self, polished: bool) -> usize {
-        if self == Model::Interlocking {
+        if matches!(self, Model::Interlocking | Model::SlitFlatJoint) {
             return 5; // σ̄c ≠ τ̄c from the start
         }
         4 + usize::from(self == Model::CrackClosure) + usize::from(polished)
@@ -321,5 +352,42 @@ mod tests {
         let q = Model::Interlocking.start(&own);
         assert_eq!((q.bond_gap_ratio, q.bond_tensile_mean_pa), (1.0, 2e6));
         assert_eq!(Model::Interlocking.fitted_parameters(true), 5);
+    }
+
+    #[test]
+    fn slit_flat_joints_cut_slits_over_a_gap_and_fit_c_for_ucs_and_sigma_for_t() {
+        let mut t = Targets {
+            youngs_modulus_gpa: 69.0,
+            poisson_ratio: 0.26,
+            ucs_mpa: 200.0,
+            friction_angle_deg: Some(56.0),
+            tensile_mpa: None,
+            confinements_mpa: vec![2.0, 5.0],
+            toe_ratio: None,
+        };
+        let cfg = DriverConfig::default();
+        let mut plan = Plan::yang(&t, &cfg);
+        let e = Model::SlitFlatJoint.adapt(&mut plan, &t, &cfg).unwrap_err();
+        assert!(e.to_string().contains("slit_flat_joint family"), "{e}");
+        t.tensile_mpa = Some(9.3);
+        Model::SlitFlatJoint.adapt(&mut plan, &t, &cfg).unwrap();
+        assert_eq!(plan.strength.knob, Knob::shear_strength());
+        assert_eq!(plan.pass_extra[0].knob, Knob::tensile_strength());
+        let p = Model::SlitFlatJoint.start(&MicroParams::paper_table4());
+        assert_eq!(p.bond_kind, BondKind::FlatJoint);
+        assert_eq!(
+            (p.fj_slit_fraction, p.bond_gap_ratio),
+            (SLIT_FRACTION, SLIT_INSTALLATION_GAP)
+        );
+        assert_eq!(p.bond_tensile_mean_pa, 4.25e6 / SLIT_STRENGTH_RATIO);
+        assert_eq!(Model::of(&p), Model::SlitFlatJoint);
+        // Another family closes the slits; a start of the family keeps its own.
+        assert_eq!(Model::of(&Model::FlatJoint.start(&p)), Model::FlatJoint);
+        let mut own = p.clone();
+        own.fj_slit_fraction = 0.3;
+        own.bond_tensile_mean_pa = 2e6;
+        let q = Model::SlitFlatJoint.start(&own);
+        assert_eq!((q.fj_slit_fraction, q.bond_tensile_mean_pa), (0.3, 2e6));
+        assert_eq!(Model::SlitFlatJoint.fitted_parameters(true), 5);
     }
 }

@@ -468,8 +468,30 @@ fn why_ucs_over_t(rows: &[ReachRow]) -> Option<String> {
     }
     let _ = write!(
         line,
-        ", so the UCS, like the Brazilian T, is a failure of bonds in tension: in units of each setting's mean σ̄c the UCS is {u_lo:.2}–{u_hi:.2} σ̄c and T {b_lo:.3}–{b_hi:.3} σ̄c. What resists shear or rotation (τ̄c or c̄ above σ̄c, φ̄b, rolling resistance, friction) raises φ but leaves UCS and T both set by σ̄c; a higher UCS/T needs the compressive failure to stop being tensile at the grain scale (interlocking grain shapes: clumped particles raise UCS/T in PFC, Cho, Martin & Sego 2007), which none of these settings provides."
+        ", so the UCS, like the Brazilian T, is a failure of bonds in tension: in units of each setting's mean σ̄c the UCS is {u_lo:.2}–{u_hi:.2} σ̄c and T {b_lo:.3}–{b_hi:.3} σ̄c."
     );
+    if let (Some(b), Some(top)) = (
+        ok.iter().find(|r| r.extension == "base"),
+        ok.iter()
+            .max_by(|a, b| a.ucs_over_t.total_cmp(&b.ucs_over_t)),
+    ) {
+        let _ = write!(
+            line,
+            " The most any setting raises UCS/T over the base's {:.1} is {:.2}× ({}, L/Dmin {})",
+            b.ucs_over_t,
+            top.ucs_over_t / b.ucs_over_t,
+            top.setting,
+            top.resolution
+        );
+        if top.ucs_cracks_tension.mean >= top.ucs_cracks_shear.mean {
+            let _ = write!(
+                line,
+                ", and its UCS is a tensile failure too ({:.0} tensile, {:.0} shear breaks at the peak)",
+                top.ucs_cracks_tension.mean, top.ucs_cracks_shear.mean
+            );
+        }
+        line.push_str(". Rigid clumps of overlapping spheres (Cho, Martin & Sego 2007, in two dimensions) are the route not built here.");
+    }
     Some(line)
 }
 
@@ -695,6 +717,7 @@ mod tests {
         assert!(f.contains("2 of 3 rows"), "{f}");
         assert!(f.contains("(3.0–4.0 tensile per shear break)"), "{f}");
         assert!(f.contains("the UCS is 0.50–1.25 σ̄c"), "{f}");
+        assert!(f.contains("over the base's 6.2 is 1.00× (base"), "{f}");
         let mut high = rows.clone();
         high.push(row("flat joint", 15.0, 0.9, 50.0, 1.0, (10.0, 90.0)));
         let f = findings(&high).join("\n");
