@@ -31,7 +31,16 @@ enum Command {
     /// Benchmark the DEM engine.
     Bench(rockfit::bench::cli::Args),
     /// What the calibrated model gets wrong against a lab file, why, and the extension that fixes it.
-    Diagnose(rockfit::diagnose::cli::Args),
+    Diagnose(DiagnoseCmd),
+}
+
+/// `rockfit diagnose`'s arguments and the lab file's plausibility checks.
+#[derive(clap::Args)]
+struct DiagnoseCmd {
+    #[command(flatten)]
+    args: rockfit::diagnose::cli::Args,
+    #[command(flatten)]
+    checks: rockfit::measured::LabChecks,
 }
 
 fn main() {
@@ -44,7 +53,7 @@ fn main() {
         Command::Fit(a) => rockfit::stability::fit_cli::run(a),
         Command::Stability(a) => rockfit::stability::cli::run(a),
         Command::Bench(a) => rockfit::bench::cli::run(a),
-        Command::Diagnose(a) => rockfit::diagnose::cli::run(a),
+        Command::Diagnose(d) => rockfit::diagnose::cli::run(d.args, d.checks),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

@@ -185,6 +185,8 @@ impl MicroParams {
 
     /// As [`read_file`](Self::read_file), from text; `file` names it in errors.
     pub fn parse(file: &str, text: &str) -> Result<MicroParams> {
+        // a UTF-8 byte-order mark (Windows editors) is no JSON value
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let v: serde_json::Value = serde_json::from_str(text)
             .with_context(|| format!("params file {file}: not valid JSON"))?;
         if !v.is_object() {

@@ -59,6 +59,31 @@ fn bench_refuses_bad_inputs() {
             "--yade-particle-steps-per-s",
             1,
         ),
+        // options that need --time-to-solution; memory before allocation (issue 41)
+        o(
+            "fast_elastic_alone",
+            "bench --fast-elastic 4",
+            "--fast-elastic applies only with --time-to-solution",
+            1,
+        ),
+        o(
+            "yade_ucs_alone",
+            "bench --yade-ucs",
+            "--yade-ucs applies only with --time-to-solution",
+            1,
+        ),
+        o(
+            "mid_rate_alone",
+            "bench --mid-rate 2",
+            "--mid-rate applies only with --time-to-solution",
+            1,
+        ),
+        o(
+            "memory_balls_huge",
+            "bench --memory-balls 200000000",
+            "--memory-balls 200000000: a world of that many balls needs about",
+            1,
+        ),
     ];
     run_cases("bench", &cases);
 }

@@ -109,6 +109,17 @@ fn campaign_refuses_bad_inputs() {
         study("study_test_unknown_kind", r#"{"name": "s", "vary": "friction", "values": [1], "tests": [{"kind": "shear"}]}"#, "shear"),
         study("study_test_missing_stress", r#"{"name": "s", "vary": "friction", "values": [1], "tests": [{"kind": "true_triaxial", "sigma3_mpa": 1}]}"#, "sigma2_mpa"),
         study("study_test_bad_stresses", r#"{"name": "s", "vary": "friction", "values": [1], "tests": [{"kind": "triaxial", "sigma3_mpa": -1}]}"#, "σ2 ≥ σ3 ≥ 0"),
+        // counts, labels, seeds, Slurm formats (issue 41)
+        sched("sigma2_count_huge", r#"{"name": "t", "seeds": 1, "resolution": 6, "levels": [{"sigma3": 0, "sigma2_step": 1, "sigma2_count": 1000000}]}"#, "1000000 states, more than 10000"),
+        sched("labels_collide", r#"{"name": "t", "seeds": 1, "resolution": 6, "levels": [{"sigma3": 0, "sigma2_step": 0.0001, "sigma2_count": 3}]}"#, "share the label `s3_0.000_s2_0.000`"),
+        sched("seed_base_overflow", r#"{"name": "t", "seeds": 2, "seed_base": 18446744073709551615, "resolution": 6, "levels": [{"sigma3": 0, "sigma2": [0]}]}"#, "`seed_base` 18446744073709551615 + `seeds` 2 overflow"),
+        sched("resolution_no_core", r#"{"name": "t", "seeds": 1, "resolution": 4, "levels": [{"sigma3": 0, "sigma2": [0]}]}"#, "below the working minimum"),
+        sched("bom", "\u{feff}{\"name\": \"t\", \"seeds\": 0, \"levels\": [{\"sigma3\": 0, \"sigma2\": [0]}]}", "field `seeds` must be at least 1"),
+        opt("slurm_time_hours", "campaign --params table4 --schedule s.json --out out --emit-slurm sl --slurm-time 2h", "`2h` is no Slurm time", 2),
+        opt("slurm_time_minutes_bad", "campaign --params table4 --schedule s.json --out out --emit-slurm sl --slurm-time 1:2:3:4", "is no Slurm time", 2),
+        opt("slurm_mem_gb", "campaign --params table4 --schedule s.json --out out --emit-slurm sl --slurm-mem 4GB", "`4GB` is no Slurm memory size", 2),
+        opt("slurm_mem_fraction", "campaign --params table4 --schedule s.json --out out --emit-slurm sl --slurm-mem 4.5G", "is no Slurm memory size", 2),
+        opt("resolution_option_no_core", "campaign --params table4 --schedule s.json --out out --resolution 4", "--resolution 4 is below the working minimum", 1),
     ];
     let _ = C;
     run_cases("campaign", &cases);

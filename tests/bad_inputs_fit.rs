@@ -176,6 +176,24 @@ fn fit_and_stability_refuse_bad_inputs() {
             "--seed",
             2,
         ),
+        // plausibility of tables and options (issue 41)
+        table("fit_decimal_comma", false, "sigma3_mpa,sigma2_mpa,sigma1_mpa\n0,0,5,2\n1,1,8\n", "line 2: has 4 fields but the header has 3: a decimal comma?"),
+        table("fit_column_twice", false, "sigma3_mpa,sigma2_mpa,sigma1_mpa,sigma1_mpa\n0,0,5,6\n", "column `sigma1_mpa` appears twice"),
+        table("fit_sigma1_absurd", false, "sigma3_mpa,sigma2_mpa,sigma1_mpa\n0,0,5\n0,2,6\n1,1,1e300\n1,3,9\n2,2,11\n", "line 4: column `sigma1_mpa`: 1e300 MPa is beyond 10000 MPa"),
+        table("fit_kpa", false, "sigma3_mpa,sigma2_mpa,sigma1_mpa\n0,0,5000\n0,2000,60000\n", "is the column in kPa?"),
+        table("fit_two_points_repeated", false, "sigma3_mpa,sigma2_mpa,sigma1_mpa\n0,0,5\n1,1,8\n0,0,5\n1,1,8\n0,0,5\n1,1,8\n0,0,5\n1,1,8\n", "2 distinct stress states (8 rows) are too few"),
+        table("stab_two_points_repeated", true, "sigma3_mpa,sigma2_mpa,sigma1_mpa\n0,0,5\n1,1,8\n0,0,5\n1,1,8\n0,0,5\n1,1,8\n0,0,5\n1,1,8\n", "2 distinct stress states are too few"),
+        opt("fit_criteria_twice", "fit t.csv --out out --criteria mohr_coulomb,mohr_coulomb", "`mohr_coulomb` is listed twice", 1),
+        opt("fit_grid_huge", "fit t.csv --out out --grid 100000", "--grid 100000 is above 500", 1),
+        opt("fit_k_folds_above_rows", "fit t.csv --out out --k-folds 100", "--k-folds 100 is more than the 8 rows", 1),
+        opt("fit_bootstrap_huge", "fit t.csv --out out --bootstrap 10000000", "--bootstrap 10000000 is above", 1),
+        opt("fit_no_stability_bootstrap", "fit t.csv --out out --no-stability --bootstrap 50", "--bootstrap does not apply with --no-stability", 1),
+        opt("fit_no_stability_k_folds", "fit t.csv --out out --no-stability --k-folds 3", "--k-folds does not apply with --no-stability", 1),
+        opt("fit_same_file_twice", "fit t.csv t.csv --out out", "would write one report folder `t`", 1),
+        opt("stab_grid_huge", "stability t.csv --out out --grid 100000", "--grid 100000 is above 500", 1),
+        opt("stab_k_folds_above_rows", "stability t.csv --out out --k-folds 100", "--k-folds 100 is more than the 8 rows", 1),
+        opt("stab_limited_above_levels", "stability t.csv --out out --limited-lowest 100", "--limited-lowest 100 is more than the 2 rows", 1),
+        opt("stab_criteria_twice", "stability t.csv --out out --criteria hoek_brown,hoek_brown", "listed twice", 1),
     ];
     run_cases("fit", &cases);
 }

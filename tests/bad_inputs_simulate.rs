@@ -279,6 +279,49 @@ fn simulate_refuses_bad_inputs() {
             "--frobnicate",
             2,
         ),
+        // options that do not apply, implausible ones (issue 41)
+        o(
+            "seat_on_triaxial",
+            "simulate triaxial --sigma3-mpa 1 --seat-mpa 0.2 --out out",
+            "--seat-mpa does not apply to the triaxial test",
+            1,
+        ),
+        o(
+            "fast_elastic_on_brazilian",
+            "simulate brazilian --fast-elastic 2 --out out",
+            "--fast-elastic does not apply to the brazilian test",
+            1,
+        ),
+        o(
+            "mid_rate_on_brazilian",
+            "simulate brazilian --mid-rate 2 --out out",
+            "--mid-rate does not apply to the brazilian test",
+            1,
+        ),
+        o(
+            "resolution_no_core",
+            "simulate ucs --resolution 3 --out out",
+            "--resolution 3 is below the working minimum 5",
+            1,
+        ),
+        o(
+            "rate_dynamic",
+            "simulate ucs --resolution 8 --strain-per-step 1e-3 --out out",
+            "past the quasi-static limit",
+            1,
+        ),
+        o(
+            "allow_dynamic_alone",
+            "simulate ucs --resolution 8 --allow-dynamic --out out",
+            "--allow-dynamic applies only with --strain-per-step",
+            1,
+        ),
+        o(
+            "implausible_not_here",
+            "simulate ucs --allow-implausible --out out",
+            "--allow-implausible",
+            2,
+        ),
     ];
     run_cases("simulate", &cases);
 }

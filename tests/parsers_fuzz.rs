@@ -126,3 +126,124 @@ proptest! {
         }
     }
 }
+
+/// A plausible lab file (gypsum to granite: UCS `ucs` MPa, E `e_gpa`, discs of tensile
+/// strength `t_mpa`, cubes of `size_mm`), with one unit slip `slip` (0: none; 1: stresses in
+/// kPa; 2: E in MPa; 3: loads in N; 4: sample size in m; 5: curve strains in percent), and
+/// the unit question the refusal must ask.
+fn lab_with_slip(
+    ucs: f64,
+    e_gpa: f64,
+    t_mpa: f64,
+    size_mm: f64,
+    slip: u8,
+) -> (String, &'static str) {
+    let k = |s: u8, f: f64| if slip == s { f } else { 1.0 };
+    let (d, th) = (50.0, 25.0);
+    let load_kn = t_mpa * std::f64::consts::PI * d * th / 2000.0;
+    let mut s = String::from("test_type,id,sigma3_mpa,sigma1_mpa,diameter_mm,thickness_mm,load_kn,value,axial_strain,axial_stress_mpa\n");
+    s += &format!("property,sample_size_mm,,,,,,{},,\n", size_mm * k(4, 1e-3));
+    s += &format!("property,youngs_modulus_gpa,,,,,,{},,\n", e_gpa * k(2, 1e3));
+    s += "property,poisson_ratio,,,,,,0.25,,\n";
+    for (i, f) in [0.95, 1.0, 1.05].iter().enumerate() {
+        s += &format!("ucs,U{i},0,{},,,,,,\n", ucs * f * k(1, 1e3));
+    }
+    s += &format!(
+        "triaxial,T1,{},{},,,,,,\n",
+        0.1 * ucs * k(1, 1e3),
+        1.4 * ucs * k(1, 1e3)
+    );
+    for i in 0..3 {
+        s += &format!("brazilian,B{i},,,{d},{th},{},,,\n", load_kn * k(3, 1e3));
+    }
+    // the UCS curve of U1: linear at E to the peak
+    for j in 0..=10 {
+        let stress = ucs * j as f64 / 10.0;
+        let strain = stress / (e_gpa * 1e3);
+        s += &format!(
+            "curve_point,U1,,,,,,,{},{}\n",
+            strain * k(5, 100.0),
+            stress * k(1, 1e3)
+        );
+    }
+    let q = match slip {
+        1 => "kPa?",
+        2 => "in MPa?",
+        3 => "load_kn in N?",
+        4 => "in m?",
+        5 => "strains in percent?",
+        _ => "",
+    };
+    (s, q)
+}
+
+proptest! {
+    #![proptest_config(Config { cases: 120, ..config() })]
+
+    /// Wrong units are refused, not merely survived: each slip of a plausible file is found,
+    /// and the refusal names the file, the field and the unit that would fix it.
+    #[test]
+    fn wrong_unit_lab_files_are_refused(
+        ucs in 5.0..200.0f64,
+        modulus_ratio in 200.0..800.0f64,
+        ratio in 5.0..25.0f64,
+        size_mm in 20.0..200.0f64,
+        slip in 0u8..6,
+    ) {
+        use rockfit::measured::plausible::check;
+        // E/UCS and UCS/T of rock (Deere & Miller's modulus ratio 200–800)
+        let e_gpa = ucs * modulus_ratio / 1000.0;
+        let (text, question) = lab_with_slip(ucs, e_gpa, ucs / ratio, size_mm, slip);
+        let lab = parse_lab(Path::new("rock.csv"), &text).unwrap();
+        let found: Vec<String> = check(&lab).iter().map(|f| f.show(Path::new("rock.csv"))).collect();
+        if slip == 0 {
+            prop_assert!(found.is_empty(), "a plausible file refused: {found:?}\n{text}");
+        } else {
+            prop_assert!(
+                found.iter().any(|m| m.contains(question) && names_a_place(m, "rock.csv")),
+                "slip {slip} not refused with `{question}`: {found:?}\n{text}"
+            );
+        }
+    }
+}
+
+/// The committed lab files are plausible rocks.
+#[test]
+fn committed_lab_files_are_plausible() {
+    for f in ["lab_data/gaa.csv", "lab_data/ldb_granite.csv"] {
+        let lab = rockfit::measured::read_lab_file(Path::new(f)).unwrap();
+        let found = rockfit::measured::plausible::check(&lab);
+        assert!(found.is_empty(), "{f}: {found:?}");
+    }
+}
+
+/// CR-only and CRLF line ends read as LF; a UTF-8 byte-order mark is skipped (tables, lab
+/// files, JSON).
+#[test]
+fn line_ends_and_byte_order_marks() {
+    let lf = StressTable::parse_csv("t.csv", TABLE, &ReadOptions::default()).unwrap();
+    for text in [
+        TABLE.replace('\n', "\r"),
+        TABLE.replace('\n', "\r\n"),
+        format!("\u{feff}{TABLE}"),
+    ] {
+        let t = StressTable::parse_csv("t.csv", &text, &ReadOptions::default()).unwrap();
+        assert_eq!(t.rows, lf.rows);
+    }
+    let good = lab_with_slip(50.0, 20.0, 5.0, 50.0, 0).0;
+    let lab = parse_lab(Path::new("rock.csv"), &good).unwrap();
+    for text in [good.replace('\n', "\r"), format!("\u{feff}{good}")] {
+        assert_eq!(
+            parse_lab(Path::new("rock.csv"), &text).unwrap().compression,
+            lab.compression
+        );
+    }
+    assert_eq!(
+        Schedule::parse("s.json", &format!("\u{feff}{SCHEDULE}")).unwrap(),
+        Schedule::parse("s.json", SCHEDULE).unwrap()
+    );
+    assert_eq!(
+        MicroParams::parse("p.json", &format!("\u{feff}{PARAMS}")).unwrap(),
+        MicroParams::parse("p.json", PARAMS).unwrap()
+    );
+}

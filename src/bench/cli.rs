@@ -133,6 +133,32 @@ fn parse_bond_kind(s: &str) -> Result<crate::params::BondKind, String> {
         .map_err(|_| format!("unknown bond kind {s:?} (parallel, contact, flat-joint)"))
 }
 
+/// Memory of one bonded ball, bytes (reports/performance: 1947 with bonds, pairs,
+/// outputs and adjacency), with a margin for the measurement's own copies.
+const BYTES_PER_BALL_ESTIMATE: f64 = 2.0 * 2048.0;
+
+/// The memory world's estimate against the machine's available memory, before allocating it.
+fn check_memory_balls(n: usize) -> Result<()> {
+    let need = n as f64 * BYTES_PER_BALL_ESTIMATE;
+    let avail = std::fs::read_to_string("/proc/meminfo").ok().and_then(|t| {
+        t.lines()
+            .find(|l| l.starts_with("MemAvailable:"))
+            .and_then(|l| l.split_whitespace().nth(1)?.parse::<f64>().ok())
+            .map(|kb| kb * 1024.0)
+    });
+    // without /proc/meminfo, 64 GB is the most asked of any machine
+    let avail = avail.unwrap_or(64e9);
+    if need > avail {
+        bail!(
+            "--memory-balls {n}: a world of that many balls needs about {:.1} GB ({:.0} bytes per ball), more than the {:.1} GB available",
+            need / 1e9,
+            BYTES_PER_BALL_ESTIMATE,
+            avail / 1e9
+        );
+    }
+    Ok(())
+}
+
 fn mb(bytes: usize) -> f64 {
     bytes as f64 / 1e6
 }
@@ -185,6 +211,25 @@ pub fn run(args: Args) -> Result<()> {
         }
     }
     crate::io::check_count("--rounds", args.rounds)?;
+    if args.time_to_solution.is_empty() {
+        for (set, opt) in [
+            (args.fast_elastic != 1.0, "--fast-elastic"),
+            (
+                args.mid_rate != crate::virtual_lab::spec::DEFAULT_MID_RATE,
+                "--mid-rate",
+            ),
+            (args.yade_ucs, "--yade-ucs"),
+            (
+                args.measured_true_triaxial.is_some(),
+                "--measured-true-triaxial",
+            ),
+        ] {
+            if set {
+                bail!("{opt} applies only with --time-to-solution");
+            }
+        }
+    }
+    check_memory_balls(args.memory_balls)?;
     RunOptions::check_fast_elastic_flag(args.fast_elastic)?;
     RunOptions::check_mid_rate_flag(args.mid_rate)?;
     if args.balls < 20 {

@@ -14,7 +14,7 @@ use super::observer::History;
 use super::report::{write_report, RunInfo};
 use super::store::Store;
 use super::virtual_tests::VirtualLab;
-use crate::measured::{read_lab_file, MacroProps};
+use crate::measured::{read_checked, LabChecks, MacroProps};
 use crate::params::MicroParams;
 
 /// Default resolution (cube side / Dmin) of `rockfit calibrate`: coarse enough to
@@ -79,6 +79,11 @@ pub struct Args {
     /// Stop with an error after this many newly computed tests (to exercise resuming).
     #[arg(long, allow_hyphen_values = true, hide = true)]
     pub max_runs: Option<usize>,
+    /// Run a --strain-per-step past the quasi-static limit (10× the automatic rate).
+    #[arg(long)]
+    pub allow_dynamic: bool,
+    #[command(flatten)]
+    pub checks: LabChecks,
 }
 
 /// Refuse out-of-range options before anything is read or written; messages name the option.
@@ -98,10 +103,16 @@ pub fn validate_args(a: &Args) -> Result<()> {
         bail!("--tolerance must be in (0, 0.5), got {}", a.tolerance);
     }
     crate::io::check_count("--max-iters", a.max_iters as usize)?;
+    crate::virtual_lab::spec::check_working_resolution("--resolution", a.resolution)
+        .map_err(anyhow::Error::msg)?;
     if let Some(r) = a.strain_per_step {
         if !(r.is_finite() && (1e-10..=1e-3).contains(&r)) {
             bail!("--strain-per-step must be in [1e-10, 1e-3], got {r}");
         }
+        crate::virtual_lab::spec::check_quasi_static(r, a.resolution, a.allow_dynamic)
+            .map_err(anyhow::Error::msg)?;
+    } else if a.allow_dynamic {
+        bail!("--allow-dynamic applies only with --strain-per-step");
     }
     if a.seed.checked_add(a.seeds as u64).is_none() {
         bail!("--seed {} + --seeds {} overflows", a.seed, a.seeds);
@@ -130,7 +141,7 @@ pub fn run_calibration(args: &Args, print: bool) -> Result<(super::driver::Calib
     let args = args.clone();
     let t0 = Instant::now();
     validate_args(&args)?;
-    let lab = read_lab_file(&args.lab)?;
+    let lab = read_checked(&args.lab, args.checks)?;
     let mac = MacroProps::from_lab(&lab);
     eprintln!(
         "lab {} ({}):\n{}",

@@ -187,6 +187,7 @@ pub fn table_md(lab: &LabData, mac: &MacroProps, cal: &Calibration, run: &RunInf
         },
         run.wall_time_s, run.threads
     );
+    s += &overridden_md(lab);
     s += &format!(
         "Model family: **{}** (`--model {}`).\n\n",
         cal.family.words(),
@@ -312,6 +313,19 @@ fn identification_md(ids: &[Identification]) -> String {
         );
     }
     s
+}
+
+/// The plausibility checks of the lab file run with anyway (`--allow-implausible`), as a
+/// warning paragraph; empty when there are none.
+pub fn overridden_md(lab: &LabData) -> String {
+    if lab.overridden.is_empty() {
+        return String::new();
+    }
+    let mut s = "**Implausible lab values, run with `--allow-implausible`:** the lab file holds values outside the ranges of rock (lab_data/README.md, \"Plausible ranges\"); the results rest on them.\n\n".to_string();
+    for f in &lab.overridden {
+        s += &format!("- {f}\n");
+    }
+    s + "\n"
 }
 
 /// Write every output file.

@@ -126,6 +126,10 @@ pub fn run_campaign(
     };
     let k = ucs.as_ref().map_or(1.0, |u| u.ucs_mpa);
     let states = schedule.states(k);
+    // fractions of the UCS may meet in one label only once scaled to MPa
+    let tagged: Vec<(usize, State)> = states.iter().map(|s| (0, *s)).collect();
+    crate::campaign::schedule::check_labels(&tagged)
+        .map_err(|e| anyhow::anyhow!("schedule {} at UCS {k} MPa: {e}", schedule.name))?;
     let nets = schedule.stereonet_states(k);
     let jobs = state_jobs(params, schedule, opts, k);
     let (results, c) = run_jobs_soft(&jobs, &opts.runner)?;

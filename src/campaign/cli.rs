@@ -127,6 +127,8 @@ pub fn validate_args(a: &Args) -> Result<()> {
         if !(r.is_finite() && (3.0..=200.0).contains(&r)) {
             bail!("--resolution (L/Dmin) must be in [3, 200], got {r}");
         }
+        crate::virtual_lab::spec::check_working_resolution("--resolution", r)
+            .map_err(anyhow::Error::msg)?;
     }
     if let Some(s) = a.seeds {
         crate::io::check_count("--seeds", s as usize)?;
@@ -278,6 +280,14 @@ fn run_inner(args: &Args, threads: usize) -> Result<()> {
         ucs_mpa: args.ucs_mpa,
         runner,
     };
+    if copts.seed_base.checked_add(copts.seeds).is_none() {
+        bail!(
+            "{}: seed_base {} + --seeds {} overflows (the seeds would wrap to 0)",
+            args.schedule.display(),
+            copts.seed_base,
+            copts.seeds
+        );
+    }
     let fit = FitOptions {
         grid_n: args.grid.max(2),
         ..Default::default()

@@ -70,6 +70,7 @@ impl ReachSpec {
     pub fn read(path: &Path) -> Result<ReachSpec> {
         let text = std::fs::read_to_string(path)
             .with_context(|| format!("reading reach spec {}", path.display()))?;
+        let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
         let s: ReachSpec = serde_json::from_str(&text)
             .with_context(|| format!("reach spec {}: invalid", path.display()))?;
         s.validate(&MicroParams::paper_table4())
@@ -80,6 +81,12 @@ impl ReachSpec {
     pub fn validate(&self, base: &MicroParams) -> Result<(), String> {
         if self.settings.is_empty() || self.resolutions.is_empty() || self.seeds == 0 {
             return Err("needs at least one setting, one resolution and one seed".into());
+        }
+        if self.seed_base.checked_add(self.seeds).is_none() {
+            return Err(format!(
+                "fields `seed_base` {} + `seeds` {} overflow (the seeds would wrap to 0)",
+                self.seed_base, self.seeds
+            ));
         }
         if self.confining_mpa.len() < 2 || self.confining_mpa.iter().any(|&c| !(c > 0.0)) {
             return Err("`confining_mpa` needs at least two positive stresses".into());

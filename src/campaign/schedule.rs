@@ -97,6 +97,8 @@ impl Schedule {
 
     /// Parse and check schedule text; `file` names the source in errors.
     pub fn parse(file: &str, text: &str) -> Result<Schedule> {
+        // a UTF-8 byte-order mark (Windows editors) is no JSON value
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let s: Schedule =
             serde_json::from_str(text).with_context(|| format!("schedule {file}: invalid"))?;
         s.validate()
@@ -125,6 +127,7 @@ impl Schedule {
             if !(r.is_finite() && (3.0..=200.0).contains(&r)) {
                 return Err(format!("field `resolution` must be in [3, 200], got {r}"));
             }
+            crate::virtual_lab::spec::check_working_resolution("field `resolution`", r)?;
         }
         let nonneg = |what: String, v: f64| -> Result<(), String> {
             if !v.is_finite() || v < 0.0 {
@@ -170,24 +173,34 @@ impl Schedule {
             nonneg(format!("stereonets[{i}][0] (σ3)"), st[0])?;
             nonneg(format!("stereonets[{i}][1] (σ2 − σ3)"), st[1])?;
         }
-        let mut seen: Vec<(usize, State)> = Vec::new();
-        for (i, l) in self.levels.iter().enumerate() {
-            for a in self.level_states(l, 1.0) {
-                if let Some((first, _)) = seen.iter().find(|(_, b)| *b == a) {
-                    let other = if *first == i {
-                        "again".to_string()
-                    } else {
-                        format!("as levels[{first}] does")
-                    };
-                    return Err(format!(
-                        "levels[{i}] gives state σ3 = {}, σ2 = {} {other}; each state is run once",
-                        a.sigma3_mpa, a.sigma2_mpa
-                    ));
-                }
-                seen.push((i, a));
-            }
+        if self.seed_base.checked_add(self.seeds).is_none() {
+            return Err(format!(
+                "fields `seed_base` {} + `seeds` {} overflow (the seeds would wrap to 0)",
+                self.seed_base, self.seeds
+            ));
         }
-        Ok(())
+        // counted before any state is made: a count of a million is refused, not expanded
+        let n: usize = self
+            .levels
+            .iter()
+            .map(|l| {
+                l.sigma2
+                    .as_ref()
+                    .map_or(l.sigma2_count.unwrap_or(0), |v| v.len())
+            })
+            .fold(0, usize::saturating_add);
+        if n > MAX_STATES {
+            return Err(format!(
+                "the levels give {n} states, more than {MAX_STATES} (each is a true-triaxial test on every seed); lower `sigma2_count` or split the campaign"
+            ));
+        }
+        let tagged: Vec<(usize, State)> = self
+            .levels
+            .iter()
+            .enumerate()
+            .flat_map(|(i, l)| self.level_states(l, 1.0).into_iter().map(move |a| (i, a)))
+            .collect();
+        check_labels(&tagged)
     }
 
     /// Whether the stresses need the calibrated UCS.
@@ -229,6 +242,38 @@ impl Schedule {
             })
             .collect()
     }
+}
+
+/// Most states a schedule may give (a campaign of them runs for days on a workstation).
+pub const MAX_STATES: usize = 10_000;
+
+/// Each state once, and each under its own label: two states whose labels (and so their
+/// records and files) would be one are refused. `states`: (level index, state).
+pub fn check_labels(states: &[(usize, State)]) -> Result<(), String> {
+    let mut seen: std::collections::HashMap<String, (usize, State)> =
+        std::collections::HashMap::with_capacity(states.len());
+    for &(i, a) in states {
+        if let Some(&(first, b)) = seen.get(&a.label()) {
+            let other = if first == i {
+                "again".to_string()
+            } else {
+                format!("as levels[{first}] does")
+            };
+            return Err(if b == a {
+                format!(
+                    "levels[{i}] gives state σ3 = {}, σ2 = {} {other}; each state is run once",
+                    a.sigma3_mpa, a.sigma2_mpa
+                )
+            } else {
+                format!(
+                    "levels[{i}]: states σ3 = {}, σ2 = {} and σ3 = {}, σ2 = {} share the label `{}` (labels keep 0.001 MPa), so their records would overwrite each other; space σ2 by at least 0.001 MPa",
+                    b.sigma3_mpa, b.sigma2_mpa, a.sigma3_mpa, a.sigma2_mpa, a.label()
+                )
+            });
+        }
+        seen.insert(a.label(), (i, a));
+    }
+    Ok(())
 }
 
 /// Check a UCS used to scale a fractional schedule.

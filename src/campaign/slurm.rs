@@ -52,14 +52,56 @@ pub struct SlurmResources {
     pub slurm_account: Option<String>,
     /// Time limit of one task (a test, or a candidate's calibration), e.g. `02:00:00`
     /// (default: the partition's).
-    #[arg(long, requires = "emit_slurm")]
+    #[arg(long, requires = "emit_slurm", value_parser = slurm_time)]
     pub slurm_time: Option<String>,
     /// Memory of one task, e.g. `4G` (default: the partition's).
-    #[arg(long, requires = "emit_slurm")]
+    #[arg(long, requires = "emit_slurm", value_parser = slurm_mem)]
     pub slurm_mem: Option<String>,
     /// CPUs (threads) of one task.
     #[arg(long, default_value_t = 1, requires = "emit_slurm")]
     pub slurm_cpus: usize,
+}
+
+/// A Slurm time limit in one of sbatch's formats: `M`, `M:S`, `H:M:S`, `D-H`, `D-H:M`,
+/// `D-H:M:S`, or `UNLIMITED`/`INFINITE` (`2h` or `90min` is not one of them).
+pub fn slurm_time(s: &str) -> Result<String, String> {
+    let num = |x: &str| !x.is_empty() && x.len() <= 6 && x.bytes().all(|b| b.is_ascii_digit());
+    let (days, rest) = match s.split_once('-') {
+        Some((d, r)) => (Some(d), r),
+        None => (None, s),
+    };
+    let parts: Vec<&str> = rest.split(':').collect();
+    let nonzero = |x: &str| x.bytes().any(|b| b != b'0');
+    let ok = matches!(s, "UNLIMITED" | "INFINITE" | "unlimited" | "infinite")
+        || (days.map_or(true, num)
+            && parts.len() <= 3
+            && parts.iter().all(|p| num(p))
+            && (days.is_some_and(nonzero) || parts.iter().any(|p| nonzero(p))));
+    if ok {
+        Ok(s.to_string())
+    } else {
+        Err(format!(
+            "`{s}` is no Slurm time: use minutes, MM:SS, HH:MM:SS, D-HH, D-HH:MM or D-HH:MM:SS (e.g. 02:00:00 for two hours)"
+        ))
+    }
+}
+
+/// A Slurm memory size: a positive whole number with an optional unit K, M, G or T
+/// (megabytes without one), as sbatch `--mem` takes it (`4 GB` or `4.5G` is not).
+pub fn slurm_mem(s: &str) -> Result<String, String> {
+    let digits = s.trim_end_matches(['K', 'M', 'G', 'T', 'k', 'm', 'g', 't']);
+    let unit_len = s.len() - digits.len();
+    let ok = unit_len <= 1
+        && !digits.is_empty()
+        && digits.bytes().all(|b| b.is_ascii_digit())
+        && digits.bytes().any(|b| b != b'0');
+    if ok {
+        Ok(s.to_string())
+    } else {
+        Err(format!(
+            "`{s}` is no Slurm memory size: a whole number with an optional unit K, M, G or T and no space (e.g. 4G, 500M)"
+        ))
+    }
 }
 
 impl SlurmResources {

@@ -79,6 +79,8 @@ impl StudySpec {
     }
 
     pub fn parse(file: &str, text: &str) -> Result<StudySpec> {
+        // a UTF-8 byte-order mark (Windows editors) is no JSON value
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let s: StudySpec =
             serde_json::from_str(text).with_context(|| format!("study spec {file}: invalid"))?;
         s.validate(&MicroParams::paper_table4())
@@ -96,6 +98,12 @@ impl StudySpec {
         }
         if self.seeds == 0 {
             return Err("field `seeds` must be at least 1".into());
+        }
+        if self.seed_base.checked_add(self.seeds).is_none() {
+            return Err(format!(
+                "fields `seed_base` {} + `seeds` {} overflow (the seeds would wrap to 0)",
+                self.seed_base, self.seeds
+            ));
         }
         for t in &self.tests {
             t.check_stresses()?;

@@ -13,16 +13,31 @@ pub fn parse_kinds(names: &[String]) -> Result<Vec<CriterionKind>> {
     if names.is_empty() {
         return Ok(CriterionKind::ALL.to_vec());
     }
-    names
+    let kinds: Vec<CriterionKind> = names
         .iter()
         .map(|n| {
             CriterionKind::from_slug(n.trim()).with_context(|| {
                 let all: Vec<&str> = CriterionKind::ALL.iter().map(|k| k.slug()).collect();
-                format!("unknown criterion `{n}` (known: {})", all.join(", "))
+                format!(
+                    "--criteria: unknown criterion `{n}` (known: {})",
+                    all.join(", ")
+                )
             })
         })
-        .collect()
+        .collect::<Result<_>>()?;
+    for (i, k) in kinds.iter().enumerate() {
+        if kinds[..i].contains(k) {
+            bail!(
+                "--criteria: `{}` is listed twice (each criterion is fitted once)",
+                k.slug()
+            );
+        }
+    }
+    Ok(kinds)
 }
+
+/// Largest (c, φ) grid per axis: --grid N evaluates every criterion N² times per fit.
+pub const MAX_GRID: usize = 500;
 
 /// Read a table, printing its warnings to stderr.
 pub fn read_table(path: &std::path::Path, policy: Sigma2BelowSigma3) -> Result<StressTable> {
@@ -53,11 +68,26 @@ pub fn csv_files_in(dir: &std::path::Path) -> Result<Vec<PathBuf>> {
     Ok(v)
 }
 
+/// The k-fold study needs a row in every fold.
+pub fn check_k_folds(k_folds: usize, table: &StressTable) -> Result<()> {
+    if k_folds > table.len() {
+        bail!(
+            "--k-folds {k_folds} is more than the {} rows of {}: a fold would be empty",
+            table.len(),
+            table.source
+        );
+    }
+    Ok(())
+}
+
 /// The options shared by `fit` and `stability`, checked before anything is read or written.
 /// (`--bootstrap 0` is valid: no bootstrap.)
 pub fn check_study_options(grid: usize, k_folds: usize) -> Result<()> {
     if grid < 2 {
         bail!("--grid must be at least 2, got {grid}");
+    }
+    if grid > MAX_GRID {
+        bail!("--grid {grid} is above {MAX_GRID}: {grid}² points per criterion and fit would run for hours");
     }
     if k_folds < 2 {
         bail!("--k-folds must be at least 2, got {k_folds}");
@@ -79,7 +109,7 @@ pub fn testable_kinds(
         let p = k.param_names().len();
         if p >= n {
             left_out.push(format!(
-                "{}: {p} parameters and only {n} data points in {source} (an exact fit with RMSE 0 tests nothing; needs at least {} points)",
+                "{}: {p} parameters and only {n} distinct stress states in {source} (an exact fit with RMSE 0 tests nothing; needs at least {} distinct states)",
                 k.label(),
                 p + 1
             ));

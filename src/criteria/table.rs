@@ -114,6 +114,10 @@ pub enum TableError {
 }
 
 const COLS: [&str; 3] = ["sigma3_mpa", "sigma2_mpa", "sigma1_mpa"];
+
+/// Largest |stress| a table may hold, MPa: ten times the strongest rock's UCS (beyond it a
+/// value is a unit slip, and sums of its squares overflow in the fits).
+pub const MAX_STRESS_MPA: f64 = 10_000.0;
 const ID_COLS: [&str; 5] = ["id", "test", "test_id", "name", "sample"];
 
 impl StressTable {
@@ -151,6 +155,19 @@ impl StressTable {
             rows: idx.iter().map(|&i| self.rows[i].clone()).collect(),
             warnings: Vec::new(),
         }
+    }
+
+    /// Distinct stress states (σ3, σ2, σ1): repeats of one state add no information a
+    /// criterion's parameters could be tested on.
+    pub fn distinct_states(&self) -> usize {
+        let mut v: Vec<[u64; 3]> = self
+            .rows
+            .iter()
+            .map(|r| [r.sigma3_mpa, r.sigma2_mpa, r.sigma1_mpa].map(f64::to_bits))
+            .collect();
+        v.sort_unstable();
+        v.dedup();
+        v.len()
     }
 
     /// Distinct σ3 levels (ascending); values within 0.5 % of the range (or 1e-9) are one level.
@@ -202,7 +219,9 @@ impl StressTable {
     pub fn parse_csv(file: &str, text: &str, opts: &ReadOptions) -> Result<Self, TableError> {
         let file = file.to_string();
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        let mut header: Option<(HashMap<String, usize>, [usize; 3], Option<usize>)> = None;
+        // CR-only (old Mac) and CRLF line ends read as LF
+        let text = text.replace("\r\n", "\n").replace('\r', "\n");
+        let mut header: Option<(usize, [usize; 3], Option<usize>)> = None;
         let mut table = StressTable {
             source: file.clone(),
             ..Default::default()
@@ -234,12 +253,18 @@ impl StressTable {
             if rec.iter().all(|f| f.is_empty()) {
                 continue;
             }
-            let Some((_, cols, id_col)) = &header else {
-                let names: HashMap<String, usize> = rec
-                    .iter()
-                    .enumerate()
-                    .map(|(i, f)| (f.to_ascii_lowercase(), i))
-                    .collect();
+            let Some((width, cols, id_col)) = &header else {
+                let mut names: HashMap<String, usize> = HashMap::new();
+                for (i, f) in rec.iter().enumerate() {
+                    let name = f.to_ascii_lowercase();
+                    if !name.is_empty() && names.insert(name.clone(), i).is_some() {
+                        return Err(TableError::Csv {
+                            file: file.clone(),
+                            line,
+                            msg: format!("column `{name}` appears twice in the header"),
+                        });
+                    }
+                }
                 let mut cols = [0usize; 3];
                 for (k, c) in COLS.iter().enumerate() {
                     cols[k] = *names.get(*c).ok_or_else(|| TableError::MissingColumn {
@@ -250,9 +275,19 @@ impl StressTable {
                     })?;
                 }
                 let id_col = ID_COLS.iter().find_map(|c| names.get(*c).copied());
-                header = Some((names, cols, id_col));
+                header = Some((rec.len(), cols, id_col));
                 continue;
             };
+            if rec.len() > *width {
+                return Err(TableError::Csv {
+                    file: file.clone(),
+                    line,
+                    msg: format!(
+                        "has {} fields but the header has {width}: a decimal comma? (write 5.2, not 5,2)",
+                        rec.len()
+                    ),
+                });
+            }
             let mut v = [0.0f64; 3];
             for (k, &c) in cols.iter().enumerate() {
                 let col = COLS[k].to_string();
@@ -276,6 +311,20 @@ impl StressTable {
                         line,
                         column: col,
                         text: t.to_string(),
+                    });
+                }
+                if x.abs() > MAX_STRESS_MPA {
+                    let hint = if x.abs() * 1e-3 <= MAX_STRESS_MPA {
+                        ": is the column in kPa?"
+                    } else {
+                        ""
+                    };
+                    return Err(TableError::Csv {
+                        file: file.clone(),
+                        line,
+                        msg: format!(
+                            "column `{col}`: {t} MPa is beyond {MAX_STRESS_MPA} MPa, no rock's stress at failure{hint}"
+                        ),
                     });
                 }
                 v[k] = x;

@@ -14,7 +14,7 @@ use super::report::{verdict, write_all, Diagnosis, RunInfo};
 use super::select::{self, nominate, refit, score, CandidateResult, RefitSetup, Select};
 use crate::calibrate::dem_backend::DemLab;
 use crate::calibrate::{Evaluator, Store, VirtualLab};
-use crate::measured::read_lab_file;
+use crate::measured::{read_checked, LabChecks};
 use crate::params::MicroParams;
 
 /// Arguments of `rockfit diagnose`.
@@ -78,6 +78,8 @@ fn validate(a: &Args) -> Result<()> {
         if !(r.is_finite() && (3.0..=200.0).contains(&r)) {
             bail!("--resolution (cube side / Dmin) must be in [3, 200], got {r}");
         }
+        crate::virtual_lab::spec::check_working_resolution("--resolution", r)
+            .map_err(anyhow::Error::msg)?;
     }
     if let Some(n) = a.seeds {
         crate::io::check_count("--seeds", n)?;
@@ -114,7 +116,12 @@ fn validate(a: &Args) -> Result<()> {
 }
 
 /// The base parameters and the file they came from (calibrating into OUT/base when none).
-fn base_params(a: &Args, rock: &str, out: &std::path::Path) -> Result<(MicroParams, PathBuf)> {
+fn base_params(
+    a: &Args,
+    checks: LabChecks,
+    rock: &str,
+    out: &std::path::Path,
+) -> Result<(MicroParams, PathBuf)> {
     if let Some(dir) = &a.calibration {
         let p = dir.join("params.json");
         if !p.exists() {
@@ -150,21 +157,29 @@ fn base_params(a: &Args, rock: &str, out: &std::path::Path) -> Result<(MicroPara
         start: None,
         model: None,
         strain_per_step: None,
+        allow_dynamic: false,
         threads: a.threads,
         fresh: false,
         sample_cache: a.sample_cache.clone(),
         max_runs: a.max_runs,
+        checks,
     };
     crate::calibrate::cli::run(cal)?;
     let p = out.join("base").join("params.json");
     Ok((MicroParams::read_file(&p)?, p))
 }
 
-/// Run `rockfit diagnose`; returns the diagnosis (tests read it directly).
+/// Run `rockfit diagnose` with the lab file's plausibility checks enforced; returns the
+/// diagnosis (tests read it directly).
 pub fn run_diagnosis(a: &Args) -> Result<Diagnosis> {
+    run_diagnosis_checked(a, LabChecks::default())
+}
+
+/// Run `rockfit diagnose` under `checks` (`--allow-implausible`).
+pub fn run_diagnosis_checked(a: &Args, checks: LabChecks) -> Result<Diagnosis> {
     let t0 = Instant::now();
     validate(a)?;
-    let lab = read_lab_file(&a.lab)?;
+    let lab = read_checked(&a.lab, checks)?;
     let view = LabView::new(&lab);
     for u in &view.unchecked {
         eprintln!("diagnose: {u}");
@@ -176,14 +191,18 @@ pub fn run_diagnosis(a: &Args) -> Result<Diagnosis> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("reports/diagnosis").join(&lab.name));
+    // the inputs first: a refused --calibration leaves no empty output folder behind
+    let (base, base_file) = base_params(a, checks, &lab.name, &out)?;
     std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
-    let (base, base_file) = base_params(a, &lab.name, &out)?;
     let prov = base.provenance.as_ref();
     let resolution = a
         .resolution
         .or(prov.map(|p| p.resolution))
         .unwrap_or(crate::calibrate::cli::DEFAULT_RESOLUTION);
     let n_seeds = a.seeds.or(prov.map(|p| p.seeds.len())).unwrap_or(3).max(1);
+    if a.seed.checked_add(n_seeds as u64).is_none() {
+        bail!("--seed {} + {n_seeds} seeds overflows", a.seed);
+    }
     let seeds: Vec<u64> = (0..n_seeds as u64).map(|i| a.seed + i).collect();
     let cube_m = lab.sample_size_mm.unwrap_or(160.0) / 1000.0;
     let disc_m = if lab.brazilian.is_empty() {
@@ -267,6 +286,7 @@ pub fn run_diagnosis(a: &Args) -> Result<Diagnosis> {
                 threads: a.threads,
                 sample_cache: a.sample_cache.clone(),
                 max_runs: a.max_runs,
+                checks,
                 base: base_summary,
             };
             if let Some(dir) = &a.slurm.emit_slurm {
@@ -400,6 +420,6 @@ pub fn run_diagnosis(a: &Args) -> Result<Diagnosis> {
 }
 
 /// Run `rockfit diagnose`.
-pub fn run(a: Args) -> Result<()> {
-    run_diagnosis(&a).map(|_| ())
+pub fn run(a: Args, checks: LabChecks) -> Result<()> {
+    run_diagnosis_checked(&a, checks).map(|_| ())
 }

@@ -533,6 +533,7 @@ pub fn readme(view: &LabView, d: &Diagnosis, run: &RunInfo, plots: &[String]) ->
         run.seeds.len(),
         run.seeds.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(", ")
     );
+    s += &crate::calibrate::report::overridden_md(&view.lab);
     s += "## What cannot be checked\n\n";
     if d.unchecked.is_empty() {
         s += "Every check of the catalogue has the data it needs.\n\n";

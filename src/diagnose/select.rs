@@ -229,6 +229,8 @@ pub struct RefitSetup {
     pub threads: Option<usize>,
     pub sample_cache: PathBuf,
     pub max_runs: Option<usize>,
+    /// The lab file's plausibility checks (`--allow-implausible` passes on to each refit).
+    pub checks: crate::measured::LabChecks,
     /// The base calibration's folder, its calibration and resolution (`read_summary`), when
     /// it has a summary: its polish is the base family's full refit with σ̄c ≠ τ̄c, taken as
     /// it is.
@@ -289,10 +291,12 @@ pub fn calibrate_args(cand: &Candidate, setup: &RefitSetup) -> Option<crate::cal
         start: None,
         model: Some(cand.model),
         strain_per_step: None,
+        allow_dynamic: false,
         threads: setup.threads,
         fresh: false,
         sample_cache: setup.sample_cache.clone(),
         max_runs: setup.max_runs,
+        checks: setup.checks,
     })
 }
 
@@ -323,11 +327,17 @@ pub fn calibrate_argv(a: &crate::calibrate::cli::Args) -> Vec<String> {
     if let Some(r) = a.strain_per_step {
         v.extend(["--strain-per-step".into(), r.to_string()]);
     }
+    if a.allow_dynamic {
+        v.push("--allow-dynamic".into());
+    }
     if a.friction_all_confinements {
         v.push("--friction-all-confinements".into());
     }
     if a.fresh {
         v.push("--fresh".into());
+    }
+    if a.checks.allow_implausible {
+        v.push("--allow-implausible".into());
     }
     v
 }
@@ -586,6 +596,9 @@ mod tests {
             threads: None,
             sample_cache: "cache/samples".into(),
             max_runs: None,
+            checks: crate::measured::LabChecks {
+                allow_implausible: true,
+            },
             base: None,
         };
         for cand in catalogue(Model::ParallelBond) {

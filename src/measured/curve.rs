@@ -99,9 +99,16 @@ pub fn modulus_at_half_peak(c: &Curve) -> Option<(f64, Option<f64>)> {
     let zeros = vec![0.0; c.len()];
     let lateral = c.lateral_strain.as_deref().unwrap_or(&zeros);
     let r = analyse(&c.axial_strain, &stress_pa, lateral)?;
+    // a curve without a rise (all strains equal) has no modulus: None, never NaN
+    if !r.e_tangent_pa.is_finite() {
+        return None;
+    }
     Some((
         r.e_tangent_pa / 1e9,
-        c.lateral_strain.as_ref().map(|_| r.nu_tangent),
+        c.lateral_strain
+            .as_ref()
+            .map(|_| r.nu_tangent)
+            .filter(|v| v.is_finite()),
     ))
 }
 

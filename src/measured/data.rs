@@ -88,6 +88,12 @@ pub struct LabData {
     pub poisson_ratio: Vec<f64>,
     /// Reported bulk density values, kg/m³.
     pub density_kg_m3: Vec<f64>,
+    /// Each `property` row in file order: (name, line), for messages.
+    #[serde(default)]
+    pub property_lines: Vec<(String, u64)>,
+    /// Plausibility findings run with anyway (`--allow-implausible`), for the report.
+    #[serde(default)]
+    pub overridden: Vec<String>,
 }
 
 impl LabData {

@@ -149,6 +149,38 @@ impl MacroProps {
             .collect()
     }
 
+    /// The first derived value that is not finite (its name), if any: such a value is
+    /// refused, never reported.
+    pub fn not_finite(&self) -> Option<String> {
+        let stat = |n: &str, s: &Option<Stat>| {
+            s.as_ref().and_then(|s| {
+                (!(s.mean.is_finite() && s.std.map_or(true, f64::is_finite)))
+                    .then(|| format!("{n} ({} ± {:?})", s.mean, s.std))
+            })
+        };
+        stat("UCS", &self.ucs_mpa)
+            .or_else(|| stat("T", &self.tensile_mpa))
+            .or_else(|| stat("reported T", &self.tensile_reported_mpa))
+            .or_else(|| stat("E", &self.youngs_modulus_gpa))
+            .or_else(|| stat("ν", &self.poisson_ratio))
+            .or_else(|| {
+                self.triaxial_peaks_mpa.iter().find_map(|(s3, s)| {
+                    stat(&format!("triaxial peak at σ3 {s3}"), &Some(s.clone()))
+                })
+            })
+            .or_else(|| {
+                self.mohr_coulomb.as_ref().and_then(|m| {
+                    let mut all = [m.c0_mpa, m.q, m.cohesion_mpa, m.friction_angle_deg]
+                        .into_iter()
+                        .chain(m.cohesion_se_mpa)
+                        .chain(m.friction_angle_se_deg)
+                        .chain(m.residual_std_mpa);
+                    all.any(|v| !v.is_finite())
+                        .then(|| "Mohr–Coulomb c, φ".to_string())
+                })
+            })
+    }
+
     /// Human-readable summary, one property per line.
     pub fn summary(&self) -> String {
         let mut s = String::new();
@@ -169,6 +201,9 @@ impl MacroProps {
                     m.friction_angle_se_deg
                         .map_or(String::new(), |v| format!(" ± {v:.1}")),
                 );
+            }
+            None if self.triaxial_peaks_mpa.len() + usize::from(self.ucs_mpa.is_some()) >= 2 => {
+                s += "c, φ           — (no envelope with c > 0 and φ > 0 through these peaks)\n"
             }
             None => s += "c, φ           — (needs tests at two or more confinements)\n",
         }

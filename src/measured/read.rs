@@ -47,6 +47,12 @@ pub enum LabError {
     },
     #[error("{file}: {msg}")]
     File { file: PathBuf, msg: String },
+    /// Well-formed but outside the ranges of rock (measured::plausible).
+    #[error("{file}: implausible for a rock (lab_data/README.md, \"Plausible ranges\"; --allow-implausible runs with it and says so in the report):\n  {}", findings.join("\n  "))]
+    Implausible {
+        file: PathBuf,
+        findings: Vec<String>,
+    },
 }
 
 /// One parsed CSV row: cells by column name, and its line number.
@@ -171,6 +177,18 @@ fn read_rows<'a>(
             }
         })?;
         let line = rec.position().map(|p| p.line()).unwrap_or(0);
+        if let Some(c) = rec.iter().position(|c| c.contains(['\n', '\r'])) {
+            let spans = rec.get(c).map_or(0, |v| v.trim_end().matches('\n').count());
+            return Err(LabError::Line {
+                file: file.to_path_buf(),
+                line,
+                msg: format!(
+                    "a quoted cell{} runs over {} more line(s): an unterminated quote? (a cell holds one line)",
+                    cols.get(c).map_or(String::new(), |n| format!(" (`{n}`)")),
+                    spans.max(1)
+                ),
+            });
+        }
         if rec.iter().all(|c| c.is_empty()) {
             continue;
         }
@@ -207,6 +225,10 @@ pub fn read_lab_file(path: &Path) -> Result<LabData, LabError> {
 
 /// Parse lab-file text; `path` names the file in errors and anchors curve files.
 pub fn parse_lab(path: &Path, text: &str) -> Result<LabData, LabError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    // CR-only (old Mac) line ends read as LF, so errors keep their true line numbers
+    let text = text.replace("\r\n", "\n").replace('\r', "\n");
+    let text = text.as_str();
     let rows = read_rows(path, text, LAB_COLUMNS, &["test_type", "id"])?;
     let stem = path
         .file_stem()
@@ -300,6 +322,16 @@ fn read_property(row: &Row, key: &str, lab: &mut LabData) -> Result<(), LabError
     let value = row
         .text("value")
         .ok_or_else(|| row.err("value", format!("property `{key}` needs a value")))?;
+    // these hold one value; the others may repeat to carry their scatter
+    if ["name", "specimen", "sample_size_mm"].contains(&key) {
+        if let Some((_, first)) = lab.property_lines.iter().find(|(k, _)| k == key) {
+            return Err(row.err(
+                "id",
+                format!("property `{key}` already given on line {first}; give it once"),
+            ));
+        }
+    }
+    lab.property_lines.push((key.to_string(), row.line));
     let num = || -> Result<f64, LabError> {
         let v = row.opt_num("value")?.unwrap_or(f64::NAN);
         if !(v > 0.0) {
@@ -324,7 +356,8 @@ fn read_property(row: &Row, key: &str, lab: &mut LabData) -> Result<(), LabError
         "poisson_ratio" => {
             let v = row.opt_num("value")?.unwrap_or(f64::NAN);
             if !(v > -1.0 && v < 0.5) {
-                return Err(row.err("value", format!("poisson_ratio must lie in (-1, 0.5), got `{value}`")));
+                let hint = if (0.0..0.5).contains(&(v / 100.0)) { ": is it in percent?" } else { "" };
+                return Err(row.err("value", format!("poisson_ratio must lie in (-1, 0.5), got `{value}`{hint}")));
             }
             lab.poisson_ratio.push(v);
         }

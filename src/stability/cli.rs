@@ -45,17 +45,42 @@ pub fn run(args: Args) -> Result<()> {
     crate::criteria::cli::check_study_options(args.grid, args.k_folds)?;
     crate::io::check_count("--limited-lowest", args.limited_lowest)?;
     let kinds = parse_kinds(&args.criteria)?;
+    if args.bootstrap > super::fit_cli::MAX_BOOTSTRAP {
+        anyhow::bail!(
+            "--bootstrap {} is above {} resamples",
+            args.bootstrap,
+            super::fit_cli::MAX_BOOTSTRAP
+        );
+    }
     let table = read_table(&args.data, args.sigma2_below_sigma3)?;
-    let (kinds, left_out) =
-        crate::criteria::cli::testable_kinds(&kinds, table.len(), &args.data.display().to_string());
+    let (kinds, left_out) = crate::criteria::cli::testable_kinds(
+        &kinds,
+        table.distinct_states(),
+        &args.data.display().to_string(),
+    );
     for w in &left_out {
         eprintln!("warning: not studied: {w}");
     }
     if kinds.is_empty() {
         anyhow::bail!(
-            "{}: {} data points are too few for every chosen criterion (each needs more points than parameters)",
+            "{}: {} distinct stress states are too few for every chosen criterion (each needs more distinct states than parameters)",
             args.data.display(),
-            table.len()
+            table.distinct_states()
+        );
+    }
+    crate::criteria::cli::check_k_folds(args.k_folds, &table)?;
+    let per_level = {
+        let (levels, of) = table.level_of_rows();
+        (0..levels.len())
+            .map(|l| of.iter().filter(|&&k| k == l).count())
+            .max()
+            .unwrap_or(0)
+    };
+    if args.limited_lowest > per_level {
+        anyhow::bail!(
+            "--limited-lowest {} is more than the {per_level} rows of the fullest σ3 level of {}: the study would fit on every point",
+            args.limited_lowest,
+            args.data.display()
         );
     }
     let mut opts = super::StudyOptions {

@@ -43,15 +43,57 @@ pub struct Args {
     /// Skip the stability studies.
     #[arg(long)]
     pub no_stability: bool,
-    /// Bootstrap resamples of the stability study.
-    #[arg(long, default_value_t = 100)]
-    pub bootstrap: usize,
-    /// Folds of the k-fold study.
-    #[arg(long, default_value_t = 5)]
-    pub k_folds: usize,
-    /// Seed of the k-fold shuffle and the bootstrap.
-    #[arg(long, default_value_t = 20160203)]
-    pub seed: u64,
+    /// Bootstrap resamples of the stability study [default: 100].
+    #[arg(long)]
+    pub bootstrap: Option<usize>,
+    /// Folds of the k-fold study [default: 5].
+    #[arg(long)]
+    pub k_folds: Option<usize>,
+    /// Seed of the k-fold shuffle and the bootstrap [default: 20160203].
+    #[arg(long)]
+    pub seed: Option<u64>,
+}
+
+/// Most bootstrap resamples (each refits every criterion on a grid).
+pub const MAX_BOOTSTRAP: usize = 10_000;
+
+/// The report folder name of each table: its file stem, qualified by its parent folders
+/// where two stems meet (`a/data.csv`, `b/data.csv` → `a_data`, `b_data`), so no report
+/// overwrites another.
+pub fn report_names(paths: &[PathBuf]) -> Result<Vec<String>> {
+    let stem = |p: &PathBuf, up: usize| -> String {
+        let comps: Vec<String> = p
+            .with_extension("")
+            .components()
+            .filter_map(|c| match c {
+                std::path::Component::Normal(s) => Some(s.to_string_lossy().to_string()),
+                _ => None,
+            })
+            .collect();
+        let from = comps.len().saturating_sub(up + 1);
+        comps[from..].join("_")
+    };
+    let mut names: Vec<String> = paths.iter().map(|p| stem(p, 0)).collect();
+    for up in 1..8 {
+        let clash: Vec<bool> = names
+            .iter()
+            .map(|n| names.iter().filter(|m| *m == n).count() > 1)
+            .collect();
+        if !clash.contains(&true) {
+            return Ok(names);
+        }
+        for (i, p) in paths.iter().enumerate() {
+            if clash[i] {
+                names[i] = stem(p, up);
+            }
+        }
+    }
+    let dup = names
+        .iter()
+        .find(|n| names.iter().filter(|m| m == n).count() > 1)
+        .cloned()
+        .unwrap_or_default();
+    bail!("two data files would write one report folder `{dup}`: is a file named twice?")
 }
 
 /// Run `rockfit fit`.
@@ -60,7 +102,23 @@ pub fn run(mut args: Args) -> Result<()> {
     // The exact invocation, so every report says how to reproduce itself.
     let cmd = crate::io::regenerate_command();
     let kinds = parse_kinds(&args.criteria)?;
-    check_study_options(args.grid, args.k_folds)?;
+    if args.no_stability {
+        for (set, name) in [
+            (args.bootstrap.is_some(), "--bootstrap"),
+            (args.k_folds.is_some(), "--k-folds"),
+            (args.seed.is_some(), "--seed"),
+        ] {
+            if set {
+                bail!("{name} does not apply with --no-stability (it sets the stability studies)");
+            }
+        }
+    }
+    let bootstrap = args.bootstrap.unwrap_or(100);
+    let k_folds = args.k_folds.unwrap_or(5);
+    if bootstrap > MAX_BOOTSTRAP {
+        bail!("--bootstrap {bootstrap} is above {MAX_BOOTSTRAP} resamples");
+    }
+    check_study_options(args.grid, k_folds)?;
     if let Some(dir) = &args.polyaxial {
         args.data.extend(csv_files_in(dir)?);
     }
@@ -71,32 +129,38 @@ pub fn run(mut args: Args) -> Result<()> {
         .map(|p| read_table(p, args.sigma2_below_sigma3))
         .collect::<Result<_>>()?;
     for (path, table) in args.data.iter().zip(&tables) {
-        if testable_kinds(&kinds, table.len(), "").0.is_empty() {
-            bail!("{}: {} data points are too few for every chosen criterion (each needs more points than parameters)", path.display(), table.len());
+        if testable_kinds(&kinds, table.distinct_states(), "")
+            .0
+            .is_empty()
+        {
+            bail!("{}: {} distinct stress states ({} rows) are too few for every chosen criterion (each needs more distinct states than parameters)", path.display(), table.distinct_states(), table.len());
+        }
+        if !args.no_stability {
+            crate::criteria::cli::check_k_folds(k_folds, table)?;
         }
     }
+    let names = report_names(&args.data)?;
     let fit_opts = FitOptions {
         kinds: kinds.clone(),
         grid_n: args.grid,
         ..Default::default()
     };
     let mut study_opts = StudyOptions {
-        bootstrap: args.bootstrap,
-        k_folds: args.k_folds,
-        seed: args.seed,
+        bootstrap,
+        k_folds,
+        seed: args.seed.unwrap_or(20160203),
         progress: true,
         ..Default::default()
     };
     study_opts.fit.kinds = kinds;
     let several = tables.len() > 1 || args.polyaxial.is_some();
     let mut done = Vec::new();
-    for (path, table) in args.data.iter().zip(tables) {
-        let name = path
-            .file_stem()
-            .map(|s| s.to_string_lossy().to_string())
-            .unwrap_or_else(|| "data".into());
-        let (ok, left_out) =
-            testable_kinds(&fit_opts.kinds, table.len(), &path.display().to_string());
+    for ((path, table), name) in args.data.iter().zip(tables).zip(names) {
+        let (ok, left_out) = testable_kinds(
+            &fit_opts.kinds,
+            table.distinct_states(),
+            &path.display().to_string(),
+        );
         for w in &left_out {
             eprintln!("warning: not fitted: {w}");
         }

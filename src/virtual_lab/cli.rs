@@ -96,6 +96,9 @@ pub struct Args {
     /// Worker threads, at least 1 (default: all cores).
     #[arg(long, allow_hyphen_values = true)]
     pub threads: Option<usize>,
+    /// Run a --strain-per-step past the quasi-static limit (10× the automatic rate).
+    #[arg(long)]
+    pub allow_dynamic: bool,
 }
 
 /// Refuse every option that is out of its range or does not apply to the chosen test,
@@ -126,6 +129,26 @@ pub fn validate_args(a: &Args) -> Result<()> {
         if !(r.is_finite() && (3.0..=200.0).contains(&r)) {
             bail!("--resolution (size / Dmin) must be in [3, 200], got {r}");
         }
+        super::spec::check_working_resolution("--resolution", r).map_err(anyhow::Error::msg)?;
+    }
+    use crate::virtual_lab::spec::{
+        DEFAULT_FAST_ELASTIC, DEFAULT_MID_RATE, DEFAULT_SEAT_STRESS_PA,
+    };
+    if a.seat_mpa != DEFAULT_SEAT_STRESS_PA / 1e6 && !matches!(a.test, TestSpec::Ucs) {
+        bail!("--seat-mpa does not apply to the {name} test (UCS only: the confined tests seat under their confinement)");
+    }
+    if a.test.needs_disc() {
+        for (set, opt) in [
+            (a.fast_elastic != DEFAULT_FAST_ELASTIC, "--fast-elastic"),
+            (a.mid_rate != DEFAULT_MID_RATE, "--mid-rate"),
+        ] {
+            if set {
+                bail!("{opt} does not apply to the {name} test (the Brazilian test runs at its constant rate)");
+            }
+        }
+    }
+    if a.allow_dynamic && a.strain_per_step.is_none() {
+        bail!("--allow-dynamic applies only with --strain-per-step");
     }
     if let Some(v) = a.size_mm {
         if !(v.is_finite() && v > 0.0 && v <= 10_000.0) {
@@ -201,6 +224,10 @@ pub fn run(args: Args) -> Result<()> {
     );
     for w in warnings {
         eprintln!("{w}");
+    }
+    if let Some(r) = args.strain_per_step {
+        super::spec::check_quasi_static(r, resolution, args.allow_dynamic)
+            .map_err(anyhow::Error::msg)?;
     }
     // The provenance describes the file, not the run (and stays out of the summary's params
     // and their hash).

@@ -18,6 +18,35 @@ pub const PAPER_RESOLUTION: f64 = 160.0 / 2.7;
 /// crosses the sample in a number of steps proportional to the resolution, so this keeps the
 /// strain applied per crossing, and with it the departure from quasi-static loading, fixed.
 pub const AUTO_RATE_CONSTANT: f64 = 3e-6;
+
+/// The smallest resolution (size / Dmin) a command runs: below it a cube holds a few dozen
+/// balls, every one touching a wall, and no core to read a modulus in.
+pub const MIN_WORKING_RESOLUTION: f64 = 5.0;
+
+/// A loading rate above this many times the automatic one (AUTO_RATE_CONSTANT / resolution)
+/// is no longer quasi-static: the peak rises with the rate (at 1e-3 it doubles).
+pub const QUASI_STATIC_RATE_FACTOR: f64 = 10.0;
+
+/// Refuse a loading rate past the quasi-static limit at `resolution`, unless `allow_dynamic`.
+pub fn check_quasi_static(rate: f64, resolution: f64, allow_dynamic: bool) -> Result<(), String> {
+    let limit = QUASI_STATIC_RATE_FACTOR * AUTO_RATE_CONSTANT / resolution;
+    if rate > limit && !allow_dynamic {
+        return Err(format!(
+            "--strain-per-step {rate:e} is past the quasi-static limit {limit:.2e} at resolution {resolution} ({QUASI_STATIC_RATE_FACTOR}× the automatic rate): the peak would rise with the rate; pass --allow-dynamic to run it anyway"
+        ));
+    }
+    Ok(())
+}
+
+/// Refuse a resolution below the working minimum.
+pub fn check_working_resolution(opt: &str, r: f64) -> Result<(), String> {
+    if r < MIN_WORKING_RESOLUTION {
+        return Err(format!(
+            "{opt} {r} is below the working minimum {MIN_WORKING_RESOLUTION}: the sample would have no core of balls away from the walls, and its E, ν and peak would be the walls'"
+        ));
+    }
+    Ok(())
+}
 /// Auto curve-recording interval, in axial strain.
 pub const RECORD_STRAIN: f64 = 5e-5;
 /// The paper's radius ratio Rmax/Rmin.
