@@ -11,6 +11,7 @@ use anyhow::{Context, Result};
 /// Write `bytes` to `path` atomically (temp file in the same folder, fsync, rename).
 /// Parent folders are created.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    refuse_foreign_readme(path)?;
     let dir = path.parent().filter(|p| !p.as_os_str().is_empty());
     if let Some(dir) = dir {
         fs::create_dir_all(dir).with_context(|| format!("creating folder {}", dir.display()))?;
@@ -152,6 +153,29 @@ pub fn duration_text(wall_s: f64) -> String {
 
 /// The first lines of every committed report: the command that regenerates it and the
 /// wall time it took.
+/// How every README.md rockfit writes begins (`report_header`).
+pub const REPORT_MARK: &str = "Regenerate: `";
+
+/// A README.md at `path` that rockfit did not write (it lacks the report header) is the
+/// user's: an error, never overwritten.
+pub fn refuse_foreign_readme(path: &Path) -> Result<()> {
+    if path.file_name().is_some_and(|n| n == "README.md") && path.exists() {
+        let head = fs::read(path).unwrap_or_default();
+        if !head.starts_with(REPORT_MARK.as_bytes()) {
+            anyhow::bail!(
+                "{}: a README.md that rockfit did not write (it does not begin with `{REPORT_MARK}`); it is left as it is: choose another --out, or move it",
+                path.display()
+            );
+        }
+    }
+    Ok(())
+}
+
+/// Before a run: the output folder `dir` holds no README.md of the user's.
+pub fn check_out_folder(dir: &Path) -> Result<()> {
+    refuse_foreign_readme(&dir.join("README.md"))
+}
+
 pub fn report_header(command: &str, wall_s: f64) -> String {
     format!(
         "Regenerate: `{command}`\n\nWall time: {}\n\n",

@@ -120,6 +120,13 @@ fn campaign_refuses_bad_inputs() {
         opt("slurm_mem_gb", "campaign --params table4 --schedule s.json --out out --emit-slurm sl --slurm-mem 4GB", "`4GB` is no Slurm memory size", 2),
         opt("slurm_mem_fraction", "campaign --params table4 --schedule s.json --out out --emit-slurm sl --slurm-mem 4.5G", "is no Slurm memory size", 2),
         opt("resolution_option_no_core", "campaign --params table4 --schedule s.json --out out --resolution 4", "--resolution 4 is below the working minimum", 1),
+        Case {
+            name: "foreign_readme",
+            args: "campaign --params table4 --schedule s.json --out out",
+            files: vec![("s.json", SCHED), ("out/README.md", "# My notes\n")],
+            needle: "a README.md that rockfit did not write",
+            code: 1,
+        },
     ];
     let _ = C;
     run_cases("campaign", &cases);

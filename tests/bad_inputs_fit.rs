@@ -194,6 +194,13 @@ fn fit_and_stability_refuse_bad_inputs() {
         opt("stab_k_folds_above_rows", "stability t.csv --out out --k-folds 100", "--k-folds 100 is more than the 8 rows", 1),
         opt("stab_limited_above_levels", "stability t.csv --out out --limited-lowest 100", "--limited-lowest 100 is more than the 2 rows", 1),
         opt("stab_criteria_twice", "stability t.csv --out out --criteria hoek_brown,hoek_brown", "listed twice", 1),
+        Case {
+            name: "fit_foreign_readme",
+            args: "fit t.csv --out out",
+            files: vec![("t.csv", GOOD), ("out/README.md", "# My notes\n")],
+            needle: "out/README.md: a README.md that rockfit did not write",
+            code: 1,
+        },
     ];
     run_cases("fit", &cases);
 }

@@ -123,6 +123,7 @@ pub fn load_params(arg: Option<&str>) -> Result<(MicroParams, String)> {
 /// Refuse out-of-range options before anything is read or written (the schedule and the
 /// params are read, not written, before the run starts); messages name the option.
 pub fn validate_args(a: &Args) -> Result<()> {
+    crate::io::check_out_folder(&a.out)?;
     if let Some(r) = a.resolution {
         if !(r.is_finite() && (3.0..=200.0).contains(&r)) {
             bail!("--resolution (L/Dmin) must be in [3, 200], got {r}");

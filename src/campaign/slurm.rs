@@ -622,3 +622,36 @@ mod tests {
         assert_eq!(sh(""), "''");
     }
 }
+
+#[cfg(test)]
+mod format_tests {
+    use super::{slurm_mem, slurm_time};
+
+    /// sbatch's own formats pass; the ways people write hours and gigabytes do not.
+    #[test]
+    fn slurm_time_and_memory_in_sbatch_formats() {
+        for ok in [
+            "30",
+            "30:00",
+            "02:00:00",
+            "1-0",
+            "1-12",
+            "1-12:30",
+            "2-00:00:00",
+            "UNLIMITED",
+        ] {
+            assert!(slurm_time(ok).is_ok(), "{ok}");
+        }
+        for bad in [
+            "2h", "90min", "0", "00:00:00", "1:2:3:4", "", "-1", "1.5", "2 h",
+        ] {
+            assert!(slurm_time(bad).is_err(), "{bad}");
+        }
+        for ok in ["4000", "4G", "500M", "1T", "16g"] {
+            assert!(slurm_mem(ok).is_ok(), "{ok}");
+        }
+        for bad in ["4 GB", "4GB", "4.5G", "0", "G", "", "-4G"] {
+            assert!(slurm_mem(bad).is_err(), "{bad}");
+        }
+    }
+}

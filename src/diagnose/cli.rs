@@ -191,6 +191,7 @@ pub fn run_diagnosis_checked(a: &Args, checks: LabChecks) -> Result<Diagnosis> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("reports/diagnosis").join(&lab.name));
+    crate::io::check_out_folder(&out)?;
     // the inputs first: a refused --calibration leaves no empty output folder behind
     let (base, base_file) = base_params(a, checks, &lab.name, &out)?;
     std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;

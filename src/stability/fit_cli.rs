@@ -140,6 +140,12 @@ pub fn run(mut args: Args) -> Result<()> {
         }
     }
     let names = report_names(&args.data)?;
+    crate::io::check_out_folder(&args.out)?;
+    if tables.len() > 1 || args.polyaxial.is_some() {
+        for n in &names {
+            crate::io::check_out_folder(&args.out.join(n))?;
+        }
+    }
     let fit_opts = FitOptions {
         kinds: kinds.clone(),
         grid_n: args.grid,
@@ -225,4 +231,26 @@ pub fn run(mut args: Args) -> Result<()> {
         eprintln!("comparison in {}", args.out.join("README.md").display());
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::report_names;
+    use std::path::PathBuf;
+
+    /// Two tables of one name get their folders' names; a file named twice is refused.
+    #[test]
+    fn report_folders_are_unique_per_input_path() {
+        let p = |v: &[&str]| v.iter().map(PathBuf::from).collect::<Vec<_>>();
+        assert_eq!(report_names(&p(&["x.csv", "y.csv"])).unwrap(), ["x", "y"]);
+        assert_eq!(
+            report_names(&p(&["a/data.csv", "b/data.csv", "c.csv"])).unwrap(),
+            ["a_data", "b_data", "c"]
+        );
+        assert_eq!(
+            report_names(&p(&["r/a/data.csv", "s/a/data.csv"])).unwrap(),
+            ["r_a_data", "s_a_data"]
+        );
+        assert!(report_names(&p(&["t.csv", "t.csv"])).is_err());
+    }
 }
