@@ -120,6 +120,12 @@ fn campaign_refuses_bad_inputs() {
         opt("slurm_mem_gb", "campaign --params table4 --schedule s.json --out out --emit-slurm sl --slurm-mem 4GB", "`4GB` is no Slurm memory size", 2),
         opt("slurm_mem_fraction", "campaign --params table4 --schedule s.json --out out --emit-slurm sl --slurm-mem 4.5G", "is no Slurm memory size", 2),
         opt("resolution_option_no_core", "campaign --params table4 --schedule s.json --out out --resolution 4", "--resolution 4 is below the working minimum", 1),
+        opt("reach_emit_slurm", "campaign --params table4 --reach r.json --out out --emit-slurm sl", "the cluster options (--emit-slurm, --task, --collect, --list-missing) does not apply to --reach", 1),
+        opt("reach_task", "campaign --params table4 --reach r.json --out out --task 0", "does not apply to --reach", 1),
+        opt("reach_seeds", "campaign --params table4 --reach r.json --out out --seeds 2", "--seeds does not apply to --reach", 1),
+        opt("study_grid", "campaign --params table4 --study st.json --out out --grid 50", "--grid does not apply to --study", 1),
+        opt("study_bootstrap", "campaign --params table4 --study st.json --out out --bootstrap 50", "--bootstrap does not apply to --study", 1),
+        opt("grid_huge", "campaign --params table4 --schedule s.json --out out --grid 100000", "--grid 100000 is above 500", 1),
         Case {
             name: "foreign_readme",
             args: "campaign --params table4 --schedule s.json --out out",

@@ -161,6 +161,37 @@ pub fn validate_args(a: &Args) -> Result<()> {
             }
         }
     }
+    if a.grid > crate::criteria::cli::MAX_GRID {
+        bail!(
+            "--grid {} is above {}: the criteria fits would run for hours",
+            a.grid,
+            crate::criteria::cli::MAX_GRID
+        );
+    }
+    let mode = if a.study.is_some() {
+        Some("--study")
+    } else if a.reach.is_some() {
+        Some("--reach")
+    } else {
+        None
+    };
+    if let Some(mode) = mode {
+        for (set, name) in [
+            (a.grid != 100, "--grid"),
+            (a.bootstrap != 100, "--bootstrap"),
+            (a.reach.is_some() && a.seeds.is_some(), "--seeds"),
+            (a.reach.is_some() && a.ucs_mpa.is_some(), "--ucs-mpa"),
+            (a.reach.is_some() && a.no_stability, "--no-stability"),
+            (
+                a.reach.is_some() && a.cluster.active(),
+                "the cluster options (--emit-slurm, --task, --collect, --list-missing)",
+            ),
+        ] {
+            if set {
+                bail!("{name} does not apply to {mode} (it fits no criteria; its spec sets its own seeds and runs here)");
+            }
+        }
+    }
     Ok(())
 }
 

@@ -126,7 +126,7 @@ impl SlurmResources {
 }
 
 impl ClusterArgs {
-    fn active(&self) -> bool {
+    pub(crate) fn active(&self) -> bool {
         self.emit_slurm.is_some() || self.task.is_some() || self.collect || self.list_missing
     }
 }
