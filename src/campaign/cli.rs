@@ -123,10 +123,13 @@ pub fn load_params(arg: Option<&str>) -> Result<(MicroParams, String)> {
 /// Refuse out-of-range options before anything is read or written (the schedule and the
 /// params are read, not written, before the run starts); messages name the option.
 pub fn validate_args(a: &Args) -> Result<()> {
+    crate::io::check_out_folder(&a.out)?;
     if let Some(r) = a.resolution {
         if !(r.is_finite() && (3.0..=200.0).contains(&r)) {
             bail!("--resolution (L/Dmin) must be in [3, 200], got {r}");
         }
+        crate::virtual_lab::spec::check_working_resolution("--resolution", r)
+            .map_err(anyhow::Error::msg)?;
     }
     if let Some(s) = a.seeds {
         crate::io::check_count("--seeds", s as usize)?;
@@ -155,6 +158,37 @@ pub fn validate_args(a: &Args) -> Result<()> {
         ] {
             if set {
                 bail!("{name} does not apply to --study (a study spec sets its own seeds and runs no criteria)");
+            }
+        }
+    }
+    if a.grid > crate::criteria::cli::MAX_GRID {
+        bail!(
+            "--grid {} is above {}: the criteria fits would run for hours",
+            a.grid,
+            crate::criteria::cli::MAX_GRID
+        );
+    }
+    let mode = if a.study.is_some() {
+        Some("--study")
+    } else if a.reach.is_some() {
+        Some("--reach")
+    } else {
+        None
+    };
+    if let Some(mode) = mode {
+        for (set, name) in [
+            (a.grid != 100, "--grid"),
+            (a.bootstrap != 100, "--bootstrap"),
+            (a.reach.is_some() && a.seeds.is_some(), "--seeds"),
+            (a.reach.is_some() && a.ucs_mpa.is_some(), "--ucs-mpa"),
+            (a.reach.is_some() && a.no_stability, "--no-stability"),
+            (
+                a.reach.is_some() && a.cluster.active(),
+                "the cluster options (--emit-slurm, --task, --collect, --list-missing)",
+            ),
+        ] {
+            if set {
+                bail!("{name} does not apply to {mode} (it fits no criteria; its spec sets its own seeds and runs here)");
             }
         }
     }
@@ -278,6 +312,14 @@ fn run_inner(args: &Args, threads: usize) -> Result<()> {
         ucs_mpa: args.ucs_mpa,
         runner,
     };
+    if copts.seed_base.checked_add(copts.seeds).is_none() {
+        bail!(
+            "{}: seed_base {} + --seeds {} overflows (the seeds would wrap to 0)",
+            args.schedule.display(),
+            copts.seed_base,
+            copts.seeds
+        );
+    }
     let fit = FitOptions {
         grid_n: args.grid.max(2),
         ..Default::default()
