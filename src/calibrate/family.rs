@@ -314,9 +314,9 @@ mod tests {
         assert_eq!(Model::CrackClosure.fitted_parameters(true), 6);
     }
 
-    #[test]
-    fn interlocking_fits_tau_for_ucs_and_sigma_for_t_on_contact_bonds_over_a_wide_range() {
-        let mut t = Targets {
+    /// Lac du Bonnet-like targets, its Brazilian T left out until a test sets it.
+    fn granite_without_discs() -> Targets {
+        Targets {
             youngs_modulus_gpa: 69.0,
             poisson_ratio: 0.26,
             ucs_mpa: 200.0,
@@ -324,7 +324,12 @@ mod tests {
             tensile_mpa: None,
             confinements_mpa: vec![2.0, 5.0],
             toe_ratio: None,
-        };
+        }
+    }
+
+    #[test]
+    fn interlocking_fits_tau_for_ucs_and_sigma_for_t_on_contact_bonds_over_a_wide_range() {
+        let mut t = granite_without_discs();
         let cfg = DriverConfig::default();
         let mut plan = Plan::yang(&t, &cfg);
         let e = Model::Interlocking.adapt(&mut plan, &t, &cfg).unwrap_err();
@@ -356,15 +361,7 @@ mod tests {
 
     #[test]
     fn slit_flat_joints_cut_slits_over_a_gap_and_fit_c_for_ucs_and_sigma_for_t() {
-        let mut t = Targets {
-            youngs_modulus_gpa: 69.0,
-            poisson_ratio: 0.26,
-            ucs_mpa: 200.0,
-            friction_angle_deg: Some(56.0),
-            tensile_mpa: None,
-            confinements_mpa: vec![2.0, 5.0],
-            toe_ratio: None,
-        };
+        let mut t = granite_without_discs();
         let cfg = DriverConfig::default();
         let mut plan = Plan::yang(&t, &cfg);
         let e = Model::SlitFlatJoint.adapt(&mut plan, &t, &cfg).unwrap_err();

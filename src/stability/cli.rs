@@ -20,9 +20,10 @@ pub struct Args {
     pub out: Option<PathBuf>,
     #[arg(long, value_enum, default_value_t = Sigma2BelowSigma3::Clamp)]
     pub sigma2_below_sigma3: Sigma2BelowSigma3,
-    /// Lowest σ2 per σ3 level used by the limited-data study.
-    #[arg(long, default_value_t = 3)]
-    pub limited_lowest: usize,
+    /// Lowest σ2 per σ3 level used by the limited-data study [default: 3, the paper's; given
+    /// explicitly, it must not exceed the rows of the fullest σ3 level].
+    #[arg(long)]
+    pub limited_lowest: Option<usize>,
     #[arg(long, default_value_t = 5)]
     pub k_folds: usize,
     #[arg(long, default_value_t = 100)]
@@ -40,10 +41,14 @@ pub struct Args {
     pub criteria: Vec<String>,
 }
 
+/// The limited-data study's lowest σ2 rows per σ3 level when none is given (the paper's).
+pub const PAPER_LIMITED_LOWEST: usize = 3;
+
 /// Run `rockfit stability`.
 pub fn run(args: Args) -> Result<()> {
     crate::criteria::cli::check_study_options(args.grid, args.k_folds)?;
-    crate::io::check_count("--limited-lowest", args.limited_lowest)?;
+    let limited_lowest = args.limited_lowest.unwrap_or(PAPER_LIMITED_LOWEST);
+    crate::io::check_count("--limited-lowest", limited_lowest)?;
     let kinds = parse_kinds(&args.criteria)?;
     if args.bootstrap > super::fit_cli::MAX_BOOTSTRAP {
         anyhow::bail!(
@@ -76,15 +81,17 @@ pub fn run(args: Args) -> Result<()> {
             .max()
             .unwrap_or(0)
     };
-    if args.limited_lowest > per_level {
+    // The paper's default on a small table fits the limited study on every point, as it
+    // always did; only a count the user chose is held to the table.
+    if args.limited_lowest.is_some() && limited_lowest > per_level {
         anyhow::bail!(
             "--limited-lowest {} is more than the {per_level} rows of the fullest σ3 level of {}: the study would fit on every point",
-            args.limited_lowest,
+            limited_lowest,
             args.data.display()
         );
     }
     let mut opts = super::StudyOptions {
-        limited_lowest: args.limited_lowest,
+        limited_lowest,
         k_folds: args.k_folds,
         bootstrap: args.bootstrap,
         leave_one_out: !args.no_leave_one_out,
