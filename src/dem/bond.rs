@@ -8,8 +8,7 @@ use serde::ser::SerializeTuple;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use super::crack::CrackMode;
-use super::laws::linear_contact::ContactState;
-use super::laws::{LawKind, LawState};
+use super::record_state::{ContactState, LawKind, LawState};
 use super::Vec3;
 
 /// One record between balls `i < j` (current indices). Forces and moments act on ball j;

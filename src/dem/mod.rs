@@ -17,6 +17,7 @@ pub mod measure;
 pub mod morton;
 pub mod neighbour;
 pub mod pair_out;
+pub mod record_state;
 pub mod reduce;
 pub mod settings;
 pub mod snapshot;

@@ -5,7 +5,7 @@
 //! d_c = min(d0, R1 + R2) − g. The first loading is compliant (a crack-closure toe) while
 //! the bonded network stays whole, so the strength is kept; the crack outlives the bond.
 
-use serde::{Deserialize, Serialize};
+pub use crate::dem::record_state::ClosureState;
 
 use super::linear_contact::LinearContact;
 use super::parallel_bond::ParallelBondLaw;
@@ -14,14 +14,6 @@ use crate::dem::bond::Bond;
 use crate::dem::crack::CrackMode;
 use crate::dem::geometry::PairGeom;
 use crate::dem::Vec3;
-
-/// A closing bond's own state: its crack's aperture and whether the cement holds.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct ClosureState {
-    /// The crack's aperture g, m.
-    pub gap_m: f64,
-    pub cemented: bool,
-}
 
 /// Closing-bond law: the parallel bond's parameters and the linear contact's.
 #[derive(Clone, Copy, Debug)]

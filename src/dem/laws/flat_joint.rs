@@ -9,7 +9,8 @@
 
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
-use serde::{Deserialize, Serialize};
+
+pub use crate::dem::record_state::{FjElement, FlatJointState};
 
 use super::{LawState, RecordLaw};
 use crate::dem::bond::Bond;
@@ -26,33 +27,6 @@ pub struct FlatJointLaw {
     pub stiffness_ratio: f64,
     pub friction: f64,
     pub tan_friction_angle: f64,
-}
-
-/// One element of an interface.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct FjElement {
-    /// Centroid in the interface frame, in units of R̄: cᵉ = R̄·(x·t1 + y·t2).
-    pub x: f64,
-    pub y: f64,
-    /// Aᵉ / (πR̄²).
-    pub area_fraction: f64,
-    pub bonded: bool,
-    /// Opening from relative rotation plus the initial gap, m (uᵉ = d − d0 + this).
-    pub open_m: f64,
-    /// Normal force, compression positive, N.
-    pub fn_n: f64,
-    /// Shear force on ball j, N.
-    pub fs_n: Vec3,
-}
-
-/// State of one flat joint: the interface frame and its elements.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct FlatJointState {
-    /// First in-plane axis of the interface (unit, turns with the pair's spin).
-    pub t1: Vec3,
-    /// t2 = hand·(n × t1): ±1, flipped with the record so elements keep their place.
-    pub hand: f64,
-    pub elements: Vec<FjElement>,
 }
 
 /// A unit vector perpendicular to n.
@@ -108,15 +82,6 @@ impl FlatJointState {
             t1: perpendicular(n),
             hand: 1.0,
             elements,
-        }
-    }
-
-    /// The balls swapped roles: n and the forces on "ball j" change sign; the elements stay
-    /// where they are.
-    pub(crate) fn flip(&mut self) {
-        self.hand = -self.hand;
-        for e in self.elements.iter_mut() {
-            e.fs_n = -e.fs_n;
         }
     }
 

@@ -2,20 +2,11 @@
 //! ks = kn/kr and slip |Fs| ≤ μ·Fn, optional rolling resistance |Mr| ≤ μr·R̃·Fn.
 //! Acts only while the balls overlap.
 
-use serde::{Deserialize, Serialize};
+pub use crate::dem::record_state::ContactState;
 
 use crate::dem::geometry::{to_tangent_plane, PairGeom};
 use crate::dem::Vec3;
 use crate::params::MicroParams;
-
-/// History of one contact: shear force and rolling moment on ball 2. `repr(C)`: the vector
-/// bond kernel reads a bond record's fields as runs of f64 (soa_kernel.rs checks offsets).
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct ContactState {
-    pub fs: Vec3,
-    pub mr: Vec3,
-}
 
 /// Parameters of the linear contact law.
 #[derive(Clone, Copy, Debug)]

@@ -4,8 +4,9 @@
 //!
 //! Each contact is split as in YADE: geometry (`PairGeom`, shared by all laws) → the law's
 //! parameters (built once per step from `MicroParams`) → the force law (`RecordLaw::update`
-//! on the record's state). A new law is its file, a `LawKind` variant, a field in `Laws` and
-//! one line in `with_law!`; the kernels, time step, energy and export follow.
+//! on the record's state). A new law is its file, a `LawKind` variant (and any state it
+//! keeps, in `record_state.rs`), a field in `Laws` and one line in `with_law!`; the
+//! kernels, time step, energy and export follow.
 
 pub mod closing_bond;
 pub mod contact_bond;
@@ -14,57 +15,19 @@ pub mod gapped_contact;
 pub mod linear_contact;
 pub mod parallel_bond;
 
-use serde::{Deserialize, Serialize};
-
 use super::bond::Bond;
 use super::crack::CrackMode;
 use super::geometry::PairGeom;
 use super::Vec3;
-use crate::params::{BondKind, MicroParams};
-use closing_bond::{ClosingBondLaw, ClosureState};
+use crate::params::MicroParams;
+use closing_bond::ClosingBondLaw;
 use contact_bond::ContactBondLaw;
-use flat_joint::{FlatJointLaw, FlatJointState};
+use flat_joint::FlatJointLaw;
 use gapped_contact::GappedContactLaw;
 use linear_contact::LinearContact;
 use parallel_bond::ParallelBondLaw;
 
-/// The law of a pair record. The variant order is the snapshot encoding (bincode writes
-/// the index): append new laws at the end.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum LawKind {
-    Parallel,
-    Contact,
-    FlatJoint,
-    Gapped,
-    /// A parallel bond across a crack whose compression starts past a gap (closing_bond.rs).
-    ClosingBond,
-}
-
-impl LawKind {
-    /// The record law that genesis installs for these parameters: the `bond_kind`'s, a
-    /// parallel bond with a closure gap as a closing bond.
-    pub fn of_params(p: &MicroParams) -> LawKind {
-        match p.bond_kind {
-            BondKind::Parallel if p.closure_gap_ratio > 0.0 => LawKind::ClosingBond,
-            BondKind::Parallel => LawKind::Parallel,
-            BondKind::Contact => LawKind::Contact,
-            BondKind::FlatJoint => LawKind::FlatJoint,
-        }
-    }
-
-    /// Does a record of this law carry a `LawState` after the shared fields (snapshot
-    /// encoding)?
-    pub(crate) fn has_state(self) -> bool {
-        matches!(self, LawKind::FlatJoint | LawKind::ClosingBond)
-    }
-}
-
-/// Law-owned state beyond the shared record fields, for the laws that need it.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub enum LawState {
-    FlatJoint(FlatJointState),
-    Closure(ClosureState),
-}
+pub use super::record_state::{LawKind, LawState};
 
 /// A law that lives on a pair record. Forces and moments act on ball j (ball i gets the
 /// opposite force; the torques are placed by `interaction::output`).
