@@ -3,6 +3,7 @@
 //! averaged over sample seeds, checkpointed, observed and reported.
 
 pub mod cli;
+pub mod config;
 pub mod dem_backend;
 pub mod driver;
 pub mod evaluate;

@@ -4,7 +4,7 @@
 
 use anyhow::{bail, Result};
 
-use super::driver::{friction_tests, full_tests, DriverConfig, Targets};
+use super::config::{friction_tests, full_tests, DriverConfig, Targets};
 use super::knob::Knob;
 use super::problems::{Quantity, Target};
 use super::virtual_tests::VirtualTest;
