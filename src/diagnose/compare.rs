@@ -8,7 +8,9 @@ use serde::{Deserialize, Serialize};
 use super::noise::{self, Scatter};
 use crate::calibrate::{TestStats, VirtualTest};
 use crate::measured::curve::toe_ratio;
-use crate::measured::{fit_mohr_coulomb, CompressionKind, Curve, LabData, MacroProps};
+use crate::measured::{
+    fit_mohr_coulomb, CompressionKind, CompressionTest, Curve, LabData, MacroProps,
+};
 
 /// One measured quantity against the model.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -216,53 +218,59 @@ fn find<'a>(stats: &'a [TestStats], t: &VirtualTest) -> Option<&'a TestStats> {
     stats.iter().find(|s| &s.test == t)
 }
 
-/// Builder of observations: measured side fixed, the model side per seed.
-struct Acc<'a> {
-    out: Vec<Observation>,
-    n_seeds: usize,
-    _v: std::marker::PhantomData<&'a ()>,
+/// One observation before its noise and score: the measured side and the model's seeds.
+struct Reading {
+    id: String,
+    kind: &'static str,
+    label: String,
+    unit: &'static str,
+    measured: f64,
+    lab_sd: f64,
+    lab_source: String,
+    simulated: f64,
+    per_seed: Vec<f64>,
+    rows: Vec<String>,
+    sigma3_mpa: Option<f64>,
+    /// Floor under the model's seed std (`Pooled`).
+    model_floor: f64,
 }
 
-impl Acc<'_> {
-    #[allow(clippy::too_many_arguments)]
-    fn push(
-        &mut self,
-        id: String,
-        kind: &str,
-        label: String,
-        unit: &str,
-        measured: f64,
-        lab_sd: f64,
-        lab_source: String,
-        simulated: f64,
-        per_seed: Vec<f64>,
-        rows: Vec<String>,
-        sigma3_mpa: Option<f64>,
-        model_floor: f64,
-    ) {
-        let fin: Vec<f64> = per_seed.iter().cloned().filter(|v| v.is_finite()).collect();
+/// Builder of observations: measured side fixed, the model side per seed.
+struct Acc {
+    out: Vec<Observation>,
+    n_seeds: usize,
+}
+
+impl Acc {
+    fn push(&mut self, r: Reading) {
+        let fin: Vec<f64> = r
+            .per_seed
+            .iter()
+            .cloned()
+            .filter(|v| v.is_finite())
+            .collect();
         let model_sd = crate::stats::mean_std(&fin)
             .and_then(|m| m.1)
             .unwrap_or(0.0)
-            .max(model_floor);
-        let noise = noise::combined(lab_sd * lab_sd, model_sd, self.n_seeds);
-        let score = noise::z_score(simulated, measured, noise);
+            .max(r.model_floor);
+        let noise = noise::combined(r.lab_sd * r.lab_sd, model_sd, self.n_seeds);
+        let score = noise::z_score(r.simulated, r.measured, noise);
         self.out.push(Observation {
-            id,
-            kind: kind.into(),
-            label,
-            unit: unit.into(),
-            measured,
-            lab_sd,
-            lab_source,
-            simulated,
-            per_seed,
+            id: r.id,
+            kind: r.kind.into(),
+            label: r.label,
+            unit: r.unit.into(),
+            measured: r.measured,
+            lab_sd: r.lab_sd,
+            lab_source: r.lab_source,
+            simulated: r.simulated,
+            per_seed: r.per_seed,
             model_sd,
             noise,
             score,
             flagged: score.abs() > noise::Z_THRESHOLD,
-            rows,
-            sigma3_mpa,
+            rows: r.rows,
+            sigma3_mpa: r.sigma3_mpa,
         });
     }
 }
@@ -361,153 +369,222 @@ fn pooled(stats: &[TestStats]) -> Pooled {
     }
 }
 
+/// What the steps of `observe` share: both sides, and what more than one step reads.
+struct Sides<'a> {
+    view: &'a LabView,
+    stats: &'a [TestStats],
+    /// Seeds per test.
+    n: usize,
+    /// Specimen COV of compression peaks (`LabView::strength_cov`).
+    cov: f64,
+    pooled: Pooled,
+    braz: Option<&'a TestStats>,
+    /// Brazilian T of each disc, MPa, and their scatter.
+    t_vals: Vec<f64>,
+    t_sc: Scatter,
+    ucs_test: Option<&'a TestStats>,
+    ucs_rows: Vec<String>,
+    ucs_vals: Vec<f64>,
+    /// The conventional (UCS and triaxial) rows, which the envelope is fitted to.
+    conv: Vec<&'a CompressionTest>,
+    /// Mohr–Coulomb (C0, q): the lab's, the model's per seed and of its seed means.
+    lab_line: Option<(f64, f64)>,
+    seed_lines: Vec<Option<(f64, f64)>>,
+    mean_line: Option<(f64, f64)>,
+}
+
 /// Every observation of `view` against one evaluation (`stats` over `view.tests`).
 pub fn observe(view: &LabView, stats: &[TestStats]) -> Vec<Observation> {
-    let lab = &view.lab;
-    let n = stats.first().map_or(0, |s| s.peak_mpa.values.len());
-    let pooled = pooled(stats);
+    let sides = Sides::new(view, stats);
     let mut acc = Acc {
         out: Vec::new(),
-        n_seeds: n,
-        _v: std::marker::PhantomData,
+        n_seeds: sides.n,
     };
-    let cov = view.strength_cov;
-    // --- per row: every compression test at its own stresses
-    for t in &lab.compression {
-        let vt = test_of(t.kind, t.sigma3_mpa, t.sigma2_mpa);
-        let Some(s) = find(stats, &vt) else { continue };
-        let (kind, label) = match t.kind {
-            CompressionKind::Ucs => ("ucs", format!("UCS of {}", t.id)),
-            CompressionKind::Triaxial => (
-                "triaxial",
-                format!("peak σ1 of {} (σ3 = {} MPa)", t.id, t.sigma3_mpa),
-            ),
-            CompressionKind::TrueTriaxial => (
-                "true_triaxial",
-                format!(
-                    "peak σ1 of {} (σ2 = {}, σ3 = {} MPa)",
-                    t.id, t.sigma2_mpa, t.sigma3_mpa
-                ),
-            ),
-        };
-        acc.push(
-            t.id.clone(),
-            kind,
-            label,
-            "MPa",
-            t.sigma1_peak_mpa,
-            cov * t.sigma1_peak_mpa,
-            view.strength_cov_source.clone(),
-            s.peak_mpa.mean,
-            s.peak_mpa.values.clone(),
-            vec![t.id.clone()],
-            Some(t.sigma3_mpa),
-            pooled.peak_cov * s.peak_mpa.mean,
-        );
-    }
-    // --- Brazilian discs
-    let braz = find(stats, &VirtualTest::brazilian());
-    let t_vals: Vec<f64> = lab.brazilian.iter().map(|b| b.tensile_mpa()).collect();
-    let t_sc = Scatter::of(&t_vals, Some(noise::ASSUMED_COV_TENSILE), None);
-    if let Some(s) = braz {
-        for (b, &tv) in lab.brazilian.iter().zip(&t_vals) {
-            acc.push(
-                b.id.clone(),
-                "brazilian",
-                format!("Brazilian σt of {}", b.id),
-                "MPa",
-                tv,
-                t_sc.sd,
-                t_sc.source.clone(),
-                s.peak_mpa.mean,
-                s.peak_mpa.values.clone(),
-                vec![b.id.clone()],
-                None,
-                0.0,
-            );
-        }
-    }
-    let ucs_rows: Vec<String> = lab.ucs_tests().map(|t| t.id.clone()).collect();
-    let ucs_vals: Vec<f64> = lab.ucs_tests().map(|t| t.sigma1_peak_mpa).collect();
-    let ucs_test = find(stats, &VirtualTest::ucs());
-    // --- means and their ratio
-    if let (Some(s), false) = (ucs_test, ucs_vals.is_empty()) {
-        let m = mean(&ucs_vals);
-        let sd = cov * m / (ucs_vals.len() as f64).sqrt();
-        acc.push(
-            "ucs_mean".into(),
-            "ucs_mean",
-            format!("mean UCS ({} specimens)", ucs_vals.len()),
-            "MPa",
-            m,
-            sd,
-            view.strength_cov_source.clone(),
-            s.peak_mpa.mean,
-            s.peak_mpa.values.clone(),
-            ucs_rows.clone(),
-            Some(0.0),
-            pooled.peak_cov * s.peak_mpa.mean,
-        );
-    }
-    let braz_rows: Vec<String> = lab.brazilian.iter().map(|b| b.id.clone()).collect();
-    if let Some(s) = braz {
-        let m = mean(&t_vals);
-        let se = t_sc.sd / (t_vals.len() as f64).sqrt();
-        acc.push(
-            "tensile_mean".into(),
-            "tensile_mean",
-            format!("mean Brazilian T ({} discs)", t_vals.len()),
-            "MPa",
-            m,
-            se,
-            t_sc.source.clone(),
-            s.peak_mpa.mean,
-            s.peak_mpa.values.clone(),
-            braz_rows.clone(),
-            None,
-            0.0,
-        );
-        if let (Some(u), false) = (ucs_test, ucs_vals.is_empty()) {
-            let (mu, mt) = (mean(&ucs_vals), m);
-            let rel = ((cov / (ucs_vals.len() as f64).sqrt()).powi(2) + (se / mt).powi(2)).sqrt();
-            let per: Vec<f64> = u
-                .peak_mpa
-                .values
+    sides.rows(&mut acc);
+    sides.discs(&mut acc);
+    sides.means(&mut acc);
+    sides.envelope(&mut acc);
+    sides.sigma2_effect(&mut acc);
+    sides.elastic(&mut acc);
+    sides.curve_shapes(&mut acc);
+    acc.out
+}
+
+impl<'a> Sides<'a> {
+    fn new(view: &'a LabView, stats: &'a [TestStats]) -> Sides<'a> {
+        let lab = &view.lab;
+        let n = stats.first().map_or(0, |s| s.peak_mpa.values.len());
+        let t_vals: Vec<f64> = lab.brazilian.iter().map(|b| b.tensile_mpa()).collect();
+        let t_sc = Scatter::of(&t_vals, Some(noise::ASSUMED_COV_TENSILE), None);
+        let (seed_lines, mean_line) = model_lines(stats, n);
+        Sides {
+            view,
+            stats,
+            n,
+            cov: view.strength_cov,
+            pooled: pooled(stats),
+            braz: find(stats, &VirtualTest::brazilian()),
+            t_vals,
+            t_sc,
+            ucs_test: find(stats, &VirtualTest::ucs()),
+            ucs_rows: lab.ucs_tests().map(|t| t.id.clone()).collect(),
+            ucs_vals: lab.ucs_tests().map(|t| t.sigma1_peak_mpa).collect(),
+            conv: lab
+                .compression
                 .iter()
-                .zip(&s.peak_mpa.values)
-                .map(|(a, b)| a / b)
-                .collect();
-            acc.push(
-                "ucs_over_t".into(),
-                "ucs_over_t",
-                "UCS / T".into(),
-                "–",
-                mu / mt,
-                rel * mu / mt,
-                "delta method on the two means".into(),
-                u.peak_mpa.mean / s.peak_mpa.mean,
-                per,
-                ucs_rows.iter().chain(&braz_rows).cloned().collect(),
-                None,
-                0.0,
-            );
+                .filter(|t| t.kind != CompressionKind::TrueTriaxial)
+                .collect(),
+            lab_line: view.macros.mohr_coulomb.as_ref().map(|f| (f.c0_mpa, f.q)),
+            seed_lines,
+            mean_line,
         }
     }
-    // --- the envelope: c and φ, lab side bootstrapped from the per-row scatter
-    let conv: Vec<&crate::measured::CompressionTest> = lab
-        .compression
-        .iter()
-        .filter(|t| t.kind != CompressionKind::TrueTriaxial)
-        .collect();
-    let lab_line = view.macros.mohr_coulomb.as_ref().map(|f| (f.c0_mpa, f.q));
-    let (seed_lines, mean_line) = model_lines(stats, n);
-    if let (Some(ll), Some(ml)) = (lab_line, mean_line) {
+
+    /// Per row: every compression test at its own stresses.
+    fn rows(&self, acc: &mut Acc) {
+        for t in &self.view.lab.compression {
+            let vt = test_of(t.kind, t.sigma3_mpa, t.sigma2_mpa);
+            let Some(s) = find(self.stats, &vt) else {
+                continue;
+            };
+            let (kind, label) = match t.kind {
+                CompressionKind::Ucs => ("ucs", format!("UCS of {}", t.id)),
+                CompressionKind::Triaxial => (
+                    "triaxial",
+                    format!("peak σ1 of {} (σ3 = {} MPa)", t.id, t.sigma3_mpa),
+                ),
+                CompressionKind::TrueTriaxial => (
+                    "true_triaxial",
+                    format!(
+                        "peak σ1 of {} (σ2 = {}, σ3 = {} MPa)",
+                        t.id, t.sigma2_mpa, t.sigma3_mpa
+                    ),
+                ),
+            };
+            acc.push(Reading {
+                id: t.id.clone(),
+                kind,
+                label,
+                unit: "MPa",
+                measured: t.sigma1_peak_mpa,
+                lab_sd: self.cov * t.sigma1_peak_mpa,
+                lab_source: self.view.strength_cov_source.clone(),
+                simulated: s.peak_mpa.mean,
+                per_seed: s.peak_mpa.values.clone(),
+                rows: vec![t.id.clone()],
+                sigma3_mpa: Some(t.sigma3_mpa),
+                model_floor: self.pooled.peak_cov * s.peak_mpa.mean,
+            });
+        }
+    }
+
+    /// The Brazilian discs, one by one.
+    fn discs(&self, acc: &mut Acc) {
+        let Some(s) = self.braz else { return };
+        for (b, &tv) in self.view.lab.brazilian.iter().zip(&self.t_vals) {
+            acc.push(Reading {
+                id: b.id.clone(),
+                kind: "brazilian",
+                label: format!("Brazilian σt of {}", b.id),
+                unit: "MPa",
+                measured: tv,
+                lab_sd: self.t_sc.sd,
+                lab_source: self.t_sc.source.clone(),
+                simulated: s.peak_mpa.mean,
+                per_seed: s.peak_mpa.values.clone(),
+                rows: vec![b.id.clone()],
+                sigma3_mpa: None,
+                model_floor: 0.0,
+            });
+        }
+    }
+
+    /// The mean UCS, the mean Brazilian T, and their ratio.
+    fn means(&self, acc: &mut Acc) {
+        let ucs_vals = &self.ucs_vals;
+        if let (Some(s), false) = (self.ucs_test, ucs_vals.is_empty()) {
+            let m = mean(ucs_vals);
+            let sd = self.cov * m / (ucs_vals.len() as f64).sqrt();
+            acc.push(Reading {
+                id: "ucs_mean".into(),
+                kind: "ucs_mean",
+                label: format!("mean UCS ({} specimens)", ucs_vals.len()),
+                unit: "MPa",
+                measured: m,
+                lab_sd: sd,
+                lab_source: self.view.strength_cov_source.clone(),
+                simulated: s.peak_mpa.mean,
+                per_seed: s.peak_mpa.values.clone(),
+                rows: self.ucs_rows.clone(),
+                sigma3_mpa: Some(0.0),
+                model_floor: self.pooled.peak_cov * s.peak_mpa.mean,
+            });
+        }
+        let braz_rows: Vec<String> = self
+            .view
+            .lab
+            .brazilian
+            .iter()
+            .map(|b| b.id.clone())
+            .collect();
+        let Some(s) = self.braz else { return };
+        let t_vals = &self.t_vals;
+        let m = mean(t_vals);
+        let se = self.t_sc.sd / (t_vals.len() as f64).sqrt();
+        acc.push(Reading {
+            id: "tensile_mean".into(),
+            kind: "tensile_mean",
+            label: format!("mean Brazilian T ({} discs)", t_vals.len()),
+            unit: "MPa",
+            measured: m,
+            lab_sd: se,
+            lab_source: self.t_sc.source.clone(),
+            simulated: s.peak_mpa.mean,
+            per_seed: s.peak_mpa.values.clone(),
+            rows: braz_rows.clone(),
+            sigma3_mpa: None,
+            model_floor: 0.0,
+        });
+        let (Some(u), false) = (self.ucs_test, ucs_vals.is_empty()) else {
+            return;
+        };
+        let (mu, mt) = (mean(ucs_vals), m);
+        let rel = ((self.cov / (ucs_vals.len() as f64).sqrt()).powi(2) + (se / mt).powi(2)).sqrt();
+        let per: Vec<f64> = u
+            .peak_mpa
+            .values
+            .iter()
+            .zip(&s.peak_mpa.values)
+            .map(|(a, b)| a / b)
+            .collect();
+        acc.push(Reading {
+            id: "ucs_over_t".into(),
+            kind: "ucs_over_t",
+            label: "UCS / T".into(),
+            unit: "–",
+            measured: mu / mt,
+            lab_sd: rel * mu / mt,
+            lab_source: "delta method on the two means".into(),
+            simulated: u.peak_mpa.mean / s.peak_mpa.mean,
+            per_seed: per,
+            rows: self.ucs_rows.iter().chain(&braz_rows).cloned().collect(),
+            sigma3_mpa: None,
+            model_floor: 0.0,
+        });
+    }
+
+    /// The envelope: c and φ, the lab side bootstrapped from the per-row scatter.
+    fn envelope(&self, acc: &mut Acc) {
+        let (Some(ll), Some(ml)) = (self.lab_line, self.mean_line) else {
+            return;
+        };
+        let conv = &self.conv;
         let mut draw = noise::normals(17);
         let (mut cs, mut phis) = (Vec::new(), Vec::new());
         for _ in 0..noise::BOOTSTRAP_DRAWS {
             let pts: Vec<(f64, f64)> = conv
                 .iter()
-                .map(|t| (t.sigma3_mpa, t.sigma1_peak_mpa * (1.0 + cov * draw())))
+                .map(|t| (t.sigma3_mpa, t.sigma1_peak_mpa * (1.0 + self.cov * draw())))
                 .collect();
             if let Some(f) = fit_mohr_coulomb(&pts) {
                 cs.push(f.cohesion_mpa);
@@ -522,55 +599,63 @@ pub fn observe(view: &LabView, stats: &[TestStats]) -> Vec<Observation> {
         let rows: Vec<String> = conv.iter().map(|t| t.id.clone()).collect();
         let (lc, lp) = c_phi(ll.0, ll.1);
         let (mc, mp) = c_phi(ml.0, ml.1);
-        let per_c: Vec<f64> = seed_lines
+        let per_c: Vec<f64> = self
+            .seed_lines
             .iter()
             .map(|l| l.map_or(f64::NAN, |l| c_phi(l.0, l.1).0))
             .collect();
-        let per_p: Vec<f64> = seed_lines
+        let per_p: Vec<f64> = self
+            .seed_lines
             .iter()
             .map(|l| l.map_or(f64::NAN, |l| c_phi(l.0, l.1).1))
             .collect();
         let src = format!(
             "bootstrap of the {} peaks ({})",
             conv.len(),
-            view.strength_cov_source
+            self.view.strength_cov_source
         );
-        acc.push(
-            "cohesion".into(),
-            "cohesion",
-            "Mohr–Coulomb cohesion c".into(),
-            "MPa",
-            lc,
-            sd(&cs),
-            src.clone(),
-            mc,
-            per_c,
-            rows.clone(),
-            None,
-            0.0,
-        );
-        acc.push(
-            "friction_angle".into(),
-            "friction_angle",
-            "Mohr–Coulomb friction angle φ".into(),
-            "°",
-            lp,
-            sd(&phis),
-            src,
-            mp,
-            per_p,
+        acc.push(Reading {
+            id: "cohesion".into(),
+            kind: "cohesion",
+            label: "Mohr–Coulomb cohesion c".into(),
+            unit: "MPa",
+            measured: lc,
+            lab_sd: sd(&cs),
+            lab_source: src.clone(),
+            simulated: mc,
+            per_seed: per_c,
+            rows: rows.clone(),
+            sigma3_mpa: None,
+            model_floor: 0.0,
+        });
+        acc.push(Reading {
+            id: "friction_angle".into(),
+            kind: "friction_angle",
+            label: "Mohr–Coulomb friction angle φ".into(),
+            unit: "°",
+            measured: lp,
+            lab_sd: sd(&phis),
+            lab_source: src,
+            simulated: mp,
+            per_seed: per_p,
             rows,
-            None,
-            0.0,
-        );
+            sigma3_mpa: None,
+            model_floor: 0.0,
+        });
     }
-    // --- σ2 gain of the true-triaxial rows over each side's conventional line
-    let tt: Vec<&crate::measured::CompressionTest> = lab
-        .compression
-        .iter()
-        .filter(|t| t.kind == CompressionKind::TrueTriaxial)
-        .collect();
-    if let (false, Some(ll), Some(ml)) = (tt.is_empty(), lab_line, mean_line) {
+
+    /// The σ2 gain of the true-triaxial rows over each side's conventional line.
+    fn sigma2_effect(&self, acc: &mut Acc) {
+        let lab = &self.view.lab;
+        let tt: Vec<&CompressionTest> = lab
+            .compression
+            .iter()
+            .filter(|t| t.kind == CompressionKind::TrueTriaxial)
+            .collect();
+        let (false, Some(ll), Some(ml)) = (tt.is_empty(), self.lab_line, self.mean_line) else {
+            return;
+        };
+        let cov = self.cov;
         let lab_pts: Vec<(f64, f64)> = tt
             .iter()
             .map(|t| (t.sigma3_mpa, t.sigma1_peak_mpa))
@@ -578,7 +663,8 @@ pub fn observe(view: &LabView, stats: &[TestStats]) -> Vec<Observation> {
         let mut draw = noise::normals(29);
         let mut draws = Vec::new();
         for _ in 0..noise::BOOTSTRAP_DRAWS {
-            let c: Vec<(f64, f64)> = conv
+            let c: Vec<(f64, f64)> = self
+                .conv
                 .iter()
                 .map(|t| (t.sigma3_mpa, t.sigma1_peak_mpa * (1.0 + cov * draw())))
                 .collect();
@@ -592,194 +678,206 @@ pub fn observe(view: &LabView, stats: &[TestStats]) -> Vec<Observation> {
         }
         let tt_stats: Vec<&TestStats> = tt
             .iter()
-            .filter_map(|t| find(stats, &test_of(t.kind, t.sigma3_mpa, t.sigma2_mpa)))
+            .filter_map(|t| find(self.stats, &test_of(t.kind, t.sigma3_mpa, t.sigma2_mpa)))
             .collect();
-        if tt_stats.len() == tt.len() {
-            let per: Vec<f64> = (0..n)
-                .map(|i| match seed_lines[i] {
-                    Some(l) => sigma2_gain(
-                        &tt_stats
-                            .iter()
-                            .map(|s| (s.test.sigma3_mpa(), s.peak_mpa.values[i]))
-                            .collect::<Vec<_>>(),
-                        l,
-                    ),
-                    None => f64::NAN,
-                })
-                .collect();
-            let sim = sigma2_gain(
-                &tt_stats
-                    .iter()
-                    .map(|s| (s.test.sigma3_mpa(), s.peak_mpa.mean))
-                    .collect::<Vec<_>>(),
-                ml,
-            );
-            acc.push(
-                "sigma2_gain".into(),
-                "sigma2_gain",
-                format!(
-                    "σ2 effect: mean σ1 of the {} true-triaxial rows over the conventional envelope at their σ3, − 1",
-                    tt.len()
-                ),
-                "–",
-                sigma2_gain(&lab_pts, ll),
-                crate::stats::mean_std(&draws).and_then(|m| m.1).unwrap_or(f64::NAN),
-                format!("bootstrap of every peak ({})", view.strength_cov_source),
-                sim,
-                per,
-                lab.compression.iter().map(|t| t.id.clone()).collect(),
-                None,
-                0.0,
-            );
+        if tt_stats.len() != tt.len() {
+            return;
         }
-    }
-    // --- elastic constants
-    if let (Some(s), Some(e)) = (ucs_test, &view.macros.youngs_modulus_gpa) {
-        if let Some(me) = &s.youngs_modulus_gpa {
-            let sc = Scatter::of(&lab.youngs_modulus_gpa, Some(noise::ASSUMED_COV_E), None);
-            let sd = if e.n >= 2 {
-                e.std_or_zero().max(0.5 * noise::ASSUMED_COV_E * e.mean)
-            } else {
-                noise::ASSUMED_COV_E * e.mean
-            };
-            acc.push(
-                "youngs_modulus".into(),
-                "youngs_modulus",
-                format!(
-                    "Young's modulus E at 50 % of peak ({})",
-                    view.macros.elastic_source
+        let per: Vec<f64> = (0..self.n)
+            .map(|i| match self.seed_lines[i] {
+                Some(l) => sigma2_gain(
+                    &tt_stats
+                        .iter()
+                        .map(|s| (s.test.sigma3_mpa(), s.peak_mpa.values[i]))
+                        .collect::<Vec<_>>(),
+                    l,
                 ),
-                "GPa",
-                e.mean,
-                sd / (e.n as f64).sqrt(),
-                if e.n >= 2 {
-                    format!("{} values", e.n)
-                } else {
-                    sc.source
-                },
-                me.mean,
-                me.values.clone(),
-                vec!["E".into()],
-                None,
-                pooled.e_cov * me.mean,
-            );
-        }
-    }
-    if let (Some(s), Some(nu)) = (ucs_test, &view.macros.poisson_ratio) {
-        if let Some(mn) = &s.poisson_ratio {
-            let sd = if nu.n >= 2 {
-                nu.std_or_zero().max(0.5 * noise::ASSUMED_SD_NU)
-            } else {
-                noise::ASSUMED_SD_NU
-            };
-            acc.push(
-                "poisson_ratio".into(),
-                "poisson_ratio",
-                format!(
-                    "Poisson's ratio ν at 50 % of peak ({})",
-                    view.macros.elastic_source
-                ),
-                "–",
-                nu.mean,
-                sd / (nu.n as f64).sqrt(),
-                if nu.n >= 2 {
-                    format!("{} values", nu.n)
-                } else {
-                    format!("assumed ± {} (one value)", noise::ASSUMED_SD_NU)
-                },
-                mn.mean,
-                mn.values.clone(),
-                vec!["nu".into()],
-                None,
-                pooled.nu_sd,
-            );
-        }
-    }
-    // --- curve shapes: toe, strain at peak, E50 of every measured curve
-    let toes: Vec<f64> = view
-        .curves
-        .iter()
-        .filter_map(|c| toe_ratio(&c.curve))
-        .collect();
-    let toe_sc = Scatter::of(&toes, None, Some(noise::ASSUMED_SD_TOE));
-    let strains: Vec<f64> = view
-        .curves
-        .iter()
-        .filter(|c| c.test == VirtualTest::ucs())
-        .filter_map(|c| peak_strain_and_modulus(&c.curve).map(|r| r.0))
-        .collect();
-    let strain_cov = match Scatter::of(&strains, Some(noise::ASSUMED_COV_PEAK_STRAIN), None) {
-        s if strains.len() >= 2 => (s.sd / mean(&strains), s.source),
-        s => (noise::ASSUMED_COV_PEAK_STRAIN, s.source),
-    };
-    for c in &view.curves {
-        let Some(s) = find(stats, &c.test) else {
-            continue;
-        };
-        let rows = vec![format!("curve:{}", c.row)];
-        let sims = |f: &dyn Fn(&Curve) -> Option<f64>| -> (f64, Vec<f64>) {
-            let per: Vec<f64> = s
-                .outcomes
+                None => f64::NAN,
+            })
+            .collect();
+        let sim = sigma2_gain(
+            &tt_stats
                 .iter()
-                .map(|o| f(&o.curve).unwrap_or(f64::NAN))
-                .collect();
-            let fin: Vec<f64> = per.iter().cloned().filter(|v| v.is_finite()).collect();
-            (if fin.is_empty() { f64::NAN } else { mean(&fin) }, per)
-        };
-        if let Some(lt) = toe_ratio(&c.curve) {
-            let (m, per) = sims(&toe_ratio);
-            let sd = if toes.len() >= 2 {
-                toe_sc.sd
-            } else {
-                noise::ASSUMED_SD_TOE
-            };
-            acc.push(
-                format!("toe:{}", c.row),
-                "toe_ratio",
-                format!("toe of {}: initial tangent (0–10 % of peak) / E50", c.row),
-                "–",
-                lt,
-                sd,
-                toe_sc.source.clone(),
-                m,
-                per,
-                rows.clone(),
-                Some(c.test.sigma3_mpa()),
-                pooled.toe_sd,
-            );
+                .map(|s| (s.test.sigma3_mpa(), s.peak_mpa.mean))
+                .collect::<Vec<_>>(),
+            ml,
+        );
+        acc.push(Reading {
+            id: "sigma2_gain".into(),
+            kind: "sigma2_gain",
+            label: format!(
+                "σ2 effect: mean σ1 of the {} true-triaxial rows over the conventional envelope at their σ3, − 1",
+                tt.len()
+            ),
+            unit: "–",
+            measured: sigma2_gain(&lab_pts, ll),
+            lab_sd: crate::stats::mean_std(&draws).and_then(|m| m.1).unwrap_or(f64::NAN),
+            lab_source: format!("bootstrap of every peak ({})", self.view.strength_cov_source),
+            simulated: sim,
+            per_seed: per,
+            rows: lab.compression.iter().map(|t| t.id.clone()).collect(),
+            sigma3_mpa: None,
+            model_floor: 0.0,
+        });
+    }
+
+    /// The elastic constants E and ν.
+    fn elastic(&self, acc: &mut Acc) {
+        let view = self.view;
+        if let (Some(s), Some(e)) = (self.ucs_test, &view.macros.youngs_modulus_gpa) {
+            if let Some(me) = &s.youngs_modulus_gpa {
+                let sc = Scatter::of(
+                    &view.lab.youngs_modulus_gpa,
+                    Some(noise::ASSUMED_COV_E),
+                    None,
+                );
+                let sd = if e.n >= 2 {
+                    e.std_or_zero().max(0.5 * noise::ASSUMED_COV_E * e.mean)
+                } else {
+                    noise::ASSUMED_COV_E * e.mean
+                };
+                acc.push(Reading {
+                    id: "youngs_modulus".into(),
+                    kind: "youngs_modulus",
+                    label: format!(
+                        "Young's modulus E at 50 % of peak ({})",
+                        view.macros.elastic_source
+                    ),
+                    unit: "GPa",
+                    measured: e.mean,
+                    lab_sd: sd / (e.n as f64).sqrt(),
+                    lab_source: if e.n >= 2 {
+                        format!("{} values", e.n)
+                    } else {
+                        sc.source
+                    },
+                    simulated: me.mean,
+                    per_seed: me.values.clone(),
+                    rows: vec!["E".into()],
+                    sigma3_mpa: None,
+                    model_floor: self.pooled.e_cov * me.mean,
+                });
+            }
         }
-        if let Some((eps, e50)) = peak_strain_and_modulus(&c.curve) {
-            let (m, per) = sims(&|c: &Curve| peak_strain_and_modulus(c).map(|r| r.0));
-            acc.push(
-                format!("peak_strain:{}", c.row),
-                "peak_strain",
-                format!("axial strain at peak of {}", c.row),
-                "–",
-                eps,
-                strain_cov.0 * eps,
-                strain_cov.1.clone(),
-                m,
-                per,
-                rows.clone(),
-                Some(c.test.sigma3_mpa()),
-                0.0,
-            );
-            let (m, per) = sims(&|c: &Curve| peak_strain_and_modulus(c).map(|r| r.1));
-            acc.push(
-                format!("curve_modulus:{}", c.row),
-                "curve_modulus",
-                format!("tangent E at 50 % of peak of the {} curve", c.row),
-                "GPa",
-                e50,
-                noise::ASSUMED_COV_E * e50,
-                format!("assumed COV {:.0} %", noise::ASSUMED_COV_E * 100.0),
-                m,
-                per,
-                rows,
-                Some(c.test.sigma3_mpa()),
-                pooled.e_cov * m,
-            );
+        if let (Some(s), Some(nu)) = (self.ucs_test, &view.macros.poisson_ratio) {
+            if let Some(mn) = &s.poisson_ratio {
+                let sd = if nu.n >= 2 {
+                    nu.std_or_zero().max(0.5 * noise::ASSUMED_SD_NU)
+                } else {
+                    noise::ASSUMED_SD_NU
+                };
+                acc.push(Reading {
+                    id: "poisson_ratio".into(),
+                    kind: "poisson_ratio",
+                    label: format!(
+                        "Poisson's ratio ν at 50 % of peak ({})",
+                        view.macros.elastic_source
+                    ),
+                    unit: "–",
+                    measured: nu.mean,
+                    lab_sd: sd / (nu.n as f64).sqrt(),
+                    lab_source: if nu.n >= 2 {
+                        format!("{} values", nu.n)
+                    } else {
+                        format!("assumed ± {} (one value)", noise::ASSUMED_SD_NU)
+                    },
+                    simulated: mn.mean,
+                    per_seed: mn.values.clone(),
+                    rows: vec!["nu".into()],
+                    sigma3_mpa: None,
+                    model_floor: self.pooled.nu_sd,
+                });
+            }
         }
     }
-    acc.out
+
+    /// Curve shapes: the toe, the strain at peak and E50 of every measured curve.
+    fn curve_shapes(&self, acc: &mut Acc) {
+        let view = self.view;
+        let toes: Vec<f64> = view
+            .curves
+            .iter()
+            .filter_map(|c| toe_ratio(&c.curve))
+            .collect();
+        let toe_sc = Scatter::of(&toes, None, Some(noise::ASSUMED_SD_TOE));
+        let strains: Vec<f64> = view
+            .curves
+            .iter()
+            .filter(|c| c.test == VirtualTest::ucs())
+            .filter_map(|c| peak_strain_and_modulus(&c.curve).map(|r| r.0))
+            .collect();
+        let strain_cov = match Scatter::of(&strains, Some(noise::ASSUMED_COV_PEAK_STRAIN), None) {
+            s if strains.len() >= 2 => (s.sd / mean(&strains), s.source),
+            s => (noise::ASSUMED_COV_PEAK_STRAIN, s.source),
+        };
+        for c in &view.curves {
+            let Some(s) = find(self.stats, &c.test) else {
+                continue;
+            };
+            let rows = vec![format!("curve:{}", c.row)];
+            let sims = |f: &dyn Fn(&Curve) -> Option<f64>| -> (f64, Vec<f64>) {
+                let per: Vec<f64> = s
+                    .outcomes
+                    .iter()
+                    .map(|o| f(&o.curve).unwrap_or(f64::NAN))
+                    .collect();
+                let fin: Vec<f64> = per.iter().cloned().filter(|v| v.is_finite()).collect();
+                (if fin.is_empty() { f64::NAN } else { mean(&fin) }, per)
+            };
+            if let Some(lt) = toe_ratio(&c.curve) {
+                let (m, per) = sims(&toe_ratio);
+                let sd = if toes.len() >= 2 {
+                    toe_sc.sd
+                } else {
+                    noise::ASSUMED_SD_TOE
+                };
+                acc.push(Reading {
+                    id: format!("toe:{}", c.row),
+                    kind: "toe_ratio",
+                    label: format!("toe of {}: initial tangent (0–10 % of peak) / E50", c.row),
+                    unit: "–",
+                    measured: lt,
+                    lab_sd: sd,
+                    lab_source: toe_sc.source.clone(),
+                    simulated: m,
+                    per_seed: per,
+                    rows: rows.clone(),
+                    sigma3_mpa: Some(c.test.sigma3_mpa()),
+                    model_floor: self.pooled.toe_sd,
+                });
+            }
+            if let Some((eps, e50)) = peak_strain_and_modulus(&c.curve) {
+                let (m, per) = sims(&|c: &Curve| peak_strain_and_modulus(c).map(|r| r.0));
+                acc.push(Reading {
+                    id: format!("peak_strain:{}", c.row),
+                    kind: "peak_strain",
+                    label: format!("axial strain at peak of {}", c.row),
+                    unit: "–",
+                    measured: eps,
+                    lab_sd: strain_cov.0 * eps,
+                    lab_source: strain_cov.1.clone(),
+                    simulated: m,
+                    per_seed: per,
+                    rows: rows.clone(),
+                    sigma3_mpa: Some(c.test.sigma3_mpa()),
+                    model_floor: 0.0,
+                });
+                let (m, per) = sims(&|c: &Curve| peak_strain_and_modulus(c).map(|r| r.1));
+                acc.push(Reading {
+                    id: format!("curve_modulus:{}", c.row),
+                    kind: "curve_modulus",
+                    label: format!("tangent E at 50 % of peak of the {} curve", c.row),
+                    unit: "GPa",
+                    measured: e50,
+                    lab_sd: noise::ASSUMED_COV_E * e50,
+                    lab_source: format!("assumed COV {:.0} %", noise::ASSUMED_COV_E * 100.0),
+                    simulated: m,
+                    per_seed: per,
+                    rows,
+                    sigma3_mpa: Some(c.test.sigma3_mpa()),
+                    model_floor: self.pooled.e_cov * m,
+                });
+            }
+        }
+    }
 }
