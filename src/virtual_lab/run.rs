@@ -458,116 +458,25 @@ fn compression(
     let w = sp.walls;
     let world = &mut sp.world;
     world.prepare()?;
-    let (s2, s3) = test.lateral_stresses_pa();
-    let confined = !matches!(test, TestSpec::Ucs);
-    let dt = world.dt_s();
-    let h_init = sep(world, w[4], w[5], 2);
-    let vmax = 20.0 * rate * h_init / dt;
+    let (_, s3) = test.lateral_stresses_pa();
     let steps0 = world.steps();
     let budget = opts.max_steps;
-
-    if confined {
-        // Stage 1: hydrostatic to σ3; stage 2: σ1 = σ2 raised to σ2.
-        servo(world, &w, s3, opts.servo_chi, vmax);
-        let targets: Vec<(usize, f64)> = w.iter().map(|&i| (i, s3)).collect();
-        converge(world, &targets, budget / 4, "hydrostatic stage to σ3")?;
-        if s2 > s3 {
-            servo(world, &[w[2], w[3], w[4], w[5]], s2, opts.servo_chi, vmax);
-            let mut targets: Vec<(usize, f64)> = vec![(w[0], s3), (w[1], s3)];
-            targets.extend([w[2], w[3], w[4], w[5]].map(|i| (i, s2)));
-            // Half the budget: with σ3 = 0 the x faces are free and a specimen near its
-            // biaxial strength settles slowly (σ2 = 4.512 MPa, L/Dmin 10, seed 3: 75,650
-            // steps, where a quarter of the campaign's budget, 75,000, failed it).
-            converge(world, &targets, budget / 2, "raising σ1 = σ2 to σ2")?;
-        }
-    } else {
-        // Lateral faces free.
-        for &i in &w[0..4] {
-            world.disable_wall(i);
-        }
-        if opts.seat_stress_pa > 0.0 {
-            let seat = opts.seat_stress_pa;
-            servo(world, &w[4..6], seat, opts.servo_chi, vmax);
-            converge(
-                world,
-                &[(w[4], seat), (w[5], seat)],
-                budget / 4,
-                "seating the platens",
-            )?;
-        }
-    }
+    lateral_stage(world, &w, test, opts, rate)?;
 
     // Axial stage references.
     world.prepare()?;
     let dt = world.dt_s();
     let h0 = sep(world, w[4], w[5], 2);
     let speed = 0.5 * rate * h0 / dt;
-    // Rate schedule: fast while elastic (curve points at the same strain spacing).
-    // Curve points keep their strain spacing in every stage: a stage k times faster
-    // records every record_every / k steps.
-    let stage_of = |factor: f64| {
-        let every = ((record_every as f64 / factor).round() as u64).max(1);
-        (every, speed * record_every as f64 / every as f64)
-    };
-    let (fast, mid) = (
-        stage_of(opts.fast_elastic_factor),
-        stage_of(opts.mid_rate()),
-    );
-    // (steps per curve point, platen speed) of a stage.
-    let stage_run = |stage: Stage| match stage {
-        Stage::Fast => fast,
-        Stage::Mid => mid,
-        Stage::Set => (record_every, speed),
-    };
-    let set_stage = |world: &mut World, stage: Stage| {
-        for &i in &w[4..6] {
-            world.walls_mut()[i].control = WallControl::Velocity {
-                speed_m_s: stage_run(stage).1,
-            };
-        }
-    };
+    let schedule = Schedule::new(opts, record_every, speed);
     let mut stage = if opts.fast_elastic_factor > 1.0 {
         Stage::Fast
     } else {
         Stage::Set
     };
-    set_stage(world, stage);
+    schedule.set(world, &w, stage);
     let bonds0 = world.num_bonds().max(1);
-    let rmin = sp_rmin(world);
-    let (faces, wx0, wy0, area0) = if confined {
-        (
-            None,
-            sep(world, w[0], w[1], 0),
-            sep(world, w[2], w[3], 1),
-            0.0,
-        )
-    } else {
-        let depth = 2.0 * rmin;
-        let sets = [
-            face_set(world, 0, false, depth),
-            face_set(world, 0, true, depth),
-            face_set(world, 1, false, depth),
-            face_set(world, 1, true, depth),
-        ];
-        let idx = id_index(world);
-        let wx0 = mean_coord(world, &idx, &sets[1], 0) - mean_coord(world, &idx, &sets[0], 0);
-        let wy0 = mean_coord(world, &idx, &sets[3], 1) - mean_coord(world, &idx, &sets[2], 1);
-        let (xl, xh) = ball_extent(world, 0);
-        let (yl, yh) = ball_extent(world, 1);
-        (Some(sets), wx0, wy0, (xh - xl) * (yh - yl))
-    };
-    let centre_xy = if confined {
-        [
-            0.5 * (world.walls()[w[0]].point[0] + world.walls()[w[1]].point[0]),
-            0.5 * (world.walls()[w[2]].point[1] + world.walls()[w[3]].point[1]),
-        ]
-    } else {
-        let (xl, xh) = ball_extent(world, 0);
-        let (yl, yh) = ball_extent(world, 1);
-        [0.5 * (xl + xh), 0.5 * (yl + yh)]
-    };
-    let sphere_r = opts.sphere_radius_fraction * 0.5 * h0.min(wx0).min(wy0);
-    let core = CoreStrain::new(world, CORE_DEPTH_DMIN * 2.0 * rmin);
+    let gauges = Gauges::new(world, &w, !matches!(test, TestSpec::Ucs), opts, h0);
 
     let mut rule = StopRule::new(opts.stop_fraction, opts.max_axial_strain, 1e-4);
     let mut curve = vec![];
@@ -586,60 +495,9 @@ fn compression(
     let three_stage = opts.mid_rate() > 1.0;
     let stop;
     loop {
-        let h = sep(world, w[4], w[5], 2);
-        let ez = (h0 - h) / h0;
-        let (ex, ey) = match &faces {
-            None => (
-                (wx0 - sep(world, w[0], w[1], 0)) / wx0,
-                (wy0 - sep(world, w[2], w[3], 1)) / wy0,
-            ),
-            Some(sets) => {
-                let idx = id_index(world);
-                let wx =
-                    mean_coord(world, &idx, &sets[1], 0) - mean_coord(world, &idx, &sets[0], 0);
-                let wy =
-                    mean_coord(world, &idx, &sets[3], 1) - mean_coord(world, &idx, &sets[2], 1);
-                ((wx0 - wx) / wx0, (wy0 - wy) / wy0)
-            }
-        };
-        let (ax, ay) = if confined {
-            (sep(world, w[0], w[1], 0), sep(world, w[2], w[3], 1))
-        } else {
-            (0.0, 0.0)
-        };
-        let area = if confined { ax * ay } else { area0 };
-        let fz = 0.5 * (world.wall_force_n(w[4]) + world.wall_force_n(w[5]));
-        let (sx, sy) = if confined {
-            (
-                0.5 * (world.wall_force_n(w[0]) + world.wall_force_n(w[1])) / (ay * h),
-                0.5 * (world.wall_force_n(w[2]) + world.wall_force_n(w[3])) / (ax * h),
-            )
-        } else {
-            (0.0, 0.0)
-        };
-        let zc = 0.5 * (world.walls()[w[4]].point[2] + world.walls()[w[5]].point[2]);
-        let m = world.sphere_stress_pa(
-            crate::dem::Vec3::new(centre_xy[0], centre_xy[1], zc),
-            sphere_r,
-        );
         take_cracks(world, &mut seen, &mut cracks, &mut counts);
-        let p = CurvePoint {
-            step: world.steps() - steps0,
-            axial_strain: ez,
-            strain_x: ex,
-            strain_y: ey,
-            lateral_strain: 0.5 * (ex + ey),
-            axial_stress_pa: fz / area,
-            stress_x_pa: sx,
-            stress_y_pa: sy,
-            sphere_axial_pa: m[(2, 2)],
-            sphere_x_pa: m[(0, 0)],
-            sphere_y_pa: m[(1, 1)],
-            cracks_tension: counts.tension,
-            cracks_shear: counts.shear,
-            platen_force_n: fz,
-            core_strain: core.as_ref().map_or([0.0; 3], |c| c.strains(world)),
-        };
+        let p = gauges.point(world, &w, world.steps() - steps0, &counts);
+        let ez = p.axial_strain;
         curve.push(p);
         pb.set(ez);
         vtk.maybe(world, ez, false)?;
@@ -658,32 +516,19 @@ fn compression(
             stop = StopReason::StepLimit;
             break;
         }
-        let next = match stage {
-            Stage::Fast => match fast_end(&curve, bonds0) {
-                None => Stage::Fast,
-                // The curve bent under σ3 > 0: damage spreads over a long hardening, and
-                // the middle stage measures the chord against the fast stage's (elastic)
-                // median.
-                Some(FastEnd::Bent) if three_stage && s3 > 0.0 => {
-                    elastic_chord = median_chord(&curve);
-                    Stage::Mid
-                }
-                // Bonds breaking while the curve is still straight mean a brittle sample near
-                // its peak (at L/Dmin 9 a middle stage there ran into the peak at 4× the
-                // rate and read it 12 % low), and without σ3 the curve bends only just
-                // before the peak (UCS at L/Dmin 30: the middle stage ran to the peak,
-                // +3.3 % against the constant rate): straight to the set rate.
-                Some(_) => Stage::Set,
-            },
-            Stage::Mid if leave_mid(&curve, elastic_chord) => Stage::Set,
-            s => s,
-        };
+        let next = next_stage(
+            stage,
+            &curve,
+            bonds0,
+            three_stage && s3 > 0.0,
+            &mut elastic_chord,
+        );
         if next != stage {
             stage = next;
-            set_stage(world, stage);
+            schedule.set(world, &w, stage);
         }
         world.set_strain_tag(ez);
-        world.cycle(stage_run(stage).0)?;
+        world.cycle(schedule.run(stage).0)?;
     }
     pb.finish_and_clear();
     let last = curve.last().map_or(0.0, |p| p.axial_strain);
@@ -698,6 +543,247 @@ fn compression(
         brazilian: false,
         vtk_files: vtk.files,
     })
+}
+
+/// The stages before the axial one: confined, hydrostatic to σ3, then σ1 = σ2 raised to σ2;
+/// unconfined, the lateral faces freed and the platens seated.
+fn lateral_stage(
+    world: &mut World,
+    w: &[usize; 6],
+    test: &TestSpec,
+    opts: &RunOptions,
+    rate: f64,
+) -> Result<()> {
+    let (s2, s3) = test.lateral_stresses_pa();
+    let dt = world.dt_s();
+    let h_init = sep(world, w[4], w[5], 2);
+    let vmax = 20.0 * rate * h_init / dt;
+    let budget = opts.max_steps;
+    if !matches!(test, TestSpec::Ucs) {
+        servo(world, w, s3, opts.servo_chi, vmax);
+        let targets: Vec<(usize, f64)> = w.iter().map(|&i| (i, s3)).collect();
+        converge(world, &targets, budget / 4, "hydrostatic stage to σ3")?;
+        if s2 > s3 {
+            servo(world, &[w[2], w[3], w[4], w[5]], s2, opts.servo_chi, vmax);
+            let mut targets: Vec<(usize, f64)> = vec![(w[0], s3), (w[1], s3)];
+            targets.extend([w[2], w[3], w[4], w[5]].map(|i| (i, s2)));
+            // Half the budget: with σ3 = 0 the x faces are free and a specimen near its
+            // biaxial strength settles slowly (σ2 = 4.512 MPa, L/Dmin 10, seed 3: 75,650
+            // steps, where a quarter of the campaign's budget, 75,000, failed it).
+            converge(world, &targets, budget / 2, "raising σ1 = σ2 to σ2")?;
+        }
+    } else {
+        for &i in &w[0..4] {
+            world.disable_wall(i);
+        }
+        if opts.seat_stress_pa > 0.0 {
+            let seat = opts.seat_stress_pa;
+            servo(world, &w[4..6], seat, opts.servo_chi, vmax);
+            converge(
+                world,
+                &[(w[4], seat), (w[5], seat)],
+                budget / 4,
+                "seating the platens",
+            )?;
+        }
+    }
+    Ok(())
+}
+
+/// The loading-rate schedule of the axial stage: (steps per curve point, platen speed) of
+/// each stage. Curve points keep their strain spacing in every stage: a stage k times
+/// faster records every record_every / k steps.
+struct Schedule {
+    fast: (u64, f64),
+    mid: (u64, f64),
+    set: (u64, f64),
+}
+
+impl Schedule {
+    fn new(opts: &RunOptions, record_every: u64, speed: f64) -> Schedule {
+        let stage_of = |factor: f64| {
+            let every = ((record_every as f64 / factor).round() as u64).max(1);
+            (every, speed * record_every as f64 / every as f64)
+        };
+        Schedule {
+            fast: stage_of(opts.fast_elastic_factor),
+            mid: stage_of(opts.mid_rate()),
+            set: (record_every, speed),
+        }
+    }
+
+    fn run(&self, stage: Stage) -> (u64, f64) {
+        match stage {
+            Stage::Fast => self.fast,
+            Stage::Mid => self.mid,
+            Stage::Set => self.set,
+        }
+    }
+
+    /// Drive both platens at the stage's speed.
+    fn set(&self, world: &mut World, w: &[usize; 6], stage: Stage) {
+        for &i in &w[4..6] {
+            world.walls_mut()[i].control = WallControl::Velocity {
+                speed_m_s: self.run(stage).1,
+            };
+        }
+    }
+}
+
+/// The rate stage after the curve's latest point. `bent_to_mid`: a fast stage that ends on
+/// the bend goes on to the middle stage (three stages, σ3 > 0), whose reference chord it
+/// sets.
+fn next_stage(
+    stage: Stage,
+    curve: &[CurvePoint],
+    bonds0: usize,
+    bent_to_mid: bool,
+    elastic_chord: &mut f64,
+) -> Stage {
+    match stage {
+        Stage::Fast => match fast_end(curve, bonds0) {
+            None => Stage::Fast,
+            // The curve bent under σ3 > 0: damage spreads over a long hardening, and
+            // the middle stage measures the chord against the fast stage's (elastic)
+            // median.
+            Some(FastEnd::Bent) if bent_to_mid => {
+                *elastic_chord = median_chord(curve);
+                Stage::Mid
+            }
+            // Bonds breaking while the curve is still straight mean a brittle sample near
+            // its peak (at L/Dmin 9 a middle stage there ran into the peak at 4× the
+            // rate and read it 12 % low), and without σ3 the curve bends only just
+            // before the peak (UCS at L/Dmin 30: the middle stage ran to the peak,
+            // +3.3 % against the constant rate): straight to the set rate.
+            Some(_) => Stage::Set,
+        },
+        Stage::Mid if leave_mid(curve, *elastic_chord) => Stage::Set,
+        s => s,
+    }
+}
+
+/// How the axial stage reads strains and stresses: confined, from the walls; unconfined,
+/// from the balls of the free lateral faces and the ball extent; the measurement sphere
+/// and the core's balls in both.
+struct Gauges {
+    confined: bool,
+    h0: f64,
+    /// The four lateral face sets (x low, x high, y low, y high) of an unconfined test.
+    faces: Option<[Vec<u32>; 4]>,
+    wx0: f64,
+    wy0: f64,
+    /// Loaded area of an unconfined test, m².
+    area0: f64,
+    centre_xy: [f64; 2],
+    sphere_r: f64,
+    core: Option<CoreStrain>,
+}
+
+impl Gauges {
+    fn new(world: &World, w: &[usize; 6], confined: bool, opts: &RunOptions, h0: f64) -> Gauges {
+        let rmin = sp_rmin(world);
+        let (faces, wx0, wy0, area0) = if confined {
+            (
+                None,
+                sep(world, w[0], w[1], 0),
+                sep(world, w[2], w[3], 1),
+                0.0,
+            )
+        } else {
+            let depth = 2.0 * rmin;
+            let sets = [
+                face_set(world, 0, false, depth),
+                face_set(world, 0, true, depth),
+                face_set(world, 1, false, depth),
+                face_set(world, 1, true, depth),
+            ];
+            let idx = id_index(world);
+            let wx0 = mean_coord(world, &idx, &sets[1], 0) - mean_coord(world, &idx, &sets[0], 0);
+            let wy0 = mean_coord(world, &idx, &sets[3], 1) - mean_coord(world, &idx, &sets[2], 1);
+            let (xl, xh) = ball_extent(world, 0);
+            let (yl, yh) = ball_extent(world, 1);
+            (Some(sets), wx0, wy0, (xh - xl) * (yh - yl))
+        };
+        let centre_xy = if confined {
+            [
+                0.5 * (world.walls()[w[0]].point[0] + world.walls()[w[1]].point[0]),
+                0.5 * (world.walls()[w[2]].point[1] + world.walls()[w[3]].point[1]),
+            ]
+        } else {
+            let (xl, xh) = ball_extent(world, 0);
+            let (yl, yh) = ball_extent(world, 1);
+            [0.5 * (xl + xh), 0.5 * (yl + yh)]
+        };
+        Gauges {
+            confined,
+            h0,
+            faces,
+            wx0,
+            wy0,
+            area0,
+            centre_xy,
+            sphere_r: opts.sphere_radius_fraction * 0.5 * h0.min(wx0).min(wy0),
+            core: CoreStrain::new(world, CORE_DEPTH_DMIN * 2.0 * rmin),
+        }
+    }
+
+    /// The curve point of the world as it stands, `step` steps into the test.
+    fn point(&self, world: &World, w: &[usize; 6], step: u64, counts: &CrackCounts) -> CurvePoint {
+        let (confined, h0, wx0, wy0) = (self.confined, self.h0, self.wx0, self.wy0);
+        let h = sep(world, w[4], w[5], 2);
+        let ez = (h0 - h) / h0;
+        let (ex, ey) = match &self.faces {
+            None => (
+                (wx0 - sep(world, w[0], w[1], 0)) / wx0,
+                (wy0 - sep(world, w[2], w[3], 1)) / wy0,
+            ),
+            Some(sets) => {
+                let idx = id_index(world);
+                let wx =
+                    mean_coord(world, &idx, &sets[1], 0) - mean_coord(world, &idx, &sets[0], 0);
+                let wy =
+                    mean_coord(world, &idx, &sets[3], 1) - mean_coord(world, &idx, &sets[2], 1);
+                ((wx0 - wx) / wx0, (wy0 - wy) / wy0)
+            }
+        };
+        let (ax, ay) = if confined {
+            (sep(world, w[0], w[1], 0), sep(world, w[2], w[3], 1))
+        } else {
+            (0.0, 0.0)
+        };
+        let area = if confined { ax * ay } else { self.area0 };
+        let fz = 0.5 * (world.wall_force_n(w[4]) + world.wall_force_n(w[5]));
+        let (sx, sy) = if confined {
+            (
+                0.5 * (world.wall_force_n(w[0]) + world.wall_force_n(w[1])) / (ay * h),
+                0.5 * (world.wall_force_n(w[2]) + world.wall_force_n(w[3])) / (ax * h),
+            )
+        } else {
+            (0.0, 0.0)
+        };
+        let zc = 0.5 * (world.walls()[w[4]].point[2] + world.walls()[w[5]].point[2]);
+        let m = world.sphere_stress_pa(
+            crate::dem::Vec3::new(self.centre_xy[0], self.centre_xy[1], zc),
+            self.sphere_r,
+        );
+        CurvePoint {
+            step,
+            axial_strain: ez,
+            strain_x: ex,
+            strain_y: ey,
+            lateral_strain: 0.5 * (ex + ey),
+            axial_stress_pa: fz / area,
+            stress_x_pa: sx,
+            stress_y_pa: sy,
+            sphere_axial_pa: m[(2, 2)],
+            sphere_x_pa: m[(0, 0)],
+            sphere_y_pa: m[(1, 1)],
+            cracks_tension: counts.tension,
+            cracks_shear: counts.shear,
+            platen_force_n: fz,
+            core_strain: self.core.as_ref().map_or([0.0; 3], |c| c.strains(world)),
+        }
+    }
 }
 
 /// The fast stage of the rate schedule ends when the chord modulus over the last
