@@ -5,6 +5,7 @@
 pub mod cli;
 pub mod genesis;
 pub mod performance;
+pub mod time_to_solution;
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
