@@ -2,9 +2,16 @@
 //! laboratory tests, run virtual true-triaxial tests with it, and fit the
 //! major intact-rock failure criteria to the strengths.
 //!
-//! Data flow (see `../shared/DESIGN.md`): `measured` → `calibrate` → `virtual_lab` →
-//! `dem`; `campaign` → strengths → `criteria` → `stability`. `dem` knows nothing of
-//! calibration; `criteria` knows nothing of DEM.
+//! Data flow: `measured` → `calibrate` → `virtual_lab` → `dem`; `campaign` → strengths →
+//! `criteria` → `stability`. `dem` knows nothing of calibration; `criteria` knows nothing of
+//! DEM. README.md ("What happens, in order", "Layout") walks through it; docs/ has a page
+//! per layer with its equations.
+//!
+//! Each command is a library function over a plain options struct that checks its own
+//! options (`calibrate::command`, `virtual_lab::command`, `campaign::command`,
+//! `stability::fit_command`, `stability::command`, `bench::command`, `diagnose::command`);
+//! the library has no command-line parser. The `rockfit` binary (src/main.rs, src/cli/) and
+//! the Python package (python/) fill those structs.
 
 pub mod bench;
 pub mod calibrate;

@@ -1,4 +1,7 @@
-//! The `rockfit` command line: a thin layer over the library.
+//! The `rockfit` command line: clap parses the arguments (src/cli/, one file per command)
+//! into the library's options, and the library checks and runs them.
+
+mod cli;
 
 use clap::{Parser, Subcommand};
 
@@ -19,41 +22,32 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Calibrate micro-parameters to a laboratory data file.
-    Calibrate(rockfit::calibrate::cli::Args),
+    Calibrate(cli::calibrate::Args),
     /// Run one virtual laboratory test.
-    Simulate(rockfit::virtual_lab::cli::Args),
+    Simulate(cli::simulate::Args),
     /// Run a true-triaxial campaign and fit criteria to its strengths.
-    Campaign(rockfit::campaign::cli::Args),
+    Campaign(cli::campaign::Args),
     /// Fit the failure criteria to a σ3, σ2, σ1 table and write a report.
-    Fit(rockfit::stability::fit_cli::Args),
+    Fit(cli::fit::Args),
     /// Stability studies of the criteria on a σ3, σ2, σ1 table.
-    Stability(rockfit::stability::cli::Args),
+    Stability(cli::stability::Args),
     /// Benchmark the DEM engine.
-    Bench(rockfit::bench::cli::Args),
+    Bench(cli::bench::Args),
     /// What the calibrated model gets wrong against a lab file, why, and the extension that fixes it.
-    Diagnose(DiagnoseCmd),
-}
-
-/// `rockfit diagnose`'s arguments and the lab file's plausibility checks.
-#[derive(clap::Args)]
-struct DiagnoseCmd {
-    #[command(flatten)]
-    args: rockfit::diagnose::cli::Args,
-    #[command(flatten)]
-    checks: rockfit::measured::LabChecks,
+    Diagnose(cli::diagnose::Args),
 }
 
 fn main() {
     let cli = Cli::parse();
     rockfit::progress::set_quiet(cli.quiet);
     let result = match cli.command {
-        Command::Calibrate(a) => rockfit::calibrate::cli::run(a),
-        Command::Simulate(a) => rockfit::virtual_lab::cli::run(a),
-        Command::Campaign(a) => rockfit::campaign::cli::run(a),
-        Command::Fit(a) => rockfit::stability::fit_cli::run(a),
-        Command::Stability(a) => rockfit::stability::cli::run(a),
-        Command::Bench(a) => rockfit::bench::cli::run(a),
-        Command::Diagnose(d) => rockfit::diagnose::cli::run(d.args, d.checks),
+        Command::Calibrate(a) => rockfit::calibrate::command::run(&a.into()),
+        Command::Simulate(a) => rockfit::virtual_lab::command::run(&a.into()),
+        Command::Campaign(a) => rockfit::campaign::command::run(&a.into()),
+        Command::Fit(a) => rockfit::stability::fit_command::run(&a.into()),
+        Command::Stability(a) => rockfit::stability::command::run(&a.into()),
+        Command::Bench(a) => rockfit::bench::command::run(&a.into()),
+        Command::Diagnose(a) => rockfit::diagnose::command::run(&a.into()),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

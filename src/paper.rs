@@ -1,5 +1,5 @@
 //! The paper's published figures that the reports compare against: the macro-properties of
-//! its PFC3D model with Table 4 and that model's size (../shared/DESIGN.md). One place, so
+//! its PFC3D model with Table 4 and that model's size (Mehranpour & Kulatilake 2016). One place, so
 //! the calibration and campaign reports quote the same numbers.
 
 /// UCS of the paper's model, MPa.

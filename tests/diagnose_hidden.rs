@@ -18,7 +18,7 @@ use std::path::{Path, PathBuf};
 use rayon::prelude::*;
 use rockfit::calibrate::dem_backend::DemLab;
 use rockfit::calibrate::{Outcome, VirtualLab, VirtualTest};
-use rockfit::diagnose::cli::{run_diagnosis, Args};
+use rockfit::diagnose::command::{run_diagnosis, DiagnoseOptions};
 use rockfit::diagnose::select::Select;
 use rockfit::params::{BondKind, MicroParams};
 use rockfit::virtual_lab::spec::TestSpec;
@@ -225,7 +225,7 @@ fn diagnose(c: &Case) -> (Vec<String>, rockfit::diagnose::report::Diagnosis) {
         std::fs::write(cal.join("params.json"), serde_json::to_string(b).unwrap()).unwrap();
         cal
     });
-    let args = Args {
+    let args = DiagnoseOptions {
         lab: labf,
         calibration,
         resolution: Some(c.res),
@@ -243,7 +243,7 @@ fn diagnose(c: &Case) -> (Vec<String>, rockfit::diagnose::report::Diagnosis) {
         threads: None,
         sample_cache: cache(),
         max_runs: None,
-        slurm: Default::default(),
+        ..Default::default()
     };
     let d = run_diagnosis(&args).unwrap();
     for f in [

@@ -8,7 +8,7 @@ use support::tmp;
 
 use std::process::Command;
 
-use rockfit::diagnose::cli::{run_diagnosis, Args};
+use rockfit::diagnose::command::{run_diagnosis, DiagnoseOptions};
 use rockfit::diagnose::select::Select;
 use rockfit::diagnose::LabView;
 use rockfit::measured::parse_lab;
@@ -147,7 +147,7 @@ fn a_killed_diagnosis_resumes_with_nothing_recomputed() {
         serde_json::to_string(&rockfit::params::MicroParams::paper_table4()).unwrap(),
     )
     .unwrap();
-    let mut a = Args {
+    let mut a = DiagnoseOptions {
         lab,
         calibration: Some(cal),
         resolution: Some(5.0),
@@ -162,7 +162,7 @@ fn a_killed_diagnosis_resumes_with_nothing_recomputed() {
         threads: Some(1),
         sample_cache: d.join("cache"),
         max_runs: Some(1),
-        slurm: Default::default(),
+        ..Default::default()
     };
     let e = run_diagnosis(&a).unwrap_err();
     assert!(rockfit::interrupt::Interrupted::is(&e), "{e:#}");

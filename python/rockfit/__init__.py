@@ -321,17 +321,25 @@ def _crack_arrays(cracks: Sequence[Mapping[str, Any]]) -> dict:
     }
 
 
-def _num(name: str, v: Any) -> str:
-    """A number as the command line's text (repr: the shortest exact form)."""
+def _num(name: str, v: Any) -> float:
+    """A number of an option (the library checks its range)."""
     if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
         raise TypeError(f"{name} must be a number, got {type(v).__name__}")
-    return repr(float(v)) if isinstance(v, (float, np.floating)) else str(int(v))
+    return float(v)
 
 
-def _int(name: str, v: Any) -> str:
+def _int(name: str, v: Any) -> int:
+    """A count or seed of an option: a whole number ≥ 0 (the library checks its range)."""
     if isinstance(v, bool) or not isinstance(v, (int, np.integer)):
         raise TypeError(f"{name} must be an integer, got {type(v).__name__}")
-    return str(int(v))
+    if v < 0:
+        raise ValueError(f"{name} must be a whole number ≥ 0, got {int(v)}")
+    return int(v)
+
+
+def _arg(v: Any) -> str:
+    """A checked option's value as the command line's text (repr: the shortest exact form)."""
+    return repr(float(v)) if isinstance(v, (float, np.floating)) else str(v)
 
 
 class _ParamsFile:
@@ -395,30 +403,24 @@ def simulate(
         raise TypeError(f"test must be one of {', '.join(TESTS)}, got {test!r}")
     if test not in TESTS:
         raise ValueError(f"unknown test {test!r} (one of: {', '.join(TESTS)})")
-    argv = [test, "--seed", _int("seed", seed)]
     confined = test in ("triaxial", "true-triaxial")
-    if confined or sigma3_mpa != 0.0:
-        argv += ["--sigma3-mpa", _num("sigma3_mpa", sigma3_mpa)]
     opts = {
-        "--sigma2-mpa": sigma2_mpa, "--resolution": resolution, "--size-mm": size_mm,
-        "--radius-ratio": radius_ratio, "--strain-per-step": strain_per_step,
-        "--density-scale": density_scale, "--max-strain": max_strain,
-        "--stop-fraction": stop_fraction, "--fast-elastic": fast_elastic,
-        "--mid-rate": mid_rate, "--seat-mpa": seat_mpa,
+        "sigma2_mpa": sigma2_mpa, "resolution": resolution, "size_mm": size_mm,
+        "radius_ratio": radius_ratio, "strain_per_step": strain_per_step,
+        "density_scale": density_scale, "max_strain": max_strain,
+        "stop_fraction": stop_fraction, "fast_elastic": fast_elastic,
+        "mid_rate": mid_rate, "seat_mpa": seat_mpa,
     }
-    for flag, v in opts.items():
-        if v is not None:
-            argv += [flag, _num(flag[2:].replace("-", "_"), v)]
+    opts = {k: _num(k, v) for k, v in opts.items() if v is not None}
+    if confined or sigma3_mpa != 0.0:
+        opts["sigma3_mpa"] = _num("sigma3_mpa", sigma3_mpa)
     if threads is not None:
-        argv += ["--threads", _int("threads", threads)]
-    if cache is None:
-        argv += ["--no-cache"]
-    else:
-        argv += ["--cache", os.fspath(cache)]
+        opts["threads"] = _int("threads", threads)
+    if cache is not None:
+        opts["cache"] = os.fspath(cache)
+    seed = _int("seed", seed)
     with _ParamsFile(params) as path:
-        if path is not None:
-            argv += ["--params", path]
-        s, c, k = _rockfit.simulate(argv, _progress(progress))
+        s, c, k = _rockfit.simulate(test, seed, params=path, progress=_progress(progress), **opts)
     return TestResult(json.loads(s), json.loads(c), json.loads(k))
 
 
@@ -570,7 +572,7 @@ def fit(
     if mode not in ("direct", "paper", "both"):
         raise ValueError(f"mode must be 'direct', 'paper' or 'both', got {mode!r}")
     path, triples = _table_args(sigma3, sigma2, sigma1)
-    data = json.loads(_rockfit.fit(path, triples, _criteria_list(criteria), int(_int("grid", grid)),
+    data = json.loads(_rockfit.fit(path, triples, _criteria_list(criteria), _int("grid", grid),
                                    sigma2_below_sigma3))
     return FitResult(data, mode)
 
@@ -589,7 +591,7 @@ def stability(
     sigma1=None,
     criteria: Optional[Iterable[str]] = None,
     *,
-    limited_lowest: int = 3,
+    limited_lowest: Optional[int] = None,
     k_folds: int = 5,
     bootstrap: int = 100,
     leave_one_out: bool = True,
@@ -603,9 +605,10 @@ def stability(
     bootstrap, and the ranking by predictive error. Table arguments as for :func:`fit`."""
     path, triples = _table_args(sigma3, sigma2, sigma1)
     data = json.loads(_rockfit.stability(
-        path, triples, _criteria_list(criteria), int(_int("grid", grid)), sigma2_below_sigma3,
-        int(_int("limited_lowest", limited_lowest)), int(_int("k_folds", k_folds)),
-        int(_int("bootstrap", bootstrap)), bool(leave_one_out), int(_int("seed", seed)),
+        path, triples, _criteria_list(criteria), _int("grid", grid), sigma2_below_sigma3,
+        None if limited_lowest is None else _int("limited_lowest", limited_lowest),
+        _int("k_folds", k_folds), _int("bootstrap", bootstrap), bool(leave_one_out),
+        _int("seed", seed),
         _progress(progress)))
     d = dict(data["report"])
     d["markdown"] = data["markdown"]
@@ -668,24 +671,33 @@ def calibrate(
     ``out`` (a rerun resumes from it), or, when ``out`` is None, to a temporary folder
     removed afterwards. Takes minutes to hours: Ctrl-C stops it (what finished stays in
     the checkpoint of ``out``)."""
-    argv = ["--lab", os.fspath(lab), "--resolution", _num("resolution", resolution),
-            "--seeds", _int("seeds", seeds), "--seed", _int("seed", seed),
-            "--tolerance", _num("tolerance", tolerance), "--max-iters", _int("max_iters", max_iters),
-            "--polish-iters", _int("polish_iters", polish_iters),
-            "--sample-cache", os.fspath(sample_cache)]
+    opts = dict(resolution=_num("resolution", resolution), seeds=_int("seeds", seeds),
+                seed=_int("seed", seed), tolerance=_num("tolerance", tolerance),
+                max_iters=_int("max_iters", max_iters),
+                polish_iters=_int("polish_iters", polish_iters),
+                sample_cache=os.fspath(sample_cache))
+    # the equivalent command line, which the report records (numbers as they were given)
+    argv = ["--lab", os.fspath(lab), "--resolution", _arg(resolution), "--seeds", _arg(seeds),
+            "--seed", _arg(seed), "--tolerance", _arg(tolerance), "--max-iters", _arg(max_iters),
+            "--polish-iters", _arg(polish_iters), "--sample-cache", opts["sample_cache"]]
     if model is not None:
-        argv += ["--model", str(model)]
+        opts["model"] = str(model)
+        argv += ["--model", opts["model"]]
     if strain_per_step is not None:
-        argv += ["--strain-per-step", _num("strain_per_step", strain_per_step)]
+        opts["strain_per_step"] = _num("strain_per_step", strain_per_step)
+        argv += ["--strain-per-step", _arg(strain_per_step)]
     if threads is not None:
-        argv += ["--threads", _int("threads", threads)]
+        opts["threads"] = _int("threads", threads)
+        argv += ["--threads", _arg(opts["threads"])]
     if fresh:
+        opts["fresh"] = True
         argv += ["--fresh"]
     with _OutDir(out, "rockfit_calibration_") as dir_, _ParamsFile(start) as start_path:
         argv += ["--out", dir_]
         if start_path is not None:
             argv += ["--start", start_path]
-        data = json.loads(_rockfit.calibrate(argv, _progress(progress)))
+        data = json.loads(_rockfit.calibrate(os.fspath(lab), dir_, command=argv, start=start_path,
+                                             progress=_progress(progress), **opts))
         data["params"] = json.loads(_rockfit.params_read(os.path.join(dir_, "params.json")))
         data["out"] = None if out is None else dir_
     return Calibration(data)
@@ -735,24 +747,35 @@ def diagnose(
     calibrated into OUT/base). Report and checkpoint go to ``out``, or, when None, to a
     temporary folder removed afterwards. ``select``: ``"auto"``, ``"all"`` or ``"none"``
     (name the causes only, no candidate calibrations)."""
-    argv = ["--lab", os.fspath(lab), "--seed", _int("seed", seed), "--select", str(select),
-            "--max-iters", _int("max_iters", max_iters),
-            "--polish-iters", _int("polish_iters", polish_iters),
-            "--sample-cache", os.fspath(sample_cache)]
+    opts = dict(seed=_int("seed", seed), select=str(select),
+                max_iters=_int("max_iters", max_iters),
+                polish_iters=_int("polish_iters", polish_iters),
+                sample_cache=os.fspath(sample_cache))
+    # the equivalent command line, which the report records
+    argv = ["--lab", os.fspath(lab)]
+    for k in ("seed", "select", "max_iters", "polish_iters", "sample_cache"):
+        argv += ["--" + k.replace("_", "-"), _arg(opts[k])]
     if calibration is not None:
-        argv += ["--calibration", os.fspath(calibration)]
+        opts["calibration"] = os.fspath(calibration)
+        argv += ["--calibration", opts["calibration"]]
     if resolution is not None:
-        argv += ["--resolution", _num("resolution", resolution)]
+        opts["resolution"] = _num("resolution", resolution)
+        argv += ["--resolution", _arg(resolution)]
     if seeds is not None:
-        argv += ["--seeds", _int("seeds", seeds)]
+        opts["seeds"] = _int("seeds", seeds)
+        argv += ["--seeds", _arg(opts["seeds"])]
     if calibration_seeds is not None:
-        argv += ["--calibration-seeds", _int("calibration_seeds", calibration_seeds)]
+        opts["calibration_seeds"] = _int("calibration_seeds", calibration_seeds)
+        argv += ["--calibration-seeds", _arg(opts["calibration_seeds"])]
     if candidates is not None:
-        argv += ["--candidates", ",".join(_criteria_list(candidates))]
+        opts["candidates"] = _criteria_list(candidates)
+        argv += ["--candidates", ",".join(opts["candidates"])]
     if threads is not None:
-        argv += ["--threads", _int("threads", threads)]
+        opts["threads"] = _int("threads", threads)
+        argv += ["--threads", _arg(opts["threads"])]
     with _OutDir(out, "rockfit_diagnosis_") as dir_:
         argv += ["--out", dir_]
-        data = json.loads(_rockfit.diagnose(argv, _progress(progress)))
+        data = json.loads(_rockfit.diagnose(os.fspath(lab), dir_, command=argv,
+                                            progress=_progress(progress), **opts))
     data["out"] = None if out is None else dir_
     return Diagnosis(data)

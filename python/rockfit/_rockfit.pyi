@@ -13,10 +13,62 @@ def table4() -> str: ...
 def params_parse(file: str, text: str) -> str: ...
 def params_read(path: _Path) -> str: ...
 def params_hash(json: str) -> str: ...
-def simulate(argv: Sequence[str], progress: _Progress = None) -> Tuple[str, str, str]: ...
+def simulate(
+    test: str,
+    seed: int,
+    sigma3_mpa: Optional[float] = None,
+    sigma2_mpa: Optional[float] = None,
+    resolution: Optional[float] = None,
+    size_mm: Optional[float] = None,
+    radius_ratio: Optional[float] = None,
+    strain_per_step: Optional[float] = None,
+    density_scale: Optional[float] = None,
+    max_strain: Optional[float] = None,
+    stop_fraction: Optional[float] = None,
+    fast_elastic: Optional[float] = None,
+    mid_rate: Optional[float] = None,
+    seat_mpa: Optional[float] = None,
+    threads: Optional[int] = None,
+    cache: Optional[_Path] = None,
+    params: Optional[_Path] = None,
+    progress: _Progress = None,
+) -> Tuple[str, str, str]: ...
 def read_lab(path: _Path) -> str: ...
-def calibrate(argv: Sequence[str], progress: _Progress = None) -> str: ...
-def diagnose(argv: Sequence[str], progress: _Progress = None) -> str: ...
+def calibrate(
+    lab: _Path,
+    out: _Path,
+    resolution: float,
+    seeds: int,
+    seed: int,
+    tolerance: float,
+    max_iters: int,
+    polish_iters: int,
+    sample_cache: _Path,
+    command: Sequence[str],
+    model: Optional[str] = None,
+    strain_per_step: Optional[float] = None,
+    threads: Optional[int] = None,
+    fresh: bool = False,
+    start: Optional[_Path] = None,
+    progress: _Progress = None,
+) -> str: ...
+def diagnose(
+    lab: _Path,
+    out: _Path,
+    seed: int,
+    select: str,
+    max_iters: int,
+    polish_iters: int,
+    sample_cache: _Path,
+    command: Sequence[str],
+    calibration: Optional[_Path] = None,
+    resolution: Optional[float] = None,
+    seeds: Optional[int] = None,
+    calibration_seeds: Optional[int] = None,
+    candidates: Optional[Sequence[str]] = None,
+    threads: Optional[int] = None,
+    progress: _Progress = None,
+) -> str: ...
 def fit(
     path: Optional[_Path],
     triples: Optional[Sequence[Tuple[float, float, float]]],
@@ -30,7 +82,7 @@ def stability(
     criteria: Sequence[str],
     grid: int,
     sigma2_below_sigma3: str,
-    limited_lowest: int,
+    limited_lowest: Optional[int],
     k_folds: int,
     bootstrap: int,
     leave_one_out: bool,

@@ -1,6 +1,7 @@
-//! `rockfit._rockfit`: the native half of the Python package. Each function checks its
-//! arguments through the library's own command-line types (so the bounds and messages are
-//! the CLI's), runs the library's entry point in a worker thread with the GIL released,
+//! `rockfit._rockfit`: the native half of the Python package. Each function fills the
+//! library's options struct of its command from its keyword arguments and checks it with
+//! the library's validators (so the bounds and messages are the CLI's, naming its
+//! `--options`), runs the library's entry point in a worker thread with the GIL released,
 //! and answers JSON text that `rockfit/__init__.py` turns into Python objects.
 
 use std::path::PathBuf;
@@ -8,7 +9,6 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc;
 use std::time::Duration;
 
-use clap::Parser;
 use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
@@ -34,20 +34,6 @@ fn py_err(e: anyhow::Error) -> PyErr {
 
 fn to_json<T: serde::Serialize>(v: &T) -> PyResult<String> {
     serde_json::to_string(v).map_err(|e| PyRuntimeError::new_err(e.to_string()))
-}
-
-/// A library command's arguments from an argv, parsed by its own clap definition.
-#[derive(Parser)]
-#[command(no_binary_name = true)]
-struct Argv<A: clap::Args> {
-    #[command(flatten)]
-    args: A,
-}
-
-fn parse_args<A: clap::Args>(argv: Vec<String>) -> PyResult<A> {
-    Argv::<A>::try_parse_from(argv)
-        .map(|a| a.args)
-        .map_err(|e| PyValueError::new_err(e.render().to_string().trim().to_string()))
 }
 
 /// Progress, quiet and the stop request of one run, reset however it ends.
@@ -190,22 +176,62 @@ fn params_hash(json: &str) -> PyResult<String> {
     Ok(p.hash_hex())
 }
 
-/// `rockfit simulate ARGV` for one seed without writing the outputs: (summary JSON as the
-/// CLI writes it, curve JSON, crack JSON).
+/// `rockfit simulate TEST` for one seed without writing the outputs: (summary JSON as the
+/// CLI writes it, curve JSON, crack JSON). None leaves an option at the command's default;
+/// `cache` None reads and writes no sample cache (`--no-cache`).
+#[allow(clippy::too_many_arguments)]
 #[pyfunction]
-#[pyo3(signature = (argv, progress=None))]
+#[pyo3(signature = (test, seed, sigma3_mpa=None, sigma2_mpa=None, resolution=None, size_mm=None, radius_ratio=None, strain_per_step=None, density_scale=None, max_strain=None, stop_fraction=None, fast_elastic=None, mid_rate=None, seat_mpa=None, threads=None, cache=None, params=None, progress=None))]
 fn simulate(
     py: Python<'_>,
-    argv: Vec<String>,
+    test: &str,
+    seed: u64,
+    sigma3_mpa: Option<f64>,
+    sigma2_mpa: Option<f64>,
+    resolution: Option<f64>,
+    size_mm: Option<f64>,
+    radius_ratio: Option<f64>,
+    strain_per_step: Option<f64>,
+    density_scale: Option<f64>,
+    max_strain: Option<f64>,
+    stop_fraction: Option<f64>,
+    fast_elastic: Option<f64>,
+    mid_rate: Option<f64>,
+    seat_mpa: Option<f64>,
+    threads: Option<usize>,
+    cache: Option<PathBuf>,
+    params: Option<PathBuf>,
     progress: Option<PyObject>,
 ) -> PyResult<(String, String, String)> {
-    let args: rockfit::virtual_lab::cli::Args = parse_args(argv)?;
-    if args.seeds != 1 || args.check_rate {
-        return Err(PyValueError::new_err(
-            "simulate runs one seed (call it per seed)",
-        ));
-    }
-    let sim = rockfit::virtual_lab::cli::Simulation::new(args).map_err(py_err)?;
+    use rockfit::virtual_lab::command::{SimulateOptions, Simulation};
+    let d = SimulateOptions::default();
+    let opts = SimulateOptions {
+        test: rockfit::virtual_lab::TestSpec::from_name(test).ok_or_else(|| {
+            PyValueError::new_err(format!(
+                "unknown test `{test}` (one of: {})",
+                rockfit::virtual_lab::TestSpec::NAMES.join(", ")
+            ))
+        })?,
+        params,
+        sigma3_mpa,
+        sigma2_mpa,
+        resolution,
+        size_mm,
+        radius_ratio: radius_ratio.unwrap_or(d.radius_ratio),
+        seed,
+        strain_per_step,
+        density_scale,
+        max_strain,
+        stop_fraction,
+        fast_elastic: fast_elastic.unwrap_or(d.fast_elastic),
+        mid_rate: mid_rate.unwrap_or(d.mid_rate),
+        seat_mpa: seat_mpa.unwrap_or(d.seat_mpa),
+        no_cache: cache.is_none(),
+        cache: cache.unwrap_or(d.cache.clone()),
+        threads,
+        ..d
+    };
+    let sim = Simulation::new(opts).map_err(py_err)?;
     run_detached(py, progress, move || {
         let r = sim.run(sim.args.seed)?;
         let summary = rockfit::virtual_lab::output::summary_json(&r, &sim.params)?;
@@ -232,15 +258,56 @@ fn read_lab(path: PathBuf) -> PyResult<String> {
     }))
 }
 
-/// `rockfit calibrate ARGV` into its output folder: JSON {calibration, run, table}.
+/// `rockfit calibrate` into its output folder: JSON {calibration, run, table}. `command`:
+/// the equivalent `rockfit calibrate` arguments, which the report records.
+#[allow(clippy::too_many_arguments)]
 #[pyfunction]
-#[pyo3(signature = (argv, progress=None))]
-fn calibrate(py: Python<'_>, argv: Vec<String>, progress: Option<PyObject>) -> PyResult<String> {
-    let args: rockfit::calibrate::cli::Args = parse_args(argv.clone())?;
-    let command = [vec!["calibrate".to_string()], argv].concat();
+#[pyo3(signature = (lab, out, resolution, seeds, seed, tolerance, max_iters, polish_iters, sample_cache, command, model=None, strain_per_step=None, threads=None, fresh=false, start=None, progress=None))]
+fn calibrate(
+    py: Python<'_>,
+    lab: PathBuf,
+    out: PathBuf,
+    resolution: f64,
+    seeds: usize,
+    seed: u64,
+    tolerance: f64,
+    max_iters: u64,
+    polish_iters: u64,
+    sample_cache: PathBuf,
+    command: Vec<String>,
+    model: Option<&str>,
+    strain_per_step: Option<f64>,
+    threads: Option<usize>,
+    fresh: bool,
+    start: Option<PathBuf>,
+    progress: Option<PyObject>,
+) -> PyResult<String> {
+    use rockfit::calibrate::{CalibrateOptions, Model};
+    let args = CalibrateOptions {
+        lab,
+        out: Some(out),
+        resolution,
+        seeds,
+        seed,
+        tolerance,
+        max_iters,
+        polish_iters,
+        start,
+        model: model
+            .map(Model::from_id)
+            .transpose()
+            .map_err(PyValueError::new_err)?,
+        strain_per_step,
+        threads,
+        fresh,
+        sample_cache,
+        ..Default::default()
+    };
+    rockfit::calibrate::command::validate(&args).map_err(py_err)?;
+    let command = [vec!["calibrate".to_string()], command].concat();
     let json = run_detached(py, progress, move || {
         let _command = CommandArgs::set(command);
-        let (cal, run) = rockfit::calibrate::cli::run_calibration(&args, false)?;
+        let (cal, run) = rockfit::calibrate::command::run_calibration(&args, false)?;
         let lab = rockfit::measured::read::read_lab_file(&args.lab)?;
         let mac = rockfit::measured::MacroProps::from_lab(&lab);
         let table = rockfit::calibrate::report::table_md(&lab, &mac, &cal, &run);
@@ -253,15 +320,52 @@ fn calibrate(py: Python<'_>, argv: Vec<String>, progress: Option<PyObject>) -> P
     Ok(json)
 }
 
-/// `rockfit diagnose ARGV`: the diagnosis as JSON (the base model's curves left out).
+/// `rockfit diagnose`: the diagnosis as JSON (the base model's curves left out). `command`:
+/// the equivalent `rockfit diagnose` arguments, which the report records.
+#[allow(clippy::too_many_arguments)]
 #[pyfunction]
-#[pyo3(signature = (argv, progress=None))]
-fn diagnose(py: Python<'_>, argv: Vec<String>, progress: Option<PyObject>) -> PyResult<String> {
-    let args: rockfit::diagnose::cli::Args = parse_args(argv.clone())?;
-    let command = [vec!["diagnose".to_string()], argv].concat();
+#[pyo3(signature = (lab, out, seed, select, max_iters, polish_iters, sample_cache, command, calibration=None, resolution=None, seeds=None, calibration_seeds=None, candidates=None, threads=None, progress=None))]
+fn diagnose(
+    py: Python<'_>,
+    lab: PathBuf,
+    out: PathBuf,
+    seed: u64,
+    select: &str,
+    max_iters: u64,
+    polish_iters: u64,
+    sample_cache: PathBuf,
+    command: Vec<String>,
+    calibration: Option<PathBuf>,
+    resolution: Option<f64>,
+    seeds: Option<usize>,
+    calibration_seeds: Option<usize>,
+    candidates: Option<Vec<String>>,
+    threads: Option<usize>,
+    progress: Option<PyObject>,
+) -> PyResult<String> {
+    use rockfit::diagnose::command::DiagnoseOptions;
+    let args = DiagnoseOptions {
+        lab,
+        calibration,
+        resolution,
+        seeds,
+        calibration_seeds,
+        seed,
+        out: Some(out),
+        select: rockfit::diagnose::select::Select::from_id(select)
+            .map_err(PyValueError::new_err)?,
+        candidates,
+        max_iters,
+        polish_iters,
+        threads,
+        sample_cache,
+        ..Default::default()
+    };
+    rockfit::diagnose::command::validate(&args).map_err(py_err)?;
+    let command = [vec!["diagnose".to_string()], command].concat();
     run_detached(py, progress, move || {
         let _command = CommandArgs::set(command);
-        let d = rockfit::diagnose::cli::run_diagnosis(&args)?;
+        let d = rockfit::diagnose::command::run_diagnosis(&args)?;
         let mut v = serde_json::to_value(&d)?;
         if let Some(o) = v.as_object_mut() {
             o.remove("base_stats");
@@ -299,25 +403,8 @@ fn stress_table(
     })
 }
 
-/// The criteria to fit (all when empty) of those the table can test, as the CLI picks
-/// them; the left-out ones' messages beside.
-fn kinds_for(
-    criteria: &[String],
-    table: &StressTable,
-) -> anyhow::Result<(Vec<CriterionKind>, Vec<String>)> {
-    let kinds = rockfit::criteria::cli::parse_kinds(criteria)?;
-    let (ok, left_out) = rockfit::criteria::cli::testable_kinds(&kinds, table.len(), &table.source);
-    if ok.is_empty() {
-        anyhow::bail!(
-            "{}: {} data points are too few for every chosen criterion (each needs more points than parameters)",
-            table.source,
-            table.len()
-        );
-    }
-    Ok((ok, left_out))
-}
-
-/// Every chosen criterion fitted in both modes, as `rockfit fit` does: JSON {table, fits}.
+/// Every chosen criterion fitted in both modes, as `rockfit fit --no-stability` fits a
+/// table (its checks and messages): JSON {table, fits}.
 #[pyfunction]
 #[pyo3(signature = (path, triples, criteria, grid, sigma2_below_sigma3))]
 fn fit(
@@ -330,9 +417,20 @@ fn fit(
 ) -> PyResult<String> {
     let s2 = sigma2_below_sigma3.to_string();
     run_detached(py, None, move || {
-        rockfit::criteria::cli::check_study_options(grid, 5)?;
+        let args = rockfit::stability::fit_command::FitCommandOptions {
+            grid,
+            criteria,
+            no_stability: true,
+            ..Default::default()
+        };
+        let kinds = rockfit::stability::fit_command::validate(&args)?;
         let table = stress_table(path, triples, &s2)?;
-        let (kinds, left_out) = kinds_for(&criteria, &table)?;
+        rockfit::stability::fit_command::check_table(&args, &kinds, &table)?;
+        let (kinds, left_out) = rockfit::criteria::command::testable_kinds(
+            &kinds,
+            table.distinct_states(),
+            &table.source,
+        );
         let opts = rockfit::criteria::FitOptions {
             kinds,
             grid_n: grid,
@@ -346,7 +444,8 @@ fn fit(
     })
 }
 
-/// The stability studies, as `rockfit stability` runs them: JSON {table, report, markdown}.
+/// The stability studies, as `rockfit stability` runs them (its checks and messages; the
+/// `limited_lowest` None is the paper's 3): JSON {table, report, markdown}.
 #[allow(clippy::too_many_arguments)]
 #[pyfunction]
 #[pyo3(signature = (path, triples, criteria, grid, sigma2_below_sigma3, limited_lowest, k_folds, bootstrap, leave_one_out, seed, progress=None))]
@@ -357,7 +456,7 @@ fn stability(
     criteria: Vec<String>,
     grid: usize,
     sigma2_below_sigma3: &str,
-    limited_lowest: usize,
+    limited_lowest: Option<usize>,
     k_folds: usize,
     bootstrap: usize,
     leave_one_out: bool,
@@ -366,21 +465,20 @@ fn stability(
 ) -> PyResult<String> {
     let s2 = sigma2_below_sigma3.to_string();
     run_detached(py, progress, move || {
-        rockfit::criteria::cli::check_study_options(grid, k_folds)?;
-        rockfit::io::check_count("--limited-lowest", limited_lowest)?;
-        let table = stress_table(path, triples, &s2)?;
-        let (kinds, _) = kinds_for(&criteria, &table)?;
-        let mut opts = rockfit::stability::StudyOptions {
+        let args = rockfit::stability::command::StabilityOptions {
             limited_lowest,
             k_folds,
             bootstrap,
-            leave_one_out,
+            no_leave_one_out: !leave_one_out,
             seed,
-            progress: true,
+            grid,
+            criteria,
             ..Default::default()
         };
-        opts.fit.kinds = kinds;
-        opts.fit.grid_n = grid;
+        let kinds = rockfit::stability::command::validate(&args)?;
+        let table = stress_table(path, triples, &s2)?;
+        let (kinds, _) = rockfit::stability::command::check_table(&args, &kinds, &table)?;
+        let opts = rockfit::stability::command::study_options(&args, kinds);
         let rep = rockfit::stability::run(&table, &opts);
         let md = rockfit::stability::report::markdown(&rep);
         Ok(serde_json::to_string(

@@ -11,25 +11,32 @@ use crate::params::MicroParams;
 use crate::virtual_lab::genesis::{pack_with, GenesisOptions, GenesisSchedule};
 use crate::virtual_lab::SampleSpec;
 
-/// Arguments of the genesis bench (flattened into `rockfit bench`).
-#[derive(clap::Args, Debug, Clone)]
-pub struct GenesisArgs {
+/// Options of the genesis bench (part of `rockfit bench`'s).
+#[derive(Debug, Clone, PartialEq)]
+pub struct GenesisBenchOptions {
     /// Time the sample genesis instead of the loading steps: one genesis per ball count
     /// of `--genesis-balls`, on a pool of the largest `--threads`, never cached. With
     /// --time-to-solution: after the engine bench, and written into the --report.
-    #[arg(long)]
     pub genesis: bool,
     /// About this many balls per genesis (the 160 mm cube's L/Dmin is chosen to give them).
-    #[arg(long, value_delimiter = ',', default_value = "1000,10000,100000")]
     pub genesis_balls: Vec<usize>,
     /// Genesis schedule: fast (the default of every cached sample and report since genesis
     /// v5: Morton-ordered balls, the frictionless contacts' longer time step and a settled
     /// isotropic stress) or standard (v4's, the same procedure in simulated time).
-    #[arg(long, default_value = "fast", value_parser = parse_schedule)]
     pub genesis_schedule: GenesisSchedule,
 }
 
-impl GenesisArgs {
+impl Default for GenesisBenchOptions {
+    fn default() -> Self {
+        GenesisBenchOptions {
+            genesis: false,
+            genesis_balls: vec![1000, 10000, 100000],
+            genesis_schedule: GenesisSchedule::Fast,
+        }
+    }
+}
+
+impl GenesisBenchOptions {
     /// Refuse an empty or too small `--genesis-balls` (checked before any timing starts).
     pub fn validate(&self) -> Result<()> {
         if self.genesis_balls.is_empty() {
@@ -42,7 +49,8 @@ impl GenesisArgs {
     }
 }
 
-fn parse_schedule(s: &str) -> Result<GenesisSchedule, String> {
+/// A `--genesis-schedule` name.
+pub fn parse_schedule(s: &str) -> Result<GenesisSchedule, String> {
     match s {
         "standard" => Ok(GenesisSchedule::Standard),
         "fast" => Ok(GenesisSchedule::Fast),
@@ -268,7 +276,7 @@ pub fn goal_lines(rows: &[GenesisRow]) -> Vec<String> {
 /// Time one genesis per ball count of `args` on a pool of the largest of `threads`; the
 /// rows and the pool's thread count.
 pub fn measure(
-    args: &GenesisArgs,
+    args: &GenesisBenchOptions,
     threads: &[usize],
     seed: u64,
 ) -> Result<(Vec<GenesisRow>, usize)> {
@@ -304,7 +312,7 @@ pub fn text(rows: &[GenesisRow], schedule: GenesisSchedule, threads: usize) -> S
 }
 
 /// Run the genesis bench and print its table.
-pub fn run(args: &GenesisArgs, threads: &[usize], seed: u64) -> Result<()> {
+pub fn run(args: &GenesisBenchOptions, threads: &[usize], seed: u64) -> Result<()> {
     let (rows, threads) = measure(args, threads, seed)?;
     print!("{}", text(&rows, args.genesis_schedule, threads));
     Ok(())

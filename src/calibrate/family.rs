@@ -38,9 +38,8 @@ pub const SLIT_INSTALLATION_GAP: f64 = 0.3;
 pub const SLIT_STRENGTH_RATIO: f64 = 10.0;
 
 /// A family of the bonded-particle model.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
-#[value(rename_all = "snake_case")]
 pub enum Model {
     /// Parallel bonds (Potyondy & Cundall 2004), the paper's model.
     #[default]
@@ -66,6 +65,27 @@ pub enum Model {
 }
 
 impl Model {
+    /// Every family, in the order `--model` lists them.
+    pub const ALL: [Model; 6] = [
+        Model::ParallelBond,
+        Model::FlatJoint,
+        Model::RollingResistance,
+        Model::CrackClosure,
+        Model::Interlocking,
+        Model::SlitFlatJoint,
+    ];
+
+    /// The family of an id (`parallel_bond`, ...), or a message naming `--model` and the ids.
+    pub fn from_id(id: &str) -> Result<Model, String> {
+        Model::ALL
+            .into_iter()
+            .find(|m| m.id() == id)
+            .ok_or_else(|| {
+                let ids: Vec<&str> = Model::ALL.iter().map(|m| m.id()).collect();
+                format!("--model: unknown model `{id}` (one of: {})", ids.join(", "))
+            })
+    }
+
     pub fn id(self) -> &'static str {
         match self {
             Model::ParallelBond => "parallel_bond",

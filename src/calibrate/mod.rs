@@ -2,7 +2,7 @@
 //! sequence as argmin problems whose cost function is a set of virtual tests,
 //! averaged over sample seeds, checkpointed, observed and reported.
 
-pub mod cli;
+pub mod command;
 pub mod config;
 pub mod dem_backend;
 pub mod driver;
@@ -20,6 +20,7 @@ pub mod report;
 pub mod store;
 pub mod virtual_tests;
 
+pub use command::CalibrateOptions;
 pub use driver::{calibrate, Calibration, DriverConfig, ModelProps, Targets};
 pub use evaluate::{Evaluator, SeedStats, TestStats};
 pub use family::Model;

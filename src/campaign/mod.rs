@@ -6,7 +6,7 @@
 //! [`sweeps::run_study`] (one parameter study → results.csv, plots, README).
 
 pub mod campaign;
-pub mod cli;
+pub mod command;
 pub mod plot;
 pub mod reach;
 pub mod report;
@@ -15,7 +15,7 @@ pub mod schedule;
 pub mod slurm;
 pub mod sweeps;
 
-/// Where `calibrate` writes the GAA calibration: the campaign's default parameters (cli)
+/// Where `calibrate` writes the GAA calibration: the campaign's default parameters (command)
 /// and its array tasks' (slurm).
 pub const CALIBRATED_PARAMS: &str = "reports/calibration/gaa/params.json";
 

@@ -16,49 +16,38 @@ use super::runner::{
 use super::schedule::{check_ucs, Schedule};
 use crate::params::MicroParams;
 
-/// Cluster options of `rockfit campaign` (flattened into its arguments).
-#[derive(clap::Args, Debug, Clone, Default)]
-pub struct ClusterArgs {
+/// Cluster options of `rockfit campaign`.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ClusterOptions {
     /// Write a Slurm job array of this run into DIR (tasks.json, campaign.sbatch,
     /// collect.sbatch, submit.sh) and exit; nothing is computed.
-    #[arg(long, value_name = "DIR", conflicts_with_all = ["task", "collect", "list_missing"])]
     pub emit_slurm: Option<PathBuf>,
     /// Run only test I (0-based) of the run's task list and store its record; no report.
-    #[arg(long, value_name = "I", conflicts_with_all = ["collect", "list_missing"])]
     pub task: Option<usize>,
     /// Build strengths.csv, the fits and the report from stored records only; lists missing
     /// and failed tasks (with their log lines) and fails if any record is missing or stale.
-    #[arg(long, conflicts_with = "list_missing")]
     pub collect: bool,
     /// Print the tasks without a valid stored record as a Slurm array list (e.g. `3,7-9`).
-    #[arg(long)]
     pub list_missing: bool,
-    #[command(flatten)]
     pub resources: SlurmResources,
     /// At most this many array tasks at once (`--array=0-(N-1)%M`; default: all).
-    #[arg(long, requires = "emit_slurm")]
     pub slurm_throttle: Option<usize>,
 }
 
-/// What each job of the emitted scripts asks of the cluster (flattened into the cluster
+/// What each job of the emitted scripts asks of the cluster (part of the cluster
 /// options of `campaign` and `diagnose`; every one needs `--emit-slurm`).
-#[derive(clap::Args, Debug, Clone, Default)]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub struct SlurmResources {
     /// Slurm partition (default: the cluster's default partition).
-    #[arg(long, requires = "emit_slurm")]
     pub slurm_partition: Option<String>,
     /// Slurm account to charge (default: the user's default account).
-    #[arg(long, requires = "emit_slurm")]
     pub slurm_account: Option<String>,
     /// Time limit of one task (a test, or a candidate's calibration), e.g. `02:00:00`
     /// (default: the partition's).
-    #[arg(long, requires = "emit_slurm", value_parser = slurm_time)]
     pub slurm_time: Option<String>,
     /// Memory of one task, e.g. `4G` (default: the partition's).
-    #[arg(long, requires = "emit_slurm", value_parser = slurm_mem)]
     pub slurm_mem: Option<String>,
     /// CPUs (threads) of one task.
-    #[arg(long, default_value_t = 1, requires = "emit_slurm")]
     pub slurm_cpus: usize,
 }
 
@@ -104,6 +93,19 @@ pub fn slurm_mem(s: &str) -> Result<String, String> {
     }
 }
 
+impl Default for SlurmResources {
+    /// Nothing asked of the cluster but one CPU per task (`--slurm-cpus`' default).
+    fn default() -> Self {
+        SlurmResources {
+            slurm_partition: None,
+            slurm_account: None,
+            slurm_time: None,
+            slurm_mem: None,
+            slurm_cpus: 1,
+        }
+    }
+}
+
 impl SlurmResources {
     /// The `#SBATCH` lines every script of a run shares: partition, account, time and memory
     /// where given, then the CPUs per task and the working folder `cwd`.
@@ -125,9 +127,49 @@ impl SlurmResources {
     }
 }
 
-impl ClusterArgs {
+impl SlurmResources {
+    /// The first resource option set away from its default, for "needs --emit-slurm".
+    pub(crate) fn first_set(&self) -> Option<&'static str> {
+        let d = SlurmResources::default();
+        [
+            (self.slurm_partition.is_some(), "--slurm-partition"),
+            (self.slurm_account.is_some(), "--slurm-account"),
+            (self.slurm_time.is_some(), "--slurm-time"),
+            (self.slurm_mem.is_some(), "--slurm-mem"),
+            (self.slurm_cpus != d.slurm_cpus, "--slurm-cpus"),
+        ]
+        .into_iter()
+        .find_map(|(set, name)| set.then_some(name))
+    }
+}
+
+impl ClusterOptions {
     pub(crate) fn active(&self) -> bool {
         self.emit_slurm.is_some() || self.task.is_some() || self.collect || self.list_missing
+    }
+
+    /// The modes exclude each other and the script options need `--emit-slurm` (the command
+    /// line refuses the same in its own words first).
+    pub fn validate(&self) -> Result<()> {
+        let modes: Vec<&str> = [
+            (self.emit_slurm.is_some(), "--emit-slurm"),
+            (self.task.is_some(), "--task"),
+            (self.collect, "--collect"),
+            (self.list_missing, "--list-missing"),
+        ]
+        .into_iter()
+        .filter_map(|(set, name)| set.then_some(name))
+        .collect();
+        if let [a, b, ..] = modes[..] {
+            bail!("{a} cannot be used with {b}");
+        }
+        if self.emit_slurm.is_none() {
+            let throttle = self.slurm_throttle.map(|_| "--slurm-throttle");
+            if let Some(name) = self.resources.first_set().or(throttle) {
+                bail!("{name} applies only with --emit-slurm");
+            }
+        }
+        Ok(())
     }
 }
 
@@ -195,7 +237,7 @@ pub fn study_tasks(
 /// `--task`, `--list-missing`); with `--collect` it checks the store, switches `runner` to
 /// stored records only and returns false, so the normal report code runs on the store.
 pub fn intercept(
-    c: &ClusterArgs,
+    c: &ClusterOptions,
     tasks: impl FnOnce(&RunnerOptions) -> Result<TaskList>,
     runner: &mut RunnerOptions,
     out: &Path,
@@ -464,7 +506,7 @@ fn task_args(raw: &[String]) -> Vec<String> {
     out
 }
 
-fn emit(c: &ClusterArgs, t: &TaskList, out: &Path, dir: &Path) -> Result<()> {
+fn emit(c: &ClusterOptions, t: &TaskList, out: &Path, dir: &Path) -> Result<()> {
     let n = t.jobs.len();
     if n == 0 {
         bail!("{}: no tasks", t.name);
@@ -583,6 +625,26 @@ echo "logs: {logs}"
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Without the command line's parser the library refuses what it would: two modes at
+    /// once, a script option without `--emit-slurm`.
+    #[test]
+    fn cluster_modes_exclude_each_other_and_script_options_need_emit() {
+        assert!(ClusterOptions::default().validate().is_ok());
+        let two = ClusterOptions {
+            task: Some(3),
+            collect: true,
+            ..Default::default()
+        };
+        let e = two.validate().unwrap_err().to_string();
+        assert_eq!(e, "--task cannot be used with --collect");
+        let mut lone = ClusterOptions::default();
+        lone.resources.slurm_mem = Some("4G".into());
+        let e = lone.validate().unwrap_err().to_string();
+        assert_eq!(e, "--slurm-mem applies only with --emit-slurm");
+        lone.emit_slurm = Some("d".into());
+        assert!(lone.validate().is_ok());
+    }
 
     #[test]
     fn array_lists_compress_runs() {

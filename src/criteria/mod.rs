@@ -24,7 +24,7 @@
 //!   and the modified-Mogi β curve. [`FitSet::get`]`(kind, mode)`.
 //! * [`write_fit_report`] — `fits.json`, `README.md`, SVG plots and map data in a folder.
 
-pub mod cli;
+pub mod command;
 pub mod drucker_prager;
 pub mod fit;
 pub mod hoek_brown;

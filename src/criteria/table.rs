@@ -32,7 +32,7 @@ pub struct StressTable {
 }
 
 /// What to do with σ2 slightly below σ3.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Sigma2BelowSigma3 {
     /// Set σ2 = σ3 and record a warning.
     Clamp,

@@ -3,7 +3,7 @@
 //! calibrate every candidate model that can answer it in full and accept the best beyond noise.
 
 pub mod causes;
-pub mod cli;
+pub mod command;
 pub mod compare;
 pub mod noise;
 pub mod report;

@@ -9,20 +9,35 @@ use anyhow::{bail, Context, Result};
 
 use crate::campaign::slurm::{own_args, sh, without_options, SlurmResources};
 
-/// Cluster options of `rockfit diagnose` (flattened into its arguments).
-#[derive(clap::Args, Debug, Clone, Default)]
-pub struct SlurmArgs {
+/// Cluster options of `rockfit diagnose`.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SlurmOptions {
     /// Write the candidates' calibrations as a Slurm job array into DIR (candidates.sbatch,
     /// diagnose.sbatch, submit.sh) instead of running them here, after the comparison; the
     /// diagnosis job then scores them from their checkpoints. No report is written now.
-    #[arg(long, value_name = "DIR")]
     pub emit_slurm: Option<PathBuf>,
-    #[command(flatten)]
     pub resources: SlurmResources,
 }
 
+impl SlurmOptions {
+    /// The script options need `--emit-slurm` (the command line refuses the same first).
+    pub fn validate(&self) -> Result<()> {
+        if self.emit_slurm.is_none() {
+            if let Some(name) = self.resources.first_set() {
+                bail!("{name} applies only with --emit-slurm");
+            }
+        }
+        Ok(())
+    }
+}
+
 /// Write the job array of `jobs` ((candidate id, `rockfit calibrate` arguments)) into `dir`.
-pub fn emit(c: &SlurmArgs, dir: &Path, out: &Path, jobs: &[(String, Vec<String>)]) -> Result<()> {
+pub fn emit(
+    c: &SlurmOptions,
+    dir: &Path,
+    out: &Path,
+    jobs: &[(String, Vec<String>)],
+) -> Result<()> {
     if jobs.is_empty() {
         bail!("no candidate needs a calibration: run the diagnosis without --emit-slurm");
     }

@@ -343,11 +343,10 @@ pub fn check(lab: &LabData) -> Vec<Finding> {
 }
 
 /// Whether `lab_data`'s plausibility checks are enforced (`--allow-implausible` lifts them).
-#[derive(clap::Args, Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct LabChecks {
     /// Run with a lab file whose values lie outside the ranges of rock (lab_data/README.md,
     /// "Plausible ranges"); each is printed as a warning and listed in the report.
-    #[arg(long)]
     pub allow_implausible: bool,
 }
 

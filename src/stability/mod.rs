@@ -5,9 +5,9 @@
 //! API: [`run`]`(&StressTable, &StudyOptions) -> StabilityReport`.
 
 pub mod bootstrap;
-pub mod cli;
+pub mod command;
 pub mod cross_validation;
-pub mod fit_cli;
+pub mod fit_command;
 pub mod limited;
 pub mod ranking;
 pub mod report;

@@ -41,7 +41,7 @@
 //!   VTK frames of the axial stage every `vtk_every_strain`.
 
 pub mod cache;
-pub mod cli;
+pub mod command;
 pub mod core_strain;
 pub mod curve;
 pub mod genesis;

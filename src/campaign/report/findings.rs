@@ -10,7 +10,7 @@ use crate::campaign::schedule::State;
 use crate::criteria::CriterionKind;
 
 /// The paper's (Mehranpour & Kulatilake 2016) published full-data σ1 RMSE, MPa
-/// (`../shared/DESIGN.md`). Its Drucker–Prager is a free fit.
+/// (their table of the criteria's fits). Its Drucker–Prager is a free fit.
 pub const PAPER_RMSE_MPA: [(CriterionKind, f64); 8] = [
     (CriterionKind::MohrCoulomb, 0.669),
     (CriterionKind::HoekBrown, 0.664),

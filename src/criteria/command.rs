@@ -1,6 +1,6 @@
-//! Command-line helpers over criteria types, shared by `rockfit fit` and `rockfit
-//! stability` (both in `stability`, the layer that runs fits and studies together):
-//! criterion names, reading a table with its warnings, the CSV files of a folder.
+//! What `rockfit fit` and `rockfit stability` share over criteria types (both commands live
+//! in `stability`, the layer that runs fits and studies together): criterion names, the
+//! study options' bounds, reading a table with its warnings, the CSV files of a folder.
 
 use std::path::PathBuf;
 

@@ -1,6 +1,7 @@
-//! `rockfit diagnose`: read a lab file, take (or make) the base calibration, compare, flag,
-//! name causes, extend and report into reports/diagnosis/<rock>/, every virtual test through
-//! the checkpoint there so a killed run resumes with nothing recomputed.
+//! The `diagnose` command: its options and their checks, then read a lab file, take (or
+//! make) the base calibration, compare, flag, name causes, extend and report into
+//! reports/diagnosis/<rock>/, every virtual test through the checkpoint there so a killed
+//! run resumes with nothing recomputed.
 
 use std::path::PathBuf;
 use std::sync::atomic::Ordering;
@@ -17,63 +18,75 @@ use crate::calibrate::{Evaluator, Store, VirtualLab};
 use crate::measured::{read_checked, LabChecks};
 use crate::params::MicroParams;
 
-/// Arguments of `rockfit diagnose`.
-#[derive(clap::Args, Debug, Clone)]
-#[command(allow_negative_numbers = true)]
-pub struct Args {
+/// Options of `rockfit diagnose` (each field is the option of its name).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DiagnoseOptions {
     /// Lab data file (format: lab_data/README.md).
-    #[arg(long)]
     pub lab: PathBuf,
     /// Folder of the base calibration (its params.json) [default: reports/calibration/<rock>
     /// when it has one, else OUT/base, calibrated there when missing].
-    #[arg(long)]
     pub calibration: Option<PathBuf>,
     /// Virtual sample resolution L/Dmin [default: the calibration's (its provenance), else 10].
-    #[arg(long, allow_hyphen_values = true)]
     pub resolution: Option<f64>,
     /// Sample seeds per evaluation [default: as many as the calibration used, else 3].
-    #[arg(long, allow_hyphen_values = true)]
     pub seeds: Option<usize>,
     /// Sample seeds of each calibration the diagnosis runs (the base when there is none, and
     /// every candidate) [default: as many as the base calibration used, else --seeds].
-    #[arg(long, allow_hyphen_values = true)]
     pub calibration_seeds: Option<usize>,
     /// First sample seed (other seeds than the calibration's: the comparison is not scored
     /// on the samples the parameters were fitted to).
-    #[arg(long, allow_hyphen_values = true, default_value_t = 101)]
     pub seed: u64,
     /// Output folder [default: reports/diagnosis/<rock>].
-    #[arg(long)]
     pub out: Option<PathBuf>,
     /// Which candidate models to calibrate in full and score: auto (those the named causes
     /// and the base calibration's limits nominate), all (every one that can apply, flagged or
     /// not), none (name the causes only).
-    #[arg(long, value_enum, default_value_t = Select::Auto)]
     pub select: Select,
     /// Only these candidates (comma-separated ids: strength_ratio, flat_joint,
     /// rolling_resistance, crack_closure) [default: every one the selection nominates].
-    #[arg(long, value_delimiter = ',')]
     pub candidates: Option<Vec<String>>,
     /// Solver iterations per 1-D stage of each candidate's calibration.
-    #[arg(long, allow_hyphen_values = true, default_value_t = 10)]
     pub max_iters: u64,
     /// Nelder–Mead iterations of each candidate's polish.
-    #[arg(long, allow_hyphen_values = true, default_value_t = 2)]
     pub polish_iters: u64,
     /// Threads, at least 1 (default: all cores).
-    #[arg(long, allow_hyphen_values = true)]
     pub threads: Option<usize>,
     /// Sample cache folder (packed geometries).
-    #[arg(long, default_value = "cache/samples")]
     pub sample_cache: PathBuf,
     /// Stop with an error after this many newly computed tests (to exercise resuming).
-    #[arg(long, allow_hyphen_values = true, hide = true)]
     pub max_runs: Option<usize>,
-    #[command(flatten)]
-    pub slurm: super::slurm::SlurmArgs,
+    pub slurm: super::slurm::SlurmOptions,
+    /// The lab file's plausibility checks (`--allow-implausible` lifts them).
+    pub checks: LabChecks,
 }
 
-fn validate(a: &Args) -> Result<()> {
+impl Default for DiagnoseOptions {
+    /// The command's defaults (`lab` empty: every run names one).
+    fn default() -> Self {
+        DiagnoseOptions {
+            lab: PathBuf::new(),
+            calibration: None,
+            resolution: None,
+            seeds: None,
+            calibration_seeds: None,
+            seed: 101,
+            out: None,
+            select: Select::Auto,
+            candidates: None,
+            max_iters: 10,
+            polish_iters: 2,
+            threads: None,
+            sample_cache: PathBuf::from("cache/samples"),
+            max_runs: None,
+            slurm: Default::default(),
+            checks: LabChecks::default(),
+        }
+    }
+}
+
+/// Refuse out-of-range options before anything is read or written; messages name the option.
+pub fn validate(a: &DiagnoseOptions) -> Result<()> {
+    a.slurm.validate()?;
     if let Some(r) = a.resolution {
         if !(r.is_finite() && (3.0..=200.0).contains(&r)) {
             bail!("--resolution (cube side / Dmin) must be in [3, 200], got {r}");
@@ -117,8 +130,7 @@ fn validate(a: &Args) -> Result<()> {
 
 /// The base parameters and the file they came from (calibrating into OUT/base when none).
 fn base_params(
-    a: &Args,
-    checks: LabChecks,
+    a: &DiagnoseOptions,
     rock: &str,
     out: &std::path::Path,
 ) -> Result<(MicroParams, PathBuf)> {
@@ -142,12 +154,12 @@ fn base_params(
         "no base calibration found: calibrating into {}",
         out.join("base").display()
     );
-    let cal = crate::calibrate::cli::Args {
+    let cal = crate::calibrate::CalibrateOptions {
         lab: a.lab.clone(),
         out: Some(out.join("base")),
         resolution: a
             .resolution
-            .unwrap_or(crate::calibrate::cli::DEFAULT_RESOLUTION),
+            .unwrap_or(crate::calibrate::command::DEFAULT_RESOLUTION),
         seeds: a.calibration_seeds.or(a.seeds).unwrap_or(3),
         seed: 1,
         tolerance: 0.02,
@@ -162,21 +174,16 @@ fn base_params(
         fresh: false,
         sample_cache: a.sample_cache.clone(),
         max_runs: a.max_runs,
-        checks,
+        checks: a.checks,
     };
-    crate::calibrate::cli::run(cal)?;
+    crate::calibrate::command::run(&cal)?;
     let p = out.join("base").join("params.json");
     Ok((MicroParams::read_file(&p)?, p))
 }
 
-/// Run `rockfit diagnose` with the lab file's plausibility checks enforced; returns the
-/// diagnosis (tests read it directly).
-pub fn run_diagnosis(a: &Args) -> Result<Diagnosis> {
-    run_diagnosis_checked(a, LabChecks::default())
-}
-
-/// Run `rockfit diagnose` under `checks` (`--allow-implausible`).
-pub fn run_diagnosis_checked(a: &Args, checks: LabChecks) -> Result<Diagnosis> {
+/// Run `rockfit diagnose`; returns the diagnosis (tests read it directly).
+pub fn run_diagnosis(a: &DiagnoseOptions) -> Result<Diagnosis> {
+    let checks = a.checks;
     let t0 = Instant::now();
     validate(a)?;
     let lab = read_checked(&a.lab, checks)?;
@@ -193,13 +200,13 @@ pub fn run_diagnosis_checked(a: &Args, checks: LabChecks) -> Result<Diagnosis> {
         .unwrap_or_else(|| PathBuf::from("reports/diagnosis").join(&lab.name));
     crate::io::check_out_folder(&out)?;
     // the inputs first: a refused --calibration leaves no empty output folder behind
-    let (base, base_file) = base_params(a, checks, &lab.name, &out)?;
+    let (base, base_file) = base_params(a, &lab.name, &out)?;
     std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
     let prov = base.provenance.as_ref();
     let resolution = a
         .resolution
         .or(prov.map(|p| p.resolution))
-        .unwrap_or(crate::calibrate::cli::DEFAULT_RESOLUTION);
+        .unwrap_or(crate::calibrate::command::DEFAULT_RESOLUTION);
     let n_seeds = a.seeds.or(prov.map(|p| p.seeds.len())).unwrap_or(3).max(1);
     if a.seed.checked_add(n_seeds as u64).is_none() {
         bail!("--seed {} + {n_seeds} seeds overflows", a.seed);
@@ -421,6 +428,6 @@ pub fn run_diagnosis_checked(a: &Args, checks: LabChecks) -> Result<Diagnosis> {
 }
 
 /// Run `rockfit diagnose`.
-pub fn run(a: Args, checks: LabChecks) -> Result<()> {
-    run_diagnosis_checked(&a, checks).map(|_| ())
+pub fn run(a: &DiagnoseOptions) -> Result<()> {
+    run_diagnosis(a).map(|_| ())
 }

@@ -1,5 +1,6 @@
-//! `rockfit campaign`: a true-triaxial schedule (`--schedule`) run end to end into a report,
-//! or one of the paper's parameter studies (`--study`).
+//! The `campaign` command: its options and their checks, then a true-triaxial schedule
+//! (`--schedule`) run end to end into a report, one of the paper's parameter studies
+//! (`--study`) or a model-extension reach spec (`--reach`).
 
 use std::path::{Path, PathBuf};
 
@@ -17,73 +18,76 @@ use crate::virtual_lab::{RunOptions, DEFAULT_RESOLUTION, PAPER_RESOLUTION};
 
 use super::CALIBRATED_PARAMS;
 
-/// Arguments of `rockfit campaign`.
-#[derive(clap::Args, Debug)]
-#[command(allow_negative_numbers = true)]
-pub struct Args {
+/// Options of `rockfit campaign` (each field is the option of its name).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CampaignCommandOptions {
     /// Micro-parameters (MicroParams JSON), or `table4` for the paper's Table 4. Default:
     /// reports/calibration/gaa/params.json when it exists, else Table 4 (said in the report).
-    #[arg(long)]
     pub params: Option<String>,
     /// Schedule of (σ3, σ2) states (JSON).
-    #[arg(
-        long,
-        default_value = "experiments/paper_true_triaxial.json",
-        conflicts_with = "study"
-    )]
     pub schedule: PathBuf,
     /// Run a parameter study spec instead of a schedule (JSON).
-    #[arg(long)]
     pub study: Option<PathBuf>,
     /// Run a model-extension reach spec instead of a schedule (JSON, campaign/reach.rs).
-    #[arg(long, conflicts_with = "study")]
     pub reach: Option<PathBuf>,
     /// Output folder (report, strengths.csv, checkpoint in runs/).
-    #[arg(long)]
     pub out: PathBuf,
     /// Sample resolution L/Dmin (default: the schedule's, else 15; the paper's is 59.26).
-    #[arg(long, allow_hyphen_values = true)]
     pub resolution: Option<f64>,
     /// Use the paper's resolution (L/Dmin = 160/2.7).
-    #[arg(long, conflicts_with = "resolution")]
     pub paper_resolution: bool,
     /// Seeds per state (default: the schedule's).
-    #[arg(long, allow_hyphen_values = true)]
     pub seeds: Option<u64>,
     /// UCS (MPa) for schedules given as fractions of the UCS (default: measured by virtual UCS tests).
-    #[arg(long, allow_hyphen_values = true)]
     pub ucs_mpa: Option<f64>,
     /// Worker threads, at least 1 (default: all cores).
-    #[arg(long, allow_hyphen_values = true)]
     pub threads: Option<usize>,
     /// Sample cache folder.
-    #[arg(long, default_value = "cache/samples")]
     pub cache: PathBuf,
     /// Skip the stability studies.
-    #[arg(long)]
     pub no_stability: bool,
     /// Bootstrap resamples of the stability study.
-    #[arg(long, allow_hyphen_values = true, default_value_t = 100)]
     pub bootstrap: usize,
     /// Points per axis of the (c, φ) grid of the report fits.
-    #[arg(long, allow_hyphen_values = true, default_value_t = 100)]
     pub grid: usize,
     /// Step cap of one test (confinement stages get a quarter). Default 20,000 × L/Dmin: a
     /// state beyond the sample's strength (its servo walls cannot settle) fails in minutes,
     /// not hours; a normal test takes about 2,000 × L/Dmin steps.
-    #[arg(long, allow_hyphen_values = true)]
     pub max_steps: Option<u64>,
     /// Loading-rate schedule of every compression test: platens this many times faster
     /// while the sample is elastic, the set rate from the first sign of damage (1 =
     /// constant rate; reports/performance checks the default). Part of each record's key.
-    #[arg(long, allow_hyphen_values = true, default_value_t = crate::virtual_lab::spec::DEFAULT_FAST_ELASTIC)]
     pub fast_elastic: f64,
     /// Middle stage of the schedule (1 = off; `simulate --mid-rate`). Part of each record's
     /// key.
-    #[arg(long, allow_hyphen_values = true, default_value_t = crate::virtual_lab::spec::DEFAULT_MID_RATE)]
     pub mid_rate: f64,
-    #[command(flatten)]
-    pub cluster: super::slurm::ClusterArgs,
+    pub cluster: super::slurm::ClusterOptions,
+}
+
+impl Default for CampaignCommandOptions {
+    /// The command's defaults (`out` empty: every run names one).
+    fn default() -> Self {
+        CampaignCommandOptions {
+            params: None,
+            schedule: PathBuf::from("experiments/paper_true_triaxial.json"),
+            study: None,
+            reach: None,
+            out: PathBuf::new(),
+            resolution: None,
+            paper_resolution: false,
+            seeds: None,
+            ucs_mpa: None,
+            threads: None,
+            cache: PathBuf::from("cache/samples"),
+            no_stability: false,
+            bootstrap: 100,
+            grid: 100,
+            max_steps: None,
+            fast_elastic: crate::virtual_lab::spec::DEFAULT_FAST_ELASTIC,
+            mid_rate: crate::virtual_lab::spec::DEFAULT_MID_RATE,
+            cluster: Default::default(),
+        }
+    }
 }
 
 /// The micro-parameters and a description of where they came from.
@@ -122,7 +126,15 @@ pub fn load_params(arg: Option<&str>) -> Result<(MicroParams, String)> {
 
 /// Refuse out-of-range options before anything is read or written (the schedule and the
 /// params are read, not written, before the run starts); messages name the option.
-pub fn validate_args(a: &Args) -> Result<()> {
+pub fn validate(a: &CampaignCommandOptions) -> Result<()> {
+    // what the command line refuses as syntax first, for front ends without its parser
+    if a.study.is_some() && a.reach.is_some() {
+        bail!("--reach cannot be used with --study");
+    }
+    if a.paper_resolution && a.resolution.is_some() {
+        bail!("--paper-resolution cannot be used with --resolution");
+    }
+    a.cluster.validate()?;
     crate::io::check_out_folder(&a.out)?;
     if let Some(r) = a.resolution {
         if !(r.is_finite() && (3.0..=200.0).contains(&r)) {
@@ -161,11 +173,11 @@ pub fn validate_args(a: &Args) -> Result<()> {
             }
         }
     }
-    if a.grid > crate::criteria::cli::MAX_GRID {
+    if a.grid > crate::criteria::command::MAX_GRID {
         bail!(
             "--grid {} is above {}: the criteria fits would run for hours",
             a.grid,
-            crate::criteria::cli::MAX_GRID
+            crate::criteria::command::MAX_GRID
         );
     }
     let mode = if a.study.is_some() {
@@ -196,17 +208,17 @@ pub fn validate_args(a: &Args) -> Result<()> {
 }
 
 /// Run `rockfit campaign`.
-pub fn run(args: Args) -> Result<()> {
-    validate_args(&args)?;
+pub fn run(args: &CampaignCommandOptions) -> Result<()> {
+    validate(args)?;
     let threads = args.threads.unwrap_or_else(rayon::current_num_threads);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .context("building the thread pool")?;
-    pool.install(|| run_inner(&args, threads))
+    pool.install(|| run_inner(args, threads))
 }
 
-fn run_inner(args: &Args, threads: usize) -> Result<()> {
+fn run_inner(args: &CampaignCommandOptions, threads: usize) -> Result<()> {
     let (mut params, params_source) = load_params(args.params.as_deref())?;
     let explicit = if args.paper_resolution {
         Some(PAPER_RESOLUTION)

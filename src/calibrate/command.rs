@@ -1,6 +1,8 @@
-//! `rockfit calibrate`: read a lab file, derive the targets, run the Yang
-//! sequence on the DEM virtual lab (resumable from the checkpoint in the output
-//! folder) and write the report to reports/calibration/<rock>/.
+//! The `calibrate` command: its options and their checks, then read a lab file, derive the
+//! targets, run the Yang sequence on the DEM virtual lab (resumable from the checkpoint in
+//! the output folder) and write the report to reports/calibration/<rock>/. Front ends (the
+//! binary's `src/cli/`, the Python package) fill [`CalibrateOptions`]; the checks and
+//! their messages, which name the command-line options, are the same for all of them.
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -21,73 +23,80 @@ use crate::params::MicroParams;
 /// finish in minutes on 2 cores; `--resolution 59.3` is the paper's.
 pub const DEFAULT_RESOLUTION: f64 = 10.0;
 
-/// Arguments of `rockfit calibrate`.
-#[derive(clap::Args, Debug, Clone)]
-#[command(allow_negative_numbers = true)]
-pub struct Args {
+/// Options of `rockfit calibrate` (each field is the option of its name).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CalibrateOptions {
     /// Lab data file (format: lab_data/README.md).
-    #[arg(long)]
     pub lab: PathBuf,
     /// Output folder [default: reports/calibration/<rock name>].
-    #[arg(long)]
     pub out: Option<PathBuf>,
     /// Virtual sample resolution: cube side / Dmin (disc: diameter / Dmin). The paper: 59.3.
-    #[arg(long, allow_hyphen_values = true, default_value_t = DEFAULT_RESOLUTION)]
     pub resolution: f64,
     /// Sample seeds per evaluation (averaged; their scatter is the model noise).
-    #[arg(long, allow_hyphen_values = true, default_value_t = 3)]
     pub seeds: usize,
     /// First sample seed.
-    #[arg(long, allow_hyphen_values = true, default_value_t = 1)]
     pub seed: u64,
     /// Relative tolerance of each match (widened to the model noise where larger).
-    #[arg(long, allow_hyphen_values = true, default_value_t = 0.02)]
     pub tolerance: f64,
     /// Solver iterations per 1-D stage.
-    #[arg(long, allow_hyphen_values = true, default_value_t = 10)]
     pub max_iters: u64,
     /// Nelder–Mead iterations of the joint (σ̄c, τ̄c, μ) polish; 0 switches it off.
     /// (2 by default: each iteration costs 1–3 evaluations of UCS, one triaxial and a
     /// Brazilian test on every seed; 4 gave the previous, slower report.)
-    #[arg(long, allow_hyphen_values = true, default_value_t = 2)]
     pub polish_iters: u64,
     /// Read φ in stage 5 and the polish from every lab confinement, not only UCS and the
     /// highest confinement (slower; the check stages use every confinement either way).
-    #[arg(long)]
     pub friction_all_confinements: bool,
     /// Starting micro-parameters (JSON MicroParams; default the paper's Table 4).
-    #[arg(long)]
     pub start: Option<PathBuf>,
     /// Model family to calibrate, with the same stages [default: the start's bond kind,
     /// parallel_bond for Table 4]. flat_joint: Potyondy's flat joints; rolling_resistance:
     /// parallel bonds whose stage 5 fits φ with μr, μ held at the start's; crack_closure:
     /// closing bonds whose closure gap fits the lab UCS curves' toe (needs the curves).
-    #[arg(long, value_enum)]
     pub model: Option<super::family::Model>,
     /// Axial strain per DEM step (loading rate) of the virtual tests.
-    #[arg(long, allow_hyphen_values = true)]
     pub strain_per_step: Option<f64>,
     /// Threads, at least 1 (default: all cores).
-    #[arg(long, allow_hyphen_values = true)]
     pub threads: Option<usize>,
     /// Ignore (and overwrite) an existing checkpoint.
-    #[arg(long)]
     pub fresh: bool,
     /// Sample cache folder (packed geometries).
-    #[arg(long, default_value = "cache/samples")]
     pub sample_cache: PathBuf,
     /// Stop with an error after this many newly computed tests (to exercise resuming).
-    #[arg(long, allow_hyphen_values = true, hide = true)]
     pub max_runs: Option<usize>,
     /// Run a --strain-per-step past the quasi-static limit (10× the automatic rate).
-    #[arg(long)]
     pub allow_dynamic: bool,
-    #[command(flatten)]
     pub checks: LabChecks,
 }
 
+impl Default for CalibrateOptions {
+    /// The command's defaults (`lab` empty: every run names one).
+    fn default() -> Self {
+        CalibrateOptions {
+            lab: PathBuf::new(),
+            out: None,
+            resolution: DEFAULT_RESOLUTION,
+            seeds: 3,
+            seed: 1,
+            tolerance: 0.02,
+            max_iters: 10,
+            polish_iters: 2,
+            friction_all_confinements: false,
+            start: None,
+            model: None,
+            strain_per_step: None,
+            threads: None,
+            fresh: false,
+            sample_cache: PathBuf::from("cache/samples"),
+            max_runs: None,
+            allow_dynamic: false,
+            checks: LabChecks::default(),
+        }
+    }
+}
+
 /// Refuse out-of-range options before anything is read or written; messages name the option.
-pub fn validate_args(a: &Args) -> Result<()> {
+pub fn validate(a: &CalibrateOptions) -> Result<()> {
     use anyhow::bail;
     if !(a.resolution.is_finite() && (3.0..=200.0).contains(&a.resolution)) {
         bail!(
@@ -130,17 +139,20 @@ fn previous_run(out: &std::path::Path, cal: &super::driver::Calibration) -> Opti
 }
 
 /// Run `rockfit calibrate`.
-pub fn run(args: Args) -> Result<()> {
-    run_calibration(&args, true).map(|_| ())
+pub fn run(args: &CalibrateOptions) -> Result<()> {
+    run_calibration(args, true).map(|_| ())
 }
 
 /// Calibrate into the output folder (report written, checkpointed, resumable); returns the
 /// calibration and the run that computed it (its wall time). `print`: the table on stdout,
 /// as the command does.
-pub fn run_calibration(args: &Args, print: bool) -> Result<(super::driver::Calibration, RunInfo)> {
+pub fn run_calibration(
+    args: &CalibrateOptions,
+    print: bool,
+) -> Result<(super::driver::Calibration, RunInfo)> {
     let args = args.clone();
     let t0 = Instant::now();
-    validate_args(&args)?;
+    validate(&args)?;
     let lab = read_checked(&args.lab, args.checks)?;
     let mac = MacroProps::from_lab(&lab);
     eprintln!(

@@ -1,7 +1,7 @@
-//! `rockfit fit`: read one or more σ3, σ2, σ1 tables, fit every criterion in both
-//! modes, run the stability studies, and write a report folder per table (plus a
-//! comparison README when several tables are given). It lives above `criteria`
-//! because it runs the studies too.
+//! The `fit` command: its options and their checks, then read one or more σ3, σ2, σ1
+//! tables, fit every criterion in both modes, run the stability studies, and write a report
+//! folder per table (plus a comparison README when several tables are given). It lives
+//! above `criteria` because it runs the studies too.
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -10,48 +10,58 @@ use anyhow::{bail, Result};
 
 use super::report::{leave_one_out_table, write_fit_report_with_stability};
 use super::{StabilityReport, StudyOptions};
-use crate::criteria::cli::{
+use crate::criteria::command::{
     check_study_options, csv_files_in, parse_kinds, read_table, testable_kinds,
 };
 use crate::criteria::report::{write_comparison, NamedFits};
-use crate::criteria::{fit_all, FitMode, FitOptions, Sigma2BelowSigma3, StressTable};
+use crate::criteria::{
+    fit_all, CriterionKind, FitMode, FitOptions, Sigma2BelowSigma3, StressTable,
+};
 use crate::io::report_header;
 
-/// Arguments of `rockfit fit`.
-#[derive(clap::Args, Debug)]
-#[command(allow_negative_numbers = true)]
-pub struct Args {
+/// Options of `rockfit fit` (each field is the option of its name; `data` the positional
+/// DATA files).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FitCommandOptions {
     /// CSV files with columns sigma3_mpa, sigma2_mpa, sigma1_mpa (MPa, compression positive).
-    #[arg(required_unless_present = "polyaxial")]
     pub data: Vec<PathBuf>,
     /// A folder of such CSV files (e.g. ../shared/data/polyaxial): every `*.csv` in it,
     /// in name order, is fitted as if named on the command line.
-    #[arg(long, value_name = "DIR")]
     pub polyaxial: Option<PathBuf>,
     /// Report folder (with several files: one sub-folder per file and a comparison README).
-    #[arg(long)]
     pub out: PathBuf,
     /// What to do with σ2 slightly below σ3 (digitizing error).
-    #[arg(long, value_enum, default_value_t = Sigma2BelowSigma3::Clamp)]
     pub sigma2_below_sigma3: Sigma2BelowSigma3,
     /// Points per axis of the (c, φ) grid.
-    #[arg(long, default_value_t = 100)]
     pub grid: usize,
     /// Only these criteria (comma-separated slugs, e.g. mohr_coulomb,modified_lade).
-    #[arg(long, value_delimiter = ',')]
     pub criteria: Vec<String>,
     /// Skip the stability studies.
-    #[arg(long)]
     pub no_stability: bool,
     /// Bootstrap resamples of the stability study [default: 100].
-    #[arg(long)]
     pub bootstrap: Option<usize>,
     /// Folds of the k-fold study [default: 5].
-    #[arg(long)]
     pub k_folds: Option<usize>,
     /// Seed of the k-fold shuffle and the bootstrap [default: 20160203].
-    #[arg(long)]
     pub seed: Option<u64>,
+}
+
+impl Default for FitCommandOptions {
+    /// The command's defaults (no tables and `out` empty: every run names them).
+    fn default() -> Self {
+        FitCommandOptions {
+            data: Vec::new(),
+            polyaxial: None,
+            out: PathBuf::new(),
+            sigma2_below_sigma3: Sigma2BelowSigma3::Clamp,
+            grid: 100,
+            criteria: Vec::new(),
+            no_stability: false,
+            bootstrap: None,
+            k_folds: None,
+            seed: None,
+        }
+    }
 }
 
 /// Most bootstrap resamples (each refits every criterion on a grid).
@@ -96,11 +106,9 @@ pub fn report_names(paths: &[PathBuf]) -> Result<Vec<String>> {
     bail!("two data files would write one report folder `{dup}`: is a file named twice?")
 }
 
-/// Run `rockfit fit`.
-pub fn run(mut args: Args) -> Result<()> {
-    let start = Instant::now();
-    // The exact invocation, so every report says how to reproduce itself.
-    let cmd = crate::io::regenerate_command();
+/// The options' own checks, before any table is read (messages name the options); the
+/// criteria they choose.
+pub fn validate(args: &FitCommandOptions) -> Result<Vec<CriterionKind>> {
     let kinds = parse_kinds(&args.criteria)?;
     if args.no_stability {
         for (set, name) in [
@@ -114,11 +122,41 @@ pub fn run(mut args: Args) -> Result<()> {
         }
     }
     let bootstrap = args.bootstrap.unwrap_or(100);
-    let k_folds = args.k_folds.unwrap_or(5);
     if bootstrap > MAX_BOOTSTRAP {
         bail!("--bootstrap {bootstrap} is above {MAX_BOOTSTRAP} resamples");
     }
-    check_study_options(args.grid, k_folds)?;
+    check_study_options(args.grid, args.k_folds.unwrap_or(5))?;
+    Ok(kinds)
+}
+
+/// The checks of the options against one table: some chosen criterion can be fitted to it,
+/// and the k-fold study has a row in every fold.
+pub fn check_table(
+    args: &FitCommandOptions,
+    kinds: &[CriterionKind],
+    table: &StressTable,
+) -> Result<()> {
+    if testable_kinds(kinds, table.distinct_states(), "")
+        .0
+        .is_empty()
+    {
+        bail!("{}: {} distinct stress states ({} rows) are too few for every chosen criterion (each needs more distinct states than parameters)", table.source, table.distinct_states(), table.len());
+    }
+    if !args.no_stability {
+        crate::criteria::command::check_k_folds(args.k_folds.unwrap_or(5), table)?;
+    }
+    Ok(())
+}
+
+/// Run `rockfit fit`.
+pub fn run(args: &FitCommandOptions) -> Result<()> {
+    let mut args = args.clone();
+    let start = Instant::now();
+    // The exact invocation, so every report says how to reproduce itself.
+    let cmd = crate::io::regenerate_command();
+    let kinds = validate(&args)?;
+    let bootstrap = args.bootstrap.unwrap_or(100);
+    let k_folds = args.k_folds.unwrap_or(5);
     if let Some(dir) = &args.polyaxial {
         args.data.extend(csv_files_in(dir)?);
     }
@@ -128,16 +166,8 @@ pub fn run(mut args: Args) -> Result<()> {
         .iter()
         .map(|p| read_table(p, args.sigma2_below_sigma3))
         .collect::<Result<_>>()?;
-    for (path, table) in args.data.iter().zip(&tables) {
-        if testable_kinds(&kinds, table.distinct_states(), "")
-            .0
-            .is_empty()
-        {
-            bail!("{}: {} distinct stress states ({} rows) are too few for every chosen criterion (each needs more distinct states than parameters)", path.display(), table.distinct_states(), table.len());
-        }
-        if !args.no_stability {
-            crate::criteria::cli::check_k_folds(k_folds, table)?;
-        }
+    for table in &tables {
+        check_table(&args, &kinds, table)?;
     }
     let names = report_names(&args.data)?;
     crate::io::check_out_folder(&args.out)?;

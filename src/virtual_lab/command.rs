@@ -1,109 +1,119 @@
-//! `rockfit simulate ucs|triaxial|true-triaxial|brazilian`: one virtual test (or
-//! a few seeds of it) with micro-parameters from a JSON file, writing the curve
-//! CSV, summary JSON, crack list and SVG plots.
+//! The `simulate` command (`ucs|triaxial|true-triaxial|brazilian`): its options and their
+//! checks, then one virtual test (or a few seeds of it) with micro-parameters from a JSON
+//! file, writing the curve CSV, summary JSON, crack list and SVG plots. The checks' messages
+//! name the command-line options, for the binary and the Python package alike.
 
 use std::path::PathBuf;
 
 use anyhow::{Context, Result};
-use clap::builder::{PossibleValuesParser, TypedValueParser};
 
 use super::output::write_outputs;
 use super::spec::{RunOptions, SampleSpec, TestSpec, DEFAULT_RESOLUTION, PAPER_RADIUS_RATIO};
 use super::{run_test, run_with_rate_check, TestResult};
 use crate::params::MicroParams;
 
-/// Arguments of `rockfit simulate`.
-#[derive(clap::Args, Debug, Clone)]
-#[command(allow_negative_numbers = true)]
-pub struct Args {
+/// Options of `rockfit simulate` (each field is the option of its name; `test` the
+/// positional TEST, `check_rate` `--rate-check`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimulateOptions {
     /// Which test (its stresses come from --sigma3-mpa / --sigma2-mpa).
-    #[arg(value_parser = PossibleValuesParser::new(TestSpec::NAMES)
-        .map(|n| TestSpec::from_name(&n).expect("a listed name")))]
     pub test: TestSpec,
     /// Micro-parameters (JSON, fields of MicroParams; missing fields take the paper's Table 4).
-    #[arg(long)]
     pub params: Option<PathBuf>,
     /// σ3 (x walls), MPa; for `triaxial` the confining pressure σ2 = σ3 (default 0).
     /// Triaxial and true-triaxial only.
-    #[arg(long, allow_hyphen_values = true)]
     pub sigma3_mpa: Option<f64>,
     /// σ2 (y walls), MPa (true-triaxial only; default σ3).
-    #[arg(long, allow_hyphen_values = true)]
     pub sigma2_mpa: Option<f64>,
     /// Resolution: cube side (disc diameter) over Dmin. Default: the one a calibrated
     /// --params file records (its provenance), else the quick 15; the paper ≈ 59.3.
-    #[arg(long, allow_hyphen_values = true)]
     pub resolution: Option<f64>,
     /// Cube side or disc diameter, mm (default 160 for the cube, 50 for the disc).
-    #[arg(long, allow_hyphen_values = true)]
     pub size_mm: Option<f64>,
     /// Rmax/Rmin.
-    #[arg(long, allow_hyphen_values = true, default_value_t = PAPER_RADIUS_RATIO)]
     pub radius_ratio: f64,
     /// Packing seed (first seed with --seeds).
-    #[arg(long, allow_hyphen_values = true, default_value_t = 1)]
     pub seed: u64,
     /// Run this many seeds (seed, seed+1, …) and report the scatter.
-    #[arg(long, allow_hyphen_values = true, default_value_t = 1)]
     pub seeds: u64,
     /// Axial strain per step (loading rate); default 3e-6 / resolution.
-    #[arg(long, allow_hyphen_values = true)]
     pub strain_per_step: Option<f64>,
     /// Density scaling factor (reported).
-    #[arg(long, allow_hyphen_values = true)]
     pub density_scale: Option<f64>,
     /// Stop at this axial strain.
-    #[arg(long, allow_hyphen_values = true)]
     pub max_strain: Option<f64>,
     /// Post-peak stop fraction: stop once the stress falls below this fraction of the peak,
     /// after the peak and after a bond has broken.
-    #[arg(long, allow_hyphen_values = true)]
     pub stop_fraction: Option<f64>,
     /// Loading-rate schedule of compression tests: platens this many times faster while the
     /// sample is elastic, the set rate from the first sign of damage on (1 = constant rate;
     /// the Brazilian test always runs at its constant rate). `--rate-check` halves both
     /// stages.
-    #[arg(long, allow_hyphen_values = true, default_value_t = crate::virtual_lab::spec::DEFAULT_FAST_ELASTIC)]
     pub fast_elastic: f64,
     /// Middle stage of the schedule (1 = off, two stages): after a fast stage that ended on
     /// the bend of a test with σ3 > 0, platens this many times faster than the set rate
     /// until the chord modulus falls to 70 % of the fast stage's, then the set rate.
     /// `--rate-check` halves it too.
-    #[arg(long, allow_hyphen_values = true, default_value_t = crate::virtual_lab::spec::DEFAULT_MID_RATE)]
     pub mid_rate: f64,
     /// UCS only: seat the platens at this axial stress (MPa) before loading, as a lab does;
     /// 0 = start at the outermost ball (a face with relief then reads as a toe).
-    #[arg(long, allow_hyphen_values = true, default_value_t = crate::virtual_lab::spec::DEFAULT_SEAT_STRESS_PA / 1e6)]
     pub seat_mpa: f64,
     /// Also run at half the loading rate and report the change of the peak (quasi-static check).
-    #[arg(long = "rate-check", alias = "check-rate")]
     pub check_rate: bool,
     /// Write VTK frames (particles, pairs, cracks) of the axial stage under OUT/<stem>_vtk/.
-    #[arg(long)]
     pub vtk: bool,
     /// Axial strain between VTK frames.
-    #[arg(long, allow_hyphen_values = true, default_value_t = 1e-3)]
     pub vtk_every_strain: f64,
     /// Output folder.
-    #[arg(long, default_value = "reports/simulate")]
     pub out: PathBuf,
     /// Sample cache folder.
-    #[arg(long, default_value = "cache/samples")]
     pub cache: PathBuf,
     /// Do not read or write the on-disk sample cache.
-    #[arg(long)]
     pub no_cache: bool,
     /// Worker threads, at least 1 (default: all cores).
-    #[arg(long, allow_hyphen_values = true)]
     pub threads: Option<usize>,
     /// Run a --strain-per-step past the quasi-static limit (10× the automatic rate).
-    #[arg(long)]
     pub allow_dynamic: bool,
+}
+
+/// `--vtk-every-strain`'s default.
+pub const DEFAULT_VTK_EVERY_STRAIN: f64 = 1e-3;
+
+impl Default for SimulateOptions {
+    /// The command's defaults, on a UCS test.
+    fn default() -> Self {
+        SimulateOptions {
+            test: TestSpec::Ucs,
+            params: None,
+            sigma3_mpa: None,
+            sigma2_mpa: None,
+            resolution: None,
+            size_mm: None,
+            radius_ratio: PAPER_RADIUS_RATIO,
+            seed: 1,
+            seeds: 1,
+            strain_per_step: None,
+            density_scale: None,
+            max_strain: None,
+            stop_fraction: None,
+            fast_elastic: super::spec::DEFAULT_FAST_ELASTIC,
+            mid_rate: super::spec::DEFAULT_MID_RATE,
+            seat_mpa: super::spec::DEFAULT_SEAT_STRESS_PA / 1e6,
+            check_rate: false,
+            vtk: false,
+            vtk_every_strain: DEFAULT_VTK_EVERY_STRAIN,
+            out: PathBuf::from("reports/simulate"),
+            cache: PathBuf::from("cache/samples"),
+            no_cache: false,
+            threads: None,
+            allow_dynamic: false,
+        }
+    }
 }
 
 /// Refuse every option that is out of its range or does not apply to the chosen test,
 /// before anything is read or written; the message names the option.
-pub fn validate_args(a: &Args) -> Result<()> {
+pub fn validate(a: &SimulateOptions) -> Result<()> {
     use anyhow::bail;
     let confined = matches!(
         a.test,
@@ -185,7 +195,7 @@ pub fn validate_args(a: &Args) -> Result<()> {
             }
         }
     }
-    if a.vtk_every_strain != 1e-3 && !a.vtk {
+    if a.vtk_every_strain != DEFAULT_VTK_EVERY_STRAIN && !a.vtk {
         bail!("--vtk-every-strain applies only with --vtk");
     }
     Ok(())
@@ -202,7 +212,7 @@ fn load_params(path: Option<&std::path::Path>) -> Result<MicroParams> {
 /// A checked `simulate` run, ready for any seed: the parameters (provenance dropped), the
 /// resolution, the test, the run options and the thread pool of its arguments.
 pub struct Simulation {
-    pub args: Args,
+    pub args: SimulateOptions,
     pub params: MicroParams,
     pub resolution: f64,
     pub test: TestSpec,
@@ -212,8 +222,8 @@ pub struct Simulation {
 
 impl Simulation {
     /// Check the arguments and read the parameters; nothing is written.
-    pub fn new(args: Args) -> Result<Simulation> {
-        validate_args(&args)?;
+    pub fn new(args: SimulateOptions) -> Result<Simulation> {
+        validate(&args)?;
         let mut params = load_params(args.params.as_deref())?;
         let source = args
             .params
@@ -334,8 +344,8 @@ impl Simulation {
 }
 
 /// Run `rockfit simulate`.
-pub fn run(args: Args) -> Result<()> {
-    let sim = Simulation::new(args)?;
+pub fn run(args: &SimulateOptions) -> Result<()> {
+    let sim = Simulation::new(args.clone())?;
     let (args, params) = (&sim.args, &sim.params);
     let mut peaks = vec![];
     let mut half_peaks = vec![];
