@@ -10,12 +10,26 @@ use anyhow::{Context, Result};
 
 /// Write `bytes` to `path` atomically (temp file in the same folder, fsync, rename).
 /// Parent folders are created.
+/// A file that exists and that rockfit did not write is refused (`check_writable`), and a new
+/// one is listed in its folder's manifest before it appears.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    refuse_foreign_readme(path)?;
+    check_writable(path)?;
+    write_listed(path, bytes)
+}
+
+/// As [`write_atomic`], for an entry of one of rockfit's own stores (the sample cache, a
+/// campaign's records, a checkpoint), named by its key and replaced when stale: no ownership
+/// check, which would refuse such a folder made before manifests existed.
+pub fn write_store_entry(path: &Path, bytes: &[u8]) -> Result<()> {
+    write_listed(path, bytes)
+}
+
+fn write_listed(path: &Path, bytes: &[u8]) -> Result<()> {
     let dir = path.parent().filter(|p| !p.as_os_str().is_empty());
     if let Some(dir) = dir {
         fs::create_dir_all(dir).with_context(|| format!("creating folder {}", dir.display()))?;
     }
+    crate::manifest::claim(path)?;
     let name = path
         .file_name()
         .with_context(|| format!("{} has no file name", path.display()))?;
@@ -52,11 +66,49 @@ pub fn check_count(option: &str, n: usize) -> Result<()> {
     Ok(())
 }
 
+/// The one rule for lists (options such as `--threads 1,2`, and a spec's lists): each
+/// value once, as a repeat would run or fit the same thing twice; the message names the
+/// list and the value.
+pub fn check_distinct<T: PartialEq>(
+    what: &str,
+    items: &[T],
+    label: impl Fn(&T) -> String,
+) -> std::result::Result<(), String> {
+    for (i, a) in items.iter().enumerate() {
+        if items[..i].contains(a) {
+            return Err(format!(
+                "{what}: `{}` is listed twice (each value runs once)",
+                label(a)
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// A count past `cap` (a run that would outlast minutes) is refused unless `yes`; `cost`
+/// says what one unit costs, for the message.
+pub fn check_cap(option: &str, n: usize, cap: usize, cost: &str, yes: bool) -> Result<()> {
+    if n > cap && !yes {
+        anyhow::bail!(
+            "{option} {n} is above {cap}: {cost}, so the run takes about {:.0}× as long as at {cap}; pass --yes to run it anyway",
+            n as f64 / cap as f64
+        );
+    }
+    Ok(())
+}
+
 /// Serialize `value` as pretty JSON and write it atomically.
 pub fn write_json<T: serde::Serialize>(path: &Path, value: &T) -> Result<()> {
     let mut text = serde_json::to_string_pretty(value)?;
     text.push('\n');
     write_atomic(path, text.as_bytes())
+}
+
+/// As [`write_json`], for a store entry ([`write_store_entry`]).
+pub fn write_store_json<T: serde::Serialize>(path: &Path, value: &T) -> Result<()> {
+    let mut text = serde_json::to_string_pretty(value)?;
+    text.push('\n');
+    write_store_entry(path, text.as_bytes())
 }
 
 /// Read a JSON file, naming the file in any error.
@@ -115,7 +167,7 @@ mod tests {
         write_atomic(&p, b"two").unwrap();
         assert_eq!(fs::read_to_string(&p).unwrap(), "two");
         let n = fs::read_dir(p.parent().unwrap()).unwrap().count();
-        assert_eq!(n, 1);
+        assert_eq!(n, 2, "the file and the manifest");
         fs::remove_dir_all(dir).ok();
     }
 
@@ -134,8 +186,8 @@ mod tests {
         assert!(bodies.contains(&got), "the file is a mix of writers");
         assert_eq!(
             fs::read_dir(&dir).unwrap().count(),
-            1,
-            "a temp file is left"
+            2,
+            "a temp file is left (the file and the manifest expected)"
         );
         fs::remove_dir_all(dir).ok();
     }
@@ -156,6 +208,14 @@ pub fn duration_text(wall_s: f64) -> String {
 /// How every README.md rockfit writes begins (`report_header`).
 pub const REPORT_MARK: &str = "Regenerate: `";
 
+/// May rockfit replace `path`? Yes when it does not exist or rockfit wrote it (listed in its
+/// folder's manifest, see `crate::manifest`); a README.md must also begin with the report
+/// header. Otherwise an error naming the file: it is the user's and is left as it is.
+pub fn check_writable(path: &Path) -> Result<()> {
+    refuse_foreign_readme(path)?;
+    crate::manifest::check_owned(path)
+}
+
 /// A README.md at `path` that rockfit did not write (it lacks the report header) is the
 /// user's: an error, never overwritten.
 pub fn refuse_foreign_readme(path: &Path) -> Result<()> {
@@ -173,7 +233,16 @@ pub fn refuse_foreign_readme(path: &Path) -> Result<()> {
 
 /// Before a run: the output folder `dir` holds no README.md of the user's.
 pub fn check_out_folder(dir: &Path) -> Result<()> {
-    refuse_foreign_readme(&dir.join("README.md"))
+    check_writable(&dir.join("README.md"))
+}
+
+/// Before a run: none of `names`, the files a command writes into `dir`, is a file of the
+/// user's (`check_writable`), so a refusal comes before anything is written.
+pub fn check_out_files(dir: &Path, names: &[&str]) -> Result<()> {
+    for n in names {
+        check_writable(&dir.join(n))?;
+    }
+    Ok(())
 }
 
 pub fn report_header(command: &str, wall_s: f64) -> String {

@@ -15,6 +15,7 @@ pub mod diagnose;
 pub mod interrupt;
 pub mod io;
 pub mod lock;
+pub mod manifest;
 pub mod measured;
 pub mod paper;
 pub mod params;

@@ -10,6 +10,7 @@ use serde::{Deserialize, Serialize};
 pub mod bounds;
 pub mod law_fields;
 pub mod provenance;
+pub mod ucs_estimate;
 pub use provenance::Provenance;
 
 /// Which bond is installed between particles in contact at genesis.
@@ -203,6 +204,7 @@ impl MicroParams {
         let p: MicroParams = serde_json::from_str(text)
             .with_context(|| format!("params file {file}: invalid MicroParams field"))?;
         p.validate()
+            .and_then(|_| p.provenance.as_ref().map_or(Ok(()), |v| v.validate()))
             .and_then(|_| crate::params::bounds::check(&p))
             .and_then(|_| law_fields::validate(&p))
             .map_err(|e| anyhow::anyhow!("params file {file}: {e}"))?;

@@ -84,6 +84,19 @@ fn bench_refuses_bad_inputs() {
             "--memory-balls 200000000: a world of that many balls needs about",
             1,
         ),
+        // issue 41 leftovers: each value of a list once
+        o(
+            "threads_twice",
+            "bench --threads 1,2,1",
+            "--threads: `1` is listed twice",
+            1,
+        ),
+        o(
+            "time_to_solution_twice",
+            "bench --time-to-solution 8,10,8",
+            "--time-to-solution: `8` is listed twice",
+            1,
+        ),
     ];
     run_cases("bench", &cases);
 }

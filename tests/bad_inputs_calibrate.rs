@@ -78,6 +78,16 @@ fn calibrate_refuses_bad_inputs() {
         start("start_density", "{\"density_kg_m3\": 1e300}", "density_kg_m3"),
         start("start_unknown", "{\"friction_coefficient\": 0.5}", "friction_coefficient"),
         start("start_type", "{\n\"friction\": true\n}", "line 2"),
+        // issue 41 leftovers
+        opt("seeds_without_yes", "calibrate --lab rock.csv --out out --seeds 50", "pass --yes", 1),
+        Case {
+            name: "foreign_params_json",
+            args: CAL,
+            files: vec![("rock.csv", GOOD), ("out/params.json", "{}\n")],
+            needle: "out/params.json: a file that rockfit did not write",
+            code: 1,
+        },
+        start("start_provenance_resolution", "{\"provenance\": {\"resolution\": 1000, \"disc_resolution\": 15, \"radius_ratio\": 1.66, \"genesis_version\": 5, \"cube_side_m\": 0.16, \"disc_diameter_m\": 0.05, \"seeds\": [1], \"written_by\": \"x\"}}", "start.json: provenance.resolution 1000"),
     ];
     run_cases("calibrate", &cases);
 }

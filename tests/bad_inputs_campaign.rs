@@ -133,6 +133,39 @@ fn campaign_refuses_bad_inputs() {
             needle: "a README.md that rockfit did not write",
             code: 1,
         },
+        // issue 41 leftovers
+        Case {
+            name: "foreign_strengths",
+            args: C,
+            files: vec![("s.json", SCHED), ("out/strengths.csv", "my,table\n")],
+            needle: "out/strengths.csv: a file that rockfit did not write",
+            code: 1,
+        },
+        params("provenance_resolution", "{\"provenance\": {\"resolution\": 1000, \"disc_resolution\": 15, \"radius_ratio\": 1.66, \"genesis_version\": 5, \"cube_side_m\": 0.16, \"disc_diameter_m\": 0.05, \"seeds\": [1], \"written_by\": \"x\"}}", "p.json: provenance.resolution 1000"),
+        sched(
+            "hours_without_yes",
+            r#"{"name": "t", "seeds": 1, "resolution": 30, "levels": [{"sigma3": 0, "sigma2_step": 0.01, "sigma2_count": 100}]}"#,
+            "pass --yes",
+        ),
+        study(
+            "study_value_twice",
+            r#"{"name": "f", "vary": "friction", "values": [0.2, 0.4, 0.2], "tests": [{"kind": "ucs"}], "seeds": 1, "resolution": 6}"#,
+            "`0.2` is listed twice",
+        ),
+        Case {
+            name: "reach_confining_twice",
+            args: "campaign --params table4 --reach r.json --out out",
+            files: vec![("r.json", r#"{"name": "r", "settings": [{"name": "a", "extension": "base"}], "resolutions": [10], "seeds": 1, "confining_mpa": [1, 2, 1]}"#)],
+            needle: "`confining_mpa`: `1` is listed twice",
+            code: 1,
+        },
+        Case {
+            name: "reach_setting_twice",
+            args: "campaign --params table4 --reach r.json --out out",
+            files: vec![("r.json", r#"{"name": "r", "settings": [{"name": "a", "extension": "base"}, {"name": "a", "extension": "base"}], "resolutions": [10], "seeds": 1, "confining_mpa": [1, 2]}"#)],
+            needle: "`settings` names: `a` is listed twice",
+            code: 1,
+        },
     ];
     let _ = C;
     run_cases("campaign", &cases);

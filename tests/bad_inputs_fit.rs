@@ -201,6 +201,21 @@ fn fit_and_stability_refuse_bad_inputs() {
             needle: "out/README.md: a README.md that rockfit did not write",
             code: 1,
         },
+        // issue 41 leftovers: no file rockfit did not write is replaced, whatever its name
+        Case {
+            name: "fit_foreign_fits_json",
+            args: "fit t.csv --out out",
+            files: vec![("t.csv", GOOD), ("out/fits.json", "{\"mine\": 1}\n")],
+            needle: "out/fits.json: a file that rockfit did not write",
+            code: 1,
+        },
+        Case {
+            name: "stability_foreign_json",
+            args: "stability t.csv --out out",
+            files: vec![("t.csv", GOOD), ("out/stability.json", "{}\n")],
+            needle: "out/stability.json: a file that rockfit did not write",
+            code: 1,
+        },
     ];
     run_cases("fit", &cases);
 }

@@ -322,6 +322,16 @@ fn simulate_refuses_bad_inputs() {
             "--allow-implausible",
             2,
         ),
+        // issue 41 leftovers
+        p("provenance_resolution", PARAMS, "{\"provenance\": {\"resolution\": 1000, \"disc_resolution\": 15, \"radius_ratio\": 1.66, \"genesis_version\": 5, \"cube_side_m\": 0.16, \"disc_diameter_m\": 0.05, \"seeds\": [1], \"written_by\": \"x\"}}", "p.json: provenance.resolution 1000"),
+        o("seeds_without_yes", "simulate ucs --seeds 500 --resolution 30 --out out", "pass --yes", 1),
+        // a confinement in kPa is warned about (seen here in a run refused for its size)
+        o(
+            "confinement_kpa",
+            "simulate triaxial --sigma3-mpa 1128 --seeds 500 --resolution 30 --out out",
+            "--sigma3-mpa 1128 MPa is",
+            1,
+        ),
     ];
     run_cases("simulate", &cases);
 }

@@ -53,12 +53,13 @@ fn fails(o: &Output) -> String {
     err
 }
 
-/// Every regular file of a folder with its bytes.
+/// Every regular file of a folder with its bytes (but the manifest, which grows by a line
+/// per record).
 fn files(dir: &Path) -> BTreeMap<String, Vec<u8>> {
     std::fs::read_dir(dir)
         .unwrap()
         .flatten()
-        .filter(|e| e.path().is_file())
+        .filter(|e| e.path().is_file() && e.file_name() != rockfit::manifest::MANIFEST)
         .map(|e| {
             (
                 e.file_name().to_string_lossy().into_owned(),

@@ -243,6 +243,7 @@ fn diagnose(c: &Case) -> (Vec<String>, rockfit::diagnose::report::Diagnosis) {
         threads: None,
         sample_cache: cache(),
         max_runs: None,
+        yes: false,
         slurm: Default::default(),
     };
     let d = run_diagnosis(&args).unwrap();

@@ -86,6 +86,13 @@ fn bad_options_and_a_calibration_folder_without_params_fail_clearly_and_write_no
         ("--max-iters", "0", "--max-iters"),
         ("--calibration-seeds", "0", "--calibration-seeds"),
         ("--select", "some", "--select"),
+        // issue 41: each candidate once; seeds past the cap ask for --yes
+        (
+            "--candidates",
+            "flat_joint,flat_joint",
+            "`flat_joint` is listed twice",
+        ),
+        ("--seeds", "50", "pass --yes"),
     ] {
         let o = bin()
             .args([
@@ -162,6 +169,7 @@ fn a_killed_diagnosis_resumes_with_nothing_recomputed() {
         threads: Some(1),
         sample_cache: d.join("cache"),
         max_runs: Some(1),
+        yes: false,
         slurm: Default::default(),
     };
     let e = run_diagnosis(&a).unwrap_err();

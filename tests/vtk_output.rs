@@ -136,7 +136,11 @@ fn written_world_matches_its_balls_and_pairs() {
     assert_eq!(bonded, w.num_bonds());
     let cracks = std::fs::read_to_string(&paths[2]).unwrap();
     assert_eq!(attr(&cracks, "NumberOfPolys"), w.cracks().len());
-    // Atomic writes leave only the three files.
-    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 3);
+    // Atomic writes leave only the three files (and the list of what rockfit wrote).
+    let left = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter(|e| e.as_ref().unwrap().file_name() != rockfit::manifest::MANIFEST)
+        .count();
+    assert_eq!(left, 3);
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -172,6 +172,10 @@ pub fn run(args: Args) -> Result<()> {
     if args.threads.contains(&0) {
         bail!("--threads: a thread count must be at least 1");
     }
+    crate::io::check_distinct("--threads", &args.threads, usize::to_string)
+        .map_err(anyhow::Error::msg)?;
+    crate::io::check_distinct("--time-to-solution", &args.time_to_solution, f64::to_string)
+        .map_err(anyhow::Error::msg)?;
     if args.genesis.genesis {
         args.genesis.validate()?;
     }

@@ -82,9 +82,18 @@ pub struct Args {
     /// Run a --strain-per-step past the quasi-static limit (10× the automatic rate).
     #[arg(long)]
     pub allow_dynamic: bool,
+    /// Run past the caps that keep a run within about an hour of CPU (the message gives
+    /// the estimate).
+    #[arg(long)]
+    pub yes: bool,
     #[command(flatten)]
     pub checks: LabChecks,
 }
+
+/// Seeds a calibration or diagnosis averages over before it asks for `--yes`.
+pub const MAX_SEEDS: usize = 20;
+/// What one seed more costs, for the cap's message.
+pub const SEEDS_COST: &str = "every evaluation runs each virtual test once per seed";
 
 /// Refuse out-of-range options before anything is read or written; messages name the option.
 pub fn validate_args(a: &Args) -> Result<()> {
@@ -96,6 +105,7 @@ pub fn validate_args(a: &Args) -> Result<()> {
         );
     }
     crate::io::check_count("--seeds", a.seeds)?;
+    crate::io::check_cap("--seeds", a.seeds, MAX_SEEDS, SEEDS_COST, a.yes)?;
     if let Some(t) = a.threads {
         crate::io::check_count("--threads", t)?;
     }
@@ -195,6 +205,7 @@ pub fn run_calibration(args: &Args, print: bool) -> Result<(super::driver::Calib
     if let Some(r) = args.strain_per_step {
         dem.options.strain_per_step = Some(r);
     }
+    crate::io::check_out_files(&out, super::report::REPORT_FILES)?;
     // Held to the end: a second calibration of this folder waits, then resumes from
     // everything this one stored instead of computing it again.
     let _lock = crate::lock::FolderLock::acquire(&out, crate::lock::Wait::Yes)?;

@@ -328,6 +328,19 @@ pub fn overridden_md(lab: &LabData) -> String {
     s + "\n"
 }
 
+/// Every file a calibration writes into its folder (checked before it starts).
+pub const REPORT_FILES: &[&str] = &[
+    "checkpoint.json",
+    "params.json",
+    "params_polished.json",
+    "summary.json",
+    "history.json",
+    "history.csv",
+    "table.md",
+    "sigma1_sigma3.svg",
+    "stress_strain.svg",
+];
+
 /// Write every output file.
 pub fn write_report(
     dir: &Path,

@@ -84,7 +84,7 @@ impl Store {
         g.entries.insert(key, outcome);
         if let Some(p) = &self.path {
             let text = serde_json::to_vec(&*g)?;
-            crate::io::write_atomic(p, &text)?;
+            crate::io::write_store_entry(p, &text)?;
         }
         Ok(())
     }

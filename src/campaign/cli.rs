@@ -84,6 +84,10 @@ pub struct Args {
     pub mid_rate: f64,
     #[command(flatten)]
     pub cluster: super::slurm::ClusterArgs,
+    /// Run past the caps that keep a run within about an hour of CPU (the message gives
+    /// the estimate).
+    #[arg(long)]
+    pub yes: bool,
 }
 
 /// The micro-parameters and a description of where they came from.
@@ -123,7 +127,7 @@ pub fn load_params(arg: Option<&str>) -> Result<(MicroParams, String)> {
 /// Refuse out-of-range options before anything is read or written (the schedule and the
 /// params are read, not written, before the run starts); messages name the option.
 pub fn validate_args(a: &Args) -> Result<()> {
-    crate::io::check_out_folder(&a.out)?;
+    crate::io::check_out_files(&a.out, super::REPORT_FILES)?;
     if let Some(r) = a.resolution {
         if !(r.is_finite() && (3.0..=200.0).contains(&r)) {
             bail!("--resolution (L/Dmin) must be in [3, 200], got {r}");
@@ -302,6 +306,11 @@ fn run_inner(args: &Args, threads: usize) -> Result<()> {
         return Ok(());
     }
     let schedule = Schedule::read(&args.schedule)?;
+    let params_path = Path::new(args.params.as_deref().unwrap_or(CALIBRATED_PARAMS));
+    let ucs = crate::params::ucs_estimate::model_ucs(&params, Some(params_path));
+    for w in schedule.confinement_warnings(ucs.as_ref()) {
+        eprintln!("{w}");
+    }
     let mut copts = CampaignOptions {
         resolution: resolution
             .or(schedule.resolution)
@@ -342,6 +351,13 @@ fn run_inner(args: &Args, threads: usize) -> Result<()> {
         return Ok(());
     }
     let n = schedule.states(1.0).len() as u64 * copts.seeds;
+    let what = format!(
+        "{}: {} states × {} seeds",
+        args.schedule.display(),
+        n / copts.seeds,
+        copts.seeds
+    );
+    crate::virtual_lab::cost::check_run_size(&what, n, copts.resolution, args.yes)?;
     eprintln!(
         "campaign {}: {} tests at L/Dmin = {} on {threads} threads",
         schedule.name, n, copts.resolution

@@ -19,6 +19,18 @@ pub mod sweeps;
 /// and its array tasks' (slurm).
 pub const CALIBRATED_PARAMS: &str = "reports/calibration/gaa/params.json";
 
+/// The files a campaign, study or reach writes at the top of its `--out` (checked before it
+/// starts; records and logs below are checked as they are written).
+pub const REPORT_FILES: &[&str] = &[
+    "README.md",
+    "campaign.json",
+    "strengths.csv",
+    "study.json",
+    "results.csv",
+    "reach.json",
+    "tasks.json",
+];
+
 pub use campaign::{run_campaign, strengths_csv, CampaignOptions, CampaignResult, StateResult};
 pub use runner::{run_jobs, Job, RunCounts, RunnerOptions, Stats, TestRecord};
 pub use schedule::{Schedule, State, StressUnit};

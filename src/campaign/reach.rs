@@ -91,6 +91,14 @@ impl ReachSpec {
         if self.confining_mpa.len() < 2 || self.confining_mpa.iter().any(|&c| !(c > 0.0)) {
             return Err("`confining_mpa` needs at least two positive stresses".into());
         }
+        let names: Vec<&String> = self.settings.iter().map(|s| &s.name).collect();
+        crate::io::check_distinct("`settings` names", &names, |n| n.to_string())?;
+        crate::io::check_distinct("`confining_mpa`", &self.confining_mpa, f64::to_string)?;
+        crate::io::check_distinct("`resolutions`", &self.resolutions, f64::to_string)?;
+        for s in &self.settings {
+            let what = format!("setting {:?}: `resolutions`", s.name);
+            crate::io::check_distinct(&what, s.resolutions(self), f64::to_string)?;
+        }
         for s in &self.settings {
             let p = s.apply(base).map_err(|e| format!("{e:#}"))?;
             p.validate()

@@ -368,7 +368,7 @@ pub fn run_jobs_soft(
                 let failed = failure_path(d, &job.label);
                 match &r {
                     Ok(r) => {
-                        crate::io::write_json(&record_path(d, &job.label), r)
+                        crate::io::write_store_json(&record_path(d, &job.label), r)
                             .map_err(|e| format!("{e:#}"))?;
                         std::fs::remove_file(failed).ok();
                     }
@@ -378,7 +378,7 @@ pub fn run_jobs_soft(
                             label: job.label.clone(),
                             error: e.clone(),
                         };
-                        crate::io::write_json(&failed, &f).map_err(|e| format!("{e:#}"))?;
+                        crate::io::write_store_json(&failed, &f).map_err(|e| format!("{e:#}"))?;
                     }
                 }
             }

@@ -208,6 +208,36 @@ impl Schedule {
         self.unit == StressUnit::UcsFraction
     }
 
+    /// Warnings for confining stresses beyond 10× the model's UCS (`ucs`; a fraction schedule
+    /// is held to 10 itself, as its UCS is measured when it runs), naming the largest.
+    pub fn confinement_warnings(
+        &self,
+        ucs: Option<&crate::params::ucs_estimate::UcsEstimate>,
+    ) -> Vec<String> {
+        use crate::params::ucs_estimate::{confinement_warning, CONFINEMENT_OVER_UCS};
+        let states = self.states(1.0);
+        let max = |f: fn(&State) -> f64| states.iter().map(f).fold(f64::NAN, f64::max);
+        let mut out = vec![];
+        for (what, v) in [
+            ("sigma3", max(|s| s.sigma3_mpa)),
+            ("sigma2", max(|s| s.sigma2_mpa)),
+        ] {
+            if self.needs_ucs() {
+                if v > CONFINEMENT_OVER_UCS {
+                    out.push(format!(
+                        "warning: {}: {what} {v} × UCS is beyond {CONFINEMENT_OVER_UCS}× the UCS (is it in MPa, not in fractions of the UCS?)",
+                        self.name
+                    ));
+                }
+            } else if let Some(w) = ucs
+                .and_then(|u| confinement_warning(&format!("{}: largest {what}", self.name), v, u))
+            {
+                out.push(w);
+            }
+        }
+        out
+    }
+
     /// The states in MPa, in schedule order; `ucs_mpa` scales fractions (ignored for MPa).
     pub fn states(&self, ucs_mpa: f64) -> Vec<State> {
         self.levels

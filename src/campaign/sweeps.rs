@@ -93,6 +93,7 @@ impl StudySpec {
         if self.values.is_empty() {
             return Err("field `values` is empty".into());
         }
+        crate::io::check_distinct("field `values`", &self.values, value_label)?;
         if self.tests.is_empty() {
             return Err("field `tests` is empty".into());
         }

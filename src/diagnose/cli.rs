@@ -69,6 +69,10 @@ pub struct Args {
     /// Stop with an error after this many newly computed tests (to exercise resuming).
     #[arg(long, allow_hyphen_values = true, hide = true)]
     pub max_runs: Option<usize>,
+    /// Run past the caps that keep a run within about an hour of CPU (the message gives
+    /// the estimate).
+    #[arg(long)]
+    pub yes: bool,
     #[command(flatten)]
     pub slurm: super::slurm::SlurmArgs,
 }
@@ -81,16 +85,20 @@ fn validate(a: &Args) -> Result<()> {
         crate::virtual_lab::spec::check_working_resolution("--resolution", r)
             .map_err(anyhow::Error::msg)?;
     }
+    use crate::calibrate::cli::{MAX_SEEDS, SEEDS_COST};
     if let Some(n) = a.seeds {
         crate::io::check_count("--seeds", n)?;
+        crate::io::check_cap("--seeds", n, MAX_SEEDS, SEEDS_COST, a.yes)?;
     }
     if let Some(n) = a.calibration_seeds {
         crate::io::check_count("--calibration-seeds", n)?;
+        crate::io::check_cap("--calibration-seeds", n, MAX_SEEDS, SEEDS_COST, a.yes)?;
     }
     if let Some(t) = a.threads {
         crate::io::check_count("--threads", t)?;
     }
     if let Some(c) = &a.candidates {
+        crate::io::check_distinct("--candidates", c, String::clone).map_err(anyhow::Error::msg)?;
         let known: Vec<String> = select::catalogue(crate::calibrate::Model::ParallelBond)
             .into_iter()
             .map(|c| c.id)
@@ -158,6 +166,8 @@ fn base_params(
         model: None,
         strain_per_step: None,
         allow_dynamic: false,
+        // the diagnosis held its seeds to the cap (or was told --yes)
+        yes: true,
         threads: a.threads,
         fresh: false,
         sample_cache: a.sample_cache.clone(),
@@ -191,7 +201,7 @@ pub fn run_diagnosis_checked(a: &Args, checks: LabChecks) -> Result<Diagnosis> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("reports/diagnosis").join(&lab.name));
-    crate::io::check_out_folder(&out)?;
+    crate::io::check_out_files(&out, &["README.md", "diagnosis.json", "details.json"])?;
     // the inputs first: a refused --calibration leaves no empty output folder behind
     let (base, base_file) = base_params(a, checks, &lab.name, &out)?;
     std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;

@@ -292,6 +292,8 @@ pub fn calibrate_args(cand: &Candidate, setup: &RefitSetup) -> Option<crate::cal
         model: Some(cand.model),
         strain_per_step: None,
         allow_dynamic: false,
+        // the diagnosis held its seeds to the cap (or was told --yes)
+        yes: true,
         threads: setup.threads,
         fresh: false,
         sample_cache: setup.sample_cache.clone(),

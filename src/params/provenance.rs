@@ -23,6 +23,28 @@ pub struct Provenance {
     pub written_by: String,
 }
 
+impl Provenance {
+    /// Every field within what a calibration can have written; the error names the field.
+    pub fn validate(&self) -> Result<(), String> {
+        let min = crate::virtual_lab::spec::MIN_WORKING_RESOLUTION;
+        for (field, v, lo, hi) in [
+            ("resolution", self.resolution, min, 200.0),
+            ("disc_resolution", self.disc_resolution, min, 200.0),
+            ("radius_ratio", self.radius_ratio, 1.0, 10.0),
+            // the lab sample sizes' range, 10-1000 mm
+            ("cube_side_m", self.cube_side_m, 0.01, 1.0),
+            ("disc_diameter_m", self.disc_diameter_m, 0.01, 1.0),
+        ] {
+            if !(v.is_finite() && (lo..=hi).contains(&v)) {
+                return Err(format!(
+                    "provenance.{field} {v} is outside [{lo}, {hi}] (the range a calibration runs at)"
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
 /// The resolution to run a params file at: an explicit one wins (with a warning when it
 /// differs from the calibrated one); else the calibrated one; else `default` (a file without
 /// provenance predates it and is assumed to hold for the resolution it is run at). Returns

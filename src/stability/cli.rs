@@ -90,6 +90,9 @@ pub fn run(args: Args) -> Result<()> {
             args.data.display()
         );
     }
+    if let Some(dir) = &args.out {
+        crate::io::check_out_files(dir, &["stability.json", "STABILITY.md"])?;
+    }
     let mut opts = super::StudyOptions {
         limited_lowest,
         k_folds: args.k_folds,

@@ -140,10 +140,12 @@ pub fn run(mut args: Args) -> Result<()> {
         }
     }
     let names = report_names(&args.data)?;
-    crate::io::check_out_folder(&args.out)?;
+    // The files a report folder gets (plots and maps are checked as they are written).
+    let report_files = ["README.md", "fits.json", "stability.json"];
+    crate::io::check_out_files(&args.out, &report_files)?;
     if tables.len() > 1 || args.polyaxial.is_some() {
         for n in &names {
-            crate::io::check_out_folder(&args.out.join(n))?;
+            crate::io::check_out_files(&args.out.join(n), &report_files)?;
         }
     }
     let fit_opts = FitOptions {

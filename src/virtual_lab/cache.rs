@@ -66,7 +66,7 @@ pub fn packed_sample(spec: &SampleSpec, dir: Option<&Path>) -> Result<(Arc<Packe
         pb.finish_and_clear();
         if let Some(dir) = dir {
             let bytes = bincode::serialize(&DiskSample::from(&s)).map_err(|e| e.to_string())?;
-            crate::io::write_atomic(&cache_path(dir, spec), &bytes)
+            crate::io::write_store_entry(&cache_path(dir, spec), &bytes)
                 .map_err(|e| format!("{e:#}"))?;
         }
         Ok(Arc::new(s))
@@ -86,7 +86,7 @@ pub fn packed_sample(spec: &SampleSpec, dir: Option<&Path>) -> Result<(Arc<Packe
 pub fn store(dir: &Path, s: &PackedSample) -> Result<PathBuf> {
     let path = cache_path(dir, &s.spec);
     let bytes = bincode::serialize(&DiskSample::from(s))?;
-    crate::io::write_atomic(&path, &bytes)?;
+    crate::io::write_store_entry(&path, &bytes)?;
     Ok(path)
 }
 

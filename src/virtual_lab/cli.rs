@@ -99,6 +99,10 @@ pub struct Args {
     /// Run a --strain-per-step past the quasi-static limit (10× the automatic rate).
     #[arg(long)]
     pub allow_dynamic: bool,
+    /// Run past the caps that keep a run within about an hour of CPU (the message gives
+    /// the estimate).
+    #[arg(long)]
+    pub yes: bool,
 }
 
 /// Refuse every option that is out of its range or does not apply to the chosen test,
@@ -241,6 +245,21 @@ impl Simulation {
             super::spec::check_quasi_static(r, resolution, args.allow_dynamic)
                 .map_err(anyhow::Error::msg)?;
         }
+        if let Some(ucs) = crate::params::ucs_estimate::model_ucs(&params, args.params.as_deref()) {
+            for (opt, v) in [
+                ("--sigma3-mpa", args.sigma3_mpa),
+                ("--sigma2-mpa", args.sigma2_mpa),
+            ] {
+                let w =
+                    v.and_then(|v| crate::params::ucs_estimate::confinement_warning(opt, v, &ucs));
+                w.into_iter().for_each(|w| eprintln!("{w}"));
+            }
+        }
+        let tests = args
+            .seeds
+            .saturating_mul(if args.check_rate { 2 } else { 1 });
+        let what = format!("--seeds {}", args.seeds);
+        super::cost::check_run_size(&what, tests, resolution, args.yes)?;
         // The provenance describes the file, not the run (and stays out of the summary's
         // params and their hash).
         params.provenance = None;
@@ -337,6 +356,11 @@ impl Simulation {
 pub fn run(args: Args) -> Result<()> {
     let sim = Simulation::new(args)?;
     let (args, params) = (&sim.args, &sim.params);
+    for k in 0..args.seeds {
+        let names = super::output::output_names(&sim.stem(args.seed + k));
+        let names: Vec<&str> = names.iter().map(String::as_str).collect();
+        crate::io::check_out_files(&args.out, &names)?;
+    }
     let mut peaks = vec![];
     let mut half_peaks = vec![];
     for k in 0..args.seeds {

@@ -43,6 +43,7 @@
 pub mod cache;
 pub mod cli;
 pub mod core_strain;
+pub mod cost;
 pub mod curve;
 pub mod genesis;
 pub mod output;

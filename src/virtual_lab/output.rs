@@ -75,6 +75,21 @@ pub fn summary_json(
     Ok(summary)
 }
 
+/// The files `write_outputs` writes for `stem`, so a run can refuse a user's file of one of
+/// those names before it starts.
+pub fn output_names(stem: &str) -> Vec<String> {
+    [
+        "curve.csv",
+        "summary.json",
+        "cracks.csv",
+        "curve.svg",
+        "stereonet.svg",
+    ]
+    .iter()
+    .map(|s| format!("{stem}_{s}"))
+    .collect()
+}
+
 /// Write `<stem>_curve.csv`, `<stem>_summary.json` (the whole result without the
 /// long arrays, plus the micro-parameters and their hash), `<stem>_cracks.csv`,
 /// `<stem>_curve.svg` and `<stem>_stereonet.svg`. Returns the written paths.
