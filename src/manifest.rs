@@ -6,8 +6,9 @@
 //! that add records to one shared folder at once never lose each other's lines, and a new
 //! file is listed *before* it is renamed into place: whoever sees it finds it listed.
 //! Folders written before manifests existed carry no manifest; one whose report (a `.md`
-//! that begins with the report header `Regenerate: \``) is rockfit's, in the folder or a
-//! folder above, is adopted: its files are listed as adopted on the first write, once.
+//! that begins with the report header `Regenerate: \``) is rockfit's, in the folder or the
+//! one above (a report's plots/), is adopted: its files are listed as adopted on the first
+//! write, once. No further up: a folder of the user's inside a report tree stays the user's.
 
 use std::collections::{HashMap, HashSet};
 use std::ffi::OsString;
@@ -48,13 +49,13 @@ fn read_listed(dir: &Path) -> HashSet<OsString> {
         .collect()
 }
 
-/// Does `dir` or a folder above it hold a report rockfit wrote (a `.md` beginning with the
-/// report header)? Only asked of folders without a manifest.
+/// Does `dir` or its parent hold a report rockfit wrote (a `.md` beginning with the report
+/// header)? Only asked of folders without a manifest.
 fn under_rockfit_report(dir: &Path) -> bool {
     let Ok(abs) = dir.canonicalize() else {
         return false;
     };
-    abs.ancestors().any(|d| {
+    abs.ancestors().take(2).any(|d| {
         fs::read_dir(d).is_ok_and(|entries| {
             entries.flatten().any(|e| {
                 let p = e.path();
@@ -206,6 +207,14 @@ mod tests {
         crate::io::write_atomic(&d.join("plots/a.svg"), b"<svg></svg>").unwrap();
         crate::io::write_atomic(&d.join("summary.json"), b"{\"a\":1}").unwrap();
         assert!(read_listed(&d.join("plots")).contains(&OsString::from("a.svg")));
+        // two levels down is a folder of the user's, not the report's
+        fs::create_dir_all(d.join("notes/mine")).unwrap();
+        fs::write(d.join("notes/mine/a.csv"), "mine").unwrap();
+        assert!(crate::io::write_atomic(&d.join("notes/mine/a.csv"), b"x").is_err());
+        assert_eq!(
+            fs::read_to_string(d.join("notes/mine/a.csv")).unwrap(),
+            "mine"
+        );
         fs::remove_dir_all(d).ok();
     }
 }

@@ -77,6 +77,29 @@ pub fn f3(v: f64) -> String {
     }
 }
 
+/// Every file `write_fit_report` (and the stability layer above it) may write into a report
+/// folder, so a run can refuse a user's file of one of these names before it starts.
+pub fn report_files() -> Vec<String> {
+    let mut v: Vec<String> = ["README.md", "fits.json", "stability.json"]
+        .map(String::from)
+        .to_vec();
+    v.extend(
+        CriterionKind::ALL
+            .iter()
+            .map(|k| format!("plots/{}.svg", k.slug())),
+    );
+    for k in [
+        CriterionKind::ModifiedLade,
+        CriterionKind::ModifiedWiebolsCook,
+    ] {
+        v.push(format!("maps/{}_rmse_map.csv", k.slug()));
+        v.push(format!("maps/{}_rmse_map.svg", k.slug()));
+    }
+    v.push("maps/modified_mogi_rmse_vs_beta.csv".into());
+    v.push("maps/modified_mogi_rmse_vs_beta.svg".into());
+    v
+}
+
 /// Write the report of one table into `dir` (created): fits.json, README.md (opening with
 /// `header`, the command and wall time, and closing with `appendix`, e.g. the stability
 /// section of the layer above), plots/ and maps/. Every file is written atomically.

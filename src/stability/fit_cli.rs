@@ -140,9 +140,10 @@ pub fn run(mut args: Args) -> Result<()> {
         }
     }
     let names = report_names(&args.data)?;
-    // The files a report folder gets (plots and maps are checked as they are written).
-    let report_files = ["README.md", "fits.json", "stability.json"];
+    let report_files = crate::criteria::report::report_files();
+    let report_files: Vec<&str> = report_files.iter().map(String::as_str).collect();
     crate::io::check_out_files(&args.out, &report_files)?;
+    crate::io::check_out_files(&args.out, &["rmse_relative_to_mohr_coulomb.svg"])?;
     if tables.len() > 1 || args.polyaxial.is_some() {
         for n in &names {
             crate::io::check_out_files(&args.out.join(n), &report_files)?;
