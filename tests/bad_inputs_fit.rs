@@ -210,6 +210,13 @@ fn fit_and_stability_refuse_bad_inputs() {
             code: 1,
         },
         Case {
+            name: "fit_foreign_plot",
+            args: "fit t.csv --out out",
+            files: vec![("t.csv", GOOD), ("out/plots/hoek_brown.svg", "<svg/>\n")],
+            needle: "out/plots/hoek_brown.svg: a file that rockfit did not write",
+            code: 1,
+        },
+        Case {
             name: "stability_foreign_json",
             args: "stability t.csv --out out",
             files: vec![("t.csv", GOOD), ("out/stability.json", "{}\n")],
