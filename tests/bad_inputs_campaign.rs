@@ -147,6 +147,12 @@ fn campaign_refuses_bad_inputs() {
             r#"{"name": "t", "seeds": 1, "resolution": 30, "levels": [{"sigma3": 0, "sigma2_step": 0.01, "sigma2_count": 100}]}"#,
             "pass --yes",
         ),
+        // a confinement in kPa is warned about (seen here in a run refused for its size)
+        sched(
+            "confinement_kpa",
+            r#"{"name": "t", "seeds": 1, "resolution": 30, "levels": [{"sigma3": 1128, "sigma2_step": 0.01, "sigma2_count": 60}]}"#,
+            "t: largest sigma3 1128 MPa is 200× the model's UCS",
+        ),
         study(
             "study_value_twice",
             r#"{"name": "f", "vary": "friction", "values": [0.2, 0.4, 0.2], "tests": [{"kind": "ucs"}], "seeds": 1, "resolution": 6}"#,
