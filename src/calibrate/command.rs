@@ -66,8 +66,16 @@ pub struct CalibrateOptions {
     pub max_runs: Option<usize>,
     /// Run a --strain-per-step past the quasi-static limit (10× the automatic rate).
     pub allow_dynamic: bool,
+    /// Run past the caps that keep a run within about an hour of CPU (the message gives
+    /// the estimate).
+    pub yes: bool,
     pub checks: LabChecks,
 }
+
+/// Seeds a calibration or diagnosis averages over before it asks for `--yes`.
+pub const MAX_SEEDS: usize = 20;
+/// What one seed more costs, for the cap's message.
+pub const SEEDS_COST: &str = "every evaluation runs each virtual test once per seed";
 
 impl Default for CalibrateOptions {
     /// The command's defaults (`lab` empty: every run names one).
@@ -90,6 +98,7 @@ impl Default for CalibrateOptions {
             sample_cache: PathBuf::from("cache/samples"),
             max_runs: None,
             allow_dynamic: false,
+            yes: false,
             checks: LabChecks::default(),
         }
     }
@@ -105,6 +114,7 @@ pub fn validate(a: &CalibrateOptions) -> Result<()> {
         );
     }
     crate::io::check_count("--seeds", a.seeds)?;
+    crate::io::check_cap("--seeds", a.seeds, MAX_SEEDS, SEEDS_COST, a.yes)?;
     if let Some(t) = a.threads {
         crate::io::check_count("--threads", t)?;
     }
@@ -207,6 +217,7 @@ pub fn run_calibration(
     if let Some(r) = args.strain_per_step {
         dem.options.strain_per_step = Some(r);
     }
+    crate::io::check_out_files(&out, super::report::REPORT_FILES)?;
     // Held to the end: a second calibration of this folder waits, then resumes from
     // everything this one stored instead of computing it again.
     let _lock = crate::lock::FolderLock::acquire(&out, crate::lock::Wait::Yes)?;

@@ -62,6 +62,9 @@ pub struct CampaignCommandOptions {
     /// key.
     pub mid_rate: f64,
     pub cluster: super::slurm::ClusterOptions,
+    /// Run past the caps that keep a run within about an hour of CPU (the message gives
+    /// the estimate).
+    pub yes: bool,
 }
 
 impl Default for CampaignCommandOptions {
@@ -86,6 +89,7 @@ impl Default for CampaignCommandOptions {
             fast_elastic: crate::virtual_lab::spec::DEFAULT_FAST_ELASTIC,
             mid_rate: crate::virtual_lab::spec::DEFAULT_MID_RATE,
             cluster: Default::default(),
+            yes: false,
         }
     }
 }
@@ -135,7 +139,7 @@ pub fn validate(a: &CampaignCommandOptions) -> Result<()> {
         bail!("--paper-resolution cannot be used with --resolution");
     }
     a.cluster.validate()?;
-    crate::io::check_out_folder(&a.out)?;
+    crate::io::check_out_files(&a.out, super::REPORT_FILES)?;
     if let Some(r) = a.resolution {
         if !(r.is_finite() && (3.0..=200.0).contains(&r)) {
             bail!("--resolution (L/Dmin) must be in [3, 200], got {r}");
@@ -314,6 +318,11 @@ fn run_inner(args: &CampaignCommandOptions, threads: usize) -> Result<()> {
         return Ok(());
     }
     let schedule = Schedule::read(&args.schedule)?;
+    let params_path = Path::new(args.params.as_deref().unwrap_or(CALIBRATED_PARAMS));
+    let ucs = crate::params::ucs_estimate::model_ucs(&params, Some(params_path));
+    for w in schedule.confinement_warnings(ucs.as_ref()) {
+        eprintln!("{w}");
+    }
     let mut copts = CampaignOptions {
         resolution: resolution
             .or(schedule.resolution)
@@ -354,6 +363,13 @@ fn run_inner(args: &CampaignCommandOptions, threads: usize) -> Result<()> {
         return Ok(());
     }
     let n = schedule.states(1.0).len() as u64 * copts.seeds;
+    let what = format!(
+        "{}: {} states × {} seeds",
+        args.schedule.display(),
+        n / copts.seeds,
+        copts.seeds
+    );
+    crate::virtual_lab::cost::check_run_size(&what, n, copts.resolution, args.yes)?;
     eprintln!(
         "campaign {}: {} tests at L/Dmin = {} on {threads} threads",
         schedule.name, n, copts.resolution

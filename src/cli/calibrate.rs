@@ -66,6 +66,10 @@ pub struct Args {
     /// Run a --strain-per-step past the quasi-static limit (10× the automatic rate).
     #[arg(long)]
     pub allow_dynamic: bool,
+    /// Run past the caps that keep a run within about an hour of CPU (the message gives
+    /// the estimate).
+    #[arg(long)]
+    pub yes: bool,
     #[command(flatten)]
     pub checks: super::LabChecksArgs,
 }
@@ -90,6 +94,7 @@ impl From<Args> for CalibrateOptions {
             sample_cache: a.sample_cache,
             max_runs: a.max_runs,
             allow_dynamic: a.allow_dynamic,
+            yes: a.yes,
             checks: a.checks.into(),
         }
     }

@@ -72,6 +72,10 @@ pub struct Args {
     pub mid_rate: f64,
     #[command(flatten)]
     pub cluster: super::slurm::ClusterArgs,
+    /// Run past the caps that keep a run within about an hour of CPU (the message gives
+    /// the estimate).
+    #[arg(long)]
+    pub yes: bool,
 }
 
 impl From<Args> for CampaignCommandOptions {
@@ -95,6 +99,7 @@ impl From<Args> for CampaignCommandOptions {
             fast_elastic: a.fast_elastic,
             mid_rate: a.mid_rate,
             cluster: a.cluster.into(),
+            yes: a.yes,
         }
     }
 }

@@ -58,6 +58,10 @@ pub struct Args {
     /// Stop with an error after this many newly computed tests (to exercise resuming).
     #[arg(long, allow_hyphen_values = true, hide = true)]
     pub max_runs: Option<usize>,
+    /// Run past the caps that keep a run within about an hour of CPU (the message gives
+    /// the estimate).
+    #[arg(long)]
+    pub yes: bool,
     #[command(flatten)]
     pub slurm: super::slurm::DiagnoseSlurmArgs,
     #[command(flatten)]
@@ -81,6 +85,7 @@ impl From<Args> for DiagnoseOptions {
             threads: a.threads,
             sample_cache: a.sample_cache,
             max_runs: a.max_runs,
+            yes: a.yes,
             slurm: a.slurm.into(),
             checks: a.checks.into(),
         }

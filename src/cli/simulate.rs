@@ -94,6 +94,10 @@ pub struct Args {
     /// Run a --strain-per-step past the quasi-static limit (10× the automatic rate).
     #[arg(long)]
     pub allow_dynamic: bool,
+    /// Run past the caps that keep a run within about an hour of CPU (the message gives
+    /// the estimate).
+    #[arg(long)]
+    pub yes: bool,
 }
 
 impl From<Args> for SimulateOptions {
@@ -123,6 +127,7 @@ impl From<Args> for SimulateOptions {
             no_cache: a.no_cache,
             threads: a.threads,
             allow_dynamic: a.allow_dynamic,
+            yes: a.yes,
         }
     }
 }

@@ -55,6 +55,9 @@ pub struct DiagnoseOptions {
     pub sample_cache: PathBuf,
     /// Stop with an error after this many newly computed tests (to exercise resuming).
     pub max_runs: Option<usize>,
+    /// Run past the caps that keep a run within about an hour of CPU (the message gives
+    /// the estimate).
+    pub yes: bool,
     pub slurm: super::slurm::SlurmOptions,
     /// The lab file's plausibility checks (`--allow-implausible` lifts them).
     pub checks: LabChecks,
@@ -78,6 +81,7 @@ impl Default for DiagnoseOptions {
             threads: None,
             sample_cache: PathBuf::from("cache/samples"),
             max_runs: None,
+            yes: false,
             slurm: Default::default(),
             checks: LabChecks::default(),
         }
@@ -94,16 +98,20 @@ pub fn validate(a: &DiagnoseOptions) -> Result<()> {
         crate::virtual_lab::spec::check_working_resolution("--resolution", r)
             .map_err(anyhow::Error::msg)?;
     }
+    use crate::calibrate::command::{MAX_SEEDS, SEEDS_COST};
     if let Some(n) = a.seeds {
         crate::io::check_count("--seeds", n)?;
+        crate::io::check_cap("--seeds", n, MAX_SEEDS, SEEDS_COST, a.yes)?;
     }
     if let Some(n) = a.calibration_seeds {
         crate::io::check_count("--calibration-seeds", n)?;
+        crate::io::check_cap("--calibration-seeds", n, MAX_SEEDS, SEEDS_COST, a.yes)?;
     }
     if let Some(t) = a.threads {
         crate::io::check_count("--threads", t)?;
     }
     if let Some(c) = &a.candidates {
+        crate::io::check_distinct("--candidates", c, String::clone).map_err(anyhow::Error::msg)?;
         let known: Vec<String> = select::catalogue(crate::calibrate::Model::ParallelBond)
             .into_iter()
             .map(|c| c.id)
@@ -170,6 +178,8 @@ fn base_params(
         model: None,
         strain_per_step: None,
         allow_dynamic: false,
+        // the diagnosis held its seeds to the cap (or was told --yes)
+        yes: true,
         threads: a.threads,
         fresh: false,
         sample_cache: a.sample_cache.clone(),
@@ -198,7 +208,7 @@ pub fn run_diagnosis(a: &DiagnoseOptions) -> Result<Diagnosis> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("reports/diagnosis").join(&lab.name));
-    crate::io::check_out_folder(&out)?;
+    crate::io::check_out_files(&out, &["README.md", "diagnosis.json", "details.json"])?;
     // the inputs first: a refused --calibration leaves no empty output folder behind
     let (base, base_file) = base_params(a, &lab.name, &out)?;
     std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;

@@ -316,6 +316,8 @@ pub fn calibrate_args(
         model: Some(cand.model),
         strain_per_step: None,
         allow_dynamic: false,
+        // the diagnosis held its seeds to the cap (or was told --yes)
+        yes: true,
         threads: setup.threads,
         fresh: false,
         sample_cache: setup.sample_cache.clone(),
@@ -359,6 +361,9 @@ pub fn calibrate_argv(a: &crate::calibrate::command::CalibrateOptions) -> Vec<St
     }
     if a.fresh {
         v.push("--fresh".into());
+    }
+    if a.yes {
+        v.push("--yes".into());
     }
     if a.checks.allow_implausible {
         v.push("--allow-implausible".into());

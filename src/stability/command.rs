@@ -133,6 +133,9 @@ pub fn run(args: &StabilityOptions) -> Result<()> {
         eprintln!("warning: not studied: {w}");
     }
     let (kinds, _) = check_table(args, &kinds, &table)?;
+    if let Some(dir) = &args.out {
+        crate::io::check_out_files(dir, &["stability.json", "STABILITY.md"])?;
+    }
     let opts = study_options(args, kinds);
     let t0 = std::time::Instant::now();
     let rep = super::run(&table, &opts);

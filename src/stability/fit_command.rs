@@ -170,10 +170,13 @@ pub fn run(args: &FitCommandOptions) -> Result<()> {
         check_table(&args, &kinds, table)?;
     }
     let names = report_names(&args.data)?;
-    crate::io::check_out_folder(&args.out)?;
+    let report_files = crate::criteria::report::report_files();
+    let report_files: Vec<&str> = report_files.iter().map(String::as_str).collect();
+    crate::io::check_out_files(&args.out, &report_files)?;
+    crate::io::check_out_files(&args.out, &["rmse_relative_to_mohr_coulomb.svg"])?;
     if tables.len() > 1 || args.polyaxial.is_some() {
         for n in &names {
-            crate::io::check_out_folder(&args.out.join(n))?;
+            crate::io::check_out_files(&args.out.join(n), &report_files)?;
         }
     }
     let fit_opts = FitOptions {
