@@ -385,6 +385,7 @@ def simulate(
     mid_rate: Optional[float] = None,
     seat_mpa: Optional[float] = None,
     cache: Optional[PathLike] = None,
+    yes: bool = False,
     progress: Progress = True,
 ) -> TestResult:
     """Run one virtual test, as ``rockfit simulate TEST`` does, and return its result.
@@ -396,7 +397,8 @@ def simulate(
     params file records, else the command's 15. The other options are the command's
     (``--size-mm``, ``--radius-ratio``, ...; None leaves its default). ``cache``: the
     sample cache folder (None: packings are kept in memory only, none read or written on
-    disk). Nothing else is written. Options out of range raise ValueError with the
+    disk). ``yes``: run past the caps that keep a run within about an hour of CPU
+    (``--yes``). Nothing else is written. Options out of range raise ValueError with the
     command's message (naming its ``--option``).
     """
     if not isinstance(test, str):
@@ -418,6 +420,8 @@ def simulate(
         opts["threads"] = _int("threads", threads)
     if cache is not None:
         opts["cache"] = os.fspath(cache)
+    if yes:
+        opts["yes"] = True
     seed = _int("seed", seed)
     with _ParamsFile(params) as path:
         s, c, k = _rockfit.simulate(test, seed, params=path, progress=_progress(progress), **opts)
@@ -664,13 +668,14 @@ def calibrate(
     threads: Optional[int] = None,
     fresh: bool = False,
     sample_cache: PathLike = "cache/samples",
+    yes: bool = False,
     progress: Progress = True,
 ) -> Calibration:
     """Calibrate the micro-parameters to a lab file, as ``rockfit calibrate`` does (same
     stages, defaults and checkpoint): the report, params.json and checkpoint go to
     ``out`` (a rerun resumes from it), or, when ``out`` is None, to a temporary folder
     removed afterwards. Takes minutes to hours: Ctrl-C stops it (what finished stays in
-    the checkpoint of ``out``)."""
+    the checkpoint of ``out``). ``yes``: run past the seed cap (``--yes``)."""
     opts = dict(resolution=_num("resolution", resolution), seeds=_int("seeds", seeds),
                 seed=_int("seed", seed), tolerance=_num("tolerance", tolerance),
                 max_iters=_int("max_iters", max_iters),
@@ -692,6 +697,9 @@ def calibrate(
     if fresh:
         opts["fresh"] = True
         argv += ["--fresh"]
+    if yes:
+        opts["yes"] = True
+        argv += ["--yes"]
     with _OutDir(out, "rockfit_calibration_") as dir_, _ParamsFile(start) as start_path:
         argv += ["--out", dir_]
         if start_path is not None:
@@ -739,6 +747,7 @@ def diagnose(
     polish_iters: int = 2,
     threads: Optional[int] = None,
     sample_cache: PathLike = "cache/samples",
+    yes: bool = False,
     progress: Progress = True,
 ) -> Diagnosis:
     """What the calibrated model gets wrong against a lab file, why, and the extension
@@ -746,7 +755,8 @@ def diagnose(
     calibration from ``calibration``'s params.json, else reports/calibration/<rock>, else
     calibrated into OUT/base). Report and checkpoint go to ``out``, or, when None, to a
     temporary folder removed afterwards. ``select``: ``"auto"``, ``"all"`` or ``"none"``
-    (name the causes only, no candidate calibrations)."""
+    (name the causes only, no candidate calibrations). ``yes``: run past the seed cap
+    (``--yes``)."""
     opts = dict(seed=_int("seed", seed), select=str(select),
                 max_iters=_int("max_iters", max_iters),
                 polish_iters=_int("polish_iters", polish_iters),
@@ -773,6 +783,9 @@ def diagnose(
     if threads is not None:
         opts["threads"] = _int("threads", threads)
         argv += ["--threads", _arg(opts["threads"])]
+    if yes:
+        opts["yes"] = True
+        argv += ["--yes"]
     with _OutDir(out, "rockfit_diagnosis_") as dir_:
         argv += ["--out", dir_]
         data = json.loads(_rockfit.diagnose(os.fspath(lab), dir_, command=argv,

@@ -31,6 +31,7 @@ def simulate(
     threads: Optional[int] = None,
     cache: Optional[_Path] = None,
     params: Optional[_Path] = None,
+    yes: bool = False,
     progress: _Progress = None,
 ) -> Tuple[str, str, str]: ...
 def read_lab(path: _Path) -> str: ...
@@ -50,6 +51,7 @@ def calibrate(
     threads: Optional[int] = None,
     fresh: bool = False,
     start: Optional[_Path] = None,
+    yes: bool = False,
     progress: _Progress = None,
 ) -> str: ...
 def diagnose(
@@ -67,6 +69,7 @@ def diagnose(
     calibration_seeds: Optional[int] = None,
     candidates: Optional[Sequence[str]] = None,
     threads: Optional[int] = None,
+    yes: bool = False,
     progress: _Progress = None,
 ) -> str: ...
 def fit(

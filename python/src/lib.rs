@@ -181,7 +181,7 @@ fn params_hash(json: &str) -> PyResult<String> {
 /// `cache` None reads and writes no sample cache (`--no-cache`).
 #[allow(clippy::too_many_arguments)]
 #[pyfunction]
-#[pyo3(signature = (test, seed, sigma3_mpa=None, sigma2_mpa=None, resolution=None, size_mm=None, radius_ratio=None, strain_per_step=None, density_scale=None, max_strain=None, stop_fraction=None, fast_elastic=None, mid_rate=None, seat_mpa=None, threads=None, cache=None, params=None, progress=None))]
+#[pyo3(signature = (test, seed, sigma3_mpa=None, sigma2_mpa=None, resolution=None, size_mm=None, radius_ratio=None, strain_per_step=None, density_scale=None, max_strain=None, stop_fraction=None, fast_elastic=None, mid_rate=None, seat_mpa=None, threads=None, cache=None, params=None, yes=false, progress=None))]
 fn simulate(
     py: Python<'_>,
     test: &str,
@@ -201,6 +201,7 @@ fn simulate(
     threads: Option<usize>,
     cache: Option<PathBuf>,
     params: Option<PathBuf>,
+    yes: bool,
     progress: Option<PyObject>,
 ) -> PyResult<(String, String, String)> {
     use rockfit::virtual_lab::command::{SimulateOptions, Simulation};
@@ -229,6 +230,7 @@ fn simulate(
         no_cache: cache.is_none(),
         cache: cache.unwrap_or(d.cache.clone()),
         threads,
+        yes,
         ..d
     };
     let sim = Simulation::new(opts).map_err(py_err)?;
@@ -262,7 +264,7 @@ fn read_lab(path: PathBuf) -> PyResult<String> {
 /// the equivalent `rockfit calibrate` arguments, which the report records.
 #[allow(clippy::too_many_arguments)]
 #[pyfunction]
-#[pyo3(signature = (lab, out, resolution, seeds, seed, tolerance, max_iters, polish_iters, sample_cache, command, model=None, strain_per_step=None, threads=None, fresh=false, start=None, progress=None))]
+#[pyo3(signature = (lab, out, resolution, seeds, seed, tolerance, max_iters, polish_iters, sample_cache, command, model=None, strain_per_step=None, threads=None, fresh=false, start=None, yes=false, progress=None))]
 fn calibrate(
     py: Python<'_>,
     lab: PathBuf,
@@ -280,6 +282,7 @@ fn calibrate(
     threads: Option<usize>,
     fresh: bool,
     start: Option<PathBuf>,
+    yes: bool,
     progress: Option<PyObject>,
 ) -> PyResult<String> {
     use rockfit::calibrate::{CalibrateOptions, Model};
@@ -301,6 +304,7 @@ fn calibrate(
         threads,
         fresh,
         sample_cache,
+        yes,
         ..Default::default()
     };
     rockfit::calibrate::command::validate(&args).map_err(py_err)?;
@@ -324,7 +328,7 @@ fn calibrate(
 /// the equivalent `rockfit diagnose` arguments, which the report records.
 #[allow(clippy::too_many_arguments)]
 #[pyfunction]
-#[pyo3(signature = (lab, out, seed, select, max_iters, polish_iters, sample_cache, command, calibration=None, resolution=None, seeds=None, calibration_seeds=None, candidates=None, threads=None, progress=None))]
+#[pyo3(signature = (lab, out, seed, select, max_iters, polish_iters, sample_cache, command, calibration=None, resolution=None, seeds=None, calibration_seeds=None, candidates=None, threads=None, yes=false, progress=None))]
 fn diagnose(
     py: Python<'_>,
     lab: PathBuf,
@@ -341,6 +345,7 @@ fn diagnose(
     calibration_seeds: Option<usize>,
     candidates: Option<Vec<String>>,
     threads: Option<usize>,
+    yes: bool,
     progress: Option<PyObject>,
 ) -> PyResult<String> {
     use rockfit::diagnose::command::DiagnoseOptions;
@@ -359,6 +364,7 @@ fn diagnose(
         polish_iters,
         threads,
         sample_cache,
+        yes,
         ..Default::default()
     };
     rockfit::diagnose::command::validate(&args).map_err(py_err)?;
