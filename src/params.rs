@@ -8,23 +8,10 @@ use anyhow::{bail, Context, Result};
 use serde::{Deserialize, Serialize};
 
 pub mod bounds;
-pub mod law_fields;
+pub mod laws;
 pub mod provenance;
+pub use laws::LawKind;
 pub use provenance::Provenance;
-
-/// Which bond is installed between particles in contact at genesis.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum BondKind {
-    /// Parallel bond (Potyondy & Cundall 2004): force and moment, rim stresses.
-    #[default]
-    Parallel,
-    /// Contact bond: point bond with normal and shear strength, no moment.
-    Contact,
-    /// Flat joint (Potyondy 2012): a flat interface of elements that break one by one and
-    /// keep resisting rotation while any is in contact (dem/laws/flat_joint.rs).
-    FlatJoint,
-}
 
 /// Default bonding gap of genesis (`bond_gap_ratio`), PFC's bonding-gap interval: pairs
 /// closer than 5 % of their mean radius are bonded too. The smallest gap measured to bring
@@ -47,8 +34,8 @@ pub struct MicroParams {
     pub contact_stiffness_ratio: f64,
     /// Friction coefficient μ of the contacts.
     pub friction: f64,
-    /// Bond type installed at genesis.
-    pub bond_kind: BondKind,
+    /// Bond installed at genesis: one of the `genesis_bond` laws of `laws::LAWS`.
+    pub bond_kind: LawKind,
     /// Bond modulus Ēc, Pa; k̄n = Ēc/L.
     pub bond_modulus_pa: f64,
     /// Bond stiffness ratio k̄r = k̄n/k̄s.
@@ -145,7 +132,7 @@ impl MicroParams {
             contact_modulus_pa: 1.25e9,
             contact_stiffness_ratio: 2.5,
             friction: 0.6,
-            bond_kind: BondKind::Parallel,
+            bond_kind: LawKind::Parallel,
             bond_modulus_pa: 1.25e9,
             bond_stiffness_ratio: 2.5,
             bond_radius_multiplier: 1.0,
@@ -204,7 +191,7 @@ impl MicroParams {
             .with_context(|| format!("params file {file}: invalid MicroParams field"))?;
         p.validate()
             .and_then(|_| crate::params::bounds::check(&p))
-            .and_then(|_| law_fields::validate(&p))
+            .and_then(|_| laws::validate(&p))
             .map_err(|e| anyhow::anyhow!("params file {file}: {e}"))?;
         Ok(p)
     }
@@ -272,6 +259,29 @@ impl MicroParams {
             return Err(format!(
                 "initial_crack_fraction must be in [0, 1], got {}",
                 self.initial_crack_fraction
+            ));
+        }
+        self.validate_grains()
+    }
+
+    /// Grains: a mean of at least 2 balls per grain (one ball is no grain) and an
+    /// intra-grain strength factor ≥ 1 when on; both 0 when off.
+    fn validate_grains(&self) -> Result<(), String> {
+        let (n, f) = (self.grain_ball_count, self.grain_strength_factor);
+        if !(n.is_finite() && f.is_finite() && n >= 0.0 && f >= 0.0) {
+            return Err(format!(
+                "grain_ball_count and grain_strength_factor must be non-negative numbers, got {n} and {f}"
+            ));
+        }
+        if n > 0.0 && (n < 2.0 || f < 1.0) {
+            return Err(format!(
+                "grains need grain_ball_count ≥ 2 (mean balls per grain) and grain_strength_factor ≥ 1 \
+                 (intra-grain bonds this many times stronger), got {n} and {f}"
+            ));
+        }
+        if n == 0.0 && f != 0.0 {
+            return Err(format!(
+                "grain_strength_factor {f} needs grain_ball_count > 0 (grains are off)"
             ));
         }
         Ok(())

@@ -4,7 +4,7 @@
 
 use rockfit::campaign::runner::RunnerOptions;
 use rockfit::campaign::sweeps::{run_and_report, StudySpec};
-use rockfit::params::{BondKind, MicroParams};
+use rockfit::params::{LawKind, MicroParams};
 use rockfit::virtual_lab::RunOptions;
 
 #[test]
@@ -25,7 +25,7 @@ fn committed_specs_parse_and_apply() {
     assert!((p.bond_shear_std_pa - 0.4 * p.bond_shear_mean_pa).abs() < 1e-6);
     let s = StudySpec::read("experiments/study_bond_model.json".as_ref()).unwrap();
     let (p, _) = s.apply(&base, &serde_json::json!("contact"), 12.0).unwrap();
-    assert_eq!(p.bond_kind, BondKind::Contact);
+    assert_eq!(p.bond_kind, LawKind::Contact);
     let s = StudySpec::read("experiments/study_resolution.json".as_ref()).unwrap();
     let (_, r) = s.apply(&base, &serde_json::json!(18), 12.0).unwrap();
     assert_eq!(r, 18.0);

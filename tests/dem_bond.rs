@@ -10,7 +10,7 @@ use support::hold;
 use std::f64::consts::PI;
 
 use rockfit::dem::{CrackMode, SimSettings, Vec3, World};
-use rockfit::params::{BondKind, MicroParams};
+use rockfit::params::{LawKind, MicroParams};
 
 const R: f64 = 1.0e-3;
 const DT: f64 = 1e-7;
@@ -76,7 +76,7 @@ fn axial_pull_matches_kn_a() {
             (f - expect).abs() < 1e-9 * expect.abs(),
             "pull {delta}: {f} vs {expect}"
         );
-        assert!((w.bonds()[0].fn_n - expect).abs() < 1e-9 * expect.abs());
+        assert!((w.records()[0].fn_n - expect).abs() < 1e-9 * expect.abs());
     }
 }
 
@@ -93,7 +93,7 @@ fn shear_twist_and_bending_match_ks_a_ks_j_kn_i() {
         hold(&mut w, x2, Vec3::new(0.0, v, 0.0), Vec3::zeros());
         w.step().unwrap();
     }
-    let fs = w.bonds()[0].fs_n.y;
+    let fs = w.records()[0].fs_n.y;
     let expect = -c.ks * c.a * v * DT * steps as f64;
     assert!(
         (fs - expect).abs() < 1e-9 * expect.abs(),
@@ -106,7 +106,7 @@ fn shear_twist_and_bending_match_ks_a_ks_j_kn_i() {
         hold(&mut w, x2, Vec3::zeros(), Vec3::new(om, 0.0, 0.0));
         w.step().unwrap();
     }
-    let mt = w.bonds()[0].mt_nm;
+    let mt = w.records()[0].mt_nm;
     let expect = -c.ks * c.j * om * DT * steps as f64;
     assert!(
         (mt - expect).abs() < 1e-9 * expect.abs(),
@@ -123,7 +123,7 @@ fn shear_twist_and_bending_match_ks_a_ks_j_kn_i() {
         );
         w.step().unwrap();
     }
-    let b = &w.bonds()[0];
+    let b = &w.records()[0];
     let expect = -c.kn * c.i * om * DT * steps as f64;
     assert!(
         (b.mb_nm.z - expect).abs() < 1e-9 * expect.abs(),
@@ -142,7 +142,7 @@ fn breaks_in_tension_exactly_at_strength_and_logs_crack() {
     p.bond_shear_mean_pa = 1e12;
     let c = props(&p);
     let mut w = bonded_pair(p);
-    let sigma_c = w.bonds()[0].tensile_strength_pa;
+    let sigma_c = w.records()[0].tensile_strength_pa;
     assert!(sigma_c > 0.0);
     let ddelta = 1e-10;
     let expect_k = (sigma_c / (c.kn * ddelta)).ceil() as u64; // first step with k̄n·δ ≥ σ̄c
@@ -201,7 +201,7 @@ fn breaks_in_shear_at_rim_shear_strength() {
     p.bond_shear_std_pa = 0.5e6;
     let c = props(&p);
     let mut w = bonded_pair(p);
-    let tau_c = w.bonds()[0].shear_strength_pa;
+    let tau_c = w.records()[0].shear_strength_pa;
     let v = 1e-3;
     let per_step = c.ks * v * DT; // rim shear stress increment = Δ|F̄s|/A
     let expect_k = (tau_c / per_step).ceil() as u64;
@@ -231,7 +231,7 @@ fn bending_adds_to_rim_tension() {
     p.bond_shear_mean_pa = 1e12;
     let c = props(&p);
     let mut w = bonded_pair(p);
-    let sigma_c = w.bonds()[0].tensile_strength_pa;
+    let sigma_c = w.records()[0].tensile_strength_pa;
     let om = 1.0;
     let per_step = c.kn * c.i * om * DT * R / c.i;
     let expect_k = (sigma_c / per_step).ceil() as u64;
@@ -261,11 +261,11 @@ fn bending_adds_to_rim_tension() {
 #[test]
 fn contact_bond_pulls_with_kn_and_breaks_at_normal_strength() {
     let mut p = MicroParams::default();
-    p.bond_kind = BondKind::Contact;
+    p.bond_kind = LawKind::Contact;
     p.bond_shear_mean_pa = 1e12;
     let mut w = bonded_pair(p.clone());
     let kn = 4.0 * p.contact_modulus_pa * R;
-    let strength_n = w.bonds()[0].tensile_strength_pa * PI * R * R;
+    let strength_n = w.records()[0].tensile_strength_pa * PI * R * R;
     let dd = 1e-9;
     let expect_k = (strength_n / (kn * dd)).ceil() as u64;
     let mut broke_at = None;

@@ -38,7 +38,7 @@ fn assert_same(a: &World, b: &World) {
         }
     }
     assert_eq!(a.cracks(), b.cracks());
-    assert_eq!(a.bonds(), b.bonds());
+    assert_eq!(a.records(), b.records());
     for w in 0..a.walls().len() {
         assert_eq!(a.wall_force_n(w).to_bits(), b.wall_force_n(w).to_bits());
     }
@@ -62,7 +62,7 @@ fn sample() -> World {
 
 /// Index in `before`'s bond list of each crack's pair.
 fn crack_bond_indices(before: &World, after: &World) -> Vec<usize> {
-    let (ids, bonds) = (&before.balls().id, before.bonds());
+    let (ids, bonds) = (&before.balls().id, before.records());
     after
         .cracks()
         .iter()

@@ -14,14 +14,14 @@ use std::f64::consts::PI;
 use rockfit::dem::laws::flat_joint::FlatJointState;
 use rockfit::dem::laws::LawState;
 use rockfit::dem::{CrackMode, SimSettings, Vec3, World};
-use rockfit::params::{BondKind, MicroParams};
+use rockfit::params::{LawKind, MicroParams};
 
 const R: f64 = 1.0e-3;
 const DT: f64 = 1e-7;
 
 fn fj_params(nr: u32, na: u32) -> MicroParams {
     let mut p = MicroParams::default();
-    p.bond_kind = BondKind::FlatJoint;
+    p.bond_kind = LawKind::FlatJoint;
     p.fj_radial_elements = nr;
     p.fj_angular_elements = na;
     p.bond_tensile_mean_pa = 1e12;
@@ -44,7 +44,7 @@ fn joined_pair(mut p: MicroParams) -> World {
 }
 
 fn fj(w: &World) -> &FlatJointState {
-    match w.bonds()[0].state.as_deref() {
+    match w.records()[0].state.as_deref() {
         Some(LawState::FlatJoint(s)) => s,
         other => panic!("no flat-joint state: {other:?}"),
     }
@@ -126,7 +126,7 @@ fn axial_shear_twist_and_bending_match_the_element_sums() {
         hold(&mut w, x2 + Vec3::x() * delta, Vec3::zeros(), Vec3::zeros());
         w.step().unwrap();
         near(w.balls().force[1].x, -s.kn * s.a * delta, "axial force");
-        near(w.bonds()[0].fn_n, -s.kn * s.a * delta, "axial resultant");
+        near(w.records()[0].fn_n, -s.kn * s.a * delta, "axial resultant");
     }
     let steps = 200;
     let om = 1.0;
@@ -138,14 +138,14 @@ fn axial_shear_twist_and_bending_match_the_element_sums() {
         hold(&mut w, x2, Vec3::new(0.0, v, 0.0), Vec3::zeros());
         w.step().unwrap();
     }
-    near(w.bonds()[0].fs_n.y, -s.ks * s.a * ks_total(v), "shear");
+    near(w.records()[0].fs_n.y, -s.ks * s.a * ks_total(v), "shear");
     // Twist about the joint's axis: element shear forces, k̄s·ΣAᵉ|cᵉ|².
     let mut w = joined_pair(p.clone());
     for _ in 0..steps {
         hold(&mut w, x2, Vec3::zeros(), Vec3::new(om, 0.0, 0.0));
         w.step().unwrap();
     }
-    near(w.bonds()[0].mt_nm, -s.ks * s.j * ks_total(om), "twist");
+    near(w.records()[0].mt_nm, -s.ks * s.j * ks_total(om), "twist");
     // Bending about z (the contact point does not slide): k̄n·ΣAᵉ(cᵉ·ŷ)².
     let mut w = joined_pair(p);
     for _ in 0..steps {
@@ -157,7 +157,7 @@ fn axial_shear_twist_and_bending_match_the_element_sums() {
         );
         w.step().unwrap();
     }
-    let b = &w.bonds()[0];
+    let b = &w.records()[0];
     near(b.mb_nm.z, -s.kn * s.iy * ks_total(om), "bending");
     assert!(b.fs_n.norm() < 1e-9 * s.kn * s.a * R * ks_total(om));
     assert!(b.fn_n.abs() < 1e-9 * s.kn * s.a * R * ks_total(om));
@@ -170,7 +170,7 @@ fn bending_breaks_the_rim_elements_first_each_at_its_strength() {
     p.bond_tensile_std_pa = 0.0;
     let mut w = joined_pair(p);
     let s = sums(&w);
-    let sigma_c = w.bonds()[0].tensile_strength_pa;
+    let sigma_c = w.records()[0].tensile_strength_pa;
     let om = 1.0;
     // Bending about z opens the elements with cᵉ·ŷ < 0 by −ω·Δt·(cᵉ·ŷ) per step; an element
     // breaks in the first step with k̄n·opening ≥ σ̄c.
@@ -278,7 +278,7 @@ fn broken_or_slit_interface_is_frictional_and_resists_rotation() {
             w.step().unwrap();
         }
         near(
-            w.bonds()[0].mb_nm.z,
+            w.records()[0].mb_nm.z,
             -s.kn * s.iy * om * DT * steps as f64,
             "rotational resistance",
         );
@@ -291,11 +291,11 @@ fn broken_or_slit_interface_is_frictional_and_resists_rotation() {
             w.step().unwrap();
             x = xc;
         }
-        let fs = w.bonds()[0].fs_n.norm();
+        let fs = w.records()[0].fs_n.norm();
         assert!(
-            (fs - mu * w.bonds()[0].fn_n).abs() < 1e-9 * fs,
+            (fs - mu * w.records()[0].fn_n).abs() < 1e-9 * fs,
             "slips at μ·Fn: {fs} vs {}",
-            mu * w.bonds()[0].fn_n
+            mu * w.records()[0].fn_n
         );
     }
 }
@@ -413,12 +413,12 @@ fn flat_joint_sample_is_bit_identical_on_one_and_two_threads() {
     assert!(!a.cracks().is_empty(), "the test should break elements");
     assert_eq!(a.balls().pos, b.balls().pos);
     assert_eq!(a.balls().angvel, b.balls().angvel);
-    assert_eq!(a.bonds(), b.bonds());
+    assert_eq!(a.records(), b.records());
     assert_eq!(a.cracks(), b.cracks());
     // And a snapshot restores the element state exactly.
     let bytes = bincode::serialize(&a).unwrap();
     let back: World = bincode::deserialize(&bytes).unwrap();
-    assert_eq!(back.bonds(), a.bonds());
+    assert_eq!(back.records(), a.records());
 }
 
 /// Potyondy (2012): a pair within the installation gap gets an interface whose notional

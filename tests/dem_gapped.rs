@@ -29,7 +29,7 @@ fn gapped_pair(max_ratio: f64) -> (World, f64) {
     assert_eq!(w.add_gapped_contacts(9, 1.0, max_ratio), 1);
     assert_eq!(w.bond_contacts(42), 0, "a gapped pair is left unbonded");
     assert_eq!(w.num_bonds(), 0);
-    let b = &w.bonds()[0];
+    let b = &w.records()[0];
     assert_eq!(b.kind, LawKind::Gapped);
     let gap = 2.0 * R - b.d0_m;
     assert!(gap > 0.0 && gap <= max_ratio * R, "gap {gap}");
@@ -122,7 +122,7 @@ fn installed_share_and_gap_sizes_follow_the_parameters() {
     );
     // Gaps uniform in [0, 0.02·R̃]: mean 0.01·R̃ within 4 standard errors.
     let gaps: Vec<f64> = w
-        .bonds()
+        .records()
         .iter()
         .filter(|b| b.kind == LawKind::Gapped)
         .map(|b| 2.0 * R - b.d0_m)
@@ -215,6 +215,6 @@ fn gapped_sample_is_bit_identical_on_one_and_two_threads() {
     let (a, b) = (run(1), run(2));
     assert_eq!(a.balls().pos, b.balls().pos);
     assert_eq!(a.balls().angvel, b.balls().angvel);
-    assert_eq!(a.bonds(), b.bonds());
+    assert_eq!(a.records(), b.records());
     assert_eq!(a.cracks(), b.cracks());
 }

@@ -4,7 +4,7 @@
 
 use rockfit::dem::grains::grain_ids;
 use rockfit::dem::{SimSettings, Vec3, World};
-use rockfit::params::{law_fields, MicroParams};
+use rockfit::params::MicroParams;
 
 /// A 6 × 6 × 6 simple-cubic block of touching 1 mm balls.
 fn block(p: &MicroParams) -> World {
@@ -29,7 +29,7 @@ fn intra_grain_bonds_are_the_factor_stronger_and_the_others_unchanged() {
     let mut p = base.clone();
     p.grain_ball_count = 8.0;
     p.grain_strength_factor = 50.0;
-    rockfit::params::law_fields::validate(&p).unwrap();
+    p.validate().unwrap();
     let mut grained = block(&p);
     assert_eq!(grained.bond_contacts(9), n);
 
@@ -42,7 +42,7 @@ fn intra_grain_bonds_are_the_factor_stronger_and_the_others_unchanged() {
         .map(|(k, &id)| (id, k))
         .collect();
     let (mut inside, mut between) = (0, 0);
-    for (a, b) in plain.bonds().iter().zip(grained.bonds()) {
+    for (a, b) in plain.records().iter().zip(grained.records()) {
         assert_eq!((a.i, a.j), (b.i, b.j));
         let same = ids[index[&b.i]] == ids[index[&b.j]];
         let f = if same { 50.0 } else { 1.0 };
@@ -66,13 +66,12 @@ fn grain_fields_are_checked() {
     let mut p = MicroParams::paper_table4();
     p.grain_ball_count = 1.0;
     p.grain_strength_factor = 10.0;
-    assert!(law_fields::validate(&p)
-        .unwrap_err()
-        .contains("grain_ball_count ≥ 2"));
+    assert!(p.validate().unwrap_err().contains("grain_ball_count ≥ 2"));
     p.grain_ball_count = 0.0;
-    assert!(law_fields::validate(&p)
+    assert!(p
+        .validate()
         .unwrap_err()
         .contains("needs grain_ball_count > 0"));
     p.grain_strength_factor = 0.0;
-    law_fields::validate(&p).unwrap();
+    p.validate().unwrap();
 }

@@ -64,7 +64,7 @@ fn world_lists_hold_every_touching_pair() {
         let b = w.balls();
         let touching = brute_force_pairs(&b.pos, &b.radius, 0.0);
         let mut held: Vec<(u32, u32)> = w
-            .bonds()
+            .records()
             .iter()
             .map(|x| (x.i, x.j))
             .chain(w.pairs().iter().map(|p| (p.i, p.j)))

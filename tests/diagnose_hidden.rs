@@ -20,7 +20,7 @@ use rockfit::calibrate::dem_backend::DemLab;
 use rockfit::calibrate::{Outcome, VirtualLab, VirtualTest};
 use rockfit::diagnose::cli::{run_diagnosis, Args};
 use rockfit::diagnose::select::Select;
-use rockfit::params::{BondKind, MicroParams};
+use rockfit::params::{LawKind, MicroParams};
 use rockfit::virtual_lab::spec::TestSpec;
 
 const RES: f64 = 6.0;
@@ -277,7 +277,7 @@ fn hidden_effects_are_repaired_and_clean_controls_accept_nothing() {
     let mut strong_t = t4.clone();
     rockfit::calibrate::problems::set_strengths(&mut strong_t, 4.25 * 3.0, 4.25);
     let mut fj = t4.clone();
-    fj.bond_kind = BondKind::FlatJoint;
+    fj.bond_kind = LawKind::FlatJoint;
     fj.fj_slit_fraction = 0.2;
     fj.fj_friction_angle_deg = 30.0;
     // the steep envelope of reports/extensions (φ ≈ 51° at L/Dmin 10)

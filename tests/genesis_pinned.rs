@@ -67,7 +67,7 @@ fn bonds_hash(s: &PackedSample) -> (usize, u64) {
     let id = &sp.world.balls().id;
     let mut bonds: Vec<(u32, u32, f64)> = sp
         .world
-        .bonds()
+        .records()
         .iter()
         .map(|b| {
             let (i, j) = (id[b.i as usize], id[b.j as usize]);

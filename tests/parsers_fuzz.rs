@@ -39,9 +39,7 @@ fn names_a_place(msg: &str, file: &str) -> bool {
         .split(&format!("{file}:"))
         .nth(1)
         .is_some_and(|rest| rest.starts_with(|c: char| c.is_ascii_digit()));
-    let field = rockfit::params::bounds::BOUNDS
-        .iter()
-        .any(|b| msg.contains(b.0));
+    let field = rockfit::params::bounds::all().any(|b| msg.contains(b.0));
     names_file && (file_line || field || WHERE.iter().any(|w| msg.contains(w)))
 }
 

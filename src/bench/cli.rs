@@ -35,8 +35,8 @@ pub struct Args {
     #[arg(long, default_value_t = bench::YADE_BOND_GAP_RATIO)]
     pub bond_gap_ratio: f64,
     /// Bond installed at genesis: parallel, contact or flat-joint (flat_joint also works).
-    #[arg(long, default_value = "parallel", value_parser = parse_bond_kind)]
-    pub bond_kind: crate::params::BondKind,
+    #[arg(long, default_value = "parallel", value_parser = crate::params::LawKind::genesis_bond)]
+    pub bond_kind: crate::params::LawKind,
     /// Fraction of genesis contacts made gapped contacts (0 = none).
     #[arg(long, default_value_t = 0.0)]
     pub gapped_contact_fraction: f64,
@@ -126,11 +126,6 @@ pub struct Args {
     /// --time-to-solution; reports/performance is the committed one).
     #[arg(long)]
     pub report: Option<PathBuf>,
-}
-
-fn parse_bond_kind(s: &str) -> Result<crate::params::BondKind, String> {
-    serde_json::from_value(serde_json::Value::String(s.replace('-', "_")))
-        .map_err(|_| format!("unknown bond kind {s:?} (parallel, contact, flat-joint)"))
 }
 
 /// Memory of one bonded ball, bytes (reports/performance: 1947 with bonds, pairs,

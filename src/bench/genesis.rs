@@ -109,7 +109,7 @@ pub fn time_genesis(balls: usize, seed: u64, opts: &GenesisOptions) -> Result<Ge
     for (p, &r) in packed.pos.iter().zip(&packed.radius) {
         world.add_ball(Vec3::new(p[0], p[1], p[2]), r);
     }
-    let bonds = world.bond_contacts(seed ^ 0xB0_4D5);
+    let bonds = world.install_records(seed);
     let bond_s = tb.elapsed().as_secs_f64();
     let wall_s = t0.elapsed().as_secs_f64();
     let cpu_s = match (c0, process_cpu_s()) {

@@ -14,7 +14,7 @@ use anyhow::{bail, Context, Result};
 use serde::{Deserialize, Serialize};
 
 use crate::dem::{snapshot, SimSettings, Vec3, WallControl, World};
-use crate::params::{BondKind, MicroParams};
+use crate::params::{LawKind, MicroParams};
 use crate::virtual_lab::SampleSpec;
 
 /// YADE 2023.02a's figure quoted in the engine issue (7,127 balls, 26,955 interactions, one
@@ -37,7 +37,7 @@ pub struct BenchSpec {
     pub bond_gap_ratio: f64,
     /// Bond installed at genesis (the laws' relative speed: `rockfit bench --bond-kind`).
     #[serde(default)]
-    pub bond_kind: BondKind,
+    pub bond_kind: LawKind,
     /// Fraction of genesis contacts made gapped contacts (gaps uniform in [0, 0.05·R̃]).
     #[serde(default)]
     pub gapped_contact_fraction: f64,
@@ -56,7 +56,7 @@ impl BenchSpec {
         BenchSpec {
             sample: SampleSpec::cube(0.160, resolution_for(balls, 0.160, 1.66), seed),
             bond_gap_ratio: YADE_BOND_GAP_RATIO,
-            bond_kind: BondKind::Parallel,
+            bond_kind: LawKind::Parallel,
             gapped_contact_fraction: 0.0,
         }
     }
@@ -64,7 +64,7 @@ impl BenchSpec {
     /// File name of the cached bonded sample: every field is in it, so a changed spec rebuilds.
     pub fn cache_name(&self) -> String {
         let mut law = String::new();
-        if self.bond_kind != BondKind::Parallel {
+        if self.bond_kind != LawKind::Parallel {
             law += &format!("_{:?}", self.bond_kind).to_lowercase();
         }
         if self.gapped_contact_fraction > 0.0 {

@@ -11,7 +11,7 @@ use super::knob::Knob;
 use super::plan::{Plan, Stage, Start};
 use super::problems::{Quantity, Target};
 use super::virtual_tests::VirtualTest;
-use crate::params::{BondKind, MicroParams};
+use crate::params::{LawKind, MicroParams};
 
 /// Rolling resistance a `rolling_resistance` calibration starts from when the start has none.
 pub const ROLLING_RESISTANCE_START: f64 = 0.2;
@@ -98,10 +98,10 @@ impl Model {
     /// resistance only by name.
     pub fn of(p: &MicroParams) -> Model {
         match p.bond_kind {
-            BondKind::FlatJoint if p.fj_slit_fraction > 0.0 => Model::SlitFlatJoint,
-            BondKind::FlatJoint => Model::FlatJoint,
-            BondKind::Contact => Model::Interlocking,
-            BondKind::Parallel if p.closure_gap_ratio > 0.0 => Model::CrackClosure,
+            LawKind::FlatJoint if p.fj_slit_fraction > 0.0 => Model::SlitFlatJoint,
+            LawKind::FlatJoint => Model::FlatJoint,
+            LawKind::Contact => Model::Interlocking,
+            LawKind::Parallel if p.closure_gap_ratio > 0.0 => Model::CrackClosure,
             _ => Model::ParallelBond,
         }
     }
@@ -121,24 +121,24 @@ impl Model {
             p.fj_slit_fraction = 0.0;
         }
         match self {
-            Model::ParallelBond => p.bond_kind = BondKind::Parallel,
-            Model::FlatJoint => p.bond_kind = BondKind::FlatJoint,
+            Model::ParallelBond => p.bond_kind = LawKind::Parallel,
+            Model::FlatJoint => p.bond_kind = LawKind::FlatJoint,
             Model::CrackClosure => {
-                p.bond_kind = BondKind::Parallel;
+                p.bond_kind = LawKind::Parallel;
                 if p.closure_gap_ratio <= 0.0 {
                     p.closure_gap_ratio = CLOSURE_GAP_START;
                 }
             }
             Model::RollingResistance => {
-                p.bond_kind = BondKind::Parallel;
+                p.bond_kind = LawKind::Parallel;
                 if p.rolling_resistance <= 0.0 {
                     p.rolling_resistance = ROLLING_RESISTANCE_START;
                 }
             }
             Model::Interlocking => {
-                if p.bond_kind != BondKind::Contact {
+                if p.bond_kind != LawKind::Contact {
                     // From another family: its strengths tied, σ̄c set below τ̄c.
-                    p.bond_kind = BondKind::Contact;
+                    p.bond_kind = LawKind::Contact;
                     p.bond_tensile_mean_pa = p.bond_shear_mean_pa / INTERLOCKING_STRENGTH_RATIO;
                     p.bond_tensile_std_pa = p.bond_shear_std_pa / INTERLOCKING_STRENGTH_RATIO;
                 }
@@ -149,7 +149,7 @@ impl Model {
             Model::SlitFlatJoint => {
                 if Model::of(start) != Model::SlitFlatJoint {
                     // From another family: its strengths tied, σ̄c set below c̄.
-                    p.bond_kind = BondKind::FlatJoint;
+                    p.bond_kind = LawKind::FlatJoint;
                     p.fj_slit_fraction = SLIT_FRACTION;
                     p.bond_gap_ratio = p.bond_gap_ratio.max(SLIT_INSTALLATION_GAP);
                     p.bond_tensile_mean_pa = p.bond_shear_mean_pa / SLIT_STRENGTH_RATIO;
@@ -345,7 +345,7 @@ mod tests {
         );
         assert_eq!(s.tests, [VirtualTest::brazilian()]);
         let p = Model::Interlocking.start(&MicroParams::paper_table4());
-        assert_eq!(p.bond_kind, BondKind::Contact);
+        assert_eq!(p.bond_kind, LawKind::Contact);
         assert_eq!(p.bond_gap_ratio, INTERLOCKING_RANGE);
         assert_eq!(p.bond_shear_mean_pa, 4.25e6);
         assert_eq!(p.bond_tensile_mean_pa, 4.25e6 / INTERLOCKING_STRENGTH_RATIO);
@@ -371,7 +371,7 @@ mod tests {
         assert_eq!(plan.strength.knob, Knob::shear_strength());
         assert_eq!(plan.pass_extra[0].knob, Knob::tensile_strength());
         let p = Model::SlitFlatJoint.start(&MicroParams::paper_table4());
-        assert_eq!(p.bond_kind, BondKind::FlatJoint);
+        assert_eq!(p.bond_kind, LawKind::FlatJoint);
         assert_eq!(
             (p.fj_slit_fraction, p.bond_gap_ratio),
             (SLIT_FRACTION, SLIT_INSTALLATION_GAP)

@@ -94,7 +94,7 @@ impl ReachSpec {
         for s in &self.settings {
             let p = s.apply(base).map_err(|e| format!("{e:#}"))?;
             p.validate()
-                .and_then(|_| crate::dem::laws::validate_params(&p))
+                .and_then(|_| crate::params::laws::validate(&p))
                 .map_err(|e| format!("setting {:?}: {e}", s.name))?;
         }
         for &r in self.settings.iter().flat_map(|s| s.resolutions(self)) {

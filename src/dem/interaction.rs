@@ -5,12 +5,12 @@
 use serde::{Deserialize, Serialize};
 
 use super::balls::Balls;
-use super::bond::Bond;
 use super::geometry::PairGeom;
 use super::laws::linear_contact::{ContactState, LinearContact};
 use super::laws::Laws;
 pub use super::pair_out::PairOut;
 use super::pair_out::BLOCK;
+use super::pair_record::PairRecord;
 use super::soa_kernel::{eligible, soa_bond_block, soa_bond_subset, Lanes};
 use super::Vec3;
 
@@ -174,7 +174,7 @@ fn frictionless_pair(
 pub(crate) fn bond_block(
     laws: &Laws,
     balls: &Balls,
-    bonds: &mut [Bond],
+    bonds: &mut [PairRecord],
     out: &mut [PairOut],
     dt: f64,
 ) -> bool {
@@ -207,7 +207,7 @@ thread_local! {
 unsafe fn bond_block_avx512(
     laws: &Laws,
     balls: &Balls,
-    bonds: &mut [Bond],
+    bonds: &mut [PairRecord],
     out: &mut [PairOut],
     dt: f64,
     lanes: &mut Lanes,
@@ -223,7 +223,7 @@ unsafe fn bond_block_avx512(
 unsafe fn bond_block_avx2(
     laws: &Laws,
     balls: &Balls,
-    bonds: &mut [Bond],
+    bonds: &mut [PairRecord],
     out: &mut [PairOut],
     dt: f64,
     lanes: &mut Lanes,
@@ -237,7 +237,7 @@ unsafe fn bond_block_avx2(
 fn bond_block_any<const GROUP: usize>(
     laws: &Laws,
     balls: &Balls,
-    bonds: &mut [Bond],
+    bonds: &mut [PairRecord],
     out: &mut [PairOut],
     dt: f64,
     lanes: &mut Lanes,
@@ -290,7 +290,7 @@ fn bond_block_any<const GROUP: usize>(
 #[inline(always)]
 pub(crate) fn bond_law(
     laws: &Laws,
-    b: &mut Bond,
+    b: &mut PairRecord,
     g: &PairGeom,
     dt: f64,
     out: &mut PairOut,

@@ -40,8 +40,8 @@ impl World {
         let laws = Laws::from_params(&self.params);
         let b = &self.balls;
         let dt = self.dt;
-        let bonds = det_sum(self.bonds.len(), |k| {
-            let mut bd = self.bonds[k].clone();
+        let bonds = det_sum(self.records.len(), |k| {
+            let mut bd = self.records[k].clone();
             let g = geom(b, bd.i as usize, bd.j as usize, dt);
             let contact_acts = laws.contact_beside(&bd);
             let mut e = 0.0;
@@ -87,7 +87,7 @@ impl World {
             return 0.0;
         }
         let net = det_sum(b.len(), |k| b.force[k].norm()) / b.len() as f64;
-        let n_out = self.bonds.len() + self.pairs.len();
+        let n_out = self.records.len() + self.pairs.len();
         let (sum_c, cnt_c) = det_norm_sum_count(n_out, |k| self.force_on_j(k));
         let wall_sum: f64 = self.wall_state.iter().map(|w| w.force_n).sum();
         let wall_cnt: usize = self.wall_state.iter().map(|w| w.contacts).sum();
@@ -113,7 +113,7 @@ impl World {
             (b.pos[j] - b.pos[i]).norm_squared() < r * r
         };
         let laws = Laws::from_params(&self.params);
-        for bd in &self.bonds {
+        for bd in &self.records {
             if laws.acts(bd, &geom(b, bd.i as usize, bd.j as usize, 0.0)) {
                 c[bd.i as usize] += 1;
                 c[bd.j as usize] += 1;
@@ -155,7 +155,7 @@ impl World {
             }
         }
         let ij = self
-            .bonds
+            .records
             .iter()
             .map(|x| (x.i, x.j))
             .chain(self.pairs.iter().map(|p| (p.i, p.j)));

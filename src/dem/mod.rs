@@ -4,7 +4,6 @@
 
 pub mod adjacency;
 pub mod balls;
-pub mod bond;
 pub mod crack;
 pub mod error;
 pub mod geometry;
@@ -17,6 +16,7 @@ pub mod measure;
 pub mod morton;
 pub mod neighbour;
 pub mod pair_out;
+pub mod pair_record;
 pub mod record_state;
 pub mod reduce;
 pub mod settings;
@@ -35,13 +35,13 @@ pub use nalgebra::{Matrix3, Vector3};
 pub type Vec3 = Vector3<f64>;
 
 pub use balls::Balls;
-pub use bond::Bond;
 pub use crack::{Crack, CrackMode};
 pub use error::DemError;
 pub use interaction::{ContactInfo, Pair};
 pub use laws::linear_contact::ContactState;
 pub use laws::LawKind;
 pub use pair_out::PairOut;
+pub use pair_record::PairRecord;
 pub use settings::SimSettings;
 pub use wall::{Wall, WallControl};
 pub use world::World;

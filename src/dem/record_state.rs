@@ -1,42 +1,12 @@
-//! What a pair record holds besides its forces: the kind of its law, the history of the
-//! pair's frictional contact, and the state a law owns (flat-joint elements, a closing
-//! bond's crack). Plain data, so that `bond.rs` and the laws both build on it.
+//! What a pair record holds besides its forces: the kind of its law (registered in
+//! `params::laws`), the history of the pair's frictional contact, and the state a law owns
+//! (flat-joint elements, a closing bond's crack). Plain data, so that `pair_record.rs` and
+//! the laws both build on it.
 
 use serde::{Deserialize, Serialize};
 
 use super::Vec3;
-use crate::params::{BondKind, MicroParams};
-
-/// The law of a pair record. The variant order is the snapshot encoding (bincode writes
-/// the index): append new laws at the end.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum LawKind {
-    Parallel,
-    Contact,
-    FlatJoint,
-    Gapped,
-    /// A parallel bond across a crack whose compression starts past a gap (closing_bond.rs).
-    ClosingBond,
-}
-
-impl LawKind {
-    /// The record law that genesis installs for these parameters: the `bond_kind`'s, a
-    /// parallel bond with a closure gap as a closing bond.
-    pub fn of_params(p: &MicroParams) -> LawKind {
-        match p.bond_kind {
-            BondKind::Parallel if p.closure_gap_ratio > 0.0 => LawKind::ClosingBond,
-            BondKind::Parallel => LawKind::Parallel,
-            BondKind::Contact => LawKind::Contact,
-            BondKind::FlatJoint => LawKind::FlatJoint,
-        }
-    }
-
-    /// Does a record of this law carry a `LawState` after the shared fields (snapshot
-    /// encoding)?
-    pub(crate) fn has_state(self) -> bool {
-        matches!(self, LawKind::FlatJoint | LawKind::ClosingBond)
-    }
-}
+pub use crate::params::LawKind;
 
 /// Law-owned state beyond the shared record fields, for the laws that need it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

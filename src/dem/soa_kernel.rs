@@ -4,11 +4,11 @@
 //! Same formulas as parallel_bond.rs and linear_contact.rs; used when no rolling resistance.
 
 use super::balls::Balls;
-use super::bond::Bond;
 use super::crack::CrackMode;
 use super::laws::linear_contact::ContactState;
 use super::laws::Laws;
 use super::pair_out::{PairOut, BLOCK};
+use super::pair_record::PairRecord;
 #[cfg(target_arch = "x86_64")]
 use super::transpose::{load_transposed, load_transposed4, store_transposed, store_transposed4};
 use super::Vec3;
@@ -16,7 +16,7 @@ use super::Vec3;
 /// Can `soa_bond_block` handle these bonds? (records whose law declares this kernel, i.e.
 /// intact parallel bonds; no rolling resistance)
 #[inline]
-pub(crate) fn eligible(laws: &Laws, bonds: &[Bond]) -> bool {
+pub(crate) fn eligible(laws: &Laws, bonds: &[PairRecord]) -> bool {
     laws.contact.rolling == 0.0 && bonds.iter().all(|b| laws.vectorised(b))
 }
 
@@ -101,7 +101,7 @@ fn tangent(n: [f64; 3], v: [f64; 3], spin: f64) -> [f64; 3] {
 pub(crate) fn soa_bond_block<const GROUP: usize>(
     laws: &Laws,
     balls: &Balls,
-    bonds: &mut [Bond],
+    bonds: &mut [PairRecord],
     out: &mut [PairOut],
     dt: f64,
     s: &mut Lanes,
@@ -117,7 +117,7 @@ pub(crate) fn soa_bond_block<const GROUP: usize>(
 pub(crate) fn soa_bond_subset(
     laws: &Laws,
     balls: &Balls,
-    bonds: &mut [Bond],
+    bonds: &mut [PairRecord],
     out: &mut [PairOut],
     idx: &[u8],
     dt: f64,
@@ -205,29 +205,29 @@ const BOND_IN_HI: [usize; 8] = [MBY, MBZ, SIG, TAU, CFX, CFY, CFZ, JUNK];
 // and `f2.x`: the fields must be contiguous and in this order.
 const _: () = {
     use std::mem::offset_of;
-    let f = offset_of!(Bond, fn_n);
-    assert!(offset_of!(Bond, radius_m) == f - 16 && offset_of!(Bond, d0_m) == f - 8);
-    assert!(offset_of!(Bond, fs_n) == f + 8 && offset_of!(Bond, mt_nm) == f + 32);
-    assert!(offset_of!(Bond, mb_nm) == f + 40 && std::mem::size_of::<Vec3>() == 24);
-    assert!(offset_of!(Bond, tensile_strength_pa) == f + 64);
-    assert!(offset_of!(Bond, shear_strength_pa) == f + 72);
-    assert!(offset_of!(Bond, contact) == f + 80 && offset_of!(ContactState, fs) == 0);
+    let f = offset_of!(PairRecord, fn_n);
+    assert!(offset_of!(PairRecord, radius_m) == f - 16 && offset_of!(PairRecord, d0_m) == f - 8);
+    assert!(offset_of!(PairRecord, fs_n) == f + 8 && offset_of!(PairRecord, mt_nm) == f + 32);
+    assert!(offset_of!(PairRecord, mb_nm) == f + 40 && std::mem::size_of::<Vec3>() == 24);
+    assert!(offset_of!(PairRecord, tensile_strength_pa) == f + 64);
+    assert!(offset_of!(PairRecord, shear_strength_pa) == f + 72);
+    assert!(offset_of!(PairRecord, contact) == f + 80 && offset_of!(ContactState, fs) == 0);
     assert!(offset_of!(ContactState, mr) == 24);
     assert!(offset_of!(PairOut, f2) == 0 && offset_of!(PairOut, t) == 24);
     // repr(C) kept the record at its size before the layout was fixed (memory per ball).
-    assert!(std::mem::size_of::<Bond>() <= 168);
+    assert!(std::mem::size_of::<PairRecord>() <= 168);
 };
 
 /// The next block's record `k` brought towards the cache while this block is gathered:
 /// the records are read in order, but the hardware prefetcher follows their 168-byte
 /// stride too late (measured: a fifth of the bond pass waited on the first touch).
 #[inline(always)]
-fn prefetch_next_block(bonds: &[Bond], k: usize) {
+fn prefetch_next_block(bonds: &[PairRecord], k: usize) {
     #[cfg(target_arch = "x86_64")]
     {
         use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
         let p = bonds.as_ptr().wrapping_add(BLOCK + k) as *const i8;
-        let last = std::mem::size_of::<Bond>() - 1;
+        let last = std::mem::size_of::<PairRecord>() - 1;
         // SAFETY: a prefetch never faults, whatever the address (past the end is harmless).
         unsafe {
             _mm_prefetch::<_MM_HINT_T0>(p);
@@ -248,7 +248,7 @@ fn prefetch_next_block(bonds: &[Bond], k: usize) {
 fn soa_lanes<const GROUP: usize>(
     laws: &Laws,
     balls: &Balls,
-    bonds: &mut [Bond],
+    bonds: &mut [PairRecord],
     out: &mut [PairOut],
     n: usize,
     at: impl Fn(usize) -> usize,
@@ -276,9 +276,9 @@ fn soa_lanes<const GROUP: usize>(
         // The pointers come from the slice of the group's records, so they may reach all of
         // them; the field offsets are added to it.
         let r = bonds[k0..k0 + GROUP].as_ptr() as *const u8;
-        let lo = std::mem::offset_of!(Bond, radius_m);
-        let hi = std::mem::offset_of!(Bond, mb_nm) + 8;
-        let s = std::mem::size_of::<Bond>();
+        let lo = std::mem::offset_of!(PairRecord, radius_m);
+        let hi = std::mem::offset_of!(PairRecord, mb_nm) + 8;
+        let s = std::mem::size_of::<PairRecord>();
         // SAFETY: GROUP 8 is only set by callers compiled for AVX-512F, 4 by those compiled
         // for AVX2; each source is eight contiguous f64 of one of the records k0..k0 + GROUP
         // (repr(C), offsets checked above).
@@ -483,13 +483,16 @@ fn soa_lanes<const GROUP: usize>(
     for k0 in (0..wide).step_by(GROUP.max(1)) {
         let bs = bonds[k0..k0 + GROUP].as_mut_ptr() as *mut u8;
         let os = out[k0..k0 + GROUP].as_mut_ptr() as *mut f64;
-        let (sb, so) = (std::mem::size_of::<Bond>(), std::mem::size_of::<PairOut>());
+        let (sb, so) = (
+            std::mem::size_of::<PairRecord>(),
+            std::mem::size_of::<PairOut>(),
+        );
         // SAFETY: GROUP 8 is only set by callers compiled for AVX-512F, 4 by those compiled
         // for AVX2; each destination is eight contiguous f64 of one of these records,
-        // reached from the slice of all of them (the repr(C) layouts of Bond and PairOut,
+        // reached from the slice of all of them (the repr(C) layouts of PairRecord and PairOut,
         // checked at compile time; f2.x is PairOut's first field).
         unsafe {
-            let b0 = bs.add(std::mem::offset_of!(Bond, fn_n)) as *mut f64;
+            let b0 = bs.add(std::mem::offset_of!(PairRecord, fn_n)) as *mut f64;
             store_run::<GROUP>(a, BOND_FORCES, k0, b0, sb);
             store_run::<GROUP>(a, OUT_FIRST8, k0, os, so);
         }
@@ -595,7 +598,7 @@ mod tests {
                 fs: rv(&mut rng, 50.0),
                 mr: Vec3::zeros(),
             };
-            let mut b = Bond::new(
+            let mut b = PairRecord::new(
                 i,
                 j,
                 LawKind::Parallel,

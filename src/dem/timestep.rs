@@ -6,9 +6,9 @@ use rayon::prelude::*;
 
 use super::adjacency::Adjacency;
 use super::balls::Balls;
-use super::bond::Bond;
 use super::interaction::Pair;
 use super::laws::Laws;
+use super::pair_record::PairRecord;
 use super::wall::WallState;
 
 /// Largest stable central-difference step for the current interactions (before the safety
@@ -19,7 +19,7 @@ use super::wall::WallState;
 pub fn critical_dt(
     balls: &Balls,
     pairs: &[Pair],
-    bonds: &[Bond],
+    bonds: &[PairRecord],
     adj: &Adjacency,
     laws: &Laws,
     walls: &[WallState],

@@ -10,25 +10,23 @@ use serde::{Deserialize, Serialize};
 
 use super::adjacency::Adjacency;
 use super::balls::Balls;
-use super::bond::Bond;
 use super::crack::Crack;
 use super::error::DemError;
 use super::integrator::{gather_and_integrate, Forces};
 use super::interaction::{bond_block, geom, pair_block, ContactInfo, Pair};
-use super::laws::closing_bond::ClosureState;
-use super::laws::flat_joint::FlatJointState;
 use super::laws::linear_contact::{ContactState, LinearContact};
-use super::laws::Laws;
-use super::laws::{LawKind, LawState};
+use super::laws::{LawKind, Laws};
 use super::morton::morton_order;
 use super::neighbour::candidate_pairs;
 use super::pair_out::PairOut;
+use super::pair_record::PairRecord;
 use super::settings::SimSettings;
 use super::spin_free::{spin_free_block, SpinFreePairs};
 use super::timestep::critical_dt;
 use super::wall::{servo_speed, Wall, WallControl, WallState};
 use super::Vec3;
-use crate::params::{BondKind, MicroParams};
+use crate::params::laws::{GappedContactParams, LawParams};
+use crate::params::MicroParams;
 
 /// Bonds per parallel work item of the bond pass, which reports per chunk whether a bond
 /// broke there (the crack log visits only those chunks).
@@ -50,8 +48,8 @@ pub struct World {
     pub(crate) box_walls: Option<[usize; 6]>,
     /// Unbonded candidate pairs, sorted by (i, j).
     pub(crate) pairs: Vec<Pair>,
-    /// Bonds (intact, or broken since the last rebuild), sorted by (i, j).
-    pub(crate) bonds: Vec<Bond>,
+    /// Pair records (live, or bonds broken since the last rebuild), sorted by (i, j).
+    pub(crate) records: Vec<PairRecord>,
     /// Output slots: bonds first, then pairs (empty while the world steps spin-free).
     pub(crate) out: Vec<PairOut>,
     /// The pairs and their forces as a spin-free step works on them (`World::spins`).
@@ -97,7 +95,7 @@ impl World {
             wall_state: Vec::new(),
             box_walls: None,
             pairs: Vec::new(),
-            bonds: Vec::new(),
+            records: Vec::new(),
             out: Vec::new(),
             spin_free: SpinFreePairs::default(),
             adj: Adjacency::default(),
@@ -372,7 +370,7 @@ impl World {
     fn rebuild(&mut self, full: bool) -> Result<(), DemError> {
         if full {
             self.params.validate().map_err(DemError::InvalidParams)?;
-            super::laws::validate_params(&self.params).map_err(DemError::InvalidParams)?;
+            crate::params::laws::validate(&self.params).map_err(DemError::InvalidParams)?;
             if !(self.settings.dt_safety > 0.0 && self.settings.density_scale > 0.0) {
                 return Err(DemError::Setup(format!(
                     "dt_safety ({}) and density_scale ({}) must be positive",
@@ -398,7 +396,7 @@ impl World {
 
         // Contact histories to carry: old pairs and broken bonds, sorted by (i, j).
         let mut carried: Vec<Pair> = std::mem::take(&mut self.pairs);
-        for b in self.bonds.iter().filter(|b| !b.intact) {
+        for b in self.records.iter().filter(|b| !b.intact) {
             carried.push(Pair {
                 i: b.i,
                 j: b.j,
@@ -411,8 +409,8 @@ impl World {
             carried.clear();
         }
         carried.sort_unstable_by_key(|p| (p.i, p.j));
-        self.bonds.retain(|b| b.intact);
-        self.bonds.sort_unstable_by_key(|b| (b.i, b.j));
+        self.records.retain(|b| b.intact);
+        self.records.sort_unstable_by_key(|b| (b.i, b.j));
         // Nothing to carry (a frictionless world): the old pairs' allocation takes the new
         // ones, which spares a fresh one of 56 bytes a pair and its page faults per rebuild.
         let mut pairs = if carried.is_empty() {
@@ -425,10 +423,10 @@ impl World {
         let (mut ib, mut ic) = (0usize, 0usize);
         for &(i, j) in &cand {
             let key = (i, j);
-            while ib < self.bonds.len() && (self.bonds[ib].i, self.bonds[ib].j) < key {
+            while ib < self.records.len() && (self.records[ib].i, self.records[ib].j) < key {
                 ib += 1;
             }
-            if ib < self.bonds.len() && (self.bonds[ib].i, self.bonds[ib].j) == key {
+            if ib < self.records.len() && (self.records[ib].i, self.records[ib].j) == key {
                 continue;
             }
             while ic < carried.len() && (carried[ic].i, carried[ic].j) < key {
@@ -444,7 +442,7 @@ impl World {
         self.pairs = pairs;
         self.adj = Adjacency::build(
             n,
-            self.bonds
+            self.records
                 .iter()
                 .map(|b| (b.i, b.j))
                 .chain(self.pairs.iter().map(|p| (p.i, p.j))),
@@ -453,7 +451,7 @@ impl World {
         self.spin_free.clear();
         if self.spins(&laws) {
             self.out
-                .resize(self.bonds.len() + self.pairs.len(), PairOut::default());
+                .resize(self.records.len() + self.pairs.len(), PairOut::default());
         } else {
             self.view_spin_free();
         }
@@ -475,7 +473,7 @@ impl World {
                     * critical_dt(
                         &self.balls,
                         &self.pairs,
-                        &self.bonds,
+                        &self.records,
                         &self.adj,
                         &laws,
                         &self.wall_state,
@@ -505,7 +503,7 @@ impl World {
         self.ensure_built()?;
         let dt = self.dt;
         let laws = Laws::from_params(&self.params);
-        let nb = self.bonds.len();
+        let nb = self.records.len();
         let spin = self.spins(&laws);
         if spin && self.out.len() != nb + self.pairs.len() {
             // Spin-free at the last rebuild (every slot is written below).
@@ -520,7 +518,7 @@ impl World {
         // read only positions and write only their own arrays.
         let Self {
             balls,
-            bonds,
+            records,
             pairs,
             out,
             spin_free,
@@ -536,7 +534,7 @@ impl World {
             || {
                 if spin {
                     let (out_b, out_p) = out.split_at_mut(nb);
-                    bonds
+                    records
                         .par_chunks_mut(BOND_CHUNK)
                         .zip(out_b.par_chunks_mut(BOND_CHUNK))
                         .map(|(b, o)| bond_block(&laws, balls, b, o, dt))
@@ -600,7 +598,7 @@ impl World {
     /// force then acts along a line of centres and walls push along their normals, so
     /// the step leaves torques and angular velocities out (the genesis packing, ≈ 1.2×).
     fn spins(&self, laws: &Laws) -> bool {
-        !(self.bonds.is_empty() && laws.contact.frictionless())
+        !(self.records.is_empty() && laws.contact.frictionless())
     }
 
     /// Force on ball j of interaction k (bonds first, then pairs) in the last step, N.
@@ -629,7 +627,7 @@ impl World {
     /// true-triaxial test at 345,950 bonds). Chunks and bonds in order, so the log is the same.
     fn log_cracks(&mut self, broke: &[bool]) {
         let (balls, step, strain) = (&self.balls, self.steps, self.strain_tag);
-        let chunks = self.bonds.chunks_mut(BOND_CHUNK).zip(broke);
+        let chunks = self.records.chunks_mut(BOND_CHUNK).zip(broke);
         for b in chunks.filter(|(_, &x)| x).flat_map(|(c, _)| c.iter_mut()) {
             if let Some(mode) = b.just_broke.take() {
                 let g = geom(balls, b.i as usize, b.j as usize, 0.0);
@@ -691,6 +689,17 @@ impl World {
         self.dirty = true;
     }
 
+    /// Genesis: every law's records on the packed balls, as `params` asks, each law from its
+    /// own ChaCha8 stream off `seed`: gapped contacts first (their pairs stay unbonded),
+    /// then the bond of `bond_kind` on the other pairs. Returns the number of new bonds.
+    pub fn install_records(&mut self, seed: u64) -> usize {
+        let gapped = GappedContactParams::of(&self.params);
+        if gapped.fraction > 0.0 {
+            self.add_gapped_contacts(seed ^ 0x6A_99ED, gapped.fraction, gapped.max_ratio);
+        }
+        self.bond_contacts(seed ^ 0xB0_4D5)
+    }
+
     /// Bond every ball pair in contact (or with a gap ≤ params.bond_gap_ratio × R̃) with the
     /// bond of params.bond_kind, except a random `params.initial_crack_fraction` of them, which
     /// stay unbonded (pre-existing cracks). Strengths are drawn per bond from truncated normals with a
@@ -707,6 +716,7 @@ impl World {
         // Closure gaps from their own stream: the strengths stay those of the same sample
         // without them, so a toe can be compared with the bonds unchanged.
         let mut gaps = ChaCha8Rng::seed_from_u64(seed ^ 0xC105_E6A9);
+        let (laws, kind) = (Laws::from_params(&p), LawKind::of_params(&p));
         let grain = (p.grain_ball_count > 0.0).then(|| {
             super::grains::grain_ids(&self.balls.pos, p.grain_ball_count, seed ^ 0x6EA1_5EED)
         });
@@ -719,7 +729,7 @@ impl World {
                 continue;
             }
             if self
-                .bonds
+                .records
                 .binary_search_by_key(&(i, j), |b| (b.i, b.j))
                 .is_ok()
             {
@@ -745,28 +755,14 @@ impl World {
                 ),
                 _ => (sigma, tau),
             };
-            let radius = match p.bond_kind {
-                BondKind::Parallel | BondKind::FlatJoint => p.bond_radius_multiplier * r1.min(r2),
-                BondKind::Contact => r1.min(r2),
-            };
-            let kind = LawKind::of_params(&p);
-            let mut b = Bond::new(i, j, kind, radius, d, sigma, tau, contact);
-            if kind == LawKind::ClosingBond {
-                b.state = Some(Box::new(LawState::Closure(ClosureState {
-                    gap_m: gaps.gen::<f64>() * p.closure_gap_ratio * 0.5 * (r1 + r2),
-                    cemented: true,
-                })));
-            }
-            if kind == LawKind::FlatJoint {
-                let n = (self.balls.pos[ju] - self.balls.pos[iu]) / d;
-                let st = FlatJointState::new(&n, &p, r1.min(r2), &mut rng);
-                b.state = Some(Box::new(LawState::FlatJoint(st)));
-            }
+            let n = (self.balls.pos[ju] - self.balls.pos[iu]) / d;
+            let mut b = PairRecord::new(i, j, kind, 0.0, d, sigma, tau, contact);
+            laws.genesis(&p, &mut b, (r1, r2), &n, &mut rng, &mut gaps);
             new.push(b);
         }
         let count = new.len();
-        self.bonds.extend(new);
-        self.bonds.sort_unstable_by_key(|b| (b.i, b.j));
+        self.records.extend(new);
+        self.records.sort_unstable_by_key(|b| (b.i, b.j));
         if self.rebuild(true).is_err() {
             self.dirty = true;
         }
@@ -793,7 +789,7 @@ impl World {
             let rt = 0.5 * (r1 + r2);
             if d - r1 - r2 > gap_ratio * rt
                 || self
-                    .bonds
+                    .records
                     .binary_search_by_key(&(i, j), |b| (b.i, b.j))
                     .is_ok()
                 || rng.gen::<f64>() >= fraction
@@ -806,7 +802,7 @@ impl World {
                 Err(_) => ContactState::default(),
             };
             // The record's d0 is the closure distance R1 + R2 − g; no strengths (never breaks).
-            new.push(Bond::new(
+            new.push(PairRecord::new(
                 i,
                 j,
                 LawKind::Gapped,
@@ -818,8 +814,8 @@ impl World {
             ));
         }
         let count = new.len();
-        self.bonds.extend(new);
-        self.bonds.sort_unstable_by_key(|b| (b.i, b.j));
+        self.records.extend(new);
+        self.records.sort_unstable_by_key(|b| (b.i, b.j));
         if self.rebuild(true).is_err() {
             self.dirty = true;
         }
@@ -848,9 +844,9 @@ impl World {
             p.i = map[p.i as usize];
             p.j = map[p.j as usize];
         }
-        self.bonds
+        self.records
             .retain(|b| keep[b.i as usize] && keep[b.j as usize]);
-        for b in self.bonds.iter_mut() {
+        for b in self.records.iter_mut() {
             b.i = map[b.i as usize];
             b.j = map[b.j as usize];
         }
@@ -875,14 +871,14 @@ impl World {
             }
         }
         self.pairs.sort_unstable_by_key(|p| (p.i, p.j));
-        for b in self.bonds.iter_mut() {
+        for b in self.records.iter_mut() {
             b.i = inv[b.i as usize];
             b.j = inv[b.j as usize];
             if b.i > b.j {
                 b.flip();
             }
         }
-        self.bonds.sort_unstable_by_key(|b| (b.i, b.j));
+        self.records.sort_unstable_by_key(|b| (b.i, b.j));
         // Same physics, new numbering: rebuild lists but keep the time step.
         if !self.dirty {
             self.rebuild_due = true;
@@ -907,9 +903,10 @@ impl World {
         }
     }
 
-    /// Bonds: intact ones, plus those broken since the last neighbour rebuild (intact = false).
-    pub fn bonds(&self) -> &[Bond] {
-        &self.bonds
+    /// Pair records, sorted by (i, j): every law's but the plain contact's (`kind`), live ones
+    /// plus bonds broken since the last neighbour rebuild (intact = false).
+    pub fn records(&self) -> &[PairRecord] {
+        &self.records
     }
 
     /// Unbonded candidate pairs (touching or within the skin).
@@ -921,9 +918,9 @@ impl World {
     pub fn contacts(&self) -> Vec<ContactInfo> {
         let laws = Laws::from_params(&self.params);
         let mut v = Vec::new();
-        let nb = self.bonds.len();
+        let nb = self.records.len();
         let iter = self
-            .bonds
+            .records
             .iter()
             .map(|b| (b.i, b.j, Some(b)))
             .chain(self.pairs.iter().map(|p| (p.i, p.j, None)));
@@ -952,7 +949,7 @@ impl World {
     /// Records that still bond their pair (intact bonds, flat joints with a bonded element).
     pub fn num_bonds(&self) -> usize {
         let laws = Laws::from_params(&self.params);
-        self.bonds.iter().filter(|b| laws.bonded(b)).count()
+        self.records.iter().filter(|b| laws.bonded(b)).count()
     }
 
     /// Ball–ball pairs that exert force: touching, bonded, or a closed gapped contact.
@@ -963,7 +960,7 @@ impl World {
             let r = self.balls.radius[i] + self.balls.radius[j];
             LinearContact::touching((self.balls.pos[j] - self.balls.pos[i]).norm_squared(), r)
         };
-        self.bonds
+        self.records
             .iter()
             .filter(|b| laws.acts(b, &geom(&self.balls, b.i as usize, b.j as usize, 0.0)))
             .count()
@@ -998,7 +995,7 @@ impl World {
             + (b.radius.capacity() + b.mass.capacity() + b.inertia.capacity()) * 8
             + b.id.capacity() * 4
             + self.pairs.capacity() * size_of::<Pair>()
-            + self.bonds.capacity() * size_of::<Bond>()
+            + self.records.capacity() * size_of::<PairRecord>()
             + self.out.capacity() * size_of::<PairOut>()
             + self.spin_free.ij.capacity() * 8
             + self.spin_free.force.capacity() * 32

@@ -488,7 +488,7 @@ fn repair_md(d: &Diagnosis) -> String {
         p.friction,
         if p.rolling_resistance > 0.0 { format!(", μr = {:.3}", p.rolling_resistance) } else { String::new() },
         match p.bond_kind {
-            crate::params::BondKind::FlatJoint => ", flat joints",
+            crate::params::LawKind::FlatJoint => ", flat joints",
             _ => "",
         },
         c.refit.folder

@@ -13,7 +13,7 @@ use super::causes::{NamedCause, KR_PHYSICAL_MIN};
 use super::compare::{LabView, Observation};
 use crate::calibrate::limits::ON_BOUND_FRACTION;
 use crate::calibrate::{Calibration, DriverConfig, Limit, Model};
-use crate::params::{BondKind, MicroParams};
+use crate::params::{LawKind, MicroParams};
 
 /// Observation kinds the likelihood sums: each lab measurement once. Means, UCS/T, c, φ and
 /// the σ2 effect are functions of these rows; counting them too would count a row twice.
@@ -186,7 +186,7 @@ pub fn nominate(
             Some("the base has rolling resistance already")
         } else if cand.model == Model::CrackClosure && family == Model::CrackClosure {
             Some("the base has closing bonds already")
-        } else if cand.model == Model::CrackClosure && base.bond_kind != BondKind::Parallel {
+        } else if cand.model == Model::CrackClosure && base.bond_kind != LawKind::Parallel {
             Some("closing bonds are parallel bonds, and the base is not")
         } else if cand.model == Model::CrackClosure
             && !view.lab.ucs_tests().any(|t| t.curve.is_some())

@@ -4,11 +4,14 @@
 
 use crate::params::MicroParams;
 
-/// (field, lowest, highest, unit): inclusive ranges, SI. Wide enough for any rock-like
+/// (field, lowest, highest, unit): an inclusive range, SI.
+pub type Bound = (&'static str, f64, f64, &'static str);
+
+/// The shared fields' ranges (each law's own are in its `laws::LAWS` row). Wide enough for any rock-like
 /// material at any resolution (the calibrations here move Ec over 0.1–10 GPa, kr over
 /// 0.3–3, bond strengths over 0.1–50 MPa, and studies set a bond cov up to 2).
-/// A new numeric field of MicroParams needs a row (a test says so).
-pub const BOUNDS: &[(&str, f64, f64, &str)] = &[
+/// A new numeric field of MicroParams needs a row here or in its law's (a test says so).
+pub const BOUNDS: &[Bound] = &[
     ("density_kg_m3", 100.0, 25_000.0, "kg/m³"),
     ("contact_modulus_pa", 1e5, 1e12, "Pa"),
     ("contact_stiffness_ratio", 0.05, 20.0, ""),
@@ -25,27 +28,23 @@ pub const BOUNDS: &[(&str, f64, f64, &str)] = &[
     ("bond_gap_ratio", 0.0, 1.0, ""),
     ("initial_crack_fraction", 0.0, 1.0, ""),
     ("rolling_resistance", 0.0, 1.0, ""),
-    // Extensions (src/dem/laws/gapped_contact.rs, flat_joint.rs); their combined rules
-    // (gapped + slit ≤ 1) are checked by `laws::validate_params`.
-    ("gapped_contact_fraction", 0.0, 1.0, ""),
-    ("gapped_contact_max_ratio", 0.0, 0.1, ""),
-    ("fj_radial_elements", 1.0, 16.0, ""),
-    ("fj_angular_elements", 1.0, 16.0, ""),
-    ("fj_gapped_fraction", 0.0, 1.0, ""),
-    ("fj_slit_fraction", 0.0, 1.0, ""),
-    ("fj_gap_max_ratio", 0.0, 0.1, ""),
-    ("fj_friction_angle_deg", 0.0, 89.9, "°"),
-    ("closure_gap_ratio", 0.0, 0.1, ""),
     ("grain_ball_count", 0.0, 1e4, ""),
     ("grain_strength_factor", 0.0, 1e6, ""),
 ];
 
-/// Refuse any numeric field outside its [`BOUNDS`] row; the message names the field, its
+/// Every field's range: the shared [`BOUNDS`], then each law's.
+pub fn all() -> impl Iterator<Item = &'static Bound> {
+    BOUNDS
+        .iter()
+        .chain(super::laws::LAWS.iter().flat_map(|l| l.bounds))
+}
+
+/// Refuse any numeric field outside its range (`all`); the message names the field, its
 /// value and the range.
 pub fn check(p: &MicroParams) -> Result<(), String> {
     let v = serde_json::to_value(p).map_err(|e| e.to_string())?;
     let obj = v.as_object().expect("MicroParams serializes to an object");
-    for &(name, lo, hi, unit) in BOUNDS {
+    for &(name, lo, hi, unit) in all() {
         // A bound on a field MicroParams no longer has is a stale row (the test catches it).
         let Some(x) = obj.get(name).and_then(|x| x.as_f64()) else {
             continue;
@@ -68,7 +67,7 @@ pub fn check(p: &MicroParams) -> Result<(), String> {
     }
     // null JSON: a non-finite f64 (serde writes NaN/inf as null)
     for (name, x) in obj {
-        if x.is_null() && BOUNDS.iter().any(|b| b.0 == name) {
+        if x.is_null() && all().any(|b| b.0 == name) {
             return Err(format!("{name} is not a finite number"));
         }
     }
@@ -85,12 +84,12 @@ mod tests {
         for (name, x) in v.as_object().unwrap() {
             if x.is_number() {
                 assert!(
-                    BOUNDS.iter().any(|b| b.0 == name),
-                    "MicroParams field `{name}` has no row in params::bounds::BOUNDS: add its plausible range"
+                    all().any(|b| b.0 == name),
+                    "MicroParams field `{name}` has no row in params::bounds::BOUNDS or its law's bounds (params::laws::LAWS): add its plausible range"
                 );
             }
         }
-        for b in BOUNDS {
+        for b in all() {
             assert!(v.get(b.0).is_some(), "stale bound row `{}`", b.0);
         }
         check(&MicroParams::paper_table4()).unwrap();

@@ -81,8 +81,7 @@ pub fn prepare(params: &MicroParams, packed: &PackedSample, opts: &RunOptions) -
     if cube {
         world.set_box_walls(walls);
     }
-    install_gapped_contacts(&mut world, params, packed.spec.seed);
-    let bonds = world.bond_contacts(packed.spec.seed ^ 0xB0_4D5);
+    let bonds = world.install_records(packed.spec.seed);
     let core_bond_coordination = core_bond_coordination(&world, packed);
     // Genesis leaves the balls in random order; along a Morton curve a bond's two balls sit
     // near each other in memory (1.15–1.24× faster at L/Dmin 30, docs/dem.md).
@@ -202,18 +201,6 @@ pub fn prestress_pa(params: &MicroParams) -> f64 {
             .min(genesis_params().contact_modulus_pa)
 }
 
-/// Gapped contacts (model extension, off by default): before bonding, give a fraction of the
-/// contacts an initial normal gap so that they stay unbonded (dem/laws/gapped_contact.rs).
-fn install_gapped_contacts(world: &mut World, params: &MicroParams, seed: u64) {
-    if params.gapped_contact_fraction > 0.0 {
-        world.add_gapped_contacts(
-            seed ^ 0x6A_99ED,
-            params.gapped_contact_fraction,
-            params.gapped_contact_max_ratio,
-        );
-    }
-}
-
 /// Mean number of bonds of the balls whose centre lies in the packing's core.
 fn core_bond_coordination(world: &World, packed: &PackedSample) -> f64 {
     let b = world.balls();
@@ -223,10 +210,10 @@ fn core_bond_coordination(world: &World, packed: &PackedSample) -> f64 {
         .map(|p| packed.in_core(&[p[0], p[1], p[2]]))
         .collect();
     let ends: usize = world
-        .bonds()
+        .records()
         .iter()
         // Gapped contacts are records but not bonds.
-        .filter(|bd| bd.kind != crate::dem::laws::LawKind::Gapped)
+        .filter(|bd| bd.kind.law().bond)
         .map(|bd| usize::from(core[bd.i as usize]) + usize::from(core[bd.j as usize]))
         .sum();
     ends as f64 / core.iter().filter(|c| **c).count().max(1) as f64

@@ -10,10 +10,13 @@ pub use crate::dem::record_state::ClosureState;
 use super::linear_contact::LinearContact;
 use super::parallel_bond::ParallelBondLaw;
 use super::{LawState, RecordLaw};
-use crate::dem::bond::Bond;
 use crate::dem::crack::CrackMode;
 use crate::dem::geometry::PairGeom;
+use crate::dem::pair_record::PairRecord;
 use crate::dem::Vec3;
+use crate::params::MicroParams;
+use rand::Rng;
+use rand_chacha::ChaCha8Rng;
 
 /// Closing-bond law: the parallel bond's parameters and the linear contact's.
 #[derive(Clone, Copy, Debug)]
@@ -22,7 +25,7 @@ pub struct ClosingBondLaw {
     pub contact: LinearContact,
 }
 
-fn state(b: &Bond) -> &ClosureState {
+fn state(b: &PairRecord) -> &ClosureState {
     match b.state.as_deref() {
         Some(LawState::Closure(s)) => s,
         _ => panic!(
@@ -34,20 +37,43 @@ fn state(b: &Bond) -> &ClosureState {
 
 /// Centre distance d_c = min(d0, R1 + R2) − g below which the contact acts, m.
 #[inline(always)]
-fn closure_m(b: &Bond, g: &PairGeom) -> f64 {
+fn closure_m(b: &PairRecord, g: &PairGeom) -> f64 {
     b.d0_m.min(g.r1 + g.r2) - state(b).gap_m
 }
 
 /// The pair's geometry as the contact sees it: overlap d_c − d.
 #[inline(always)]
-fn closed(b: &Bond, g: &PairGeom) -> PairGeom {
+fn closed(b: &PairRecord, g: &PairGeom) -> PairGeom {
     let mut c = *g;
     c.overlap = closure_m(b, g) - g.d;
     c
 }
 
 impl RecordLaw for ClosingBondLaw {
-    fn update(&self, b: &mut Bond, g: &PairGeom, dt: f64) -> (Vec3, Vec3, Option<CrackMode>) {
+    fn new(p: &MicroParams) -> Self {
+        ClosingBondLaw {
+            bond: ParallelBondLaw::from_params(p),
+            contact: LinearContact::from_params(p),
+        }
+    }
+
+    /// The crack's aperture uniform in [0, closure_gap_ratio·R̃], from its own stream so
+    /// the strengths stay those of the same sample without it.
+    fn genesis_state(
+        &self,
+        p: &MicroParams,
+        _n: &Vec3,
+        (r1, r2): (f64, f64),
+        _rng: &mut ChaCha8Rng,
+        gaps: &mut ChaCha8Rng,
+    ) -> Option<LawState> {
+        Some(LawState::Closure(ClosureState {
+            gap_m: gaps.gen::<f64>() * p.closure_gap_ratio * 0.5 * (r1 + r2),
+            cemented: true,
+        }))
+    }
+
+    fn update(&self, b: &mut PairRecord, g: &PairGeom, dt: f64) -> (Vec3, Vec3, Option<CrackMode>) {
         let (mut f, mut m, mut mode) = (Vec3::zeros(), Vec3::zeros(), None);
         let st = state(b);
         if st.cemented {
@@ -66,7 +92,7 @@ impl RecordLaw for ClosingBondLaw {
         (f, m, mode)
     }
 
-    fn energy(&self, b: &Bond, g: &PairGeom) -> f64 {
+    fn energy(&self, b: &PairRecord, g: &PairGeom) -> f64 {
         let bond = if state(b).cemented {
             self.bond.energy(b, g)
         } else {
@@ -76,7 +102,7 @@ impl RecordLaw for ClosingBondLaw {
     }
 
     /// The bond's springs while cemented (the contact's are counted for every record).
-    fn stiffness(&self, b: &Bond, r1: f64, r2: f64) -> [f64; 4] {
+    fn stiffness(&self, b: &PairRecord, r1: f64, r2: f64) -> [f64; 4] {
         if state(b).cemented {
             self.bond.stiffness(b, r1, r2)
         } else {
@@ -84,11 +110,11 @@ impl RecordLaw for ClosingBondLaw {
         }
     }
 
-    fn acts(&self, b: &Bond, g: &PairGeom) -> bool {
+    fn acts(&self, b: &PairRecord, g: &PairGeom) -> bool {
         state(b).cemented || g.d < closure_m(b, g)
     }
 
-    fn bonded(&self, b: &Bond) -> bool {
+    fn bonded(&self, b: &PairRecord) -> bool {
         state(b).cemented
     }
 }
@@ -111,9 +137,9 @@ mod tests {
     }
 
     /// Two balls of radius r bonded at touch across a crack of aperture `gap`, strengths in Pa.
-    fn closing(r: f64, gap: f64, strength_pa: f64) -> Bond {
+    fn closing(r: f64, gap: f64, strength_pa: f64) -> PairRecord {
         let c = ContactState::default();
-        let mut b = Bond::new(
+        let mut b = PairRecord::new(
             0,
             1,
             LawKind::ClosingBond,
@@ -141,7 +167,7 @@ mod tests {
         let mut b = closing(r, gap, 1e12);
         let kb = p.bond_modulus_pa / (2.0 * r) * std::f64::consts::PI * r * r;
         let kc = 4.0 * p.contact_modulus_pa * r;
-        let fn_at = |b: &mut Bond, u: f64| laws.update(b, &pair(2.0 * r - u, r), 1e-9).0.x;
+        let fn_at = |b: &mut PairRecord, u: f64| laws.update(b, &pair(2.0 * r - u, r), 1e-9).0.x;
         // force on ball j along +n is compression
         for (u, want) in [
             (-1e-6, -kb * 1e-6),

@@ -4,10 +4,11 @@
 
 use super::linear_contact::LinearContact;
 use super::RecordLaw;
-use crate::dem::bond::Bond;
 use crate::dem::crack::CrackMode;
 use crate::dem::geometry::{to_tangent_plane, PairGeom};
+use crate::dem::pair_record::PairRecord;
 use crate::dem::Vec3;
+use crate::params::MicroParams;
 
 /// Contact bond law; stiffness from the linear contact law's parameters.
 #[derive(Clone, Copy, Debug)]
@@ -16,8 +17,19 @@ pub struct ContactBondLaw {
 }
 
 impl RecordLaw for ContactBondLaw {
+    fn new(p: &MicroParams) -> Self {
+        ContactBondLaw {
+            contact: LinearContact::from_params(p),
+        }
+    }
+
+    /// A point bond: the strengths act on π·min(R1, R2)², whatever λ̄.
+    fn genesis_radius(&self, _p: &MicroParams, r1: f64, r2: f64) -> f64 {
+        r1.min(r2)
+    }
+
     #[inline(always)]
-    fn update(&self, b: &mut Bond, g: &PairGeom, dt: f64) -> (Vec3, Vec3, Option<CrackMode>) {
+    fn update(&self, b: &mut PairRecord, g: &PairGeom, dt: f64) -> (Vec3, Vec3, Option<CrackMode>) {
         let rt = g.mean_radius();
         let kn = self.contact.kn(rt);
         let ks = kn / self.contact.stiffness_ratio;
@@ -46,19 +58,19 @@ impl RecordLaw for ContactBondLaw {
         (g.n * b.fn_n + b.fs_n, Vec3::zeros(), None)
     }
 
-    fn energy(&self, b: &Bond, g: &PairGeom) -> f64 {
+    fn energy(&self, b: &PairRecord, g: &PairGeom) -> f64 {
         let kn = self.contact.kn(g.mean_radius());
         let ks = kn / self.contact.stiffness_ratio;
         0.5 * (b.fn_n * b.fn_n / kn + b.fs_n.norm_squared() / ks)
     }
 
-    fn stiffness(&self, _b: &Bond, r1: f64, r2: f64) -> [f64; 4] {
+    fn stiffness(&self, _b: &PairRecord, r1: f64, r2: f64) -> [f64; 4] {
         let (kn, ks) = self.contact.stiffness(0.5 * (r1 + r2));
         [kn, ks, 0.0, 0.0]
     }
 
     /// An intact bond acts in tension and compression.
-    fn acts(&self, _b: &Bond, _g: &PairGeom) -> bool {
+    fn acts(&self, _b: &PairRecord, _g: &PairGeom) -> bool {
         true
     }
 }

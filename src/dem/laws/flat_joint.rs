@@ -13,9 +13,9 @@ use rand_chacha::ChaCha8Rng;
 pub use crate::dem::record_state::{FjElement, FlatJointState};
 
 use super::{LawState, RecordLaw};
-use crate::dem::bond::Bond;
 use crate::dem::crack::CrackMode;
 use crate::dem::geometry::{to_tangent_plane, PairGeom};
+use crate::dem::pair_record::PairRecord;
 use crate::dem::Vec3;
 use crate::params::MicroParams;
 
@@ -98,7 +98,7 @@ impl FlatJointState {
     }
 }
 
-fn state(b: &Bond) -> &FlatJointState {
+fn state(b: &PairRecord) -> &FlatJointState {
     match b.state.as_deref() {
         Some(LawState::FlatJoint(s)) => s,
         _ => panic!(
@@ -125,7 +125,27 @@ impl FlatJointLaw {
 }
 
 impl RecordLaw for FlatJointLaw {
-    fn update(&self, b: &mut Bond, g: &PairGeom, dt: f64) -> (Vec3, Vec3, Option<CrackMode>) {
+    fn new(p: &MicroParams) -> Self {
+        Self::from_params(p)
+    }
+
+    fn genesis_state(
+        &self,
+        p: &MicroParams,
+        n: &Vec3,
+        (r1, r2): (f64, f64),
+        rng: &mut ChaCha8Rng,
+        _gaps: &mut ChaCha8Rng,
+    ) -> Option<LawState> {
+        Some(LawState::FlatJoint(FlatJointState::new(
+            n,
+            p,
+            r1.min(r2),
+            rng,
+        )))
+    }
+
+    fn update(&self, b: &mut PairRecord, g: &PairGeom, dt: f64) -> (Vec3, Vec3, Option<CrackMode>) {
         let (kn, ks) = self.unit_stiffness(g.r1, g.r2);
         let rb = b.radius_m;
         let area = std::f64::consts::PI * rb * rb;
@@ -196,7 +216,7 @@ impl RecordLaw for FlatJointLaw {
         (f, m, mode)
     }
 
-    fn energy(&self, b: &Bond, g: &PairGeom) -> f64 {
+    fn energy(&self, b: &PairRecord, g: &PairGeom) -> f64 {
         let (kn, ks) = self.unit_stiffness(g.r1, g.r2);
         let area = std::f64::consts::PI * b.radius_m * b.radius_m;
         state(b)
@@ -211,7 +231,7 @@ impl RecordLaw for FlatJointLaw {
 
     /// k̄n·A, k̄s·A, and the element springs' rotational stiffness k̄n·ΣAᵉ|cᵉ|² (an upper
     /// bound of the bending stiffness k̄n·ΣAᵉ|cᵉ|²/2) and k̄s·ΣAᵉ|cᵉ|².
-    fn stiffness(&self, b: &Bond, r1: f64, r2: f64) -> [f64; 4] {
+    fn stiffness(&self, b: &PairRecord, r1: f64, r2: f64) -> [f64; 4] {
         let (kn, ks) = self.unit_stiffness(r1, r2);
         let r2b = b.radius_m * b.radius_m;
         let area = std::f64::consts::PI * r2b;
@@ -220,7 +240,7 @@ impl RecordLaw for FlatJointLaw {
     }
 
     /// Acts while an element is bonded or closed.
-    fn acts(&self, b: &Bond, g: &PairGeom) -> bool {
+    fn acts(&self, b: &PairRecord, g: &PairGeom) -> bool {
         let u0 = g.d - b.d0_m;
         state(b)
             .elements
@@ -229,7 +249,7 @@ impl RecordLaw for FlatJointLaw {
     }
 
     /// Bonded while any element is.
-    fn bonded(&self, b: &Bond) -> bool {
+    fn bonded(&self, b: &PairRecord) -> bool {
         state(b).elements.iter().any(|e| e.bonded)
     }
 }

@@ -6,10 +6,11 @@
 
 use super::linear_contact::LinearContact;
 use super::RecordLaw;
-use crate::dem::bond::Bond;
 use crate::dem::crack::CrackMode;
 use crate::dem::geometry::PairGeom;
+use crate::dem::pair_record::PairRecord;
 use crate::dem::Vec3;
+use crate::params::MicroParams;
 
 /// Gapped contact law; stiffness and friction from the linear contact law.
 #[derive(Clone, Copy, Debug)]
@@ -19,35 +20,41 @@ pub struct GappedContactLaw {
 
 /// The pair's geometry as the contact law sees it: overlap U − g.
 #[inline(always)]
-fn closed(b: &Bond, g: &PairGeom) -> PairGeom {
+fn closed(b: &PairRecord, g: &PairGeom) -> PairGeom {
     let mut c = *g;
     c.overlap = b.d0_m - g.d;
     c
 }
 
 impl RecordLaw for GappedContactLaw {
+    fn new(p: &MicroParams) -> Self {
+        GappedContactLaw {
+            contact: LinearContact::from_params(p),
+        }
+    }
+
     #[inline(always)]
-    fn update(&self, b: &mut Bond, g: &PairGeom, dt: f64) -> (Vec3, Vec3, Option<CrackMode>) {
+    fn update(&self, b: &mut PairRecord, g: &PairGeom, dt: f64) -> (Vec3, Vec3, Option<CrackMode>) {
         let (f, m) = self.contact.force(&closed(b, g), &mut b.contact, dt);
         (f, m, None)
     }
 
-    fn energy(&self, b: &Bond, g: &PairGeom) -> f64 {
+    fn energy(&self, b: &PairRecord, g: &PairGeom) -> f64 {
         self.contact.energy(&closed(b, g), &b.contact)
     }
 
-    fn stiffness(&self, _b: &Bond, r1: f64, r2: f64) -> [f64; 4] {
+    fn stiffness(&self, _b: &PairRecord, r1: f64, r2: f64) -> [f64; 4] {
         let (kn, ks) = self.contact.stiffness(0.5 * (r1 + r2));
         [kn, ks, 0.0, 0.0]
     }
 
     /// Acts once the gap has closed (d < d0).
-    fn acts(&self, b: &Bond, g: &PairGeom) -> bool {
+    fn acts(&self, b: &PairRecord, g: &PairGeom) -> bool {
         g.d < b.d0_m
     }
 
     /// Not a bond: no tension, no cement.
-    fn bonded(&self, _b: &Bond) -> bool {
+    fn bonded(&self, _b: &PairRecord) -> bool {
         false
     }
 }

@@ -3,9 +3,9 @@
 //! stress σmax = −F̄n/A + |M̄b|R̄/I reaches σ̄c (tension) or τmax = |F̄s|/A + |M̄t|R̄/J reaches τ̄c.
 
 use super::RecordLaw;
-use crate::dem::bond::Bond;
 use crate::dem::crack::CrackMode;
 use crate::dem::geometry::{to_tangent_plane, PairGeom};
+use crate::dem::pair_record::PairRecord;
 use crate::dem::Vec3;
 use crate::params::MicroParams;
 
@@ -36,7 +36,12 @@ impl ParallelBondLaw {
     /// Advance the bond one step; returns force and moment on ball j and the failure mode
     /// if it broke this step (then its forces are already zero).
     #[inline(always)]
-    pub fn advance(&self, b: &mut Bond, g: &PairGeom, dt: f64) -> (Vec3, Vec3, Option<CrackMode>) {
+    pub fn advance(
+        &self,
+        b: &mut PairRecord,
+        g: &PairGeom,
+        dt: f64,
+    ) -> (Vec3, Vec3, Option<CrackMode>) {
         self.advance_open(b, g, dt, 0.0)
     }
 
@@ -45,7 +50,7 @@ impl ParallelBondLaw {
     #[inline(always)]
     pub fn advance_open(
         &self,
-        b: &mut Bond,
+        b: &mut PairRecord,
         g: &PairGeom,
         dt: f64,
         open_m: f64,
@@ -78,8 +83,12 @@ impl ParallelBondLaw {
 }
 
 impl RecordLaw for ParallelBondLaw {
+    fn new(p: &MicroParams) -> Self {
+        Self::from_params(p)
+    }
+
     #[inline(always)]
-    fn update(&self, b: &mut Bond, g: &PairGeom, dt: f64) -> (Vec3, Vec3, Option<CrackMode>) {
+    fn update(&self, b: &mut PairRecord, g: &PairGeom, dt: f64) -> (Vec3, Vec3, Option<CrackMode>) {
         let r = self.advance(b, g, dt);
         if r.2.is_some() {
             b.intact = false;
@@ -87,7 +96,7 @@ impl RecordLaw for ParallelBondLaw {
         r
     }
 
-    fn energy(&self, b: &Bond, g: &PairGeom) -> f64 {
+    fn energy(&self, b: &PairRecord, g: &PairGeom) -> f64 {
         let (kn, ks) = self.unit_stiffness(g.r1, g.r2);
         let a = b.area_m2();
         let i = b.inertia_m4();
@@ -98,7 +107,7 @@ impl RecordLaw for ParallelBondLaw {
             + b.mb_nm.norm_squared() / (kn * i))
     }
 
-    fn stiffness(&self, b: &Bond, r1: f64, r2: f64) -> [f64; 4] {
+    fn stiffness(&self, b: &PairRecord, r1: f64, r2: f64) -> [f64; 4] {
         let (kn, ks) = self.unit_stiffness(r1, r2);
         let a = b.area_m2();
         let i = b.inertia_m4();
@@ -106,7 +115,7 @@ impl RecordLaw for ParallelBondLaw {
     }
 
     /// An intact bond always acts.
-    fn acts(&self, _b: &Bond, _g: &PairGeom) -> bool {
+    fn acts(&self, _b: &PairRecord, _g: &PairGeom) -> bool {
         true
     }
 
@@ -116,7 +125,7 @@ impl RecordLaw for ParallelBondLaw {
     }
 
     /// `soa_kernel` holds the vector build of `advance` (with the contact beside it).
-    fn vectorised(&self, _b: &Bond) -> bool {
+    fn vectorised(&self, _b: &PairRecord) -> bool {
         true
     }
 }
@@ -125,7 +134,7 @@ impl RecordLaw for ParallelBondLaw {
 /// |M̄b|·R̄ ≥ σ̄c·I + F̄n·R̄²/4 (I/A = R̄²/4), and τmax ≥ τ̄c multiplied by J,
 /// |F̄s|·R̄²/2 ≥ τ̄c·J − |M̄t|·R̄ (J/A = R̄²/2); both sides compared squared when positive.
 #[inline(always)]
-pub fn failure_mode(b: &Bond) -> Option<CrackMode> {
+pub fn failure_mode(b: &PairRecord) -> Option<CrackMode> {
     let r = b.radius_m;
     let r2 = r * r;
     let i = 0.25 * std::f64::consts::PI * r2 * r2;
@@ -142,7 +151,7 @@ pub fn failure_mode(b: &Bond) -> Option<CrackMode> {
 
 /// Largest tensile and shear stress on the bond's rim (tension positive), Pa.
 #[inline]
-pub fn rim_stresses(b: &Bond) -> (f64, f64) {
+pub fn rim_stresses(b: &PairRecord) -> (f64, f64) {
     let a = b.area_m2();
     let i = b.inertia_m4();
     let j = 2.0 * i;

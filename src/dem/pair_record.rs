@@ -17,7 +17,7 @@ use super::Vec3;
 /// the record stays 168 bytes.
 #[repr(C)]
 #[derive(Clone, Debug, PartialEq)]
-pub struct Bond {
+pub struct PairRecord {
     pub i: u32,
     pub j: u32,
     pub kind: LawKind,
@@ -53,7 +53,7 @@ const SHARED_FIELDS: usize = 14;
 
 /// Snapshot encoding: the shared fields in declaration order, then the law state only for
 /// laws that have one, so records of the other laws encode exactly as before it existed.
-impl Serialize for Bond {
+impl Serialize for PairRecord {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         let mut t = s.serialize_tuple(SHARED_FIELDS + self.state.is_some() as usize)?;
         t.serialize_element(&self.i)?;
@@ -77,15 +77,15 @@ impl Serialize for Bond {
     }
 }
 
-impl<'de> Deserialize<'de> for Bond {
-    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Bond, D::Error> {
+impl<'de> Deserialize<'de> for PairRecord {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<PairRecord, D::Error> {
         struct V;
         impl<'de> Visitor<'de> for V {
-            type Value = Bond;
+            type Value = PairRecord;
             fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
                 f.write_str("a bond record")
             }
-            fn visit_seq<A: SeqAccess<'de>>(self, mut a: A) -> Result<Bond, A::Error> {
+            fn visit_seq<A: SeqAccess<'de>>(self, mut a: A) -> Result<PairRecord, A::Error> {
                 let mut k = 0;
                 macro_rules! next {
                     () => {{
@@ -94,7 +94,7 @@ impl<'de> Deserialize<'de> for Bond {
                             .ok_or_else(|| de::Error::invalid_length(k - 1, &self))?
                     }};
                 }
-                let mut b = Bond {
+                let mut b = PairRecord {
                     i: next!(),
                     j: next!(),
                     kind: next!(),
@@ -111,7 +111,7 @@ impl<'de> Deserialize<'de> for Bond {
                     just_broke: next!(),
                     state: None,
                 };
-                if b.kind.has_state() {
+                if b.kind.law().has_state {
                     let st: LawState = next!();
                     b.state = Some(Box::new(st));
                 }
@@ -122,7 +122,7 @@ impl<'de> Deserialize<'de> for Bond {
     }
 }
 
-impl Bond {
+impl PairRecord {
     pub(crate) fn new(
         i: u32,
         j: u32,
@@ -132,8 +132,8 @@ impl Bond {
         tensile_strength_pa: f64,
         shear_strength_pa: f64,
         contact: ContactState,
-    ) -> Bond {
-        Bond {
+    ) -> PairRecord {
+        PairRecord {
             i,
             j,
             kind,
