@@ -18,6 +18,7 @@ pub mod lock;
 pub mod measured;
 pub mod paper;
 pub mod params;
+pub mod posterior;
 pub mod progress;
 pub mod stability;
 pub mod stats;

@@ -32,6 +32,8 @@ enum Command {
     Bench(rockfit::bench::cli::Args),
     /// What the calibrated model gets wrong against a lab file, why, and the extension that fixes it.
     Diagnose(DiagnoseCmd),
+    /// How sure the calibration is: a posterior over the micro-parameters (GP emulator of the DEM, MCMC, DEM-verified).
+    Posterior(rockfit::posterior::cli::Args),
 }
 
 /// `rockfit diagnose`'s arguments and the lab file's plausibility checks.
@@ -54,6 +56,7 @@ fn main() {
         Command::Stability(a) => rockfit::stability::cli::run(a),
         Command::Bench(a) => rockfit::bench::cli::run(a),
         Command::Diagnose(d) => rockfit::diagnose::cli::run(d.args, d.checks),
+        Command::Posterior(a) => rockfit::posterior::cli::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

@@ -1,0 +1,175 @@
+//! `rockfit posterior`'s work, apart from its parsing (cli.rs): read the lab file and the
+//! calibrated point, set the DEM lab up as the calibration does, run the posterior through
+//! the checkpoint in the output folder, and write the report.
+
+use std::path::PathBuf;
+use std::sync::atomic::Ordering;
+use std::time::Instant;
+
+use anyhow::{bail, Context, Result};
+
+use super::design::prior_box;
+use super::pipeline::{run, Settings};
+use super::report::{write, RunInfo};
+use super::summary::summarize;
+use crate::calibrate::config::{full_tests, DriverConfig, Targets};
+use crate::calibrate::dem_backend::DemLab;
+use crate::calibrate::knob::Knob;
+use crate::calibrate::{Evaluator, Store, VirtualLab};
+use crate::diagnose::compare::LabView;
+use crate::measured::{read_checked, LabChecks, LabData, MacroProps};
+use crate::params::MicroParams;
+
+/// Everything one posterior run is asked for.
+#[derive(Clone, Debug)]
+pub struct Request {
+    pub lab: PathBuf,
+    pub params: PathBuf,
+    /// [default: reports/posterior/<rock name>]
+    pub out: Option<PathBuf>,
+    pub resolution: f64,
+    pub seeds: usize,
+    pub seed: u64,
+    /// Each knob's prior: ×/÷ this factor around its calibrated value.
+    pub span: f64,
+    pub settings: Settings,
+    pub threads: Option<usize>,
+    pub sample_cache: PathBuf,
+    pub fresh: bool,
+    pub checks: LabChecks,
+}
+
+/// The five stage knobs and the calibration's search ranges of each.
+pub fn stage_knobs() -> Vec<(Knob, (f64, f64))> {
+    let c = DriverConfig::default();
+    vec![
+        (Knob::modulus(), c.modulus_range_gpa),
+        (Knob::stiffness_ratio(), c.ratio_range),
+        (Knob::tensile_strength(), c.strength_range_mpa),
+        (Knob::shear_strength(), c.strength_range_mpa),
+        (Knob::friction(), c.friction_range),
+    ]
+}
+
+/// The DEM lab of a lab file, as `rockfit calibrate` sets it up (cube edge, disc diameter).
+pub fn dem_lab_for(lab: &LabData, resolution: f64, cache: Option<PathBuf>) -> DemLab {
+    let cube_m = lab.sample_size_mm.unwrap_or(160.0) / 1000.0;
+    let disc_m = if lab.brazilian.is_empty() {
+        0.05
+    } else {
+        lab.brazilian.iter().map(|b| b.diameter_mm).sum::<f64>()
+            / lab.brazilian.len() as f64
+            / 1000.0
+    };
+    DemLab::new(cube_m, disc_m, resolution, cache)
+}
+
+fn validate(r: &Request) -> Result<()> {
+    if !(r.resolution.is_finite() && (3.0..=200.0).contains(&r.resolution)) {
+        bail!(
+            "--resolution (cube side / Dmin) must be in [3, 200], got {}",
+            r.resolution
+        );
+    }
+    crate::virtual_lab::spec::check_working_resolution("--resolution", r.resolution)
+        .map_err(anyhow::Error::msg)?;
+    crate::io::check_count("--seeds", r.seeds)?;
+    if let Some(t) = r.threads {
+        crate::io::check_count("--threads", t)?;
+    }
+    let s = &r.settings;
+    let d = stage_knobs().len();
+    if s.design < d + 2 {
+        bail!(
+            "--design must be at least {} (knobs + 2), got {}",
+            d + 2,
+            s.design
+        );
+    }
+    if s.walkers < 2 * d {
+        bail!(
+            "--walkers must be at least {} (twice the knobs), got {}",
+            2 * d,
+            s.walkers
+        );
+    }
+    if s.burn >= s.steps {
+        bail!("--burn {} must be below --steps {}", s.burn, s.steps);
+    }
+    if !(r.span > 1.0 && r.span <= 100.0) {
+        bail!("--span must be a factor in (1, 100], got {}", r.span);
+    }
+    if r.seed.checked_add(r.seeds as u64).is_none() {
+        bail!("--seed {} + --seeds {} overflows", r.seed, r.seeds);
+    }
+    Ok(())
+}
+
+/// Run `rockfit posterior`.
+pub fn run_request(r: &Request) -> Result<()> {
+    let t0 = Instant::now();
+    validate(r)?;
+    let lab = read_checked(&r.lab, r.checks)?;
+    let mac = MacroProps::from_lab(&lab);
+    let targets = Targets::from_macro(&mac).with_context(|| format!("{}", r.lab.display()))?;
+    let base = MicroParams::read_file(&r.params).context("--params")?;
+    let axes = prior_box(&base, &stage_knobs(), r.span).context("--params")?;
+    let out = r
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("reports/posterior").join(&lab.name));
+    crate::io::check_out_folder(&out)?;
+    let dem = dem_lab_for(&lab, r.resolution, Some(r.sample_cache.clone()));
+    let _lock = crate::lock::FolderLock::acquire(&out, crate::lock::Wait::Yes)?;
+    let ckpt = out.join("checkpoint.json");
+    if r.fresh && ckpt.exists() {
+        std::fs::remove_file(&ckpt).with_context(|| format!("removing {}", ckpt.display()))?;
+    }
+    let store = Store::open(Some(&ckpt))?;
+    if !store.is_empty() {
+        eprintln!(
+            "resuming: {} finished tests in {}",
+            store.len(),
+            ckpt.display()
+        );
+    }
+    let seeds: Vec<u64> = (0..r.seeds as u64).map(|i| r.seed + i).collect();
+    let eval = Evaluator::new(&dem, &store, seeds.clone());
+    let view = LabView::new(&lab);
+    let tests = full_tests(&targets);
+    let pool = {
+        let mut b = rayon::ThreadPoolBuilder::new();
+        if let Some(n) = r.threads {
+            b = b.num_threads(n);
+        }
+        b.build()?
+    };
+    let threads = pool.current_num_threads();
+    let post = pool.install(|| run(&eval, &view, &base, axes, &tests, &r.settings))?;
+    let sum = summarize(&post);
+    let info = RunInfo {
+        command: crate::io::regenerate_command(),
+        wall_time_s: t0.elapsed().as_secs_f64(),
+        lab_file: r.lab.display().to_string(),
+        params_file: r.params.display().to_string(),
+        resolution: dem.resolution(),
+        seeds,
+        tests_computed: eval.computed.load(Ordering::SeqCst),
+        tests_reused: eval.reused.load(Ordering::SeqCst),
+        threads,
+    };
+    write(&out, &post, &sum, &info)?;
+    for m in &sum.marginals {
+        println!(
+            "{:<16} calibrated {:>10.4}  median {:>10.4}  90 % [{:.4}, {:.4}]{}",
+            m.label,
+            m.point,
+            m.median,
+            m.q05,
+            m.q95,
+            if m.identified { "" } else { "  not identified" }
+        );
+    }
+    println!("wrote {} ({:.0} s)", out.display(), info.wall_time_s);
+    Ok(())
+}
