@@ -79,7 +79,8 @@ fn unpack(theta: &[f64], d: usize, min_noise: f64) -> (Vec<f64>, f64, f64) {
         .map(|t| t.exp().clamp(LENGTH_RANGE.0, LENGTH_RANGE.1))
         .collect();
     let s2 = theta[d].exp().clamp(1e-4, 1e2);
-    let n2 = theta[d + 1].exp().clamp(min_noise.max(1e-8), MAX_NOISE);
+    let floor = min_noise.max(1e-8);
+    let n2 = theta[d + 1].exp().clamp(floor, MAX_NOISE.max(floor));
     (length, s2, n2)
 }
 
@@ -129,7 +130,12 @@ impl Gp {
             .map(|(u, v)| v - trend_at(&trend, u))
             .collect();
         let var = raw.iter().map(|r| r * r).sum::<f64>() / raw.len() as f64;
-        let scale = if var > 0.0 { var.sqrt() } else { 1.0 };
+        // a response the trend explains to within its noise (ln T = ln σ̄c + const) must not
+        // blow the noise up to thousands of standardized units
+        let scale = match (var + min_noise_var.max(0.0)).sqrt() {
+            s if s > 0.0 => s,
+            _ => 1.0,
+        };
         let r = DVector::from_iterator(raw.len(), raw.iter().map(|v| v / scale));
         let ev = Evidence {
             x,
