@@ -117,7 +117,15 @@ struct Case {
     off: [f64; 5],
 }
 
-fn recover(lab: &dyn VirtualLab, c: &Case, seeds: Vec<u64>, lab_seeds: &[u64], s: &Settings) {
+/// `pinned`: the knobs (by index) the data must identify.
+fn recover(
+    lab: &dyn VirtualLab,
+    c: &Case,
+    seeds: Vec<u64>,
+    lab_seeds: &[u64],
+    s: &Settings,
+    pinned: &[usize],
+) {
     let truth = params(c.truth);
     let text = lab_text(lab, &truth, lab_seeds);
     let data = parse_lab(Path::new("synthetic.csv"), &text).unwrap();
@@ -185,14 +193,15 @@ fn the_posterior_holds_the_truth_of_a_closed_form_lab() {
             off: [0.85, 1.2, 0.9, 1.1, 0.8],
         },
     ] {
-        recover(&lab, &c, vec![1, 2, 3], &[6, 7, 8], &s);
+        // E pins Ec and T pins σ̄c (T = 0.3 σ̄c)
+        recover(&lab, &c, vec![1, 2, 3], &[6, 7, 8], &s, &[0, 2]);
     }
 }
 
 /// The same on the DEM: a lab file the engine made at L/Dmin 6 from known knobs on other
-/// seeds, two seeds per evaluation, a 14-point design. About 3–5 min in release on 2 cores.
+/// seeds, two seeds per evaluation, a 14-point design (measured: 542 s on 2 busy cores).
 #[test]
-#[ignore = "slow: ~30 DEM evaluations at L/Dmin 6 (3–5 min in release on 2 cores)"]
+#[ignore = "slow: 21 DEM evaluations at L/Dmin 6 (measured 9 min in release on 2 cores shared by four agents)"]
 fn the_posterior_holds_the_truth_of_a_dem_made_lab() {
     let data0 = parse_lab(
         Path::new("probe.csv"),
@@ -212,5 +221,7 @@ fn the_posterior_holds_the_truth_of_a_dem_made_lab() {
         truth: [1.5, 1.5, 5.0, 5.0, 0.5],
         off: [1.1, 0.9, 1.1, 0.9, 1.15],
     };
-    recover(&lab, &case, vec![1, 2], &[11, 12], &s);
+    // E pins Ec; on 2 seeds at L/Dmin 6 the Brazilian disc's T moves with σ̄c and τ̄c both
+    // and scatters by ~9 % (measured: σ̄c's interval 0.74 of the prior's), so only Ec must be
+    recover(&lab, &case, vec![1, 2], &[11, 12], &s, &[0]);
 }

@@ -105,6 +105,31 @@ fn validate(r: &Request) -> Result<()> {
     Ok(())
 }
 
+/// Where the run differs from the calibration that made `params` (its provenance block):
+/// a posterior at another resolution or seed count is not that calibration's.
+fn provenance_notes(params: &std::path::Path, resolution: f64, seeds: usize) -> Vec<String> {
+    let v: serde_json::Value = match crate::io::read_json(params) {
+        Ok(v) => v,
+        Err(_) => return Vec::new(),
+    };
+    let mut out = Vec::new();
+    if let Some(cal) = v["provenance"]["resolution"].as_f64() {
+        if cal != resolution {
+            out.push(format!(
+                "Reduced settings: the calibration ran at L/Dmin {cal}, this posterior at L/Dmin {resolution}; the model differs with resolution, so the intervals are this resolution's, not the calibration's."
+            ));
+        }
+    }
+    if let Some(n) = v["provenance"]["seeds"].as_array().map(|a| a.len()) {
+        if n != seeds {
+            out.push(format!(
+                "The calibration averaged {n} seed(s), this posterior {seeds}: the seed scatter of the mean differs."
+            ));
+        }
+    }
+    out
+}
+
 /// Run `rockfit posterior`.
 pub fn run_request(r: &Request) -> Result<()> {
     let t0 = Instant::now();
@@ -113,6 +138,7 @@ pub fn run_request(r: &Request) -> Result<()> {
     let mac = MacroProps::from_lab(&lab);
     let targets = Targets::from_macro(&mac).with_context(|| format!("{}", r.lab.display()))?;
     let base = MicroParams::read_file(&r.params).context("--params")?;
+    let notes = provenance_notes(&r.params, r.resolution, r.seeds);
     let axes = prior_box(&base, &stage_knobs(), r.span).context("--params")?;
     let out = r
         .out
@@ -157,6 +183,7 @@ pub fn run_request(r: &Request) -> Result<()> {
         tests_computed: eval.computed.load(Ordering::SeqCst),
         tests_reused: eval.reused.load(Ordering::SeqCst),
         threads,
+        notes,
     };
     write(&out, &post, &sum, &info)?;
     for m in &sum.marginals {

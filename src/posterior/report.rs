@@ -22,6 +22,8 @@ pub struct RunInfo {
     pub tests_computed: usize,
     pub tests_reused: usize,
     pub threads: usize,
+    /// Where this run's settings differ from the calibration's (said in the report's first lines).
+    pub notes: Vec<String>,
 }
 
 fn sig(v: f64) -> String {
@@ -61,6 +63,9 @@ pub fn readme(p: &Posterior, sum: &Summary, run: &RunInfo) -> String {
     let mut s = crate::io::report_header(&run.command, run.wall_time_s);
     let st = &p.settings;
     writeln!(s, "# Posterior over the micro-parameters\n").unwrap();
+    for n in &run.notes {
+        writeln!(s, "**{n}**\n").unwrap();
+    }
     writeln!(
         s,
         "Lab file `{}`, calibrated point `{}`; DEM at L/Dmin {}, {} seed(s) per evaluation ({:?}), {} thread(s). \
