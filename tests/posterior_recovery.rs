@@ -161,11 +161,14 @@ fn recover(
             );
         }
     }
-    // E pins Ec and T pins σ̄c in every case
-    assert!(
-        sum.marginals[0].identified && sum.marginals[2].identified,
-        "{identified}"
-    );
+    for &k in pinned {
+        let m = &sum.marginals[k];
+        assert!(
+            m.identified,
+            "{} not identified ({identified} were)",
+            m.label
+        );
+    }
     assert!(sum.acceptance > 0.1, "acceptance {}", sum.acceptance);
     for b in &sum.bands {
         assert!(rockfit::posterior::summary::lab_in_band(b), "{b:?}");
