@@ -204,7 +204,7 @@ fn the_posterior_holds_the_truth_of_a_closed_form_lab() {
 /// The same on the DEM: a lab file the engine made at L/Dmin 6 from known knobs on other
 /// seeds, two seeds per evaluation, a 14-point design (measured: 542 s on 2 busy cores).
 #[test]
-#[ignore = "slow: 21 DEM evaluations at L/Dmin 6 (measured 9 min in release on 2 cores shared by four agents)"]
+#[ignore = "slow: 21 DEM evaluations at L/Dmin 6 (measured 7–9 min in release on 2 cores shared by four agents)"]
 fn the_posterior_holds_the_truth_of_a_dem_made_lab() {
     let data0 = parse_lab(
         Path::new("probe.csv"),
