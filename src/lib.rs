@@ -19,6 +19,7 @@ pub mod manifest;
 pub mod measured;
 pub mod paper;
 pub mod params;
+pub mod posterior;
 pub mod progress;
 pub mod stability;
 pub mod stats;
