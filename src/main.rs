@@ -35,6 +35,8 @@ enum Command {
     Bench(cli::bench::Args),
     /// What the calibrated model gets wrong against a lab file, why, and the extension that fixes it.
     Diagnose(cli::diagnose::Args),
+    /// How sure the calibration is: a posterior over the micro-parameters (GP emulator of the DEM, MCMC, DEM-verified).
+    Posterior(cli::posterior::Args),
 }
 
 fn main() {
@@ -48,6 +50,7 @@ fn main() {
         Command::Stability(a) => rockfit::stability::command::run(&a.into()),
         Command::Bench(a) => rockfit::bench::command::run(&a.into()),
         Command::Diagnose(a) => rockfit::diagnose::command::run(&a.into()),
+        Command::Posterior(a) => rockfit::posterior::command::run_request(&a.request()),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

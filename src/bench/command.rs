@@ -28,7 +28,7 @@ pub struct BenchOptions {
     /// Default 0.4 = YADE's JCFpm sample (bonds within 1.2 × (R1 + R2)).
     pub bond_gap_ratio: f64,
     /// Bond installed at genesis: parallel, contact or flat-joint (flat_joint also works).
-    pub bond_kind: crate::params::BondKind,
+    pub bond_kind: crate::params::LawKind,
     /// Fraction of genesis contacts made gapped contacts (0 = none).
     pub gapped_contact_fraction: f64,
     /// Platen speed of the uniaxial loading, m/s (YADE's script moves its top layer at 0.05).
@@ -107,7 +107,7 @@ impl Default for BenchOptions {
             threads: vec![1, 2],
             seed: 1,
             bond_gap_ratio: bench::YADE_BOND_GAP_RATIO,
-            bond_kind: crate::params::BondKind::Parallel,
+            bond_kind: crate::params::LawKind::Parallel,
             gapped_contact_fraction: 0.0,
             platen_speed: 0.05,
             yade: false,
@@ -133,12 +133,6 @@ impl Default for BenchOptions {
             report: None,
         }
     }
-}
-
-/// A `--bond-kind` name.
-pub fn parse_bond_kind(s: &str) -> Result<crate::params::BondKind, String> {
-    serde_json::from_value(serde_json::Value::String(s.replace('-', "_")))
-        .map_err(|_| format!("unknown bond kind {s:?} (parallel, contact, flat-joint)"))
 }
 
 /// Memory of one bonded ball, bytes (reports/performance: 1947 with bonds, pairs,

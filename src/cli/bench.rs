@@ -32,8 +32,8 @@ pub struct Args {
     #[arg(long, default_value_t = rockfit::bench::YADE_BOND_GAP_RATIO)]
     pub bond_gap_ratio: f64,
     /// Bond installed at genesis: parallel, contact or flat-joint (flat_joint also works).
-    #[arg(long, default_value = "parallel", value_parser = rockfit::bench::command::parse_bond_kind)]
-    pub bond_kind: rockfit::params::BondKind,
+    #[arg(long, default_value = "parallel", value_parser = rockfit::params::LawKind::genesis_bond)]
+    pub bond_kind: rockfit::params::LawKind,
     /// Fraction of genesis contacts made gapped contacts (0 = none).
     #[arg(long, default_value_t = 0.0)]
     pub gapped_contact_fraction: f64,

@@ -7,6 +7,7 @@ pub mod calibrate;
 pub mod campaign;
 pub mod diagnose;
 pub mod fit;
+pub mod posterior;
 pub mod simulate;
 pub mod slurm;
 pub mod stability;
