@@ -80,7 +80,8 @@ def test_ctrl_c_stops_a_calibration_and_what_finished_stays_in_the_checkpoint(tm
         (dict(resolution=2), r"--resolution \(cube side / Dmin\) must be in \[3, 200\], got 2"),
         (dict(seeds=0), "--seeds"),
         (dict(tolerance=0.7), r"--tolerance must be in \(0, 0.5\), got 0.7"),
-        (dict(model="flat"), "flat"),
+        (dict(model="flat"), r"--model: unknown model `flat` \(one of: parallel_bond, flat_joint,"),
+        (dict(seeds=-1), "seeds must be a whole number ≥ 0, got -1"),
         (dict(start={"friction": -1}), "friction must be a non-negative number"),
     ],
 )
@@ -103,7 +104,7 @@ def test_calibrate_and_diagnose_name_a_bad_lab_file(tmp_path):
     [
         (dict(resolution=500), r"--resolution \(cube side / Dmin\) must be in \[3, 200\]"),
         (dict(candidates=["magic"]), "--candidates: no candidate `magic`"),
-        (dict(select="some"), "some"),
+        (dict(select="some"), r"--select: unknown selection `some` \(one of: auto, all, none\)"),
         (dict(max_iters=101), "--max-iters and --polish-iters must be at most 100"),
     ],
 )

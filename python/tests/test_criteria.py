@@ -90,3 +90,6 @@ def test_stability_bad_input():
         rockfit.stability(s3, s2, s1, k_folds=1, progress=False)
     with pytest.raises(ValueError, match="--limited-lowest"):
         rockfit.stability(s3, s2, s1, limited_lowest=0, progress=False)
+    # a count given is held to the table, as the command holds it; None is the paper's 3
+    with pytest.raises(ValueError, match=r"--limited-lowest 99 is more than the \d+ rows of the fullest σ3 level"):
+        rockfit.stability(s3, s2, s1, limited_lowest=99, progress=False)

@@ -139,6 +139,7 @@ def test_ctrl_c_raises_keyboard_interrupt_promptly_and_the_next_run_works():
         (dict(test="triaxial", sigma2_mpa=1.0), ValueError, "--sigma2-mpa does not apply to the triaxial test"),
         (dict(test="ucs", threads=0), ValueError, "--threads"),
         (dict(test="ucs", seed=1.5), TypeError, "seed must be an integer"),
+        (dict(test="ucs", seed=-1), ValueError, "seed must be a whole number ≥ 0, got -1"),
         (dict(test="ucs", resolution="ten"), TypeError, "resolution must be a number"),
         (dict(test="ucs", max_strain=0.9), ValueError, r"--max-strain must be in"),
         (dict(test="ucs", params={"friction": -2}), ValueError, "friction must be a non-negative number"),
