@@ -332,6 +332,9 @@ pub fn calibrate_argv(a: &crate::calibrate::cli::Args) -> Vec<String> {
     if a.allow_dynamic {
         v.push("--allow-dynamic".into());
     }
+    if a.yes {
+        v.push("--yes".into());
+    }
     if a.friction_all_confinements {
         v.push("--friction-all-confinements".into());
     }
