@@ -356,14 +356,14 @@ pub fn calibrate_argv(a: &crate::calibrate::command::CalibrateOptions) -> Vec<St
     if a.allow_dynamic {
         v.push("--allow-dynamic".into());
     }
+    if a.yes {
+        v.push("--yes".into());
+    }
     if a.friction_all_confinements {
         v.push("--friction-all-confinements".into());
     }
     if a.fresh {
         v.push("--fresh".into());
-    }
-    if a.yes {
-        v.push("--yes".into());
     }
     if a.checks.allow_implausible {
         v.push("--allow-implausible".into());
