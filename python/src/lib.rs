@@ -424,6 +424,10 @@ fn fit(
     let s2 = sigma2_below_sigma3.to_string();
     run_detached(py, None, move || {
         let args = rockfit::stability::fit_command::FitCommandOptions {
+            // the one table, by the name its messages give
+            data: vec![path
+                .clone()
+                .unwrap_or_else(|| PathBuf::from("arrays (element n on line n + 2)"))],
             grid,
             criteria,
             no_stability: true,

@@ -109,6 +109,10 @@ pub fn report_names(paths: &[PathBuf]) -> Result<Vec<String>> {
 /// The options' own checks, before any table is read (messages name the options); the
 /// criteria they choose.
 pub fn validate(args: &FitCommandOptions) -> Result<Vec<CriterionKind>> {
+    // the command line says the same in its own words first
+    if args.data.is_empty() && args.polyaxial.is_none() {
+        bail!("no stress table: give DATA files or --polyaxial DIR");
+    }
     let kinds = parse_kinds(&args.criteria)?;
     if args.no_stability {
         for (set, name) in [
@@ -270,6 +274,19 @@ pub fn run(args: &FitCommandOptions) -> Result<()> {
 mod tests {
     use super::report_names;
     use std::path::PathBuf;
+
+    /// Without the command line's parser the library still asks for a table.
+    #[test]
+    fn a_fit_needs_a_table() {
+        let none = super::FitCommandOptions::default();
+        let e = super::validate(&none).unwrap_err().to_string();
+        assert_eq!(e, "no stress table: give DATA files or --polyaxial DIR");
+        let one = super::FitCommandOptions {
+            data: vec!["t.csv".into()],
+            ..Default::default()
+        };
+        assert!(super::validate(&one).is_ok());
+    }
 
     /// Two tables of one name get their folders' names; a file named twice is refused.
     #[test]
