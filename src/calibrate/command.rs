@@ -53,7 +53,7 @@ pub struct CalibrateOptions {
     /// parallel_bond for Table 4]. flat_joint: Potyondy's flat joints; rolling_resistance:
     /// parallel bonds whose stage 5 fits φ with μr, μ held at the start's; crack_closure:
     /// closing bonds whose closure gap fits the lab UCS curves' toe (needs the curves).
-    pub model: Option<super::family::Model>,
+    pub model: Option<super::model::Model>,
     /// Axial strain per DEM step (loading rate) of the virtual tests.
     pub strain_per_step: Option<f64>,
     /// Threads, at least 1 (default: all cores).
@@ -190,7 +190,7 @@ pub fn run_calibration(
     };
     let model = args
         .model
-        .unwrap_or_else(|| super::family::Model::of(&start));
+        .unwrap_or_else(|| super::model::Model::of(&start));
     let start = model.start(&start);
     let mut targets = targets;
     if model.fits_toe() {

@@ -5,7 +5,7 @@
 use anyhow::{anyhow, Result};
 use serde::{Deserialize, Serialize};
 
-use super::family::Model;
+use super::model::Model;
 use super::virtual_tests::VirtualTest;
 use crate::measured::MacroProps;
 use crate::params::MicroParams;

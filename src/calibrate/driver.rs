@@ -13,10 +13,10 @@ use std::sync::Mutex;
 
 pub use super::config::{friction_tests, full_tests, DriverConfig, Targets};
 use super::evaluate::{Evaluator, TestStats};
-use super::family::Model;
 use super::knob::{set_strengths, Knob};
 use super::limits::{limits, Limit};
 use super::measure::{self, Measured};
+use super::model::Model;
 use super::observer::StageBar;
 use super::plan::{Plan, Simplex, Stage, Start, FRICTION_RELAXATION_SLOPE};
 use super::problems::{MatchProblem, Probe, Quantity, SimplexProblem};
