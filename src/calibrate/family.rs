@@ -92,6 +92,7 @@ impl Model {
 mod tests {
     use super::*;
     use crate::calibrate::{DriverConfig, Targets};
+    use crate::params::{LawKind, MicroParams};
 
     #[test]
     fn rolling_resistance_takes_the_place_of_friction_in_stage_5_and_the_polish() {
