@@ -144,6 +144,15 @@ pub fn same_up_to_new_defaults(old: &serde_json::Value, new: &serde_json::Value)
     }
 }
 
+/// The rayon pool of a command: `threads` workers, or one per core when not given.
+pub fn thread_pool(threads: Option<usize>) -> anyhow::Result<rayon::ThreadPool> {
+    let mut b = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = threads {
+        b = b.num_threads(n);
+    }
+    anyhow::Context::context(b.build(), "building the thread pool")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -222,17 +222,7 @@ pub fn run_calibration(
     // everything this one stored instead of computing it again.
     let _lock = crate::lock::FolderLock::acquire(&out, crate::lock::Wait::Yes)?;
     let ckpt = out.join("checkpoint.json");
-    if args.fresh && ckpt.exists() {
-        std::fs::remove_file(&ckpt).with_context(|| format!("removing {}", ckpt.display()))?;
-    }
-    let store = Store::open(Some(&ckpt))?;
-    if !store.is_empty() {
-        eprintln!(
-            "resuming: {} finished tests in {}",
-            store.len(),
-            ckpt.display()
-        );
-    }
+    let store = Store::resume(&ckpt, args.fresh)?;
     let seeds: Vec<u64> = (0..args.seeds as u64).map(|i| args.seed + i).collect();
     let history = History::default();
     let mut eval = Evaluator::new(&dem, &store, seeds.clone());
@@ -247,13 +237,7 @@ pub fn run_calibration(
         model,
         ..DriverConfig::default()
     };
-    let pool = {
-        let mut b = rayon::ThreadPoolBuilder::new();
-        if let Some(n) = args.threads {
-            b = b.num_threads(n);
-        }
-        b.build()?
-    };
+    let pool = crate::io::thread_pool(args.threads)?;
     let threads = pool.current_num_threads();
     let cal = pool.install(|| calibrate(&eval, &targets, &cfg))?;
     let this = RunInfo {

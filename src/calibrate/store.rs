@@ -45,6 +45,23 @@ pub fn key(params: &MicroParams, test: &VirtualTest, seed: u64, fingerprint: &st
 }
 
 impl Store {
+    /// A command's checkpoint at `path`: deleted first when `fresh`, then opened, saying on
+    /// stderr how many finished tests it resumes from.
+    pub fn resume(path: &Path, fresh: bool) -> Result<Store> {
+        if fresh && path.exists() {
+            std::fs::remove_file(path).with_context(|| format!("removing {}", path.display()))?;
+        }
+        let store = Store::open(Some(path))?;
+        if !store.is_empty() {
+            eprintln!(
+                "resuming: {} finished tests in {}",
+                store.len(),
+                path.display()
+            );
+        }
+        Ok(store)
+    }
+
     /// Open (or start) the checkpoint at `path`; a file of another version is set aside.
     pub fn open(path: Option<&Path>) -> Result<Store> {
         let mut file = StoreFile {

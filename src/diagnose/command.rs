@@ -233,23 +233,10 @@ pub fn run_diagnosis(a: &DiagnoseOptions) -> Result<Diagnosis> {
     let dem = DemLab::new(cube_m, disc_m, resolution, Some(a.sample_cache.clone()));
     let _lock = crate::lock::FolderLock::acquire(&out, crate::lock::Wait::Yes)?;
     let ckpt = out.join("checkpoint.json");
-    let store = Store::open(Some(&ckpt))?;
-    if !store.is_empty() {
-        eprintln!(
-            "resuming: {} finished tests in {}",
-            store.len(),
-            ckpt.display()
-        );
-    }
+    let store = Store::resume(&ckpt, false)?;
     let mut eval = Evaluator::new(&dem, &store, seeds.clone());
     eval.max_computed = a.max_runs;
-    let pool = {
-        let mut b = rayon::ThreadPoolBuilder::new();
-        if let Some(n) = a.threads {
-            b = b.num_threads(n);
-        }
-        b.build()?
-    };
+    let pool = crate::io::thread_pool(a.threads)?;
     let threads = pool.current_num_threads();
     let mut phases = Vec::new();
     let mut emitted = false;

@@ -148,28 +148,12 @@ pub fn run_request(r: &Request) -> Result<()> {
     let dem = dem_lab_for(&lab, r.resolution, Some(r.sample_cache.clone()));
     let _lock = crate::lock::FolderLock::acquire(&out, crate::lock::Wait::Yes)?;
     let ckpt = out.join("checkpoint.json");
-    if r.fresh && ckpt.exists() {
-        std::fs::remove_file(&ckpt).with_context(|| format!("removing {}", ckpt.display()))?;
-    }
-    let store = Store::open(Some(&ckpt))?;
-    if !store.is_empty() {
-        eprintln!(
-            "resuming: {} finished tests in {}",
-            store.len(),
-            ckpt.display()
-        );
-    }
+    let store = Store::resume(&ckpt, r.fresh)?;
     let seeds: Vec<u64> = (0..r.seeds as u64).map(|i| r.seed + i).collect();
     let eval = Evaluator::new(&dem, &store, seeds.clone());
     let view = LabView::new(&lab);
     let tests = full_tests(&targets);
-    let pool = {
-        let mut b = rayon::ThreadPoolBuilder::new();
-        if let Some(n) = r.threads {
-            b = b.num_threads(n);
-        }
-        b.build()?
-    };
+    let pool = crate::io::thread_pool(r.threads)?;
     let threads = pool.current_num_threads();
     let post = pool.install(|| run(&eval, &view, &base, axes, &tests, &r.settings))?;
     let sum = summarize(&post);

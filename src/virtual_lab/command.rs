@@ -5,7 +5,7 @@
 
 use std::path::PathBuf;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 
 use super::output::write_outputs;
 use super::spec::{RunOptions, SampleSpec, TestSpec, DEFAULT_RESOLUTION, PAPER_RADIUS_RATIO};
@@ -295,13 +295,7 @@ impl Simulation {
         opts.mid_rate_factor = args.mid_rate;
         opts.seat_stress_pa = args.seat_mpa * 1e6;
         opts.validate().map_err(anyhow::Error::msg)?;
-        let pool = {
-            let mut b = rayon::ThreadPoolBuilder::new();
-            if let Some(n) = args.threads {
-                b = b.num_threads(n);
-            }
-            b.build().context("building the thread pool")?
-        };
+        let pool = crate::io::thread_pool(args.threads)?;
         Ok(Simulation {
             args,
             params,
