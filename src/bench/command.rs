@@ -31,6 +31,8 @@ pub struct BenchOptions {
     pub bond_kind: crate::params::LawKind,
     /// Fraction of genesis contacts made gapped contacts (0 = none).
     pub gapped_contact_fraction: f64,
+    /// Fraction of flat-joint elements installed slit (0 = none; flat joints only).
+    pub fj_slit_fraction: f64,
     /// Platen speed of the uniaxial loading, m/s (YADE's script moves its top layer at 0.05).
     pub platen_speed: f64,
     /// Also run YADE's peer benchmark (`yade -n -x -jT SCRIPT 10000 STEPS`) on each thread
@@ -109,6 +111,7 @@ impl Default for BenchOptions {
             bond_gap_ratio: bench::YADE_BOND_GAP_RATIO,
             bond_kind: crate::params::LawKind::Parallel,
             gapped_contact_fraction: 0.0,
+            fj_slit_fraction: 0.0,
             platen_speed: 0.05,
             yade: false,
             yade_script: PathBuf::from("../shared/peers/yade_bonded_uniax.py"),
@@ -262,6 +265,7 @@ pub fn run(args: &BenchOptions) -> Result<()> {
         bond_gap_ratio: args.bond_gap_ratio,
         bond_kind: args.bond_kind,
         gapped_contact_fraction: args.gapped_contact_fraction,
+        fj_slit_fraction: args.fj_slit_fraction,
         ..BenchSpec::yade_like(args.balls, args.seed)
     };
     spec.validate()?;

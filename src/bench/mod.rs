@@ -41,6 +41,10 @@ pub struct BenchSpec {
     /// Fraction of genesis contacts made gapped contacts (gaps uniform in [0, 0.05·R̃]).
     #[serde(default)]
     pub gapped_contact_fraction: f64,
+    /// Fraction of flat-joint elements installed slit (unbonded, closed), as
+    /// `calibrate --model slit_flat_joint` does; flat joints only.
+    #[serde(default)]
+    pub fj_slit_fraction: f64,
 }
 
 /// Largest gap of the bench's gapped contacts over R̃.
@@ -58,6 +62,7 @@ impl BenchSpec {
             bond_gap_ratio: YADE_BOND_GAP_RATIO,
             bond_kind: LawKind::Parallel,
             gapped_contact_fraction: 0.0,
+            fj_slit_fraction: 0.0,
         }
     }
 
@@ -69,6 +74,9 @@ impl BenchSpec {
         }
         if self.gapped_contact_fraction > 0.0 {
             law += &format!("_gc{}", (self.gapped_contact_fraction * 1e4).round() as i64);
+        }
+        if self.fj_slit_fraction > 0.0 {
+            law += &format!("_slit{}", (self.fj_slit_fraction * 1e4).round() as i64);
         }
         format!(
             "bench_{}_gap{}{law}_v{}.snap",
@@ -92,6 +100,15 @@ impl BenchSpec {
                 self.gapped_contact_fraction
             );
         }
+        if !(0.0..=1.0).contains(&self.fj_slit_fraction) {
+            bail!(
+                "bench: --fj-slit-fraction must be in [0, 1], got {}",
+                self.fj_slit_fraction
+            );
+        }
+        if self.fj_slit_fraction > 0.0 && self.bond_kind != LawKind::FlatJoint {
+            bail!("bench: --fj-slit-fraction slits flat-joint elements: give --bond-kind flat_joint too");
+        }
         Ok(())
     }
 }
@@ -112,6 +129,7 @@ pub fn bench_params(spec: &BenchSpec) -> MicroParams {
         bond_kind: spec.bond_kind,
         gapped_contact_fraction: spec.gapped_contact_fraction,
         gapped_contact_max_ratio: BENCH_GAP_MAX_RATIO,
+        fj_slit_fraction: spec.fj_slit_fraction,
         ..MicroParams::paper_table4()
     }
 }

@@ -37,6 +37,10 @@ pub struct Args {
     /// Fraction of genesis contacts made gapped contacts (0 = none).
     #[arg(long, default_value_t = 0.0)]
     pub gapped_contact_fraction: f64,
+    /// Fraction of flat-joint elements installed slit (unbonded, closed), as
+    /// `calibrate --model slit_flat_joint` does (0 = none; needs --bond-kind flat_joint).
+    #[arg(long, default_value_t = 0.0)]
+    pub fj_slit_fraction: f64,
     /// Platen speed of the uniaxial loading, m/s (YADE's script moves its top layer at 0.05).
     #[arg(long, default_value_t = 0.05)]
     pub platen_speed: f64,
@@ -136,6 +140,7 @@ impl From<Args> for BenchOptions {
             bond_gap_ratio: a.bond_gap_ratio,
             bond_kind: a.bond_kind,
             gapped_contact_fraction: a.gapped_contact_fraction,
+            fj_slit_fraction: a.fj_slit_fraction,
             platen_speed: a.platen_speed,
             yade: a.yade,
             yade_script: a.yade_script,

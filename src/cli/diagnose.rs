@@ -40,7 +40,8 @@ pub struct Args {
     #[arg(long, value_enum, default_value_t = SelectArg::Auto)]
     pub select: SelectArg,
     /// Only these candidates (comma-separated ids: strength_ratio, flat_joint,
-    /// rolling_resistance, crack_closure) [default: every one the selection nominates].
+    /// rolling_resistance, crack_closure, slit_flat_joint) [default: every one the selection
+    /// nominates].
     #[arg(long, value_delimiter = ',')]
     pub candidates: Option<Vec<String>>,
     /// Solver iterations per 1-D stage of each candidate's calibration.

@@ -47,7 +47,7 @@ pub const CATALOGUE: [CatalogueEntry; 5] = [
     CatalogueEntry {
         id: "interlocking",
         signature: "the envelope is steeper than the model's (φ or the highest-confinement peak flagged high), or UCS/T flagged above what bonded spheres reach (> 8)",
-        extension: "rolling resistance (μr fits φ, μ held) and flat joints",
+        extension: "rolling resistance (μr fits φ, μ held), flat joints, and slit flat joints where the lab UCS/T is above 10",
     },
     CatalogueEntry {
         id: "intermediate_stress",

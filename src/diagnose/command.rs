@@ -43,7 +43,8 @@ pub struct DiagnoseOptions {
     /// not), none (name the causes only).
     pub select: Select,
     /// Only these candidates (comma-separated ids: strength_ratio, flat_joint,
-    /// rolling_resistance, crack_closure) [default: every one the selection nominates].
+    /// rolling_resistance, crack_closure, slit_flat_joint) [default: every one the selection
+    /// nominates].
     pub candidates: Option<Vec<String>>,
     /// Solver iterations per 1-D stage of each candidate's calibration.
     pub max_iters: u64,

@@ -35,6 +35,12 @@ pub const AIC_PENALTY_PER_PARAMETER: f64 = 2.0;
 /// A candidate is accepted when its penalised gain exceeds this many standard errors.
 pub const ACCEPT_STANDARD_ERRORS: f64 = 2.0;
 
+/// Lab UCS/T above which slit flat joints are tried for `interlocking`: every other family
+/// tops out at 9.2 (reports/extensions: initial cracks 20 %; reports/hard_rock: contact bonds
+/// 8.8), slit flat joints reach 11.1; below it flat joints and rolling resistance answer the
+/// steep envelope for less (each candidate costs a full calibration).
+pub const SLIT_FLAT_JOINT_MIN_UCS_OVER_T: f64 = 10.0;
+
 /// A candidate model: a family calibrated in full, taken at its polished result when the
 /// calibration has one (σ̄c ≠ τ̄c), else at its paper-style result.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -85,6 +91,12 @@ pub fn catalogue(base: Model) -> Vec<Candidate> {
             "closing bonds (the closure gap fits the toe)".into(),
             Model::CrackClosure,
             &["crack_closure"],
+        ),
+        c(
+            "slit_flat_joint",
+            "slit flat joints over an installation gap (c̄ fits UCS, σ̄c fits T)".into(),
+            Model::SlitFlatJoint,
+            &["interlocking"],
         ),
     ]
 }
@@ -183,7 +195,10 @@ pub fn nominate(
         for l in limits {
             let hit = (l.on_lower_bound("stiffness_ratio") && cand.model == Model::FlatJoint)
                 || (l.on_upper_bound("friction")
-                    && matches!(cand.model, Model::FlatJoint | Model::RollingResistance));
+                    && matches!(
+                        cand.model,
+                        Model::FlatJoint | Model::RollingResistance | Model::SlitFlatJoint
+                    ));
             if hit {
                 reasons.push(format!(
                     "the base calibration's {} = {:.3} sits on its {} ({})",
@@ -213,6 +228,14 @@ pub fn nominate(
             && !view.lab.ucs_tests().any(|t| t.curve.is_some())
         {
             Some("no UCS curves: the closure gap fits their toe")
+        } else if cand.model == Model::SlitFlatJoint && family == Model::SlitFlatJoint {
+            Some("the base has slit flat joints already")
+        } else if cand.model == Model::SlitFlatJoint && view.lab.brazilian.is_empty() {
+            Some("no Brazilian rows: σ̄c fits T")
+        } else if cand.model == Model::SlitFlatJoint
+            && lab_ucs_over_t(view).is_some_and(|r| r < SLIT_FLAT_JOINT_MIN_UCS_OVER_T)
+        {
+            Some("the lab's UCS/T is within the reach of the other families (below 10)")
         } else if cand.polished && cand.model == family && view.lab.brazilian.is_empty() {
             Some("no Brazilian rows: the polish that frees σ̄c ≠ τ̄c fits T")
         } else if cand.model == Model::RollingResistance
@@ -235,6 +258,17 @@ pub fn nominate(
         }
     }
     (out, skipped)
+}
+
+/// The lab's mean UCS over its mean Brazilian T; None without either.
+fn lab_ucs_over_t(view: &LabView) -> Option<f64> {
+    let ucs: Vec<f64> = view.lab.ucs_tests().map(|t| t.sigma1_peak_mpa).collect();
+    let t: Vec<f64> = view.lab.brazilian.iter().map(|b| b.tensile_mpa()).collect();
+    if ucs.is_empty() || t.is_empty() {
+        return None;
+    }
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    Some(mean(&ucs) / mean(&t))
 }
 
 /// Where and how the candidates are calibrated.
@@ -689,5 +723,60 @@ mod tests {
         let s = score(&nu_b, &nu_c, 4, 4);
         assert!(s.gain > 20.0 && s.uncertainty > 0.4 * s.gain, "{s:?}");
         assert!(s.beyond_noise(), "{s:?}");
+    }
+}
+
+#[cfg(test)]
+mod nominate_tests {
+    use super::*;
+    use crate::measured::{read_checked, LabChecks};
+
+    fn view(file: &str) -> LabView {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(file);
+        LabView::new(&read_checked(&path, LabChecks::default()).unwrap())
+    }
+
+    fn interlocking() -> Vec<NamedCause> {
+        vec![NamedCause {
+            id: "interlocking".into(),
+            evidence: vec![],
+            why: String::new(),
+        }]
+    }
+
+    fn ids(n: &[Nomination]) -> Vec<&str> {
+        n.iter().map(|n| n.candidate.id.as_str()).collect()
+    }
+
+    #[test]
+    fn slit_flat_joints_are_tried_on_hard_rock_only() {
+        let base = MicroParams::paper_table4();
+        let granite = view("lab_data/ldb_granite.csv");
+        assert!(lab_ucs_over_t(&granite).unwrap() > SLIT_FLAT_JOINT_MIN_UCS_OVER_T);
+        let (n, _) = nominate(&interlocking(), &[], &base, &granite, Select::Auto);
+        assert_eq!(
+            ids(&n),
+            ["flat_joint", "rolling_resistance", "slit_flat_joint"]
+        );
+        let gaa = view("lab_data/gaa.csv");
+        let r = lab_ucs_over_t(&gaa).unwrap();
+        assert!((4.0..5.0).contains(&r), "GAA UCS/T {r}");
+        for select in [Select::Auto, Select::All] {
+            let (n, skipped) = nominate(&interlocking(), &[], &base, &gaa, select);
+            assert!(!ids(&n).contains(&"slit_flat_joint"));
+            assert!(
+                skipped
+                    .iter()
+                    .any(|s| s.starts_with("slit_flat_joint") && s.contains("UCS/T")),
+                "{skipped:?}"
+            );
+        }
+        // a slit flat-joint base is not offered itself again
+        let slit = Model::SlitFlatJoint.start(&base);
+        let (n, skipped) = nominate(&interlocking(), &[], &slit, &granite, Select::Auto);
+        assert!(!ids(&n).contains(&"slit_flat_joint"));
+        assert!(skipped
+            .iter()
+            .any(|s| s.contains("slit flat joints already")));
     }
 }
