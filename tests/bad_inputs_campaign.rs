@@ -53,6 +53,30 @@ fn study(name: &'static str, body: &'static str, needle: &'static str) -> Case {
 
 const C: &str = "campaign --params table4 --schedule s.json --out out";
 
+const C_POST: &str = "campaign --posterior post --schedule s.json --out out";
+/// A good posterior folder's files (one knob).
+const SAMPLES: &str = "draw,weight,friction,log_posterior\n0,0.5,0.5,-1\n1,0.5,0.6,-2\n";
+const POST_JSON: &str = r#"{"axes": [{"knob": "friction"}], "base_params": {}}"#;
+
+/// `rockfit campaign --posterior post` with the good schedule and the posterior's `files`
+/// (a later `s.json` replaces the good one).
+fn post(
+    name: &'static str,
+    args: &'static str,
+    files: Vec<(&'static str, &'static str)>,
+    needle: &'static str,
+) -> Case {
+    let mut all = vec![("s.json", SCHED)];
+    all.extend(files);
+    Case {
+        name,
+        args,
+        files: all,
+        needle,
+        code: 1,
+    }
+}
+
 #[test]
 fn campaign_refuses_bad_inputs() {
     let cases = [
@@ -172,6 +196,24 @@ fn campaign_refuses_bad_inputs() {
             needle: "`settings` names: `a` is listed twice",
             code: 1,
         },
+        // campaign --posterior (issue 44, part 3)
+        post("posterior_no_samples", C_POST, vec![("post/posterior.json", POST_JSON)], "post: no samples.csv"),
+        post("posterior_no_json", C_POST, vec![("post/samples.csv", SAMPLES)], "post: no posterior.json"),
+        post("posterior_zero_weights", C_POST, vec![("post/samples.csv", "draw,weight,friction,log_posterior\n0,0,0.5,-1\n1,0,0.6,-2\n"), ("post/posterior.json", POST_JSON)], "every weight is zero"),
+        post("posterior_negative_weight", C_POST, vec![("post/samples.csv", "draw,weight,friction,log_posterior\n0,1,0.5,-1\n1,-1,0.6,-2\n"), ("post/posterior.json", POST_JSON)], "post/samples.csv line 3: `weight` is -1"),
+        post("posterior_bad_number", C_POST, vec![("post/samples.csv", "draw,weight,friction,log_posterior\n0,1,abc,-1\n"), ("post/posterior.json", POST_JSON)], "post/samples.csv line 2: `friction` is `abc`"),
+        post("posterior_unknown_knob", C_POST, vec![("post/samples.csv", "draw,weight,colour,log_posterior\n0,1,0.5,-1\n"), ("post/posterior.json", POST_JSON)], "no micro-parameter `colour`"),
+        post("posterior_knobs_differ", C_POST, vec![("post/samples.csv", SAMPLES), ("post/posterior.json", r#"{"axes": [{"knob": "modulus"}], "base_params": {}}"#)], "differ from posterior.json's axes"),
+        post("posterior_draw_twice", C_POST, vec![("post/samples.csv", "draw,weight,friction,log_posterior\n0,1,0.5,-1\n0,1,0.6,-2\n"), ("post/posterior.json", POST_JSON)], "draw 0 is listed twice"),
+        post("posterior_draw_bad_params", C_POST, vec![("post/samples.csv", "draw,weight,friction,log_posterior\n4,1,-0.5,-1\n"), ("post/posterior.json", POST_JSON)], "post/samples.csv line 2 (draw 4)"),
+        post("posterior_fraction_schedule", C_POST, vec![("post/samples.csv", SAMPLES), ("post/posterior.json", POST_JSON), ("s.json", r#"{"name": "t", "seeds": 1, "resolution": 6, "unit": "ucs_fraction", "levels": [{"sigma3": 0, "sigma2": [0]}]}"#)], "--posterior needs a schedule in MPa, or --ucs-mpa"),
+        post("posterior_draws_over_cap", "campaign --posterior post --posterior-draws 33 --schedule s.json --out out", vec![("post/samples.csv", SAMPLES), ("post/posterior.json", POST_JSON)], "--posterior-draws must be in [1, 32]"),
+        post("posterior_draws_zero", "campaign --posterior post --posterior-draws 0 --schedule s.json --out out", vec![("post/samples.csv", SAMPLES), ("post/posterior.json", POST_JSON)], "--posterior-draws must be in [1, 32]"),
+        post("posterior_emit_slurm", "campaign --posterior post --schedule s.json --out out --emit-slurm sl", vec![("post/samples.csv", SAMPLES), ("post/posterior.json", POST_JSON)], "--posterior cannot be used with the cluster options"),
+        Case { name: "posterior_with_reach", args: "campaign --posterior post --reach r.json --out out", files: vec![("post/samples.csv", SAMPLES), ("post/posterior.json", POST_JSON)], needle: "'--posterior <POSTERIOR>' cannot be used with '--reach <REACH>'", code: 2 },
+        Case { name: "posterior_with_study", args: "campaign --posterior post --study st.json --out out", files: vec![("post/samples.csv", SAMPLES), ("post/posterior.json", POST_JSON)], needle: "cannot be used with", code: 2 },
+        Case { name: "posterior_with_params", args: "campaign --posterior post --params table4 --schedule s.json --out out", files: vec![("s.json", SCHED)], needle: "cannot be used with", code: 2 },
+        opt("posterior_draws_alone", "campaign --params table4 --schedule s.json --out out --posterior-draws 4", "--posterior-draws needs --posterior", 1),
     ];
     let _ = C;
     run_cases("campaign", &cases);

@@ -62,6 +62,12 @@ pub struct CampaignCommandOptions {
     /// key.
     pub mid_rate: f64,
     pub cluster: super::slurm::ClusterOptions,
+    /// A `rockfit posterior` output folder (samples.csv, posterior.json): run the schedule
+    /// on the posterior's base point and on thinned posterior draws, and give every strength
+    /// and criterion a band (campaign/posterior.rs).
+    pub posterior: Option<PathBuf>,
+    /// Posterior draws to run (default 8, at most 32; only with `posterior`).
+    pub posterior_draws: Option<usize>,
     /// Run past the caps that keep a run within about an hour of CPU (the message gives
     /// the estimate).
     pub yes: bool,
@@ -89,6 +95,8 @@ impl Default for CampaignCommandOptions {
             fast_elastic: crate::virtual_lab::spec::DEFAULT_FAST_ELASTIC,
             mid_rate: crate::virtual_lab::spec::DEFAULT_MID_RATE,
             cluster: Default::default(),
+            posterior: None,
+            posterior_draws: None,
             yes: false,
         }
     }
@@ -139,6 +147,7 @@ pub fn validate(a: &CampaignCommandOptions) -> Result<()> {
         bail!("--paper-resolution cannot be used with --resolution");
     }
     a.cluster.validate()?;
+    validate_posterior(a)?;
     crate::io::check_out_files(&a.out, super::REPORT_FILES)?;
     if let Some(r) = a.resolution {
         if !(r.is_finite() && (3.0..=200.0).contains(&r)) {
@@ -211,6 +220,37 @@ pub fn validate(a: &CampaignCommandOptions) -> Result<()> {
     Ok(())
 }
 
+/// The posterior options: a draw count in range and only with `--posterior`, which runs
+/// a schedule here on the posterior's own base point.
+fn validate_posterior(a: &CampaignCommandOptions) -> Result<()> {
+    use super::posterior::MAX_DRAWS;
+    let Some(dir) = &a.posterior else {
+        if a.posterior_draws.is_some() {
+            bail!("--posterior-draws needs --posterior (the folder of `rockfit posterior`)");
+        }
+        return Ok(());
+    };
+    if let Some(n) = a.posterior_draws {
+        if !(1..=MAX_DRAWS).contains(&n) {
+            bail!("--posterior-draws must be in [1, {MAX_DRAWS}] (each draw is a whole campaign), got {n}");
+        }
+    }
+    for (set, name) in [
+        (a.study.is_some(), "--study"),
+        (a.reach.is_some(), "--reach"),
+        (
+            a.cluster.active(),
+            "the cluster options (--emit-slurm, --task, --collect, --list-missing)",
+        ),
+        (a.params.is_some(), "--params"),
+    ] {
+        if set {
+            bail!("--posterior cannot be used with {name} (it runs a schedule here, on the base params of {})", dir.join("posterior.json").display());
+        }
+    }
+    Ok(())
+}
+
 /// Run `rockfit campaign`.
 pub fn run(args: &CampaignCommandOptions) -> Result<()> {
     validate(args)?;
@@ -223,7 +263,22 @@ pub fn run(args: &CampaignCommandOptions) -> Result<()> {
 }
 
 fn run_inner(args: &CampaignCommandOptions, threads: usize) -> Result<()> {
-    let (mut params, params_source) = load_params(args.params.as_deref())?;
+    // The posterior's draws are read and checked before anything is written.
+    let posterior = match &args.posterior {
+        Some(dir) => Some(super::posterior::read_draws(
+            dir,
+            args.posterior_draws
+                .unwrap_or(super::posterior::DEFAULT_DRAWS),
+        )?),
+        None => None,
+    };
+    let (mut params, params_source) = match &posterior {
+        Some(p) => (
+            p.base.clone(),
+            format!("the posterior's base point, {}", p.base_source),
+        ),
+        None => load_params(args.params.as_deref())?,
+    };
     let explicit = if args.paper_resolution {
         Some(PAPER_RESOLUTION)
     } else {
@@ -319,7 +374,9 @@ fn run_inner(args: &CampaignCommandOptions, threads: usize) -> Result<()> {
     }
     let schedule = Schedule::read(&args.schedule)?;
     let params_path = Path::new(args.params.as_deref().unwrap_or(CALIBRATED_PARAMS));
-    let ucs = crate::params::ucs_estimate::model_ucs(&params, Some(params_path));
+    // the calibration's measured UCS belongs to its params file, not to a posterior's base
+    let params_path = posterior.is_none().then_some(params_path);
+    let ucs = crate::params::ucs_estimate::model_ucs(&params, params_path);
     for w in schedule.confinement_warnings(ucs.as_ref()) {
         eprintln!("{w}");
     }
@@ -362,12 +419,28 @@ fn run_inner(args: &CampaignCommandOptions, threads: usize) -> Result<()> {
     if slurm::intercept(&args.cluster, tasks, &mut copts.runner, &args.out)? {
         return Ok(());
     }
-    let n = schedule.states(1.0).len() as u64 * copts.seeds;
+    if posterior.is_some() && schedule.needs_ucs() && copts.ucs_mpa.is_none() {
+        bail!(
+            "{}: --posterior needs a schedule in MPa, or --ucs-mpa: with the UCS measured per draw, each draw would run other states",
+            args.schedule.display()
+        );
+    }
+    // the point campaign and every draw
+    let runs = 1 + posterior.as_ref().map_or(0, |p| p.draws.len() as u64);
+    let n = schedule.states(1.0).len() as u64 * copts.seeds * runs;
     let what = format!(
-        "{}: {} states × {} seeds",
+        "{}: {} states × {} seeds{}",
         args.schedule.display(),
-        n / copts.seeds,
-        copts.seeds
+        n / copts.seeds / runs,
+        copts.seeds,
+        if runs > 1 {
+            format!(
+                " × {runs} parameter sets (the base point and {} posterior draws)",
+                runs - 1
+            )
+        } else {
+            String::new()
+        }
     );
     crate::virtual_lab::cost::check_run_size(&what, n, copts.resolution, args.yes)?;
     eprintln!(
@@ -380,6 +453,21 @@ fn run_inner(args: &CampaignCommandOptions, threads: usize) -> Result<()> {
     // The whole campaign owns the folder (see crate::lock): a second campaign on it waits,
     // then reuses every record this one stored.
     let _lock = crate::lock::FolderLock::acquire(&args.out, crate::lock::Wait::Yes)?;
+    if let Some(post) = &posterior {
+        let (out, pc) =
+            super::posterior::run_and_report(post, &params, &schedule, &copts, &popts, &args.out)?;
+        eprintln!(
+            "campaign {} with {} posterior draws: {} tests computed, {} reused (the base point: {} computed, {} reused); report in {}",
+            schedule.name,
+            post.draws.len(),
+            pc.counts.computed + out.run_counts.computed,
+            pc.counts.reused + out.run_counts.reused,
+            out.run_counts.computed,
+            out.run_counts.reused,
+            args.out.join("README.md").display()
+        );
+        return Ok(());
+    }
     let out = run_pipeline(&params, &schedule, &copts, &popts, &args.out)?;
     for f in &out.result.failures {
         eprintln!("warning: test failed (left out of its state's mean): {f}");

@@ -2,12 +2,14 @@
 //! virtual tests in parallel, written as a strengths table, fitted with every criterion and
 //! studied for stability, reported against the paper; plus the paper's parameter studies.
 //!
-//! API: [`run_pipeline`] (campaign → strengths.csv → fit → stability → report) and
-//! [`sweeps::run_study`] (one parameter study → results.csv, plots, README).
+//! API: [`run_pipeline`] (campaign → strengths.csv → fit → stability → report),
+//! [`posterior::run_and_report`] (the same on a posterior's base point, plus bands over its
+//! draws) and [`sweeps::run_study`] (one parameter study → results.csv, plots, README).
 
 pub mod campaign;
 pub mod command;
 pub mod plot;
+pub mod posterior;
 pub mod reach;
 pub mod report;
 pub mod runner;
@@ -29,6 +31,8 @@ pub const REPORT_FILES: &[&str] = &[
     "results.csv",
     "reach.json",
     "tasks.json",
+    "posterior_bands.csv",
+    "posterior/summary.json",
 ];
 
 pub use campaign::{run_campaign, strengths_csv, CampaignOptions, CampaignResult, StateResult};
@@ -98,6 +102,23 @@ pub fn run_pipeline(
     popts: &PipelineOptions,
     out: &Path,
 ) -> Result<PipelineOutput> {
+    run_pipeline_with(params, schedule, copts, popts, out, None)
+}
+
+/// A section of the campaign README written from the point campaign's result (placed
+/// after the strengths).
+pub type Section<'a> = &'a dyn Fn(&CampaignResult) -> String;
+
+/// As [`run_pipeline`], with `section` in the README after the strengths (the posterior
+/// bands of `campaign --posterior`).
+pub fn run_pipeline_with(
+    params: &MicroParams,
+    schedule: &Schedule,
+    copts: &CampaignOptions,
+    popts: &PipelineOptions,
+    out: &Path,
+    section: Option<Section>,
+) -> Result<PipelineOutput> {
     let load_start = load_average();
     let t0 = Instant::now();
     let result = run_campaign(params, schedule, copts)?;
@@ -161,6 +182,7 @@ pub fn run_pipeline(
             commands = cmd;
         }
     }
+    let posterior_md = section.map_or(String::new(), |f| f(&result));
     report::write_campaign_report(
         out,
         &report::ReportInputs {
@@ -173,6 +195,7 @@ pub fn run_pipeline(
             commands: &commands,
             timing: &timing,
             criteria_dir: "criteria",
+            posterior_md: &posterior_md,
         },
     )?;
     Ok(PipelineOutput {

@@ -53,6 +53,8 @@ pub struct ReportInputs<'a> {
     pub timing: &'a Timing,
     /// Folder of the criteria report relative to the campaign report.
     pub criteria_dir: &'a str,
+    /// A section after the strengths (`campaign --posterior`'s bands; empty: none).
+    pub posterior_md: &'a str,
 }
 
 fn f3(v: f64) -> String {
@@ -299,6 +301,7 @@ fn markdown(inp: &ReportInputs, eff: &[Sigma2Effect], fabric: &[CrackFabric]) ->
         crate::io::report_header(&inp.commands.join(" && "), inp.timing.total_s),
         intro_md(&c),
         strengths_md(&c),
+        inp.posterior_md.to_string(),
         sigma2_md(&c),
         rmse_md(&c),
         limited_md(&c),

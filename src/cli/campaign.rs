@@ -72,6 +72,14 @@ pub struct Args {
     pub mid_rate: f64,
     #[command(flatten)]
     pub cluster: super::slurm::ClusterArgs,
+    /// A `rockfit posterior` output folder (samples.csv, posterior.json): run the schedule on
+    /// the posterior's base point and on thinned posterior draws, and give every strength and
+    /// criterion a band (posterior_bands.csv, a README section, banded envelope plots).
+    #[arg(long, conflicts_with_all = ["study", "reach", "params"])]
+    pub posterior: Option<PathBuf>,
+    /// Posterior draws to run, each a whole campaign [default: 8; at most 32].
+    #[arg(long, allow_hyphen_values = true)]
+    pub posterior_draws: Option<usize>,
     /// Run past the caps that keep a run within about an hour of CPU (the message gives
     /// the estimate).
     #[arg(long)]
@@ -99,6 +107,8 @@ impl From<Args> for CampaignCommandOptions {
             fast_elastic: a.fast_elastic,
             mid_rate: a.mid_rate,
             cluster: a.cluster.into(),
+            posterior: a.posterior,
+            posterior_draws: a.posterior_draws,
             yes: a.yes,
         }
     }

@@ -56,6 +56,19 @@ pub fn criterion_svg(
     kind: CriterionKind,
     name: &str,
 ) -> Result<String> {
+    criterion_svg_with_band(table, fits, kind, name, None)
+}
+
+/// As [`criterion_svg`], with a band of σ1 per row (low, high; NaN: none at that row),
+/// e.g. a posterior's 5–95 % range: per σ3 level shaded between the two edges, each edge
+/// dashed in the level's colour.
+pub fn criterion_svg_with_band(
+    table: &StressTable,
+    fits: &FitSet,
+    kind: CriterionKind,
+    name: &str,
+    band: Option<&[(f64, f64)]>,
+) -> Result<String> {
     let (levels, level_of) = table.level_of_rows();
     let direct = fits.get(kind, FitMode::Direct);
     let paper = fits.get(kind, FitMode::Paper);
@@ -106,12 +119,19 @@ pub fn criterion_svg(
         .iter()
         .flat_map(|c| c.2.iter().filter(|p| !p.2).map(|p| p.1))
         .collect();
-    let y_lo = cy.iter().copied().fold(s1_min, f64::min);
+    let banded: Vec<f64> = band
+        .into_iter()
+        .flatten()
+        .flat_map(|b| [b.0, b.1])
+        .filter(|v| v.is_finite())
+        .collect();
+    let y_lo = cy.iter().chain(&banded).copied().fold(s1_min, f64::min);
     let y_hi = cy
         .iter()
         .copied()
         .fold(s1_max, f64::max)
-        .min(s1_max + 1.0 * (s1_max - s1_min).max(1.0));
+        .min(s1_max + 1.0 * (s1_max - s1_min).max(1.0))
+        .max(banded.iter().copied().fold(f64::NEG_INFINITY, f64::max));
     let pad_y = 0.05 * (y_hi - y_lo).max(1e-3);
     let pad_x = 0.05 * (s2_max - s2_min).max(1e-3);
     let mut svg = String::new();
@@ -146,6 +166,43 @@ pub fn criterion_svg(
             .map_err(err)?;
         let x_range = (s2_min - pad_x, s2_max + pad_x);
         let y_range = (y_lo - pad_y, y_hi + pad_y);
+        if let Some(band) = band {
+            for l in 0..levels.len() {
+                let c = colour(l);
+                let mut pts: Vec<(f64, f64, f64)> = table
+                    .rows
+                    .iter()
+                    .zip(&level_of)
+                    .zip(band)
+                    .filter(|((_, &k), b)| k == l && b.0.is_finite() && b.1.is_finite())
+                    .map(|((r, _), b)| (r.sigma2_mpa, b.0, b.1))
+                    .collect();
+                pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+                let lo: Vec<(f64, f64)> = pts.iter().map(|p| (p.0, p.1)).collect();
+                let hi: Vec<(f64, f64)> = pts.iter().map(|p| (p.0, p.2)).collect();
+                if pts.len() > 1 {
+                    let ring: Vec<(f64, f64)> = lo.iter().chain(hi.iter().rev()).copied().collect();
+                    chart
+                        .draw_series(std::iter::once(Polygon::new(ring, c.mix(0.15).filled())))
+                        .map_err(err)?;
+                    for edge in [lo, hi] {
+                        chart
+                            .draw_series(DashedLineSeries::new(edge, 4, 3, c.stroke_width(1)))
+                            .map_err(err)?;
+                    }
+                } else {
+                    // one state at this level: the band as a bar
+                    for p in &pts {
+                        chart
+                            .draw_series(std::iter::once(PathElement::new(
+                                vec![(p.0, p.1), (p.0, p.2)],
+                                c.stroke_width(3),
+                            )))
+                            .map_err(err)?;
+                    }
+                }
+            }
+        }
         for (l, solid, pts) in &curves {
             let c = colour(*l);
             let inside = runs(pts)
@@ -214,6 +271,15 @@ pub fn criterion_svg(
                         4,
                         BLACK.mix(0.7),
                     )
+                });
+        }
+        if band.is_some() {
+            chart
+                .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
+                .map_err(err)?
+                .label("posterior 5–95 % band")
+                .legend(|(x, y)| {
+                    Rectangle::new([(x, y - 5), (x + 20, y + 5)], BLACK.mix(0.15).filled())
                 });
         }
         chart

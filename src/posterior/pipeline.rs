@@ -70,6 +70,8 @@ pub struct Verified {
 
 /// Everything the run found.
 pub struct Posterior {
+    /// The calibrated point the knobs move (every other field of a draw is this one's).
+    pub base: MicroParams,
     pub axes: Vec<Axis>,
     pub lab: Vec<LabObs>,
     pub n_seeds: usize,
@@ -307,6 +309,7 @@ pub fn run(
         }
     }
     Ok(Posterior {
+        base: base.clone(),
         axes,
         lab,
         n_seeds,

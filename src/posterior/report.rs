@@ -1,6 +1,6 @@
 //! The posterior's files: samples.csv (draws with their weights), posterior.json (summary,
-//! emulator checks, design, verification), corner.svg and README.md, whose prose is
-//! computed from the numbers.
+//! emulator checks, design, verification, the base params the knobs move), corner.svg and
+//! README.md, whose prose is computed from the numbers.
 
 use std::fmt::Write;
 use std::path::Path;
@@ -206,6 +206,8 @@ pub fn write(dir: &Path, p: &Posterior, sum: &Summary, run: &RunInfo) -> Result<
             "summary": sum,
             "settings": p.settings,
             "axes": p.axes,
+            // the draws' other fields, so `campaign --posterior` needs no second file
+            "base_params": p.base,
             "lab": p.lab,
             "model_var_of_mean": p.model_var,
             "emulator_loo": p.loo,
