@@ -601,7 +601,11 @@ pub fn section_md(post: &PosteriorDraws, pc: &PosteriorCampaign, point: &Campaig
                     "deg" => "°".into(),
                     u => format!(" {u}"),
                 };
-                format!("{} = {}{unit}", p.name, sp(&p.spread))
+                format!(
+                    "{} = {}{unit}",
+                    crate::criteria::symbol(&p.name),
+                    sp(&p.spread)
+                )
             })
             .collect();
         let _ = writeln!(

@@ -69,18 +69,23 @@ impl QuotedParam {
     }
 }
 
+/// The symbol a quoted parameter is written with (φ for `phi`, σc for `sigma_c`, …).
+pub fn symbol(name: &str) -> &str {
+    match name {
+        "phi" => "φ",
+        "sigma_c" => "σc",
+        "alpha" => "α",
+        "beta" => "β",
+        "eta" => "η",
+        other => other,
+    }
+}
+
 /// "c = 1.97 MPa, φ = 20.38°"-style text of quoted parameters.
 pub fn format_params(p: &[QuotedParam]) -> String {
     p.iter()
         .map(|q| {
-            let name = match q.name.as_str() {
-                "phi" => "φ",
-                "sigma_c" => "σc",
-                "alpha" => "α",
-                "beta" => "β",
-                "eta" => "η",
-                other => other,
-            };
+            let name = symbol(&q.name);
             match q.unit.as_str() {
                 "" => format!("{name} = {:.4}", q.value),
                 "deg" => format!("{name} = {:.2}°", q.value),
