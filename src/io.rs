@@ -29,7 +29,7 @@ fn write_listed(path: &Path, bytes: &[u8]) -> Result<()> {
     if let Some(dir) = dir {
         fs::create_dir_all(dir).with_context(|| format!("creating folder {}", dir.display()))?;
     }
-    crate::manifest::claim(path)?;
+    crate::manifest::claim(path, bytes)?;
     let name = path
         .file_name()
         .with_context(|| format!("{} has no file name", path.display()))?;
@@ -55,6 +55,17 @@ fn write_listed(path: &Path, bytes: &[u8]) -> Result<()> {
     fs::rename(&tmp, path)
         .with_context(|| format!("renaming {} to {}", tmp.display(), path.display()))?;
     Ok(())
+}
+
+/// FNV-1a 64-bit: a cheap checksum that catches truncated or damaged files (snapshots) and
+/// files edited since rockfit wrote them (manifests).
+pub fn fnv1a64(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in bytes {
+        h ^= b as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
 }
 
 /// The one rule for counts such as `--seeds` and `--threads` in every command: at least 1

@@ -97,6 +97,8 @@ fn bench_refuses_bad_inputs() {
             "--time-to-solution: `8` is listed twice",
             1,
         ),
+        // no cap to lift: bench sizes are refused or run, never asked about
+        o("yes", "bench --yes", "unexpected argument '--yes'", 2),
     ];
     run_cases("bench", &cases);
 }

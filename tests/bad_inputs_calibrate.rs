@@ -5,6 +5,7 @@ mod bad_inputs_support;
 use bad_inputs_support::{run_cases, Case};
 
 const GOOD: &str = "test_type,id,sigma3_mpa,sigma1_mpa,value\nucs,U1,0,5.2,\nproperty,youngs_modulus_gpa,,,1.0\nproperty,poisson_ratio,,,0.2\n";
+const GAA: &str = include_str!("../lab_data/gaa.csv");
 const CAL: &str = "calibrate --lab rock.csv --out out --resolution 6";
 
 /// A lab file `rock.csv` with `body`.
@@ -88,6 +89,27 @@ fn calibrate_refuses_bad_inputs() {
             code: 1,
         },
         start("start_provenance_resolution", "{\"provenance\": {\"resolution\": 1000, \"disc_resolution\": 15, \"radius_ratio\": 1.66, \"genesis_version\": 5, \"cube_side_m\": 0.16, \"disc_diameter_m\": 0.05, \"seeds\": [1], \"written_by\": \"x\"}}", "start.json: provenance.resolution 1000"),
+        // the calibration's run size: every stage at its iteration limit (issue 41)
+        opt("max_iters_without_yes", "calibrate --lab rock.csv --out out --resolution 6 --max-iters 1000", "--max-iters 1000, --polish-iters 2, --seeds 3, --resolution 6: up to", 1),
+        Case {
+            name: "polish_iters_without_yes",
+            args: "calibrate --lab gaa.csv --out out --resolution 6 --polish-iters 10000",
+            files: vec![("gaa.csv", GAA)],
+            needle: "--polish-iters 10000, --seeds 3, --resolution 6: up to",
+            code: 1,
+        },
+        opt("resolution_without_yes", "calibrate --lab rock.csv --out out --resolution 20", "pass --yes to run it anyway", 1),
+        Case {
+            name: "edited_params_json",
+            args: CAL,
+            files: vec![
+                ("rock.csv", GOOD),
+                ("out/params.json", "{\"friction\": 0.9}\n"),
+                ("out/.rockfit-manifest.jsonl", "{\"file\":\"params.json\",\"command\":\"cargo run --release -- calibrate\",\"fnv1a64\":\"0123456789abcdef\"}\n"),
+            ],
+            needle: "out/params.json: changed since rockfit wrote it",
+            code: 1,
+        },
     ];
     run_cases("calibrate", &cases);
 }

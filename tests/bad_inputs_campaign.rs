@@ -172,6 +172,43 @@ fn campaign_refuses_bad_inputs() {
             needle: "`settings` names: `a` is listed twice",
             code: 1,
         },
+        // run sizes of studies and reach specs, --yes where no estimate applies, edited
+        // outputs (issue 41)
+        study(
+            "study_hours_without_yes",
+            r#"{"name": "f", "vary": "friction", "values": [0.2, 0.4, 0.6, 0.8, 1.0], "tests": [{"kind": "ucs"}], "seeds": 20, "resolution": 30}"#,
+            "st.json: 5 values × 1 tests × 20 seeds: 100 virtual tests at L/Dmin 30 would take about 2 h 00 min of CPU time",
+        ),
+        study(
+            "study_resolutions_without_yes",
+            r#"{"name": "r", "vary": "resolution", "values": [10, 40, 60], "tests": [{"kind": "ucs"}], "seeds": 3}"#,
+            "9 virtual tests at L/Dmin 10–60",
+        ),
+        study(
+            "study_billion_seeds",
+            r#"{"name": "f", "vary": "friction", "values": [0.2], "tests": [{"kind": "ucs"}], "seeds": 1000000000, "resolution": 6}"#,
+            "1000000000 virtual tests at L/Dmin 6",
+        ),
+        Case {
+            name: "reach_hours_without_yes",
+            args: "campaign --params table4 --reach r.json --out out",
+            files: vec![("r.json", r#"{"name": "r", "settings": [{"name": "a", "extension": "base"}], "resolutions": [30], "seeds": 20, "confining_mpa": [1, 2]}"#)],
+            needle: "r.json: 1 settings × their resolutions × 4 tests × 20 seeds: 80 virtual tests at L/Dmin 30",
+            code: 1,
+        },
+        opt("yes_emit_slurm", "campaign --params table4 --schedule s.json --out out --emit-slurm sl --yes", "--yes does not apply to the cluster options", 1),
+        opt("yes_task", "campaign --params table4 --schedule s.json --out out --task 0 --yes", "--yes does not apply to the cluster options", 1),
+        Case {
+            name: "edited_strengths",
+            args: C,
+            files: vec![
+                ("s.json", SCHED),
+                ("out/strengths.csv", "state,peak\nmy edit\n"),
+                ("out/.rockfit-manifest.jsonl", "{\"file\":\"strengths.csv\",\"command\":\"cargo run --release -- campaign\",\"fnv1a64\":\"0123456789abcdef\"}\n"),
+            ],
+            needle: "out/strengths.csv: changed since rockfit wrote it",
+            code: 1,
+        },
     ];
     let _ = C;
     run_cases("campaign", &cases);

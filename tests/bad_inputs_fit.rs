@@ -223,6 +223,9 @@ fn fit_and_stability_refuse_bad_inputs() {
             needle: "out/stability.json: a file that rockfit did not write",
             code: 1,
         },
+        // no cap to lift: fit and stability sizes are refused or run, never asked about
+        opt("fit_yes", "fit t.csv --out out --yes", "unexpected argument '--yes'", 2),
+        opt("stability_yes", "stability t.csv --out out --yes", "unexpected argument '--yes'", 2),
     ];
     run_cases("fit", &cases);
 }

@@ -148,37 +148,21 @@ fn previous_run(out: &std::path::Path, cal: &super::driver::Calibration) -> Opti
     same.then(|| serde_json::from_value(v.get("run")?.clone()).ok())?
 }
 
-/// Run `rockfit calibrate`.
-pub fn run(args: &CalibrateOptions) -> Result<()> {
-    run_calibration(args, true).map(|_| ())
+/// What a calibration of these options works on, read and checked before anything is
+/// written.
+struct Setup {
+    lab: crate::measured::LabData,
+    mac: MacroProps,
+    targets: Targets,
+    out: PathBuf,
+    dem: DemLab,
+    cfg: DriverConfig,
 }
 
-/// Calibrate into the output folder (report written, checkpointed, resumable); returns the
-/// calibration and the run that computed it (its wall time). `print`: the table on stdout,
-/// as the command does.
-pub fn run_calibration(
-    args: &CalibrateOptions,
-    print: bool,
-) -> Result<(super::driver::Calibration, RunInfo)> {
-    let args = args.clone();
-    let t0 = Instant::now();
-    validate(&args)?;
+fn setup(args: &CalibrateOptions) -> Result<Setup> {
+    validate(args)?;
     let lab = read_checked(&args.lab, args.checks)?;
     let mac = MacroProps::from_lab(&lab);
-    eprintln!(
-        "lab {} ({}):\n{}",
-        lab.name,
-        args.lab.display(),
-        mac.summary()
-    );
-    for c in mac.tensile_mismatches() {
-        eprintln!(
-            "warning: {}: reported σt {:.3} MPa differs from 2P/(πDt) = {:.3} MPa; using the recomputed value",
-            c.id,
-            c.reported_mpa.unwrap(),
-            c.recomputed_mpa
-        );
-    }
     let targets = Targets::from_macro(&mac).with_context(|| format!("{}", args.lab.display()))?;
     let out = args
         .out
@@ -217,6 +201,109 @@ pub fn run_calibration(
     if let Some(r) = args.strain_per_step {
         dem.options.strain_per_step = Some(r);
     }
+    let cfg = DriverConfig {
+        start,
+        rel_tol: args.tolerance,
+        max_iters: args.max_iters,
+        polish_iters: args.polish_iters,
+        friction_all_confinements: args.friction_all_confinements,
+        model,
+        ..DriverConfig::default()
+    };
+    Ok(Setup {
+        lab,
+        mac,
+        targets,
+        out,
+        dem,
+        cfg,
+    })
+}
+
+/// The options that set a calibration's size, as the run-size cap names them.
+fn size_options(a: &CalibrateOptions) -> String {
+    format!(
+        "--max-iters {}, --polish-iters {}, --seeds {}, --resolution {}",
+        a.max_iters, a.polish_iters, a.seeds, a.resolution
+    )
+}
+
+/// The most a calibration of `plan` on `seeds` seeds at `dem`'s resolutions costs
+/// (`Plan::max_tests`): its virtual tests, their CPU seconds, and where they run.
+pub fn max_cost(plan: &super::plan::Plan, seeds: usize, dem: &DemLab) -> (u64, f64, String) {
+    use crate::virtual_lab::cost::test_cpu_s;
+    let n = plan.max_tests().times(seeds as u64);
+    let cpu_s = n.cube as f64 * test_cpu_s(dem.resolution())
+        + n.disc as f64 * test_cpu_s(dem.disc_resolution);
+    let at = if n.disc == 0 {
+        format!("L/Dmin {}", dem.resolution())
+    } else {
+        format!(
+            "L/Dmin {} (discs {})",
+            dem.resolution(),
+            dem.disc_resolution
+        )
+    };
+    (n.total(), cpu_s, at)
+}
+
+/// The most CPU time a calibration with these options can take (`max_cost`), its lab file
+/// read; what the diagnosis sums over its candidates before it calibrates them.
+pub fn max_cpu_s(args: &CalibrateOptions) -> Result<(u64, f64)> {
+    let s = setup(args)?;
+    let (n, cpu_s, _) = max_cost(
+        &super::driver::plan(&s.targets, &s.cfg)?,
+        args.seeds,
+        &s.dem,
+    );
+    Ok((n, cpu_s))
+}
+
+/// Run `rockfit calibrate`.
+pub fn run(args: &CalibrateOptions) -> Result<()> {
+    run_calibration(args, true).map(|_| ())
+}
+
+/// Calibrate into the output folder (report written, checkpointed, resumable); returns the
+/// calibration and the run that computed it (its wall time). `print`: the table on stdout,
+/// as the command does.
+pub fn run_calibration(
+    args: &CalibrateOptions,
+    print: bool,
+) -> Result<(super::driver::Calibration, RunInfo)> {
+    let args = args.clone();
+    let t0 = Instant::now();
+    // --fresh starts over: report files edited since rockfit wrote them are replaced too
+    crate::manifest::set_replace_edited(args.fresh);
+    let Setup {
+        lab,
+        mac,
+        targets,
+        out,
+        dem,
+        cfg,
+    } = setup(&args)?;
+    eprintln!(
+        "lab {} ({}):\n{}",
+        lab.name,
+        args.lab.display(),
+        mac.summary()
+    );
+    for c in mac.tensile_mismatches() {
+        eprintln!(
+            "warning: {}: reported σt {:.3} MPa differs from 2P/(πDt) = {:.3} MPa; using the recomputed value",
+            c.id,
+            c.reported_mpa.unwrap(),
+            c.recomputed_mpa
+        );
+    }
+    let (tests, cpu_s, at) = max_cost(&super::driver::plan(&targets, &cfg)?, args.seeds, &dem);
+    crate::virtual_lab::cost::check_estimate(
+        &size_options(&args),
+        &format!("up to {tests} virtual tests at {at}, every stage at its iteration limit,"),
+        cpu_s,
+        args.yes,
+    )?;
     crate::io::check_out_files(&out, super::report::REPORT_FILES)?;
     // Held to the end: a second calibration of this folder waits, then resumes from
     // everything this one stored instead of computing it again.
@@ -228,15 +315,6 @@ pub fn run_calibration(
     let mut eval = Evaluator::new(&dem, &store, seeds.clone());
     eval.add_observer(&history);
     eval.max_computed = args.max_runs;
-    let cfg = DriverConfig {
-        start,
-        rel_tol: args.tolerance,
-        max_iters: args.max_iters,
-        polish_iters: args.polish_iters,
-        friction_all_confinements: args.friction_all_confinements,
-        model,
-        ..DriverConfig::default()
-    };
     let pool = crate::io::thread_pool(args.threads)?;
     let threads = pool.current_num_threads();
     let cal = pool.install(|| calibrate(&eval, &targets, &cfg))?;
@@ -286,4 +364,65 @@ pub fn run_calibration(
         println!("wrote {}", out.display());
     }
     Ok((cal, run))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::calibrate::Model;
+    use crate::virtual_lab::cost::MAX_CPU_S_WITHOUT_YES;
+
+    fn bound(lab: &str, model: Option<Model>, a: impl Fn(&mut CalibrateOptions)) -> (u64, f64) {
+        let mut o = CalibrateOptions {
+            lab: PathBuf::from(lab),
+            model,
+            ..Default::default()
+        };
+        a(&mut o);
+        let (n, s) = max_cpu_s(&o).unwrap();
+        eprintln!("{lab} {model:?}: at most {n} tests, {s:.0} CPU s");
+        (n, s)
+    }
+
+    #[test]
+    fn the_committed_calibrations_run_without_yes_and_a_huge_one_asks() {
+        // the README's calibrate commands and the diagnoses' candidate refits (L/Dmin 10,
+        // 3 seeds); those past the cap carry --yes in their report's command
+        let gaa = bound("lab_data/gaa.csv", None, |_| {}).1;
+        let ldb = bound("lab_data/ldb_granite.csv", None, |_| {}).1;
+        let slit = bound(
+            "lab_data/ldb_granite.csv",
+            Some(Model::SlitFlatJoint),
+            |_| {},
+        )
+        .1;
+        let gaa_diagnosis = bound("lab_data/gaa.csv", Some(Model::FlatJoint), |_| {}).1;
+        let ldb_diagnosis: f64 = [Model::FlatJoint, Model::RollingResistance]
+            .map(|m| bound("lab_data/ldb_granite.csv", Some(m), |_| {}).1)
+            .iter()
+            .sum();
+        // docs/calibrate.md: "close to the previous default"
+        let docs = bound("lab_data/gaa.csv", None, |o| {
+            o.polish_iters = 4;
+            o.friction_all_confinements = true;
+        })
+        .1;
+        eprintln!("gaa {gaa:.0}, ldb {ldb:.0}, slit {slit:.0}, gaa diagnosis {gaa_diagnosis:.0}, ldb diagnosis {ldb_diagnosis:.0}, docs {docs:.0} CPU s");
+        for s in [gaa, ldb, gaa_diagnosis, docs] {
+            assert!(s <= MAX_CPU_S_WITHOUT_YES, "{s} CPU s");
+        }
+        // reports/calibration/ldb_granite_slit_flat_joint (57 min 49 s on 2 threads) and
+        // reports/diagnosis/ldb_granite (30 min 53 s): their commands carry --yes
+        for s in [slit, ldb_diagnosis] {
+            assert!(s > MAX_CPU_S_WITHOUT_YES, "{s} CPU s");
+        }
+        let (n10, s10) = bound("lab_data/gaa.csv", None, |_| {});
+        let (n, s) = bound("lab_data/gaa.csv", None, |o| o.max_iters = 1000);
+        assert!(n > 10 * n10 && s > MAX_CPU_S_WITHOUT_YES, "{n} {s}");
+        let (_, s) = bound("lab_data/gaa.csv", None, |o| o.polish_iters = 1000);
+        assert!(s > MAX_CPU_S_WITHOUT_YES, "{s}");
+        // the bound grows with the cube's resolution as (L/Dmin)^4
+        let (_, s20) = bound("lab_data/gaa.csv", None, |o| o.resolution = 20.0);
+        assert!(s20 > 5.0 * s10, "{s10} {s20}");
+    }
 }

@@ -232,10 +232,16 @@ impl argmin::core::CostFunction for SimplexRef<'_, '_> {
     }
 }
 
-/// Run the Yang et al. sequence and the polish (`Plan::yang`).
-pub fn calibrate(eval: &Evaluator, targets: &Targets, cfg: &DriverConfig) -> Result<Calibration> {
+/// The plan `calibrate` runs: the Yang et al. sequence, adapted to the model family.
+pub fn plan(targets: &Targets, cfg: &DriverConfig) -> Result<Plan> {
     let mut plan = Plan::yang(targets, cfg);
     cfg.model.adapt(&mut plan, targets, cfg)?;
+    Ok(plan)
+}
+
+/// Run the Yang et al. sequence and the polish (`Plan::yang`).
+pub fn calibrate(eval: &Evaluator, targets: &Targets, cfg: &DriverConfig) -> Result<Calibration> {
+    let plan = plan(targets, cfg)?;
     let mut cal = run_plan(eval, targets, &plan, &cfg.start)?;
     cal.family = cfg.model;
     Ok(cal)

@@ -255,3 +255,86 @@ impl Plan {
         Ok(())
     }
 }
+
+/// Virtual tests on cubes and on discs (Brazilian), which run at their own resolutions.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TestCount {
+    pub cube: u64,
+    pub disc: u64,
+}
+
+impl TestCount {
+    fn of(tests: &[VirtualTest]) -> TestCount {
+        let disc = tests
+            .iter()
+            .filter(|t| matches!(t, VirtualTest::Test(s) if s.needs_disc()))
+            .count() as u64;
+        TestCount {
+            cube: tests.len() as u64 - disc,
+            disc,
+        }
+    }
+    pub fn times(self, k: u64) -> TestCount {
+        TestCount {
+            cube: self.cube.saturating_mul(k),
+            disc: self.disc.saturating_mul(k),
+        }
+    }
+    fn plus(self, o: TestCount) -> TestCount {
+        TestCount {
+            cube: self.cube.saturating_add(o.cube),
+            disc: self.disc.saturating_add(o.disc),
+        }
+    }
+    pub fn total(self) -> u64 {
+        self.cube.saturating_add(self.disc)
+    }
+}
+
+impl Plan {
+    /// At most how many virtual tests, per seed, `driver::run_plan` runs: a 1-D stage at
+    /// most 7 bracketing probes, the root finder's two ends and `max_iters` iterations; every
+    /// pass, round and check at its limit; the simplex its start and at most knobs + 2
+    /// evaluations an iteration (a shrink). A bound (a stage usually stops after 3–5 probes),
+    /// so a run that asks for `--yes` cannot outlast it.
+    pub fn max_tests(&self) -> TestCount {
+        let solve = |s: &Stage| TestCount::of(&s.tests).times(self.max_iters.saturating_add(7 + 2));
+        let sum = |v: &[Stage], f: &dyn Fn(&Stage) -> TestCount| {
+            v.iter().fold(TestCount::default(), |a, s| a.plus(f(s)))
+        };
+        let elastic_hold = sum(&self.elastic, &|s| TestCount::of(&s.tests));
+        let first = self
+            .elastic
+            .first()
+            .map_or(TestCount::default(), |s| TestCount::of(&s.tests));
+        let elastic = sum(&self.elastic, &solve)
+            .plus(first)
+            .times(self.max_elastic_rounds.max(1) as u64);
+        let mut pass = elastic
+            .plus(solve(&self.strength))
+            .plus(sum(&self.pass_extra, &solve))
+            .plus(elastic_hold);
+        if let Some(f) = &self.friction {
+            pass = pass
+                .plus(solve(f))
+                .plus(TestCount::of(&self.strength.tests))
+                .plus(solve(&self.strength));
+        }
+        let closing = elastic.plus(solve(&self.strength)).plus(elastic_hold);
+        let check = TestCount::of(&self.check_tests);
+        let mut n = pass
+            .times(self.max_passes.max(1) as u64)
+            .plus(closing)
+            .plus(sum(&self.extra, &solve))
+            .plus(check);
+        if let Some(p) = &self.polish {
+            let k = p.simplex.knobs.len() as u64;
+            let evals = (k + 1).saturating_add(p.simplex.iters.saturating_mul(k + 2));
+            n = n
+                .plus(sum(&p.stages, &solve).times(p.rounds as u64))
+                .plus(TestCount::of(&p.simplex.tests).times(evals))
+                .plus(check);
+        }
+        n
+    }
+}

@@ -208,6 +208,9 @@ pub fn validate(a: &CampaignCommandOptions) -> Result<()> {
             }
         }
     }
+    if a.yes && a.cluster.active() {
+        bail!("--yes does not apply to the cluster options (--emit-slurm, --task, --collect, --list-missing): nothing runs on this machine past the run-size cap (a task is one test, a collect reads the cluster's records)");
+    }
     Ok(())
 }
 
@@ -270,6 +273,15 @@ fn run_inner(args: &CampaignCommandOptions, threads: usize) -> Result<()> {
     let command = crate::io::regenerate_command();
     if let Some(path) = &args.reach {
         let spec = super::reach::ReachSpec::read(path)?;
+        let groups = super::reach::reach_test_groups(&spec);
+        let what = format!(
+            "{}: {} settings × their resolutions × {} tests × {} seeds",
+            path.display(),
+            spec.settings.len(),
+            2 + spec.confining_mpa.len(),
+            spec.seeds
+        );
+        crate::virtual_lab::cost::check_tests(&what, &groups, args.yes)?;
         let r = super::reach::run_and_report(
             &spec,
             &params,
@@ -294,6 +306,17 @@ fn run_inner(args: &CampaignCommandOptions, threads: usize) -> Result<()> {
         let tasks = |r: &RunnerOptions| slurm::study_tasks(&spec, &params, resolution, r);
         if slurm::intercept(&args.cluster, tasks, &mut runner, &args.out)? {
             return Ok(());
+        }
+        if !runner.stored_only {
+            let groups = super::sweeps::study_test_groups(&spec, &params, resolution)?;
+            let what = format!(
+                "{}: {} values × {} tests × {} seeds",
+                study.display(),
+                spec.values.len(),
+                spec.tests.len(),
+                spec.seeds
+            );
+            crate::virtual_lab::cost::check_tests(&what, &groups, args.yes)?;
         }
         // Task and collect modes take no folder lock: array tasks run concurrently.
         let _lock = crate::lock::FolderLock::acquire(&args.out, crate::lock::Wait::Yes)?;
@@ -369,7 +392,10 @@ fn run_inner(args: &CampaignCommandOptions, threads: usize) -> Result<()> {
         n / copts.seeds,
         copts.seeds
     );
-    crate::virtual_lab::cost::check_run_size(&what, n, copts.resolution, args.yes)?;
+    // a collect computes nothing: its tests are the cluster's
+    if !copts.runner.stored_only {
+        crate::virtual_lab::cost::check_run_size(&what, n, copts.resolution, args.yes)?;
+    }
     eprintln!(
         "campaign {}: {} tests at L/Dmin = {} on {threads} threads",
         schedule.name, n, copts.resolution

@@ -198,21 +198,45 @@ fn mohr_coulomb(label: &str, pts: &[(f64, f64)]) -> (f64, f64) {
     (q("c"), q("phi"))
 }
 
-/// Run every setting × resolution × test × seed through the checkpointed runner.
-pub fn run_reach(
-    spec: &ReachSpec,
-    base: &MicroParams,
-    runner: &RunnerOptions,
-) -> Result<(Vec<ReachRow>, RunCounts, Vec<String>)> {
-    spec.validate(base)
-        .map_err(|e| anyhow!("reach {}: {e}", spec.name))?;
-    let seeds: Vec<u64> = (0..spec.seeds).map(|k| spec.seed_base + k).collect();
+/// The tests of every (setting, resolution): UCS, Brazilian, then each confinement.
+fn reach_tests(spec: &ReachSpec) -> Vec<TestSpec> {
     let mut tests = vec![TestSpec::Ucs, TestSpec::Brazilian];
     tests.extend(
         spec.confining_mpa
             .iter()
             .map(|&c| TestSpec::triaxial_mpa(c)),
     );
+    tests
+}
+
+/// The tests `run_reach` runs, as (count, L/Dmin) per setting and resolution, for the
+/// run-size cap: counted, not built, so a spec of a billion seeds is priced, not allocated.
+pub fn reach_test_groups(spec: &ReachSpec) -> Vec<(u64, f64)> {
+    let tests = reach_tests(spec);
+    let discs = tests.iter().filter(|t| t.needs_disc()).count() as u64;
+    let cubes = tests.len() as u64 - discs;
+    spec.settings
+        .iter()
+        .flat_map(|s| s.resolutions(spec))
+        .flat_map(|&res| {
+            [
+                (cubes.saturating_mul(spec.seeds), res),
+                (
+                    discs.saturating_mul(spec.seeds),
+                    res.max(crate::virtual_lab::spec::MIN_DISC_RESOLUTION),
+                ),
+            ]
+        })
+        .collect()
+}
+
+/// The jobs of a reach spec (setting by setting, resolution, test, seed) and each
+/// setting's mean bond tensile strength σ̄c, MPa.
+fn reach_jobs(spec: &ReachSpec, base: &MicroParams) -> Result<(Vec<Job>, Vec<f64>)> {
+    spec.validate(base)
+        .map_err(|e| anyhow!("reach {}: {e}", spec.name))?;
+    let seeds: Vec<u64> = (0..spec.seeds).map(|k| spec.seed_base + k).collect();
+    let tests = reach_tests(spec);
     let mut jobs = Vec::new();
     let mut sigma_c_mpa = Vec::new();
     for (is, s) in spec.settings.iter().enumerate() {
@@ -243,6 +267,18 @@ pub fn run_reach(
             }
         }
     }
+    Ok((jobs, sigma_c_mpa))
+}
+
+/// Run every setting × resolution × test × seed through the checkpointed runner.
+pub fn run_reach(
+    spec: &ReachSpec,
+    base: &MicroParams,
+    runner: &RunnerOptions,
+) -> Result<(Vec<ReachRow>, RunCounts, Vec<String>)> {
+    let (jobs, sigma_c_mpa) = reach_jobs(spec, base)?;
+    let nt = reach_tests(spec).len();
+    let ns = spec.seeds as usize;
     // A test that fails (e.g. a disc whose genesis servo does not settle) is reported and
     // left out of its row's statistics; the others still count.
     let (results, counts) = run_jobs_soft(&jobs, runner)?;
@@ -258,7 +294,6 @@ pub fn run_reach(
             }
         })
         .collect();
-    let (nt, ns) = (tests.len(), seeds.len());
     let mut rows = Vec::new();
     let mut k = 0;
     for (is, s) in spec.settings.iter().enumerate() {

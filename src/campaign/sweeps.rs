@@ -270,6 +270,21 @@ pub(crate) fn study_jobs(
     Ok((jobs, meta))
 }
 
+/// The tests `study_jobs` makes, as (count, L/Dmin) per value, for the run-size cap:
+/// counted, not built, so a spec of a billion seeds is priced, not allocated.
+pub(crate) fn study_test_groups(
+    spec: &StudySpec,
+    base: &MicroParams,
+    resolution: Option<f64>,
+) -> Result<Vec<(u64, f64)>> {
+    let res0 = resolution.or(spec.resolution).unwrap_or(DEFAULT_RESOLUTION);
+    let per_value = (spec.tests.len() as u64).saturating_mul(spec.seeds);
+    spec.values
+        .iter()
+        .map(|v| Ok((per_value, spec.apply(base, v, res0)?.1)))
+        .collect()
+}
+
 /// Run a study: every value × test × seed through the checkpointed runner.
 pub fn run_study(
     spec: &StudySpec,

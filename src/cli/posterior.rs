@@ -62,6 +62,10 @@ pub struct Args {
     /// Sample cache folder (packed geometries).
     #[arg(long, default_value = "cache/samples")]
     pub sample_cache: PathBuf,
+    /// Run past the cap that keeps a run within about an hour of CPU (the message gives
+    /// the estimate).
+    #[arg(long)]
+    pub yes: bool,
     #[command(flatten)]
     pub checks: super::LabChecksArgs,
 }
@@ -90,6 +94,7 @@ impl Args {
             threads: self.threads,
             sample_cache: self.sample_cache.clone(),
             fresh: self.fresh,
+            yes: self.yes,
             checks: self.checks.into(),
         }
     }

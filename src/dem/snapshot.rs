@@ -9,6 +9,7 @@ use anyhow::{bail, Context, Result};
 use serde::{de::DeserializeOwned, Serialize};
 
 use super::World;
+use crate::io::fnv1a64;
 
 /// First bytes of every snapshot file.
 pub const MAGIC: [u8; 8] = *b"RFSNAP\r\n";
@@ -23,16 +24,6 @@ pub const KIND_WORLD: &str = "rockfit::dem::World";
 const KIND_LEN: usize = 32;
 /// magic (8) + version (4) + kind (32) + payload length (8) + FNV-1a 64 checksum (8).
 pub const HEADER_LEN: usize = 8 + 4 + KIND_LEN + 8 + 8;
-
-/// FNV-1a 64-bit: a cheap checksum that catches truncated or damaged files.
-fn fnv1a64(bytes: &[u8]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for &b in bytes {
-        h ^= b as u64;
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    h
-}
 
 /// Serialize `value` behind a header naming `kind` (at most 32 bytes).
 pub fn to_bytes<T: Serialize>(kind: &str, value: &T) -> Result<Vec<u8>> {

@@ -178,8 +178,8 @@ fn base_params(
         model: None,
         strain_per_step: None,
         allow_dynamic: false,
-        // the diagnosis held its seeds to the cap (or was told --yes)
-        yes: true,
+        // the calibration's own run-size cap, lifted by the diagnosis's --yes
+        yes: a.yes,
         threads: a.threads,
         fresh: false,
         sample_cache: a.sample_cache.clone(),
@@ -189,6 +189,56 @@ fn base_params(
     crate::calibrate::command::run(&cal)?;
     let p = out.join("base").join("params.json");
     Ok((MicroParams::read_file(&p)?, p))
+}
+
+/// Refuse, unless --yes, candidate calibrations estimated past the run-size cap (each
+/// calibration's bound, `calibrate::command::max_cpu_s`), before any of them starts:
+/// `--candidates` before the comparison, the nominated ones after it (`compared_in`: the
+/// comparison is checkpointed there, so the rerun with --yes resumes after it).
+fn check_candidates_size(
+    a: &DiagnoseOptions,
+    cands: &[select::Candidate],
+    setup: &RefitSetup,
+    compared_in: Option<&std::path::Path>,
+) -> Result<()> {
+    let mut ids = Vec::new();
+    let (mut tests, mut cpu_s) = (0u64, 0.0);
+    for cand in cands {
+        // one that cannot be set up (crack closure without curves) is not nominated, or
+        // its refit says why
+        let cost = select::calibrate_args(cand, setup)
+            .and_then(|c| crate::calibrate::command::max_cpu_s(&c).ok());
+        if let Some((k, s)) = cost {
+            tests = tests.saturating_add(k);
+            cpu_s += s;
+            ids.push(cand.id.clone());
+        }
+    }
+    if ids.is_empty() {
+        return Ok(());
+    }
+    let what = format!(
+        "{} candidate calibration(s) ({}; --candidates narrows them) at --max-iters {}, --polish-iters {}, --calibration-seeds {}, --resolution {}",
+        ids.len(),
+        ids.join(", "),
+        a.max_iters,
+        a.polish_iters,
+        setup.seeds,
+        setup.resolution
+    );
+    crate::virtual_lab::cost::check_estimate(
+        &what,
+        &format!("up to {tests} virtual tests, every stage at its iteration limit,"),
+        cpu_s,
+        a.yes,
+    )
+    .map_err(|e| match compared_in {
+        Some(out) => anyhow::anyhow!(
+            "{e} (the comparison is checkpointed in {}: the rerun resumes after it)",
+            out.display()
+        ),
+        None => e,
+    })
 }
 
 /// Run `rockfit diagnose`; returns the diagnosis (tests read it directly).
@@ -211,7 +261,6 @@ pub fn run_diagnosis(a: &DiagnoseOptions) -> Result<Diagnosis> {
     crate::io::check_out_files(&out, &["README.md", "diagnosis.json", "details.json"])?;
     // the inputs first: a refused --calibration leaves no empty output folder behind
     let (base, base_file) = base_params(a, &lab.name, &out)?;
-    std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
     let prov = base.provenance.as_ref();
     let resolution = a
         .resolution
@@ -231,6 +280,35 @@ pub fn run_diagnosis(a: &DiagnoseOptions) -> Result<Diagnosis> {
             / 1000.0
     };
     let dem = DemLab::new(cube_m, disc_m, resolution, Some(a.sample_cache.clone()));
+    let base_summary = base_file
+        .parent()
+        .and_then(|d| select::read_summary(d).map(|(cal, res)| (d.to_path_buf(), cal, res)));
+    let setup = RefitSetup {
+        lab: a.lab.clone(),
+        dir: out.join("candidates"),
+        resolution,
+        seeds: a
+            .calibration_seeds
+            .or(prov.map(|p| p.seeds.len().max(1)))
+            .unwrap_or(n_seeds),
+        first_seed: prov.and_then(|p| p.seeds.first().copied()).unwrap_or(1),
+        max_iters: a.max_iters,
+        polish_iters: a.polish_iters,
+        threads: a.threads,
+        sample_cache: a.sample_cache.clone(),
+        max_runs: a.max_runs,
+        checks,
+        base: base_summary,
+    };
+    // named candidates are known before the comparison: their cost is asked for first
+    if let (Some(only), None) = (&a.candidates, &a.slurm.emit_slurm) {
+        let named: Vec<select::Candidate> = select::catalogue(crate::calibrate::Model::of(&base))
+            .into_iter()
+            .filter(|c| only.contains(&c.id))
+            .collect();
+        check_candidates_size(a, &named, &setup, None)?;
+    }
+    std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
     let _lock = crate::lock::FolderLock::acquire(&out, crate::lock::Wait::Yes)?;
     let ckpt = out.join("checkpoint.json");
     let store = Store::resume(&ckpt, false)?;
@@ -250,12 +328,10 @@ pub fn run_diagnosis(a: &DiagnoseOptions) -> Result<Diagnosis> {
             let obs = observe(&view, &base_stats);
             phases.push(("compare".to_string(), t.elapsed().as_secs_f64()));
             let causes = name_causes(&obs, &base);
-            let base_summary = base_file.parent().and_then(|d| {
-                select::read_summary(d).map(|(cal, res)| (d.to_path_buf(), cal, res))
-            });
             // the calibration's own record of its limits, and what the parameters show where
             // it has none (a params file alone, or a summary older than the record)
-            let mut limits = base_summary
+            let mut limits = setup
+                .base
                 .as_ref()
                 .map_or(Vec::new(), |(_, cal, _)| cal.limits.clone());
             for l in select::limits_of_params(&base) {
@@ -277,23 +353,11 @@ pub fn run_diagnosis(a: &DiagnoseOptions) -> Result<Diagnosis> {
                     keep
                 });
             }
-            let setup = RefitSetup {
-                lab: a.lab.clone(),
-                dir: out.join("candidates"),
-                resolution,
-                seeds: a
-                    .calibration_seeds
-                    .or(prov.map(|p| p.seeds.len().max(1)))
-                    .unwrap_or(n_seeds),
-                first_seed: prov.and_then(|p| p.seeds.first().copied()).unwrap_or(1),
-                max_iters: a.max_iters,
-                polish_iters: a.polish_iters,
-                threads: a.threads,
-                sample_cache: a.sample_cache.clone(),
-                max_runs: a.max_runs,
-                checks,
-                base: base_summary,
-            };
+            if a.slurm.emit_slurm.is_none() {
+                let cands: Vec<select::Candidate> =
+                    noms.iter().map(|n| n.candidate.clone()).collect();
+                check_candidates_size(a, &cands, &setup, Some(&out))?;
+            }
             if let Some(dir) = &a.slurm.emit_slurm {
                 let jobs: Vec<(String, Vec<String>)> = noms
                     .iter()

@@ -36,6 +36,8 @@ pub struct Request {
     pub threads: Option<usize>,
     pub sample_cache: PathBuf,
     pub fresh: bool,
+    /// Run past the run-size cap (about an hour of CPU; the message gives the estimate).
+    pub yes: bool,
     pub checks: LabChecks,
 }
 
@@ -105,6 +107,63 @@ fn validate(r: &Request) -> Result<()> {
     Ok(())
 }
 
+/// CPU seconds of one emulator prediction per response and squared training point (the
+/// variance's triangular solve, about n² multiply-adds at 1 GFLOP/s): an operation count.
+const EMULATOR_S_PER_POINT2: f64 = 1e-9;
+/// The lab properties the emulators stand for (UCS, T, c, E).
+const RESPONSES: usize = 4;
+
+/// Refuse, unless --yes, a posterior estimated past the run-size cap: its DEM evaluations
+/// (the calibrated point, the design, the refinement and the verification, each of `tests`
+/// on every seed) and its samplings (walkers × steps emulator predictions, twice with a
+/// refinement).
+fn check_run_size(
+    r: &Request,
+    tests: &[crate::calibrate::VirtualTest],
+    dem: &DemLab,
+) -> Result<()> {
+    use crate::virtual_lab::cost::test_cpu_s;
+    let s = &r.settings;
+    let points = [s.design, s.refine, s.verify]
+        .iter()
+        .fold(1u64, |n, &k| n.saturating_add(k as u64));
+    let per_point: f64 = tests
+        .iter()
+        .map(|t| match t {
+            crate::calibrate::VirtualTest::Test(x) if x.needs_disc() => {
+                test_cpu_s(dem.disc_resolution)
+            }
+            _ => test_cpu_s(dem.resolution()),
+        })
+        .sum();
+    let n_tests = points
+        .saturating_mul(tests.len() as u64)
+        .saturating_mul(r.seeds as u64);
+    let dem_s = points as f64 * per_point * r.seeds as f64;
+    let trained = 1.0 + s.design as f64 + s.refine as f64;
+    let samplings = if s.refine > 0 { 2.0 } else { 1.0 };
+    let mcmc_s = samplings
+        * s.walkers as f64
+        * s.steps as f64
+        * RESPONSES as f64
+        * trained
+        * trained
+        * EMULATOR_S_PER_POINT2;
+    let what = format!(
+        "--design {} + --refine {} + --verify {} DEM evaluations on --seeds {} at --resolution {}, --walkers {} × --steps {}",
+        s.design, s.refine, s.verify, r.seeds, r.resolution, s.walkers, s.steps
+    );
+    crate::virtual_lab::cost::check_estimate(
+        &what,
+        &format!(
+            "{n_tests} virtual tests and {} of emulator sampling",
+            crate::io::duration_text(mcmc_s)
+        ),
+        dem_s + mcmc_s,
+        r.yes,
+    )
+}
+
 /// Where the run differs from the calibration that made `params` (its provenance block):
 /// a posterior at another resolution or seed count is not that calibration's.
 fn provenance_notes(params: &std::path::Path, resolution: f64, seeds: usize) -> Vec<String> {
@@ -134,6 +193,8 @@ fn provenance_notes(params: &std::path::Path, resolution: f64, seeds: usize) -> 
 pub fn run_request(r: &Request) -> Result<()> {
     let t0 = Instant::now();
     validate(r)?;
+    // --fresh starts over: report files edited since rockfit wrote them are replaced too
+    crate::manifest::set_replace_edited(r.fresh);
     let lab = read_checked(&r.lab, r.checks)?;
     let mac = MacroProps::from_lab(&lab);
     let targets = Targets::from_macro(&mac).with_context(|| format!("{}", r.lab.display()))?;
@@ -146,13 +207,14 @@ pub fn run_request(r: &Request) -> Result<()> {
         .unwrap_or_else(|| PathBuf::from("reports/posterior").join(&lab.name));
     crate::io::check_out_folder(&out)?;
     let dem = dem_lab_for(&lab, r.resolution, Some(r.sample_cache.clone()));
+    let tests = full_tests(&targets);
+    check_run_size(r, &tests, &dem)?;
     let _lock = crate::lock::FolderLock::acquire(&out, crate::lock::Wait::Yes)?;
     let ckpt = out.join("checkpoint.json");
     let store = Store::resume(&ckpt, r.fresh)?;
     let seeds: Vec<u64> = (0..r.seeds as u64).map(|i| r.seed + i).collect();
     let eval = Evaluator::new(&dem, &store, seeds.clone());
     let view = LabView::new(&lab);
-    let tests = full_tests(&targets);
     let pool = crate::io::thread_pool(r.threads)?;
     let threads = pool.current_num_threads();
     let post = pool.install(|| run(&eval, &view, &base, axes, &tests, &r.settings))?;
