@@ -102,7 +102,7 @@ pub fn readme(p: &Posterior, sum: &Summary, run: &RunInfo) -> String {
         "The lab data identify {} of the {} knobs ({}); {} {} not identified: {} 90 % interval keeps at least {:.0} % of the prior's width in log space.\n",
         ident.len(), sum.marginals.len(),
         if ident.is_empty() { "none".to_string() } else { ident.join(", ") },
-        if not.is_empty() { not.join(", ") } else { "none".into() },
+        if not.is_empty() { "none".into() } else { not.join(", ") },
         if not.len() == 1 { "is" } else { "are" },
         if not.len() == 1 { "its" } else { "each one's" },
         super::summary::NOT_IDENTIFIED_FRACTION * 100.0
