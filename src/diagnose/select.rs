@@ -260,15 +260,10 @@ pub fn nominate(
     (out, skipped)
 }
 
-/// The lab's mean UCS over its mean Brazilian T; None without either.
+/// The lab's mean UCS over its mean Brazilian T (the lab file's macro properties); None
+/// without either.
 fn lab_ucs_over_t(view: &LabView) -> Option<f64> {
-    let ucs: Vec<f64> = view.lab.ucs_tests().map(|t| t.sigma1_peak_mpa).collect();
-    let t: Vec<f64> = view.lab.brazilian.iter().map(|b| b.tensile_mpa()).collect();
-    if ucs.is_empty() || t.is_empty() {
-        return None;
-    }
-    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
-    Some(mean(&ucs) / mean(&t))
+    Some(view.macros.ucs_mpa.as_ref()?.mean / view.macros.tensile_mpa.as_ref()?.mean)
 }
 
 /// Where and how the candidates are calibrated.
