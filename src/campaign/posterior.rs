@@ -165,6 +165,8 @@ pub fn read_draws(dir: &Path, n: usize) -> Result<PosteriorDraws> {
         }
     }
     let mut rows: Vec<(u64, usize, f64, Vec<f64>)> = Vec::new();
+    // each draw id's first line, so a repeat is found without a scan of the rows
+    let mut first_line: std::collections::HashMap<u64, usize> = std::collections::HashMap::new();
     for (line, l) in lines {
         let cells: Vec<&str> = l.split(',').collect();
         if cells.len() != cols.len() {
@@ -178,11 +180,8 @@ pub fn read_draws(dir: &Path, n: usize) -> Result<PosteriorDraws> {
         let id: u64 = id_text.parse().map_err(|_| {
             anyhow!("{file} line {line}: `draw` is `{id_text}`, not a whole number")
         })?;
-        if let Some(r) = rows.iter().find(|r| r.0 == id) {
-            bail!(
-                "{file} line {line}: draw {id} is listed twice (also line {})",
-                r.1
-            );
+        if let Some(first) = first_line.insert(id, line) {
+            bail!("{file} line {line}: draw {id} is listed twice (also line {first})");
         }
         let w = number(
             &file,
