@@ -89,13 +89,14 @@ fn calibrate_refuses_bad_inputs() {
             code: 1,
         },
         start("start_provenance_resolution", "{\"provenance\": {\"resolution\": 1000, \"disc_resolution\": 15, \"radius_ratio\": 1.66, \"genesis_version\": 5, \"cube_side_m\": 0.16, \"disc_diameter_m\": 0.05, \"seeds\": [1], \"written_by\": \"x\"}}", "start.json: provenance.resolution 1000"),
-        // the calibration's run size: every stage at its iteration limit (issue 41)
-        opt("max_iters_without_yes", "calibrate --lab rock.csv --out out --resolution 6 --max-iters 1000", "--max-iters 1000, --polish-iters 2, --seeds 3, --resolution 6: up to", 1),
+        // the calibration's run size: its usual tests, or a tenth of its bound when the
+        // limits are far past the usual run (issue 41)
+        opt("max_iters_without_yes", "calibrate --lab rock.csv --out out --max-iters 100000", "--max-iters 100000, --polish-iters 2, --seeds 3, --resolution 10: about", 1),
         Case {
             name: "polish_iters_without_yes",
             args: "calibrate --lab gaa.csv --out out --resolution 6 --polish-iters 10000",
             files: vec![("gaa.csv", GAA)],
-            needle: "--polish-iters 10000, --seeds 3, --resolution 6: up to",
+            needle: "--polish-iters 10000, --seeds 3, --resolution 6: about",
             code: 1,
         },
         opt("resolution_without_yes", "calibrate --lab rock.csv --out out --resolution 20", "pass --yes to run it anyway", 1),

@@ -219,7 +219,7 @@ fn campaign_refuses_bad_inputs() {
         study(
             "study_hours_without_yes",
             r#"{"name": "f", "vary": "friction", "values": [0.2, 0.4, 0.6, 0.8, 1.0], "tests": [{"kind": "ucs"}], "seeds": 20, "resolution": 30}"#,
-            "st.json: 5 values × 1 tests × 20 seeds: 100 virtual tests at L/Dmin 30 would take about 2 h 00 min of CPU time",
+            "st.json: 5 values × 1 tests × 20 seeds: 100 virtual tests at L/Dmin 30 would take about 4 h 03 min of CPU time",
         ),
         study(
             "study_resolutions_without_yes",

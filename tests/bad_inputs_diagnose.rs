@@ -14,7 +14,7 @@ fn diagnose_refuses_bad_inputs() {
             name: "base_calibration_without_yes",
             args: "diagnose --lab rock.csv --out out --resolution 20",
             files: vec![("rock.csv", GOOD)],
-            needle: "--max-iters 10, --polish-iters 2, --seeds 3, --resolution 20: up to",
+            needle: "--max-iters 10, --polish-iters 2, --seeds 3, --resolution 20: about",
             code: 1,
         },
         // named candidates are priced before the comparison runs

@@ -189,6 +189,14 @@ fn posterior_campaign_bands_ranking_and_resume() {
     for f in ["strengths.csv", "criteria/README.md", "campaign.json"] {
         assert!(out.join(f).exists(), "{f} missing");
     }
+    // the report counts the draws' tests and time with the base point's
+    let cj: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("campaign.json")).unwrap()).unwrap();
+    assert_eq!(cj["counts"]["computed"], 9, "{}", cj["counts"]);
+    assert!(
+        md.contains("9 computed, 0 from the checkpoint"),
+        "README's measured line lacks the draws' tests"
+    );
     // A rerun resumes every test, the draws' included, and rewrites the same bands.
     let before = std::fs::read_to_string(out.join("posterior_bands.csv")).unwrap();
     let (err, rerun_s) = campaign(&root);

@@ -243,6 +243,8 @@ fn diagnose(c: &Case) -> (Vec<String>, rockfit::diagnose::report::Diagnosis) {
         threads: None,
         sample_cache: cache(),
         max_runs: None,
+        // CI-sized runs; the run-size cap is tested in bad_inputs_diagnose, not here
+        yes: true,
         ..Default::default()
     };
     let d = run_diagnosis(&args).unwrap();

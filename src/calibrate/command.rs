@@ -228,14 +228,26 @@ fn size_options(a: &CalibrateOptions) -> String {
     )
 }
 
-/// The most a calibration of `plan` on `seeds` seeds at `dem`'s resolutions costs
-/// (`Plan::max_tests`): its virtual tests, their CPU seconds, and where they run.
-pub fn max_cost(plan: &super::plan::Plan, seeds: usize, dem: &DemLab) -> (u64, f64, String) {
-    use crate::virtual_lab::cost::test_cpu_s;
-    let n = plan.max_tests().times(seeds as u64);
-    let cpu_s = n.cube as f64 * test_cpu_s(dem.resolution())
-        + n.disc as f64 * test_cpu_s(dem.disc_resolution);
-    let at = if n.disc == 0 {
+/// What a calibration of `plan` on `seeds` seeds at `dem`'s resolutions, under `start`'s
+/// law, costs: its usual virtual tests (`Plan::typical_tests`) and their CPU seconds, the
+/// most tests it can run (`Plan::max_tests`), and where they run.
+pub fn cost(
+    plan: &super::plan::Plan,
+    seeds: usize,
+    dem: &DemLab,
+    start: &MicroParams,
+) -> CalibrationCost {
+    let price = |n: super::plan::TestCount| -> f64 {
+        n.priced(dem.resolution(), dem.disc_resolution, start)
+            .iter()
+            .map(|t| t.cpu_s())
+            .sum()
+    };
+    let n = plan.typical_tests().times(seeds as u64);
+    let max = plan.max_tests().times(seeds as u64);
+    // a plan whose limits are far past its usual run (--max-iters 1000) is priced by them
+    let cpu_s = price(n).max(price(max) / BOUND_OVER_USUAL);
+    let at = if n.discs() == 0 {
         format!("L/Dmin {}", dem.resolution())
     } else {
         format!(
@@ -244,19 +256,36 @@ pub fn max_cost(plan: &super::plan::Plan, seeds: usize, dem: &DemLab) -> (u64, f
             dem.disc_resolution
         )
     };
-    (n.total(), cpu_s, at)
+    CalibrationCost {
+        tests: n.total(),
+        cpu_s,
+        max_tests: max.total(),
+        at,
+    }
 }
 
-/// The most CPU time a calibration with these options can take (`max_cost`), its lab file
-/// read; what the diagnosis sums over its candidates before it calibrates them.
-pub fn max_cpu_s(args: &CalibrateOptions) -> Result<(u64, f64)> {
+/// How many times its usual cost a calibration's bound may be before the bound prices it
+/// (the committed calibrations' bounds are about 6× their usual cost).
+const BOUND_OVER_USUAL: f64 = 10.0;
+
+/// A calibration's price before it runs (`cost`).
+pub struct CalibrationCost {
+    pub tests: u64,
+    pub cpu_s: f64,
+    pub max_tests: u64,
+    pub at: String,
+}
+
+/// What a calibration with these options usually costs (`cost`), its lab file read; what
+/// the diagnosis sums over its candidates before it calibrates them.
+pub fn usual_cost(args: &CalibrateOptions) -> Result<CalibrationCost> {
     let s = setup(args)?;
-    let (n, cpu_s, _) = max_cost(
+    Ok(cost(
         &super::driver::plan(&s.targets, &s.cfg)?,
         args.seeds,
         &s.dem,
-    );
-    Ok((n, cpu_s))
+        &s.cfg.start,
+    ))
 }
 
 /// Run `rockfit calibrate`.
@@ -297,11 +326,19 @@ pub fn run_calibration(
             c.recomputed_mpa
         );
     }
-    let (tests, cpu_s, at) = max_cost(&super::driver::plan(&targets, &cfg)?, args.seeds, &dem);
+    let c = cost(
+        &super::driver::plan(&targets, &cfg)?,
+        args.seeds,
+        &dem,
+        &cfg.start,
+    );
     crate::virtual_lab::cost::check_estimate(
         &size_options(&args),
-        &format!("up to {tests} virtual tests at {at}, every stage at its iteration limit,"),
-        cpu_s,
+        &format!(
+            "about {} virtual tests at {} (at most {} with every stage at its iteration limit)",
+            c.tests, c.at, c.max_tests
+        ),
+        c.cpu_s,
         args.yes,
     )?;
     crate::io::check_out_files(&out, super::report::REPORT_FILES)?;
@@ -372,57 +409,117 @@ mod tests {
     use crate::calibrate::Model;
     use crate::virtual_lab::cost::MAX_CPU_S_WITHOUT_YES;
 
-    fn bound(lab: &str, model: Option<Model>, a: impl Fn(&mut CalibrateOptions)) -> (u64, f64) {
+    fn usual(lab: &str, model: Option<Model>, a: impl Fn(&mut CalibrateOptions)) -> (u64, f64) {
         let mut o = CalibrateOptions {
             lab: PathBuf::from(lab),
             model,
             ..Default::default()
         };
         a(&mut o);
-        let (n, s) = max_cpu_s(&o).unwrap();
-        eprintln!("{lab} {model:?}: at most {n} tests, {s:.0} CPU s");
-        (n, s)
+        let c = usual_cost(&o).unwrap();
+        eprintln!(
+            "{lab} {model:?}: about {} tests ({} at most), {:.0} CPU s",
+            c.tests, c.max_tests, c.cpu_s
+        );
+        (c.tests, c.cpu_s)
+    }
+
+    /// A committed calibration's measured size from its table.md: its evaluations of a
+    /// test on a seed (computed, and repeats served from their result) and CPU seconds
+    /// (wall time × threads).
+    fn measured(dir: &str) -> (u64, f64) {
+        let t = std::fs::read_to_string(format!("reports/calibration/{dir}/table.md")).unwrap();
+        let line = t.lines().find(|l| l.contains(" tests run, ")).unwrap();
+        // "177 tests run, 81 repeats of a test already run served from its result; wall
+        // time 619 s on 2 threads"
+        let num = |after: &str, before: &str| -> f64 {
+            let i = line.find(before).unwrap();
+            let head = &line[..i];
+            let j = head.rfind(after).unwrap() + after.len();
+            head[j..].trim().parse().unwrap()
+        };
+        let tests = num("; ", " tests run") + num(" tests run, ", " repeats");
+        let wall_s = num("wall time ", " s on ");
+        let threads = num(" s on ", " threads");
+        (tests as u64, wall_s * threads)
+    }
+
+    #[test]
+    fn the_committed_calibrations_are_priced_near_what_they_took() {
+        // the three committed calibrations (L/Dmin 10, 3 seeds): the usual count within
+        // 25 % of the evaluations they made (computed and repeated), the CPU estimate within
+        // 3× of what they took, or, for the granite's cheap parallel bonds, at most 10×
+        // over (its tests fail in a quarter of GAA's steps; an estimate too high by that
+        // much is still minutes)
+        for (dir, model) in [
+            ("gaa", None),
+            ("ldb_granite", None),
+            ("ldb_granite_slit_flat_joint", Some(Model::SlitFlatJoint)),
+        ] {
+            let lab = if dir == "gaa" {
+                "lab_data/gaa.csv"
+            } else {
+                "lab_data/ldb_granite.csv"
+            };
+            let (n, s) = usual(lab, model, |_| {});
+            let (n_run, s_run) = measured(dir);
+            eprintln!(
+                "{dir}: estimated {n} tests {s:.0} CPU s, ran {n_run} tests {s_run:.0} CPU s"
+            );
+            let r = n as f64 / n_run as f64;
+            assert!(
+                (0.75..=1.25).contains(&r),
+                "{dir}: {n} against {n_run} tests"
+            );
+            let r = s / s_run;
+            let hi = if dir == "ldb_granite" { 10.0 } else { 3.0 };
+            assert!(
+                (1.0 / 3.0..=hi).contains(&r),
+                "{dir}: {s:.0} against {s_run:.0} CPU s"
+            );
+        }
     }
 
     #[test]
     fn the_committed_calibrations_run_without_yes_and_a_huge_one_asks() {
         // the README's calibrate commands and the diagnoses' candidate refits (L/Dmin 10,
         // 3 seeds); those past the cap carry --yes in their report's command
-        let gaa = bound("lab_data/gaa.csv", None, |_| {}).1;
-        let ldb = bound("lab_data/ldb_granite.csv", None, |_| {}).1;
-        let slit = bound(
+        let gaa = usual("lab_data/gaa.csv", None, |_| {}).1;
+        let ldb = usual("lab_data/ldb_granite.csv", None, |_| {}).1;
+        let slit = usual(
             "lab_data/ldb_granite.csv",
             Some(Model::SlitFlatJoint),
             |_| {},
         )
         .1;
-        let gaa_diagnosis = bound("lab_data/gaa.csv", Some(Model::FlatJoint), |_| {}).1;
+        let gaa_diagnosis = usual("lab_data/gaa.csv", Some(Model::FlatJoint), |_| {}).1;
         let ldb_diagnosis: f64 = [Model::FlatJoint, Model::RollingResistance]
-            .map(|m| bound("lab_data/ldb_granite.csv", Some(m), |_| {}).1)
+            .map(|m| usual("lab_data/ldb_granite.csv", Some(m), |_| {}).1)
             .iter()
             .sum();
         // docs/calibrate.md: "close to the previous default"
-        let docs = bound("lab_data/gaa.csv", None, |o| {
+        let docs = usual("lab_data/gaa.csv", None, |o| {
             o.polish_iters = 4;
             o.friction_all_confinements = true;
         })
         .1;
         eprintln!("gaa {gaa:.0}, ldb {ldb:.0}, slit {slit:.0}, gaa diagnosis {gaa_diagnosis:.0}, ldb diagnosis {ldb_diagnosis:.0}, docs {docs:.0} CPU s");
-        for s in [gaa, ldb, gaa_diagnosis, docs] {
+        for s in [gaa, ldb, docs] {
             assert!(s <= MAX_CPU_S_WITHOUT_YES, "{s} CPU s");
         }
         // reports/calibration/ldb_granite_slit_flat_joint (57 min 49 s on 2 threads) and
-        // reports/diagnosis/ldb_granite (30 min 53 s): their commands carry --yes
-        for s in [slit, ldb_diagnosis] {
+        // the diagnoses (reports/diagnosis/gaa 53 min 25 s, ldb_granite 30 min 53 s beside
+        // its slit flat joints' calibration): their commands carry --yes
+        for s in [slit, gaa_diagnosis, ldb_diagnosis] {
             assert!(s > MAX_CPU_S_WITHOUT_YES, "{s} CPU s");
         }
-        let (n10, s10) = bound("lab_data/gaa.csv", None, |_| {});
-        let (n, s) = bound("lab_data/gaa.csv", None, |o| o.max_iters = 1000);
-        assert!(n > 10 * n10 && s > MAX_CPU_S_WITHOUT_YES, "{n} {s}");
-        let (_, s) = bound("lab_data/gaa.csv", None, |o| o.polish_iters = 1000);
+        let (_, s10) = usual("lab_data/gaa.csv", None, |_| {});
+        let (_, s) = usual("lab_data/gaa.csv", None, |o| o.max_iters = 1000);
         assert!(s > MAX_CPU_S_WITHOUT_YES, "{s}");
-        // the bound grows with the cube's resolution as (L/Dmin)^4
-        let (_, s20) = bound("lab_data/gaa.csv", None, |o| o.resolution = 20.0);
+        let (_, s) = usual("lab_data/gaa.csv", None, |o| o.polish_iters = 1000);
+        assert!(s > MAX_CPU_S_WITHOUT_YES, "{s}");
+        // the estimate grows with the cube's resolution as (L/Dmin)^4
+        let (_, s20) = usual("lab_data/gaa.csv", None, |o| o.resolution = 20.0);
         assert!(s20 > 5.0 * s10, "{s10} {s20}");
     }
 }

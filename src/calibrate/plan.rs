@@ -8,6 +8,8 @@ use super::config::{friction_tests, full_tests, DriverConfig, Targets};
 use super::knob::Knob;
 use super::problems::{Quantity, Target};
 use super::virtual_tests::VirtualTest;
+use crate::params::MicroParams;
+use crate::virtual_lab::cost::{TestKind, Tests};
 
 /// The paper's σ̄c / UCS (Table 4 against Table 3): the first strength guess when the
 /// start holds no usable strength.
@@ -256,49 +258,100 @@ impl Plan {
     }
 }
 
-/// Virtual tests on cubes and on discs (Brazilian), which run at their own resolutions.
+/// Virtual tests by kind, which the run-size cap prices apart (a Brazilian disc runs at
+/// its own resolution and costs several UCS tests).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct TestCount {
-    pub cube: u64,
-    pub disc: u64,
+    by_kind: [u64; TestKind::ALL.len()],
 }
 
 impl TestCount {
     fn of(tests: &[VirtualTest]) -> TestCount {
-        let disc = tests
-            .iter()
-            .filter(|t| matches!(t, VirtualTest::Test(s) if s.needs_disc()))
-            .count() as u64;
-        TestCount {
-            cube: tests.len() as u64 - disc,
-            disc,
+        let mut n = TestCount::default();
+        for t in tests {
+            n.by_kind[t.cost_kind() as usize] += 1;
         }
+        n
     }
     pub fn times(self, k: u64) -> TestCount {
         TestCount {
-            cube: self.cube.saturating_mul(k),
-            disc: self.disc.saturating_mul(k),
+            by_kind: self.by_kind.map(|n| n.saturating_mul(k)),
         }
     }
     fn plus(self, o: TestCount) -> TestCount {
-        TestCount {
-            cube: self.cube.saturating_add(o.cube),
-            disc: self.disc.saturating_add(o.disc),
+        let mut n = self;
+        for (a, b) in n.by_kind.iter_mut().zip(o.by_kind) {
+            *a = a.saturating_add(b);
         }
+        n
     }
     pub fn total(self) -> u64 {
-        self.cube.saturating_add(self.disc)
+        self.by_kind.iter().fold(0u64, |a, &n| a.saturating_add(n))
+    }
+    /// Brazilian tests (on discs).
+    pub fn discs(self) -> u64 {
+        self.by_kind[TestKind::Brazilian as usize]
+    }
+    /// These tests on cubes at L/Dmin `cube` and discs at D/Dmin `disc`, under `params`'s
+    /// law, as the run-size cap prices them.
+    pub fn priced(self, cube: f64, disc: f64, params: &MicroParams) -> Vec<Tests> {
+        TestKind::ALL
+            .iter()
+            .map(|&k| {
+                let res = if k == TestKind::Brazilian { disc } else { cube };
+                Tests::new(self.by_kind[k as usize], k, res, params)
+            })
+            .collect()
     }
 }
 
+/// How far each loop of a plan runs, for counting its tests.
+#[derive(Clone, Copy)]
+struct Reach {
+    /// Evaluations of a 1-D stage (`None`: its bound, 7 bracketing probes, the root
+    /// finder's two ends and `max_iters` iterations).
+    solve: Option<u64>,
+    /// Elastic rounds and passes (`None`: the plan's limits).
+    rounds: Option<usize>,
+    passes: Option<usize>,
+    /// Evaluations per simplex iteration (a shrink costs knobs + 2, a reflection one).
+    simplex_per_iter: Option<u64>,
+}
+
 impl Plan {
-    /// At most how many virtual tests, per seed, `driver::run_plan` runs: a 1-D stage at
-    /// most 7 bracketing probes, the root finder's two ends and `max_iters` iterations; every
+    /// At most how many virtual tests, per seed, `driver::run_plan` runs: every stage,
     /// pass, round and check at its limit; the simplex its start and at most knobs + 2
-    /// evaluations an iteration (a shrink). A bound (a stage usually stops after 3–5 probes),
-    /// so a run that asks for `--yes` cannot outlast it.
+    /// evaluations an iteration (a shrink). A bound, so a run that asks for `--yes` cannot
+    /// outlast it.
     pub fn max_tests(&self) -> TestCount {
-        let solve = |s: &Stage| TestCount::of(&s.tests).times(self.max_iters.saturating_add(7 + 2));
+        self.tests(Reach {
+            solve: None,
+            rounds: None,
+            passes: None,
+            simplex_per_iter: None,
+        })
+    }
+
+    /// How many virtual tests, per seed, a calibration of this plan usually runs, for the
+    /// run-size cap's estimate: a 1-D stage 2 evaluations (most start at the value the
+    /// previous pass left), two elastic rounds, two passes, a simplex iteration one
+    /// evaluation. On 3 seeds it counts 276 (GAA), 282 (granite) and 294 (granite, slit
+    /// flat joints) against the 258, 231 and 297 evaluations the committed calibrations
+    /// made (their table.md; a test checks).
+    pub fn typical_tests(&self) -> TestCount {
+        self.tests(Reach {
+            solve: Some(2),
+            rounds: Some(2),
+            passes: Some(2),
+            simplex_per_iter: Some(1),
+        })
+    }
+
+    fn tests(&self, r: Reach) -> TestCount {
+        let evals = r
+            .solve
+            .unwrap_or_else(|| self.max_iters.saturating_add(7 + 2));
+        let solve = |s: &Stage| TestCount::of(&s.tests).times(evals);
         let sum = |v: &[Stage], f: &dyn Fn(&Stage) -> TestCount| {
             v.iter().fold(TestCount::default(), |a, s| a.plus(f(s)))
         };
@@ -307,9 +360,8 @@ impl Plan {
             .elastic
             .first()
             .map_or(TestCount::default(), |s| TestCount::of(&s.tests));
-        let elastic = sum(&self.elastic, &solve)
-            .plus(first)
-            .times(self.max_elastic_rounds.max(1) as u64);
+        let rounds = r.rounds.unwrap_or(self.max_elastic_rounds).max(1);
+        let elastic = sum(&self.elastic, &solve).plus(first).times(rounds as u64);
         let mut pass = elastic
             .plus(solve(&self.strength))
             .plus(sum(&self.pass_extra, &solve))
@@ -322,14 +374,20 @@ impl Plan {
         }
         let closing = elastic.plus(solve(&self.strength)).plus(elastic_hold);
         let check = TestCount::of(&self.check_tests);
+        let passes = r
+            .passes
+            .unwrap_or(self.max_passes)
+            .min(self.max_passes)
+            .max(1);
         let mut n = pass
-            .times(self.max_passes.max(1) as u64)
+            .times(passes as u64)
             .plus(closing)
             .plus(sum(&self.extra, &solve))
             .plus(check);
         if let Some(p) = &self.polish {
             let k = p.simplex.knobs.len() as u64;
-            let evals = (k + 1).saturating_add(p.simplex.iters.saturating_mul(k + 2));
+            let per_iter = r.simplex_per_iter.unwrap_or(k + 2);
+            let evals = (k + 1).saturating_add(p.simplex.iters.saturating_mul(per_iter));
             n = n
                 .plus(sum(&p.stages, &solve).times(p.rounds as u64))
                 .plus(TestCount::of(&p.simplex.tests).times(evals))

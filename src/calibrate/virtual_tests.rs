@@ -38,6 +38,13 @@ impl VirtualTest {
     pub fn brazilian() -> Self {
         VirtualTest::Test(TestSpec::Brazilian)
     }
+    /// Its kind, as the run-size cap prices it.
+    pub fn cost_kind(&self) -> crate::virtual_lab::cost::TestKind {
+        match self {
+            VirtualTest::Elastic => crate::virtual_lab::cost::TestKind::Elastic,
+            VirtualTest::Test(t) => crate::virtual_lab::cost::TestKind::of(t),
+        }
+    }
     /// Short label for tables and histories.
     pub fn label(&self) -> String {
         match self {

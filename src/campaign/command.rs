@@ -14,6 +14,7 @@ use super::{run_pipeline, CampaignOptions, PipelineOptions};
 use crate::criteria::FitOptions;
 use crate::params::MicroParams;
 use crate::stability::StudyOptions;
+use crate::virtual_lab::cost::Tests;
 use crate::virtual_lab::{RunOptions, DEFAULT_RESOLUTION, PAPER_RESOLUTION};
 
 use super::CALIBRATED_PARAMS;
@@ -328,7 +329,7 @@ fn run_inner(args: &CampaignCommandOptions, threads: usize) -> Result<()> {
     let command = crate::io::regenerate_command();
     if let Some(path) = &args.reach {
         let spec = super::reach::ReachSpec::read(path)?;
-        let groups = super::reach::reach_test_groups(&spec);
+        let groups = super::reach::reach_test_groups(&spec, &params)?;
         let what = format!(
             "{}: {} settings × their resolutions × {} tests × {} seeds",
             path.display(),
@@ -467,7 +468,14 @@ fn run_inner(args: &CampaignCommandOptions, threads: usize) -> Result<()> {
     );
     // a collect computes nothing: its tests are the cluster's
     if !copts.runner.stored_only {
-        crate::virtual_lab::cost::check_run_size(&what, n, copts.resolution, args.yes)?;
+        // every state runs the true-triaxial path (hydrostatic, then σ2, then σ1)
+        let groups = [Tests::new(
+            n,
+            crate::virtual_lab::cost::TestKind::TrueTriaxial,
+            copts.resolution,
+            &params,
+        )];
+        crate::virtual_lab::cost::check_tests(&what, &groups, args.yes)?;
     }
     eprintln!(
         "campaign {}: {} tests at L/Dmin = {} on {threads} threads",

@@ -102,12 +102,29 @@ pub fn run_pipeline(
     popts: &PipelineOptions,
     out: &Path,
 ) -> Result<PipelineOutput> {
-    run_pipeline_with(params, schedule, copts, popts, out, None)
+    run_pipeline_with(
+        params,
+        schedule,
+        copts,
+        popts,
+        out,
+        None,
+        Earlier::default(),
+    )
 }
 
 /// A section of the campaign README written from the point campaign's result (placed
 /// after the strengths).
 pub type Section<'a> = &'a dyn Fn(&CampaignResult) -> String;
+
+/// What the same command ran before the point campaign (`campaign --posterior`'s draws):
+/// its wall time counts in the report's, and its computed tests make the run a new one.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Earlier {
+    pub wall_s: f64,
+    pub computed: usize,
+    pub reused: usize,
+}
 
 /// As [`run_pipeline`], with `section` in the README after the strengths (the posterior
 /// bands of `campaign --posterior`).
@@ -118,9 +135,13 @@ pub fn run_pipeline_with(
     popts: &PipelineOptions,
     out: &Path,
     section: Option<Section>,
+    earlier: Earlier,
 ) -> Result<PipelineOutput> {
     let load_start = load_average();
-    let t0 = Instant::now();
+    let now = Instant::now();
+    let t0 = now
+        .checked_sub(std::time::Duration::from_secs_f64(earlier.wall_s))
+        .unwrap_or(now);
     let result = run_campaign(params, schedule, copts)?;
     let tests_s = t0.elapsed().as_secs_f64();
     let csv = out.join("strengths.csv");
@@ -165,6 +186,9 @@ pub fn run_pipeline_with(
     };
     let run_counts = result.counts;
     let mut result = result;
+    // the report counts every test the command ran, the earlier ones too
+    result.counts.computed += earlier.computed;
+    result.counts.reused += earlier.reused;
     let mut commands = popts.commands.clone();
     // A rerun that computed nothing reports the run that computed the results (its timing,
     // counts and command), so the report changes only when the results do; its own time

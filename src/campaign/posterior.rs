@@ -129,19 +129,21 @@ pub fn read_draws(dir: &Path, n: usize) -> Result<PosteriorDraws> {
     }
     let text = std::fs::read_to_string(&path).with_context(|| format!("reading {file}"))?;
     let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .map(|(i, l)| (i + 1, l))
-        .filter(|(_, l)| !l.trim().is_empty() && !l.starts_with('#'));
-    let Some((hl, header)) = lines.next() else {
+    let mut rdr = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .trim(csv::Trim::All)
+        .from_reader(text.as_bytes());
+    let header = rdr.headers().map_err(|e| anyhow!("{file}: {e}"))?.clone();
+    if header.is_empty() || header.iter().all(str::is_empty) {
         bail!("{file}: empty (expected the header draw,weight,<knobs>,log_posterior)");
-    };
-    let cols: Vec<&str> = header.split(',').map(str::trim).collect();
+    }
+    let hl = header.position().map_or(1, |p| p.line() as usize);
+    let cols: Vec<&str> = header.iter().collect();
     let at = |name: &str| cols.iter().position(|c| *c == name);
     let (Some(id_col), Some(w_col)) = (at("draw"), at("weight")) else {
         bail!(
-            "{file} line {hl}: the header needs the columns `draw` and `weight` (got `{header}`)"
+            "{file} line {hl}: the header needs the columns `draw` and `weight` (got `{}`)",
+            cols.join(",")
         );
     };
     let knob_cols: Vec<usize> = (0..cols.len())
@@ -167,15 +169,17 @@ pub fn read_draws(dir: &Path, n: usize) -> Result<PosteriorDraws> {
     let mut rows: Vec<(u64, usize, f64, Vec<f64>)> = Vec::new();
     // each draw id's first line, so a repeat is found without a scan of the rows
     let mut first_line: std::collections::HashMap<u64, usize> = std::collections::HashMap::new();
-    for (line, l) in lines {
-        let cells: Vec<&str> = l.split(',').collect();
-        if cells.len() != cols.len() {
-            bail!(
-                "{file} line {line}: {} values, the header has {}",
-                cells.len(),
+    for rec in rdr.records() {
+        let rec = rec.map_err(|e| match e.kind() {
+            csv::ErrorKind::UnequalLengths { pos, len, .. } => anyhow!(
+                "{file} line {}: {len} values, the header has {}",
+                pos.as_ref().map_or(0, |p| p.line()),
                 cols.len()
-            );
-        }
+            ),
+            _ => anyhow!("{file}: {e}"),
+        })?;
+        let line = rec.position().map_or(0, |p| p.line() as usize);
+        let cells: Vec<&str> = rec.iter().collect();
         let id_text = field(&file, line, "draw", &cells, id_col)?;
         let id: u64 = id_text.parse().map_err(|_| {
             anyhow!("{file} line {line}: `draw` is `{id_text}`, not a whole number")
@@ -658,9 +662,16 @@ pub fn run_and_report(
         keep_maps: false,
         ..popts.fit.clone()
     };
+    let t0 = std::time::Instant::now();
     let pc = run_draws(post, schedule, copts, &fit, out)?;
+    let earlier = super::Earlier {
+        wall_s: t0.elapsed().as_secs_f64(),
+        computed: pc.counts.computed,
+        reused: pc.counts.reused,
+    };
     let section = |r: &CampaignResult| section_md(post, &pc, r);
-    let po = super::run_pipeline_with(params, schedule, copts, popts, out, Some(&section))?;
+    let po =
+        super::run_pipeline_with(params, schedule, copts, popts, out, Some(&section), earlier)?;
     write_files(out, post, &pc, &po.result, &po.table, &po.fits)?;
     Ok((po, pc))
 }

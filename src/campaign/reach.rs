@@ -17,6 +17,7 @@ use crate::criteria::{fit_all, CriterionKind, FitMode, FitOptions, StressTable};
 use crate::io::{write_atomic, write_json};
 use crate::measured::curve::toe_measure;
 use crate::params::MicroParams;
+use crate::virtual_lab::cost::{TestKind, Tests};
 use crate::virtual_lab::{SampleSpec, TestSpec};
 
 /// One setting of an extension.
@@ -209,25 +210,26 @@ fn reach_tests(spec: &ReachSpec) -> Vec<TestSpec> {
     tests
 }
 
-/// The tests `run_reach` runs, as (count, L/Dmin) per setting and resolution, for the
-/// run-size cap: counted, not built, so a spec of a billion seeds is priced, not allocated.
-pub fn reach_test_groups(spec: &ReachSpec) -> Vec<(u64, f64)> {
+/// The tests `run_reach` runs on `base`, per setting, resolution and kind, for the run-size
+/// cap: counted, not built, so a spec of a billion seeds is priced, not allocated.
+pub fn reach_test_groups(spec: &ReachSpec, base: &MicroParams) -> Result<Vec<Tests>> {
     let tests = reach_tests(spec);
-    let discs = tests.iter().filter(|t| t.needs_disc()).count() as u64;
-    let cubes = tests.len() as u64 - discs;
-    spec.settings
-        .iter()
-        .flat_map(|s| s.resolutions(spec))
-        .flat_map(|&res| {
-            [
-                (cubes.saturating_mul(spec.seeds), res),
-                (
-                    discs.saturating_mul(spec.seeds),
-                    res.max(crate::virtual_lab::spec::MIN_DISC_RESOLUTION),
-                ),
-            ]
-        })
-        .collect()
+    let mut groups = Vec::new();
+    for s in &spec.settings {
+        let p = s.apply(base)?;
+        for &res in s.resolutions(spec) {
+            for t in &tests {
+                let kind = TestKind::of(t);
+                let res = if t.needs_disc() {
+                    res.max(crate::virtual_lab::spec::MIN_DISC_RESOLUTION)
+                } else {
+                    res
+                };
+                groups.push(Tests::new(spec.seeds, kind, res, &p));
+            }
+        }
+    }
+    Ok(groups)
 }
 
 /// The jobs of a reach spec (setting by setting, resolution, test, seed) and each

@@ -16,6 +16,7 @@ use super::runner::{run_jobs, Job, RunCounts, RunnerOptions, Stats, TestRecord};
 use crate::criteria::{fit_all, CriterionKind, FitMode, FitOptions, StressTable};
 use crate::io::{write_atomic, write_json};
 use crate::params::MicroParams;
+use crate::virtual_lab::cost::{TestKind, Tests};
 use crate::virtual_lab::{SampleSpec, TestSpec, DEFAULT_RESOLUTION};
 
 /// A study spec file.
@@ -270,19 +271,23 @@ pub(crate) fn study_jobs(
     Ok((jobs, meta))
 }
 
-/// The tests `study_jobs` makes, as (count, L/Dmin) per value, for the run-size cap:
+/// The tests `study_jobs` makes, per value and test (a disc at the value's resolution too),
+/// for the run-size cap:
 /// counted, not built, so a spec of a billion seeds is priced, not allocated.
 pub(crate) fn study_test_groups(
     spec: &StudySpec,
     base: &MicroParams,
     resolution: Option<f64>,
-) -> Result<Vec<(u64, f64)>> {
+) -> Result<Vec<Tests>> {
     let res0 = resolution.or(spec.resolution).unwrap_or(DEFAULT_RESOLUTION);
-    let per_value = (spec.tests.len() as u64).saturating_mul(spec.seeds);
-    spec.values
-        .iter()
-        .map(|v| Ok((per_value, spec.apply(base, v, res0)?.1)))
-        .collect()
+    let mut groups = Vec::new();
+    for v in &spec.values {
+        let (p, res) = spec.apply(base, v, res0)?;
+        for t in &spec.tests {
+            groups.push(Tests::new(spec.seeds, TestKind::of(t), res, &p));
+        }
+    }
+    Ok(groups)
 }
 
 /// Run a study: every value × test × seed through the checkpointed runner.

@@ -193,7 +193,7 @@ fn base_params(
 }
 
 /// Refuse, unless --yes, candidate calibrations estimated past the run-size cap (each
-/// calibration's bound, `calibrate::command::max_cpu_s`), before any of them starts:
+/// calibration's usual cost, `calibrate::command::usual_cost`), before any of them starts:
 /// `--candidates` before the comparison, the nominated ones after it (`compared_in`: the
 /// comparison is checkpointed there, so the rerun with --yes resumes after it).
 fn check_candidates_size(
@@ -208,8 +208,11 @@ fn check_candidates_size(
         // one that cannot be set up (crack closure without curves) is not nominated, or
         // its refit says why
         let cost = select::calibrate_args(cand, setup)
-            .and_then(|c| crate::calibrate::command::max_cpu_s(&c).ok());
-        if let Some((k, s)) = cost {
+            .and_then(|c| crate::calibrate::command::usual_cost(&c).ok());
+        if let Some(crate::calibrate::command::CalibrationCost {
+            tests: k, cpu_s: s, ..
+        }) = cost
+        {
             tests = tests.saturating_add(k);
             cpu_s += s;
             ids.push(cand.id.clone());
@@ -229,7 +232,7 @@ fn check_candidates_size(
     );
     crate::virtual_lab::cost::check_estimate(
         &what,
-        &format!("up to {tests} virtual tests, every stage at its iteration limit,"),
+        &format!("about {tests} virtual tests"),
         cpu_s,
         a.yes,
     )

@@ -121,19 +121,23 @@ fn check_run_size(
     r: &Request,
     tests: &[crate::calibrate::VirtualTest],
     dem: &DemLab,
+    law_factor: f64,
 ) -> Result<()> {
-    use crate::virtual_lab::cost::test_cpu_s;
+    use crate::virtual_lab::cost::TestKind;
     let s = &r.settings;
     let points = [s.design, s.refine, s.verify]
         .iter()
         .fold(1u64, |n, &k| n.saturating_add(k as u64));
     let per_point: f64 = tests
         .iter()
-        .map(|t| match t {
-            crate::calibrate::VirtualTest::Test(x) if x.needs_disc() => {
-                test_cpu_s(dem.disc_resolution)
-            }
-            _ => test_cpu_s(dem.resolution()),
+        .map(|t| {
+            let kind = t.cost_kind();
+            let res = if kind == TestKind::Brazilian {
+                dem.disc_resolution
+            } else {
+                dem.resolution()
+            };
+            crate::virtual_lab::cost::test_cpu_s(kind, res, law_factor)
         })
         .sum();
     let n_tests = points
@@ -208,7 +212,7 @@ pub fn run_request(r: &Request) -> Result<()> {
     crate::io::check_out_folder(&out)?;
     let dem = dem_lab_for(&lab, r.resolution, Some(r.sample_cache.clone()));
     let tests = full_tests(&targets);
-    check_run_size(r, &tests, &dem)?;
+    check_run_size(r, &tests, &dem, crate::virtual_lab::cost::law_factor(&base))?;
     let _lock = crate::lock::FolderLock::acquire(&out, crate::lock::Wait::Yes)?;
     let ckpt = out.join("checkpoint.json");
     let store = Store::resume(&ckpt, r.fresh)?;

@@ -43,20 +43,19 @@ fn sig(v: f64) -> String {
 /// The draws in the knobs' units, each with weight 1/N (ensemble MCMC draws are equally
 /// weighted) and its log posterior density.
 pub fn samples_csv(p: &Posterior) -> String {
-    let mut s = String::from("draw,weight");
-    for a in &p.axes {
-        write!(s, ",{}", a.knob.id).unwrap();
-    }
-    s.push_str(",log_posterior\n");
-    let w = 1.0 / p.chain.samples.len().max(1) as f64;
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut header = vec!["draw".to_string(), "weight".to_string()];
+    header.extend(p.axes.iter().map(|a| a.knob.id.to_string()));
+    header.push("log_posterior".into());
+    w.write_record(&header).expect("writing to memory");
+    let wt = 1.0 / p.chain.samples.len().max(1) as f64;
     for (i, (u, lp)) in p.chain.samples.iter().zip(&p.chain.log_p).enumerate() {
-        write!(s, "{i},{w:e}").unwrap();
-        for (a, x) in p.axes.iter().zip(u) {
-            write!(s, ",{}", a.value(*x)).unwrap();
-        }
-        writeln!(s, ",{lp}").unwrap();
+        let mut row = vec![i.to_string(), format!("{wt:e}")];
+        row.extend(p.axes.iter().zip(u).map(|(a, x)| a.value(*x).to_string()));
+        row.push(lp.to_string());
+        w.write_record(&row).expect("writing to memory");
     }
-    s
+    String::from_utf8(w.into_inner().expect("writing to memory")).expect("UTF-8 fields")
 }
 
 pub fn readme(p: &Posterior, sum: &Summary, run: &RunInfo) -> String {

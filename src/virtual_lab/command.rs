@@ -269,7 +269,9 @@ impl Simulation {
             .seeds
             .saturating_mul(if args.check_rate { 2 } else { 1 });
         let what = format!("--seeds {}", args.seeds);
-        super::cost::check_run_size(&what, tests, resolution, args.yes)?;
+        let kind = super::cost::TestKind::of(&args.test);
+        let priced = super::cost::Tests::new(tests, kind, resolution, &params);
+        super::cost::check_tests(&what, &[priced], args.yes)?;
         // The provenance describes the file, not the run (and stays out of the summary's
         // params and their hash).
         params.provenance = None;
