@@ -237,12 +237,7 @@ pub fn cost(
     dem: &DemLab,
     start: &MicroParams,
 ) -> CalibrationCost {
-    let price = |n: super::plan::TestCount| -> f64 {
-        n.priced(dem.resolution(), dem.disc_resolution, start)
-            .iter()
-            .map(|t| t.cpu_s())
-            .sum()
-    };
+    let price = |n: super::plan::TestCount| n.cpu_s(dem.resolution(), dem.disc_resolution, start);
     let n = plan.typical_tests().times(seeds as u64);
     let max = plan.max_tests().times(seeds as u64);
     // a plan whose limits are far past its usual run (--max-iters 1000) is priced by them

@@ -266,7 +266,7 @@ pub struct TestCount {
 }
 
 impl TestCount {
-    fn of(tests: &[VirtualTest]) -> TestCount {
+    pub fn of(tests: &[VirtualTest]) -> TestCount {
         let mut n = TestCount::default();
         for t in tests {
             n.by_kind[t.cost_kind() as usize] += 1;
@@ -292,16 +292,16 @@ impl TestCount {
     pub fn discs(self) -> u64 {
         self.by_kind[TestKind::Brazilian as usize]
     }
-    /// These tests on cubes at L/Dmin `cube` and discs at D/Dmin `disc`, under `params`'s
-    /// law, as the run-size cap prices them.
-    pub fn priced(self, cube: f64, disc: f64, params: &MicroParams) -> Vec<Tests> {
+    /// Estimated CPU seconds of these tests on cubes at L/Dmin `cube` and discs at D/Dmin
+    /// `disc`, under `params`'s law (the run-size cap's price).
+    pub fn cpu_s(self, cube: f64, disc: f64, params: &MicroParams) -> f64 {
         TestKind::ALL
             .iter()
             .map(|&k| {
                 let res = if k == TestKind::Brazilian { disc } else { cube };
-                Tests::new(self.by_kind[k as usize], k, res, params)
+                Tests::new(self.by_kind[k as usize], k, res, params).cpu_s()
             })
-            .collect()
+            .sum()
     }
 }
 
@@ -360,7 +360,9 @@ impl Plan {
             .elastic
             .first()
             .map_or(TestCount::default(), |s| TestCount::of(&s.tests));
-        let rounds = r.rounds.unwrap_or(self.max_elastic_rounds).max(1);
+        // a usual run never goes past the plan's limits
+        let capped = |v: Option<usize>, limit: usize| v.map_or(limit, |v| v.min(limit)).max(1);
+        let rounds = capped(r.rounds, self.max_elastic_rounds);
         let elastic = sum(&self.elastic, &solve).plus(first).times(rounds as u64);
         let mut pass = elastic
             .plus(solve(&self.strength))
@@ -374,11 +376,7 @@ impl Plan {
         }
         let closing = elastic.plus(solve(&self.strength)).plus(elastic_hold);
         let check = TestCount::of(&self.check_tests);
-        let passes = r
-            .passes
-            .unwrap_or(self.max_passes)
-            .min(self.max_passes)
-            .max(1);
+        let passes = capped(r.passes, self.max_passes);
         let mut n = pass
             .times(passes as u64)
             .plus(closing)

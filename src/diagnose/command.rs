@@ -209,12 +209,9 @@ fn check_candidates_size(
         // its refit says why
         let cost = select::calibrate_args(cand, setup)
             .and_then(|c| crate::calibrate::command::usual_cost(&c).ok());
-        if let Some(crate::calibrate::command::CalibrationCost {
-            tests: k, cpu_s: s, ..
-        }) = cost
-        {
-            tests = tests.saturating_add(k);
-            cpu_s += s;
+        if let Some(c) = cost {
+            tests = tests.saturating_add(c.tests);
+            cpu_s += c.cpu_s;
             ids.push(cand.id.clone());
         }
     }

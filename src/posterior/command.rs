@@ -121,25 +121,17 @@ fn check_run_size(
     r: &Request,
     tests: &[crate::calibrate::VirtualTest],
     dem: &DemLab,
-    law_factor: f64,
+    base: &MicroParams,
 ) -> Result<()> {
-    use crate::virtual_lab::cost::TestKind;
     let s = &r.settings;
     let points = [s.design, s.refine, s.verify]
         .iter()
         .fold(1u64, |n, &k| n.saturating_add(k as u64));
-    let per_point: f64 = tests
-        .iter()
-        .map(|t| {
-            let kind = t.cost_kind();
-            let res = if kind == TestKind::Brazilian {
-                dem.disc_resolution
-            } else {
-                dem.resolution()
-            };
-            crate::virtual_lab::cost::test_cpu_s(kind, res, law_factor)
-        })
-        .sum();
+    let per_point = crate::calibrate::plan::TestCount::of(tests).cpu_s(
+        dem.resolution(),
+        dem.disc_resolution,
+        base,
+    );
     let n_tests = points
         .saturating_mul(tests.len() as u64)
         .saturating_mul(r.seeds as u64);
@@ -212,7 +204,7 @@ pub fn run_request(r: &Request) -> Result<()> {
     crate::io::check_out_folder(&out)?;
     let dem = dem_lab_for(&lab, r.resolution, Some(r.sample_cache.clone()));
     let tests = full_tests(&targets);
-    check_run_size(r, &tests, &dem, crate::virtual_lab::cost::law_factor(&base))?;
+    check_run_size(r, &tests, &dem, &base)?;
     let _lock = crate::lock::FolderLock::acquire(&out, crate::lock::Wait::Yes)?;
     let ckpt = out.join("checkpoint.json");
     let store = Store::resume(&ckpt, r.fresh)?;
