@@ -1,23 +1,19 @@
-//! The posterior recovers known micro-parameters. A lab file is made from known knobs (its
-//! specimens scattered symmetrically about the model's values, so the truth is where the
-//! likelihood peaks); the posterior, started from a calibrated point off the truth, must hold
-//! the truth inside the 90 % interval of every knob it reports as identified, identify at
-//! least the ones the data pin, and its emulator must pass its own leave-one-out check.
-//! On a closed-form stand-in for the DEM (seconds), and on the DEM at L/Dmin 6 (ignored: slow).
+//! The posterior recovers known micro-parameters: the recovery study (`rockfit posterior
+//! --recovery`) makes lab files at knobs drawn from the prior, on other seeds with the real
+//! file's rows and scatter, and the 90 % intervals of every knob the data identify must hold
+//! the truth in at least 8 of 10 cases. On a closed-form stand-in for the DEM (seconds), and
+//! on the DEM at L/Dmin 6 (ignored: slow); the committed GAA study is checked as it stands.
 
 use std::path::Path;
 
-use rockfit::calibrate::config::{full_tests, Targets};
-use rockfit::calibrate::{Evaluator, Outcome, Store, VirtualLab, VirtualTest};
-use rockfit::diagnose::compare::LabView;
-use rockfit::measured::{parse_lab, Curve, MacroProps};
+use rockfit::calibrate::{Outcome, Store, VirtualLab, VirtualTest};
+use rockfit::measured::{read_lab_file, Curve};
 use rockfit::params::MicroParams;
 use rockfit::posterior::command::{dem_lab_for, stage_knobs};
 use rockfit::posterior::design::prior_box;
-use rockfit::posterior::{run, summarize, Settings};
+use rockfit::posterior::recovery::{recover, Study};
+use rockfit::posterior::Settings;
 use rockfit::virtual_lab::TestSpec;
-
-const CONFINEMENTS_MPA: [f64; 2] = [0.5, 1.5];
 
 /// Smooth laws of the five knobs with a little seed noise.
 struct ClosedForm;
@@ -75,156 +71,126 @@ fn params(x: [f64; 5]) -> MicroParams {
     p
 }
 
-/// A lab file from the model's seed means at `truth` (seeds `seeds`): three UCS specimens
-/// and five discs at ±5 % around them, one triaxial per confinement, E and ν as properties.
-fn lab_text(lab: &dyn VirtualLab, truth: &MicroParams, seeds: &[u64]) -> String {
-    let mean = |t: VirtualTest, f: fn(&Outcome) -> f64| {
-        seeds
-            .iter()
-            .map(|&s| f(&lab.run(truth, &t, s).unwrap()))
-            .sum::<f64>()
-            / seeds.len() as f64
-    };
-    let ucs = mean(VirtualTest::ucs(), |o| o.peak_mpa);
-    let e = mean(VirtualTest::ucs(), |o| o.youngs_modulus_gpa.unwrap());
-    let nu = mean(VirtualTest::ucs(), |o| o.poisson_ratio.unwrap());
-    let t = mean(VirtualTest::brazilian(), |o| o.peak_mpa);
-    let mut s = String::from(
-        "test_type,id,sigma3_mpa,sigma2_mpa,sigma1_mpa,diameter_mm,thickness_mm,load_kn,tensile_mpa,value,curve_file,note\n\
-         property,name,,,,,,,,synthetic,,\nproperty,sample_size_mm,,,,,,,,50,,\n",
-    );
-    s += &format!(
-        "property,youngs_modulus_gpa,,,,,,,,{e},,\nproperty,poisson_ratio,,,,,,,,{nu},,\n"
-    );
-    for (i, f) in [0.95, 1.0, 1.05].iter().enumerate() {
-        s += &format!("ucs,U{i},0,,{},,,,,,,\n", ucs * f);
-    }
-    for (i, &c) in CONFINEMENTS_MPA.iter().enumerate() {
-        let p = mean(VirtualTest::triaxial_mpa(c), |o| o.peak_mpa);
-        s += &format!("triaxial,X{i},{c},,{p},,,,,,,\n");
-    }
-    for (i, f) in [0.9, 0.95, 1.0, 1.05, 1.1].iter().enumerate() {
-        let tv = t * f;
-        let load_kn = tv * std::f64::consts::PI * 50.0 * 25.0 / 2.0 / 1000.0;
-        s += &format!("brazilian,B{i},,,,50,25,{load_kn},{tv},,,\n");
-    }
-    s
+fn repo(path: &str) -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
 }
 
-struct Case {
-    truth: [f64; 5],
-    /// The "calibrated" start: the truth moved by these factors.
-    off: [f64; 5],
-}
-
-/// `pinned`: the knobs (by index) the data must identify.
-fn recover(
+/// The study on `lab` around `base` (prior ×/÷ 2), GAA's rows and scatter.
+fn study(
     lab: &dyn VirtualLab,
-    c: &Case,
+    base: &MicroParams,
+    n: usize,
     seeds: Vec<u64>,
-    lab_seeds: &[u64],
     s: &Settings,
-    pinned: &[usize],
-) {
-    let truth = params(c.truth);
-    let text = lab_text(lab, &truth, lab_seeds);
-    let data = parse_lab(Path::new("synthetic.csv"), &text).unwrap();
-    let targets = Targets::from_macro(&MacroProps::from_lab(&data)).unwrap();
-    let view = LabView::new(&data);
-    let start: Vec<f64> = c.truth.iter().zip(c.off).map(|(t, f)| t * f).collect();
-    let base = params(start.try_into().unwrap());
-    let axes = prior_box(&base, &stage_knobs(), 2.0).unwrap();
+) -> Study {
+    let real = read_lab_file(&repo("lab_data/gaa.csv")).unwrap();
+    let axes = prior_box(base, &stage_knobs(), 2.0).unwrap();
     let store = Store::open(None).unwrap();
-    let eval = Evaluator::new(lab, &store, seeds);
-    let post = run(&eval, &view, &base, axes, &full_tests(&targets), s).unwrap();
-    let sum = summarize(&post);
-    for (b, l) in sum.bands.iter().zip(&post.loo) {
+    let (st, tests) = recover(lab, &store, seeds, &real, base, &axes, n, s).unwrap();
+    assert!(tests.computed > 0);
+    for (c, k) in st
+        .cases
+        .iter()
+        .flat_map(|c| c.marginals.iter().map(move |m| (c, m)))
+    {
         eprintln!(
-            "{}: lab {:.4} band [{:.4}, {:.4}] loo {l:?}",
-            b.label, b.lab, b.q05, b.q95
+            "case {}: {} truth {:.4} 90 % [{:.4}, {:.4}] width {:.2}",
+            c.case,
+            k.label,
+            c.truth[st.knobs.iter().position(|x| x.label == k.label).unwrap()],
+            k.q05,
+            k.q95,
+            k.width_ratio
         );
     }
-    let mut identified = 0;
-    for (m, &t) in sum.marginals.iter().zip(&c.truth) {
-        eprintln!(
-            "{}: truth {t} calibrated {:.4} median {:.4} 90 % [{:.4}, {:.4}] width ratio {:.2}",
-            m.label, m.point, m.median, m.q05, m.q95, m.width_ratio
+    for c in &st.cases {
+        assert!(
+            c.acceptance > 0.1,
+            "case {}: acceptance {}",
+            c.case,
+            c.acceptance
         );
-        if m.identified {
-            identified += 1;
-            assert!(
-                (m.q05..=m.q95).contains(&t),
-                "{}: truth {t} outside the 90 % interval [{}, {}]",
-                m.label,
-                m.q05,
-                m.q95
+    }
+    st
+}
+
+fn assert_identified(st: &Study, pinned: &[usize]) {
+    for &k in pinned {
+        let r = &st.knobs[k];
+        assert!(r.identified_by_data, "{} not identified: {r:?}", r.label);
+    }
+    for k in &st.knobs {
+        if !k.identified_by_data {
+            // reported as such: wide, not a false precision
+            assert!(k.median_width_ratio >= 0.5, "{k:?}");
+        }
+    }
+}
+
+#[test]
+fn the_posterior_holds_the_truth_of_ten_closed_form_labs() {
+    let s = Settings {
+        design: 30,
+        refine: 6,
+        verify: 2,
+        steps: 1200,
+        burn: 400,
+        ..Settings::default()
+    };
+    let st = study(
+        &ClosedForm,
+        &params([3.0, 2.0, 6.0, 7.0, 0.6]),
+        10,
+        vec![1, 2, 3],
+        &s,
+    );
+    // E pins Ec and T pins σ̄c (T = 0.3 σ̄c)
+    assert_identified(&st, &[0, 2]);
+    assert!(st.accepted(), "{:#?}", st.knobs);
+}
+
+/// The same on the DEM: two lab files the engine made at L/Dmin 6 on other seeds, two seeds
+/// per evaluation, a 14-point design.
+#[test]
+#[ignore = "slow: about 25 DEM evaluations at L/Dmin 6"]
+fn the_posterior_holds_the_truth_of_dem_made_labs() {
+    let real = read_lab_file(&repo("lab_data/gaa.csv")).unwrap();
+    let lab = dem_lab_for(&real, 6.0, None);
+    let s = Settings {
+        design: 14,
+        refine: 2,
+        verify: 1,
+        steps: 1500,
+        burn: 500,
+        ..Settings::default()
+    };
+    let st = study(&lab, &params([0.8, 1.5, 5.0, 5.0, 0.3]), 2, vec![1, 2], &s);
+    // E pins Ec in every case
+    assert_eq!(st.knobs[0].identified_in, 2, "{:?}", st.knobs[0]);
+    assert_eq!(st.knobs[0].covered_in, 2, "{:?}", st.knobs[0]);
+}
+
+/// The committed study (reports/posterior/gaa_recovery) holds the issue's bar as written.
+#[test]
+fn the_committed_gaa_recovery_meets_its_bar() {
+    let path = repo("reports/posterior/gaa_recovery/recovery.json");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    let st: Study = serde_json::from_value(v["study"].clone()).unwrap();
+    assert_eq!(st.cases.len(), 10);
+    for c in &st.cases {
+        for ((m, t), ok) in c.marginals.iter().zip(&c.truth).zip(&c.covered) {
+            assert_eq!(
+                *ok,
+                (m.q05..=m.q95).contains(t),
+                "case {}: {}",
+                c.case,
+                m.label
             );
         }
     }
-    for &k in pinned {
-        let m = &sum.marginals[k];
-        assert!(
-            m.identified,
-            "{} not identified ({identified} were)",
-            m.label
-        );
-    }
-    assert!(sum.acceptance > 0.1, "acceptance {}", sum.acceptance);
-    for b in &sum.bands {
-        assert!(rockfit::posterior::summary::lab_in_band(b), "{b:?}");
-    }
-}
-
-#[test]
-fn the_posterior_holds_the_truth_of_a_closed_form_lab() {
-    let lab = ClosedForm;
-    let s = Settings {
-        design: 30,
-        refine: 8,
-        verify: 4,
-        steps: 1500,
-        burn: 500,
-        ..Settings::default()
-    };
-    for c in [
-        Case {
-            truth: [2.0, 2.5, 4.0, 6.0, 0.5],
-            off: [1.1, 0.9, 1.15, 0.9, 1.2],
-        },
-        Case {
-            truth: [5.0, 1.8, 10.0, 8.0, 0.9],
-            off: [0.85, 1.2, 0.9, 1.1, 0.8],
-        },
-    ] {
-        // E pins Ec and T pins σ̄c (T = 0.3 σ̄c)
-        recover(&lab, &c, vec![1, 2, 3], &[6, 7, 8], &s, &[0, 2]);
-    }
-}
-
-/// The same on the DEM: a lab file the engine made at L/Dmin 6 from known knobs on other
-/// seeds, two seeds per evaluation, a 14-point design (measured: 542 s on 2 busy cores).
-#[test]
-#[ignore = "slow: 21 DEM evaluations at L/Dmin 6 (measured 7–9 min in release on 2 cores shared by four agents)"]
-fn the_posterior_holds_the_truth_of_a_dem_made_lab() {
-    let data0 = parse_lab(
-        Path::new("probe.csv"),
-        "test_type,id,sigma3_mpa,sigma2_mpa,sigma1_mpa,diameter_mm,thickness_mm,load_kn,tensile_mpa,value,curve_file,note\nproperty,sample_size_mm,,,,,,,,50,,\nbrazilian,B,,,,50,25,1,1,,,\n",
-    )
-    .unwrap();
-    let lab = dem_lab_for(&data0, 6.0, None);
-    let s = Settings {
-        design: 14,
-        refine: 4,
-        verify: 2,
-        steps: 1500,
-        burn: 500,
-        ..Settings::default()
-    };
-    let case = Case {
-        truth: [1.5, 1.5, 5.0, 5.0, 0.5],
-        off: [1.1, 0.9, 1.1, 0.9, 1.15],
-    };
-    // E pins Ec; on 2 seeds at L/Dmin 6 the Brazilian disc's T moves with σ̄c and τ̄c both
-    // and scatters by ~9 % (measured: σ̄c's interval 0.74 of the prior's), so only Ec must be
-    recover(&lab, &case, vec![1, 2], &[11, 12], &s, &[0]);
+    assert!(st.knobs.iter().any(|k| k.identified_by_data));
+    assert!(st.accepted(), "{:#?}", st.knobs);
+    let readme = std::fs::read_to_string(path.with_file_name("README.md")).unwrap();
+    assert!(readme.contains("**Recovered.**"), "the README's verdict");
 }

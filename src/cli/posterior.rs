@@ -66,6 +66,12 @@ pub struct Args {
     /// the estimate).
     #[arg(long)]
     pub yes: bool,
+    /// The recovery study instead: N synthetic lab files made by the engine at knobs drawn
+    /// from the prior (other seeds, the lab file's rows and scatter), a posterior on each
+    /// around --params, and per knob whether the 90 % intervals hold the truth
+    /// [default --out: reports/posterior/<rock name>_recovery].
+    #[arg(long, value_name = "N")]
+    pub recovery: Option<usize>,
     #[command(flatten)]
     pub checks: super::LabChecksArgs,
 }
@@ -96,6 +102,7 @@ impl Args {
             fresh: self.fresh,
             yes: self.yes,
             checks: self.checks.into(),
+            recovery: self.recovery,
         }
     }
 }

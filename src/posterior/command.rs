@@ -39,6 +39,29 @@ pub struct Request {
     /// Run past the run-size cap (about an hour of CPU; the message gives the estimate).
     pub yes: bool,
     pub checks: LabChecks,
+    /// Instead of the lab file's posterior, the recovery study: this many synthetic lab
+    /// files made at known knobs around the calibrated point, a posterior on each.
+    pub recovery: Option<usize>,
+}
+
+/// The knobs of a posterior around `base`: the five stage knobs, and the knob of the
+/// extension `base` was calibrated with (rolling resistance μr, the closure gap), each
+/// with the calibration's search range.
+pub fn posterior_knobs(base: &MicroParams) -> Vec<(Knob, (f64, f64))> {
+    let mut k = stage_knobs();
+    if base.rolling_resistance > 0.0 {
+        k.push((
+            Knob::field("rolling_resistance").expect("rolling_resistance is a field"),
+            crate::calibrate::model::ROLLING_RESISTANCE_RANGE,
+        ));
+    }
+    if base.closure_gap_ratio > 0.0 {
+        k.push((
+            Knob::field("closure_gap_ratio").expect("closure_gap_ratio is a field"),
+            crate::calibrate::model::CLOSURE_GAP_RANGE,
+        ));
+    }
+    k
 }
 
 /// The five stage knobs and the calibration's search ranges of each.
@@ -80,7 +103,23 @@ fn validate(r: &Request) -> Result<()> {
         crate::io::check_count("--threads", t)?;
     }
     let s = &r.settings;
-    let d = stage_knobs().len();
+    if s.burn >= s.steps {
+        bail!("--burn {} must be below --steps {}", s.burn, s.steps);
+    }
+    if !(r.span > 1.0 && r.span <= 100.0) {
+        bail!("--span must be a factor in (1, 100], got {}", r.span);
+    }
+    if let Some(n) = r.recovery {
+        crate::io::check_count("--recovery", n)?;
+    }
+    if r.seed.checked_add(r.seeds as u64).is_none() {
+        bail!("--seed {} + --seeds {} overflows", r.seed, r.seeds);
+    }
+    Ok(())
+}
+
+/// The design and the walkers against the number of knobs `d`.
+fn validate_for_knobs(s: &Settings, d: usize) -> Result<()> {
     if s.design < d + 2 {
         bail!(
             "--design must be at least {} (knobs + 2), got {}",
@@ -94,15 +133,6 @@ fn validate(r: &Request) -> Result<()> {
             2 * d,
             s.walkers
         );
-    }
-    if s.burn >= s.steps {
-        bail!("--burn {} must be below --steps {}", s.burn, s.steps);
-    }
-    if !(r.span > 1.0 && r.span <= 100.0) {
-        bail!("--span must be a factor in (1, 100], got {}", r.span);
-    }
-    if r.seed.checked_add(r.seeds as u64).is_none() {
-        bail!("--seed {} + --seeds {} overflows", r.seed, r.seeds);
     }
     Ok(())
 }
@@ -124,9 +154,13 @@ fn check_run_size(
     base: &MicroParams,
 ) -> Result<()> {
     let s = &r.settings;
-    let points = [s.design, s.refine, s.verify]
-        .iter()
-        .fold(1u64, |n, &k| n.saturating_add(k as u64));
+    // the calibrated point and the design once; per lab file its refinement and
+    // verification (and, in the recovery study, the truth's own evaluation)
+    let (labs, per_lab) = match r.recovery {
+        Some(n) => (n as u64, 1 + s.refine as u64 + s.verify as u64),
+        None => (1, s.refine as u64 + s.verify as u64),
+    };
+    let points = (1 + s.design as u64).saturating_add(labs.saturating_mul(per_lab));
     let per_point = crate::calibrate::plan::TestCount::of(tests).cpu_s(
         dem.resolution(),
         dem.disc_resolution,
@@ -137,7 +171,7 @@ fn check_run_size(
         .saturating_mul(r.seeds as u64);
     let dem_s = points as f64 * per_point * r.seeds as f64;
     let trained = 1.0 + s.design as f64 + s.refine as f64;
-    let samplings = if s.refine > 0 { 2.0 } else { 1.0 };
+    let samplings = labs as f64 * if s.refine > 0 { 2.0 } else { 1.0 };
     let mcmc_s = samplings
         * s.walkers as f64
         * s.steps as f64
@@ -146,7 +180,8 @@ fn check_run_size(
         * trained
         * EMULATOR_S_PER_POINT2;
     let what = format!(
-        "--design {} + --refine {} + --verify {} DEM evaluations on --seeds {} at --resolution {}, --walkers {} × --steps {}",
+        "{}--design {} + --refine {} + --verify {} DEM evaluations on --seeds {} at --resolution {}, --walkers {} × --steps {}",
+        r.recovery.map_or(String::new(), |n| format!("--recovery {n}: ")),
         s.design, s.refine, s.verify, r.seeds, r.resolution, s.walkers, s.steps
     );
     crate::virtual_lab::cost::check_estimate(
@@ -196,11 +231,15 @@ pub fn run_request(r: &Request) -> Result<()> {
     let targets = Targets::from_macro(&mac).with_context(|| format!("{}", r.lab.display()))?;
     let base = MicroParams::read_file(&r.params).context("--params")?;
     let notes = provenance_notes(&r.params, r.resolution, r.seeds);
-    let axes = prior_box(&base, &stage_knobs(), r.span).context("--params")?;
-    let out = r
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("reports/posterior").join(&lab.name));
+    let knobs = posterior_knobs(&base);
+    validate_for_knobs(&r.settings, knobs.len())?;
+    let axes = prior_box(&base, &knobs, r.span).context("--params")?;
+    let out = r.out.clone().unwrap_or_else(|| {
+        PathBuf::from("reports/posterior").join(match r.recovery {
+            Some(_) => format!("{}_recovery", lab.name),
+            None => lab.name.clone(),
+        })
+    });
     crate::io::check_out_folder(&out)?;
     let dem = dem_lab_for(&lab, r.resolution, Some(r.sample_cache.clone()));
     let tests = full_tests(&targets);
@@ -209,24 +248,65 @@ pub fn run_request(r: &Request) -> Result<()> {
     let ckpt = out.join("checkpoint.json");
     let store = Store::resume(&ckpt, r.fresh)?;
     let seeds: Vec<u64> = (0..r.seeds as u64).map(|i| r.seed + i).collect();
-    let eval = Evaluator::new(&dem, &store, seeds.clone());
-    let view = LabView::new(&lab);
+    let calibration_intervals = crate::io::read_json(&r.params.with_file_name("summary.json"))
+        .map(|v| super::report::calibration_intervals(&v, &axes))
+        .unwrap_or_default();
     let pool = crate::io::thread_pool(r.threads)?;
     let threads = pool.current_num_threads();
-    let post = pool.install(|| run(&eval, &view, &base, axes, &tests, &r.settings))?;
-    let sum = summarize(&post);
-    let info = RunInfo {
+    let info = |computed, reused| RunInfo {
         command: crate::io::regenerate_command(),
         wall_time_s: t0.elapsed().as_secs_f64(),
         lab_file: r.lab.display().to_string(),
         params_file: r.params.display().to_string(),
         resolution: dem.resolution(),
-        seeds,
-        tests_computed: eval.computed.load(Ordering::SeqCst),
-        tests_reused: eval.reused.load(Ordering::SeqCst),
+        seeds: seeds.clone(),
+        tests_computed: computed,
+        tests_reused: reused,
         threads,
-        notes,
+        notes: notes.clone(),
+        calibration_intervals: calibration_intervals.clone(),
     };
+    if let Some(n) = r.recovery {
+        let (study, tests) = pool.install(|| {
+            super::recovery::recover(
+                &dem,
+                &store,
+                seeds.clone(),
+                &lab,
+                &base,
+                &axes,
+                n,
+                &r.settings,
+            )
+        })?;
+        let info = info(tests.computed, tests.reused);
+        super::recovery_report::write(&out, &study, &r.settings, r.span, &info)?;
+        for k in &study.knobs {
+            println!(
+                "{:<16} identified in {:>2} of {n}  truth inside 90 % in {:>2} of {n}",
+                k.label, k.identified_in, k.covered_in
+            );
+        }
+        println!(
+            "{} wrote {} ({:.0} s)",
+            if study.accepted() {
+                "recovered:"
+            } else {
+                "not recovered:"
+            },
+            out.display(),
+            info.wall_time_s
+        );
+        return Ok(());
+    }
+    let eval = Evaluator::new(&dem, &store, seeds.clone());
+    let view = LabView::new(&lab);
+    let post = pool.install(|| run(&eval, &view, &base, axes, &tests, &r.settings))?;
+    let sum = summarize(&post);
+    let info = info(
+        eval.computed.load(Ordering::SeqCst),
+        eval.reused.load(Ordering::SeqCst),
+    );
     write(&out, &post, &sum, &info)?;
     for m in &sum.marginals {
         println!(
@@ -241,4 +321,40 @@ pub fn run_request(r: &Request) -> Result<()> {
     }
     println!("wrote {} ({:.0} s)", out.display(), info.wall_time_s);
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_extension_adds_its_knob_to_the_five() {
+        let p = MicroParams::paper_table4();
+        let ids = |p: &MicroParams| -> Vec<String> {
+            posterior_knobs(p).into_iter().map(|(k, _)| k.id).collect()
+        };
+        assert_eq!(
+            ids(&p),
+            stage_knobs()
+                .into_iter()
+                .map(|(k, _)| k.id)
+                .collect::<Vec<_>>()
+        );
+        let rr = crate::calibrate::Model::RollingResistance.start(&p);
+        assert_eq!(
+            ids(&rr).last().map(String::as_str),
+            Some("rolling_resistance")
+        );
+        let cc = crate::calibrate::Model::CrackClosure.start(&p);
+        assert_eq!(
+            ids(&cc).last().map(String::as_str),
+            Some("closure_gap_ratio")
+        );
+        for q in [rr, cc] {
+            let axes = prior_box(&q, &posterior_knobs(&q), 2.0).unwrap();
+            assert_eq!(axes.len(), 6);
+            let a = axes.last().unwrap();
+            assert!(a.lo < a.point && a.point < a.hi, "{a:?}");
+        }
+    }
 }

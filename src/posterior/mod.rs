@@ -20,6 +20,8 @@ pub mod likelihood;
 pub mod mcmc;
 pub mod pipeline;
 pub mod plot;
+pub mod recovery;
+pub mod recovery_report;
 pub mod report;
 pub mod summary;
 

@@ -24,9 +24,56 @@ pub struct RunInfo {
     pub threads: usize,
     /// Where this run's settings differ from the calibration's (said in the report's first lines).
     pub notes: Vec<String>,
+    /// The calibration's identification intervals of the knobs, at the same point.
+    #[serde(default)]
+    pub calibration_intervals: Vec<CalibrationInterval>,
 }
 
-fn sig(v: f64) -> String {
+/// One knob's interval from the calibration's identification (summary.json beside the
+/// params): value ± (seed standard error of its property) / (sensitivity).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct CalibrationInterval {
+    /// The posterior axis's knob id.
+    pub knob: String,
+    pub lo: f64,
+    pub hi: f64,
+    pub identified: bool,
+}
+
+/// The identification entries of a calibration's summary.json that speak of the posterior's
+/// knobs at their calibrated values (a tied σ̄c = τ̄c speaks of both; entries of another
+/// point, such as the polish's, are left out).
+pub fn calibration_intervals(
+    summary: &serde_json::Value,
+    axes: &[super::design::Axis],
+) -> Vec<CalibrationInterval> {
+    let Some(ids) = summary["identification"].as_array() else {
+        return Vec::new();
+    };
+    axes.iter()
+        .filter_map(|a| {
+            let k = a.knob.id.as_str();
+            ids.iter().find_map(|e| {
+                let id = e["knob"].as_str()?;
+                let same_knob = id == k
+                    || (id == "bond_strength"
+                        && matches!(k, "tensile_strength" | "shear_strength"));
+                let v = e["value"].as_f64()?;
+                let h = e["half_width"].as_f64()?;
+                (same_knob && (v - a.point).abs() <= 1e-9 * a.point.abs().max(1e-300)).then(|| {
+                    CalibrationInterval {
+                        knob: k.to_string(),
+                        lo: v - h,
+                        hi: v + h,
+                        identified: e["identified"].as_bool().unwrap_or(false),
+                    }
+                })
+            })
+        })
+        .collect()
+}
+
+pub(crate) fn sig(v: f64) -> String {
     if !v.is_finite() {
         return format!("{v}");
     }
@@ -127,6 +174,9 @@ pub fn readme(p: &Posterior, sum: &Summary, run: &RunInfo) -> String {
         )
         .unwrap();
     }
+    if !run.calibration_intervals.is_empty() {
+        mode_against_calibration(&mut s, sum, &run.calibration_intervals);
+    }
     writeln!(s, "\n## Posterior correlations (log knob values)\n").unwrap();
     write!(s, "| |").unwrap();
     for m in &sum.marginals {
@@ -192,6 +242,55 @@ pub fn readme(p: &Posterior, sum: &Summary, run: &RunInfo) -> String {
     writeln!(s, "\nLOO errors are in the emulated space: ln units (≈ relative error) for UCS, T, c and E; degrees for φ; absolute for ν. The likelihood per observation is Gaussian with variance lab s.d.² (the diagnosis's noise model) + the model's seed scatter of a {}-seed mean + the emulator's variance; c and φ are read off the same peaks as UCS, so the three are not independent and the posterior is somewhat too narrow in strength.\n", p.n_seeds).unwrap();
     writeln!(s, "Files: `samples.csv` (draws, weights, log posterior), `corner.svg` (marginals and pairs), `posterior.json` (all numbers), `checkpoint.json` (every DEM test; a rerun resumes from it).").unwrap();
     s
+}
+
+fn mode_against_calibration(s: &mut String, sum: &Summary, ci: &[CalibrationInterval]) {
+    writeln!(
+        s,
+        "\n## Posterior mode against the calibration's identification interval\n"
+    )
+    .unwrap();
+    writeln!(s, "The calibration reports each knob as known to ± (seed standard error of its property) / (the property's sensitivity to it). That interval holds the model's seed scatter only, not the lab's, so it can be far narrower than a credible interval.\n").unwrap();
+    writeln!(s, "| knob | calibrated | calibration's interval | identified there | posterior mode | mode inside |").unwrap();
+    writeln!(s, "|---|---|---|---|---|---|").unwrap();
+    let mut inside = Vec::new();
+    let mut outside = Vec::new();
+    for c in ci {
+        let Some(m) = sum.marginals.iter().find(|m| m.knob == c.knob) else {
+            continue;
+        };
+        let ok = (c.lo..=c.hi).contains(&m.mode);
+        if ok { &mut inside } else { &mut outside }.push(m.label.clone());
+        writeln!(
+            s,
+            "| {} | {} | {} – {} | {} | {} | {} |",
+            m.label,
+            sig(m.point),
+            sig(c.lo),
+            sig(c.hi),
+            if c.identified { "yes" } else { "no" },
+            sig(m.mode),
+            if ok { "yes" } else { "**no**" }
+        )
+        .unwrap();
+    }
+    writeln!(
+        s,
+        "\nThe mode lies inside the calibration's interval for {} of {} knobs{}{}.",
+        inside.len(),
+        inside.len() + outside.len(),
+        if inside.is_empty() {
+            String::new()
+        } else {
+            format!(" ({})", inside.join(", "))
+        },
+        if outside.is_empty() {
+            String::new()
+        } else {
+            format!("; outside for {}", outside.join(", "))
+        }
+    )
+    .unwrap();
 }
 
 /// Write every file into `dir` (each atomically).

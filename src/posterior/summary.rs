@@ -28,6 +28,9 @@ pub struct Marginal {
     pub identified: bool,
     /// Whether the calibrated value lies in the 90 % interval.
     pub point_inside: bool,
+    /// The knob at the draw of highest posterior density.
+    #[serde(default)]
+    pub mode: f64,
 }
 
 /// One lab observation against the posterior predictive of the model's n-seed mean.
@@ -76,6 +79,16 @@ fn sorted(mut v: Vec<f64>) -> Vec<f64> {
 pub fn summarize(p: &Posterior) -> Summary {
     let s = &p.chain.samples;
     let d = p.axes.len();
+    let best = p
+        .chain
+        .log_p
+        .iter()
+        .enumerate()
+        .fold(
+            (0, f64::NEG_INFINITY),
+            |b, (i, &l)| if l > b.1 { (i, l) } else { b },
+        )
+        .0;
     let marginals = p
         .axes
         .iter()
@@ -97,6 +110,7 @@ pub fn summarize(p: &Posterior) -> Summary {
                 width_ratio,
                 identified: width_ratio < NOT_IDENTIFIED_FRACTION,
                 point_inside: (lo..=hi).contains(&a.point),
+                mode: s.get(best).map_or(f64::NAN, |x| a.value(x[j])),
             }
         })
         .collect();
