@@ -81,6 +81,30 @@ pub struct Evaluator<'a> {
     pub repeated: AtomicUsize,
     /// Stop with an error after this many computed tests (simulates an interruption in tests).
     pub max_computed: Option<usize>,
+    /// Plan only (a cluster wave): a test not in the checkpoint is listed here, not run.
+    planned: Option<Mutex<Vec<PlannedTest>>>,
+}
+
+/// A test a plan-only evaluation found missing: what a cluster task must run, and the
+/// checkpoint key its outcome goes under.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PlannedTest {
+    pub key: String,
+    pub params: MicroParams,
+    pub test: VirtualTest,
+    pub seed: u64,
+}
+
+/// The error of a plan-only evaluation that met a test not yet in the checkpoint.
+#[derive(Debug, thiserror::Error)]
+#[error("a test is not in the checkpoint yet (planned for the cluster)")]
+pub struct NotYetRun;
+
+impl NotYetRun {
+    /// Whether `e` (or its cause) is a plan-only evaluation's missing test.
+    pub fn is(e: &anyhow::Error) -> bool {
+        e.chain().any(|c| c.is::<NotYetRun>())
+    }
 }
 
 impl<'a> Evaluator<'a> {
@@ -96,7 +120,29 @@ impl<'a> Evaluator<'a> {
             reused: AtomicUsize::new(0),
             repeated: AtomicUsize::new(0),
             max_computed: None,
+            planned: None,
         }
+    }
+
+    /// Run nothing: every test missing from the checkpoint is listed (see `planned`) and
+    /// its evaluation fails with `NotYetRun`.
+    pub fn plan_only(mut self) -> Self {
+        self.planned = Some(Mutex::new(Vec::new()));
+        self
+    }
+
+    /// The tests a plan-only evaluator found missing, each once, in the order met.
+    pub fn planned(&self) -> Vec<PlannedTest> {
+        let Some(m) = &self.planned else {
+            return Vec::new();
+        };
+        let mut seen = std::collections::HashSet::new();
+        m.lock()
+            .unwrap()
+            .iter()
+            .filter(|t| seen.insert(t.key.clone()))
+            .cloned()
+            .collect()
     }
     pub fn add_observer(&mut self, o: &'a dyn EvalObserver) {
         self.observers.push(o);
@@ -131,6 +177,15 @@ impl<'a> Evaluator<'a> {
                         self.repeated.fetch_add(1, Ordering::SeqCst);
                     }
                     return Ok((o, false));
+                }
+                if let Some(m) = &self.planned {
+                    m.lock().unwrap().push(PlannedTest {
+                        key: k,
+                        params: params.clone(),
+                        test: tests[t].clone(),
+                        seed,
+                    });
+                    return Err(NotYetRun.into());
                 }
                 if let Some(max) = self.max_computed {
                     if self.computed.fetch_add(1, Ordering::SeqCst) >= max {

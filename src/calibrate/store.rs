@@ -106,6 +106,20 @@ impl Store {
         Ok(())
     }
 
+    /// Insert many and write the file once (a cluster wave's records).
+    pub fn put_all(&self, entries: Vec<(String, Outcome)>) -> Result<()> {
+        if entries.is_empty() {
+            return Ok(());
+        }
+        let mut g = self.inner.lock().unwrap();
+        g.entries.extend(entries);
+        if let Some(p) = &self.path {
+            let text = serde_json::to_vec(&*g)?;
+            crate::io::write_store_entry(p, &text)?;
+        }
+        Ok(())
+    }
+
     /// Whether `key` was already in the checkpoint file when this run opened it (as
     /// opposed to computed earlier in this run).
     pub fn from_earlier_run(&self, key: &str) -> bool {

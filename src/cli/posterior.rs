@@ -74,6 +74,8 @@ pub struct Args {
     pub recovery: Option<usize>,
     #[command(flatten)]
     pub checks: super::LabChecksArgs,
+    #[command(flatten)]
+    pub cluster: super::slurm::PosteriorSlurmArgs,
 }
 
 impl Args {
@@ -103,6 +105,7 @@ impl Args {
             yes: self.yes,
             checks: self.checks.into(),
             recovery: self.recovery,
+            slurm: self.cluster.clone().into(),
         }
     }
 }

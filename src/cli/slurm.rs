@@ -1,10 +1,11 @@
-//! The cluster arguments of `rockfit campaign` and `rockfit diagnose`: which need or exclude
+//! The cluster arguments of `rockfit campaign`, `rockfit diagnose` and `rockfit posterior`: which need or exclude
 //! which is syntax, said here; the values' meaning is the library's.
 
 use std::path::PathBuf;
 
 use rockfit::campaign::slurm::{ClusterOptions, SlurmResources};
 use rockfit::diagnose::slurm::SlurmOptions;
+use rockfit::posterior::slurm::SlurmOptions as PosteriorSlurmOptions;
 
 /// Cluster options of `rockfit campaign` (flattened into its arguments).
 #[derive(clap::Args, Debug, Clone)]
@@ -94,6 +95,40 @@ impl From<DiagnoseSlurmArgs> for SlurmOptions {
         SlurmOptions {
             emit_slurm: a.emit_slurm,
             resources: a.resources.into(),
+        }
+    }
+}
+
+/// Cluster options of `rockfit posterior` (flattened into its arguments).
+#[derive(clap::Args, Debug, Clone)]
+pub struct PosteriorSlurmArgs {
+    /// Write the posterior as Slurm jobs into DIR (posterior.sbatch, tests.sbatch, submit.sh)
+    /// and exit; nothing is computed. Each driver job submits the next wave of tests (the
+    /// design, the refinement, the verification) as a job array and itself after it.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["wave", "recovery"])]
+    pub emit_slurm: Option<PathBuf>,
+    /// What the emitted scripts run: gather the tasks' records from DIR into the checkpoint,
+    /// then plan the next wave into DIR/wave.json or, with none missing, write the report.
+    #[arg(long, value_name = "DIR", conflicts_with = "recovery")]
+    pub wave: Option<PathBuf>,
+    /// With --wave: run test I (0-based) of DIR/wave.json and store its record in DIR/records.
+    #[arg(long, value_name = "I", requires = "wave")]
+    pub task: Option<usize>,
+    #[command(flatten)]
+    pub resources: SlurmResourcesArgs,
+    /// At most this many array tasks at once (default: all).
+    #[arg(long, requires = "emit_slurm")]
+    pub slurm_throttle: Option<usize>,
+}
+
+impl From<PosteriorSlurmArgs> for PosteriorSlurmOptions {
+    fn from(a: PosteriorSlurmArgs) -> Self {
+        PosteriorSlurmOptions {
+            emit_slurm: a.emit_slurm,
+            wave: a.wave,
+            task: a.task,
+            resources: a.resources.into(),
+            slurm_throttle: a.slurm_throttle,
         }
     }
 }

@@ -14,6 +14,7 @@ use super::report::{write, RunInfo};
 use super::summary::summarize;
 use crate::calibrate::config::{full_tests, DriverConfig, Targets};
 use crate::calibrate::dem_backend::DemLab;
+use crate::calibrate::evaluate::NotYetRun;
 use crate::calibrate::knob::Knob;
 use crate::calibrate::{Evaluator, Store, VirtualLab};
 use crate::diagnose::compare::LabView;
@@ -42,6 +43,8 @@ pub struct Request {
     /// Instead of the lab file's posterior, the recovery study: this many synthetic lab
     /// files made at known knobs around the calibrated point, a posterior on each.
     pub recovery: Option<usize>,
+    /// The cluster path (emitted Slurm scripts, and the steps they run).
+    pub slurm: super::slurm::SlurmOptions,
 }
 
 /// The knobs of a posterior around `base`: the five stage knobs, and the knob of the
@@ -111,6 +114,10 @@ fn validate(r: &Request) -> Result<()> {
     }
     if let Some(n) = r.recovery {
         crate::io::check_count("--recovery", n)?;
+    }
+    r.slurm.validate()?;
+    if r.slurm.active() && r.recovery.is_some() {
+        bail!("--recovery runs on this machine only: the cluster options (--emit-slurm, --wave) are for a lab file's posterior");
     }
     if r.seed.checked_add(r.seeds as u64).is_none() {
         bail!("--seed {} + --seeds {} overflows", r.seed, r.seeds);
@@ -243,17 +250,39 @@ pub fn run_request(r: &Request) -> Result<()> {
     crate::io::check_out_folder(&out)?;
     let dem = dem_lab_for(&lab, r.resolution, Some(r.sample_cache.clone()));
     let tests = full_tests(&targets);
-    check_run_size(r, &tests, &dem, &base)?;
-    let _lock = crate::lock::FolderLock::acquire(&out, crate::lock::Wait::Yes)?;
     let ckpt = out.join("checkpoint.json");
-    let store = Store::resume(&ckpt, r.fresh)?;
+    let pool = crate::io::thread_pool(r.threads)?;
+    if let Some(dir) = &r.slurm.emit_slurm {
+        let _lock = crate::lock::FolderLock::acquire(&out, crate::lock::Wait::Yes)?;
+        if r.fresh {
+            super::slurm::forget(dir, &ckpt)?;
+        }
+        super::slurm::emit(&r.slurm, dir, &out)?;
+        eprintln!(
+            "wrote the posterior as Slurm jobs into {0} (driver steps and waves of one test per task: the calibrated point and the design, the refinement, the verification); start it with {0}/submit.sh",
+            dir.display()
+        );
+        return Ok(());
+    }
+    if let (Some(dir), Some(i)) = (&r.slurm.wave, r.slurm.task) {
+        return pool.install(|| super::slurm::run_task(dir, i, &dem));
+    }
+    if !r.slurm.active() {
+        check_run_size(r, &tests, &dem, &base)?;
+    }
+    let _lock = crate::lock::FolderLock::acquire(&out, crate::lock::Wait::Yes)?;
+    // the scripts rerun the user's arguments less --fresh: a driver step never starts over
+    let store = Store::resume(&ckpt, r.fresh && r.slurm.wave.is_none())?;
+    if let Some(dir) = &r.slurm.wave {
+        let n = super::slurm::gather(dir, &store)?;
+        eprintln!("gathered {n} new test record(s) from {}", dir.display());
+    }
     let seeds: Vec<u64> = (0..r.seeds as u64).map(|i| r.seed + i).collect();
     let calibration_intervals = crate::io::read_json(&r.params.with_file_name("summary.json"))
         .map(|v| super::report::calibration_intervals(&v, &axes))
         .unwrap_or_default();
-    let pool = crate::io::thread_pool(r.threads)?;
     let threads = pool.current_num_threads();
-    let info = |computed, reused| RunInfo {
+    let info = |computed, reused, more: &[String]| RunInfo {
         command: crate::io::regenerate_command(),
         wall_time_s: t0.elapsed().as_secs_f64(),
         lab_file: r.lab.display().to_string(),
@@ -263,7 +292,7 @@ pub fn run_request(r: &Request) -> Result<()> {
         tests_computed: computed,
         tests_reused: reused,
         threads,
-        notes: notes.clone(),
+        notes: notes.iter().chain(more).cloned().collect(),
         calibration_intervals: calibration_intervals.clone(),
     };
     if let Some(n) = r.recovery {
@@ -279,7 +308,7 @@ pub fn run_request(r: &Request) -> Result<()> {
                 &r.settings,
             )
         })?;
-        let info = info(tests.computed, tests.reused);
+        let info = info(tests.computed, tests.reused, &[]);
         super::recovery_report::write(&out, &study, &r.settings, r.span, &info)?;
         for k in &study.knobs {
             println!(
@@ -299,13 +328,42 @@ pub fn run_request(r: &Request) -> Result<()> {
         );
         return Ok(());
     }
-    let eval = Evaluator::new(&dem, &store, seeds.clone());
+    let mut eval = Evaluator::new(&dem, &store, seeds.clone());
+    if r.slurm.wave.is_some() {
+        eval = eval.plan_only();
+    }
     let view = LabView::new(&lab);
-    let post = pool.install(|| run(&eval, &view, &base, axes, &tests, &r.settings))?;
+    let post = pool.install(|| run(&eval, &view, &base, axes, &tests, &r.settings));
+    let mut cluster_note = Vec::new();
+    if let Some(dir) = &r.slurm.wave {
+        match &post {
+            Err(e) if NotYetRun::is(e) => {
+                let planned = eval.planned();
+                let n = planned.len();
+                let wave = super::slurm::write_wave(dir, planned)?;
+                let stage = e.chain().next().map(|c| c.to_string()).unwrap_or_default();
+                println!(
+                    "wave {}: {n} test(s) to run ({stage}), listed in {}",
+                    wave.unwrap_or(0),
+                    dir.join("wave.json").display()
+                );
+                return Ok(());
+            }
+            _ => {
+                let waves = super::slurm::pending(dir)?.map_or(0, |w| w.wave);
+                super::slurm::write_wave(dir, Vec::new())?;
+                cluster_note.push(format!(
+                    "The DEM tests ran on a cluster (`--emit-slurm`) as Slurm array tasks, in {waves} wave(s); the wall time is the last driver step's."
+                ));
+            }
+        }
+    }
+    let post = post?;
     let sum = summarize(&post);
     let info = info(
         eval.computed.load(Ordering::SeqCst),
         eval.reused.load(Ordering::SeqCst),
+        &cluster_note,
     );
     write(&out, &post, &sum, &info)?;
     for m in &sum.marginals {

@@ -23,6 +23,7 @@ pub mod plot;
 pub mod recovery;
 pub mod recovery_report;
 pub mod report;
+pub mod slurm;
 pub mod summary;
 
 pub use pipeline::{run, Posterior, Settings};

@@ -10,7 +10,7 @@ use super::design::{farthest, latin_hypercube, params_at, Axis};
 use super::gp::{loo_check, Gp, LooCheck, Z90};
 use super::likelihood::{lab_observations, log_normal, responses, LabObs, Response};
 use super::mcmc::{ensemble, Chain};
-use crate::calibrate::evaluate::Evaluator;
+use crate::calibrate::evaluate::{Evaluator, NotYetRun};
 use crate::calibrate::virtual_tests::VirtualTest;
 use crate::diagnose::compare::LabView;
 use crate::params::MicroParams;
@@ -188,6 +188,14 @@ fn sample(
     ensemble(&lp, init, s.steps, s.burn, s.thin, seed)
 }
 
+/// A plan-only evaluation's missing tests are planned, not an error: None then.
+fn plan<T>(r: Result<T>) -> Result<Option<T>> {
+    match r {
+        Err(e) if NotYetRun::is(&e) => Ok(None),
+        r => r.map(Some),
+    }
+}
+
 fn note(msg: &str) {
     if crate::progress::enabled() {
         eprintln!("{msg}");
@@ -228,7 +236,18 @@ pub fn run(
     let n_seeds = eval.seeds().len();
     let u0: Vec<f64> = axes.iter().map(|a| a.unit(a.point)).collect();
     eval.set_stage("posterior: calibrated point");
-    let stats0 = eval.evaluate(&params_at(base, &axes, &u0), tests)?;
+    let design_u = latin_hypercube(s.design, d, s.seed);
+    let stats0 = match eval.evaluate(&params_at(base, &axes, &u0), tests) {
+        // a plan-only run (a cluster wave): the design does not depend on this point's
+        // readings, so its tests go into the same wave
+        Err(e) if NotYetRun::is(&e) => {
+            for u in &design_u {
+                plan(eval.evaluate(&params_at(base, &axes, u), tests))?;
+            }
+            return Err(e.context("posterior: the calibrated point and the design"));
+        }
+        r => r?,
+    };
     let lab = lab_observations(lab_view, &stats0);
     if lab.is_empty() {
         bail!(
@@ -238,24 +257,35 @@ pub fn run(
     let which: Vec<Response> = lab.iter().map(|o| o.response).collect();
     let mut design = Vec::new();
     let mut skipped = Vec::new();
+    // a plan-only run lists every missing test of a stage before it stops
+    let missing = std::cell::Cell::new(false);
     let mut add = |u: Vec<f64>, role: &str, design: &mut Vec<DesignPoint>| -> Result<()> {
-        match evaluate(eval, base, &axes, tests, &which, &u)? {
-            Ok((values, seed_sd)) => design.push(DesignPoint {
+        match evaluate(eval, base, &axes, tests, &which, &u) {
+            Ok(Ok((values, seed_sd))) => design.push(DesignPoint {
                 u,
                 values,
                 seed_sd,
                 role: role.into(),
             }),
-            Err(e) => skipped.push(format!("{role} point {u:.3?}: {e}")),
+            Ok(Err(e)) => skipped.push(format!("{role} point {u:.3?}: {e}")),
+            Err(e) if NotYetRun::is(&e) => missing.set(true),
+            Err(e) => return Err(e),
+        }
+        Ok(())
+    };
+    let stage_done = |stage: &str| -> Result<()> {
+        if missing.get() {
+            return Err(anyhow::Error::new(NotYetRun).context(format!("posterior: {stage}")));
         }
         Ok(())
     };
     add(u0.clone(), "calibrated", &mut design)?;
     eval.set_stage("posterior: design");
-    for (i, u) in latin_hypercube(s.design, d, s.seed).into_iter().enumerate() {
+    for (i, u) in design_u.into_iter().enumerate() {
         note(&format!("posterior: design point {}/{}", i + 1, s.design));
         add(u, "design", &mut design)?;
     }
+    stage_done("design")?;
     if design.len() < d + 2 {
         bail!(
             "only {} design points gave every response (skipped: {}); widen --design or narrow --span",
@@ -280,6 +310,7 @@ pub fn run(
             ));
             add(u, "refine", &mut design)?;
         }
+        stage_done("refine")?;
         (gps, loo, mv) = fit_all(&design, which.len(), n_seeds)?;
         chain = sample(&gps, &lab, &mv, &design, s, s.seed + 1);
     }
@@ -291,7 +322,11 @@ pub fn run(
     {
         note(&format!("posterior: verifying draw {}/{}", i + 1, s.verify));
         let u = chain.samples[k].clone();
-        if let Ok((dem, _)) = evaluate(eval, base, &axes, tests, &which, &u)? {
+        let Some(read) = plan(evaluate(eval, base, &axes, tests, &which, &u))? else {
+            missing.set(true);
+            continue;
+        };
+        if let Ok((dem, _)) = read {
             let (emulated, sd): (Vec<f64>, Vec<f64>) = gps
                 .iter()
                 .zip(&mv)
@@ -308,6 +343,7 @@ pub fn run(
             });
         }
     }
+    stage_done("verification")?;
     Ok(Posterior {
         base: base.clone(),
         axes,

@@ -1,10 +1,11 @@
 //! Helpers shared by the integration tests: a test file includes them with `mod support;`.
 //! Scratch folders, the CI rule for missing data or environment, two-ball set-ups, and
-//! small DEM samples built from the public `World` API (`dem`).
+//! small DEM samples built from the public `World` API (`dem`), the local Slurm (`slurm`).
 
 #![allow(dead_code)]
 
 pub mod dem;
+pub mod slurm;
 
 use std::path::PathBuf;
 
