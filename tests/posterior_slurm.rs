@@ -2,8 +2,9 @@
 //! (the calibrated point and the design, the refinement, the verification), each driven by a
 //! driver job that submits the next wave and itself after it. A tiny GAA posterior runs
 //! through a real single-node Slurm (`scripts/slurm-local.sh`; fails in CI without one,
-//! skips loudly elsewhere) and a local rerun in its folder computes nothing and draws the
-//! same samples; without Slurm, a driver step plans the first wave and a task run with other
+//! skips loudly elsewhere) with one task cancelled: the chain stops, `submit.sh` again runs
+//! only that test and goes on, and a local rerun in the folder computes nothing and draws
+//! the same samples; without Slurm, a driver step plans the first wave and a task run with other
 //! arguments than the driver's is refused.
 
 mod support;
@@ -137,6 +138,40 @@ fn a_driver_step_plans_the_first_wave_and_a_stray_task_is_refused() {
     std::fs::remove_dir_all(dir).ok();
 }
 
+/// The posterior jobs in the queue: (id, name, state, reason).
+fn queued(conf: &Path) -> Vec<String> {
+    sh(
+        Command::new("squeue").args(["-h", "-o", "%i %j %T %r"]),
+        conf,
+    )
+    .lines()
+    .filter(|l| l.contains("rockfit-posterior"))
+    .map(str::to_string)
+    .collect()
+}
+
+/// Wait until no posterior job is queued (each driver queues the next before it ends), or
+/// until one waits on a dependency that failed: then the queued jobs' lines.
+fn wait_chain(conf: &Path, log_dir: &Path) -> Option<Vec<String>> {
+    let t0 = Instant::now();
+    loop {
+        std::thread::sleep(Duration::from_secs(1));
+        let q = queued(conf);
+        if q.is_empty() {
+            return None;
+        }
+        if q.iter().any(|l| l.contains("DependencyNeverSatisfied")) {
+            return Some(q);
+        }
+        if t0.elapsed() > Duration::from_secs(900) {
+            panic!(
+                "posterior jobs after 900 s: {q:?}\nlogs: {:#?}",
+                logs(log_dir)
+            );
+        }
+    }
+}
+
 #[test]
 #[ignore = "slow: 50 DEM tests through Slurm, about 2 min in release"]
 fn the_posterior_through_slurm_equals_the_local_run() {
@@ -154,45 +189,51 @@ fn the_posterior_through_slurm_equals_the_local_run() {
     let dir = support::tmp("post-slurm");
     let out = dir.join("out");
     let jobs = dir.join("jobs");
+    let log_dir = out.join("logs");
     let args = posterior_args(&out);
+    let j = jobs.display().to_string();
     ok(&rockfit(
         &dir,
         &args,
         &[
             "--emit-slurm",
-            &jobs.display().to_string(),
+            &j,
             "--slurm-time",
             "00:30:00",
+            "--slurm-throttle",
+            "2",
         ],
     ));
     let t0 = Instant::now();
     let sub = sh(&mut Command::new(jobs.join("submit.sh")), &conf);
     assert!(sub.contains("posterior driver: job"), "{sub}");
-    // the chain ends when no posterior job is left: each driver queues the next before it ends
-    let log_dir = out.join("logs");
-    loop {
-        std::thread::sleep(Duration::from_secs(1));
-        let q = sh(
-            Command::new("squeue").args(["-h", "-o", "%i %j %T %r"]),
-            &conf,
-        );
-        let mine: Vec<&str> = q
+    // cancel the first wave's last task while it waits behind the throttle: the next driver
+    // step then never starts
+    let array = loop {
+        let text: String = logs(&log_dir).into_iter().map(|(_, t)| t).collect();
+        if let Some(id) = text
             .lines()
-            .filter(|l| l.contains("rockfit-posterior"))
-            .collect();
-        let stuck = mine.iter().any(|l| l.contains("DependencyNeverSatisfied"));
-        if stuck || t0.elapsed() > Duration::from_secs(900) {
-            for id in mine.iter().filter_map(|l| l.split_whitespace().next()) {
-                sh(Command::new("scancel").arg(id), &conf);
-            }
-            panic!(
-                "posterior jobs stuck: {mine:?}\nlogs: {:#?}",
-                logs(&log_dir)
-            );
+            .find_map(|l| l.strip_prefix("wave of 40 tests: job "))
+        {
+            break id.trim().to_string();
         }
-        if mine.is_empty() {
-            break;
-        }
+        assert!(
+            t0.elapsed() < Duration::from_secs(300),
+            "no first wave: {:#?}",
+            logs(&log_dir)
+        );
+        std::thread::sleep(Duration::from_millis(200));
+    };
+    sh(Command::new("scancel").arg(format!("{array}_39")), &conf);
+    let stuck = wait_chain(&conf, &log_dir).expect("the chain went on past a cancelled task");
+    for id in stuck.iter().filter_map(|l| l.split_whitespace().next()) {
+        sh(Command::new("scancel").arg(id), &conf);
+    }
+    assert!(!out.join("posterior.json").exists());
+    // submit again: the first step plans the one test that is missing, then the chain ends
+    sh(&mut Command::new(jobs.join("submit.sh")), &conf);
+    if let Some(q) = wait_chain(&conf, &log_dir) {
+        panic!("stuck again: {q:?}\nlogs: {:#?}", logs(&log_dir));
     }
     let cluster_s = t0.elapsed().as_secs_f64();
     let all = logs(&log_dir);
@@ -200,33 +241,37 @@ fn the_posterior_through_slurm_equals_the_local_run() {
         out.join("posterior.json").exists(),
         "no report; logs: {all:#?}"
     );
-    // three waves (8 + 1 + 1 evaluations of 5 tests), four driver steps
+    // 39 + 1 tests of the first stage, 5 of the refinement, 5 of the verification; the
+    // second submission's four driver steps beside the first one's
     let drivers: Vec<&(String, String)> = all
         .iter()
         .filter(|(n, _)| n.starts_with("posterior."))
         .collect();
     let tasks = all.iter().filter(|(n, _)| n.starts_with("test-")).count();
-    assert_eq!((drivers.len(), tasks), (4, 50), "{all:#?}");
+    assert_eq!((drivers.len(), tasks), (5, 50), "{all:#?}");
     let text: String = drivers.iter().map(|(_, t)| t.as_str()).collect();
     for w in [
         "wave 1: 40 test(s)",
-        "wave 2: 5 test(s)",
+        "wave 2: 1 test(s)",
         "wave 3: 5 test(s)",
+        "wave 4: 5 test(s)",
     ] {
         assert!(text.contains(w), "{w} missing from {text}");
     }
     assert!(!jobs.join("wave.json").exists(), "a wave left pending");
     let readme = std::fs::read_to_string(out.join("README.md")).unwrap();
-    assert!(readme.contains("in 3 wave(s)"), "{readme}");
+    assert!(readme.contains("in 4 wave(s)"), "{readme}");
     let cluster = std::fs::read_to_string(out.join("samples.csv")).unwrap();
     // the same posterior run here, in the same folder: every test comes from the checkpoint
-    // the driver filled, and the sampler draws the same samples
+    // the drivers filled, and the sampler draws the same samples
     let o = ok(&rockfit(&dir, &args, &["--threads", "2"]));
     let local = std::fs::read_to_string(out.join("samples.csv")).unwrap();
     assert_eq!(local, cluster, "{o}");
     let readme = std::fs::read_to_string(out.join("README.md")).unwrap();
     assert!(readme.contains("(0 tests computed,"), "{readme}");
-    eprintln!("slurm: the tiny posterior in 3 waves, 50 tasks: {cluster_s:.1} s");
+    eprintln!(
+        "slurm: the tiny posterior, one task cancelled and resubmitted, 4 waves: {cluster_s:.1} s"
+    );
     drop(slurm);
     std::fs::remove_dir_all(dir).ok();
 }

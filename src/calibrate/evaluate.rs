@@ -182,7 +182,7 @@ impl<'a> Evaluator<'a> {
                     m.lock().unwrap().push(PlannedTest {
                         key: k,
                         params: params.clone(),
-                        test: tests[t].clone(),
+                        test: tests[t],
                         seed,
                     });
                     return Err(NotYetRun.into());

@@ -452,6 +452,20 @@ pub(crate) fn sh(s: &str) -> String {
     }
 }
 
+/// Write each (file name, text) of a run's scripts into `dir`, executable.
+pub(crate) fn write_scripts(dir: &Path, scripts: &[(&str, String)]) -> Result<()> {
+    for (name, text) in scripts {
+        let p = dir.join(name);
+        crate::io::write_atomic(&p, text.as_bytes())?;
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            std::fs::set_permissions(&p, std::fs::Permissions::from_mode(0o755))?;
+        }
+    }
+    Ok(())
+}
+
 /// The arguments of `rockfit <subcommand>` as given: those after the subcommand (global
 /// flags such as --quiet may stand before it).
 pub(crate) fn own_args(subcommand: &str) -> Vec<String> {

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 
-use crate::campaign::slurm::{own_args, sh, without_options, SlurmResources};
+use crate::campaign::slurm::{own_args, sh, without_options, write_scripts, SlurmResources};
 
 /// Cluster options of `rockfit diagnose`.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -84,18 +84,12 @@ pub fn emit(
         n = jobs.len(),
         logs = logs.display()
     );
-    for (name, text) in [
-        ("candidates.sbatch", candidates),
-        ("diagnose.sbatch", diagnose),
-        ("submit.sh", submit),
-    ] {
-        let p = dir.join(name);
-        crate::io::write_atomic(&p, text.as_bytes())?;
-        #[cfg(unix)]
-        {
-            use std::os::unix::fs::PermissionsExt;
-            std::fs::set_permissions(&p, std::fs::Permissions::from_mode(0o755))?;
-        }
-    }
-    Ok(())
+    write_scripts(
+        dir,
+        &[
+            ("candidates.sbatch", candidates),
+            ("diagnose.sbatch", diagnose),
+            ("submit.sh", submit),
+        ],
+    )
 }

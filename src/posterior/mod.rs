@@ -1,8 +1,9 @@
 //! How sure the calibration is: a Bayesian posterior over the stage knobs (Ec, kr, σ̄c, τ̄c,
 //! μ) given the lab's UCS, T, c, φ, E and ν, by a Gaussian-process emulator of the DEM
 //! trained on one space-filling design (all DEM runs through the calibration's checkpointed
-//! evaluator, so a run resumes) and sampled by an affine-invariant ensemble, with DEM
-//! re-simulation of posterior draws as the check; and the `rockfit posterior` report.
+//! evaluator, so a run resumes, or runs on a cluster in waves: `slurm`) and sampled by an
+//! affine-invariant ensemble, with DEM re-simulation of posterior draws as the check; and
+//! the `rockfit posterior` report.
 //!
 //! Why an emulator and not GrainLearning-style SMC: SMC spends its DEM budget on one lab
 //! file, iteration by iteration (16 × ≤ 5 runs per case); the emulator's design is spent

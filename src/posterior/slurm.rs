@@ -3,7 +3,6 @@
 //! design, then the refinement, then the verification) become the next wave, a job array of
 //! one test per task, and the driver again after it. The last driver writes the report.
 
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
@@ -13,7 +12,7 @@ use crate::calibrate::evaluate::PlannedTest;
 use crate::calibrate::store::key;
 use crate::calibrate::virtual_tests::Outcome;
 use crate::calibrate::{Store, VirtualLab};
-use crate::campaign::slurm::{own_args, sh, without_options, SlurmResources};
+use crate::campaign::slurm::{own_args, sh, without_options, write_scripts, SlurmResources};
 
 /// Cluster options of `rockfit posterior`.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -224,25 +223,17 @@ pub fn emit(c: &SlurmOptions, dir: &Path, out: &Path) -> Result<()> {
         "#!/bin/bash\n{gen}\n# One virtual test of the pending wave per array task (the driver gives --array).\n#SBATCH --job-name=rockfit-posterior-tests\n#SBATCH --output={logs}/test-%a.%A.log\n{head}set -eu\n{rockfit}\nexec {run} --task \"$SLURM_ARRAY_TASK_ID\"\n",
         logs = logs.display()
     );
-    let mut submit = String::new();
-    let _ = write!(
-        submit,
+    let submit = format!(
         "#!/usr/bin/env bash\n{gen}\n# Start the posterior: the first driver step plans the first wave. After a failed task, run this again: finished tests are kept.\nset -euo pipefail\nmkdir -p {logs}\njob=\"$(sbatch --parsable {driver})\"\necho \"posterior driver: job ${{job%%;*}}\"\n",
         logs = sh(&logs.display().to_string()),
         driver = q("posterior.sbatch"),
     );
-    for (name, text) in [
-        ("posterior.sbatch", driver),
-        ("tests.sbatch", tests),
-        ("submit.sh", submit),
-    ] {
-        let p = dir.join(name);
-        crate::io::write_atomic(&p, text.as_bytes())?;
-        #[cfg(unix)]
-        {
-            use std::os::unix::fs::PermissionsExt;
-            std::fs::set_permissions(&p, std::fs::Permissions::from_mode(0o755))?;
-        }
-    }
-    Ok(())
+    write_scripts(
+        dir,
+        &[
+            ("posterior.sbatch", driver),
+            ("tests.sbatch", tests),
+            ("submit.sh", submit),
+        ],
+    )
 }
