@@ -14,22 +14,27 @@ use anyhow::{Context, Result};
 /// one is listed in its folder's manifest before it appears.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     check_writable(path)?;
-    write_listed(path, bytes)
+    write_listed(path, bytes, false)
 }
 
 /// As [`write_atomic`], for an entry of one of rockfit's own stores (the sample cache, a
 /// campaign's records, a checkpoint), named by its key and replaced when stale: no ownership
-/// check, which would refuse such a folder made before manifests existed.
+/// check, which would refuse such a folder made before manifests existed. Listed once: a
+/// checkpoint rewritten after every test would otherwise add a manifest line each time.
 pub fn write_store_entry(path: &Path, bytes: &[u8]) -> Result<()> {
-    write_listed(path, bytes)
+    write_listed(path, bytes, true)
 }
 
-fn write_listed(path: &Path, bytes: &[u8]) -> Result<()> {
+fn write_listed(path: &Path, bytes: &[u8], once: bool) -> Result<()> {
     let dir = path.parent().filter(|p| !p.as_os_str().is_empty());
     if let Some(dir) = dir {
         fs::create_dir_all(dir).with_context(|| format!("creating folder {}", dir.display()))?;
     }
-    crate::manifest::claim(path, bytes)?;
+    if once {
+        crate::manifest::claim_once(path)?;
+    } else {
+        crate::manifest::claim(path, bytes)?;
+    }
     let name = path
         .file_name()
         .with_context(|| format!("{} has no file name", path.display()))?;

@@ -1,5 +1,6 @@
 //! What rockfit wrote in a folder: `.rockfit-manifest.jsonl`, one JSON line per file
-//! version (`{"file": …, "command": …, "fnv1a64": …}`), so a command replaces only files
+//! version (`{"file": …, "command": …, "fnv1a64": …}`; a store entry such as a checkpoint,
+//! rewritten after every test, once, as `"any_content": true`), so a command replaces only files
 //! rockfit made, as it made them: a user's file of the same name is refused, and so is a
 //! file rockfit wrote that was edited since (its content hash is none the manifest records)
 //! (issue 41).
@@ -65,6 +66,7 @@ fn split(path: &Path) -> Result<(PathBuf, OsString)> {
 fn read_listed(dir: &Path) -> Listed {
     let text = fs::read_to_string(dir.join(MANIFEST)).unwrap_or_default();
     let mut listed = Listed::new();
+    let mut any = Vec::new();
     for v in text
         .lines()
         .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
@@ -72,6 +74,9 @@ fn read_listed(dir: &Path) -> Listed {
         let Some(name) = v.get("file").and_then(|f| f.as_str()) else {
             continue;
         };
+        if v.get("any_content").and_then(|a| a.as_bool()) == Some(true) {
+            any.push(OsString::from(name));
+        }
         let hashes = listed.entry(OsString::from(name)).or_default();
         if let Some(h) = v
             .get("fnv1a64")
@@ -80,6 +85,10 @@ fn read_listed(dir: &Path) -> Listed {
         {
             hashes.insert(h);
         }
+    }
+    // a store entry: whatever it holds (an empty set of hashes)
+    for n in any {
+        listed.insert(n, HashSet::new());
     }
     listed
 }
@@ -261,6 +270,36 @@ pub fn claim(path: &Path, bytes: &[u8]) -> Result<()> {
     Ok(())
 }
 
+/// As [`claim`], for an entry of one of rockfit's stores (a checkpoint, the sample cache, a
+/// campaign's or a wave's records), rewritten as often as tests finish: listed once, as
+/// rockfit's whatever it holds (`"any_content": true`), not by the hash of every version.
+pub fn claim_once(path: &Path) -> Result<()> {
+    let (dir, name) = split(path)?;
+    let mut guard = LISTED.lock().unwrap_or_else(|e| e.into_inner());
+    let listed = guard
+        .get_or_insert_with(HashMap::new)
+        .entry(dir.clone())
+        .or_default();
+    let any = |l: &Listed| l.get(&name).is_some_and(|h| h.is_empty());
+    if any(listed) {
+        return Ok(());
+    }
+    *listed = read_listed(&dir);
+    if any(listed) {
+        return Ok(());
+    }
+    let mut l = serde_json::json!({
+        "file": name.to_string_lossy(),
+        "command": crate::io::regenerate_command(),
+        "any_content": true,
+    })
+    .to_string();
+    l.push('\n');
+    append(&dir, &l)?;
+    listed.insert(name, HashSet::new());
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -270,6 +309,30 @@ mod tests {
         fs::remove_dir_all(&d).ok();
         fs::create_dir_all(&d).unwrap();
         d
+    }
+
+    #[test]
+    fn a_store_entry_rewritten_is_listed_once() {
+        let d = fresh("once");
+        let ckpt = d.join("checkpoint.json");
+        for i in 0..5 {
+            crate::io::write_store_entry(&ckpt, format!("{{\"n\": {i}}}").as_bytes()).unwrap();
+        }
+        crate::io::write_store_entry(&d.join("other.json"), b"{}").unwrap();
+        let text = fs::read_to_string(d.join(MANIFEST)).unwrap();
+        let names: Vec<String> = text
+            .lines()
+            .map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap()["file"].to_string())
+            .collect();
+        assert_eq!(names, ["\"checkpoint.json\"", "\"other.json\""], "{text}");
+        // rewritten by hand it is still rockfit's; a report beside it is checked by its hashes
+        fs::write(&ckpt, "{}").unwrap();
+        crate::manifest::check_owned(&ckpt).unwrap();
+        let report = d.join("README.md");
+        crate::io::write_atomic(&report, b"one").unwrap();
+        fs::write(&report, "edited").unwrap();
+        assert!(crate::io::write_atomic(&report, b"two").is_err());
+        fs::remove_dir_all(d).ok();
     }
 
     #[test]
