@@ -51,6 +51,13 @@ pub fn set_replace_edited(on: bool) {
     REPLACE_EDITED.store(on, Ordering::SeqCst);
 }
 
+/// This process's listing of `dir` (empty until read or written).
+fn known_in<'a>(all: &'a mut Option<HashMap<PathBuf, Listed>>, dir: &Path) -> &'a mut Listed {
+    all.get_or_insert_with(HashMap::new)
+        .entry(dir.to_path_buf())
+        .or_default()
+}
+
 fn split(path: &Path) -> Result<(PathBuf, OsString)> {
     let name = path
         .file_name()
@@ -231,10 +238,7 @@ fn check_owned_as(path: &Path, replace_edited: bool) -> Result<()> {
     }
     let (dir, name) = split(path)?;
     let mut guard = LISTED.lock().unwrap_or_else(|e| e.into_inner());
-    let listed = guard
-        .get_or_insert_with(HashMap::new)
-        .entry(dir.clone())
-        .or_default();
+    let listed = known_in(&mut guard, &dir);
     if !owned(&dir, &name, listed)? {
         bail!(
             "{}: a file that rockfit did not write (not in {}); it is left as it is: choose another --out, or move it",
@@ -258,10 +262,7 @@ pub fn claim(path: &Path, bytes: &[u8]) -> Result<()> {
     let (dir, name) = split(path)?;
     let h = crate::io::fnv1a64(bytes);
     let mut guard = LISTED.lock().unwrap_or_else(|e| e.into_inner());
-    let listed = guard
-        .get_or_insert_with(HashMap::new)
-        .entry(dir.clone())
-        .or_default();
+    let listed = known_in(&mut guard, &dir);
     if listed.get(&name).is_some_and(|s| s.contains(&h)) {
         return Ok(());
     }
@@ -276,10 +277,7 @@ pub fn claim(path: &Path, bytes: &[u8]) -> Result<()> {
 pub fn claim_once(path: &Path) -> Result<()> {
     let (dir, name) = split(path)?;
     let mut guard = LISTED.lock().unwrap_or_else(|e| e.into_inner());
-    let listed = guard
-        .get_or_insert_with(HashMap::new)
-        .entry(dir.clone())
-        .or_default();
+    let listed = known_in(&mut guard, &dir);
     let any = |l: &Listed| l.get(&name).is_some_and(|h| h.is_empty());
     if any(listed) {
         return Ok(());
