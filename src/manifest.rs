@@ -134,12 +134,21 @@ fn append(dir: &Path, lines: &str) -> Result<()> {
         .with_context(|| format!("writing {}", path.display()))
 }
 
-fn line(name: &OsStr, command: &str, hash: u64) -> String {
-    let mut l = serde_json::json!({
-        "file": name.to_string_lossy(),
-        "command": command,
-        "fnv1a64": format!("{hash:016x}"),
-    })
+/// A manifest line: the file by its content's hash, or (None) as a store entry whatever it
+/// holds.
+fn line(name: &OsStr, command: &str, hash: Option<u64>) -> String {
+    let mut l = match hash {
+        Some(h) => serde_json::json!({
+            "file": name.to_string_lossy(),
+            "command": command,
+            "fnv1a64": format!("{h:016x}"),
+        }),
+        None => serde_json::json!({
+            "file": name.to_string_lossy(),
+            "command": command,
+            "any_content": true,
+        }),
+    }
     .to_string();
     l.push('\n');
     l
@@ -169,7 +178,7 @@ fn owned(dir: &Path, name: &OsString, listed: &mut Listed) -> Result<bool> {
         let n = e.file_name();
         if e.path().is_file() && n != MANIFEST && !listed.contains_key(&n) {
             let h = hash_of(&e.path())?;
-            lines.push_str(&line(&n, ADOPTED, h));
+            lines.push_str(&line(&n, ADOPTED, Some(h)));
             listed.entry(n).or_default().insert(h);
         }
     }
@@ -190,7 +199,7 @@ fn unedited(dir: &Path, name: &OsString, path: &Path, listed: &mut Listed) -> Re
         return Ok(true);
     }
     if committed_unchanged(dir, name) {
-        append(dir, &line(name, COMMITTED, h))?;
+        append(dir, &line(name, COMMITTED, Some(h)))?;
         listed.entry(name.clone()).or_default().insert(h);
         return Ok(true);
     }
@@ -266,7 +275,10 @@ pub fn claim(path: &Path, bytes: &[u8]) -> Result<()> {
     if listed.get(&name).is_some_and(|s| s.contains(&h)) {
         return Ok(());
     }
-    append(&dir, &line(&name, &crate::io::regenerate_command(), h))?;
+    append(
+        &dir,
+        &line(&name, &crate::io::regenerate_command(), Some(h)),
+    )?;
     listed.entry(name).or_default().insert(h);
     Ok(())
 }
@@ -286,14 +298,7 @@ pub fn claim_once(path: &Path) -> Result<()> {
     if any(listed) {
         return Ok(());
     }
-    let mut l = serde_json::json!({
-        "file": name.to_string_lossy(),
-        "command": crate::io::regenerate_command(),
-        "any_content": true,
-    })
-    .to_string();
-    l.push('\n');
-    append(&dir, &l)?;
+    append(&dir, &line(&name, &crate::io::regenerate_command(), None))?;
     listed.insert(name, HashSet::new());
     Ok(())
 }

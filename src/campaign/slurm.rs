@@ -466,6 +466,11 @@ pub(crate) fn write_scripts(dir: &Path, scripts: &[(&str, String)]) -> Result<()
     Ok(())
 }
 
+/// `args` quoted for the shell (`sh`) and joined by spaces: a command line of a script.
+pub(crate) fn sh_line(args: &[String]) -> String {
+    args.iter().map(|a| sh(a)).collect::<Vec<_>>().join(" ")
+}
+
 /// The arguments of `rockfit <subcommand>` as given: those after the subcommand (global
 /// flags such as --quiet may stand before it).
 pub(crate) fn own_args(subcommand: &str) -> Vec<String> {
@@ -533,7 +538,7 @@ fn emit(c: &ClusterOptions, t: &TaskList, out: &Path, dir: &Path) -> Result<()> 
     let out_abs = std::path::absolute(out)?;
     let logs = out_abs.join("logs");
     let args = task_args(&own_args("campaign"));
-    let argline = args.iter().map(|a| sh(a)).collect::<Vec<_>>().join(" ");
+    let argline = sh_line(&args);
     let store = std::path::absolute(t.store())?;
     let tasks: Vec<serde_json::Value> = (0..n)
         .map(|i| {

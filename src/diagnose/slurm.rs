@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 
-use crate::campaign::slurm::{own_args, sh, without_options, write_scripts, SlurmResources};
+use crate::campaign::slurm::{own_args, sh_line, without_options, write_scripts, SlurmResources};
 
 /// Cluster options of `rockfit diagnose`.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -57,7 +57,7 @@ pub fn emit(
     let threads = "--threads \"${SLURM_CPUS_PER_TASK:-1}\"";
     let mut cases = String::new();
     for (i, (id, argv)) in jobs.iter().enumerate() {
-        let line = argv.iter().map(|a| sh(a)).collect::<Vec<_>>().join(" ");
+        let line = sh_line(argv);
         let _ = writeln!(
             cases,
             "    {i}) exec \"$ROCKFIT\" calibrate {line} {threads} ;;  # {id}"
@@ -70,11 +70,11 @@ pub fn emit(
     );
     // the diagnosis job reruns this one's arguments less the cluster ones and `--threads`
     // (the job's own CPUs)
-    let dargs = without_options(&own_args("diagnose"), &["--emit-slurm", "--threads"], &[])
-        .iter()
-        .map(|a| sh(a))
-        .collect::<Vec<_>>()
-        .join(" ");
+    let dargs = sh_line(&without_options(
+        &own_args("diagnose"),
+        &["--emit-slurm", "--threads"],
+        &[],
+    ));
     let diagnose = format!(
         "#!/bin/bash\n{gen}\n# The diagnosis again: the comparison and the candidates' calibrations come from their checkpoints.\n#SBATCH --job-name=rockfit-diagnose\n#SBATCH --output={logs}/diagnose.%j.log\n{head}set -eu\n{rockfit}\nexec \"$ROCKFIT\" diagnose {dargs} {threads}\n",
         logs = logs.display()

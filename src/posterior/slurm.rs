@@ -12,7 +12,9 @@ use crate::calibrate::evaluate::PlannedTest;
 use crate::calibrate::store::key;
 use crate::calibrate::virtual_tests::Outcome;
 use crate::calibrate::{Store, VirtualLab};
-use crate::campaign::slurm::{own_args, sh, without_options, write_scripts, SlurmResources};
+use crate::campaign::slurm::{
+    own_args, sh, sh_line, without_options, write_scripts, SlurmResources,
+};
 
 /// Cluster options of `rockfit posterior`.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -118,12 +120,7 @@ pub fn gather(dir: &Path, store: &Store) -> Result<usize> {
 pub fn write_wave(dir: &Path, planned: Vec<PlannedTest>) -> Result<Option<usize>> {
     let last = pending(dir)?.map_or(0, |w| w.wave);
     if planned.is_empty() {
-        for f in [WAVE, COUNT] {
-            let p = dir.join(f);
-            if p.exists() {
-                std::fs::remove_file(&p).with_context(|| format!("removing {}", p.display()))?;
-            }
-        }
+        remove_files(&[dir.join(WAVE), dir.join(COUNT)])?;
         return Ok(None);
     }
     let n = planned.len();
@@ -137,14 +134,17 @@ pub fn write_wave(dir: &Path, planned: Vec<PlannedTest>) -> Result<Option<usize>
     Ok(Some(wave.wave))
 }
 
+fn remove_files(paths: &[PathBuf]) -> Result<()> {
+    for p in paths.iter().filter(|p| p.exists()) {
+        std::fs::remove_file(p).with_context(|| format!("removing {}", p.display()))?;
+    }
+    Ok(())
+}
+
 /// `--fresh` with `--emit-slurm`: the checkpoint, the records and the pending wave go, so
 /// that the first driver step starts over.
 pub fn forget(dir: &Path, checkpoint: &Path) -> Result<()> {
-    for p in [checkpoint.to_path_buf(), dir.join(WAVE), dir.join(COUNT)] {
-        if p.exists() {
-            std::fs::remove_file(&p).with_context(|| format!("removing {}", p.display()))?;
-        }
-    }
+    remove_files(&[checkpoint.to_path_buf(), dir.join(WAVE), dir.join(COUNT)])?;
     let rec = dir.join(RECORDS);
     if rec.exists() {
         std::fs::remove_dir_all(&rec).with_context(|| format!("removing {}", rec.display()))?;
@@ -196,15 +196,11 @@ pub fn emit(c: &SlurmOptions, dir: &Path, out: &Path) -> Result<()> {
         dir.display()
     );
     let rockfit = format!("ROCKFIT=\"${{ROCKFIT:-{}}}\"", exe.display());
-    let args = without_options(
+    let args = sh_line(&without_options(
         &own_args("posterior"),
         &["--emit-slurm", "--threads", "--wave", "--task"],
         &["--fresh"],
-    )
-    .iter()
-    .map(|a| sh(a))
-    .collect::<Vec<_>>()
-    .join(" ");
+    ));
     let run = format!(
         "\"$ROCKFIT\" posterior {args} --wave {} --threads \"${{SLURM_CPUS_PER_TASK:-1}}\"",
         sh(&here.display().to_string())
