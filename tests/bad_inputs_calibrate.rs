@@ -99,7 +99,14 @@ fn calibrate_refuses_bad_inputs() {
             needle: "--polish-iters 10000, --seeds 3, --resolution 6: about",
             code: 1,
         },
-        opt("resolution_without_yes", "calibrate --lab rock.csv --out out --resolution 20", "pass --yes to run it anyway", 1),
+        // a corrected calibration (coarse stages at 10) prices its fine steps and check;
+        // a direct one at 20 is priced as the whole sequence there
+        opt("resolution_without_yes", "calibrate --lab rock.csv --out out --resolution 40", "--resolution 40 through --coarse-resolution 10, --corrections 3: about", 1),
+        opt("direct_resolution_without_yes", "calibrate --lab rock.csv --out out --resolution 20 --coarse-resolution 20", "--seeds 3, --resolution 20: about", 1),
+        opt("coarse_resolution_out_of_range", "calibrate --lab rock.csv --out out --resolution 20 --coarse-resolution 2", "--coarse-resolution (cube side / Dmin) must be in [3, 200], got 2", 1),
+        opt("cluster_without_correction", "calibrate --lab rock.csv --out out --resolution 6 --emit-slurm jobs", "--resolution 6 must be above --coarse-resolution 10", 1),
+        opt("task_without_wave", "calibrate --lab rock.csv --out out --resolution 20 --task 3", "--wave", 2),
+        opt("coarse_resolution_below_working", "calibrate --lab rock.csv --out out --resolution 20 --coarse-resolution 4", "--coarse-resolution 4 is below the working minimum", 1),
         Case {
             name: "edited_params_json",
             args: CAL,

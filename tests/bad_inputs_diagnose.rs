@@ -12,9 +12,9 @@ fn diagnose_refuses_bad_inputs() {
         // no base calibration: the one it would make is held to calibrate's cap
         Case {
             name: "base_calibration_without_yes",
-            args: "diagnose --lab rock.csv --out out --resolution 20",
+            args: "diagnose --lab rock.csv --out out --resolution 40",
             files: vec![("rock.csv", GOOD)],
-            needle: "--max-iters 10, --polish-iters 2, --seeds 3, --resolution 20: about",
+            needle: "--max-iters 10, --polish-iters 2, --seeds 3, --resolution 40 through --coarse-resolution 10, --corrections 3: about",
             code: 1,
         },
         // named candidates are priced before the comparison runs

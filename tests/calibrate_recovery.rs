@@ -8,6 +8,8 @@
 //! does not blur what is tested (the sequence); each parameter's tolerance is the
 //! driver's match band carried through the model's sensitivities, measured here.
 
+mod support;
+
 use nalgebra::{Matrix4, Vector4};
 use rockfit::calibrate::dem_backend::DemLab;
 use rockfit::calibrate::identify::{identify_all, Identification};
@@ -16,7 +18,6 @@ use rockfit::calibrate::{
     calibrate, Calibration, DriverConfig, Evaluator, Outcome, Store, Targets, VirtualLab,
     VirtualTest,
 };
-use rockfit::measured::Curve;
 use rockfit::params::MicroParams;
 use rockfit::virtual_lab::TestSpec;
 
@@ -118,21 +119,11 @@ impl VirtualLab for ClosedForm {
             VirtualTest::Test(TestSpec::Brazilian) => 0.3 * x[2],
             VirtualTest::Test(t) => ucs + q * t.sigma3_mpa(),
         } * (1.0 + noise(seed));
-        Ok(Outcome {
-            peak_mpa: peak,
-            youngs_modulus_gpa: Some(e * (1.0 + noise(seed + 1))),
-            poisson_ratio: Some(nu * (1.0 + noise(seed + 2))),
-            cracks_tension: 0,
-            cracks_shear: 0,
-            steps: 0,
-            wall_s: 0.0,
-            stop: "strain_limit".into(),
-            curve: Curve {
-                axial_strain: vec![0.0, 0.001],
-                axial_stress_mpa: vec![0.0, 1.0],
-                lateral_strain: None,
-            },
-        })
+        Ok(support::closed_form_outcome(
+            peak,
+            e * (1.0 + noise(seed + 1)),
+            nu * (1.0 + noise(seed + 2)),
+        ))
     }
     fn fingerprint(&self) -> String {
         "closed-form".into()

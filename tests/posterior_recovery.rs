@@ -4,10 +4,12 @@
 //! the truth in at least 8 of 10 cases. On a closed-form stand-in for the DEM (seconds), and
 //! on the DEM at L/Dmin 6 (ignored: slow); the committed GAA study is checked as it stands.
 
+mod support;
+
 use std::path::Path;
 
 use rockfit::calibrate::{Outcome, Store, VirtualLab, VirtualTest};
-use rockfit::measured::{read_lab_file, Curve};
+use rockfit::measured::read_lab_file;
 use rockfit::params::MicroParams;
 use rockfit::posterior::command::{dem_lab_for, stage_knobs};
 use rockfit::posterior::design::prior_box;
@@ -38,21 +40,11 @@ impl VirtualLab for ClosedForm {
             VirtualTest::Test(TestSpec::Brazilian) => 0.3 * s,
             VirtualTest::Test(x) => ucs + q * x.sigma3_mpa(),
         } * (1.0 + noise(seed));
-        Ok(Outcome {
-            peak_mpa: peak,
-            youngs_modulus_gpa: Some(e * (1.0 + noise(seed + 1))),
-            poisson_ratio: Some(nu * (1.0 + noise(seed + 2))),
-            cracks_tension: 0,
-            cracks_shear: 0,
-            steps: 0,
-            wall_s: 0.0,
-            stop: "strain_limit".into(),
-            curve: Curve {
-                axial_strain: vec![0.0, 0.001],
-                axial_stress_mpa: vec![0.0, 1.0],
-                lateral_strain: None,
-            },
-        })
+        Ok(support::closed_form_outcome(
+            peak,
+            e * (1.0 + noise(seed + 1)),
+            nu * (1.0 + noise(seed + 2)),
+        ))
     }
     fn fingerprint(&self) -> String {
         "closed-form posterior".into()

@@ -132,7 +132,7 @@ fn a_driver_step_plans_the_first_wave_and_a_stray_task_is_refused() {
         &args,
         &["--emit-slurm", &j, "--recovery", "2"],
     ));
-    assert!(e.contains("cannot be used with"), "{e}");
+    assert!(e.contains("--recovery runs on this machine only"), "{e}");
     let e = fails(&rockfit(&dir, &args, &["--slurm-time", "01:00:00"]));
     assert!(e.contains("--emit-slurm"), "{e}");
     std::fs::remove_dir_all(dir).ok();

@@ -32,6 +32,11 @@ pub struct CalibrateOptions {
     pub out: Option<PathBuf>,
     /// Virtual sample resolution: cube side / Dmin (disc: diameter / Dmin). The paper: 59.3.
     pub resolution: f64,
+    /// Above this resolution the sequence runs here and is then corrected to `resolution`
+    /// (multires.rs); at or above `resolution`, the sequence runs at `resolution` itself.
+    pub coarse_resolution: f64,
+    /// Newton/Broyden steps of the correction at `resolution`, at most.
+    pub corrections: usize,
     /// Sample seeds per evaluation (averaged; their scatter is the model noise).
     pub seeds: usize,
     /// First sample seed.
@@ -70,7 +75,14 @@ pub struct CalibrateOptions {
     /// the estimate).
     pub yes: bool,
     pub checks: LabChecks,
+    /// A corrected calibration on a cluster: its steps at the target resolution and the
+    /// verification as waves of Slurm array tasks (waves.rs).
+    pub slurm: super::waves::SlurmOptions,
 }
+
+/// Correction steps at the target resolution, at most (each costs one measurement of the
+/// stages' tests there; GAA at L/Dmin 30 needs one or two).
+pub const DEFAULT_CORRECTIONS: usize = 3;
 
 /// Seeds a calibration or diagnosis averages over before it asks for `--yes`.
 pub const MAX_SEEDS: usize = 20;
@@ -84,6 +96,8 @@ impl Default for CalibrateOptions {
             lab: PathBuf::new(),
             out: None,
             resolution: DEFAULT_RESOLUTION,
+            coarse_resolution: DEFAULT_RESOLUTION,
+            corrections: DEFAULT_CORRECTIONS,
             seeds: 3,
             seed: 1,
             tolerance: 0.02,
@@ -100,6 +114,7 @@ impl Default for CalibrateOptions {
             allow_dynamic: false,
             yes: false,
             checks: LabChecks::default(),
+            slurm: Default::default(),
         }
     }
 }
@@ -113,6 +128,12 @@ pub fn validate(a: &CalibrateOptions) -> Result<()> {
             a.resolution
         );
     }
+    if !(a.coarse_resolution.is_finite() && (3.0..=200.0).contains(&a.coarse_resolution)) {
+        bail!(
+            "--coarse-resolution (cube side / Dmin) must be in [3, 200], got {}",
+            a.coarse_resolution
+        );
+    }
     crate::io::check_count("--seeds", a.seeds)?;
     crate::io::check_cap("--seeds", a.seeds, MAX_SEEDS, SEEDS_COST, a.yes)?;
     if let Some(t) = a.threads {
@@ -124,6 +145,13 @@ pub fn validate(a: &CalibrateOptions) -> Result<()> {
     crate::io::check_count("--max-iters", a.max_iters as usize)?;
     crate::virtual_lab::spec::check_working_resolution("--resolution", a.resolution)
         .map_err(anyhow::Error::msg)?;
+    if a.corrected() {
+        crate::virtual_lab::spec::check_working_resolution(
+            "--coarse-resolution",
+            a.coarse_resolution,
+        )
+        .map_err(anyhow::Error::msg)?;
+    }
     if let Some(r) = a.strain_per_step {
         if !(r.is_finite() && (1e-10..=1e-3).contains(&r)) {
             bail!("--strain-per-step must be in [1e-10, 1e-3], got {r}");
@@ -133,7 +161,15 @@ pub fn validate(a: &CalibrateOptions) -> Result<()> {
     } else if a.allow_dynamic {
         bail!("--allow-dynamic applies only with --strain-per-step");
     }
-    if a.seed.checked_add(a.seeds as u64).is_none() {
+    // a correction verifies on the next `seeds` seeds
+    a.slurm.validate()?;
+    if a.slurm.active() && !a.corrected() {
+        bail!(
+            "the cluster options (--emit-slurm, --wave) run a corrected calibration's steps at --resolution as waves of tests, the sequence at --coarse-resolution in the driver: --resolution {} must be above --coarse-resolution {}",
+            a.resolution, a.coarse_resolution
+        );
+    }
+    if a.seed.checked_add(2 * a.seeds as u64).is_none() {
         bail!("--seed {} + --seeds {} overflows", a.seed, a.seeds);
     }
     Ok(())
@@ -157,6 +193,15 @@ struct Setup {
     out: PathBuf,
     dem: DemLab,
     cfg: DriverConfig,
+    /// The coarse lab and its driver settings (no polish) of a corrected calibration.
+    coarse: Option<(DemLab, DriverConfig)>,
+}
+
+impl CalibrateOptions {
+    /// Whether the sequence runs at `coarse_resolution` and is corrected to `resolution`.
+    pub fn corrected(&self) -> bool {
+        self.resolution > self.coarse_resolution
+    }
 }
 
 fn setup(args: &CalibrateOptions) -> Result<Setup> {
@@ -164,10 +209,15 @@ fn setup(args: &CalibrateOptions) -> Result<Setup> {
     let lab = read_checked(&args.lab, args.checks)?;
     let mac = MacroProps::from_lab(&lab);
     let targets = Targets::from_macro(&mac).with_context(|| format!("{}", args.lab.display()))?;
-    let out = args
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("reports/calibration").join(&lab.name));
+    // another resolution's calibration of the same rock keeps its own folder
+    let out = args.out.clone().unwrap_or_else(|| {
+        let name = if args.resolution == DEFAULT_RESOLUTION {
+            lab.name.clone()
+        } else {
+            format!("{}_ldmin{}", lab.name, args.resolution)
+        };
+        PathBuf::from("reports/calibration").join(name)
+    });
     let start: MicroParams = match &args.start {
         Some(p) => MicroParams::read_file(p).context("--start")?,
         None => MicroParams::paper_table4(),
@@ -210,6 +260,20 @@ fn setup(args: &CalibrateOptions) -> Result<Setup> {
         model,
         ..DriverConfig::default()
     };
+    let coarse = args.corrected().then(|| {
+        let mut d = DemLab::new(
+            cube_m,
+            disc_m,
+            args.coarse_resolution,
+            Some(args.sample_cache.clone()),
+        );
+        d.options = dem.options.clone();
+        let c = DriverConfig {
+            polish_iters: 0,
+            ..cfg.clone()
+        };
+        (d, c)
+    });
     Ok(Setup {
         lab,
         mac,
@@ -217,14 +281,23 @@ fn setup(args: &CalibrateOptions) -> Result<Setup> {
         out,
         dem,
         cfg,
+        coarse,
     })
 }
 
 /// The options that set a calibration's size, as the run-size cap names them.
 fn size_options(a: &CalibrateOptions) -> String {
+    let res = if a.corrected() {
+        format!(
+            "--resolution {} through --coarse-resolution {}, --corrections {}",
+            a.resolution, a.coarse_resolution, a.corrections
+        )
+    } else {
+        format!("--resolution {}", a.resolution)
+    };
     format!(
-        "--max-iters {}, --polish-iters {}, --seeds {}, --resolution {}",
-        a.max_iters, a.polish_iters, a.seeds, a.resolution
+        "--max-iters {}, --polish-iters {}, --seeds {}, {res}",
+        a.max_iters, a.polish_iters, a.seeds
     )
 }
 
@@ -271,21 +344,92 @@ pub struct CalibrationCost {
     pub at: String,
 }
 
-/// What a calibration with these options usually costs (`cost`), its lab file read; what
-/// the diagnosis sums over its candidates before it calibrates them.
-pub fn usual_cost(args: &CalibrateOptions) -> Result<CalibrationCost> {
-    let s = setup(args)?;
-    Ok(cost(
-        &super::driver::plan(&s.targets, &s.cfg)?,
-        args.seeds,
-        &s.dem,
-        &s.cfg.start,
-    ))
+/// What a corrected calibration costs: the sequence at the coarse resolution, the coarse
+/// Jacobian (a measurement per knob and one at the result), then at the target resolution
+/// a measurement per step (usually two: the coarse result and one step) and the check
+/// tests on the verification seeds.
+pub fn corrected_cost(
+    plan: &super::plan::Plan,
+    seeds: usize,
+    coarse: &DemLab,
+    fine: &DemLab,
+    start: &MicroParams,
+    max_steps: usize,
+) -> CalibrationCost {
+    let c = cost(plan, seeds, coarse, start);
+    let one = super::multires::measure_tests(plan).times(seeds as u64);
+    let knobs = plan.fitted_stages().len() as u64;
+    let check = super::plan::TestCount::of(&plan.check_tests).times(seeds as u64);
+    let jac = one.times(knobs + 1);
+    let typical = one.times(2).plus(check);
+    let max = one.times(max_steps as u64 + 1).plus(check);
+    let at_coarse =
+        |n: super::plan::TestCount| n.cpu_s(coarse.resolution(), coarse.disc_resolution, start);
+    let at_fine =
+        |n: super::plan::TestCount| n.cpu_s(fine.resolution(), fine.disc_resolution, start);
+    CalibrationCost {
+        tests: c.tests + jac.total() + typical.total(),
+        cpu_s: c.cpu_s + at_coarse(jac) + at_fine(typical).max(at_fine(max) / BOUND_OVER_USUAL),
+        max_tests: c.max_tests + jac.total() + max.total(),
+        at: format!("{}, then L/Dmin {}", c.at, fine.resolution()),
+    }
 }
 
-/// Run `rockfit calibrate`.
+/// What a calibration with these options usually costs (`cost`, `corrected_cost`), its lab
+/// file read; what the diagnosis sums over its candidates before it calibrates them.
+pub fn usual_cost(args: &CalibrateOptions) -> Result<CalibrationCost> {
+    price(&setup(args)?, args)
+}
+
+fn price(s: &Setup, args: &CalibrateOptions) -> Result<CalibrationCost> {
+    Ok(match &s.coarse {
+        Some((dem, cfg)) => corrected_cost(
+            &super::driver::plan(&s.targets, cfg)?,
+            args.seeds,
+            dem,
+            &s.dem,
+            &cfg.start,
+            args.corrections,
+        ),
+        None => cost(
+            &super::driver::plan(&s.targets, &s.cfg)?,
+            args.seeds,
+            &s.dem,
+            &s.cfg.start,
+        ),
+    })
+}
+
+/// Run `rockfit calibrate`: here, or as Slurm jobs (`--emit-slurm`), or one of their steps
+/// (`--wave`: a driver step, with `--task` one test of its wave).
 pub fn run(args: &CalibrateOptions) -> Result<()> {
-    run_calibration(args, true).map(|_| ())
+    let waves = &args.slurm;
+    if let Some(dir) = &waves.emit_slurm {
+        let s = setup(args)?;
+        crate::io::check_out_files(&s.out, super::report::REPORT_FILES)?;
+        let _lock = crate::lock::FolderLock::acquire(&s.out, crate::lock::Wait::Yes)?;
+        if args.fresh {
+            super::waves::forget(dir, &s.out.join("checkpoint.json"))?;
+        }
+        super::waves::emit(waves, dir, &s.out, "calibrate")?;
+        eprintln!(
+            "wrote the calibration as Slurm jobs into {0}: the driver runs the sequence at L/Dmin {1} and sends each step at L/Dmin {2} and the verification out as a wave of one test per task; start it with {0}/submit.sh",
+            dir.display(),
+            args.coarse_resolution,
+            args.resolution
+        );
+        return Ok(());
+    }
+    if let (Some(dir), Some(i)) = (&waves.wave, waves.task) {
+        let s = setup(args)?;
+        let pool = crate::io::thread_pool(args.threads)?;
+        return pool.install(|| super::waves::run_task(dir, i, &s.dem));
+    }
+    match run_calibration(args, true) {
+        // a driver step that planned its wave (written and printed) is done
+        Err(e) if waves.wave.is_some() && super::evaluate::NotYetRun::is(&e) => Ok(()),
+        r => r.map(|_| ()),
+    }
 }
 
 /// Calibrate into the output folder (report written, checkpointed, resumable); returns the
@@ -299,6 +443,8 @@ pub fn run_calibration(
     let t0 = Instant::now();
     // --fresh starts over: report files edited since rockfit wrote them are replaced too
     crate::manifest::set_replace_edited(args.fresh);
+    let setup = setup(&args)?;
+    let c = price(&setup, &args)?;
     let Setup {
         lab,
         mac,
@@ -306,7 +452,8 @@ pub fn run_calibration(
         out,
         dem,
         cfg,
-    } = setup(&args)?;
+        coarse,
+    } = setup;
     eprintln!(
         "lab {} ({}):\n{}",
         lab.name,
@@ -321,12 +468,7 @@ pub fn run_calibration(
             c.recomputed_mpa
         );
     }
-    let c = cost(
-        &super::driver::plan(&targets, &cfg)?,
-        args.seeds,
-        &dem,
-        &cfg.start,
-    );
+    // a cluster's jobs were priced when they were written
     crate::virtual_lab::cost::check_estimate(
         &size_options(&args),
         &format!(
@@ -334,22 +476,71 @@ pub fn run_calibration(
             c.tests, c.at, c.max_tests
         ),
         c.cpu_s,
-        args.yes,
+        args.yes || args.slurm.active(),
     )?;
     crate::io::check_out_files(&out, super::report::REPORT_FILES)?;
     // Held to the end: a second calibration of this folder waits, then resumes from
     // everything this one stored instead of computing it again.
     let _lock = crate::lock::FolderLock::acquire(&out, crate::lock::Wait::Yes)?;
     let ckpt = out.join("checkpoint.json");
-    let store = Store::resume(&ckpt, args.fresh)?;
+    // the scripts rerun the user's arguments less --fresh: a driver step never starts over
+    let store = Store::resume(&ckpt, args.fresh && args.slurm.wave.is_none())?;
+    if let Some(dir) = &args.slurm.wave {
+        let n = super::waves::gather(dir, &store)?;
+        eprintln!("gathered {n} new test record(s) from {}", dir.display());
+    }
     let seeds: Vec<u64> = (0..args.seeds as u64).map(|i| args.seed + i).collect();
     let history = History::default();
-    let mut eval = Evaluator::new(&dem, &store, seeds.clone());
-    eval.add_observer(&history);
-    eval.max_computed = args.max_runs;
     let pool = crate::io::thread_pool(args.threads)?;
     let threads = pool.current_num_threads();
-    let cal = pool.install(|| calibrate(&eval, &targets, &cfg))?;
+    let mut waves_run = None;
+    let first_lab: &dyn super::virtual_tests::VirtualLab = match &coarse {
+        Some((d, _)) => d,
+        None => &dem,
+    };
+    let mut eval = Evaluator::new(first_lab, &store, seeds.clone());
+    eval.add_observer(&history);
+    eval.max_computed = args.max_runs;
+    let cal = match &coarse {
+        None => pool.install(|| calibrate(&eval, &targets, &cfg))?,
+        Some((coarse_dem, coarse_cfg)) => {
+            let plan = super::driver::plan(&targets, coarse_cfg)?;
+            let cal = pool.install(|| calibrate(&eval, &targets, coarse_cfg))?;
+            let fresh: Vec<u64> = seeds.iter().map(|s| s + args.seeds as u64).collect();
+            let cal = pool.install(|| {
+                super::multires::correct(
+                    &mut eval,
+                    coarse_dem.disc_resolution,
+                    &dem,
+                    &plan,
+                    cal,
+                    args.corrections,
+                    fresh,
+                    args.slurm.wave.is_some(),
+                )
+            });
+            match (&args.slurm.wave, cal) {
+                (Some(dir), Err(e)) if super::evaluate::NotYetRun::is(&e) => {
+                    let planned = eval.planned();
+                    let n = planned.len();
+                    let wave = super::waves::write_wave(dir, planned)?;
+                    println!(
+                        "wave {}: {n} test(s) to run at L/Dmin {}, listed in {}",
+                        wave.unwrap_or(0),
+                        args.resolution,
+                        dir.join("wave.json").display()
+                    );
+                    return Err(e);
+                }
+                (Some(dir), Ok(cal)) => {
+                    waves_run = super::waves::pending(dir)?.map(|w| w.wave);
+                    super::waves::write_wave(dir, Vec::new())?;
+                    cal
+                }
+                (_, cal) => cal?,
+            }
+        }
+    };
     let this = RunInfo {
         lab_file: args.lab.display().to_string(),
         resolution: dem.resolution(),
@@ -364,6 +555,7 @@ pub fn run_calibration(
         tests_repeated: eval.repeated.load(std::sync::atomic::Ordering::SeqCst),
         threads,
         command: crate::io::regenerate_command(),
+        cluster_waves: waves_run,
     };
     // Results files change only when results do: a run that computed nothing and reached
     // the calibration already reported leaves the report (and its timings) as it is.
@@ -513,8 +705,15 @@ mod tests {
         assert!(s > MAX_CPU_S_WITHOUT_YES, "{s}");
         let (_, s) = usual("lab_data/gaa.csv", None, |o| o.polish_iters = 1000);
         assert!(s > MAX_CPU_S_WITHOUT_YES, "{s}");
-        // the estimate grows with the cube's resolution as (L/Dmin)^4
-        let (_, s20) = usual("lab_data/gaa.csv", None, |o| o.resolution = 20.0);
+        // the estimate grows with the cube's resolution as (L/Dmin)^4 run directly there;
+        // corrected from 10 it is the coarse sequence and a few evaluations at 20
+        let direct = |o: &mut CalibrateOptions| {
+            o.resolution = 20.0;
+            o.coarse_resolution = 20.0;
+        };
+        let (_, s20) = usual("lab_data/gaa.csv", None, direct);
         assert!(s20 > 5.0 * s10, "{s10} {s20}");
+        let (_, c20) = usual("lab_data/gaa.csv", None, |o| o.resolution = 20.0);
+        assert!(c20 < s20 / 3.0 && c20 > s10 / 2.0, "{s10} {c20} {s20}");
     }
 }

@@ -75,6 +75,10 @@ pub struct Calibration {
     /// The same for the polished result.
     #[serde(default)]
     pub polished_limits: Vec<Limit>,
+    /// How a coarse calibration was corrected to this resolution (multires.rs); None when
+    /// the sequence ran at it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub correction: Option<super::multires::Correction>,
 }
 
 /// Read every model property off a full evaluation.
@@ -508,6 +512,7 @@ pub fn run_plan(
         family: Model::of(start),
         limits: seq_limits,
         polished_limits,
+        correction: None,
     })
 }
 

@@ -131,6 +131,12 @@ impl<'a> Evaluator<'a> {
         self
     }
 
+    /// From now on run nothing, as `plan_only` (a corrected calibration's cluster driver
+    /// computes its coarse stages and plans the fine ones).
+    pub fn set_plan_only(&mut self) {
+        self.planned.get_or_insert_with(|| Mutex::new(Vec::new()));
+    }
+
     /// The tests a plan-only evaluator found missing, each once, in the order met.
     pub fn planned(&self) -> Vec<PlannedTest> {
         let Some(m) = &self.planned else {
@@ -143,6 +149,14 @@ impl<'a> Evaluator<'a> {
             .filter(|t| seen.insert(t.key.clone()))
             .cloned()
             .collect()
+    }
+    /// Run the next evaluations on another lab (a resolution), counters and observers kept.
+    pub fn set_lab(&mut self, lab: &'a dyn VirtualLab) {
+        self.lab = lab;
+    }
+    /// Run the next evaluations on other seeds (a verification's fresh ones).
+    pub fn set_seeds(&mut self, seeds: Vec<u64>) {
+        self.seeds = seeds;
     }
     pub fn add_observer(&mut self, o: &'a dyn EvalObserver) {
         self.observers.push(o);

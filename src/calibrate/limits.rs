@@ -5,7 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::driver::StageReport;
-use super::plan::{Plan, Stage};
+use super::plan::Plan;
 use crate::params::MicroParams;
 
 /// One limit the calibration reached.
@@ -51,17 +51,7 @@ fn meaning(knob: &str, lower: bool) -> String {
 /// Limits of `p` against the plan's stages, and the last report of each stage that missed.
 pub fn limits(plan: &Plan, p: &MicroParams, reports: &[StageReport]) -> Vec<Limit> {
     let mut out = Vec::new();
-    let mut stages: Vec<&Stage> = plan.elastic.iter().collect();
-    stages.push(&plan.strength);
-    stages.extend(plan.friction.iter());
-    stages.extend(plan.pass_extra.iter());
-    stages.extend(plan.extra.iter());
-    let mut seen: Vec<&str> = Vec::new();
-    for s in stages {
-        if seen.contains(&s.knob.id.as_str()) {
-            continue;
-        }
-        seen.push(&s.knob.id);
+    for s in plan.fitted_stages() {
         let v = s.knob.get(p);
         let (lo, hi) = s.range;
         let near = |b: f64| (v - b).abs() <= ON_BOUND_FRACTION * b.abs().max(1e-9);

@@ -13,6 +13,7 @@ pub mod knob;
 pub mod limits;
 pub mod measure;
 pub mod model;
+pub mod multires;
 pub mod observer;
 pub mod plan;
 pub mod plots;
@@ -20,6 +21,7 @@ pub mod problems;
 pub mod report;
 pub mod store;
 pub mod virtual_tests;
+pub mod waves;
 
 pub use command::CalibrateOptions;
 pub use driver::{calibrate, Calibration, DriverConfig, ModelProps, Targets};

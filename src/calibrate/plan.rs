@@ -96,6 +96,22 @@ pub struct Plan {
     pub max_iters: u64,
 }
 
+impl Plan {
+    /// The stages that fit a knob to a target, the first of each knob's: (1)–(2), (4), (5),
+    /// then the family's own (the polish aside).
+    pub fn fitted_stages(&self) -> Vec<&Stage> {
+        let mut out: Vec<&Stage> = Vec::new();
+        let all = self.elastic.iter().chain([&self.strength]);
+        let all = all.chain(self.friction.iter()).chain(&self.pass_extra);
+        for s in all.chain(&self.extra) {
+            if !out.iter().any(|o| o.knob.id == s.knob.id) {
+                out.push(s);
+            }
+        }
+        out
+    }
+}
+
 fn target(q: Quantity, value: f64, cfg: &DriverConfig) -> Target {
     Target {
         quantity: q,
@@ -278,7 +294,7 @@ impl TestCount {
             by_kind: self.by_kind.map(|n| n.saturating_mul(k)),
         }
     }
-    fn plus(self, o: TestCount) -> TestCount {
+    pub fn plus(self, o: TestCount) -> TestCount {
         let mut n = self;
         for (a, b) in n.by_kind.iter_mut().zip(o.by_kind) {
             *a = a.saturating_add(b);

@@ -11,6 +11,7 @@ use super::driver::{Calibration, ModelProps};
 use super::evaluate::EvalRecord;
 use super::identify::{identify_all, Identification, MAX_REL_HALF_WIDTH};
 use super::measure::Measured;
+use super::multires::Correction;
 use super::observer::History;
 use crate::measured::{LabData, MacroProps, Stat};
 use crate::paper;
@@ -40,6 +41,9 @@ pub struct RunInfo {
     pub tests_repeated: usize,
     pub threads: usize,
     pub command: String,
+    /// The Slurm waves the target resolution's tests ran in (`--emit-slurm`); None here.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cluster_waves: Option<usize>,
 }
 
 /// Everything in one JSON (curves left in the checkpoint and history).
@@ -187,6 +191,37 @@ pub fn table_md(lab: &LabData, mac: &MacroProps, cal: &Calibration, run: &RunInf
         },
         run.wall_time_s, run.threads
     );
+    if let Some(w) = run.cluster_waves {
+        s += &format!("The tests at L/Dmin {} ran on a cluster (`--emit-slurm`) as Slurm array tasks, in {w} wave(s); the wall time is the last driver step's.\n\n", run.resolution);
+    }
+    if let Some(c) = &cal.correction {
+        s += &format!(
+            "**Calibrated through L/Dmin {}:** the Yang sequence ran at L/Dmin {} (stages below), its result was corrected to L/Dmin {} by {} from the Jacobian measured at L/Dmin {}, and the model column is the verification at L/Dmin {} on fresh seeds {:?}: {}.\n\n",
+            c.coarse_resolution,
+            c.coarse_resolution,
+            run.resolution,
+            match c.steps.len().saturating_sub(1) {
+                0 => "no step (the coarse result already held there)".to_string(),
+                1 => "one Newton step".to_string(),
+                n => format!("a Newton step and {} Broyden step(s)", n - 1),
+            },
+            c.coarse_resolution,
+            run.resolution,
+            c.verification_seeds,
+            if c.verified_all() {
+                "every target met".to_string()
+            } else {
+                let missed: Vec<&str> = c
+                    .rows
+                    .iter()
+                    .zip(&c.verified_matched)
+                    .filter(|(_, &m)| !m)
+                    .map(|(r, _)| r.target.quantity.label())
+                    .collect();
+                format!("**missed {}**", missed.join(", "))
+            }
+        );
+    }
     s += &overridden_md(lab);
     s += &format!(
         "Model family: **{}** (`--model {}`).\n\n",
@@ -238,7 +273,11 @@ pub fn table_md(lab: &LabData, mac: &MacroProps, cal: &Calibration, run: &RunInf
         "\nThe paper's values are for L/Dmin ≈ 59 (103,663 balls); micro-parameters of bonded-particle models depend on the resolution, so these hold for L/Dmin = {:.1}.\n\n",
         run.resolution
     );
-    s += "## Stages\n\n| Stage | Knob | Value | Target | Achieved (± seed std) | Matched | Evaluations | Note |\n|---|---|---|---|---|---|---|---|\n";
+    s += &match &cal.correction {
+        Some(c) => format!("## Stages (at L/Dmin {})\n\n", c.coarse_resolution),
+        None => "## Stages\n\n".to_string(),
+    };
+    s += "| Stage | Knob | Value | Target | Achieved (± seed std) | Matched | Evaluations | Note |\n|---|---|---|---|---|---|---|---|\n";
     for st in &cal.stages {
         s += &format!(
             "| {} | {} | {:.4} | {:.4} | {:.4} ± {:.4} | {} | {} | {} |\n",
@@ -253,7 +292,17 @@ pub fn table_md(lab: &LabData, mac: &MacroProps, cal: &Calibration, run: &RunInf
             st.note
         );
     }
-    s += &identification_md(&identify_all(&cal.stages));
+    if let Some(c) = &cal.correction {
+        s += &correction_md(c, run.resolution);
+    }
+    let how = match &cal.correction {
+        Some(c) => format!(
+            "the correction's Jacobian at L/Dmin {}",
+            c.coarse_resolution
+        ),
+        None => "the stage's probes".to_string(),
+    };
+    s += &identification_md(&identification(cal), &how);
     if !cal.sequence_note.is_empty() {
         s += &format!("\nSequence: {}\n", cal.sequence_note);
     }
@@ -268,7 +317,11 @@ pub fn table_md(lab: &LabData, mac: &MacroProps, cal: &Calibration, run: &RunInf
             .join(", ");
         s += "\n";
     }
-    s += "\nFiles: `params.json` (paper-style, loadable by `rockfit simulate --params` and `rockfit campaign`), `params_polished.json`, `summary.json`, `history.csv`/`history.json` (every evaluation), `checkpoint.json` (every virtual test; re-running resumes from it), `sigma1_sigma3.svg`, `stress_strain.svg`.\n";
+    s += "\nFiles: `params.json` (paper-style, loadable by `rockfit simulate --params` and `rockfit campaign`), ";
+    if cal.polished.is_some() {
+        s += "`params_polished.json`, ";
+    }
+    s += "`summary.json`, `history.csv`/`history.json` (every evaluation), `checkpoint.json` (every virtual test; re-running resumes from it), `sigma1_sigma3.svg`, `stress_strain.svg`.\n";
     s
 }
 
@@ -292,13 +345,101 @@ fn limits_md(cal: &Calibration) -> String {
     s + "\n"
 }
 
+/// Each knob's identification: at the corrected resolution from the correction's Jacobian,
+/// else from the stages' probes.
+fn identification(cal: &Calibration) -> Vec<Identification> {
+    match &cal.correction {
+        Some(c) => c.identification(),
+        None => identify_all(&cal.stages),
+    }
+}
+
+/// The correction from the coarse resolution: the Jacobian, each step, the verification.
+fn correction_md(c: &Correction, fine: f64) -> String {
+    let mut s = format!(
+        "\n## Correction from L/Dmin {} to L/Dmin {fine}\n\nJacobian at L/Dmin {} (the coarse result and one probe per knob, its value × e^{}; E, UCS and T in ln, so 1 means proportional):\n\n| ∂ / ∂ln |",
+        c.coarse_resolution, c.coarse_resolution, super::multires::PROBE_LN_STEP
+    );
+    for r in &c.rows {
+        s += &format!(" {} |", r.knob.label());
+    }
+    s += &format!("\n|---|{}\n", "---|".repeat(c.rows.len()));
+    for (r, row) in c.rows.iter().zip(&c.jacobian) {
+        s += &format!("| {} |", r.target.quantity.label());
+        for v in row {
+            s += &format!(" {v:+.3} |");
+        }
+        s += "\n";
+    }
+    s += "\nSteps (the calibration's seeds; ✓ within the stage's band):\n\n| Point | L/Dmin |";
+    for r in &c.rows {
+        s += &format!(" {} |", r.knob.label());
+    }
+    for r in &c.rows {
+        s += &format!(
+            " {} (target {:.4}) |",
+            r.target.quantity.label(),
+            r.target.value
+        );
+    }
+    s += &format!("\n|---|---|{}\n", "---|".repeat(2 * c.rows.len()));
+    let line = |name: &str, res: f64, st: &super::multires::Step| {
+        let mut l = format!("| {name} | {res} |");
+        for v in &st.knobs {
+            l += &format!(" {v:.4} |");
+        }
+        for (m, ok) in st.measured.iter().zip(&st.matched) {
+            l += &format!(
+                " {:.4} ± {:.4}{} |",
+                m.value,
+                m.std,
+                if *ok { " ✓" } else { "" }
+            );
+        }
+        l + "\n"
+    };
+    s += &line("coarse result", c.coarse_resolution, &c.coarse);
+    for (k, st) in c.steps.iter().enumerate() {
+        let name = if k == 0 {
+            "coarse result".to_string()
+        } else {
+            format!("step {k}")
+        };
+        s += &line(&name, fine, st);
+    }
+    if !c.held.is_empty() {
+        s += &format!(
+            "\nHeld on a search bound in the last step (its own target given up): {}.\n",
+            c.held.join(", ")
+        );
+    }
+    s += &format!(
+        "\nVerification at L/Dmin {fine} on fresh seeds {:?} (each target measured as its stage measures it: E and ν with unbreakable bonds; the table above holds every check test on the same seeds). Met: within the tolerance ({:.0} %) widened by the fresh seeds' standard error.\n\n| Target | Value | Verified (± seed std) | Off | Standard error | Met |\n|---|---|---|---|---|---|\n",
+        c.verification_seeds,
+        100.0 * c.rows.first().map_or(0.0, |r| r.target.rel_tol)
+    );
+    for ((r, m), ok) in c.rows.iter().zip(&c.verified).zip(&c.verified_matched) {
+        let t = r.target.value;
+        s += &format!(
+            "| {} | {t:.4} | {:.4} ± {:.4} | {:+.1} % | {:.1} % | {} |\n",
+            r.target.quantity.label(),
+            m.value,
+            m.std,
+            100.0 * (m.value - t) / t,
+            100.0 * m.sem / t.abs(),
+            if *ok { "yes" } else { "**no**" }
+        );
+    }
+    s
+}
+
 /// How well the lab data pin each parameter: interval and flag per knob.
-fn identification_md(ids: &[Identification]) -> String {
+fn identification_md(ids: &[Identification], how: &str) -> String {
     if ids.is_empty() {
         return String::new();
     }
     let mut s = format!(
-        "\n## Identification\n\nEach parameter is known to ± (seed standard error of its property) / (the property's sensitivity to it, from the stage's probes); wider than {:.0} % of the value, it is not identified by the lab data.\n\n| Knob | Value | Sensitivity | Interval | Identified |\n|---|---|---|---|---|\n",
+        "\n## Identification\n\nEach parameter is known to ± (seed standard error of its property) / (the property's sensitivity to it, from {how}); wider than {:.0} % of the value, it is not identified by the lab data.\n\n| Knob | Value | Sensitivity | Interval | Identified |\n|---|---|---|---|---|\n",
         100.0 * MAX_REL_HALF_WIDTH
     );
     for i in ids {
@@ -365,7 +506,7 @@ pub fn write_report(
             run,
             lab: mac,
             calibration: cal,
-            identification: &identify_all(&cal.stages),
+            identification: &identification(cal),
         },
     )?;
     crate::io::write_json(&dir.join("history.json"), &history)?;

@@ -12,12 +12,22 @@ pub struct Args {
     /// Lab data file (format: lab_data/README.md).
     #[arg(long)]
     pub lab: PathBuf,
-    /// Output folder [default: reports/calibration/<rock name>].
+    /// Output folder [default: reports/calibration/<rock name>, and
+    /// reports/calibration/<rock name>_ldmin<resolution> at another --resolution than 10].
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Virtual sample resolution: cube side / Dmin (disc: diameter / Dmin). The paper: 59.3.
     #[arg(long, allow_hyphen_values = true, default_value_t = rockfit::calibrate::command::DEFAULT_RESOLUTION)]
     pub resolution: f64,
+    /// Above this resolution the Yang sequence runs at it, and its result is corrected to
+    /// --resolution by Newton/Broyden steps from the Jacobian measured there, then verified
+    /// on fresh seeds (--resolution 30: minutes instead of hours). At or above --resolution:
+    /// the sequence runs at --resolution itself.
+    #[arg(long, allow_hyphen_values = true, default_value_t = rockfit::calibrate::command::DEFAULT_RESOLUTION)]
+    pub coarse_resolution: f64,
+    /// Correction steps at --resolution, at most (each measures the stages' tests there once).
+    #[arg(long, allow_hyphen_values = true, default_value_t = rockfit::calibrate::command::DEFAULT_CORRECTIONS)]
+    pub corrections: usize,
     /// Sample seeds per evaluation (averaged; their scatter is the model noise).
     #[arg(long, allow_hyphen_values = true, default_value_t = 3)]
     pub seeds: usize,
@@ -72,6 +82,9 @@ pub struct Args {
     pub yes: bool,
     #[command(flatten)]
     pub checks: super::LabChecksArgs,
+    /// A corrected calibration on a cluster (--resolution above --coarse-resolution).
+    #[command(flatten)]
+    pub cluster: super::slurm::WaveSlurmArgs,
 }
 
 impl From<Args> for CalibrateOptions {
@@ -80,6 +93,8 @@ impl From<Args> for CalibrateOptions {
             lab: a.lab,
             out: a.out,
             resolution: a.resolution,
+            coarse_resolution: a.coarse_resolution,
+            corrections: a.corrections,
             seeds: a.seeds,
             seed: a.seed,
             tolerance: a.tolerance,
@@ -96,6 +111,7 @@ impl From<Args> for CalibrateOptions {
             allow_dynamic: a.allow_dynamic,
             yes: a.yes,
             checks: a.checks.into(),
+            slurm: a.cluster.into(),
         }
     }
 }

@@ -75,7 +75,7 @@ pub struct Args {
     #[command(flatten)]
     pub checks: super::LabChecksArgs,
     #[command(flatten)]
-    pub cluster: super::slurm::PosteriorSlurmArgs,
+    pub cluster: super::slurm::WaveSlurmArgs,
 }
 
 impl Args {

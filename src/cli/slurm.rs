@@ -3,9 +3,9 @@
 
 use std::path::PathBuf;
 
+use rockfit::calibrate::waves::SlurmOptions as WaveSlurmOptions;
 use rockfit::campaign::slurm::{ClusterOptions, SlurmResources};
 use rockfit::diagnose::slurm::SlurmOptions;
-use rockfit::posterior::slurm::SlurmOptions as PosteriorSlurmOptions;
 
 /// Cluster options of `rockfit campaign` (flattened into its arguments).
 #[derive(clap::Args, Debug, Clone)]
@@ -99,17 +99,19 @@ impl From<DiagnoseSlurmArgs> for SlurmOptions {
     }
 }
 
-/// Cluster options of `rockfit posterior` (flattened into its arguments).
+/// Cluster options of `rockfit posterior` and `rockfit calibrate` (flattened into their
+/// arguments).
 #[derive(clap::Args, Debug, Clone)]
-pub struct PosteriorSlurmArgs {
-    /// Write the posterior as Slurm jobs into DIR (posterior.sbatch, tests.sbatch, submit.sh)
+pub struct WaveSlurmArgs {
+    /// Write the command as Slurm jobs into DIR (<command>.sbatch, tests.sbatch, submit.sh)
     /// and exit; nothing is computed. Each driver job submits the next wave of tests (the
-    /// design, the refinement, the verification) as a job array and itself after it.
-    #[arg(long, value_name = "DIR", conflicts_with_all = ["wave", "recovery"])]
+    /// posterior: the design, the refinement, the verification; a corrected calibration:
+    /// each step at --resolution, the verification) as a job array and itself after it.
+    #[arg(long, value_name = "DIR", conflicts_with = "wave")]
     pub emit_slurm: Option<PathBuf>,
     /// What the emitted scripts run: gather the tasks' records from DIR into the checkpoint,
     /// then plan the next wave into DIR/wave.json or, with none missing, write the report.
-    #[arg(long, value_name = "DIR", conflicts_with = "recovery")]
+    #[arg(long, value_name = "DIR")]
     pub wave: Option<PathBuf>,
     /// With --wave: run test I (0-based) of DIR/wave.json and store its record in DIR/records.
     #[arg(long, value_name = "I", requires = "wave")]
@@ -121,9 +123,9 @@ pub struct PosteriorSlurmArgs {
     pub slurm_throttle: Option<usize>,
 }
 
-impl From<PosteriorSlurmArgs> for PosteriorSlurmOptions {
-    fn from(a: PosteriorSlurmArgs) -> Self {
-        PosteriorSlurmOptions {
+impl From<WaveSlurmArgs> for WaveSlurmOptions {
+    fn from(a: WaveSlurmArgs) -> Self {
+        WaveSlurmOptions {
             emit_slurm: a.emit_slurm,
             wave: a.wave,
             task: a.task,

@@ -257,7 +257,7 @@ pub fn run_request(r: &Request) -> Result<()> {
         if r.fresh {
             super::slurm::forget(dir, &ckpt)?;
         }
-        super::slurm::emit(&r.slurm, dir, &out)?;
+        super::slurm::emit(&r.slurm, dir, &out, "posterior")?;
         eprintln!(
             "wrote the posterior as Slurm jobs into {0} (driver steps and waves of one test per task: the calibrated point and the design, the refinement, the verification); start it with {0}/submit.sh",
             dir.display()

@@ -24,8 +24,9 @@ pub mod plot;
 pub mod recovery;
 pub mod recovery_report;
 pub mod report;
-pub mod slurm;
 pub mod summary;
 
+/// The posterior's cluster waves are the calibration's (calibrate/waves.rs).
+pub use crate::calibrate::waves as slurm;
 pub use pipeline::{run, Posterior, Settings};
 pub use summary::{summarize, Summary};

@@ -9,7 +9,9 @@ pub mod slurm;
 
 use std::path::PathBuf;
 
+use rockfit::calibrate::Outcome;
 use rockfit::dem::{Vec3, World};
+use rockfit::measured::Curve;
 
 /// An empty scratch folder for this test process: `<temp>/rockfit-<pid>-<name>`, removed
 /// first if an earlier run left it.
@@ -59,4 +61,24 @@ pub fn hold(w: &mut World, x2: Vec3, v2: Vec3, w2: Vec3) {
     b.vel[1] = v2;
     b.angvel[0] = Vec3::zeros();
     b.angvel[1] = w2;
+}
+
+/// A closed-form lab's virtual-test outcome: its peak, E and ν as given, no cracks, a stub
+/// curve (the closed-form labs of the calibration and posterior recovery tests).
+pub fn closed_form_outcome(peak_mpa: f64, youngs_modulus_gpa: f64, poisson_ratio: f64) -> Outcome {
+    Outcome {
+        peak_mpa,
+        youngs_modulus_gpa: Some(youngs_modulus_gpa),
+        poisson_ratio: Some(poisson_ratio),
+        cracks_tension: 0,
+        cracks_shear: 0,
+        steps: 0,
+        wall_s: 0.0,
+        stop: "strain_limit".into(),
+        curve: Curve {
+            axial_strain: vec![0.0, 0.001],
+            axial_stress_mpa: vec![0.0, 1.0],
+            lateral_strain: None,
+        },
+    }
 }

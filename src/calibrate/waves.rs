@@ -1,7 +1,9 @@
-//! The posterior on a cluster, in waves: the driver job gathers the tasks' records into the
-//! checkpoint and runs the posterior without computing; the tests it still misses (the
-//! design, then the refinement, then the verification) become the next wave, a job array of
-//! one test per task, and the driver again after it. The last driver writes the report.
+//! A command on a cluster, in waves (the posterior, a corrected calibration): the driver job
+//! gathers the tasks' records into the checkpoint and runs the command without computing
+//! the tests it sends out; those it still misses (the posterior's design, refinement and
+//! verification; a calibration's correction steps and verification) become the next wave,
+//! a job array of one test per task, and the driver again after it. The last driver step
+//! writes the report.
 
 use std::path::{Path, PathBuf};
 
@@ -16,10 +18,10 @@ use crate::campaign::slurm::{
     own_args, sh, sh_line, without_options, write_scripts, SlurmResources,
 };
 
-/// Cluster options of `rockfit posterior`.
+/// Cluster options of `rockfit posterior` and `rockfit calibrate`.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct SlurmOptions {
-    /// Write the driver and the test scripts into DIR (posterior.sbatch, tests.sbatch,
+    /// Write the driver and the test scripts into DIR (<command>.sbatch, tests.sbatch,
     /// submit.sh) and exit; nothing is computed.
     pub emit_slurm: Option<PathBuf>,
     /// What the emitted scripts run: one driver step over the folder DIR, or with `task`
@@ -64,7 +66,7 @@ impl SlurmOptions {
 /// The tests of one wave, as the driver planned them.
 #[derive(Debug, Serialize, Deserialize)]
 pub struct Wave {
-    /// 1 for the first wave (the calibrated point and the design), then counting up.
+    /// 1 for the first wave, then counting up.
     pub wave: usize,
     pub tasks: Vec<PlannedTest>,
 }
@@ -183,8 +185,9 @@ pub fn run_task(dir: &Path, i: usize, lab: &dyn VirtualLab) -> Result<()> {
     crate::io::write_store_json(&path, &Record { key: k, outcome })
 }
 
-/// Write the driver, the test array and submit.sh into `dir`. `out` holds the logs.
-pub fn emit(c: &SlurmOptions, dir: &Path, out: &Path) -> Result<()> {
+/// Write the driver (`<command>.sbatch`), the test array and submit.sh into `dir` for
+/// `rockfit <command>` (posterior, calibrate). `out` holds the logs.
+pub fn emit(c: &SlurmOptions, dir: &Path, out: &Path, command: &str) -> Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let here = std::path::absolute(dir)?;
     let cwd = std::env::current_dir().context("current folder")?;
@@ -192,42 +195,42 @@ pub fn emit(c: &SlurmOptions, dir: &Path, out: &Path) -> Result<()> {
     let logs = std::path::absolute(out)?.join("logs");
     let head = c.resources.head(&cwd);
     let gen = format!(
-        "# Written by `rockfit posterior ... --emit-slurm {}`; regenerate rather than edit.",
+        "# Written by `rockfit {command} ... --emit-slurm {}`; regenerate rather than edit.",
         dir.display()
     );
     let rockfit = format!("ROCKFIT=\"${{ROCKFIT:-{}}}\"", exe.display());
     let args = sh_line(&without_options(
-        &own_args("posterior"),
+        &own_args(command),
         &["--emit-slurm", "--threads", "--wave", "--task"],
         &["--fresh"],
     ));
     let run = format!(
-        "\"$ROCKFIT\" posterior {args} --wave {} --threads \"${{SLURM_CPUS_PER_TASK:-1}}\"",
+        "\"$ROCKFIT\" {command} {args} --wave {} --threads \"${{SLURM_CPUS_PER_TASK:-1}}\"",
         sh(&here.display().to_string())
     );
     let throttle = c.slurm_throttle.map_or(String::new(), |m| format!("%{m}"));
     let q = |name: &str| sh(&here.join(name).display().to_string());
     let driver = format!(
-        "#!/bin/bash\n{gen}\n# One driver step: gather the records, then submit the next wave and this step after it, or write the report.\n#SBATCH --job-name=rockfit-posterior\n#SBATCH --output={logs}/posterior.%j.log\n{head}set -eu\n{rockfit}\n{run}\nif [ -f {wave} ]; then\n    n=\"$(cat {count})\"\n    job=\"$(sbatch --parsable --array=0-$((n - 1)){throttle} {tests})\"\n    echo \"wave of $n tests: job ${{job%%;*}}\"\n    next=\"$(sbatch --parsable --dependency=afterok:${{job%%;*}} {driver})\"\n    echo \"next driver step: job ${{next%%;*}}\"\nfi\n",
+        "#!/bin/bash\n{gen}\n# One driver step: gather the records, then submit the next wave and this step after it, or write the report.\n#SBATCH --job-name=rockfit-{command}\n#SBATCH --output={logs}/{command}.%j.log\n{head}set -eu\n{rockfit}\n{run}\nif [ -f {wave} ]; then\n    n=\"$(cat {count})\"\n    job=\"$(sbatch --parsable --array=0-$((n - 1)){throttle} {tests})\"\n    echo \"wave of $n tests: job ${{job%%;*}}\"\n    next=\"$(sbatch --parsable --dependency=afterok:${{job%%;*}} {driver})\"\n    echo \"next driver step: job ${{next%%;*}}\"\nfi\n",
         logs = logs.display(),
         wave = q(WAVE),
         count = q(COUNT),
         tests = q("tests.sbatch"),
-        driver = q("posterior.sbatch"),
+        driver = q(&format!("{command}.sbatch")),
     );
     let tests = format!(
-        "#!/bin/bash\n{gen}\n# One virtual test of the pending wave per array task (the driver gives --array).\n#SBATCH --job-name=rockfit-posterior-tests\n#SBATCH --output={logs}/test-%a.%A.log\n{head}set -eu\n{rockfit}\nexec {run} --task \"$SLURM_ARRAY_TASK_ID\"\n",
+        "#!/bin/bash\n{gen}\n# One virtual test of the pending wave per array task (the driver gives --array).\n#SBATCH --job-name=rockfit-{command}-tests\n#SBATCH --output={logs}/test-%a.%A.log\n{head}set -eu\n{rockfit}\nexec {run} --task \"$SLURM_ARRAY_TASK_ID\"\n",
         logs = logs.display()
     );
     let submit = format!(
-        "#!/usr/bin/env bash\n{gen}\n# Start the posterior: the first driver step plans the first wave. After a failed task, run this again: finished tests are kept.\nset -euo pipefail\nmkdir -p {logs}\njob=\"$(sbatch --parsable {driver})\"\necho \"posterior driver: job ${{job%%;*}}\"\n",
+        "#!/usr/bin/env bash\n{gen}\n# Start rockfit {command}: the first driver step plans the first wave. After a failed task, run this again: finished tests are kept.\nset -euo pipefail\nmkdir -p {logs}\njob=\"$(sbatch --parsable {driver})\"\necho \"{command} driver: job ${{job%%;*}}\"\n",
         logs = sh(&logs.display().to_string()),
-        driver = q("posterior.sbatch"),
+        driver = q(&format!("{command}.sbatch")),
     );
     write_scripts(
         dir,
         &[
-            ("posterior.sbatch", driver),
+            (&format!("{command}.sbatch"), driver),
             ("tests.sbatch", tests),
             ("submit.sh", submit),
         ],
