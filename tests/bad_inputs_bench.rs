@@ -17,6 +17,43 @@ fn o(name: &'static str, args: &'static str, needle: &'static str, code: i32) ->
 fn bench_refuses_bad_inputs() {
     let cases = [
         o("threads_zero", "bench --threads 0", "--threads", 1),
+        // The projection reads a committed calibration and writes only with --report.
+        o(
+            "project_without_report",
+            concat!(
+                "bench --project-calibration ",
+                env!("CARGO_MANIFEST_DIR"),
+                "/reports/calibration/gaa_ldmin30"
+            ),
+            "--report",
+            1,
+        ),
+        o(
+            "project_below_the_run",
+            concat!(
+                "bench --project-calibration ",
+                env!("CARGO_MANIFEST_DIR"),
+                "/reports/calibration/gaa_ldmin30 --to-resolution 20 --report {D}/out"
+            ),
+            "--to-resolution",
+            1,
+        ),
+        o(
+            "project_a_direct_calibration",
+            concat!(
+                "bench --project-calibration ",
+                env!("CARGO_MANIFEST_DIR"),
+                "/reports/calibration/gaa --report {D}/out"
+            ),
+            "no correction",
+            1,
+        ),
+        o(
+            "project_no_calibration",
+            "bench --project-calibration {D}/nothing --report {D}/out",
+            "summary.json",
+            1,
+        ),
         o("threads_list_zero", "bench --threads 1,0", "--threads", 1),
         o("threads_negative", "bench --threads -1", "--threads", 2),
         o("steps_zero", "bench --steps 0", "--steps", 1),

@@ -97,6 +97,9 @@ pub struct BenchOptions {
     /// Write the bench and time-to-solution figures as DIR/README.md (with
     /// --time-to-solution; reports/performance is the committed one).
     pub report: Option<PathBuf>,
+    /// A multi-resolution calibration folder to project to `to_resolution` (no test runs).
+    pub project_calibration: Option<PathBuf>,
+    pub to_resolution: f64,
 }
 
 impl Default for BenchOptions {
@@ -134,6 +137,8 @@ impl Default for BenchOptions {
             mid_rate: crate::virtual_lab::spec::DEFAULT_MID_RATE,
             campaign_schedule: PathBuf::from("experiments/paper_true_triaxial.json"),
             report: None,
+            project_calibration: None,
+            to_resolution: 59.26,
         }
     }
 }
@@ -171,6 +176,12 @@ fn mb(bytes: usize) -> f64 {
 /// Run `rockfit bench`.
 pub fn run(args: &BenchOptions) -> Result<()> {
     let t_start = std::time::Instant::now();
+    if let Some(dir) = &args.project_calibration {
+        let Some(out) = &args.report else {
+            bail!("--project-calibration needs --report DIR (the projection's folder)");
+        };
+        return crate::bench::calibration_projection::run(dir, args.to_resolution, out);
+    }
     if args.threads.is_empty() {
         bail!("--threads needs at least one thread count");
     }

@@ -2,6 +2,7 @@
 //! sample (built once, then loaded from a snapshot cache), timed under uniaxial
 //! loading on 1..n rayon threads, plus the memory a 100,000-ball state takes.
 
+pub mod calibration_projection;
 pub mod command;
 pub mod genesis;
 pub mod performance;

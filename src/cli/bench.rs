@@ -127,6 +127,14 @@ pub struct Args {
     /// --time-to-solution; reports/performance is the committed one).
     #[arg(long)]
     pub report: Option<PathBuf>,
+    /// Project a multi-resolution calibration folder's measured run (summary.json,
+    /// history.json) to --to-resolution and write the projection as --report DIR/README.md;
+    /// runs no test.
+    #[arg(long)]
+    pub project_calibration: Option<PathBuf>,
+    /// With --project-calibration: the L/Dmin to project to (the paper's: 59.26).
+    #[arg(long, default_value_t = 59.26)]
+    pub to_resolution: f64,
 }
 
 impl From<Args> for BenchOptions {
@@ -163,6 +171,8 @@ impl From<Args> for BenchOptions {
             mid_rate: a.mid_rate,
             campaign_schedule: a.campaign_schedule,
             report: a.report,
+            project_calibration: a.project_calibration,
+            to_resolution: a.to_resolution,
         }
     }
 }

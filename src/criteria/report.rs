@@ -349,10 +349,148 @@ pub fn write_comparison(dir: &Path, sets: &[NamedFits], header: &str, middle: &s
         &sigma2_matters_md(sets),
         &cones_and_mogi_md(sets),
         &best_three_md(sets),
+        &params_md(sets),
+        &shared_states_md(sets),
         "\n![RMSE relative to Mohr–Coulomb](rmse_relative_to_mohr_coulomb.svg)\n",
     ]
     .concat();
     write_atomic(&dir.join("README.md"), md.as_bytes())
+}
+
+/// Every criterion's direct-mode parameters on every set, and with two sets how far
+/// each moved from the first to the second (the question a resolution or a rock change asks).
+fn params_md(sets: &[NamedFits]) -> String {
+    let two = sets.len() == 2;
+    let mut s = String::new();
+    let _ = writeln!(s, "\n## Fitted parameters (direct mode)\n");
+    if two {
+        let _ = writeln!(
+            s,
+            "*change*: {} relative to {} (– where the first value shows as 0.000).\n",
+            sets[1].0, sets[0].0
+        );
+    }
+    let _ = write!(s, "| criterion | parameter |");
+    for (n, _, _) in sets {
+        let _ = write!(s, " {n} |");
+    }
+    if two {
+        s.push_str(" change |");
+    }
+    let _ = write!(s, "\n|---|---|");
+    for _ in sets {
+        s.push_str("---:|");
+    }
+    if two {
+        s.push_str("---:|");
+    }
+    s.push('\n');
+    for k in CriterionKind::ALL {
+        let Some(first) = sets.iter().find_map(|x| x.2.get(k, FitMode::Direct)) else {
+            continue;
+        };
+        for p in &first.params {
+            let values: Vec<f64> = sets
+                .iter()
+                .map(|(_, _, f)| {
+                    f.get(k, FitMode::Direct)
+                        .and_then(|c| c.params.iter().find(|q| q.name == p.name))
+                        .map_or(f64::NAN, |q| q.value)
+                })
+                .collect();
+            let unit = if p.unit.is_empty() {
+                String::new()
+            } else {
+                format!(" ({})", p.unit)
+            };
+            let _ = write!(s, "| {} | {}{unit} |", k.label(), p.name);
+            for v in &values {
+                let _ = write!(s, " {} |", f3(*v));
+            }
+            if two {
+                let change = (values[1] - values[0]) / values[0].abs();
+                if change.is_finite() && values[0].abs() >= 5e-4 {
+                    let _ = write!(s, " {:+.1} % |", 100.0 * change);
+                } else {
+                    s.push_str(" – |");
+                }
+            }
+            s.push('\n');
+        }
+    }
+    s
+}
+
+/// σ1 of the stress states (σ3, σ2 to 1 kPa) that every set holds, side by side.
+fn shared_states_md(sets: &[NamedFits]) -> String {
+    let key = |r: &crate::criteria::table::StressRow| {
+        (
+            (r.sigma3_mpa * 1e3).round() as i64,
+            (r.sigma2_mpa * 1e3).round() as i64,
+        )
+    };
+    let mut shared: Vec<(i64, i64)> = Vec::new();
+    for k in sets[0].1.rows.iter().map(key) {
+        if !shared.contains(&k) {
+            shared.push(k);
+        }
+    }
+    shared.retain(|k| {
+        sets[1..]
+            .iter()
+            .all(|x| x.1.rows.iter().any(|r| key(r) == *k))
+    });
+    if sets.len() < 2 || shared.is_empty() {
+        return String::new();
+    }
+    let mean = |t: &StressTable, k: (i64, i64)| {
+        let v: Vec<f64> = t
+            .rows
+            .iter()
+            .filter(|r| key(r) == k)
+            .map(|r| r.sigma1_mpa)
+            .collect();
+        v.iter().sum::<f64>() / v.len() as f64
+    };
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "\n## Shared stress states\n\nσ1 (MPa; the mean where a set has several rows of a state) of the {} (σ3, σ2) states that every set holds{}.\n",
+        shared.len(),
+        if sets.len() == 2 { format!("; *ratio* = {} ÷ {}", sets[1].0, sets[0].0) } else { String::new() }
+    );
+    let _ = write!(s, "| σ3 (MPa) | σ2 (MPa) |");
+    for (n, _, _) in sets {
+        let _ = write!(s, " {n} |");
+    }
+    if sets.len() == 2 {
+        s.push_str(" ratio |");
+    }
+    let _ = write!(s, "\n|---:|---:|");
+    for _ in 0..sets.len() + usize::from(sets.len() == 2) {
+        s.push_str("---:|");
+    }
+    s.push('\n');
+    let mut ratios = Vec::new();
+    for k in shared {
+        let _ = write!(s, "| {:.3} | {:.3} |", k.0 as f64 / 1e3, k.1 as f64 / 1e3);
+        let v: Vec<f64> = sets.iter().map(|x| mean(&x.1, k)).collect();
+        for x in &v {
+            let _ = write!(s, " {} |", f3(*x));
+        }
+        if v.len() == 2 {
+            ratios.push(v[1] / v[0]);
+            let _ = write!(s, " {:.3} |", v[1] / v[0]);
+        }
+        s.push('\n');
+    }
+    if !ratios.is_empty() {
+        let lo = ratios.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = ratios.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let m = ratios.iter().sum::<f64>() / ratios.len() as f64;
+        let _ = writeln!(s, "\nRatio {:.3} on average, from {lo:.3} to {hi:.3}.", m);
+    }
+    s
 }
 
 /// Direct (paper) σ1 RMSE of every criterion on every set.
@@ -557,5 +695,54 @@ pub fn colmenares_zoback_finding(name: &str) -> Option<Sigma2Verdict> {
         "dunham_dolomite" | "solnhofen_limestone" => Some(Sigma2Verdict::ClearlyBetter),
         "shirahama_sandstone" | "yuubari_shale" => Some(Sigma2Verdict::NotBetter),
         _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::criteria::fit::{fit_all, FitOptions};
+
+    /// Two Mohr–Coulomb rocks of one friction angle, the second's C0 1.5× the first's:
+    /// c moves +50 %, φ not at all, and every shared state's σ1 by the C0 ratio at σ3 = 0.
+    #[test]
+    fn side_by_side_sections_recover_a_known_change() {
+        let rock = |c0: f64| {
+            let t: Vec<(f64, f64, f64)> = (0..5)
+                .map(|i| (i as f64, i as f64, c0 + 3.0 * i as f64))
+                .collect();
+            StressTable::from_triples("synthetic", &t)
+        };
+        let opts = FitOptions {
+            kinds: vec![CriterionKind::MohrCoulomb],
+            ..Default::default()
+        };
+        let sets: Vec<NamedFits> = [("a", 10.0), ("b", 15.0)]
+            .into_iter()
+            .map(|(n, c0)| {
+                let t = rock(c0);
+                let f = fit_all(&t, &opts);
+                (n.to_string(), t, f)
+            })
+            .collect();
+        let p = params_md(&sets);
+        let row = |name: &str| {
+            p.lines()
+                .find(|l| l.starts_with(&format!("| Mohr–Coulomb | {name} ")))
+                .unwrap_or_else(|| panic!("no {name} row in\n{p}"))
+                .to_string()
+        };
+        assert!(row("c").ends_with("| +50.0 % |"), "{}", row("c"));
+        assert!(row("phi").ends_with("| +0.0 % |"), "{}", row("phi"));
+        let s = shared_states_md(&sets);
+        assert!(
+            s.contains("| 0.000 | 0.000 | 10.000 | 15.000 | 1.500 |"),
+            "{s}"
+        );
+        assert!(
+            s.contains("| 4.000 | 4.000 | 22.000 | 27.000 | 1.227 |"),
+            "{s}"
+        );
+        assert!(shared_states_md(&sets[..1]).is_empty());
     }
 }
