@@ -16,7 +16,6 @@ use rockfit::calibrate::{
     calibrate, driver, DriverConfig, Evaluator, Outcome, Store, Targets, VirtualLab, VirtualTest,
 };
 use rockfit::params::MicroParams;
-use rockfit::virtual_lab::TestSpec;
 
 const CONFINEMENTS_MPA: [f64; 3] = [0.5, 1.0, 1.5];
 
@@ -56,15 +55,12 @@ impl VirtualLab for ClosedForm {
     fn run(&self, p: &MicroParams, test: &VirtualTest, seed: u64) -> anyhow::Result<Outcome> {
         let x = knobs_of(p);
         let (e, nu, ucs, q) = laws(&x, self.l);
-        let peak = match test {
-            VirtualTest::Elastic => 1e9,
-            VirtualTest::Test(TestSpec::Brazilian) => 0.3 * x[2],
-            VirtualTest::Test(t) => ucs + q * t.sigma3_mpa(),
-        } * (1.0 + noise(seed));
-        Ok(support::closed_form_outcome(
-            peak,
-            e * (1.0 + noise(seed + 1)),
-            nu * (1.0 + noise(seed + 2)),
+        Ok(support::closed_form_reading(
+            test,
+            seed,
+            noise,
+            (e, nu, ucs, q),
+            0.3 * x[2],
         ))
     }
     fn fingerprint(&self) -> String {
@@ -133,6 +129,26 @@ fn the_correction_meets_the_fine_targets_and_finds_the_truth() {
     assert_eq!(eval.lab().resolution(), 30.0);
 }
 
+/// GAA's calibration at L/Dmin 7 corrected from 5 on 2 seeds, written to `out`.
+fn corrected_5_to_7(out: &str) -> Vec<String> {
+    let lab = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("lab_data/gaa.csv");
+    [
+        "calibrate",
+        "--lab",
+        lab.to_str().unwrap(),
+        "--resolution",
+        "7",
+        "--coarse-resolution",
+        "5",
+        "--seeds",
+        "2",
+        "--out",
+        out,
+    ]
+    .map(String::from)
+    .to_vec()
+}
+
 fn rockfit(args: &[&str], dir: &std::path::Path) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_rockfit"))
         .args(args)
@@ -145,20 +161,8 @@ fn rockfit(args: &[&str], dir: &std::path::Path) -> std::process::Output {
 #[ignore = "slow: a DEM calibration at L/Dmin 5 corrected to 7, twice (≈ 20 s in release); .ci/run's release pass runs it"]
 fn the_command_corrects_reports_and_resumes() {
     let dir = support::tmp("calibrate_multires");
-    let lab = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("lab_data/gaa.csv");
-    let args = [
-        "calibrate",
-        "--lab",
-        lab.to_str().unwrap(),
-        "--resolution",
-        "7",
-        "--coarse-resolution",
-        "5",
-        "--seeds",
-        "2",
-        "--out",
-        "out",
-    ];
+    let args = corrected_5_to_7("out");
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
     let o = rockfit(&args, &dir);
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{err}");
@@ -206,24 +210,7 @@ fn ok(o: &std::process::Output) -> String {
 #[ignore = "slow: a DEM calibration at L/Dmin 5 corrected to 7 in waves, and once here (≈ 40 s in release); .ci/run's release pass runs it"]
 fn the_waves_reach_the_calibration_run_here() {
     let dir = support::tmp("calibrate_waves");
-    let lab = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("lab_data/gaa.csv");
-    let base = |out: &str| -> Vec<String> {
-        [
-            "calibrate",
-            "--lab",
-            lab.to_str().unwrap(),
-            "--resolution",
-            "7",
-            "--coarse-resolution",
-            "5",
-            "--seeds",
-            "2",
-            "--out",
-            out,
-        ]
-        .map(String::from)
-        .to_vec()
-    };
+    let base = corrected_5_to_7;
     let run = |args: &[String], extra: &[&str]| {
         let mut a: Vec<&str> = args.iter().map(String::as_str).collect();
         a.extend(extra);

@@ -19,7 +19,6 @@ use rockfit::calibrate::{
     VirtualTest,
 };
 use rockfit::params::MicroParams;
-use rockfit::virtual_lab::TestSpec;
 
 /// ≈ 240 balls. On ≈ 100 (L/Dmin 6, 2 seeds) the elastic test's ν barely moved with kr once
 /// it ran to its strain limit (kr ±59 %); its earlier pass stood on seed 1's elastic test
@@ -114,15 +113,12 @@ impl VirtualLab for ClosedForm {
             p.friction,
         );
         let (e, nu, ucs, q) = closed_form(&x);
-        let peak = match test {
-            VirtualTest::Elastic => 1e9,
-            VirtualTest::Test(TestSpec::Brazilian) => 0.3 * x[2],
-            VirtualTest::Test(t) => ucs + q * t.sigma3_mpa(),
-        } * (1.0 + noise(seed));
-        Ok(support::closed_form_outcome(
-            peak,
-            e * (1.0 + noise(seed + 1)),
-            nu * (1.0 + noise(seed + 2)),
+        Ok(support::closed_form_reading(
+            test,
+            seed,
+            noise,
+            (e, nu, ucs, q),
+            0.3 * x[2],
         ))
     }
     fn fingerprint(&self) -> String {

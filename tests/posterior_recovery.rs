@@ -15,7 +15,6 @@ use rockfit::posterior::command::{dem_lab_for, stage_knobs};
 use rockfit::posterior::design::prior_box;
 use rockfit::posterior::recovery::{recover, Study};
 use rockfit::posterior::Settings;
-use rockfit::virtual_lab::TestSpec;
 
 /// Smooth laws of the five knobs with a little seed noise.
 struct ClosedForm;
@@ -35,15 +34,12 @@ impl VirtualLab for ClosedForm {
         let nu = 0.3 * (kr - 0.5) / (kr + 1.5);
         let ucs = 0.5 * s + 0.6 * t * mu.sqrt();
         let q = 1.5 + 1.2 * mu;
-        let peak = match test {
-            VirtualTest::Elastic => 1e9,
-            VirtualTest::Test(TestSpec::Brazilian) => 0.3 * s,
-            VirtualTest::Test(x) => ucs + q * x.sigma3_mpa(),
-        } * (1.0 + noise(seed));
-        Ok(support::closed_form_outcome(
-            peak,
-            e * (1.0 + noise(seed + 1)),
-            nu * (1.0 + noise(seed + 2)),
+        Ok(support::closed_form_reading(
+            test,
+            seed,
+            noise,
+            (e, nu, ucs, q),
+            0.3 * s,
         ))
     }
     fn fingerprint(&self) -> String {

@@ -9,6 +9,8 @@ use std::path::Path;
 
 use anyhow::{bail, Context, Result};
 
+use crate::calibrate::evaluate::EvalRecord;
+use crate::calibrate::multires::{CORRECTION_STAGE, VERIFICATION_STAGE};
 use crate::io::duration_text;
 use crate::virtual_lab::cost::{test_cpu_s, TestKind};
 
@@ -41,15 +43,15 @@ pub struct Projection {
     pub model_target_cpu_s: BTreeMap<String, f64>,
 }
 
-fn kind_of(name: &str) -> Option<TestKind> {
-    Some(match name {
-        "elastic" => TestKind::Elastic,
-        "ucs" => TestKind::Ucs,
-        "triaxial" => TestKind::Triaxial,
-        "true_triaxial" => TestKind::TrueTriaxial,
-        "brazilian" => TestKind::Brazilian,
-        _ => return None,
-    })
+/// The kind's name in the projection's table (the history's own tag).
+fn name(kind: TestKind) -> &'static str {
+    match kind {
+        TestKind::Elastic => "elastic",
+        TestKind::Ucs => "ucs",
+        TestKind::Triaxial => "triaxial",
+        TestKind::TrueTriaxial => "true_triaxial",
+        TestKind::Brazilian => "brazilian",
+    }
 }
 
 /// Read a corrected calibration's summary.json and history.json.
@@ -60,7 +62,8 @@ pub fn read(dir: &Path, to_resolution: f64) -> Result<Projection> {
         serde_json::from_str(&t).with_context(|| format!("{}: not JSON", p.display()))
     };
     let summary = load("summary.json")?;
-    let history = load("history.json")?;
+    let history: Vec<EvalRecord> = serde_json::from_value(load("history.json")?)
+        .with_context(|| format!("{}/history.json: not a calibration history", dir.display()))?;
     let num = |v: &serde_json::Value, what: &str| {
         v.as_f64()
             .with_context(|| format!("{}/summary.json: no number {what}", dir.display()))
@@ -94,10 +97,9 @@ pub fn read(dir: &Path, to_resolution: f64) -> Result<Projection> {
     // before on the same samples (resolution and seeds: coarse, target, fresh target seeds)
     // was served from its result, so the computed ones are the first-seen.
     let mut seen = std::collections::HashSet::new();
-    for e in history.as_array().context("history.json: not a list")? {
-        let stage = e["stage"].as_str().unwrap_or_default();
-        let verification = stage.starts_with("verification");
-        let at_target = stage.starts_with("correction") || verification;
+    for e in &history {
+        let verification = e.stage.starts_with(VERIFICATION_STAGE);
+        let at_target = e.stage.starts_with(CORRECTION_STAGE) || verification;
         let samples = if verification {
             "fresh"
         } else if at_target {
@@ -105,30 +107,32 @@ pub fn read(dir: &Path, to_resolution: f64) -> Result<Projection> {
         } else {
             "coarse"
         };
-        let fresh: Vec<&serde_json::Value> = e["tests"]
-            .as_array()
-            .into_iter()
-            .flatten()
-            .filter(|t| seen.insert(format!("{samples}{}{}", e["params"], t["test"])))
+        let fresh: Vec<TestKind> = e
+            .tests
+            .iter()
+            .filter(|t| {
+                seen.insert((
+                    samples,
+                    serde_json::to_string(&(&e.params, &t.test)).unwrap_or_default(),
+                ))
+            })
+            .map(|t| t.test.cost_kind())
             .collect();
-        let computed = e["computed"].as_u64().unwrap_or(0);
-        if fresh.is_empty() || computed == 0 {
+        if fresh.is_empty() || e.computed == 0 {
             continue;
         }
-        let n = computed / fresh.len() as u64;
-        for t in fresh {
-            let name = t["test"]["kind"].as_str().unwrap_or_default().to_string();
-            let kind = kind_of(&name)
-                .with_context(|| format!("history.json: unknown test kind {name:?}"))?;
+        let n = (e.computed / fresh.len()) as u64;
+        for kind in fresh {
             let disc = kind == TestKind::Brazilian;
             if at_target {
-                if !stages.contains(&stage) {
-                    stages.push(stage);
+                if !stages.contains(&e.stage.as_str()) {
+                    stages.push(e.stage.as_str());
                 }
-                *target_tests.entry(name.clone()).or_insert(0) += n;
+                *target_tests.entry(name(kind).to_string()).or_insert(0) += n;
                 let r = if disc { disc_from } else { from };
-                *model_target_cpu_s.entry(name).or_insert(0.0) +=
-                    n as f64 * test_cpu_s(kind, r, 1.0);
+                *model_target_cpu_s
+                    .entry(name(kind).to_string())
+                    .or_insert(0.0) += n as f64 * test_cpu_s(kind, r, 1.0);
             } else {
                 coarse_tests += n;
                 let r = if disc { coarse_disc } else { coarse };

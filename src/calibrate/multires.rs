@@ -21,6 +21,11 @@ use crate::params::MicroParams;
 
 /// ln-knob offset of the coarse probes (+16 %): on the calibration's own seeds (the same
 /// packings) a difference this size stands well above the seed noise and stays linear.
+/// The history's stage names of the evaluations at the target resolution start so (the
+/// projection of `rockfit bench --project-calibration` tells them from the coarse ones).
+pub const CORRECTION_STAGE: &str = "correction";
+pub const VERIFICATION_STAGE: &str = "verification";
+
 pub const PROBE_LN_STEP: f64 = 0.15;
 /// Largest ln-knob change of one step (a factor of 2). A knob asked to move further moves
 /// this far and the others are solved around it: GAA's φ at L/Dmin 30 asked μ to grow
@@ -317,7 +322,7 @@ pub fn correct<'a>(
     let mut steps: Vec<Step> = Vec::new();
     let mut held = Vec::new();
     for k in 0..=max_steps {
-        eval.set_stage(&format!("correction {k} at {at_fine}"));
+        eval.set_stage(&format!("{CORRECTION_STAGE} {k} at {at_fine}"));
         let m = measure(eval, plan, &stages, &p)?;
         let gm = gvec(&stages, &m.measured)?;
         if let Some(prev) = steps.last() {
@@ -353,7 +358,7 @@ pub fn correct<'a>(
     // each target re-measured as its stage measures it (E and ν with unbreakable bonds:
     // GAA's ν read off the UCS test instead came out 0.002 higher on the same seeds), and
     // every check test for the report's table; one cluster wave holds both
-    eval.set_stage(&format!("verification at {at_fine} (fresh seeds)"));
+    eval.set_stage(&format!("{VERIFICATION_STAGE} at {at_fine} (fresh seeds)"));
     let again = measure(eval, plan, &stages, &p);
     let stats = eval.evaluate(&p, &plan.check_tests);
     let (again, stats) = match (again, stats) {
@@ -371,7 +376,7 @@ pub fn correct<'a>(
         .zip(&verified)
         .zip(&verified_matched)
         .map(|((s, m), &ok)| StageReport {
-            stage: format!("verification at {at_fine}"),
+            stage: format!("{VERIFICATION_STAGE} at {at_fine}"),
             knob: s.knob.clone(),
             quantity: s.target.quantity,
             target: s.target.value,

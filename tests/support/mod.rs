@@ -9,9 +9,10 @@ pub mod slurm;
 
 use std::path::PathBuf;
 
-use rockfit::calibrate::Outcome;
+use rockfit::calibrate::{Outcome, VirtualTest};
 use rockfit::dem::{Vec3, World};
 use rockfit::measured::Curve;
+use rockfit::virtual_lab::TestSpec;
 
 /// An empty scratch folder for this test process: `<temp>/rockfit-<pid>-<name>`, removed
 /// first if an earlier run left it.
@@ -63,13 +64,26 @@ pub fn hold(w: &mut World, x2: Vec3, v2: Vec3, w2: Vec3) {
     b.angvel[1] = w2;
 }
 
-/// A closed-form lab's virtual-test outcome: its peak, E and ν as given, no cracks, a stub
-/// curve (the closed-form labs of the calibration and posterior recovery tests).
-pub fn closed_form_outcome(peak_mpa: f64, youngs_modulus_gpa: f64, poisson_ratio: f64) -> Outcome {
+/// A closed-form lab's reading of `test` on sample `seed` (the closed-form labs of the
+/// calibration and posterior recovery tests): the elastic probe does not break, a Brazilian
+/// disc fails at `tensile_mpa`, a compression test at `ucs + q σ3`; the peak, E and ν each
+/// carry `noise` of their own seed; no cracks, a stub curve.
+pub fn closed_form_reading(
+    test: &VirtualTest,
+    seed: u64,
+    noise: fn(u64) -> f64,
+    (e_gpa, nu, ucs_mpa, q): (f64, f64, f64, f64),
+    tensile_mpa: f64,
+) -> Outcome {
+    let peak_mpa = match test {
+        VirtualTest::Elastic => 1e9,
+        VirtualTest::Test(TestSpec::Brazilian) => tensile_mpa,
+        VirtualTest::Test(t) => ucs_mpa + q * t.sigma3_mpa(),
+    } * (1.0 + noise(seed));
     Outcome {
         peak_mpa,
-        youngs_modulus_gpa: Some(youngs_modulus_gpa),
-        poisson_ratio: Some(poisson_ratio),
+        youngs_modulus_gpa: Some(e_gpa * (1.0 + noise(seed + 1))),
+        poisson_ratio: Some(nu * (1.0 + noise(seed + 2))),
         cracks_tension: 0,
         cracks_shear: 0,
         steps: 0,
