@@ -49,6 +49,34 @@ fn records(dir: &Path) -> usize {
         .count()
 }
 
+/// The tiny campaign of `schedule` on Table 4, `seeds` seeds, through fit and `stability`.
+fn pipeline(
+    schedule: &Schedule,
+    seeds: u64,
+    stability: Option<StudyOptions>,
+    dir: &Path,
+) -> rockfit::campaign::PipelineOutput {
+    let popts = PipelineOptions {
+        fit: FitOptions {
+            grid_n: 30,
+            beta_n: 21,
+            ..Default::default()
+        },
+        stability,
+        commands: vec!["cargo test --release --test campaign_pipeline".into()],
+        params_source: "Table 4".into(),
+        threads: 2,
+    };
+    run_pipeline(
+        &MicroParams::paper_table4(),
+        schedule,
+        &opts(dir, seeds),
+        &popts,
+        dir,
+    )
+    .unwrap()
+}
+
 #[test]
 fn tiny_campaign_end_to_end_through_fit_and_stability() {
     let dir = tmp("e2e");
@@ -61,29 +89,16 @@ fn tiny_campaign_end_to_end_through_fit_and_stability() {
             "stereonets":[[0,0],[1.2,0.6]]}"#,
     )
     .unwrap();
-    let popts = PipelineOptions {
-        fit: FitOptions {
-            grid_n: 30,
-            beta_n: 21,
-            ..Default::default()
-        },
-        stability: Some(StudyOptions {
+    let out = pipeline(
+        &schedule,
+        2,
+        Some(StudyOptions {
             bootstrap: 5,
             limited_lowest: 1,
             ..Default::default()
         }),
-        commands: vec!["cargo test --release --test campaign_pipeline".into()],
-        params_source: "Table 4".into(),
-        threads: 2,
-    };
-    let out = run_pipeline(
-        &MicroParams::paper_table4(),
-        &schedule,
-        &opts(&dir, 2),
-        &popts,
         &dir,
-    )
-    .unwrap();
+    );
     assert!(out.result.failures.is_empty(), "{:?}", out.result.failures);
     assert_eq!(out.result.states.len(), 6);
     assert_eq!(out.result.counts.computed, 12);
@@ -209,4 +224,29 @@ fn interrupted_campaign_resumes_with_only_the_missing_tests() {
     assert_eq!((d.counts.computed, d.counts.reused), (6, 0));
     std::fs::remove_dir_all(dir).ok();
     std::fs::remove_dir_all(fresh_dir).ok();
+}
+
+/// One seed per state measures no scatter: the report says so instead of printing a zero
+/// standard deviation, a NaN noise floor or a gain "well beyond its uncertainty".
+#[test]
+fn one_seed_campaign_reports_its_scatter_as_not_measured() {
+    let dir = tmp("one_seed");
+    let schedule = Schedule::parse(
+        "tiny",
+        r#"{"name":"tiny","levels":[
+            {"sigma3":0,"sigma2":[0,0.5]},
+            {"sigma3":0.6,"sigma2":[0.6,1.2]}],"stereonets":[]}"#,
+    )
+    .unwrap();
+    let out = pipeline(&schedule, 1, None, &dir);
+    assert_eq!(out.result.counts.computed, 4);
+    let md = std::fs::read_to_string(dir.join("README.md")).unwrap();
+    for bad in ["NaN", "± 0.000", "± 0.0 %", "well beyond its uncertainty"] {
+        assert!(!md.contains(bad), "a one-seed report reads {bad:?}:\n{md}");
+    }
+    assert!(md.contains("one seed per state measures no scatter"));
+    // The σ1 column carries the one peak itself.
+    let s1 = format!("| {:.3} |", out.result.states[0].sigma1_mpa.mean);
+    assert!(md.contains(&s1), "no {s1} in the strengths table");
+    std::fs::remove_dir_all(dir).ok();
 }

@@ -166,15 +166,6 @@ pub fn run_pipeline_with(
     let t2 = Instant::now();
     let stability = popts.stability.as_ref().map(|o| stability::run(&table, o));
     let stability_s = t2.elapsed().as_secs_f64();
-    let command = popts.commands.first().map_or("", String::as_str);
-    write_fit_report_with_stability(
-        &out.join("criteria"),
-        &schedule.name,
-        &table,
-        &fits,
-        stability.as_ref(),
-        &crate::io::report_header(command, t0.elapsed().as_secs_f64()),
-    )?;
     let mut timing = report::Timing {
         tests_s,
         fit_s,
@@ -206,6 +197,15 @@ pub fn run_pipeline_with(
             commands = cmd;
         }
     }
+    let command = commands.first().map_or("", String::as_str);
+    write_fit_report_with_stability(
+        &out.join("criteria"),
+        &schedule.name,
+        &table,
+        &fits,
+        stability.as_ref(),
+        &crate::io::report_header(command, timing.total_s),
+    )?;
     let posterior_md = section.map_or(String::new(), |f| f(&result));
     report::write_campaign_report(
         out,

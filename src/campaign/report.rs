@@ -72,9 +72,24 @@ fn f2(v: f64) -> String {
     }
 }
 
+/// Mean ± sample std; the mean alone from one seed, whose scatter is not measured.
 fn pm(s: &Stats) -> String {
+    if s.n < 2 {
+        return f3(s.mean);
+    }
     format!("{} ± {}", f3(s.mean), f3(s.std))
 }
+
+/// A gain in % with its standard error, or alone where one seed leaves it unmeasured.
+fn pm_pct(gain: f64, se: f64) -> String {
+    if se.is_finite() {
+        format!("{gain:.1} ± {se:.1} %")
+    } else {
+        format!("{gain:.1} %")
+    }
+}
+
+const ONE_SEED: &str = "one seed per state measures no scatter; `--seeds 2` or more does";
 
 fn is_mogi(k: CriterionKind) -> bool {
     matches!(
@@ -170,7 +185,13 @@ fn write_plots(dir: &Path, res: &CampaignResult, eff: &[Sigma2Effect]) -> Result
             points: e
                 .gains
                 .iter()
-                .map(|g| (g.0 - e.base_sigma2_mpa, g.1, g.2))
+                .map(|g| {
+                    (
+                        g.0 - e.base_sigma2_mpa,
+                        g.1,
+                        if g.2.is_finite() { g.2 } else { 0.0 },
+                    )
+                })
                 .collect(),
             line: true,
             light: false,
@@ -397,10 +418,14 @@ fn strengths_md(c: &Ctx) -> String {
     } = *c;
     let mut s = String::new();
     let _ = writeln!(s, "## Strengths (paper Fig. 19)\n");
-    let _ = writeln!(
-        s,
-        "σ1 is the wall-method peak, mean ± sample std over seeds; cracks are seed means.\n"
-    );
+    let _ = if res.seeds.len() < 2 {
+        writeln!(s, "σ1 is the wall-method peak ({ONE_SEED}).\n")
+    } else {
+        writeln!(
+            s,
+            "σ1 is the wall-method peak, mean ± sample std over seeds; cracks are seed means.\n"
+        )
+    };
     let _ = writeln!(s, "| σ3 (MPa) | σ2 (MPa) | σ1 (MPa) | min–max | σ1 sphere | E (GPa) | tensile / shear cracks at peak | at end |");
     let _ = writeln!(s, "|---:|---:|---:|---:|---:|---:|---:|---:|");
     for r in &res.states {
@@ -421,6 +446,13 @@ fn strengths_md(c: &Ctx) -> String {
         );
     }
     let _ = writeln!(s, "\n![σ1 against σ2](strengths.svg)\n");
+    if res.seeds.len() < 2 {
+        let _ = writeln!(
+            s,
+            "Seed-to-seed scatter of σ1, and the noise floor below which differences between criteria's RMSE are not meaningful: not measured ({ONE_SEED}).\n"
+        );
+        return s;
+    }
     let _ = writeln!(
         s,
         "Seed-to-seed scatter of σ1: RMS std {:.3} MPa per state. Every state of a seed uses the same packing, so part of \
@@ -453,14 +485,19 @@ fn sigma2_md(c: &Ctx) -> String {
             .collect();
         let _ = writeln!(
             s,
-            "| {} | {} | {:.1} ± {:.1} % | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} |",
             e.sigma3_mpa,
             f3(e.base_sigma1_mpa),
-            e.max_gain_pct,
-            e.max_gain_pm_pct,
+            pm_pct(e.max_gain_pct, e.max_gain_pm_pct),
             e.sigma2_at_max_mpa,
             g.join(", "),
-            if e.falls_after_max { "yes" } else { "no" }
+            if !e.max_gain_pm_pct.is_finite() {
+                "not tested (one seed)"
+            } else if e.falls_after_max {
+                "yes"
+            } else {
+                "no"
+            }
         );
     }
     if let Some(b) = best {
@@ -474,12 +511,16 @@ fn sigma2_md(c: &Ctx) -> String {
             "smaller than"
         };
         let n_fall = eff.iter().filter(|e| e.falls_after_max).count();
+        let falls = if b.max_gain_pm_pct.is_finite() {
+            format!("At {n_fall} of {} σ3 levels σ1 falls again beyond its maximum (by more than twice the standard error).", eff.len())
+        } else {
+            format!("Whether σ1 falls again beyond its maximum is not tested ({ONE_SEED}).")
+        };
         let _ = writeln!(
             s,
-            "\nThe largest σ2 gain is {:.1} ± {:.1} % (σ3 = {} MPa, σ2 = {} MPa), {cmp} the paper's up to {} %. \
-             At {} of {} σ3 levels σ1 falls again beyond its maximum (by more than twice the standard error).\n",
-            b.max_gain_pct, b.max_gain_pm_pct, b.sigma3_mpa, b.sigma2_at_max_mpa,
-            PAPER_MAX_SIGMA2_GAIN_PCT, n_fall, eff.len()
+            "\nThe largest σ2 gain is {} (σ3 = {} MPa, σ2 = {} MPa), {cmp} the paper's up to {} %. {falls}\n",
+            pm_pct(b.max_gain_pct, b.max_gain_pm_pct), b.sigma3_mpa, b.sigma2_at_max_mpa,
+            PAPER_MAX_SIGMA2_GAIN_PCT
         );
     }
     let _ = writeln!(s, "![σ2 effect](sigma2_effect.svg)\n");
@@ -694,7 +735,9 @@ fn questions_md(c: &Ctx) -> String {
             .collect();
         let worst = ranked.last().unwrap();
         let spread = ranked[2].1 - ranked[0].1;
-        let resolved = if spread > 2.0 * noise {
+        let resolved = if !noise.is_finite() {
+            format!("whether the gap from the first to the third ({spread:.3} MPa) is beyond the seed noise is not known ({ONE_SEED})")
+        } else if spread > 2.0 * noise {
             format!("the gap from the first to the third ({spread:.3} MPa) is more than twice the noise floor (2 × {noise:.3} MPa), so the order is resolved")
         } else {
             format!("the gap from the first to the third ({spread:.3} MPa) is within twice the noise floor (2 × {noise:.3} MPa), so their order is not resolved by this campaign")
@@ -784,7 +827,11 @@ fn questions_md(c: &Ctx) -> String {
     // effect that the state-mean noise floor alone would hide.
     let paired = eff
         .iter()
-        .filter(|e| e.max_gain_pct > 2.0 * e.max_gain_pm_pct && e.max_gain_pct > 0.0)
+        .filter(|e| {
+            e.max_gain_pm_pct.is_finite()
+                && e.max_gain_pct > 2.0 * e.max_gain_pm_pct
+                && e.max_gain_pct > 0.0
+        })
         .max_by(|a, b| a.max_gain_pct.total_cmp(&b.max_gain_pct));
     let sigma2_real = within > 2.0 * noise || paired.is_some();
     let miss = sigma2_real && ratio < 0.75;
@@ -800,9 +847,15 @@ fn questions_md(c: &Ctx) -> String {
         s,
         "2. **Do Mohr–Coulomb and Hoek–Brown miss the σ2 effect?** {} Their best RMSE is {:.3} MPa against {:.3} MPa for \
          {} (ratio {:.2}; the paper: {:.3} / {:.3} = {:.2}). Within each σ3 level σ1 varies by {:.3} MPa RMS with σ2 — \
-         a variation a σ3-only criterion cannot follow — against a noise floor of {:.3} MPa; the Mohr–Coulomb residual \
+         a variation a σ3-only criterion cannot follow — against {}; the Mohr–Coulomb residual \
          (observed − predicted) rises by {:.3} MPa per MPa of σ2 − σ3.{}",
-        if miss {
+        if !noise.is_finite() && paired.is_none() {
+            if ratio < 0.75 {
+                "On the RMSE, yes; whether the σ2 effect is beyond the seed noise is not measured with one seed per state."
+            } else {
+                "Not on the RMSE; whether the σ2 effect is beyond the seed noise is not measured with one seed per state."
+            }
+        } else if miss {
             "Yes."
         } else if sigma2_real {
             "Partly: the σ2 effect is real here but the σ2-aware criteria do not gain much on them."
@@ -817,7 +870,11 @@ fn questions_md(c: &Ctx) -> String {
         paper_tri,
         paper_poly / paper_tri,
         within,
-        noise,
+        if noise.is_finite() {
+            format!("a noise floor of {noise:.3} MPa")
+        } else {
+            format!("no noise floor ({ONE_SEED})")
+        },
         slope,
         paired_note
     );
@@ -901,9 +958,8 @@ fn differences_md(c: &Ctx) -> String {
     if let Some(b) = base {
         let _ = writeln!(
             s,
-            "- Our unconfined strength (σ3 = σ2 = 0) is {:.3} ± {:.3} MPa against the paper model's {PAPER_MODEL_UCS_MPA} MPa ({:+.0} %): {}.",
-            b.sigma1_mpa.mean,
-            b.sigma1_mpa.std,
+            "- Our unconfined strength (σ3 = σ2 = 0) is {} MPa against the paper model's {PAPER_MODEL_UCS_MPA} MPa ({:+.0} %): {}.",
+            pm(&b.sigma1_mpa),
             100.0 * (b.sigma1_mpa.mean / PAPER_MODEL_UCS_MPA - 1.0),
             if (b.sigma1_mpa.mean / PAPER_MODEL_UCS_MPA - 1.0).abs() < 0.1 {
                 "the same rock to within 10 %"
@@ -912,13 +968,23 @@ fn differences_md(c: &Ctx) -> String {
             }
         );
     }
-    let _ = writeln!(
-        s,
-        "- Resolution: L/Dmin = {} with ≈ {:.0} balls against the paper's 59.3 and {} balls. Coarse samples have more \
-         seed scatter (here {:.3} MPa RMS std per test) than the paper's best RMSE ({:.3} MPa); the paper ran one sample \
-         per state, so its RMSE includes that sample's noise, while ours fits seed means (noise floor {:.3} MPa).",
-        res.resolution, balls.mean, PAPER_BALLS, scatter, paper_best(&CriterionKind::ALL), noise
-    );
+    let _ = if res.seeds.len() < 2 {
+        writeln!(
+            s,
+            "- Resolution: L/Dmin = {} with ≈ {:.0} balls against the paper's 59.3 and {} balls. Like the paper, this \
+             campaign ran one sample per state, so its RMSE, like the paper's best ({:.3} MPa), includes that sample's \
+             noise ({ONE_SEED}).",
+            res.resolution, balls.mean, PAPER_BALLS, paper_best(&CriterionKind::ALL)
+        )
+    } else {
+        writeln!(
+            s,
+            "- Resolution: L/Dmin = {} with ≈ {:.0} balls against the paper's 59.3 and {} balls. Coarse samples have more \
+             seed scatter (here {:.3} MPa RMS std per test) than the paper's best RMSE ({:.3} MPa); the paper ran one sample \
+             per state, so its RMSE includes that sample's noise, while ours fits seed means (noise floor {:.3} MPa).",
+            res.resolution, balls.mean, PAPER_BALLS, scatter, paper_best(&CriterionKind::ALL), noise
+        )
+    };
     if let Some(b) = best {
         let _ = writeln!(
             s,

@@ -70,7 +70,8 @@ pub struct Sigma2Effect {
     pub max_gain_pct: f64,
     pub max_gain_pm_pct: f64,
     pub sigma2_at_max_mpa: f64,
-    /// σ1 falls after its maximum by more than twice the uncertainty.
+    /// σ1 falls after its maximum by more than twice the uncertainty (false where the
+    /// uncertainty is not measured: one seed).
     pub falls_after_max: bool,
 }
 
@@ -111,6 +112,9 @@ pub fn sigma2_effects(states: &[StateResult]) -> Vec<Sigma2Effect> {
                     0.0
                 } else if diffs.len() >= 2 {
                     100.0 * Stats::of(&diffs).sem() / base
+                } else if s.sigma1_mpa.n < 2 && b.sigma1_mpa.n < 2 {
+                    // one seed: the uncertainty is not measured, not zero
+                    f64::NAN
                 } else {
                     100.0 * (s.sigma1_mpa.sem().powi(2) + b.sigma1_mpa.sem().powi(2)).sqrt() / base
                 };
@@ -127,7 +131,7 @@ pub fn sigma2_effects(states: &[StateResult]) -> Vec<Sigma2Effect> {
             .max_by(|a, b| a.1 .1.total_cmp(&b.1 .1))
             .unwrap();
         let last = gains.last().unwrap();
-        let falls = imax + 1 < gains.len() && gmax - last.1 > 2.0 * (pmmax.max(last.2));
+        let falls = imax + 1 < gains.len() && gmax - last.1 > 2.0 * pmmax.max(last.2);
         out.push(Sigma2Effect {
             sigma3_mpa: l,
             base_sigma2_mpa: b.state.sigma2_mpa,
