@@ -57,6 +57,13 @@ pub struct ReachSpec {
     pub disc_mm: f64,
 }
 
+/// The low-confinement window of φ, as a fraction of the UCS.
+pub const LOW_CONFINEMENT_FRACTION: f64 = 0.04;
+
+fn nan() -> f64 {
+    f64::NAN
+}
+
 fn one() -> u64 {
     1
 }
@@ -147,6 +154,13 @@ pub struct ReachRow {
     pub ucs_over_t: f64,
     pub c_mpa: f64,
     pub phi_deg: f64,
+    /// Hoek–Brown m_i through the same peaks (σci fitted with it).
+    #[serde(default = "nan")]
+    pub hoek_brown_mi: f64,
+    /// φ through the UCS and the peaks at σ3 ≤ LOW_CONFINEMENT_FRACTION · UCS (NaN with
+    /// fewer than two such confinements).
+    #[serde(default = "nan")]
+    pub phi_low_deg: f64,
     pub young_modulus_gpa: Stats,
     pub poisson_ratio: Stats,
     pub toe_ratio: Stats,
@@ -175,28 +189,27 @@ pub struct ReachResult {
     pub command: String,
 }
 
-/// Mohr–Coulomb (c, φ) through (σ3, σ1) peaks, by the criteria engine's paper fit.
-fn mohr_coulomb(label: &str, pts: &[(f64, f64)]) -> (f64, f64) {
+/// The named parameters of `kind` fitted through (σ3, σ1) peaks by the criteria engine's
+/// paper fit (NaN where the fit fails).
+fn fitted(label: &str, pts: &[(f64, f64)], kind: CriterionKind, names: &[&str]) -> Vec<f64> {
     let triples: Vec<(f64, f64, f64)> = pts.iter().map(|&(s3, s1)| (s3, s3, s1)).collect();
     let table = StressTable::from_triples(label, &triples);
     let fits = fit_all(
         &table,
         &FitOptions {
-            kinds: vec![CriterionKind::MohrCoulomb],
+            kinds: vec![kind],
             keep_maps: false,
             ..Default::default()
         },
     );
-    let Some(f) = fits.get(CriterionKind::MohrCoulomb, FitMode::Paper) else {
-        return (f64::NAN, f64::NAN);
-    };
-    let q = |name: &str| {
-        f.params
-            .iter()
-            .find(|p| p.name == name)
-            .map_or(f64::NAN, |p| p.value)
-    };
-    (q("c"), q("phi"))
+    let f = fits.get(kind, FitMode::Paper);
+    names
+        .iter()
+        .map(|name| {
+            f.and_then(|f| f.params.iter().find(|p| p.name == *name))
+                .map_or(f64::NAN, |p| p.value)
+        })
+        .collect()
 }
 
 /// The tests of every (setting, resolution): UCS, Brazilian, then each confinement.
@@ -314,7 +327,19 @@ pub fn run_reach(
             for (ic, &c) in spec.confining_mpa.iter().enumerate() {
                 env.push((c, st(of(2 + ic), |r| r.peak_mpa).mean));
             }
-            let (c_mpa, phi_deg) = mohr_coulomb(&s.name, &env);
+            let mc = fitted(&s.name, &env, CriterionKind::MohrCoulomb, &["c", "phi"]);
+            let hb = fitted(&s.name, &env, CriterionKind::HoekBrown, &["mi"]);
+            // the window: confinements of 1–4 % of the UCS, where a granite is steepest
+            let low: Vec<(f64, f64)> = env
+                .iter()
+                .copied()
+                .filter(|&(c, _)| c <= LOW_CONFINEMENT_FRACTION * ucs.mean)
+                .collect();
+            let phi_low_deg = if low.len() >= 3 {
+                fitted(&s.name, &low, CriterionKind::MohrCoulomb, &["phi"])[0]
+            } else {
+                f64::NAN
+            };
             let toes: Vec<(f64, f64)> =
                 of(0).iter().filter_map(|r| toe_measure(&r.curve)).collect();
             rows.push(ReachRow {
@@ -325,8 +350,10 @@ pub fn run_reach(
                 ucs_over_t: ucs.mean / t.mean,
                 ucs_mpa: ucs,
                 tensile_mpa: t,
-                c_mpa,
-                phi_deg,
+                c_mpa: mc[0],
+                phi_deg: mc[1],
+                hoek_brown_mi: hb[0],
+                phi_low_deg,
                 young_modulus_gpa: st(of(0), |r| r.young_modulus_gpa),
                 poisson_ratio: st(of(0), |r| r.poisson_ratio),
                 toe_ratio: Stats::of(&toes.iter().map(|x| x.0).collect::<Vec<_>>()),
@@ -408,7 +435,17 @@ fn findings(rows: &[ReachRow]) -> Vec<String> {
     let both: Vec<String> = rows
         .iter()
         .filter(|r| r.ucs_over_t >= 15.0 && r.phi_deg >= 45.0)
-        .map(name)
+        .map(|r| {
+            format!(
+                "{} (UCS/T {:.1}, φ {:.1}°, {:.1}° through σ3 ≤ {:.0} % of the UCS, Hoek–Brown m_i {:.1})",
+                name(r),
+                r.ucs_over_t,
+                r.phi_deg,
+                r.phi_low_deg,
+                100.0 * LOW_CONFINEMENT_FRACTION,
+                r.hoek_brown_mi
+            )
+        })
         .collect();
     let best_ratio = rows
         .iter()
@@ -450,6 +487,7 @@ fn findings(rows: &[ReachRow]) -> Vec<String> {
     if !phi_ok.is_empty() {
         out.push(format!("φ ≥ 45° reached by: {}.", phi_ok.join(", ")));
     }
+    out.extend(with_resolution(rows));
     if rows.iter().all(|r| !(r.ucs_over_t >= 15.0)) {
         out.extend(why_ucs_over_t(rows));
     }
@@ -473,6 +511,38 @@ fn findings(rows: &[ReachRow]) -> Vec<String> {
         ));
     }
     out
+}
+
+/// How UCS, T, UCS/T and φ move with the resolution, for every setting measured at more
+/// than one.
+fn with_resolution(rows: &[ReachRow]) -> Vec<String> {
+    let mut names: Vec<&str> = Vec::new();
+    for r in rows {
+        if !names.contains(&r.setting.as_str()) {
+            names.push(&r.setting);
+        }
+    }
+    names
+        .into_iter()
+        .filter_map(|n| {
+            let mine: Vec<&ReachRow> = rows.iter().filter(|r| r.setting == n).collect();
+            (mine.len() > 1).then(|| {
+                let at = |f: &dyn Fn(&ReachRow) -> String| {
+                    mine.iter()
+                        .map(|r| format!("{} ({})", f(r), r.resolution))
+                        .collect::<Vec<_>>()
+                        .join(" → ")
+                };
+                format!(
+                    "With resolution (L/Dmin in brackets), {n}: UCS/T {}; UCS {} MPa; T {} MPa; φ {}°.",
+                    at(&|r| format!("{:.1}", r.ucs_over_t)),
+                    at(&|r| format!("{:.2}", r.ucs_mpa.mean)),
+                    at(&|r| format!("{:.3}", r.tensile_mpa.mean)),
+                    at(&|r| format!("{:.1}", r.phi_deg)),
+                )
+            })
+        })
+        .collect()
 }
 
 /// Why UCS/T stays where it is, from the crack modes at the UCS peak and the strengths in
@@ -610,20 +680,20 @@ pub fn write_reach_report(dir: &Path, r: &ReachResult) -> Result<()> {
     }
     let _ = writeln!(
         s,
-        "Base micro-parameters: {}. Tests per setting and resolution: UCS, Brazilian (T; disc D/Dmin = max(L/Dmin, 15), as the calibration's), triaxial at {} MPa; {} seed(s) each (mean ± std). c and φ: Mohr–Coulomb through the UCS and triaxial peaks. Toe ratio: initial tangent modulus over 0–10 % of the UCS peak / E50 (tangent over 40–60 %); closure stress: where the tangent over a 10 %-of-peak window first reaches 0.9·E50.\n",
+        "Base micro-parameters: {}. Tests per setting and resolution: UCS, Brazilian (T; disc D/Dmin = max(L/Dmin, 15), as the calibration's), triaxial at {} MPa; {} seed(s) each (mean ± std). c and φ: Mohr–Coulomb, and m_i: Hoek–Brown (σci fitted with it), through the UCS and triaxial peaks. Toe ratio: initial tangent modulus over 0–10 % of the UCS peak / E50 (tangent over 40–60 %); closure stress: where the tangent over a 10 %-of-peak window first reaches 0.9·E50.\n",
         r.params_source,
         r.spec.confining_mpa.iter().map(|c| format!("{c}")).collect::<Vec<_>>().join(", "),
         r.spec.seeds
     );
-    let _ = writeln!(s, "| setting | extension | L/Dmin | balls | UCS (MPa) | T (MPa) | UCS/T | c (MPa) | φ (°) | E (GPa) | ν | toe ratio | closure (MPa) | cracks t/s at UCS peak |");
+    let _ = writeln!(s, "| setting | extension | L/Dmin | balls | UCS (MPa) | T (MPa) | UCS/T | c (MPa) | φ (°) | HB m_i | E (GPa) | ν | toe ratio | closure (MPa) | cracks t/s at UCS peak |");
     let _ = writeln!(
         s,
-        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
     );
     for x in &r.rows {
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {:.0} | {} | {} | {:.1} | {:.2} | {:.1} | {} | {} | {} | {} | {:.0}/{:.0} |",
+            "| {} | {} | {} | {:.0} | {} | {} | {:.1} | {:.2} | {:.1} | {:.1} | {} | {} | {} | {} | {:.0}/{:.0} |",
             x.setting,
             x.extension,
             x.resolution,
@@ -633,6 +703,7 @@ pub fn write_reach_report(dir: &Path, r: &ReachResult) -> Result<()> {
             x.ucs_over_t,
             x.c_mpa,
             x.phi_deg,
+            x.hoek_brown_mi,
             pm(&x.young_modulus_gpa, 3),
             pm(&x.poisson_ratio, 3),
             pm(&x.toe_ratio, 2),
@@ -675,7 +746,7 @@ pub fn run_and_report(
     let load_start = super::load_average();
     let t0 = Instant::now();
     let (rows, counts, failed) = run_reach(spec, base, runner)?;
-    let r = ReachResult {
+    let mut r = ReachResult {
         spec: spec.clone(),
         params_source: params_source.to_string(),
         rows,
@@ -686,6 +757,24 @@ pub fn run_and_report(
         load_end: super::load_average(),
         command: command.to_string(),
     };
+    // A rerun that computed nothing reports the run that computed the tests (its time,
+    // counts and loads), as a campaign does: the checkpoint is not committed, so a clean
+    // clone's regeneration takes that run's time, not this one's.
+    if r.counts.computed == 0 {
+        let prev: Option<ReachResult> = crate::io::read_json(&out.join("reach.json"))
+            .ok()
+            .and_then(|v| serde_json::from_value(v).ok());
+        if let Some(p) = prev.filter(|p| p.counts.computed > 0 && p.rows.len() == r.rows.len()) {
+            eprintln!(
+                "every test came from the checkpoint: the report keeps the timing of the run that computed them ({:.0} s); this run took {:.1} s",
+                p.wall_time_s, r.wall_time_s
+            );
+            r.wall_time_s = p.wall_time_s;
+            r.counts = p.counts;
+            r.load_start = p.load_start;
+            r.load_end = p.load_end;
+        }
+    }
     write_reach_report(out, &r)?;
     Ok(r)
 }
@@ -740,6 +829,8 @@ mod tests {
             ucs_over_t: ucs / t,
             c_mpa: 1.0,
             phi_deg: phi,
+            hoek_brown_mi: f64::NAN,
+            phi_low_deg: f64::NAN,
             young_modulus_gpa: one(1.0),
             poisson_ratio: one(0.3),
             toe_ratio: one(toe),
@@ -776,6 +867,21 @@ mod tests {
         assert!(!f.contains("Why UCS/T stays"), "{f}");
         assert!(
             f.contains("UCS/T ≥ 15 with φ ≥ 45° reached by: flat joint setting"),
+            "{f}"
+        );
+        assert!(
+            !f.contains("With resolution"),
+            "one resolution per setting: {f}"
+        );
+        // A setting at two resolutions gets its trend, coarse first.
+        let mut fine = row("flat joint", 18.0, 0.8, 55.0, 1.0, (10.0, 90.0));
+        fine.resolution = 20.0;
+        high.push(fine);
+        let f = findings(&high).join("\n");
+        assert!(
+            f.contains(
+                "flat joint setting: UCS/T 16.7 (10) → 22.5 (20); UCS 15.00 (10) → 18.00 (20) MPa"
+            ),
             "{f}"
         );
     }
