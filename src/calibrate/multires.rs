@@ -19,13 +19,13 @@ use super::problems::{Quantity, Target};
 use super::virtual_tests::{VirtualLab, VirtualTest};
 use crate::params::MicroParams;
 
-/// ln-knob offset of the coarse probes (+16 %): on the calibration's own seeds (the same
-/// packings) a difference this size stands well above the seed noise and stays linear.
 /// The history's stage names of the evaluations at the target resolution start so (the
 /// projection of `rockfit bench --project-calibration` tells them from the coarse ones).
 pub const CORRECTION_STAGE: &str = "correction";
 pub const VERIFICATION_STAGE: &str = "verification";
 
+/// ln-knob offset of the coarse probes (+16 %): on the calibration's own seeds (the same
+/// packings) a difference this size stands well above the seed noise and stays linear.
 pub const PROBE_LN_STEP: f64 = 0.15;
 /// Largest ln-knob change of one step (a factor of 2). A knob asked to move further moves
 /// this far and the others are solved around it: GAA's φ at L/Dmin 30 asked μ to grow

@@ -734,6 +734,30 @@ pub fn write_reach_report(dir: &Path, r: &ReachResult) -> Result<()> {
     Ok(())
 }
 
+/// What a reach.json says of the run that wrote it, when that run computed tests.
+struct PreviousRun {
+    rows: usize,
+    counts: RunCounts,
+    wall_time_s: f64,
+    load_start: String,
+    load_end: String,
+}
+
+fn previous_run(out: &Path) -> Option<PreviousRun> {
+    let v: Value = crate::io::read_json(&out.join("reach.json")).ok()?;
+    fn field<T: serde::de::DeserializeOwned>(v: &Value, k: &str) -> Option<T> {
+        serde_json::from_value(v.get(k)?.clone()).ok()
+    }
+    let p = PreviousRun {
+        rows: v.get("rows")?.as_array()?.len(),
+        counts: field(&v, "counts")?,
+        wall_time_s: field(&v, "wall_time_s")?,
+        load_start: field(&v, "load_start")?,
+        load_end: field(&v, "load_end")?,
+    };
+    (p.counts.computed > 0).then_some(p)
+}
+
 /// Run the reach study and write its report.
 pub fn run_and_report(
     spec: &ReachSpec,
@@ -759,12 +783,11 @@ pub fn run_and_report(
     };
     // A rerun that computed nothing reports the run that computed the tests (its time,
     // counts and loads), as a campaign does: the checkpoint is not committed, so a clean
-    // clone's regeneration takes that run's time, not this one's.
+    // clone's regeneration takes that run's time, not this one's. Read field by field: a
+    // row's NaN (φ through too few low confinements) is written as null, which a whole
+    // ReachResult would not parse back.
     if r.counts.computed == 0 {
-        let prev: Option<ReachResult> = crate::io::read_json(&out.join("reach.json"))
-            .ok()
-            .and_then(|v| serde_json::from_value(v).ok());
-        if let Some(p) = prev.filter(|p| p.counts.computed > 0 && p.rows.len() == r.rows.len()) {
+        if let Some(p) = previous_run(out).filter(|p| p.rows == r.rows.len()) {
             eprintln!(
                 "every test came from the checkpoint: the report keeps the timing of the run that computed them ({:.0} s); this run took {:.1} s",
                 p.wall_time_s, r.wall_time_s
@@ -840,6 +863,37 @@ mod tests {
             bond_tensile_mpa: 4.0,
             ucs_curve: vec![],
         }
+    }
+
+    /// A reach.json whose rows hold a NaN (written as null) still gives back the timing of
+    /// the run that wrote it, so a rerun from the checkpoint keeps it.
+    #[test]
+    fn previous_run_reads_a_report_with_nan_fields() {
+        let dir = std::env::temp_dir().join(format!("rockfit_reach_prev_{}", std::process::id()));
+        let spec: ReachSpec = serde_json::from_str(
+            r#"{"name":"x","settings":[{"name":"base","extension":"base"}],"resolutions":[6],"seeds":1,"confining_mpa":[1]}"#,
+        )
+        .unwrap();
+        let r = ReachResult {
+            spec,
+            params_source: "Table 4".into(),
+            rows: vec![row("base", 5.0, 0.8, 30.0, 0.9, (1.0, 1.0))],
+            counts: RunCounts {
+                computed: 5,
+                reused: 0,
+            },
+            failed: vec![],
+            wall_time_s: 123.0,
+            load_start: "1".into(),
+            load_end: "2".into(),
+            command: "c".into(),
+        };
+        assert!(r.rows[0].phi_low_deg.is_nan());
+        write_reach_report(&dir, &r).unwrap();
+        let p = previous_run(&dir).expect("the report's timing");
+        assert_eq!((p.rows, p.counts.computed, p.wall_time_s), (1, 5, 123.0));
+        assert_eq!((p.load_start.as_str(), p.load_end.as_str()), ("1", "2"));
+        std::fs::remove_dir_all(dir).ok();
     }
 
     /// The findings are worded from the rows: the toe's price against the base, the φ goal
