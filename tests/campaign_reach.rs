@@ -63,5 +63,12 @@ fn tiny_reach_study_runs_into_its_report() {
     assert_eq!(r2.counts.computed + r2.counts.reused, 12);
     assert_eq!(r2.counts.reused, 12, "{:?}", r2.counts);
     assert_eq!(r2.rows[0].ucs_mpa, r.rows[0].ucs_mpa);
+    // Its report keeps the run that computed the tests.
+    let text2 = std::fs::read_to_string(dir.join("README.md")).unwrap();
+    let measured = format!(
+        "Measured: {:.0} s ({} tests computed, 0 from the checkpoint)",
+        r.wall_time_s, r.counts.computed
+    );
+    assert!(text2.contains(&measured), "{text2}");
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -770,7 +770,7 @@ pub fn run_and_report(
     let load_start = super::load_average();
     let t0 = Instant::now();
     let (rows, counts, failed) = run_reach(spec, base, runner)?;
-    let mut r = ReachResult {
+    let r = ReachResult {
         spec: spec.clone(),
         params_source: params_source.to_string(),
         rows,
@@ -783,22 +783,30 @@ pub fn run_and_report(
     };
     // A rerun that computed nothing reports the run that computed the tests (its time,
     // counts and loads), as a campaign does: the checkpoint is not committed, so a clean
-    // clone's regeneration takes that run's time, not this one's. Read field by field: a
-    // row's NaN (φ through too few low confinements) is written as null, which a whole
-    // ReachResult would not parse back.
-    if r.counts.computed == 0 {
-        if let Some(p) = previous_run(out).filter(|p| p.rows == r.rows.len()) {
+    // clone's regeneration takes that run's time, not this one's. The caller still gets
+    // this run's counts. Read field by field: a row's NaN (φ through too few low
+    // confinements) is written as null, which a whole ReachResult would not parse back.
+    let kept = (r.counts.computed == 0)
+        .then(|| previous_run(out))
+        .flatten()
+        .filter(|p| p.rows == r.rows.len());
+    match kept {
+        Some(p) => {
             eprintln!(
                 "every test came from the checkpoint: the report keeps the timing of the run that computed them ({:.0} s); this run took {:.1} s",
                 p.wall_time_s, r.wall_time_s
             );
-            r.wall_time_s = p.wall_time_s;
-            r.counts = p.counts;
-            r.load_start = p.load_start;
-            r.load_end = p.load_end;
+            let reported = ReachResult {
+                wall_time_s: p.wall_time_s,
+                counts: p.counts,
+                load_start: p.load_start,
+                load_end: p.load_end,
+                ..r.clone()
+            };
+            write_reach_report(out, &reported)?;
         }
+        None => write_reach_report(out, &r)?,
     }
-    write_reach_report(out, &r)?;
     Ok(r)
 }
 
